@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.22)
+project(wrinkle VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Geometry of bump mapping: exact and first-order displaced normals")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(top_level OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(top_level ON)
+endif()
+option(WRINKLE_BUILD_TESTS "Build the Catch2 test suite" ${top_level})
+option(WRINKLE_BUILD_APPS "Build the wrinkle command-line program" ${top_level})
+option(WRINKLE_BUILD_BENCH "Build the Google Benchmark programs" ${top_level})
+option(WRINKLE_WERROR "Treat warnings as errors" OFF)
+option(WRINKLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WRINKLE_NATIVE "Compile for this machine's CPU (-march=native); off keeps builds portable" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
+
+# Flags shared by every target of ours (not exported to users).
+add_library(wrinkle_flags INTERFACE)
+target_compile_options(wrinkle_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # One rounding per operation everywhere: the runtime-dispatched SIMD clones and the
+  # portable code then compute identical arithmetic (no silent FMA contraction).
+  -ffp-contract=off
+  $<$<BOOL:${WRINKLE_WERROR}>:-Werror>
+  $<$<BOOL:${WRINKLE_NATIVE}>:-march=native>)
+if(WRINKLE_SANITIZE)
+  target_compile_options(wrinkle_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=all)
+  target_link_options(wrinkle_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src)
+
+if(WRINKLE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(WRINKLE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WRINKLE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "wrinkle: Google Benchmark not found, bench/ skipped")
+  endif()
+endif()
+
+# --- install: find_package(wrinkle) for users ------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/wrinkle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS wrinkle EXPORT wrinkleTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT wrinkleTargets NAMESPACE wrinkle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wrinkle)
+configure_package_config_file(cmake/wrinkleConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/wrinkleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wrinkle)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/wrinkleConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/wrinkleConfig.cmake ${PROJECT_BINARY_DIR}/wrinkleConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wrinkle)

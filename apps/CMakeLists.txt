@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+add_executable(wrinkle_cli wrinkle.cpp)
+set_target_properties(wrinkle_cli PROPERTIES OUTPUT_NAME wrinkle)
+target_link_libraries(wrinkle_cli PRIVATE wrinkle::wrinkle CLI11::CLI11 wrinkle_flags)
+install(TARGETS wrinkle_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

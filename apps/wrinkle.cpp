@@ -1,0 +1,148 @@
+// The `wrinkle` command line: evaluate displaced surfaces and measure first-order accuracy.
+//
+//   wrinkle eval --surface SPEC --bump SPEC [--method M] [--input FILE]
+//   wrinkle accuracy --surface SPEC --bump SPEC [--grid N]
+//
+// SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "wrinkle/wrinkle.hpp"
+
+namespace {
+
+using namespace wrinkle;
+
+// One "u v" pair per line; blank lines and lines starting with '#' are skipped.
+struct InputPoints {
+  std::vector<double> u, v;
+};
+
+bool parse_double(const char*& p, const char* end, double& out) {
+  while (p < end && (*p == ' ' || *p == '\t')) ++p;
+  if (p == end) return false;
+  const auto r = std::from_chars(p, end, out);
+  if (r.ec != std::errc() || !std::isfinite(out)) return false;
+  p = r.ptr;
+  return true;
+}
+
+InputPoints read_points(std::istream& in, const std::string& name) {
+  InputPoints pts;
+  std::string line;
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const char* p = line.data();
+    const char* end = p + line.size();
+    double u, v;
+    const bool ok = parse_double(p, end, u) && parse_double(p, end, v);
+    while (ok && p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (!ok || p != end)
+      throw Error(name + ":" + std::to_string(line_no) + ": expected two finite numbers \"u v\", got \"" +
+                  line.substr(0, 80) + "\"");
+    pts.u.push_back(u);
+    pts.v.push_back(v);
+  }
+  if (in.bad()) throw Error(name + ": read error");
+  return pts;
+}
+
+void print_row(std::FILE* out, const Vec3& a, const Vec3& b) {
+  std::fprintf(out, "%.17g %.17g %.17g %.17g %.17g %.17g\n", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+}
+
+int run_eval(const std::string& surface_arg, const std::string& bump_arg, const std::string& method_name,
+             const std::string& input) {
+  const SurfacePtr surface = make_surface(read_spec_argument(surface_arg));
+  const DisplacementPtr bump = make_displacement(read_spec_argument(bump_arg));
+  const NormalMethod method = parse_normal_method(method_name);
+  InputPoints pts;
+  if (input.empty() || input == "-") {
+    pts = read_points(std::cin, "<stdin>");
+  } else {
+    std::ifstream f(input);
+    if (!f) throw Error("cannot open input file '" + input + "'");
+    pts = read_points(f, input);
+  }
+  std::vector<Vec3> points(pts.u.size()), normals(pts.u.size());
+  displace_batch(*surface, *bump, pts.u, pts.v, method, points, normals);
+  for (std::size_t i = 0; i < points.size(); ++i) print_row(stdout, points[i], normals[i]);
+  if (std::fflush(stdout) != 0) throw Error("cannot write the output");
+  return 0;
+}
+
+int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, int grid) {
+  const SurfacePtr surface = make_surface(read_spec_argument(surface_arg));
+  const DisplacementPtr bump = make_displacement(read_spec_argument(bump_arg));
+  const AccuracyReport r = accuracy_study(*surface, bump, grid);
+  std::printf("surface %s, bump %s, %d x %d grid (%zu points)\n", surface->type().c_str(),
+              bump->type().c_str(), grid, grid, r.points);
+  std::printf("%-34s %14s %14s %12s %12s\n", "angle", "max [rad]", "median [rad]", "max [deg]", "median [deg]");
+  const auto row = [](const char* name, const AngleStats& s) {
+    std::printf("%-34s %14.6e %14.6e %12.6g %12.6g\n", name, s.max, s.median, degrees(s.max), degrees(s.median));
+  };
+  row("first-order vs exact (error)", r.first_order_error);
+  row("error bound", r.error_bound);
+  row("n vs exact (perturbation)", r.perturbation);
+  row("course formula vs exact", r.course_error);
+  std::printf("bound >= error at every point: %s (%zu violations); max bound/error %.3g\n",
+              r.bound_violations == 0 ? "yes" : "NO", r.bound_violations, r.max_bound_ratio);
+  std::printf("log-log slope of max error vs amplitude scale eps in [1e-4, 1e-1]: first-order %.4f, "
+              "course formula %.4f\n",
+              r.slope, r.course_slope);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wrinkle: exact and first-order normals of bump-mapped surfaces"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "wrinkle 0.1.0");
+
+  std::string surface, bump, method = "exact", input;
+  int grid = 64;
+
+  CLI::App* eval = app.add_subcommand(
+      "eval", "Displaced points and normals: reads lines \"u v\", prints \"x y z nx ny nz\" (%.17g)");
+  eval->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
+  eval->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  eval->add_option("--method", method, "exact | first-order | surface-gradient | finite-difference | none")
+      ->check(CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none",
+                             "course-printed"}))
+      ->capture_default_str();
+  eval->add_option("--input", input, "file of \"u v\" lines (default: standard input)");
+
+  CLI::App* acc = app.add_subcommand(
+      "accuracy", "Angles between first-order and exact normals over a grid, the error bound, and the "
+                  "convergence slope");
+  acc->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
+  acc->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  acc->add_option("--grid", grid, "grid points per side")->check(CLI::Range(2, 4096))->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*eval) return run_eval(surface, bump, method, input);
+    if (*acc) return run_accuracy(surface, bump, grid);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

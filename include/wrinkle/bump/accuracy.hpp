@@ -1,0 +1,47 @@
+// wrinkle/bump/accuracy.hpp — how far the first-order normal is from the exact one.
+//
+// Over an N×N grid of cell centres of the surface's domain:
+//   first-order error  ∠(n'_first, n'_exact)
+//   error bound        first_order_error_bound (bump/normals.hpp), and its ratio to the error
+//   perturbation       ∠(n, n'_exact), how far the bump tilts the normal
+//   course error       ∠(course-printed formula, n'_exact)
+// and the log-log slope of the max first-order (and course) error when the bump is scaled
+// by ε over 13 log-spaced values in [1e-4, 1e-1] (the theorem of MATH.md §3: slope 2 on
+// curved surfaces; 1 for the printed course formula). Angles atan2-based, in radians.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/surface/surface.hpp"
+
+namespace wrinkle {
+
+struct AngleStats {
+  double max = 0, median = 0;
+};
+
+struct AccuracyReport {
+  int grid = 0;
+  std::size_t points = 0;
+  AngleStats first_order_error;
+  AngleStats error_bound;
+  AngleStats perturbation;
+  AngleStats course_error;
+  std::size_t bound_violations = 0;  ///< points where bound < error (should be 0)
+  double max_bound_ratio = 0;        ///< max bound/error over points with error > 1e-12
+  std::vector<double> eps;           ///< scale factors of the convergence study
+  std::vector<double> eps_error;     ///< max first-order error at each ε
+  std::vector<double> eps_course;    ///< max course-formula error at each ε
+  double slope = 0;                  ///< fitted log-log slope of eps_error
+  double course_slope = 0;           ///< fitted log-log slope of eps_course
+};
+
+/// Runs the study above; `grid` ≥ 2 (std::invalid_argument otherwise).
+AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid);
+
+/// Least-squares slope of log(y) against log(x), over entries with x, y > 0.
+double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace wrinkle

@@ -1,0 +1,96 @@
+// wrinkle/bump/normals.hpp — normals of the displaced surface p' = p + d n (MATH.md §3).
+//
+// Differentiating p' = p + d n:   p'_u = p_u + d_u n + d n_u,   p'_v = p_v + d_v n + d n_v.
+//
+//   exact             normalize(p'_u × p'_v), n_u and n_v from the Weingarten equations
+//   first_order       Blinn 1978, dropping d n_u and d n_v:
+//                     normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J)
+//   surface_gradient  Mikkelsen 2020: normalize(n − ∇_S d), ∇_S d = [p_u p_v] I⁻¹ (d_u, d_v)ᵀ;
+//                     equal to first_order (a test shows agreement to 1e-14)
+//   finite_difference central differences of p'(u, v) itself, step 1e-5 of the domain:
+//                     the independent oracle (≈1e-9), for tests and benchmarks
+//   none              the undisplaced n
+//   course_printed    the course slides' n + d_u n × p_v + d_v n × p_u, kept only to show
+//                     that it is wrong: the second sign is flipped and the 1/J is missing,
+//                     so its error is O(ε), not O(ε²). On the plane with d = a v the true
+//                     normal is ∝ (0, −a, 1); the printed formula gives (0, +a, 1).
+//
+// First-order error bound. With the shape operator W (n_u = −W p_u, n_v = −W p_v),
+// p'_u = A q_u and p'_v = A q_v for A = I − d W (tangent plane; A n = n) and the
+// first-order tangents q = p + d_u n…, so N' = cof(A) (q_u × q_v) and, for |d| κ < 1,
+//     n'_exact ∝ n − A⁻¹ g,   n'_first ∝ n − g,   g = ∇_S d.
+// The difference of the tangent parts is δ = A⁻¹ g − g = d A⁻¹ W g, |δ| ≤ |d| |W g| / (1 − s),
+// s = |d| max|κ_i|. For m1 = n − g, m2 = n − A⁻¹ g: |m1 × m2|² = |δ|² + |g × δ|² and
+// m1·m2 ≥ 1 + |g|² − |g| |δ|, hence
+//     tan ∠ ≤ |δ| sqrt(1 + |g|²) / (1 + |g|² − |g| |δ|).
+// The leading term is |d| |W ∇_S d|: zero where ∇d = 0 or the surface is flat, and
+// anisotropic (a bump sloping along a cylinder's axis has W g = 0 and no error at all).
+// Where s ≥ 1 (the offset surface folds) or the denominator is ≤ 0 the bound is π.
+// A rounding allowance of 2e-15 rad is added, so the bound also covers measured errors.
+//
+// Degenerate points (J = 0): every whole-surface function below returns the limit from
+// the domain's interior (Richardson extrapolation from 1e-6 and 2e-6 of the domain
+// inside, accurate to ≈1e-12), never NaN.
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/surface/frame.hpp"
+#include "wrinkle/surface/surface.hpp"
+
+namespace wrinkle {
+
+enum class NormalMethod { exact, first_order, surface_gradient, finite_difference, none, course_printed };
+
+/// "exact", "first-order", "surface-gradient", "finite-difference", "none", "course-printed".
+std::string_view to_string(NormalMethod m);
+/// Inverse of to_string; throws SpecError("method", …) naming the accepted values.
+NormalMethod parse_normal_method(std::string_view name);
+
+// --- per-point formulas from a sample, its frame and a bump sample ------------------------
+// These assume a non-degenerate frame; use the whole-surface functions at poles and apices.
+
+/// normalize(p'_u × p'_v) with the Weingarten n_u, n_v.
+Vec3 exact_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+/// Blinn's first-order normal.
+Vec3 first_order_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+/// Mikkelsen's surface-gradient normal normalize(n − ∇_S d).
+Vec3 surface_gradient_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+/// The course's printed (wrong) formula, for demonstrations and tests.
+Vec3 course_printed_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+/// The surface gradient ∇_S d (tangent vector, model units per model unit).
+Vec3 surface_gradient(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+/// Upper bound in radians on ∠(first-order, exact) (derivation above).
+double first_order_error_bound(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b);
+
+// --- whole-surface functions (limits at degenerate points) --------------------------------
+
+/// The displaced point p + d n.
+Vec3 displaced_point(const Surface& surface, const Displacement& bump, double u, double v);
+/// The unit normal of p + d n at (u, v) by `method`.
+Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u, double v,
+                      NormalMethod method);
+/// Central differences of p' with step `step` × domain extent (the test oracle).
+Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,
+                              double step = 1e-5);
+/// first_order_error_bound at (u, v), limit at degenerate points.
+double first_order_error_bound(const Surface& surface, const Displacement& bump, double u, double v);
+
+// --- batch -------------------------------------------------------------------------------
+
+/// Displaced points and unit normals at every (u[i], v[i]): points[i] = p + d n (p itself for
+/// `none`), normals[i] by `method`. Vectorised in chunks of kChunk; either output may be empty
+/// to skip it. Sizes must match (std::invalid_argument otherwise).
+void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
+                    std::span<const double> v, NormalMethod method, std::span<Vec3> points,
+                    std::span<Vec3> normals);
+
+/// first_order_error_bound at every (u[i], v[i]).
+void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
+                                   std::span<const double> u, std::span<const double> v,
+                                   std::span<double> out);
+
+}  // namespace wrinkle

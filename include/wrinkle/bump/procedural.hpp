@@ -1,0 +1,101 @@
+// wrinkle/bump/procedural.hpp — closed-form displacements and their combinations.
+//
+//   waves     a sin(2π fu u) sin(2π fv v)
+//   gaussian  a exp(−((u−u0)² + (v−v0)²) / (2σ²))
+//   noise     Σ_k a g^k N(f l^k (u, v) + offset_k), N = 2-D gradient noise with quintic
+//             fade (C²), g = gain, l = lacunarity; analytic gradient. An octave whose
+//             frequency f l^k is a whole number tiles [0,1]² seamlessly (lattice wraps).
+//   constant  c
+//   sum       Σ terms;   scale  s · bump
+// FormulaDisplacement (bump/formula.hpp) takes any generic callable d(u, v).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "wrinkle/bump/displacement.hpp"
+
+namespace wrinkle {
+
+class Waves final : public Displacement {
+ public:
+  Waves(double amplitude, double fu, double fv);
+  BumpSample eval(double u, double v) const override;
+  void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
+  std::string type() const override { return "waves"; }
+
+ private:
+  double a_, fu_, fv_;
+};
+
+class Gaussian final : public Displacement {
+ public:
+  Gaussian(double amplitude, double u0, double v0, double sigma);
+  BumpSample eval(double u, double v) const override;
+  std::string type() const override { return "gaussian"; }
+
+ private:
+  double a_, u0_, v0_, sigma_;
+};
+
+/// Parameters of fractal gradient noise.
+struct NoiseParams {
+  double amplitude = 1.0;
+  double frequency = 4.0;  ///< lattice cells per unit of u and v at octave 0
+  int octaves = 1;
+  std::uint32_t seed = 0;
+  double lacunarity = 2.0;  ///< frequency ratio between octaves
+  double gain = 0.5;        ///< amplitude ratio between octaves
+};
+
+class Noise final : public Displacement {
+ public:
+  explicit Noise(const NoiseParams& params);
+  BumpSample eval(double u, double v) const override;
+  std::string type() const override { return "noise"; }
+
+  /// One octave of unit gradient noise at (x, y): value and gradient (range about ±1).
+  BumpSample lattice_noise(double x, double y, int period) const;
+
+ private:
+  NoiseParams params_;
+  std::array<std::uint8_t, 512> perm_{};
+  std::array<std::array<double, 2>, 256> grad_{};
+};
+
+class Constant final : public Displacement {
+ public:
+  explicit Constant(double value);
+  BumpSample eval(double, double) const override { return {value_, 0, 0}; }
+  std::string type() const override { return "constant"; }
+
+ private:
+  double value_;
+};
+
+class Sum final : public Displacement {
+ public:
+  explicit Sum(std::vector<DisplacementPtr> terms);
+  BumpSample eval(double u, double v) const override;
+  void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
+  std::string type() const override { return "sum"; }
+
+ private:
+  std::vector<DisplacementPtr> terms_;
+};
+
+class Scaled final : public Displacement {
+ public:
+  Scaled(double factor, DisplacementPtr bump);
+  BumpSample eval(double u, double v) const override;
+  void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
+  std::string type() const override { return "scale"; }
+  double factor() const { return factor_; }
+
+ private:
+  double factor_;
+  DisplacementPtr bump_;
+};
+
+}  // namespace wrinkle

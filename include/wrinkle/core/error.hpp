@@ -1,0 +1,34 @@
+// wrinkle/core/error.hpp — exceptions thrown at user-input boundaries.
+//
+// Internal invariants are assertions; "no result" is std::optional or a flag; user input
+// that is wrong (a spec, a file, a size) throws one of these, with a message that names
+// the field and the offending value. Nothing in wrinkle exits or aborts on user input.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace wrinkle {
+
+/// Base class of every exception wrinkle throws on bad input.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A malformed surface/displacement spec. `field()` is the JSON path of the bad field,
+/// e.g. "surface.minor_radius" or "bump.terms[1].amplitude".
+class SpecError : public Error {
+ public:
+  SpecError(std::string field, std::string detail)
+      : Error(field + ": " + detail), field_(std::move(field)), detail_(std::move(detail)) {}
+  /// JSON path of the offending field.
+  const std::string& field() const { return field_; }
+  /// What is wrong with it, without the path.
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string field_, detail_;
+};
+
+}  // namespace wrinkle

@@ -1,0 +1,18 @@
+// wrinkle/core/simd_math.hpp — vectorised elementary functions over arrays.
+//
+// sincos over arrays, dispatched at run time to SLEEF's AVX-512, AVX2 or SSE2 kernels
+// (Sleef_sincosd*_u10: at most 1 ulp of error, the same bound as a good libm), so that a
+// portable build still runs the widest vectors the CPU has. Used by the batch paths.
+#pragma once
+
+#include <cstddef>
+
+namespace wrinkle::simd {
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n (≤ 1 ulp).
+void sincos(const double* x, double* s, double* c, std::size_t n);
+
+/// The instruction set the dispatcher chose: "avx512f", "avx2" or "sse2".
+const char* sincos_isa();
+
+}  // namespace wrinkle::simd

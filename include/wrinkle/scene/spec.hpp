@@ -1,0 +1,35 @@
+// wrinkle/scene/spec.hpp — surfaces and displacements from JSON specs.
+//
+// A spec is a JSON object with a `type` and the parameters of ../shared/MATH.md §1–2:
+//   {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
+//   {"type": "waves", "amplitude": 0.01, "fu": 8, "fv": 8}
+//   {"type": "sum", "terms": [{…}, {…}]}     {"type": "scale", "factor": 2, "bump": {…}}
+// Every parameter is required unless documented with a default (noise: octaves 1, seed 0,
+// lacunarity 2, gain 0.5). Unknown fields are errors (a typo never passes silently).
+// Errors are SpecError whose field() is the JSON path, e.g. "surface.minor_radius".
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/surface/surface.hpp"
+
+namespace wrinkle {
+
+/// A surface from JSON text; `root` names it in error messages.
+SurfacePtr make_surface(std::string_view json, std::string_view root = "surface");
+
+/// A displacement from JSON text; `root` names it in error messages.
+DisplacementPtr make_displacement(std::string_view json, std::string_view root = "bump");
+
+/// A command-line spec argument: JSON text as is, or the contents of `file` for "@file".
+/// Throws Error naming the file when it cannot be read.
+std::string read_spec_argument(std::string_view argument);
+
+/// The accepted `type` names.
+std::vector<std::string> surface_types();
+std::vector<std::string> displacement_types();
+
+}  // namespace wrinkle

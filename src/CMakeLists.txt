@@ -1,0 +1,19 @@
+add_library(wrinkle
+  core/simd_math.cpp
+  surface/surface.cpp
+  surface/frame.cpp
+  surface/analytic.cpp
+  bump/displacement.cpp
+  bump/procedural.cpp
+  bump/normals.cpp
+  bump/accuracy.cpp
+  scene/spec.cpp)
+add_library(wrinkle::wrinkle ALIAS wrinkle)
+target_include_directories(wrinkle PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(wrinkle PUBLIC cxx_std_20)
+target_link_libraries(wrinkle
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF $<BUILD_INTERFACE:wrinkle_flags>)
+set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

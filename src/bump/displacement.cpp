@@ -1,0 +1,24 @@
+#include "wrinkle/bump/displacement.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace wrinkle {
+
+void Displacement::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
+  for (int i = 0; i < n; ++i) out.set(i, eval(u[i], v[i]));
+}
+
+void Displacement::eval_batch(std::span<const double> u, std::span<const double> v,
+                              std::span<BumpSample> out) const {
+  if (u.size() != v.size() || u.size() != out.size())
+    throw std::invalid_argument("Displacement::eval_batch: u, v and out must have one size");
+  BumpChunk chunk;
+  for (std::size_t start = 0; start < u.size(); start += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
+    eval_chunk(u.data() + start, v.data() + start, n, chunk);
+    for (int i = 0; i < n; ++i) out[start + static_cast<std::size_t>(i)] = chunk.get(i);
+  }
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,308 @@
+// Displaced normals: scalar and batch paths over the shared kernels (src/internal/kernels.hpp).
+// Derivations and conventions: include/wrinkle/bump/normals.hpp and ../shared/MATH.md §3.
+#include "wrinkle/bump/normals.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "../internal/kernels.hpp"
+#include "wrinkle/core/error.hpp"
+
+// Vectorised chunk loops are compiled for AVX-512, AVX2 and baseline x86-64 and chosen at
+// load time (GCC function multiversioning); the build itself stays portable.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define WRINKLE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define WRINKLE_CLONES
+#endif
+
+namespace wrinkle {
+
+using kernel::D3;
+
+std::string_view to_string(NormalMethod m) {
+  switch (m) {
+    case NormalMethod::exact: return "exact";
+    case NormalMethod::first_order: return "first-order";
+    case NormalMethod::surface_gradient: return "surface-gradient";
+    case NormalMethod::finite_difference: return "finite-difference";
+    case NormalMethod::none: return "none";
+    case NormalMethod::course_printed: return "course-printed";
+  }
+  return "?";
+}
+
+NormalMethod parse_normal_method(std::string_view name) {
+  for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+                         NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
+    if (name == to_string(m)) return m;
+  throw SpecError("method", "unknown normal method '" + std::string(name) +
+                                "' (expected exact, first-order, surface-gradient, finite-difference, "
+                                "none or course-printed)");
+}
+
+namespace {
+
+kernel::Frame to_kernel(const SurfaceFrame& f) {
+  using kernel::d3;
+  return {d3(f.n), d3(f.n_u), d3(f.n_v), f.J, f.E, f.F, f.G, f.L, f.M, f.N, f.degenerate};
+}
+
+// The analytic methods on one non-degenerate point.
+D3 analytic_normal(NormalMethod m, const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& b) {
+  switch (m) {
+    case NormalMethod::exact: return kernel::exact(f, pu, pv, b.d, b.d_u, b.d_v);
+    case NormalMethod::first_order: return kernel::first_order(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::surface_gradient: return kernel::surface_gradient_normal(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::course_printed: return kernel::course_printed(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::none: return f.n;
+    case NormalMethod::finite_difference: break;
+  }
+  throw std::logic_error("analytic_normal: finite differences are not analytic");
+}
+
+inline constexpr double kLimitStep = 1e-6;
+
+// Richardson limit 2 g(η) − g(2η) of a quantity at a degenerate point, from the interior.
+// `value(u, v)` is evaluated only at non-degenerate points.
+template <class T, class Fn>
+T limit_inward(const Surface& s, double u, double v, double step, Fn value, T fallback) {
+  for (const bool along_u : {false, true}) {
+    const Vec2 a = s.nudge_inward(u, v, step, along_u);
+    const Vec2 b = s.nudge_inward(u, v, 2 * step, along_u);
+    if (compute_frame(s.eval(a.x(), a.y())).degenerate || compute_frame(s.eval(b.x(), b.y())).degenerate)
+      continue;
+    const T ga = value(a.x(), a.y()), gb = value(b.x(), b.y());
+    if constexpr (std::is_same_v<T, double>) {
+      return std::max(ga, 2 * ga - gb);  // a bound stays a bound: never extrapolate downward
+    } else {
+      return (2.0 * ga - gb).normalized();
+    }
+  }
+  return fallback;
+}
+
+}  // namespace
+
+// --- per-point formulas ------------------------------------------------------------------
+Vec3 exact_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  return kernel::vec(kernel::exact(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v));
+}
+Vec3 first_order_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  return kernel::vec(kernel::first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+}
+Vec3 surface_gradient_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  return kernel::vec(
+      kernel::surface_gradient_normal(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+}
+Vec3 course_printed_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  return kernel::vec(kernel::course_printed(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+}
+Vec3 surface_gradient(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  double a, c;
+  return kernel::vec(
+      kernel::surface_gradient(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v, a, c));
+}
+double first_order_error_bound(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
+  return kernel::first_order_error_bound(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u,
+                                         b.d_v);
+}
+
+// --- whole-surface functions --------------------------------------------------------------
+Vec3 displaced_point(const Surface& surface, const Displacement& bump, double u, double v) {
+  const SurfaceSample s = surface.eval(u, v);
+  const BumpSample b = bump.eval(u, v);
+  const SurfaceFrame f = compute_frame(s);
+  const Vec3 n = f.degenerate ? surface.frame(u, v).n : f.n;
+  return s.p + b.d * n;
+}
+
+Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u, double v,
+                      NormalMethod method) {
+  if (method == NormalMethod::finite_difference) return finite_difference_normal(surface, bump, u, v);
+  const SurfaceSample s = surface.eval(u, v);
+  const kernel::Frame f =
+      kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu), kernel::d3(s.p_uv), kernel::d3(s.p_vv));
+  if (f.degenerate) {
+    if (method == NormalMethod::none) return surface.frame(u, v).n;
+    return limit_inward<Vec3>(
+        surface, u, v, kLimitStep,
+        [&](double uu, double vv) { return displaced_normal(surface, bump, uu, vv, method); },
+        surface.frame(u, v).n);
+  }
+  return kernel::vec(analytic_normal(method, f, kernel::d3(s.p_u), kernel::d3(s.p_v), bump.eval(u, v)));
+}
+
+Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,
+                              double step) {
+  const Domain dom = surface.domain();
+  if (compute_frame(surface.eval(u, v)).degenerate) {
+    // The limit from inside, with the nudges well beyond the stencil's reach.
+    return limit_inward<Vec3>(
+        surface, u, v, 2 * step,
+        [&](double uu, double vv) { return finite_difference_normal(surface, bump, uu, vv, step); },
+        surface.frame(u, v).n);
+  }
+  const auto P = [&](double uu, double vv) { return displaced_point(surface, bump, uu, vv); };
+  // Central differences; second-order one-sided ones where the stencil would leave the
+  // domain (the continuation past a pole is not the surface's).
+  const auto diff = [&](double x, double lo, double hi, double h, auto at) -> Vec3 {
+    if (x - h < lo) return (-3.0 * at(x) + 4.0 * at(x + h) - at(x + 2 * h)) / (2 * h);
+    if (x + h > hi) return (3.0 * at(x) - 4.0 * at(x - h) + at(x - 2 * h)) / (2 * h);
+    return (at(x + h) - at(x - h)) / (2 * h);
+  };
+  const Vec3 du = diff(u, dom.u0, dom.u1, step * dom.u_extent(), [&](double x) { return P(x, v); });
+  const Vec3 dv = diff(v, dom.v0, dom.v1, step * dom.v_extent(), [&](double y) { return P(u, y); });
+  return du.cross(dv).normalized();
+}
+
+double first_order_error_bound(const Surface& surface, const Displacement& bump, double u, double v) {
+  const SurfaceSample s = surface.eval(u, v);
+  const kernel::Frame f =
+      kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu), kernel::d3(s.p_uv), kernel::d3(s.p_vv));
+  if (f.degenerate)
+    return limit_inward<double>(
+        surface, u, v, kLimitStep,
+        [&](double uu, double vv) { return first_order_error_bound(surface, bump, uu, vv); }, kPi);
+  const BumpSample b = bump.eval(u, v);
+  return kernel::first_order_error_bound(f, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v);
+}
+
+// --- batch --------------------------------------------------------------------------------
+namespace {
+
+struct ChunkOut {
+  double* points;   // 3 n doubles (AoS) or null
+  double* normals;  // 3 n doubles (AoS) or null
+  unsigned char* degenerate;
+};
+
+template <NormalMethod M>
+inline void chunk_body(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut out) {
+  for (int i = 0; i < n; ++i) {
+    const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
+    const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
+    const D3 puu{S.p_uu[0][i], S.p_uu[1][i], S.p_uu[2][i]};
+    const D3 puv{S.p_uv[0][i], S.p_uv[1][i], S.p_uv[2][i]};
+    const D3 pvv{S.p_vv[0][i], S.p_vv[1][i], S.p_vv[2][i]};
+    const kernel::Frame f = kernel::frame(pu, pv, puu, puv, pvv);
+    const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
+    D3 m;
+    if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
+    if constexpr (M == NormalMethod::first_order) m = kernel::first_order(f, pu, pv, du, dv);
+    if constexpr (M == NormalMethod::surface_gradient) m = kernel::surface_gradient_normal(f, pu, pv, du, dv);
+    if constexpr (M == NormalMethod::course_printed) m = kernel::course_printed(f, pu, pv, du, dv);
+    if constexpr (M == NormalMethod::none) m = f.n;
+    if (out.normals) {
+      out.normals[3 * i] = m.x, out.normals[3 * i + 1] = m.y, out.normals[3 * i + 2] = m.z;
+    }
+    if (out.points) {
+      const double dd = M == NormalMethod::none ? 0.0 : d;
+      out.points[3 * i] = S.p[0][i] + dd * f.n.x;
+      out.points[3 * i + 1] = S.p[1][i] + dd * f.n.y;
+      out.points[3 * i + 2] = S.p[2][i] + dd * f.n.z;
+    }
+    out.degenerate[i] = f.degenerate;
+  }
+}
+
+WRINKLE_CLONES void chunk_exact(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+  chunk_body<NormalMethod::exact>(S, B, n, o);
+}
+WRINKLE_CLONES void chunk_first_order(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+  chunk_body<NormalMethod::first_order>(S, B, n, o);
+}
+WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+  chunk_body<NormalMethod::surface_gradient>(S, B, n, o);
+}
+WRINKLE_CLONES void chunk_course(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+  chunk_body<NormalMethod::course_printed>(S, B, n, o);
+}
+WRINKLE_CLONES void chunk_none(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+  chunk_body<NormalMethod::none>(S, B, n, o);
+}
+
+WRINKLE_CLONES void chunk_bound(const SampleChunk& S, const BumpChunk& B, int n, double* out,
+                                unsigned char* degenerate) {
+  for (int i = 0; i < n; ++i) {
+    const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
+    const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
+    const D3 puu{S.p_uu[0][i], S.p_uu[1][i], S.p_uu[2][i]};
+    const D3 puv{S.p_uv[0][i], S.p_uv[1][i], S.p_uv[2][i]};
+    const D3 pvv{S.p_vv[0][i], S.p_vv[1][i], S.p_vv[2][i]};
+    const kernel::Frame f = kernel::frame(pu, pv, puu, puv, pvv);
+    out[i] = kernel::first_order_error_bound(f, pu, pv, B.d[i], B.d_u[i], B.d_v[i]);
+    degenerate[i] = f.degenerate;
+  }
+}
+
+void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, const char* what) {
+  if (v != n || (a != 0 && a != n) || (b != 0 && b != n))
+    throw std::invalid_argument(std::string(what) + ": u, v and outputs must have one size");
+}
+
+}  // namespace
+
+void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
+                    std::span<const double> v, NormalMethod method, std::span<Vec3> points,
+                    std::span<Vec3> normals) {
+  check_sizes(u.size(), v.size(), points.size(), normals.size(), "displace_batch");
+  const bool want_points = !points.empty(), want_normals = !normals.empty();
+  if (!want_points && !want_normals) return;
+  SampleChunk S;
+  BumpChunk B;
+  unsigned char degenerate[kChunk];
+  for (std::size_t start = 0; start < u.size(); start += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
+    const double* uc = u.data() + start;
+    const double* vc = v.data() + start;
+    surface.eval_chunk(uc, vc, n, S);
+    if (method != NormalMethod::none) {
+      bump.eval_chunk(uc, vc, n, B);
+    } else {
+      std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
+    }
+    ChunkOut o{want_points ? points[start].data() : nullptr, want_normals ? normals[start].data() : nullptr,
+               degenerate};
+    switch (method) {
+      case NormalMethod::exact: chunk_exact(S, B, n, o); break;
+      case NormalMethod::first_order: chunk_first_order(S, B, n, o); break;
+      case NormalMethod::surface_gradient: chunk_surface_gradient(S, B, n, o); break;
+      case NormalMethod::course_printed: chunk_course(S, B, n, o); break;
+      case NormalMethod::none: chunk_none(S, B, n, o); break;
+      // Points as for any displaced method; the normals are replaced below.
+      case NormalMethod::finite_difference: chunk_first_order(S, B, n, o); break;
+    }
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      const bool fd = method == NormalMethod::finite_difference;
+      if (!degenerate[i] && !fd) continue;
+      // Degenerate points (and the finite-difference oracle) take the scalar path.
+      if (want_normals) normals[k] = displaced_normal(surface, bump, u[k], v[k], method);
+      if (want_points && degenerate[i])
+        points[k] = method == NormalMethod::none ? surface.eval(u[k], v[k]).p
+                                                 : displaced_point(surface, bump, u[k], v[k]);
+    }
+  }
+}
+
+void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
+                                   std::span<const double> u, std::span<const double> v,
+                                   std::span<double> out) {
+  check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
+  SampleChunk S;
+  BumpChunk B;
+  unsigned char degenerate[kChunk];
+  for (std::size_t start = 0; start < u.size(); start += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
+    surface.eval_chunk(u.data() + start, v.data() + start, n, S);
+    bump.eval_chunk(u.data() + start, v.data() + start, n, B);
+    chunk_bound(S, B, n, out.data() + start, degenerate);
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      if (degenerate[i]) out[k] = first_order_error_bound(surface, bump, u[k], v[k]);
+    }
+  }
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,193 @@
+// Procedural displacements (formulas in include/wrinkle/bump/procedural.hpp).
+//
+// Gradient noise (Perlin 2002, "Improving noise"): unit gradients g at lattice points, the
+// value Σ w(x−i) w(y−j) g_ij·(x−i, y−j) with the quintic fade w(t) = 6t⁵ − 15t⁴ + 10t³
+// (C², so the noise has continuous second derivatives), and its exact gradient by the
+// product rule, w'(t) = 30 t² (1−t)².
+#include "wrinkle/bump/procedural.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "wrinkle/core/error.hpp"
+#include "wrinkle/core/simd_math.hpp"
+#include "wrinkle/core/types.hpp"
+
+namespace wrinkle {
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+void require_finite(const char* field, double x) {
+  if (!std::isfinite(x)) throw SpecError(field, "must be a finite number, got " + num(x));
+}
+
+void require_positive(const char* field, double x) {
+  require_finite(field, x);
+  if (!(x > 0)) throw SpecError(field, "must be positive, got " + num(x));
+}
+
+}  // namespace
+
+// --- waves --------------------------------------------------------------------------------
+Waves::Waves(double amplitude, double fu, double fv) : a_(amplitude), fu_(fu), fv_(fv) {
+  require_finite("amplitude", amplitude);
+  require_finite("fu", fu);
+  require_finite("fv", fv);
+}
+
+BumpSample Waves::eval(double u, double v) const {
+  const double wu = kTwoPi * fu_, wv = kTwoPi * fv_;
+  const double su = std::sin(wu * u), cu = std::cos(wu * u);
+  const double sv = std::sin(wv * v), cv = std::cos(wv * v);
+  return {a_ * (su * sv), (a_ * wu) * (cu * sv), (a_ * wv) * (su * cv)};
+}
+
+void Waves::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  const double wu = kTwoPi * fu_, wv = kTwoPi * fv_, au = a_ * wu, av = a_ * wv;
+  for (int i = 0; i < n; ++i) {
+    ang[i] = wu * u[i];
+    ang[n + i] = wv * v[i];
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  for (int i = 0; i < n; ++i) {
+    out.d[i] = a_ * (s[i] * s[n + i]);
+    out.d_u[i] = au * (c[i] * s[n + i]);
+    out.d_v[i] = av * (s[i] * c[n + i]);
+  }
+}
+
+// --- gaussian -----------------------------------------------------------------------------
+Gaussian::Gaussian(double amplitude, double u0, double v0, double sigma)
+    : a_(amplitude), u0_(u0), v0_(v0), sigma_(sigma) {
+  require_finite("amplitude", amplitude);
+  require_finite("u0", u0);
+  require_finite("v0", v0);
+  require_positive("sigma", sigma);
+}
+
+BumpSample Gaussian::eval(double u, double v) const {
+  const double x = u - u0_, y = v - v0_, s2 = sigma_ * sigma_;
+  const double d = a_ * std::exp(-(x * x + y * y) / (2 * s2));
+  return {d, -d * x / s2, -d * y / s2};
+}
+
+// --- noise --------------------------------------------------------------------------------
+Noise::Noise(const NoiseParams& p) : params_(p) {
+  require_finite("amplitude", p.amplitude);
+  require_positive("frequency", p.frequency);
+  require_positive("lacunarity", p.lacunarity);
+  require_finite("gain", p.gain);
+  if (p.octaves < 1 || p.octaves > 16)
+    throw SpecError("octaves", "must be a whole number from 1 to 16, got " + std::to_string(p.octaves));
+  std::mt19937 rng(p.seed);
+  std::array<std::uint8_t, 256> perm{};
+  std::iota(perm.begin(), perm.end(), std::uint8_t{0});
+  // Fisher–Yates with our own index draw: std::shuffle's sequence is not portable.
+  for (std::size_t i = 255; i > 0; --i) std::swap(perm[i], perm[rng() % (i + 1)]);
+  for (std::size_t i = 0; i < 512; ++i) perm_[i] = perm[i & 255];
+  for (std::size_t i = 0; i < 256; ++i) {
+    const double angle = kTwoPi * (static_cast<double>(rng()) / 4294967296.0);
+    grad_[i] = {std::cos(angle), std::sin(angle)};
+  }
+}
+
+BumpSample Noise::lattice_noise(double x, double y, int period) const {
+  const double fx0 = std::floor(x), fy0 = std::floor(y);
+  const double fx = x - fx0, fy = y - fy0;
+  auto wrap = [period](double cell) {
+    long long c = static_cast<long long>(cell);
+    if (period > 0) c = ((c % period) + period) % period;
+    return static_cast<std::size_t>(c & 255);
+  };
+  const std::size_t X0 = wrap(fx0), X1 = wrap(fx0 + 1), Y0 = wrap(fy0), Y1 = wrap(fy0 + 1);
+  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+  auto dfade = [](double t) { return 30 * t * t * (t - 1) * (t - 1); };
+  const double wx1 = fade(fx), wy1 = fade(fy), wx0 = 1 - wx1, wy0 = 1 - wy1;
+  const double dwx1 = dfade(fx), dwy1 = dfade(fy), dwx0 = -dwx1, dwy0 = -dwy1;
+  BumpSample r;
+  const std::size_t X[2] = {X0, X1}, Y[2] = {Y0, Y1};
+  const double wx[2] = {wx0, wx1}, wy[2] = {wy0, wy1}, dwx[2] = {dwx0, dwx1}, dwy[2] = {dwy0, dwy1};
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      const auto& g = grad_[perm_[perm_[X[i]] + Y[j]]];
+      const double ox = fx - i, oy = fy - j;
+      const double dot = g[0] * ox + g[1] * oy;
+      r.d += wx[i] * wy[j] * dot;
+      r.d_u += dwx[i] * wy[j] * dot + wx[i] * wy[j] * g[0];
+      r.d_v += wx[i] * dwy[j] * dot + wx[i] * wy[j] * g[1];
+    }
+  }
+  return r;
+}
+
+BumpSample Noise::eval(double u, double v) const {
+  BumpSample r;
+  double f = params_.frequency, a = params_.amplitude;
+  for (int k = 0; k < params_.octaves; ++k) {
+    const double rounded = std::round(f);
+    const int period =
+        (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256) ? static_cast<int>(rounded) : 0;
+    // Per-octave offsets decorrelate the octaves (lattice points never coincide).
+    const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
+    const BumpSample n = lattice_noise(f * u + ox, f * v + oy, period);
+    r.d += a * n.d;
+    r.d_u += a * f * n.d_u;
+    r.d_v += a * f * n.d_v;
+    f *= params_.lacunarity;
+    a *= params_.gain;
+  }
+  return r;
+}
+
+// --- constant, sum, scale -----------------------------------------------------------------
+Constant::Constant(double value) : value_(value) { require_finite("value", value); }
+
+Sum::Sum(std::vector<DisplacementPtr> terms) : terms_(std::move(terms)) {
+  for (std::size_t k = 0; k < terms_.size(); ++k)
+    if (!terms_[k]) throw SpecError("terms[" + std::to_string(k) + "]", "is null");
+}
+
+BumpSample Sum::eval(double u, double v) const {
+  BumpSample r;
+  for (const auto& t : terms_) {
+    const BumpSample s = t->eval(u, v);
+    r.d += s.d, r.d_u += s.d_u, r.d_v += s.d_v;
+  }
+  return r;
+}
+
+void Sum::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
+  for (int i = 0; i < n; ++i) out.d[i] = out.d_u[i] = out.d_v[i] = 0;
+  BumpChunk t;
+  for (const auto& term : terms_) {
+    term->eval_chunk(u, v, n, t);
+    for (int i = 0; i < n; ++i) out.d[i] += t.d[i], out.d_u[i] += t.d_u[i], out.d_v[i] += t.d_v[i];
+  }
+}
+
+Scaled::Scaled(double factor, DisplacementPtr bump) : factor_(factor), bump_(std::move(bump)) {
+  require_finite("factor", factor);
+  if (!bump_) throw SpecError("bump", "is null");
+}
+
+BumpSample Scaled::eval(double u, double v) const {
+  const BumpSample s = bump_->eval(u, v);
+  return {factor_ * s.d, factor_ * s.d_u, factor_ * s.d_v};
+}
+
+void Scaled::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
+  bump_->eval_chunk(u, v, n, out);
+  for (int i = 0; i < n; ++i) out.d[i] *= factor_, out.d_u[i] *= factor_, out.d_v[i] *= factor_;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,117 @@
+// Internal: the per-point arithmetic of frames and displaced normals, on plain doubles.
+//
+// Every path — compute_frame, the scalar normal functions, and the vectorised chunk loops
+// — calls these inline functions, so they round identically (with -ffp-contract=off the
+// SIMD clones perform the same operations in the same order). They are branch-free so
+// that GCC vectorises the chunk loops across points; degenerate points are flagged, not
+// handled here. Formulas: include/wrinkle/surface/frame.hpp and bump/normals.hpp.
+#pragma once
+
+#include <cmath>
+
+#include "wrinkle/core/types.hpp"
+#include "wrinkle/surface/frame.hpp"
+
+namespace wrinkle::kernel {
+
+// A bare 3-vector for the kernels only: trivially scalarised by the vectoriser, and its
+// rounding order is written out here (the API uses Eigen::Vector3d).
+struct D3 {
+  double x, y, z;
+};
+inline D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline D3 operator*(double s, D3 a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(D3 a, D3 b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+inline D3 cross(D3 a, D3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline D3 normalize(D3 a) {
+  const double len = std::sqrt(dot(a, a));
+  return {a.x / len, a.y / len, a.z / len};
+}
+inline D3 d3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 vec(D3 a) { return {a.x, a.y, a.z}; }
+
+/// The first-order part of the frame: what the displaced normals need.
+struct Frame {
+  D3 n, n_u, n_v;
+  double J, E, F, G, L, M, N;
+  bool degenerate;
+};
+
+inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
+  Frame f;
+  f.E = dot(pu, pu);
+  f.F = dot(pu, pv);
+  f.G = dot(pv, pv);
+  const D3 N = cross(pu, pv);
+  f.J = std::sqrt(dot(N, N));
+  f.degenerate = !(f.J > kDegenerateJ * (f.E + f.G));
+  const double J = f.degenerate ? 1.0 : f.J;  // keep degenerate lanes finite
+  f.n = {N.x / J, N.y / J, N.z / J};
+  f.L = dot(puu, f.n);
+  f.M = dot(puv, f.n);
+  f.N = dot(pvv, f.n);
+  const double det = J * J;  // EG − F² = |p_u × p_v|², free of cancellation
+  f.n_u = ((f.M * f.F - f.L * f.G) / det) * pu + ((f.L * f.F - f.M * f.E) / det) * pv;
+  f.n_v = ((f.N * f.F - f.M * f.G) / det) * pu + ((f.M * f.F - f.N * f.E) / det) * pv;
+  return f;
+}
+
+/// normalize(p'_u × p'_v), p'_u = p_u + d_u n + d n_u, p'_v = p_v + d_v n + d n_v.
+inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
+  const D3 qu = (pu + du * f.n) + d * f.n_u;
+  const D3 qv = (pv + dv * f.n) + d * f.n_v;
+  return normalize(cross(qu, qv));
+}
+
+/// Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J).
+inline D3 first_order(const Frame& f, D3 pu, D3 pv, double du, double dv) {
+  const double J = f.degenerate ? 1.0 : f.J;
+  const D3 t = du * cross(f.n, pv) - dv * cross(f.n, pu);
+  return normalize(f.n + (1.0 / J) * t);
+}
+
+/// The surface gradient ∇_S d = [p_u p_v] I⁻¹ (d_u, d_v)ᵀ, with coefficients (a, b).
+inline D3 surface_gradient(const Frame& f, D3 pu, D3 pv, double du, double dv, double& a, double& b) {
+  const double J = f.degenerate ? 1.0 : f.J, det = J * J;
+  a = (f.G * du - f.F * dv) / det;
+  b = (f.E * dv - f.F * du) / det;
+  return a * pu + b * pv;
+}
+
+/// Mikkelsen: normalize(n − ∇_S d).
+inline D3 surface_gradient_normal(const Frame& f, D3 pu, D3 pv, double du, double dv) {
+  double a, b;
+  return normalize(f.n - surface_gradient(f, pu, pv, du, dv, a, b));
+}
+
+/// The course's printed formula n + d_u n × p_v + d_v n × p_u (wrong sign, no 1/J).
+inline D3 course_printed(const Frame& f, D3 pu, D3 pv, double du, double dv) {
+  return normalize((f.n + du * cross(f.n, pv)) + dv * cross(f.n, pu));
+}
+
+/// Rounding allowance of the bound: the measured angle between two computed unit
+/// normals carries a few ulp of error even where the true difference is 0.
+inline constexpr double kBoundRoundoff = 2e-15;
+
+/// Upper bound on ∠(first-order, exact); see bump/normals.hpp for the derivation.
+inline double first_order_error_bound(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
+  double a, b;
+  const D3 g = surface_gradient(f, pu, pv, du, dv, a, b);
+  const D3 w = -1.0 * (a * f.n_u + b * f.n_v);  // W ∇_S d, W the shape operator
+  const double det = f.degenerate ? 1.0 : f.J * f.J;
+  const double K = (f.L * f.N - f.M * f.M) / det;
+  const double H = (f.E * f.N - 2 * f.F * f.M + f.G * f.L) / (2 * det);
+  const double disc = H * H - K;
+  const double kappa = std::abs(H) + std::sqrt(disc > 0 ? disc : 0.0);  // max |k_i|
+  const double s = std::abs(d) * kappa;
+  const double gamma2 = dot(g, g), gamma = std::sqrt(gamma2);
+  const double delta = std::abs(d) * std::sqrt(dot(w, w)) / (1 - s);
+  const double den = (1 + gamma2) - gamma * delta;
+  const double t = delta * std::sqrt(1 + gamma2) / den;
+  return (s < 1 && den > 0) ? std::atan(t) + kBoundRoundoff : kPi;
+}
+
+}  // namespace wrinkle::kernel

@@ -1,0 +1,239 @@
+// The built-in analytic surfaces: closed-form p and derivatives (formulas in the header).
+// Sphere and torus also have chunk evaluators: the same formulas with array sincos.
+#include "wrinkle/surface/analytic.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "wrinkle/core/error.hpp"
+#include "wrinkle/core/simd_math.hpp"
+
+namespace wrinkle {
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+void require_finite(const char* field, double x) {
+  if (!std::isfinite(x)) throw SpecError(field, "must be a finite number, got " + num(x));
+}
+
+void require_positive(const char* field, double x) {
+  require_finite(field, x);
+  if (!(x > 0)) throw SpecError(field, "must be positive, got " + num(x));
+}
+
+}  // namespace
+
+Bernstein3::Bernstein3(double t) {
+  const double s = 1 - t;
+  b = {s * s * s, 3 * t * s * s, 3 * t * t * s, t * t * t};
+  db = {-3 * s * s, 3 * s * s - 6 * t * s, 6 * t * s - 3 * t * t, 3 * t * t};
+  ddb = {6 * s, 18 * t - 12, 6 - 18 * t, 6 * t};
+}
+
+// --- plane --------------------------------------------------------------------------------
+SurfaceSample Plane::eval(double u, double v) const {
+  SurfaceSample s;
+  s.p = Vec3(u, v, 0);
+  s.p_u = Vec3::UnitX();
+  s.p_v = Vec3::UnitY();
+  return s;
+}
+
+// --- sphere -------------------------------------------------------------------------------
+Sphere::Sphere(double radius) : radius_(radius) { require_positive("radius", radius); }
+
+namespace {
+// Fills one sample of the sphere from sin/cos of φ = 2πu and θ = πv.
+inline SurfaceSample sphere_from(double R, double sf, double cf, double st, double ct) {
+  const double a = kTwoPi * R, b = kPi * R;
+  SurfaceSample s;
+  s.p = R * Vec3(cf * st, sf * st, -ct);
+  s.p_u = a * Vec3(-sf * st, cf * st, 0);
+  s.p_v = b * Vec3(cf * ct, sf * ct, st);
+  s.p_uu = (kTwoPi * a) * Vec3(-cf * st, -sf * st, 0);
+  s.p_uv = (kPi * a) * Vec3(-sf * ct, cf * ct, 0);
+  s.p_vv = (kPi * b) * Vec3(-cf * st, -sf * st, ct);
+  return s;
+}
+}  // namespace
+
+SurfaceSample Sphere::eval(double u, double v) const {
+  const double phi = kTwoPi * u, theta = kPi * v;
+  return sphere_from(radius_, std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta));
+}
+
+void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) {
+    ang[i] = kTwoPi * u[i];
+    ang[n + i] = kPi * v[i];
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  const double R = radius_, a = kTwoPi * R, b = kPi * R, aa = kTwoPi * a, ab = kPi * a,
+               bb = kPi * b;
+  for (int i = 0; i < n; ++i) {
+    const double sf = s[i], cf = c[i], st = s[n + i], ct = c[n + i];
+    out.p[0][i] = R * (cf * st), out.p[1][i] = R * (sf * st), out.p[2][i] = R * -ct;
+    out.p_u[0][i] = a * (-sf * st), out.p_u[1][i] = a * (cf * st), out.p_u[2][i] = 0;
+    out.p_v[0][i] = b * (cf * ct), out.p_v[1][i] = b * (sf * ct), out.p_v[2][i] = b * st;
+    out.p_uu[0][i] = aa * (-cf * st), out.p_uu[1][i] = aa * (-sf * st), out.p_uu[2][i] = 0;
+    out.p_uv[0][i] = ab * (-sf * ct), out.p_uv[1][i] = ab * (cf * ct), out.p_uv[2][i] = 0;
+    out.p_vv[0][i] = bb * (-cf * st), out.p_vv[1][i] = bb * (-sf * st), out.p_vv[2][i] = bb * ct;
+  }
+}
+
+// --- torus --------------------------------------------------------------------------------
+Torus::Torus(double major_radius, double minor_radius) : major_(major_radius), minor_(minor_radius) {
+  require_positive("major_radius", major_radius);
+  require_positive("minor_radius", minor_radius);
+  if (!(minor_radius < major_radius))
+    throw SpecError("minor_radius", "must be less than major_radius (" + num(major_radius) +
+                                        "), got " + num(minor_radius));
+}
+
+SurfaceSample Torus::eval(double u, double v) const {
+  const double phi = kTwoPi * u, psi = kTwoPi * v;
+  const double sf = std::sin(phi), cf = std::cos(phi), sp = std::sin(psi), cp = std::cos(psi);
+  const double r = minor_, rho = major_ + r * cp, k2 = kTwoPi * kTwoPi;
+  SurfaceSample s;
+  s.p = Vec3(rho * cf, rho * sf, r * sp);
+  s.p_u = kTwoPi * Vec3(-rho * sf, rho * cf, 0);
+  s.p_v = kTwoPi * Vec3(-r * sp * cf, -r * sp * sf, r * cp);
+  s.p_uu = k2 * Vec3(-rho * cf, -rho * sf, 0);
+  s.p_uv = k2 * Vec3(r * sp * sf, -r * sp * cf, 0);
+  s.p_vv = k2 * Vec3(-r * cp * cf, -r * cp * sf, -r * sp);
+  return s;
+}
+
+void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) {
+    ang[i] = kTwoPi * u[i];
+    ang[n + i] = kTwoPi * v[i];
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  const double r = minor_, R = major_, k2 = kTwoPi * kTwoPi;
+  for (int i = 0; i < n; ++i) {
+    const double sf = s[i], cf = c[i], sp = s[n + i], cp = c[n + i];
+    const double rho = R + r * cp;
+    out.p[0][i] = rho * cf, out.p[1][i] = rho * sf, out.p[2][i] = r * sp;
+    out.p_u[0][i] = kTwoPi * (-rho * sf), out.p_u[1][i] = kTwoPi * (rho * cf), out.p_u[2][i] = 0;
+    out.p_v[0][i] = kTwoPi * (-r * sp * cf), out.p_v[1][i] = kTwoPi * (-r * sp * sf);
+    out.p_v[2][i] = kTwoPi * (r * cp);
+    out.p_uu[0][i] = k2 * (-rho * cf), out.p_uu[1][i] = k2 * (-rho * sf), out.p_uu[2][i] = 0;
+    out.p_uv[0][i] = k2 * (r * sp * sf), out.p_uv[1][i] = k2 * (-r * sp * cf), out.p_uv[2][i] = 0;
+    out.p_vv[0][i] = k2 * (-r * cp * cf), out.p_vv[1][i] = k2 * (-r * cp * sf);
+    out.p_vv[2][i] = k2 * (-r * sp);
+  }
+}
+
+// --- cylinder -----------------------------------------------------------------------------
+Cylinder::Cylinder(double radius, double height) : radius_(radius), height_(height) {
+  require_positive("radius", radius);
+  require_positive("height", height);
+}
+
+SurfaceSample Cylinder::eval(double u, double v) const {
+  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi), R = radius_;
+  SurfaceSample s;
+  s.p = Vec3(R * cf, R * sf, height_ * v);
+  s.p_u = (kTwoPi * R) * Vec3(-sf, cf, 0);
+  s.p_v = Vec3(0, 0, height_);
+  s.p_uu = (-kTwoPi * kTwoPi * R) * Vec3(cf, sf, 0);
+  return s;
+}
+
+// --- cone ---------------------------------------------------------------------------------
+Cone::Cone(double radius, double height) : radius_(radius), height_(height) {
+  require_positive("radius", radius);
+  require_positive("height", height);
+}
+
+SurfaceSample Cone::eval(double u, double v) const {
+  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi), R = radius_;
+  const double w = (1 - v) * R;
+  SurfaceSample s;
+  s.p = Vec3(w * cf, w * sf, height_ * v);
+  s.p_u = (kTwoPi * w) * Vec3(-sf, cf, 0);
+  s.p_v = Vec3(-R * cf, -R * sf, height_);
+  s.p_uu = (-kTwoPi * kTwoPi * w) * Vec3(cf, sf, 0);
+  s.p_uv = (-kTwoPi * R) * Vec3(-sf, cf, 0);
+  return s;
+}
+
+// --- paraboloid ---------------------------------------------------------------------------
+Paraboloid::Paraboloid(double curvature) : c_(curvature) { require_finite("curvature", curvature); }
+
+SurfaceSample Paraboloid::eval(double u, double v) const {
+  const double x = 2 * u - 1, y = 2 * v - 1;
+  SurfaceSample s;
+  s.p = Vec3(x, y, c_ * (x * x + y * y));
+  s.p_u = Vec3(2, 0, 4 * c_ * x);
+  s.p_v = Vec3(0, 2, 4 * c_ * y);
+  s.p_uu = Vec3(0, 0, 8 * c_);
+  s.p_vv = Vec3(0, 0, 8 * c_);
+  return s;
+}
+
+// --- bicubic Bézier patch -----------------------------------------------------------------
+BezierPatch::BezierPatch(const std::array<Vec3, 16>& control_points) : cp_(control_points) {
+  for (std::size_t k = 0; k < 16; ++k)
+    if (!cp_[k].allFinite())
+      throw SpecError("control_points[" + std::to_string(k) + "]", "must have finite coordinates");
+}
+
+SurfaceSample BezierPatch::eval(double u, double v) const {
+  const Bernstein3 bu(u), bv(v);
+  SurfaceSample s;
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      const Vec3& P = cp_[static_cast<std::size_t>(4 * j + i)];
+      s.p += (bu.b[i] * bv.b[j]) * P;
+      s.p_u += (bu.db[i] * bv.b[j]) * P;
+      s.p_v += (bu.b[i] * bv.db[j]) * P;
+      s.p_uu += (bu.ddb[i] * bv.b[j]) * P;
+      s.p_uv += (bu.db[i] * bv.db[j]) * P;
+      s.p_vv += (bu.b[i] * bv.ddb[j]) * P;
+    }
+  }
+  return s;
+}
+
+// --- surface of revolution ----------------------------------------------------------------
+Revolution::Revolution(const std::array<Vec2, 4>& profile) : profile_(profile) {
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::string f = "profile[" + std::to_string(k) + "]";
+    if (!profile_[k].allFinite()) throw SpecError(f, "must have finite coordinates");
+    if (profile_[k].x() < 0)
+      throw SpecError(f, "radius r must be non-negative, got " + num(profile_[k].x()));
+  }
+}
+
+SurfaceSample Revolution::eval(double u, double v) const {
+  const Bernstein3 bv(v);
+  Vec2 q = Vec2::Zero(), dq = Vec2::Zero(), ddq = Vec2::Zero();
+  for (std::size_t j = 0; j < 4; ++j) {
+    q += bv.b[j] * profile_[j];
+    dq += bv.db[j] * profile_[j];
+    ddq += bv.ddb[j] * profile_[j];
+  }
+  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi);
+  const double r = q.x(), dr = dq.x(), ddr = ddq.x();
+  SurfaceSample s;
+  s.p = Vec3(r * cf, r * sf, q.y());
+  s.p_u = (kTwoPi * r) * Vec3(-sf, cf, 0);
+  s.p_v = Vec3(dr * cf, dr * sf, dq.y());
+  s.p_uu = (-kTwoPi * kTwoPi * r) * Vec3(cf, sf, 0);
+  s.p_uv = (kTwoPi * dr) * Vec3(-sf, cf, 0);
+  s.p_vv = Vec3(ddr * cf, ddr * sf, ddq.y());
+  return s;
+}
+
+}  // namespace wrinkle
