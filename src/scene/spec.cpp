@@ -132,7 +132,7 @@ auto construct(const Reader& r, Make make) {
 json parse(std::string_view text, std::string_view root) {
   try {
     return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw SpecError(std::string(root), std::string("invalid JSON: ") + e.what());
   }
 }

@@ -1,0 +1,26 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(wrinkle_tests
+  test_common.hpp
+  core/test_autodiff.cpp
+  surface/test_analytic.cpp
+  surface/test_frame.cpp
+  bump/test_displacement.cpp
+  bump/test_normals.cpp
+  bump/test_accuracy.cpp
+  scene/test_spec.cpp)
+target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)
+catch_discover_tests(wrinkle_tests)
+
+if(TARGET wrinkle_cli)
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:wrinkle_cli>)
+endif()
+
+option(WRINKLE_TEST_INSTALL "Test install + find_package(wrinkle) from a consumer project" ON)
+if(WRINKLE_TEST_INSTALL)
+  add_test(NAME install_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+endif()

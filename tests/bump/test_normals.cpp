@@ -1,0 +1,185 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+TEST_CASE("Exact normal matches the finite-difference reference within 1e-8 rad", "[normals]") {
+  for (const auto& ss : test::surface_specs()) {
+    const SurfacePtr s = make_surface(ss.json);
+    for (const auto& bs : test::bump_specs()) {
+      const DisplacementPtr b = make_displacement(bs.json);
+      double worst = 0;
+      for (const Vec2& q : test::random_points(50, 31)) {
+        const Vec3 e = displaced_normal(*s, *b, q.x(), q.y(), NormalMethod::exact);
+        const Vec3 fd = finite_difference_normal(*s, *b, q.x(), q.y());
+        worst = std::max(worst, angle_between(e, fd));
+      }
+      INFO(ss.name << " + " << bs.name << ": worst " << worst << " rad");
+      CHECK(worst <= 1e-8);
+    }
+  }
+}
+
+TEST_CASE("Exact normal equals the closed form n − (I − dW)⁻¹ ∇_S d", "[normals]") {
+  // Independent of p'_u × p'_v: the shape-operator form derived in bump/normals.hpp.
+  for (const auto& ss : test::surface_specs()) {
+    const SurfacePtr s = make_surface(ss.json);
+    const DisplacementPtr b = make_displacement(test::bump_specs()[0].json);
+    for (const Vec2& q : test::random_points(50, 32)) {
+      const SurfaceSample x = s->eval(q.x(), q.y());
+      const SurfaceFrame f = compute_frame(x);
+      const BumpSample d = b->eval(q.x(), q.y());
+      Mat2 I, II;
+      I << f.E, f.F, f.F, f.G;
+      II << f.L, f.M, f.M, f.N;
+      const Mat2 S = I.inverse() * II;  // W in the basis (p_u, p_v)
+      const Vec2 grad = I.inverse() * Vec2(d.d_u, d.d_v);
+      const Vec2 c = (Mat2::Identity() - d.d * S).inverse() * grad;
+      const Vec3 closed = (f.n - (c.x() * x.p_u + c.y() * x.p_v)).normalized();
+      INFO(ss.name);
+      CHECK(angle_between(closed, exact_normal(x, f, d)) < 1e-12);
+    }
+  }
+}
+
+TEST_CASE("Hand derivations: constant d on a sphere, d = a v on a plane", "[normals]") {
+  const Sphere sphere(1.3);
+  const Constant lift(0.2);
+  for (const Vec2& q : test::random_points(50, 33)) {
+    const Vec3 n = sphere.frame(q.x(), q.y()).n;
+    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::exact), n) < 1e-14);
+    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::first_order), n) < 1e-14);
+  }
+  const Plane plane;
+  const double a = 0.3;
+  const auto ramp = make_formula_displacement([a](auto, auto v) { return a * v; });
+  const Vec3 truth = Vec3(0, -a, 1).normalized();
+  for (const Vec2& q : test::random_points(20, 34)) {
+    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::exact), truth) < 1e-15);
+    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::first_order), truth) < 1e-15);
+    // The course's printed formula: the second term's sign is wrong, so it tilts the other way.
+    const Vec3 printed = displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::course_printed);
+    CHECK(angle_between(printed, Vec3(0, a, 1).normalized()) < 1e-15);
+    CHECK(angle_between(printed, truth) > 0.5);
+  }
+}
+
+TEST_CASE("On the plane, exact and first-order normals are identical", "[normals]") {
+  const Plane plane;
+  for (const auto& bs : test::bump_specs()) {
+    const auto b = make_displacement(bs.json);
+    for (const Vec2& q : test::random_points(50, 35)) {
+      const SurfaceSample x = plane.eval(q.x(), q.y());
+      const SurfaceFrame f = compute_frame(x);
+      const BumpSample d = b->eval(q.x(), q.y());
+      // n_u = n_v = 0 exactly, so p'_u × p'_v is the first-order cross product itself.
+      CHECK(angle_between(exact_normal(x, f, d), first_order_normal(x, f, d)) <= 1e-16);
+    }
+  }
+}
+
+TEST_CASE("Blinn's first-order normal equals Mikkelsen's surface-gradient normal", "[normals]") {
+  for (const auto& ss : test::surface_specs()) {
+    const SurfacePtr s = make_surface(ss.json);
+    for (const auto& bs : test::bump_specs()) {
+      const auto b = make_displacement(bs.json);
+      for (const Vec2& q : test::random_points(50, 36)) {
+        const Vec3 fo = displaced_normal(*s, *b, q.x(), q.y(), NormalMethod::first_order);
+        const Vec3 sg = displaced_normal(*s, *b, q.x(), q.y(), NormalMethod::surface_gradient);
+        CHECK((fo - sg).norm() <= 1e-14);
+      }
+    }
+  }
+}
+
+TEST_CASE("Batch normals equal the scalar path; degenerate points give finite unit normals", "[normals][batch]") {
+  for (const auto& ss : test::surface_specs()) {
+    const SurfacePtr s = make_surface(ss.json);
+    const auto b = make_displacement(test::bump_specs()[2].json);
+    std::vector<double> u, v;
+    for (const Vec2& q : test::random_points(200, 37, 0, 1)) u.push_back(q.x()), v.push_back(q.y());
+    for (double e : {0.0, 0.5, 1.0}) u.push_back(e), v.push_back(0), u.push_back(e), v.push_back(1);
+    for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+                           NormalMethod::none, NormalMethod::finite_difference}) {
+      std::vector<Vec3> pts(u.size()), nrm(u.size());
+      displace_batch(*s, *b, u, v, m, pts, nrm);
+      for (std::size_t i = 0; i < u.size(); ++i) {
+        INFO(ss.name << " " << to_string(m) << " at (" << u[i] << ", " << v[i] << ")");
+        REQUIRE(nrm[i].allFinite());
+        REQUIRE(pts[i].allFinite());
+        CHECK(nrm[i].norm() == Approx(1).epsilon(1e-14));
+        const Vec3 scalar = displaced_normal(*s, *b, u[i], v[i], m);
+        CHECK(angle_between(scalar, nrm[i]) <= 1e-13);
+        const Vec3 p = m == NormalMethod::none ? s->eval(u[i], v[i]).p : displaced_point(*s, *b, u[i], v[i]);
+        CHECK((p - pts[i]).norm() <= 1e-14 * (1 + p.norm()));
+      }
+    }
+  }
+}
+
+TEST_CASE("Displaced normals at poles and apex are the interior limits", "[normals][degenerate]") {
+  // d = a cos(2πv) is a smooth function on the sphere (2z² − 1 in terms of z = −cos πv), so
+  // the displaced sphere is smooth at the poles and its normal there is ∓z by symmetry. (A
+  // bump that varies with u at v = 0 tears the surface at the pole: no limit exists there.)
+  const auto b = make_formula_displacement([](auto, auto v) {
+    using std::cos;
+    return 0.05 * cos(kTwoPi * v);
+  });
+  for (const SurfacePtr& s : {SurfacePtr(std::make_shared<Sphere>(1.0)), SurfacePtr(std::make_shared<Cone>(1.0, 1.5))}) {
+    for (double u : {0.0, 0.3, 0.9}) {
+      for (double v : {0.0, 1.0}) {
+        if (s->type() == "cone" && v == 0.0) continue;  // the cone's base rim is regular
+        for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::finite_difference}) {
+          const Vec3 n = displaced_normal(*s, *b, u, v, m);
+          INFO(s->type() << " " << to_string(m) << " at (" << u << ", " << v << ")");
+          REQUIRE(n.allFinite());
+          CHECK(n.norm() == Approx(1).epsilon(1e-14));
+          const double vin = v == 0 ? 1e-4 : 1 - 1e-4;  // continuous with the interior along v
+          CHECK(angle_between(n, displaced_normal(*s, *b, u, vin, m)) < 1e-3);
+          if (s->type() == "sphere") CHECK(angle_between(n, Vec3(0, 0, v == 0 ? -1 : 1)) < 1e-9);
+        }
+        const Vec3 e = displaced_normal(*s, *b, u, v, NormalMethod::exact);
+        CHECK(angle_between(e, displaced_normal(*s, *b, u, v, NormalMethod::finite_difference)) < 1e-8);
+      }
+    }
+  }
+}
+
+TEST_CASE("The error bound is anisotropic and vanishes where the math says", "[normals][bound]") {
+  const Cylinder cyl(0.7, 2);
+  // A bump sloping only along the axis (v): W ∇_S d = 0, first-order is exact.
+  const auto along_axis = make_formula_displacement([](auto, auto v) {
+    using std::sin;
+    return 0.05 * sin(6.0 * v);
+  });
+  // The same profile around the circumference (u): W ∇_S d ≠ 0.
+  const auto around = make_formula_displacement([](auto u, auto) {
+    using std::sin;
+    return 0.05 * sin(6.0 * u);
+  });
+  for (const Vec2& q : test::random_points(50, 38)) {
+    const double ea = angle_between(displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::first_order),
+                                    displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::exact));
+    CHECK(ea < 1e-15);
+    CHECK(first_order_error_bound(cyl, *along_axis, q.x(), q.y()) < 1e-14);
+    const double bound = first_order_error_bound(cyl, *around, q.x(), q.y());
+    const double err = angle_between(displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::first_order),
+                                     displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::exact));
+    CHECK(bound >= err);
+    if (err > 1e-12) CHECK(bound <= 3 * err);
+  }
+  // Where ∇d = 0 (the top of a gaussian) the first-order normal is exact.
+  const Sphere sphere(1);
+  const Gaussian g(0.1, 0.5, 0.5, 0.1);
+  CHECK(first_order_error_bound(sphere, g, 0.5, 0.5) < 1e-14);
+}
+
+TEST_CASE("Method names round-trip and unknown names are refused", "[normals]") {
+  for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+                         NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
+    CHECK(parse_normal_method(to_string(m)) == m);
+  CHECK_THROWS_WITH(parse_normal_method("blinn"), Catch::Contains("unknown normal method 'blinn'"));
+}

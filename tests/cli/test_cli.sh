@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# CLI behaviour: output format, agreement with the library's methods, and errors that name
+# what was wrong with a non-zero exit status.
+set -u
+W=$1
+fail=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
+
+S='{"type":"torus","major_radius":1,"minor_radius":0.4}'
+B='{"type":"waves","amplitude":0.02,"fu":3,"fv":2}'
+printf '0.1 0.2\n# comment\n\n0.7 0.9\n' >"$tmp/in.txt"
+
+"$W" eval --surface "$S" --bump "$B" --input "$tmp/in.txt" >"$tmp/out" 2>"$tmp/err"
+check "eval exits 0" "[ $? -eq 0 ]"
+check "eval prints one line per point" "[ \$(wc -l <'$tmp/out') -eq 2 ]"
+check "eval prints six %.17g numbers per line" \
+  "awk 'NF!=6{exit 1} {for(i=1;i<=6;i++) if(\$i !~ /^-?[0-9.]+(e[-+][0-9]+)?\$/) exit 1}' '$tmp/out'"
+check "normals are unit" "awk '{l=sqrt(\$4^2+\$5^2+\$6^2); if (l<1-1e-15||l>1+1e-15) exit 1}' '$tmp/out'"
+
+echo "$S" >"$tmp/s.json"
+"$W" eval --surface @"$tmp/s.json" --bump "$B" <"$tmp/in.txt" >"$tmp/out2"
+check "@file spec and stdin give identical output" "cmp -s '$tmp/out' '$tmp/out2'"
+
+"$W" eval --surface "$S" --bump "$B" --method first-order <"$tmp/in.txt" >"$tmp/fo"
+check "first-order differs from exact on a torus" "! cmp -s '$tmp/out' '$tmp/fo'"
+"$W" eval --surface "$S" --bump "$B" --method none <"$tmp/in.txt" >"$tmp/none"
+check "--method none prints the undisplaced torus point" \
+  "awk 'NR==1{r=sqrt(\$1^2+\$2^2); if ((r-1)^2+\$3^2 < 0.16-1e-12 || (r-1)^2+\$3^2 > 0.16+1e-12) exit 1}' '$tmp/none'"
+
+# Errors: non-zero exit, message naming the problem, nothing on stdout.
+expect_error() { # name, expected text, command...
+  local name=$1 text=$2; shift 2
+  "$@" >"$tmp/eo" 2>"$tmp/ee" <"${STDIN:-/dev/null}"
+  local rc=$?
+  check "$name: non-zero exit" "[ $rc -ne 0 ]"
+  check "$name: message names it" "grep -q -- '$text' '$tmp/ee'"
+  check "$name: no output" "[ ! -s '$tmp/eo' ]"
+}
+expect_error "negative radius" "surface.radius: must be positive, got -1" \
+  "$W" eval --surface '{"type":"sphere","radius":-1}' --bump "$B"
+expect_error "minor >= major" "surface.minor_radius" \
+  "$W" eval --surface '{"type":"torus","major_radius":1,"minor_radius":2}' --bump "$B"
+expect_error "unknown bump type" "bump.type: unknown type" "$W" eval --surface "$S" --bump '{"type":"wave"}'
+expect_error "missing spec file" "cannot read spec file" "$W" eval --surface @/nonexistent.json --bump "$B"
+expect_error "unknown method" "method" "$W" eval --surface "$S" --bump "$B" --method blinn
+printf '0.1 0.2\n0.3 abc\n' >"$tmp/bad.txt"
+STDIN="$tmp/bad.txt" expect_error "malformed input line" "<stdin>:2:" "$W" eval --surface "$S" --bump "$B"
+printf '0.1 nan\n' >"$tmp/nan.txt"
+STDIN="$tmp/nan.txt" expect_error "NaN input" "<stdin>:1:" "$W" eval --surface "$S" --bump "$B"
+expect_error "bad grid" "grid" "$W" accuracy --surface "$S" --bump "$B" --grid 1
+
+"$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
+check "accuracy exits 0" "[ $? -eq 0 ]"
+check "accuracy reports a slope near 2" \
+  "awk '/log-log slope/{for(i=1;i<=NF;i++) if(\$i==\"first-order\"){s=\$(i+1); sub(\",\",\"\",s); if (s<1.95||s>2.05) exit 1; found=1}} END{exit !found}' '$tmp/acc'"
+check "accuracy reports bound >= error" "grep -q 'bound >= error at every point: yes' '$tmp/acc'"
+"$W" --help >/dev/null && "$W" eval --help | grep -q -- "--method"
+check "--help works" "[ $? -eq 0 ]"
+
+exit $fail

@@ -1,0 +1,71 @@
+#include <catch2/catch.hpp>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+// The error's field() must name the path, and its message must contain `what`.
+void expect_spec_error(const std::string& json, bool surface, const std::string& field, const std::string& what) {
+  INFO(json);
+  try {
+    if (surface)
+      make_surface(json);
+    else
+      make_displacement(json);
+    FAIL("no exception for " << json);
+  } catch (const SpecError& e) {
+    CHECK(e.field() == field);
+    CHECK_THAT(e.what(), Catch::Contains(what) && Catch::Contains(field));
+  }
+}
+}  // namespace
+
+TEST_CASE("Every built-in spec builds", "[spec]") {
+  for (const auto& s : test::surface_specs()) CHECK(make_surface(s.json)->type() == s.name);
+  for (const auto& b : test::bump_specs()) CHECK(make_displacement(b.json)->type() == b.name);
+}
+
+TEST_CASE("Bad surface specs name the field and the value", "[spec]") {
+  expect_spec_error(R"({"type":"spheer","radius":1})", true, "surface.type", "unknown type 'spheer'");
+  expect_spec_error(R"({"radius":1})", true, "surface.type", "missing");
+  expect_spec_error(R"({"type":3})", true, "surface.type", "expected a string");
+  expect_spec_error(R"({"type":"sphere"})", true, "surface.radius", "missing");
+  expect_spec_error(R"({"type":"sphere","radius":-2})", true, "surface.radius", "positive, got -2");
+  expect_spec_error(R"({"type":"sphere","radius":"1"})", true, "surface.radius", "expected a number, got string");
+  expect_spec_error(R"({"type":"sphere","radius":1e999})", true, "surface", "number overflow");
+  expect_spec_error(R"({"type":"sphere","radius":1,"radious":2})", true, "surface.radious", "unknown field");
+  expect_spec_error(R"({"type":"torus","major_radius":1,"minor_radius":1.5})", true, "surface.minor_radius",
+                    "less than major_radius");
+  expect_spec_error(R"({"type":"torus","major_radius":1,"minor_radius":1})", true, "surface.minor_radius",
+                    "less than major_radius");
+  expect_spec_error(R"({"type":"cone","radius":1,"height":0})", true, "surface.height", "positive, got 0");
+  expect_spec_error(R"({"type":"bezier","control_points":[[0,0,0]]})", true, "surface.control_points",
+                    "array of 16 points");
+  expect_spec_error(R"({"type":"revolution","profile":[[1,0],[1,1],[-1,2],[1,3]]})", true, "surface.profile[2]",
+                    "non-negative");
+  expect_spec_error(R"({"type":"revolution","profile":[[1,0],[1,1],[1,"x"],[1,3]]})", true,
+                    "surface.profile[2][1]", "expected a number");
+  expect_spec_error(R"([1,2])", true, "surface", "expected a JSON object");
+  expect_spec_error(R"({"type":"sphere",)", true, "surface", "invalid JSON");
+}
+
+TEST_CASE("Bad bump specs name the field and the value", "[spec]") {
+  expect_spec_error(R"({"type":"waves","amplitude":0.1,"fu":1})", false, "bump.fv", "missing");
+  expect_spec_error(R"({"type":"gaussian","amplitude":0.1,"u0":0,"v0":0,"sigma":-1})", false, "bump.sigma",
+                    "positive, got -1");
+  expect_spec_error(R"({"type":"noise","amplitude":1,"frequency":2,"octaves":40})", false, "bump.octaves",
+                    "from 1 to 16, got 40");
+  expect_spec_error(R"({"type":"noise","amplitude":1,"frequency":2,"octaves":2.5})", false, "bump.octaves",
+                    "whole number");
+  expect_spec_error(R"({"type":"sum","terms":[{"type":"waves","amplitude":1,"fu":1,"fv":1},{"type":"waves"}]})",
+                    false, "bump.terms[1].amplitude", "missing");
+  expect_spec_error(R"({"type":"scale","factor":2,"bump":{"type":"gaussian","amplitude":true}})", false,
+                    "bump.bump.amplitude", "expected a number, got boolean");
+  expect_spec_error(R"({"type":"sum","terms":[]})", false, "bump.terms", "non-empty");
+}
+
+TEST_CASE("Spec arguments: @file reads a file, a missing file is an error", "[spec]") {
+  CHECK(read_spec_argument(R"({"type":"plane"})") == R"({"type":"plane"})");
+  CHECK_THROWS_WITH(read_spec_argument("@/nonexistent/spec.json"), Catch::Contains("/nonexistent/spec.json"));
+}

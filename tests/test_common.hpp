@@ -1,0 +1,53 @@
+// Shared test fixtures: the built-in surfaces and bumps as specs, seeded random points.
+#pragma once
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "wrinkle/wrinkle.hpp"
+
+namespace wrinkle::test {
+
+struct NamedSpec {
+  std::string name, json;
+};
+
+inline const std::vector<NamedSpec>& surface_specs() {
+  static const std::vector<NamedSpec> s = {
+      {"plane", R"({"type":"plane"})"},
+      {"sphere", R"({"type":"sphere","radius":1.5})"},
+      {"torus", R"({"type":"torus","major_radius":1,"minor_radius":0.4})"},
+      {"cylinder", R"({"type":"cylinder","radius":0.7,"height":2})"},
+      {"cone", R"({"type":"cone","radius":1,"height":1.5})"},
+      {"paraboloid", R"({"type":"paraboloid","curvature":0.8})"},
+      {"bezier", R"({"type":"bezier","control_points":[[0,0,0],[1,0,0.3],[2,0,-0.2],[3,0,0.1],
+        [0,1,0.4],[1,1,1],[2,1,0.8],[3,1,0],[0,2,-0.3],[1,2,0.7],[2,2,1.1],[3,2,0.2],
+        [0,3,0],[1,3,0.2],[2,3,-0.1],[3,3,0.3]]})"},
+      {"revolution", R"({"type":"revolution","profile":[[0.5,0],[1.2,0.3],[0.8,0.8],[0.4,1.2]]})"},
+  };
+  return s;
+}
+
+inline const std::vector<NamedSpec>& bump_specs() {
+  static const std::vector<NamedSpec> b = {
+      {"waves", R"({"type":"waves","amplitude":0.05,"fu":2,"fv":3})"},
+      {"gaussian", R"({"type":"gaussian","amplitude":0.05,"u0":0.45,"v0":0.55,"sigma":0.15})"},
+      {"noise", R"({"type":"noise","amplitude":0.05,"frequency":3,"octaves":2,"seed":7})"},
+  };
+  return b;
+}
+
+/// n seeded uniform points in [lo, hi]².
+inline std::vector<Vec2> random_points(int n, unsigned seed, double lo = 0.02, double hi = 0.98) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(lo, hi);
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = U(rng);
+    p.emplace_back(a, U(rng));
+  }
+  return p;
+}
+
+}  // namespace wrinkle::test
