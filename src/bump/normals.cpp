@@ -6,15 +6,9 @@
 #include <stdexcept>
 
 #include "../internal/kernels.hpp"
+#include "../internal/simd.hpp"
 #include "wrinkle/core/error.hpp"
 
-// Vectorised chunk loops are compiled for AVX-512, AVX2 and baseline x86-64 and chosen at
-// load time (GCC function multiversioning); the build itself stays portable.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define WRINKLE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define WRINKLE_CLONES
-#endif
 
 namespace wrinkle {
 
@@ -171,14 +165,19 @@ double first_order_error_bound(const Surface& surface, const Displacement& bump,
 // --- batch --------------------------------------------------------------------------------
 namespace {
 
+// Per-chunk outputs in structure-of-arrays layout, so that the loops below store
+// contiguously and vectorise; displace_batch interleaves them into Vec3 afterwards.
 struct ChunkOut {
-  double* points;   // 3 n doubles (AoS) or null
-  double* normals;  // 3 n doubles (AoS) or null
-  unsigned char* degenerate;
+  alignas(64) double n[3][kChunk];
+  alignas(64) double p[3][kChunk];
+  alignas(64) double bound[kChunk];
+  unsigned char degenerate[kChunk];
 };
 
+// Branch-free body shared by the clones: always inlined, so each clone compiles it for
+// its own instruction set; __restrict tells the vectoriser the chunks do not overlap.
 template <NormalMethod M>
-inline void chunk_body(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut out) {
+[[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
     const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
     const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
@@ -193,37 +192,32 @@ inline void chunk_body(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut
     if constexpr (M == NormalMethod::surface_gradient) m = kernel::surface_gradient_normal(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::course_printed) m = kernel::course_printed(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::none) m = f.n;
-    if (out.normals) {
-      out.normals[3 * i] = m.x, out.normals[3 * i + 1] = m.y, out.normals[3 * i + 2] = m.z;
-    }
-    if (out.points) {
-      const double dd = M == NormalMethod::none ? 0.0 : d;
-      out.points[3 * i] = S.p[0][i] + dd * f.n.x;
-      out.points[3 * i + 1] = S.p[1][i] + dd * f.n.y;
-      out.points[3 * i + 2] = S.p[2][i] + dd * f.n.z;
-    }
-    out.degenerate[i] = f.degenerate;
+    o.n[0][i] = m.x, o.n[1][i] = m.y, o.n[2][i] = m.z;
+    const double dd = M == NormalMethod::none ? 0.0 : d;
+    o.p[0][i] = S.p[0][i] + dd * f.n.x;
+    o.p[1][i] = S.p[1][i] + dd * f.n.y;
+    o.p[2][i] = S.p[2][i] + dd * f.n.z;
+    o.degenerate[i] = f.degenerate;
   }
 }
 
-WRINKLE_CLONES void chunk_exact(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+WRINKLE_CLONES void chunk_exact(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::exact>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_first_order(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+WRINKLE_CLONES void chunk_first_order(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::first_order>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::surface_gradient>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_course(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+WRINKLE_CLONES void chunk_course(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::course_printed>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_none(const SampleChunk& S, const BumpChunk& B, int n, ChunkOut o) {
+WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::none>(S, B, n, o);
 }
 
-WRINKLE_CLONES void chunk_bound(const SampleChunk& S, const BumpChunk& B, int n, double* out,
-                                unsigned char* degenerate) {
+WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
     const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
     const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
@@ -231,9 +225,20 @@ WRINKLE_CLONES void chunk_bound(const SampleChunk& S, const BumpChunk& B, int n,
     const D3 puv{S.p_uv[0][i], S.p_uv[1][i], S.p_uv[2][i]};
     const D3 pvv{S.p_vv[0][i], S.p_vv[1][i], S.p_vv[2][i]};
     const kernel::Frame f = kernel::frame(pu, pv, puu, puv, pvv);
-    out[i] = kernel::first_order_error_bound(f, pu, pv, B.d[i], B.d_u[i], B.d_v[i]);
-    degenerate[i] = f.degenerate;
+    o.bound[i] = kernel::first_order_error_bound(f, pu, pv, B.d[i], B.d_u[i], B.d_v[i]);
+    o.degenerate[i] = f.degenerate;
   }
+}
+
+// Interleaves the chunk's SoA outputs into Vec3 arrays (either may be null).
+WRINKLE_CLONES void interleave(const ChunkOut& __restrict o, int n, double* __restrict normals,
+                               double* __restrict points) {
+  if (normals)
+    for (int i = 0; i < n; ++i)
+      normals[3 * i] = o.n[0][i], normals[3 * i + 1] = o.n[1][i], normals[3 * i + 2] = o.n[2][i];
+  if (points)
+    for (int i = 0; i < n; ++i)
+      points[3 * i] = o.p[0][i], points[3 * i + 1] = o.p[1][i], points[3 * i + 2] = o.p[2][i];
 }
 
 void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, const char* what) {
@@ -251,7 +256,7 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
   if (!want_points && !want_normals) return;
   SampleChunk S;
   BumpChunk B;
-  unsigned char degenerate[kChunk];
+  ChunkOut o;
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
     const double* uc = u.data() + start;
@@ -262,8 +267,6 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
     } else {
       std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
     }
-    ChunkOut o{want_points ? points[start].data() : nullptr, want_normals ? normals[start].data() : nullptr,
-               degenerate};
     switch (method) {
       case NormalMethod::exact: chunk_exact(S, B, n, o); break;
       case NormalMethod::first_order: chunk_first_order(S, B, n, o); break;
@@ -273,13 +276,14 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
       // Points as for any displaced method; the normals are replaced below.
       case NormalMethod::finite_difference: chunk_first_order(S, B, n, o); break;
     }
+    interleave(o, n, want_normals ? normals[start].data() : nullptr, want_points ? points[start].data() : nullptr);
+    const bool fd = method == NormalMethod::finite_difference;
     for (int i = 0; i < n; ++i) {
       const std::size_t k = start + static_cast<std::size_t>(i);
-      const bool fd = method == NormalMethod::finite_difference;
-      if (!degenerate[i] && !fd) continue;
+      if (!o.degenerate[i] && !fd) continue;
       // Degenerate points (and the finite-difference oracle) take the scalar path.
       if (want_normals) normals[k] = displaced_normal(surface, bump, u[k], v[k], method);
-      if (want_points && degenerate[i])
+      if (want_points && o.degenerate[i])
         points[k] = method == NormalMethod::none ? surface.eval(u[k], v[k]).p
                                                  : displaced_point(surface, bump, u[k], v[k]);
     }
@@ -292,15 +296,15 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
   check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
   SampleChunk S;
   BumpChunk B;
-  unsigned char degenerate[kChunk];
+  ChunkOut o;
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
     surface.eval_chunk(u.data() + start, v.data() + start, n, S);
     bump.eval_chunk(u.data() + start, v.data() + start, n, B);
-    chunk_bound(S, B, n, out.data() + start, degenerate);
+    chunk_bound(S, B, n, o);
     for (int i = 0; i < n; ++i) {
       const std::size_t k = start + static_cast<std::size_t>(i);
-      if (degenerate[i]) out[k] = first_order_error_bound(surface, bump, u[k], v[k]);
+      out[k] = o.degenerate[i] ? first_order_error_bound(surface, bump, u[k], v[k]) : o.bound[i];
     }
   }
 }

@@ -14,6 +14,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
+#include "../internal/simd.hpp"
 
 namespace wrinkle {
 
@@ -51,19 +52,26 @@ BumpSample Waves::eval(double u, double v) const {
   return {a_ * (su * sv), (a_ * wu) * (cu * sv), (a_ * wv) * (su * cv)};
 }
 
+namespace {
+WRINKLE_CLONES void waves_chunk(double a, double au, double av, const double* __restrict s,
+                                const double* __restrict c, int n, BumpChunk& __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    out.d[i] = a * (s[i] * s[n + i]);
+    out.d_u[i] = au * (c[i] * s[n + i]);
+    out.d_v[i] = av * (s[i] * c[n + i]);
+  }
+}
+}  // namespace
+
 void Waves::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
   alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
-  const double wu = kTwoPi * fu_, wv = kTwoPi * fv_, au = a_ * wu, av = a_ * wv;
+  const double wu = kTwoPi * fu_, wv = kTwoPi * fv_;
   for (int i = 0; i < n; ++i) {
     ang[i] = wu * u[i];
     ang[n + i] = wv * v[i];
   }
   simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
-  for (int i = 0; i < n; ++i) {
-    out.d[i] = a_ * (s[i] * s[n + i]);
-    out.d_u[i] = au * (c[i] * s[n + i]);
-    out.d_v[i] = av * (s[i] * c[n + i]);
-  }
+  waves_chunk(a_, a_ * wu, a_ * wv, s, c, n, out);
 }
 
 // --- gaussian -----------------------------------------------------------------------------

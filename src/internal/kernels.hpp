@@ -111,7 +111,10 @@ inline double first_order_error_bound(const Frame& f, D3 pu, D3 pv, double d, do
   const double delta = std::abs(d) * std::sqrt(dot(w, w)) / (1 - s);
   const double den = (1 + gamma2) - gamma * delta;
   const double t = delta * std::sqrt(1 + gamma2) / den;
-  return (s < 1 && den > 0) ? std::atan(t) + kBoundRoundoff : kPi;
+  // θ ≤ atan(t) ≤ t: using t itself keeps the loop free of libm calls (it vectorises) and
+  // costs tightness only where t is large (0.3 % at t = 0.1).
+  const double bound = t < kPi ? t : kPi;
+  return ((s < 1) & (den > 0)) ? bound + kBoundRoundoff : kPi;
 }
 
 }  // namespace wrinkle::kernel

@@ -7,6 +7,7 @@
 
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
+#include "../internal/simd.hpp"
 
 namespace wrinkle {
 
@@ -69,15 +70,10 @@ SurfaceSample Sphere::eval(double u, double v) const {
   return sphere_from(radius_, std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta));
 }
 
-void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
-  for (int i = 0; i < n; ++i) {
-    ang[i] = kTwoPi * u[i];
-    ang[n + i] = kPi * v[i];
-  }
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
-  const double R = radius_, a = kTwoPi * R, b = kPi * R, aa = kTwoPi * a, ab = kPi * a,
-               bb = kPi * b;
+namespace {
+WRINKLE_CLONES void sphere_chunk(double R, const double* __restrict s, const double* __restrict c, int n,
+                                 SampleChunk& __restrict out) {
+  const double a = kTwoPi * R, b = kPi * R, aa = kTwoPi * a, ab = kPi * a, bb = kPi * b;
   for (int i = 0; i < n; ++i) {
     const double sf = s[i], cf = c[i], st = s[n + i], ct = c[n + i];
     out.p[0][i] = R * (cf * st), out.p[1][i] = R * (sf * st), out.p[2][i] = R * -ct;
@@ -87,6 +83,17 @@ void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& ou
     out.p_uv[0][i] = ab * (-sf * ct), out.p_uv[1][i] = ab * (cf * ct), out.p_uv[2][i] = 0;
     out.p_vv[0][i] = bb * (-cf * st), out.p_vv[1][i] = bb * (-sf * st), out.p_vv[2][i] = bb * ct;
   }
+}
+}  // namespace
+
+void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) {
+    ang[i] = kTwoPi * u[i];
+    ang[n + i] = kPi * v[i];
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  sphere_chunk(radius_, s, c, n, out);
 }
 
 // --- torus --------------------------------------------------------------------------------
@@ -112,14 +119,10 @@ SurfaceSample Torus::eval(double u, double v) const {
   return s;
 }
 
-void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
-  for (int i = 0; i < n; ++i) {
-    ang[i] = kTwoPi * u[i];
-    ang[n + i] = kTwoPi * v[i];
-  }
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
-  const double r = minor_, R = major_, k2 = kTwoPi * kTwoPi;
+namespace {
+WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s, const double* __restrict c, int n,
+                                SampleChunk& __restrict out) {
+  const double k2 = kTwoPi * kTwoPi;
   for (int i = 0; i < n; ++i) {
     const double sf = s[i], cf = c[i], sp = s[n + i], cp = c[n + i];
     const double rho = R + r * cp;
@@ -132,6 +135,17 @@ void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out
     out.p_vv[0][i] = k2 * (-r * cp * cf), out.p_vv[1][i] = k2 * (-r * cp * sf);
     out.p_vv[2][i] = k2 * (-r * sp);
   }
+}
+}  // namespace
+
+void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) {
+    ang[i] = kTwoPi * u[i];
+    ang[n + i] = kTwoPi * v[i];
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  torus_chunk(major_, minor_, s, c, n, out);
 }
 
 // --- cylinder -----------------------------------------------------------------------------

@@ -1,0 +1,146 @@
+// Normals per second on torus (R = 1, r = 0.4) + waves (a = 0.01, fu = fv = 20), double
+// precision, one thread: exact, first-order, and a pbrt-style baseline — exact tangents
+// and d·n_u, but forward differences of d with du = dv = 0.0005 (pbrt-v4's BumpMap) —
+// each through the scalar path and the batch path.
+//
+//   build/release/bench/bench_normals --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "wrinkle/core/simd_math.hpp"
+#include "wrinkle/wrinkle.hpp"
+
+namespace {
+
+using namespace wrinkle;
+
+constexpr std::size_t kPoints = 1 << 16;
+
+struct Fixture {
+  Torus torus{1.0, 0.4};
+  Waves waves{0.01, 20, 20};
+  std::vector<double> u, v;
+  std::vector<Vec3> out;
+  Fixture() : u(kPoints), v(kPoints), out(kPoints) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> U(0, 1);
+    for (std::size_t i = 0; i < kPoints; ++i) u[i] = U(rng), v[i] = U(rng);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void rate(benchmark::State& state) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kPoints));
+}
+
+// pbrt-v4 BumpMap: p'_u = p_u + (d(u+du) − d(u))/du n + d n_u, likewise v; n' = p'_u × p'_v.
+Vec3 pbrt_bump(const Surface& s, const Displacement& b, double u, double v) {
+  constexpr double du = 0.0005, dv = 0.0005;
+  const SurfaceSample x = s.eval(u, v);
+  const SurfaceFrame f = compute_frame(x);
+  const double d = b.eval(u, v).d;
+  const double ddu = (b.eval(u + du, v).d - d) / du, ddv = (b.eval(u, v + dv).d - d) / dv;
+  const Vec3 pu = x.p_u + ddu * f.n + d * f.n_u, pv = x.p_v + ddv * f.n + d * f.n_v;
+  return pu.cross(pv).normalized();
+}
+
+void scalar(benchmark::State& state, NormalMethod m) {
+  Fixture& f = fixture();
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kPoints; ++i) f.out[i] = displaced_normal(f.torus, f.waves, f.u[i], f.v[i], m);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+  rate(state);
+}
+
+void batch(benchmark::State& state, NormalMethod m) {
+  Fixture& f = fixture();
+  for (auto _ : state) {
+    displace_batch(f.torus, f.waves, f.u, f.v, m, {}, f.out);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+  rate(state);
+  state.SetLabel(simd::sincos_isa());
+}
+
+void pbrt_scalar(benchmark::State& state) {
+  Fixture& f = fixture();
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kPoints; ++i) f.out[i] = pbrt_bump(f.torus, f.waves, f.u[i], f.v[i]);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+  rate(state);
+}
+
+// The baseline over chunks: batch surface evaluation, three batch bump evaluations for the
+// forward differences, then the same per-point combination.
+void pbrt_batch(benchmark::State& state) {
+  Fixture& f = fixture();
+  SampleChunk S;
+  BumpChunk B0, Bu, Bv;
+  double us[kChunk], vs[kChunk];
+  for (auto _ : state) {
+    for (std::size_t start = 0; start < kPoints; start += kChunk) {
+      const double* u = f.u.data() + start;
+      const double* v = f.v.data() + start;
+      f.torus.eval_chunk(u, v, kChunk, S);
+      for (int i = 0; i < kChunk; ++i) us[i] = u[i] + 0.0005, vs[i] = v[i] + 0.0005;
+      f.waves.eval_chunk(u, v, kChunk, B0);
+      f.waves.eval_chunk(us, v, kChunk, Bu);
+      f.waves.eval_chunk(u, vs, kChunk, Bv);
+      for (int i = 0; i < kChunk; ++i) {
+        const SurfaceSample x = S.get(i);
+        const SurfaceFrame fr = compute_frame(x);
+        const double d = B0.d[i], ddu = (Bu.d[i] - d) / 0.0005, ddv = (Bv.d[i] - d) / 0.0005;
+        const Vec3 pu = x.p_u + ddu * fr.n + d * fr.n_u, pv = x.p_v + ddv * fr.n + d * fr.n_v;
+        f.out[start + static_cast<std::size_t>(i)] = pu.cross(pv).normalized();
+      }
+    }
+    benchmark::DoNotOptimize(f.out.data());
+  }
+  rate(state);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(scalar, exact, NormalMethod::exact);
+BENCHMARK_CAPTURE(scalar, first_order, NormalMethod::first_order);
+BENCHMARK(pbrt_scalar);
+BENCHMARK_CAPTURE(batch, exact, NormalMethod::exact);
+BENCHMARK_CAPTURE(batch, first_order, NormalMethod::first_order);
+BENCHMARK_CAPTURE(batch, surface_gradient, NormalMethod::surface_gradient);
+BENCHMARK(pbrt_batch);
+
+BENCHMARK_MAIN();
+
+namespace {
+// Where the time goes: the two chunk evaluations on their own.
+void surface_chunks(benchmark::State& state) {
+  Fixture& f = fixture();
+  SampleChunk S;
+  for (auto _ : state) {
+    for (std::size_t start = 0; start < kPoints; start += kChunk)
+      f.torus.eval_chunk(f.u.data() + start, f.v.data() + start, kChunk, S);
+    benchmark::DoNotOptimize(&S);
+  }
+  rate(state);
+}
+void bump_chunks(benchmark::State& state) {
+  Fixture& f = fixture();
+  BumpChunk B;
+  for (auto _ : state) {
+    for (std::size_t start = 0; start < kPoints; start += kChunk)
+      f.waves.eval_chunk(f.u.data() + start, f.v.data() + start, kChunk, B);
+    benchmark::DoNotOptimize(&B);
+  }
+  rate(state);
+}
+}  // namespace
+BENCHMARK(surface_chunks);
+BENCHMARK(bump_chunks);
