@@ -174,17 +174,15 @@ struct ChunkOut {
   unsigned char degenerate[kChunk];
 };
 
+inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], x[2][i]}; }
+
 // Branch-free body shared by the clones: always inlined, so each clone compiles it for
 // its own instruction set; __restrict tells the vectoriser the chunks do not overlap.
 template <NormalMethod M>
 [[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
-    const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
-    const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
-    const D3 puu{S.p_uu[0][i], S.p_uu[1][i], S.p_uu[2][i]};
-    const D3 puv{S.p_uv[0][i], S.p_uv[1][i], S.p_uv[2][i]};
-    const D3 pvv{S.p_vv[0][i], S.p_vv[1][i], S.p_vv[2][i]};
-    const kernel::Frame f = kernel::frame(pu, pv, puu, puv, pvv);
+    const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
+    const kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
     const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
     D3 m;
     if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
@@ -219,12 +217,8 @@ WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk&
 
 WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
-    const D3 pu{S.p_u[0][i], S.p_u[1][i], S.p_u[2][i]};
-    const D3 pv{S.p_v[0][i], S.p_v[1][i], S.p_v[2][i]};
-    const D3 puu{S.p_uu[0][i], S.p_uu[1][i], S.p_uu[2][i]};
-    const D3 puv{S.p_uv[0][i], S.p_uv[1][i], S.p_uv[2][i]};
-    const D3 pvv{S.p_vv[0][i], S.p_vv[1][i], S.p_vv[2][i]};
-    const kernel::Frame f = kernel::frame(pu, pv, puu, puv, pvv);
+    const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
+    const kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
     o.bound[i] = kernel::first_order_error_bound(f, pu, pv, B.d[i], B.d_u[i], B.d_v[i]);
     o.degenerate[i] = f.degenerate;
   }

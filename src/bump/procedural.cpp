@@ -9,34 +9,18 @@
 #include <cmath>
 #include <numeric>
 #include <random>
-#include <sstream>
 
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
 #include "../internal/simd.hpp"
+#include "../internal/validate.hpp"
 
 namespace wrinkle {
 
-namespace {
-
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-void require_finite(const char* field, double x) {
-  if (!std::isfinite(x)) throw SpecError(field, "must be a finite number, got " + num(x));
-}
-
-void require_positive(const char* field, double x) {
-  require_finite(field, x);
-  if (!(x > 0)) throw SpecError(field, "must be positive, got " + num(x));
-}
-
-}  // namespace
+using detail::num;
+using detail::require_finite;
+using detail::require_positive;
 
 // --- waves --------------------------------------------------------------------------------
 Waves::Waves(double amplitude, double fu, double fv) : a_(amplitude), fu_(fu), fv_(fv) {
