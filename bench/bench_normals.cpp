@@ -143,4 +143,17 @@ void bump_chunks(benchmark::State& state) {
 }
 }  // namespace
 BENCHMARK(surface_chunks);
+
+namespace {
+void bound_batch(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::vector<double> out(kPoints);
+  for (auto _ : state) {
+    first_order_error_bound_batch(f.torus, f.waves, f.u, f.v, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  rate(state);
+}
+}  // namespace
+BENCHMARK(bound_batch);
 BENCHMARK(bump_chunks);
