@@ -1,0 +1,151 @@
+"""Tests of the Python module `wrinkle` (run by CTest with PYTHONPATH at the build's python/).
+
+WRINKLE_CLI names the `wrinkle` executable of the same build.
+"""
+import json
+import os
+import resource
+import subprocess
+import unittest
+
+import numpy as np
+
+import wrinkle
+
+TORUS = {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
+SPHERE = {"type": "sphere", "radius": 1.5}
+WAVES = {"type": "waves", "amplitude": 0.02, "fu": 3, "fv": 2}
+NOISE = {"type": "noise", "amplitude": 0.03, "frequency": 3, "octaves": 2, "seed": 4}
+
+
+def random_uv(n, seed=1):
+    rng = np.random.default_rng(seed)
+    return rng.random(n), rng.random(n)
+
+
+class AgreesWithCli(unittest.TestCase):
+    def run_cli(self, surface, bump, u, v, method):
+        text = "".join(f"{a!r} {b!r}\n" for a, b in zip(u.tolist(), v.tolist()))
+        out = subprocess.run(
+            [os.environ["WRINKLE_CLI"], "eval", "--surface", json.dumps(surface), "--bump", json.dumps(bump),
+             "--method", method],
+            input=text, capture_output=True, text=True, check=True).stdout
+        return np.array([[float(x) for x in line.split()] for line in out.splitlines()])
+
+    def test_bit_for_bit(self):
+        u, v = random_uv(300)
+        u[:2], v[:2] = 0.25, 0.0  # poles: the limit path too
+        for surface, bump in [(TORUS, WAVES), (SPHERE, NOISE)]:
+            for method in ["exact", "first-order", "surface-gradient", "finite-difference", "none"]:
+                cli = self.run_cli(surface, bump, u, v, method)
+                normals = wrinkle.normals(surface, bump, u, v, method=method)
+                self.assertTrue(np.array_equal(cli[:, 3:], normals), f"{surface['type']} {method}")
+                if method != "none":
+                    points = wrinkle.displaced_points(surface, bump, u, v)
+                    self.assertTrue(np.array_equal(cli[:, :3], points), f"{surface['type']} {method} points")
+
+
+class Errors(unittest.TestCase):
+    def test_bad_arrays(self):
+        u, v = random_uv(10)
+        cases = [
+            (u.astype(np.float32), v, "dtype float32"),
+            (u.reshape(2, 5), v.reshape(2, 5), "1-D"),
+            (u, v[:9], "same length"),
+            (np.arange(10), v, "dtype int64"),
+            ("abc", v, "u:"),
+        ]
+        for a, b, text in cases:
+            with self.assertRaises(ValueError) as e:
+                wrinkle.normals(TORUS, WAVES, a, b)
+            self.assertIn(text, str(e.exception))
+        with self.assertRaises(ValueError):
+            wrinkle.normals(TORUS, WAVES, u, v, method="blinn")
+        with self.assertRaises(ValueError):
+            wrinkle.angle_between(np.zeros((3, 2)), np.zeros((3, 2)))
+
+    def test_bad_specs_name_the_field(self):
+        cases = [
+            ({"type": "sphere", "radius": -1}, "surface.radius"),
+            ({"type": "sphere", "radius": float("nan")}, "surface.radius"),
+            ({"type": "sphere"}, "surface.radius"),
+            ({"type": "spheer", "radius": 1}, "surface.type"),
+            ({"type": "torus", "major_radius": 1, "minor_radius": 2}, "surface.minor_radius"),
+            ({"type": "sphere", "radius": "1"}, "surface.radius"),
+            ({"type": "sphere", "radius": 1, "radious": 1}, "surface.radious"),
+            ({"type": "bezier", "control_points": [[0, 0, 0]]}, "surface.control_points"),
+        ]
+        for spec, field in cases:
+            with self.assertRaises(ValueError) as e:
+                wrinkle.surface(spec)
+            self.assertTrue(str(e.exception).startswith(field), str(e.exception))
+        for spec, field in [({"type": "waves", "amplitude": 1, "fu": 1}, "bump.fv"),
+                            ({"type": "gaussian", "amplitude": 1, "u0": 0, "v0": 0, "sigma": 0}, "bump.sigma"),
+                            ({"type": "sum", "terms": [{"type": "waves"}]}, "bump.terms[0]")]:
+            with self.assertRaises(ValueError) as e:
+                wrinkle.bump(spec)
+            self.assertTrue(str(e.exception).startswith(field), str(e.exception))
+        with self.assertRaises(ValueError):
+            wrinkle.surface(42)
+
+
+class Functions(unittest.TestCase):
+    def test_sample_frame_bump(self):
+        u, v = random_uv(50, 2)
+        s = wrinkle.sample(TORUS, u, v)
+        f = wrinkle.frame(TORUS, u, v)
+        n = np.cross(s["p_u"], s["p_v"])
+        self.assertLess(np.abs(n / np.linalg.norm(n, axis=1)[:, None] - f["n"]).max(), 1e-15)
+        psi = 2 * np.pi * v
+        k = np.cos(psi) / (0.4 * (1 + 0.4 * np.cos(psi)))
+        self.assertLess(np.abs(f["K"] - k).max(), 1e-12)
+        self.assertFalse(f["degenerate"].any())
+        self.assertTrue(wrinkle.frame(SPHERE, np.array([0.3]), np.array([0.0]))["degenerate"][0])
+        b = wrinkle.bump_sample(WAVES, u, v)
+        h = 1e-6
+        fd = (wrinkle.bump_sample(WAVES, u + h, v)["d"] - wrinkle.bump_sample(WAVES, u - h, v)["d"]) / (2 * h)
+        self.assertLess(np.abs(fd - b["d_u"]).max(), 1e-7 * np.abs(b["d_u"]).max())
+
+    def test_bound_and_angles(self):
+        u, v = random_uv(400, 3)
+        s, b = wrinkle.surface(TORUS), wrinkle.bump(WAVES)
+        err = wrinkle.angle_between(wrinkle.normals(s, b, u, v, "first-order"), wrinkle.normals(s, b, u, v))
+        bound = wrinkle.first_order_error_bound(s, b, u, v)
+        self.assertTrue((bound >= err).all())
+        self.assertGreater(err.max(), 1e-4)
+        self.assertEqual(s.type, "torus")
+        self.assertEqual(s.domain, (0.0, 1.0, 0.0, 1.0))
+
+    def test_accuracy_report(self):
+        r = wrinkle.accuracy(TORUS, WAVES, grid=16)
+        self.assertAlmostEqual(r["slope"], 2, delta=0.05)
+        self.assertAlmostEqual(r["course_slope"], 1, delta=0.05)
+        self.assertEqual(r["bound_violations"], 0)
+        self.assertEqual(len(r["eps"]), 13)
+
+    def test_docstrings_show_shapes(self):
+        self.assertIn("(n, 3)", wrinkle.normals.__doc__)
+        self.assertIn("radians", wrinkle.first_order_error_bound.__doc__)
+        for name in ["surface", "bump", "normals", "displaced_points", "sample", "frame", "bump_sample",
+                     "first_order_error_bound", "angle_between", "accuracy"]:
+            self.assertTrue(getattr(wrinkle, name).__doc__)
+
+
+class ZeroCopy(unittest.TestCase):
+    def test_peak_memory_is_the_output(self):
+        n = 10 ** 7
+        u, v = random_uv(n, 5)
+        s, b = wrinkle.surface(TORUS), wrinkle.bump(WAVES)
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+        out = wrinkle.normals(s, b, u, v)
+        grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
+        # The output is n × 3 doubles (240 MB); copies of u and v would add 160 MB more.
+        # 16 MiB of slack covers the allocator and the per-chunk buffers.
+        self.assertLessEqual(grown, out.nbytes + (16 << 20), f"peak grew by {grown / 1e6:.0f} MB")
+        self.assertEqual(out.shape, (n, 3))
+        # A strided (non-contiguous) input is copied, and still correct.
+        self.assertTrue(np.array_equal(wrinkle.normals(s, b, u[:2000:2], v[:2000:2]), out[:2000:2]))
+
+
+if __name__ == "__main__":
+    unittest.main()

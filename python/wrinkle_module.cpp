@@ -1,0 +1,358 @@
+// The Python module `wrinkle`: the C++ core over numpy arrays.
+//
+// Inputs u, v are 1-D float64 arrays, used in place when C-contiguous (no copy); other
+// sequences are converted once; an ndarray of another dtype or shape is a ValueError.
+// Outputs are new numpy arrays that the C++ batch paths fill directly. Specs are dicts with
+// the JSON spec's `type` and parameter names (or JSON text, or objects made once by
+// wrinkle.surface / wrinkle.bump). SpecError becomes ValueError with the same message.
+// The GIL is released while C++ computes.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <span>
+#include <string>
+
+#include "wrinkle/wrinkle.hpp"
+
+namespace py = pybind11;
+using namespace wrinkle;
+
+namespace {
+
+// --- specs -------------------------------------------------------------------------------
+
+struct SurfaceHandle {
+  SurfacePtr ptr;
+  std::string spec;
+};
+struct BumpHandle {
+  DisplacementPtr ptr;
+  std::string spec;
+};
+
+// JSON cannot carry NaN or infinity: name the field here, as the C++ parser would.
+void check_finite(py::handle x, const std::string& path) {
+  if (py::isinstance<py::bool_>(x)) return;
+  if (py::isinstance<py::float_>(x)) {
+    const double d = x.cast<double>();
+    if (!std::isfinite(d)) throw SpecError(path, "must be a finite number, got " + py::str(x).cast<std::string>());
+  } else if (py::isinstance<py::dict>(x)) {
+    for (auto item : x.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(item.first))
+        throw SpecError(path, "keys must be strings, got " + py::repr(item.first).cast<std::string>());
+      check_finite(item.second, path + "." + item.first.cast<std::string>());
+    }
+  } else if (py::isinstance<py::list>(x) || py::isinstance<py::tuple>(x)) {
+    std::size_t k = 0;
+    for (auto item : x) check_finite(item, path + "[" + std::to_string(k++) + "]");
+  }
+}
+
+std::string spec_text(py::handle spec, const std::string& root) {
+  if (py::isinstance<py::str>(spec)) return spec.cast<std::string>();
+  if (!py::isinstance<py::dict>(spec))
+    throw SpecError(root, "expected a dict (or JSON text), got " + py::str(py::type::of(spec)).cast<std::string>());
+  check_finite(spec, root);
+  return py::module_::import("json").attr("dumps")(spec).cast<std::string>();
+}
+
+SurfaceHandle make_surface_handle(py::handle spec) {
+  if (py::isinstance<SurfaceHandle>(spec)) return spec.cast<SurfaceHandle>();
+  std::string text = spec_text(spec, "surface");
+  return {make_surface(text), std::move(text)};
+}
+
+BumpHandle make_bump_handle(py::handle spec) {
+  if (py::isinstance<BumpHandle>(spec)) return spec.cast<BumpHandle>();
+  std::string text = spec_text(spec, "bump");
+  return {make_displacement(text), std::move(text)};
+}
+
+// --- arrays ------------------------------------------------------------------------------
+
+using DArray = py::array_t<double, py::array::c_style>;
+
+// numpy.asarray(obj, dtype=float64) for sequences and scalars, as a ValueError naming `name`.
+py::array converted(py::handle obj, const char* name) {
+  try {
+    return py::module_::import("numpy").attr("asarray")(obj, py::arg("dtype") = "float64");
+  } catch (const py::error_already_set& e) {
+    throw py::value_error(std::string(name) + ": expected an array of numbers (" + e.what() + ")");
+  }
+}
+
+// A 1-D float64 view of `obj`: the array itself when it is already contiguous float64.
+DArray as_1d(py::handle obj, const char* name) {
+  DArray a;
+  if (py::isinstance<py::array>(obj)) {
+    const auto in = py::reinterpret_borrow<py::array>(obj);
+    if (!in.dtype().is(py::dtype::of<double>()))
+      throw py::value_error(std::string(name) + ": expected a float64 array, got dtype " +
+                            py::str(in.dtype()).cast<std::string>() + " (use numpy.asarray(x, dtype=float))");
+    a = DArray::ensure(in);  // no copy when C-contiguous
+  } else {
+    a = DArray::ensure(converted(obj, name));
+  }
+  if (a.ndim() != 1) {
+    std::string shape;
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    throw py::value_error(std::string(name) + ": expected a 1-D array, got shape (" + shape + ")");
+  }
+  return a;
+}
+
+struct UV {
+  DArray u, v;
+  std::span<const double> su, sv;
+  std::size_t n;
+};
+
+UV as_uv(py::handle u, py::handle v) {
+  UV r{as_1d(u, "u"), as_1d(v, "v"), {}, {}, 0};
+  if (r.u.size() != r.v.size())
+    throw py::value_error("u and v must have the same length, got " + std::to_string(r.u.size()) + " and " +
+                          std::to_string(r.v.size()));
+  r.n = static_cast<std::size_t>(r.u.size());
+  r.su = {r.u.data(), r.n};
+  r.sv = {r.v.data(), r.n};
+  return r;
+}
+
+py::array_t<double> vec3_array(std::size_t n) {
+  return py::array_t<double>({static_cast<py::ssize_t>(n), py::ssize_t{3}});
+}
+std::span<Vec3> as_vec3(py::array_t<double>& a) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+  return {reinterpret_cast<Vec3*>(a.mutable_data()), static_cast<std::size_t>(a.shape(0))};
+}
+
+NormalMethod method_from(const std::string& name) { return parse_normal_method(name); }
+
+// --- functions ---------------------------------------------------------------------------
+
+py::array_t<double> normals(py::handle surface, py::handle bump, py::handle u, py::handle v,
+                            const std::string& method) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const BumpHandle b = make_bump_handle(bump);
+  const NormalMethod m = method_from(method);
+  const UV uv = as_uv(u, v);
+  py::array_t<double> out = vec3_array(uv.n);
+  const std::span<Vec3> o = as_vec3(out);
+  {
+    py::gil_scoped_release release;
+    displace_batch(*s.ptr, *b.ptr, uv.su, uv.sv, m, {}, o);
+  }
+  return out;
+}
+
+py::array_t<double> displaced_points(py::handle surface, py::handle bump, py::handle u, py::handle v) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const BumpHandle b = make_bump_handle(bump);
+  const UV uv = as_uv(u, v);
+  py::array_t<double> out = vec3_array(uv.n);
+  const std::span<Vec3> o = as_vec3(out);
+  {
+    py::gil_scoped_release release;
+    displace_batch(*s.ptr, *b.ptr, uv.su, uv.sv, NormalMethod::exact, o, {});
+  }
+  return out;
+}
+
+py::dict sample(py::handle surface, py::handle u, py::handle v) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const UV uv = as_uv(u, v);
+  std::vector<SurfaceSample> samples(uv.n);
+  {
+    py::gil_scoped_release release;
+    s.ptr->eval_batch(uv.su, uv.sv, samples);
+  }
+  py::dict d;
+  const auto field = [&](const char* name, Vec3 SurfaceSample::*member) {
+    py::array_t<double> a = vec3_array(uv.n);
+    const std::span<Vec3> o = as_vec3(a);
+    for (std::size_t i = 0; i < uv.n; ++i) o[i] = samples[i].*member;
+    d[name] = a;
+  };
+  field("p", &SurfaceSample::p);
+  field("p_u", &SurfaceSample::p_u);
+  field("p_v", &SurfaceSample::p_v);
+  field("p_uu", &SurfaceSample::p_uu);
+  field("p_uv", &SurfaceSample::p_uv);
+  field("p_vv", &SurfaceSample::p_vv);
+  return d;
+}
+
+py::dict frame(py::handle surface, py::handle u, py::handle v) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const UV uv = as_uv(u, v);
+  py::array_t<double> n = vec3_array(uv.n), nu = vec3_array(uv.n), nv = vec3_array(uv.n);
+  py::array_t<double> J(static_cast<py::ssize_t>(uv.n)), K(static_cast<py::ssize_t>(uv.n)),
+      H(static_cast<py::ssize_t>(uv.n));
+  py::array_t<bool> deg(static_cast<py::ssize_t>(uv.n));
+  const std::span<Vec3> on = as_vec3(n), onu = as_vec3(nu), onv = as_vec3(nv);
+  double *oJ = J.mutable_data(), *oK = K.mutable_data(), *oH = H.mutable_data();
+  bool* od = deg.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < uv.n; ++i) {
+      const SurfaceFrame f = s.ptr->frame(uv.su[i], uv.sv[i]);
+      on[i] = f.n, onu[i] = f.n_u, onv[i] = f.n_v;
+      oJ[i] = f.J, oK[i] = f.K, oH[i] = f.H, od[i] = f.degenerate;
+    }
+  }
+  py::dict d;
+  d["n"] = n, d["n_u"] = nu, d["n_v"] = nv, d["J"] = J, d["K"] = K, d["H"] = H, d["degenerate"] = deg;
+  return d;
+}
+
+py::dict bump_sample(py::handle bump, py::handle u, py::handle v) {
+  const BumpHandle b = make_bump_handle(bump);
+  const UV uv = as_uv(u, v);
+  std::vector<BumpSample> samples(uv.n);
+  {
+    py::gil_scoped_release release;
+    b.ptr->eval_batch(uv.su, uv.sv, samples);
+  }
+  py::array_t<double> d(static_cast<py::ssize_t>(uv.n)), du(static_cast<py::ssize_t>(uv.n)),
+      dv(static_cast<py::ssize_t>(uv.n));
+  for (std::size_t i = 0; i < uv.n; ++i)
+    d.mutable_data()[i] = samples[i].d, du.mutable_data()[i] = samples[i].d_u, dv.mutable_data()[i] = samples[i].d_v;
+  py::dict r;
+  r["d"] = d, r["d_u"] = du, r["d_v"] = dv;
+  return r;
+}
+
+py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle u, py::handle v) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const BumpHandle b = make_bump_handle(bump);
+  const UV uv = as_uv(u, v);
+  py::array_t<double> out(static_cast<py::ssize_t>(uv.n));
+  const std::span<double> o(out.mutable_data(), uv.n);
+  {
+    py::gil_scoped_release release;
+    first_order_error_bound_batch(*s.ptr, *b.ptr, uv.su, uv.sv, o);
+  }
+  return out;
+}
+
+// (n, 3) float64 view, zero-copy when contiguous.
+DArray as_n3(py::handle obj, const char* name) {
+  if (py::isinstance<py::array>(obj) && !py::reinterpret_borrow<py::array>(obj).dtype().is(py::dtype::of<double>()))
+    throw py::value_error(std::string(name) + ": expected a float64 array");
+  const DArray a = DArray::ensure(py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj)
+                                                                  : converted(obj, name));
+  if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error(std::string(name) + ": expected shape (n, 3)");
+  return a;
+}
+
+py::array_t<double> angle_between_arrays(py::handle a, py::handle b) {
+  const DArray x = as_n3(a, "a"), y = as_n3(b, "b");
+  if (x.shape(0) != y.shape(0)) throw py::value_error("a and b must have the same number of rows");
+  const std::size_t n = static_cast<std::size_t>(x.shape(0));
+  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  const Vec3* px = reinterpret_cast<const Vec3*>(x.data());
+  const Vec3* py_ = reinterpret_cast<const Vec3*>(y.data());
+  double* o = out.mutable_data();
+  for (std::size_t i = 0; i < n; ++i) o[i] = wrinkle::angle_between(px[i], py_[i]);
+  return out;
+}
+
+py::dict accuracy(py::handle surface, py::handle bump, int grid) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const BumpHandle b = make_bump_handle(bump);
+  AccuracyReport r;
+  {
+    py::gil_scoped_release release;
+    r = accuracy_study(*s.ptr, b.ptr, grid);
+  }
+  const auto stats = [](const AngleStats& a) {
+    py::dict d;
+    d["max"] = a.max, d["median"] = a.median;
+    return d;
+  };
+  py::dict d;
+  d["grid"] = r.grid, d["points"] = r.points;
+  d["first_order_error"] = stats(r.first_order_error), d["error_bound"] = stats(r.error_bound);
+  d["perturbation"] = stats(r.perturbation), d["course_error"] = stats(r.course_error);
+  d["bound_violations"] = r.bound_violations, d["max_bound_ratio"] = r.max_bound_ratio;
+  d["eps"] = r.eps, d["eps_error"] = r.eps_error, d["eps_course"] = r.eps_course;
+  d["slope"] = r.slope, d["course_slope"] = r.course_slope;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(wrinkle, m) {
+  m.doc() =
+      "wrinkle: exact and first-order normals of bump-mapped surfaces.\n\n"
+      "Specs are dicts with a 'type' and the parameters of the JSON specs, e.g.\n"
+      "{'type': 'torus', 'major_radius': 1, 'minor_radius': 0.4} and\n"
+      "{'type': 'waves', 'amplitude': 0.01, 'fu': 8, 'fv': 8}. u and v are 1-D float64 arrays of\n"
+      "parameters (used without copying when contiguous). Angles are in radians, lengths in\n"
+      "model units. Bad specs and arrays raise ValueError.";
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SpecError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const wrinkle::Error& e) {
+      PyErr_SetString(PyExc_RuntimeError, e.what());
+    }
+  });
+
+  py::class_<SurfaceHandle>(m, "Surface", "A surface built once from a spec (see wrinkle.surface).")
+      .def_property_readonly("type", [](const SurfaceHandle& s) { return s.ptr->type(); }, "the spec type")
+      .def_property_readonly("spec", [](const SurfaceHandle& s) { return s.spec; }, "the spec as JSON text")
+      .def_property_readonly(
+          "domain", [](const SurfaceHandle& s) {
+            const Domain d = s.ptr->domain();
+            return py::make_tuple(d.u0, d.u1, d.v0, d.v1);
+          },
+          "parameter domain (u0, u1, v0, v1)")
+      .def("__repr__", [](const SurfaceHandle& s) { return "wrinkle.Surface(" + s.spec + ")"; });
+  py::class_<BumpHandle>(m, "Bump", "A displacement built once from a spec (see wrinkle.bump).")
+      .def_property_readonly("type", [](const BumpHandle& b) { return b.ptr->type(); }, "the spec type")
+      .def_property_readonly("spec", [](const BumpHandle& b) { return b.spec; }, "the spec as JSON text")
+      .def("__repr__", [](const BumpHandle& b) { return "wrinkle.Bump(" + b.spec + ")"; });
+
+  m.def("surface", &make_surface_handle, py::arg("spec"),
+        "surface(spec) -> Surface\n\nBuilds a surface once from a spec dict (or JSON text), so loops do not re-parse it.");
+  m.def("bump", &make_bump_handle, py::arg("spec"),
+        "bump(spec) -> Bump\n\nBuilds a displacement once from a spec dict (or JSON text).");
+  m.def("normals", &normals, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
+        py::arg("method") = "exact",
+        "normals(surface, bump, u, v, method='exact') -> (n, 3) float64\n\n"
+        "Unit normals of the displaced surface p + d n at (u[i], v[i]). method: 'exact',\n"
+        "'first-order' (Blinn), 'surface-gradient' (Mikkelsen), 'finite-difference' (oracle),\n"
+        "'none' (the undisplaced n) or 'course-printed' (the course's wrong-signed formula).\n"
+        "Identical, bit for bit, to `wrinkle eval` on the same inputs.");
+  m.def("displaced_points", &displaced_points, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
+        "displaced_points(surface, bump, u, v) -> (n, 3) float64\n\nThe points p + d n, model units.");
+  m.def("sample", &sample, py::arg("surface"), py::arg("u"), py::arg("v"),
+        "sample(surface, u, v) -> dict\n\n"
+        "'p', 'p_u', 'p_v', 'p_uu', 'p_uv', 'p_vv': (n, 3) float64, the surface and its exact\n"
+        "first and second partial derivatives.");
+  m.def("frame", &frame, py::arg("surface"), py::arg("u"), py::arg("v"),
+        "frame(surface, u, v) -> dict\n\n"
+        "'n', 'n_u', 'n_v': (n, 3) unit normal and its Weingarten derivatives; 'J': (n,) area\n"
+        "element |p_u x p_v|; 'K', 'H': (n,) Gaussian and mean curvature (H < 0 for outward\n"
+        "convex); 'degenerate': (n,) bool, True where J = 0 (fields are interior limits).");
+  m.def("bump_sample", &bump_sample, py::arg("bump"), py::arg("u"), py::arg("v"),
+        "bump_sample(bump, u, v) -> dict\n\n'd', 'd_u', 'd_v': (n,) float64, the displacement and its derivatives.");
+  m.def("first_order_error_bound", &error_bound, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
+        "first_order_error_bound(surface, bump, u, v) -> (n,) float64\n\n"
+        "An upper bound, in radians, on the angle between the first-order and exact normals.");
+  m.def("angle_between", &angle_between_arrays, py::arg("a"), py::arg("b"),
+        "angle_between(a, b) -> (n,) float64\n\nAngles in radians between rows of two (n, 3) arrays, "
+        "atan2(|a x b|, a.b): accurate at every angle (acos is not).");
+  m.def("accuracy", &accuracy, py::arg("surface"), py::arg("bump"), py::arg("grid") = 64,
+        "accuracy(surface, bump, grid=64) -> dict\n\n"
+        "The `wrinkle accuracy` study: max/median angles over a grid x grid of cell centres\n"
+        "('first_order_error', 'error_bound', 'perturbation', 'course_error'), 'bound_violations',\n"
+        "'max_bound_ratio', and the convergence study 'eps', 'eps_error', 'eps_course' with the\n"
+        "fitted log-log 'slope' and 'course_slope'.");
+  m.attr("__version__") = "0.1.0";
+}
