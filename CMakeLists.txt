@@ -31,6 +31,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
+find_package(OpenSubdiv 3.4 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's config file is broken
+find_package(OpenMesh REQUIRED)        # no version: Debian ships no version file
 
 # Flags shared by every target of ours (not exported to users).
 add_library(wrinkle_flags INTERFACE)
@@ -103,4 +105,5 @@ configure_package_config_file(cmake/wrinkleConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/wrinkleConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/wrinkleConfig.cmake ${PROJECT_BINARY_DIR}/wrinkleConfigVersion.cmake
+              cmake/FindOpenSubdiv.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wrinkle)

@@ -3,6 +3,8 @@ add_library(wrinkle
   surface/surface.cpp
   surface/frame.cpp
   surface/analytic.cpp
+  surface/mesh_io.cpp
+  surface/subdivision.cpp
   bump/displacement.cpp
   bump/procedural.cpp
   bump/normals.cpp
@@ -15,5 +17,5 @@ target_include_directories(wrinkle PUBLIC
 target_compile_features(wrinkle PUBLIC cxx_std_20)
 target_link_libraries(wrinkle
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF $<BUILD_INTERFACE:wrinkle_flags>)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore $<BUILD_INTERFACE:wrinkle_flags>)
 set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

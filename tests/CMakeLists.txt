@@ -6,11 +6,14 @@ add_executable(wrinkle_tests
   core/test_autodiff.cpp
   surface/test_analytic.cpp
   surface/test_frame.cpp
+  surface/test_mesh_io.cpp
+  surface/test_subdivision.cpp
   bump/test_displacement.cpp
   bump/test_normals.cpp
   bump/test_accuracy.cpp
   scene/test_spec.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)
 catch_discover_tests(wrinkle_tests)
 

@@ -1,0 +1,58 @@
+// wrinkle/surface/mesh_io.hpp — control meshes: reading OBJ/OFF/PLY, validation.
+//
+// A ControlMesh is a polygon mesh with optional face-varying texture coordinates and
+// subdivision tags (creases on edges, corners on vertices; sharpness ≥ 0, 10 or more is
+// infinitely sharp, as in OpenSubdiv). OBJ tags follow OpenSubdiv's shape files:
+//   t crease 2/1/0 v0 v1 sharpness        (0-based vertex indices)
+//   t corner 1/1/0 v sharpness
+// Bad meshes are refused with a MeshError naming the file and the problem — never a silent
+// repair: unreadable or truncated file, NaN/inf coordinate, face with fewer than 3
+// vertices, repeated vertex in a face, index out of range, non-manifold edge (used by more
+// than two faces, or twice in the same direction).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wrinkle/core/error.hpp"
+#include "wrinkle/core/types.hpp"
+
+namespace wrinkle {
+
+/// A malformed or unreadable mesh file; the message starts with the file name.
+class MeshError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct Crease {
+  int v0, v1;
+  double sharpness;
+};
+
+struct Corner {
+  int vertex;
+  double sharpness;
+};
+
+struct ControlMesh {
+  std::vector<Vec3> positions;
+  std::vector<int> face_sizes;     ///< vertices per face
+  std::vector<int> face_vertices;  ///< all faces' vertex indices, concatenated
+  std::vector<Vec2> uvs;           ///< face-varying texture coordinates (welded values)
+  std::vector<int> face_uvs;       ///< per corner, an index into uvs; empty if no UVs
+  std::vector<Crease> creases;
+  std::vector<Corner> corners;
+
+  int vertex_count() const { return static_cast<int>(positions.size()); }
+  int face_count() const { return static_cast<int>(face_sizes.size()); }
+  bool has_uvs() const { return !face_uvs.empty(); }
+};
+
+/// Reads an OBJ, OFF or PLY control mesh (chosen by the file's extension) and validates it.
+ControlMesh read_control_mesh(const std::string& path);
+
+/// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment.
+void validate_control_mesh(const ControlMesh& mesh, const std::string& name);
+
+}  // namespace wrinkle

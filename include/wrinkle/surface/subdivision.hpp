@@ -1,0 +1,84 @@
+// wrinkle/surface/subdivision.hpp — limit surfaces of control meshes (OpenSubdiv Far).
+//
+// Catmull-Clark (quads and n-gons) and Loop (triangles only) limit surfaces, evaluated with
+// exact first and second derivatives in OpenSubdiv's ptex parametrisation (MATH.md §1): a
+// quad is one face [0,1]², (0,0) at its first vertex, u towards the second, v towards the
+// last; an n-gon is n sub-faces, sub-face k with (0,0) at corner k and (1,1) at the centre;
+// a Loop face is the triangle u, v ≥ 0, u + v ≤ 1.
+//
+// OpenSubdiv 3.5's quirks, corrected here and each pinned by a test:
+//   - n-gon sub-faces: Far returns derivatives 2× (first) and 4× (second) those with respect
+//     to the sub-face's (u, v);
+//   - Loop: second derivatives come back negated on rotated triangles
+//     (PatchParam::IsTriangleRotated);
+//   - PatchTable::ComputeLocalPointValues always applies the float stencil table; with
+//     double-precision patches the double table is applied directly (else the Gregory
+//     end caps' local points are garbage);
+//   - the boundary interpolation is set explicitly (the default gives boundary faces of
+//     open meshes no patches), smooth corners are not made sharp
+//     (generateLegacySharpCornerPatches = false), infinitely sharp creases use exact
+//     patches (useInfSharpPatch = true), end caps are Gregory patches.
+// Near extraordinary vertices the Gregory end caps' derivatives approximate the limit's
+// (Debian's build lacks OPENSUBDIV_GREGORY_EVAL_TRUE_DERIVATIVES); a higher isolation
+// `level` shrinks that region. OpenSubdiv stays inside src/.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+
+#include "wrinkle/surface/mesh_io.hpp"
+#include "wrinkle/surface/surface.hpp"
+
+namespace wrinkle {
+
+enum class SubdivisionScheme { catmull_clark, loop };
+enum class BoundaryInterpolation {
+  edge_only,        ///< boundary edges are B-spline creases, corners smooth (OpenSubdiv EDGE_ONLY)
+  edge_and_corner,  ///< boundary edges creased and valence-2 corners sharp
+};
+
+struct SubdivisionOptions {
+  SubdivisionScheme scheme = SubdivisionScheme::catmull_clark;
+  int level = 6;  ///< adaptive isolation level, 1 … 10
+  BoundaryInterpolation boundary = BoundaryInterpolation::edge_only;
+};
+
+/// Texture coordinates (s, t) at a point and their derivatives along u and v.
+struct UVSample {
+  Vec2 st = Vec2::Zero(), st_u = Vec2::Zero(), st_v = Vec2::Zero();
+};
+
+class SubdivisionSurface : public std::enable_shared_from_this<SubdivisionSurface> {
+ public:
+  /// Builds the limit surface; throws MeshError (e.g. a non-triangle for Loop) or SpecError
+  /// (a level outside 1 … 10).
+  SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name = "mesh");
+  ~SubdivisionSurface();
+  SubdivisionSurface(const SubdivisionSurface&) = delete;
+  SubdivisionSurface& operator=(const SubdivisionSurface&) = delete;
+
+  /// Number of ptex faces (quads: one each; n-gons: n each; Loop triangles: one each).
+  int face_count() const;
+  /// p and its derivatives on ptex face `face` at (u, v). Throws std::out_of_range for a bad face.
+  SurfaceSample eval(int face, double u, double v) const;
+  /// Face-varying texture coordinates and their derivatives (zero if the mesh has none).
+  UVSample uv(int face, double u, double v) const;
+  bool has_uvs() const;
+  const SubdivisionOptions& options() const;
+
+  /// One ptex face as a Surface over [0,1]², for the normal and accuracy machinery.
+  SurfacePtr face(int face) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
+
+/// A shared SubdivisionSurface (needed by face()).
+SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options,
+                                        std::string name = "mesh");
+
+}  // namespace wrinkle

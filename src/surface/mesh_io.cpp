@@ -1,0 +1,307 @@
+// Control-mesh reading. OFF and PLY go through OpenMesh; OBJ is parsed here, because
+// OpenMesh's OBJ reader keeps neither the `vt` index of each corner nor OpenSubdiv's `t`
+// tags, and drops bad faces silently where we must refuse them.
+#include "wrinkle/surface/mesh_io.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+namespace wrinkle {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// --- OBJ ---------------------------------------------------------------------------------
+
+struct ObjParser {
+  const std::string& name;
+  ControlMesh mesh;
+  std::vector<Vec2> vt;
+  std::map<std::pair<double, double>, int> weld;  // equal vt values share one index
+  long line_no = 0;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw MeshError(name + ":" + std::to_string(line_no) + ": " + what);
+  }
+
+  // A token parsed whole as a double ("nan" and "inf" included, so that they can be refused
+  // by name rather than as a syntax error).
+  static bool number(std::istringstream& s, double& x) {
+    std::string token;
+    if (!(s >> token)) return false;
+    const auto r = std::from_chars(token.data(), token.data() + token.size(), x);
+    return r.ec == std::errc() && r.ptr == token.data() + token.size();
+  }
+
+  // OBJ indices are 1-based, negative ones count back from the end.
+  int resolve(long idx, std::size_t count, const char* what) const {
+    const long n = static_cast<long>(count);
+    const long r = idx > 0 ? idx - 1 : n + idx;
+    if (idx == 0 || r < 0 || r >= n)
+      fail(std::string(what) + " index " + std::to_string(idx) + " out of range (" + std::to_string(n) +
+           " defined so far)");
+    return static_cast<int>(r);
+  }
+
+  void face(std::istringstream& s) {
+    std::string corner;
+    int count = 0;
+    bool with_uv = false, without_uv = false;
+    while (s >> corner) {
+      long vi = 0, ti = 0;
+      const char* p = corner.data();
+      const char* end = p + corner.size();
+      auto r = std::from_chars(p, end, vi);
+      if (r.ec != std::errc()) fail("malformed face corner '" + corner + "'");
+      p = r.ptr;
+      if (p < end && *p == '/') {
+        ++p;
+        if (p < end && *p != '/') {
+          r = std::from_chars(p, end, ti);
+          if (r.ec != std::errc()) fail("malformed face corner '" + corner + "'");
+          p = r.ptr;
+        }
+        if (p < end && *p == '/') {  // normal index: ignored (the limit surface has its own)
+          ++p;
+          long ni;
+          r = std::from_chars(p, end, ni);
+          p = r.ptr;
+        }
+      }
+      if (p != end) fail("malformed face corner '" + corner + "'");
+      mesh.face_vertices.push_back(resolve(vi, mesh.positions.size(), "vertex"));
+      if (ti != 0) {
+        const Vec2 t = vt[static_cast<std::size_t>(resolve(ti, vt.size(), "texture"))];
+        const auto key = std::make_pair(t.x(), t.y());
+        auto it = weld.find(key);
+        if (it == weld.end()) {
+          it = weld.emplace(key, static_cast<int>(mesh.uvs.size())).first;
+          mesh.uvs.push_back(t);
+        }
+        mesh.face_uvs.push_back(it->second);
+        with_uv = true;
+      } else {
+        without_uv = true;
+      }
+      ++count;
+    }
+    if (with_uv && without_uv) fail("face mixes corners with and without texture coordinates");
+    if (with_uv != (mesh.face_uvs.size() == mesh.face_vertices.size()))
+      fail("some faces have texture coordinates and others do not");
+    mesh.face_sizes.push_back(count);
+  }
+
+  void tag(std::istringstream& s) {
+    std::string kind, counts;
+    if (!(s >> kind >> counts)) fail("malformed tag");
+    int ni = 0, nf = 0, ns = 0;
+    if (std::sscanf(counts.c_str(), "%d/%d/%d", &ni, &nf, &ns) != 3) fail("malformed tag counts '" + counts + "'");
+    std::vector<long> ints(static_cast<std::size_t>(std::max(ni, 0)));
+    std::vector<double> floats(static_cast<std::size_t>(std::max(nf, 0)));
+    for (long& x : ints)
+      if (!(s >> x)) fail("tag '" + kind + "': missing integer argument");
+    for (double& x : floats)
+      if (!(s >> x)) fail("tag '" + kind + "': missing float argument");
+    const auto vertex = [&](long i) {
+      if (i < 0 || i >= static_cast<long>(mesh.positions.size()))
+        fail("tag '" + kind + "': vertex " + std::to_string(i) + " out of range");
+      return static_cast<int>(i);
+    };
+    const auto sharp = [&](double x) {
+      if (!(std::isfinite(x) && x >= 0)) fail("tag '" + kind + "': sharpness must be a finite number ≥ 0");
+      return x;
+    };
+    if (kind == "crease") {
+      // "t crease 2/1/0 a b s", or OpenSubdiv's chained form 2k/1/0 v0 … with one sharpness.
+      if (ni < 2 || nf < 1) fail("tag 'crease' needs at least 2 vertices and a sharpness");
+      for (int k = 0; k + 1 < ni; ++k)
+        mesh.creases.push_back({vertex(ints[static_cast<std::size_t>(k)]),
+                                vertex(ints[static_cast<std::size_t>(k + 1)]), sharp(floats[0])});
+    } else if (kind == "corner") {
+      if (ni < 1 || nf < 1) fail("tag 'corner' needs a vertex and a sharpness");
+      for (int k = 0; k < ni; ++k)
+        mesh.corners.push_back({vertex(ints[static_cast<std::size_t>(k)]),
+                                sharp(floats[std::min<std::size_t>(static_cast<std::size_t>(k), floats.size() - 1)])});
+    }
+    // Other tags (interpolateboundary, facevaryingpropagatecorners, …) are options, not topology.
+  }
+
+  ControlMesh parse(std::istream& in) {
+    std::string line;
+    while (std::getline(in, line)) {
+      ++line_no;
+      std::istringstream s(line);
+      std::string key;
+      if (!(s >> key) || key[0] == '#') continue;
+      if (key == "v") {
+        Vec3 p;
+        if (!(number(s, p.x()) && number(s, p.y()) && number(s, p.z()))) fail("vertex needs three numbers");
+        if (!p.allFinite()) fail("vertex " + std::to_string(mesh.positions.size() + 1) + " is not finite");
+        mesh.positions.push_back(p);
+      } else if (key == "vt") {
+        Vec2 t;
+        if (!(number(s, t.x()) && number(s, t.y()))) fail("texture coordinate needs two numbers");
+        if (!t.allFinite()) fail("texture coordinate is not finite");
+        vt.push_back(t);
+      } else if (key == "f") {
+        face(s);
+      } else if (key == "t") {
+        tag(s);
+      }
+    }
+    if (in.bad()) throw MeshError(name + ": read error");
+    if (!mesh.has_uvs()) mesh.uvs.clear();
+    return std::move(mesh);
+  }
+};
+
+// --- OFF / PLY via OpenMesh ----------------------------------------------------------------
+
+struct Traits : OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  VertexAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status);
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
+
+// The face count a file's header declares, to catch faces OpenMesh dropped.
+long declared_faces(const std::string& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (ext == "off") {
+    while (std::getline(in, line)) {
+      std::istringstream s(line);
+      std::string first;
+      if (!(s >> first) || first[0] == '#' || first.find("OFF") != std::string::npos) continue;
+      long nv, nf;
+      std::istringstream c(line);
+      if (c >> nv >> nf) return nf;
+      return -1;
+    }
+  } else {
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream s(line);
+      std::string a, b;
+      long n;
+      if (s >> a >> b >> n && a == "element" && b == "face") return n;
+    }
+  }
+  return -1;
+}
+
+ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
+  PolyMesh m;
+  m.request_vertex_texcoords2D();
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;
+  // OpenMesh reports problems on its own streams; wrinkle reports them as errors instead.
+  std::ostringstream sink;
+  std::streambuf* old = std::cerr.rdbuf(sink.rdbuf());
+  const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
+  std::cerr.rdbuf(old);
+  if (!ok) throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
+  const long declared = declared_faces(path, ext);
+  if (declared >= 0 && static_cast<long>(m.n_faces()) != declared)
+    throw MeshError(path + ": " + std::to_string(declared - static_cast<long>(m.n_faces())) + " of " +
+                    std::to_string(declared) +
+                    " faces could not be added (a repeated vertex, fewer than 3 vertices, or a non-manifold edge)");
+  if (sink.str().find("complex") != std::string::npos)
+    throw MeshError(path + ": non-manifold edge (OpenMesh: complex edge)");
+  ControlMesh mesh;
+  for (const auto v : m.vertices()) {
+    const auto p = m.point(v);
+    mesh.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  if (static_cast<std::size_t>(m.n_vertices()) != mesh.positions.size())
+    throw MeshError(path + ": vertex count mismatch");
+  for (const auto f : m.faces()) {
+    int n = 0;
+    for (const auto v : m.fv_range(f)) mesh.face_vertices.push_back(v.idx()), ++n;
+    mesh.face_sizes.push_back(n);
+  }
+  if (opt.vertex_has_texcoord()) {
+    for (const auto v : m.vertices()) {
+      const auto t = m.texcoord2D(v);
+      mesh.uvs.emplace_back(t[0], t[1]);
+    }
+    mesh.face_uvs = mesh.face_vertices;  // per-vertex UVs: the corner's UV is its vertex's
+  }
+  return mesh;
+}
+
+}  // namespace
+
+void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
+  if (mesh.face_count() == 0) throw MeshError(name + ": no faces");
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+    if (!mesh.positions[i].allFinite()) throw MeshError(name + ": vertex " + std::to_string(i) + " is not finite");
+  std::map<std::pair<int, int>, int> directed;  // directed edge → face
+  std::map<std::pair<int, int>, int> undirected_uses;
+  std::size_t offset = 0;
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
+    const std::string face = name + ": face " + std::to_string(f);
+    if (n < 3) throw MeshError(face + " has " + std::to_string(n) + " vertices (at least 3 needed)");
+    if (offset + static_cast<std::size_t>(n) > mesh.face_vertices.size()) throw MeshError(face + " is truncated");
+    for (int k = 0; k < n; ++k) {
+      const int a = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
+      const int b = mesh.face_vertices[offset + static_cast<std::size_t>((k + 1) % n)];
+      if (a < 0 || a >= mesh.vertex_count())
+        throw MeshError(face + ": vertex index " + std::to_string(a) + " out of range");
+      for (int j = 0; j < k; ++j)
+        if (mesh.face_vertices[offset + static_cast<std::size_t>(j)] == a)
+          throw MeshError(face + " repeats vertex " + std::to_string(a));
+      if (!directed.emplace(std::make_pair(a, b), f).second)
+        throw MeshError(name + ": edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in the same direction (faces " +
+                        std::to_string(directed[{a, b}]) + " and " + std::to_string(f) +
+                        "): non-manifold or inconsistently oriented");
+      if (++undirected_uses[{std::min(a, b), std::max(a, b)}] > 2)
+        throw MeshError(name + ": edge " + std::to_string(a) + "-" + std::to_string(b) +
+                        " is shared by more than two faces (non-manifold)");
+    }
+    offset += static_cast<std::size_t>(n);
+  }
+  if (offset != mesh.face_vertices.size()) throw MeshError(name + ": face index array has extra entries");
+  if (mesh.has_uvs()) {
+    if (mesh.face_uvs.size() != mesh.face_vertices.size()) throw MeshError(name + ": texture coordinates per corner mismatch");
+    for (int t : mesh.face_uvs)
+      if (t < 0 || t >= static_cast<int>(mesh.uvs.size())) throw MeshError(name + ": texture index out of range");
+  }
+  for (const Crease& c : mesh.creases)
+    if (!undirected_uses.count({std::min(c.v0, c.v1), std::max(c.v0, c.v1)}))
+      throw MeshError(name + ": crease " + std::to_string(c.v0) + "-" + std::to_string(c.v1) + " is not an edge");
+}
+
+ControlMesh read_control_mesh(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  ControlMesh mesh;
+  if (ext == "obj") {
+    std::ifstream in(path);
+    if (!in) throw MeshError(path + ": cannot open");
+    ObjParser parser{path, {}, {}, {}};
+    mesh = parser.parse(in);
+  } else if (ext == "off" || ext == "ply") {
+    {
+      std::ifstream probe(path);
+      if (!probe) throw MeshError(path + ": cannot open");
+    }
+    mesh = read_with_openmesh(path, ext);
+  } else {
+    throw MeshError(path + ": unknown mesh format '." + ext + "' (expected .obj, .off or .ply)");
+  }
+  validate_control_mesh(mesh, path);
+  return mesh;
+}
+
+}  // namespace wrinkle

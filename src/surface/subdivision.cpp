@@ -1,0 +1,241 @@
+// Subdivision limit surfaces with OpenSubdiv Far (3.5), double precision throughout:
+// TopologyRefinerFactory → RefineAdaptive → PatchTableFactory → PrimvarRefiner interpolation
+// and local-point stencils → PatchMap + PtexIndices → per query FindPatch + EvaluateBasis.
+// Quirk corrections: include/wrinkle/surface/subdivision.hpp.
+#include "wrinkle/surface/subdivision.hpp"
+
+#include <opensubdiv/far/patchMap.h>
+#include <opensubdiv/far/patchTableFactory.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/ptexIndices.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+
+#include <stdexcept>
+
+#include "wrinkle/core/error.hpp"
+
+namespace wrinkle {
+
+using namespace OpenSubdiv;
+
+namespace {
+
+// Primvar types with the interface Far's interpolation expects.
+template <int D>
+struct Primvar {
+  double x[D];
+  void Clear(void* = nullptr) {
+    for (double& c : x) c = 0;
+  }
+  void AddWithWeight(const Primvar& s, double w) {
+    for (int k = 0; k < D; ++k) x[k] += w * s.x[k];
+  }
+};
+
+}  // namespace
+
+struct SubdivisionSurface::Impl {
+  SubdivisionOptions options;
+  std::string name;
+  std::unique_ptr<Far::TopologyRefiner> refiner;
+  std::unique_ptr<Far::PatchTable> patches;
+  std::unique_ptr<Far::PatchMap> map;
+  std::vector<Primvar<3>> points;  // refined vertices, then local points
+  std::vector<Primvar<2>> uvs;     // refined face-varying values, then local points
+  std::vector<unsigned char> ngon_subface;  // per ptex face: part of an n-gon (n ≠ 4)?
+  bool has_uvs = false;
+  int faces = 0;
+
+  const Far::PatchTable::PatchHandle& find(int face, double u, double v) const {
+    if (face < 0 || face >= faces)
+      throw std::out_of_range(name + ": face " + std::to_string(face) + " out of range (0 … " +
+                              std::to_string(faces - 1) + ")");
+    const Far::PatchTable::PatchHandle* h = map->FindPatch(face, u, v);
+    if (!h) throw std::logic_error(name + ": no patch at face " + std::to_string(face));
+    return *h;
+  }
+};
+
+SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.options = options;
+  m.name = std::move(name);
+  if (options.level < 1 || options.level > 10)
+    throw SpecError("level", "must be a whole number from 1 to 10, got " + std::to_string(options.level));
+  validate_control_mesh(mesh, m.name);
+  const bool loop = options.scheme == SubdivisionScheme::loop;
+  if (loop)
+    for (int f = 0; f < mesh.face_count(); ++f)
+      if (mesh.face_sizes[static_cast<std::size_t>(f)] != 3)
+        throw MeshError(m.name + ": face " + std::to_string(f) + " has " +
+                        std::to_string(mesh.face_sizes[static_cast<std::size_t>(f)]) +
+                        " vertices; the Loop scheme takes triangles only");
+
+  Far::TopologyDescriptor desc;
+  desc.numVertices = mesh.vertex_count();
+  desc.numFaces = mesh.face_count();
+  desc.numVertsPerFace = mesh.face_sizes.data();
+  desc.vertIndicesPerFace = mesh.face_vertices.data();
+  std::vector<int> crease_pairs;
+  std::vector<float> crease_weights, corner_weights;
+  std::vector<int> corner_vertices;
+  for (const Crease& c : mesh.creases) {
+    crease_pairs.push_back(c.v0), crease_pairs.push_back(c.v1);
+    crease_weights.push_back(static_cast<float>(c.sharpness));
+  }
+  for (const Corner& c : mesh.corners) {
+    corner_vertices.push_back(c.vertex);
+    corner_weights.push_back(static_cast<float>(c.sharpness));
+  }
+  desc.numCreases = static_cast<int>(mesh.creases.size());
+  desc.creaseVertexIndexPairs = crease_pairs.data();
+  desc.creaseWeights = crease_weights.data();
+  desc.numCorners = static_cast<int>(mesh.corners.size());
+  desc.cornerVertexIndices = corner_vertices.data();
+  desc.cornerWeights = corner_weights.data();
+  Far::TopologyDescriptor::FVarChannel channel;
+  m.has_uvs = mesh.has_uvs();
+  if (m.has_uvs) {
+    channel.numValues = static_cast<int>(mesh.uvs.size());
+    channel.valueIndices = mesh.face_uvs.data();
+    desc.numFVarChannels = 1;
+    desc.fvarChannels = &channel;
+  }
+
+  Sdc::Options sdc;
+  sdc.SetVtxBoundaryInterpolation(options.boundary == BoundaryInterpolation::edge_only
+                                      ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
+                                      : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+  sdc.SetFVarLinearInterpolation(Sdc::Options::FVAR_LINEAR_CORNERS_ONLY);
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  m.refiner.reset(Factory::Create(desc, Factory::Options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdc)));
+  if (!m.refiner) throw MeshError(m.name + ": OpenSubdiv rejected the topology");
+
+  Far::PatchTableFactory::Options po(options.level);
+  po.SetPatchPrecision<double>();
+  po.SetFVarPatchPrecision<double>();
+  po.useInfSharpPatch = true;
+  po.generateLegacySharpCornerPatches = false;
+  po.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
+  po.generateFVarTables = m.has_uvs;
+  po.generateFVarLegacyLinearPatches = false;
+  m.refiner->RefineAdaptive(po.GetRefineAdaptiveOptions());
+  m.patches.reset(Far::PatchTableFactory::Create(*m.refiner, po));
+
+  // Vertex positions at every refinement level, then the patches' local points.
+  const int n_refined = m.refiner->GetNumVerticesTotal();
+  m.points.resize(static_cast<std::size_t>(n_refined + m.patches->GetNumLocalPoints()));
+  for (int i = 0; i < mesh.vertex_count(); ++i)
+    for (int c = 0; c < 3; ++c) m.points[static_cast<std::size_t>(i)].x[c] = mesh.positions[static_cast<std::size_t>(i)][c];
+  Far::PrimvarRefinerReal<double> primvar(*m.refiner);
+  {
+    Primvar<3>* src = m.points.data();
+    for (int level = 1; level <= m.refiner->GetMaxLevel(); ++level) {
+      Primvar<3>* dst = src + m.refiner->GetLevel(level - 1).GetNumVertices();
+      primvar.Interpolate(level, src, dst);
+      src = dst;
+    }
+  }
+  // Quirk: PatchTable::ComputeLocalPointValues always reads the float stencil table (3.5
+  // asserts float precision); with double-precision patches take the double table directly.
+  if (const auto* st = m.patches->GetLocalPointStencilTable<double>())
+    st->UpdateValues(m.points.data(), m.points.data() + n_refined);
+
+  if (m.has_uvs) {
+    const int n_fvar = m.refiner->GetNumFVarValuesTotal(0);
+    m.uvs.resize(static_cast<std::size_t>(n_fvar + m.patches->GetNumLocalPointsFaceVarying(0)));
+    for (std::size_t i = 0; i < mesh.uvs.size(); ++i) m.uvs[i].x[0] = mesh.uvs[i].x(), m.uvs[i].x[1] = mesh.uvs[i].y();
+    Primvar<2>* src = m.uvs.data();
+    for (int level = 1; level <= m.refiner->GetMaxLevel(); ++level) {
+      Primvar<2>* dst = src + m.refiner->GetLevel(level - 1).GetNumFVarValues(0);
+      primvar.InterpolateFaceVarying(level, src, dst, 0);
+      src = dst;
+    }
+    if (const auto* st = m.patches->GetLocalPointFaceVaryingStencilTable<double>(0))
+      st->UpdateValues(m.uvs.data(), m.uvs.data() + n_fvar);
+  }
+
+  m.map = std::make_unique<Far::PatchMap>(*m.patches);
+  const Far::PtexIndices ptex(*m.refiner);
+  m.faces = ptex.GetNumFaces();
+  m.ngon_subface.assign(static_cast<std::size_t>(m.faces), 0);
+  if (!loop)
+    for (int f = 0; f < mesh.face_count(); ++f) {
+      const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
+      if (n == 4) continue;
+      for (int k = 0; k < n; ++k) m.ngon_subface[static_cast<std::size_t>(ptex.GetFaceId(f) + k)] = 1;
+    }
+}
+
+SubdivisionSurface::~SubdivisionSurface() = default;
+
+int SubdivisionSurface::face_count() const { return impl_->faces; }
+bool SubdivisionSurface::has_uvs() const { return impl_->has_uvs; }
+const SubdivisionOptions& SubdivisionSurface::options() const { return impl_->options; }
+
+SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
+  const Impl& m = *impl_;
+  const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
+  double w[20], wu[20], wv[20], wuu[20], wuv[20], wvv[20];
+  m.patches->EvaluateBasis(h, u, v, w, wu, wv, wuu, wuv, wvv);
+  const Far::ConstIndexArray cvs = m.patches->GetPatchVertices(h);
+  SurfaceSample s;
+  for (int k = 0; k < cvs.size(); ++k) {
+    const double* x = m.points[static_cast<std::size_t>(cvs[k])].x;
+    const Vec3 P(x[0], x[1], x[2]);
+    s.p += w[k] * P, s.p_u += wu[k] * P, s.p_v += wv[k] * P;
+    s.p_uu += wuu[k] * P, s.p_uv += wuv[k] * P, s.p_vv += wvv[k] * P;
+  }
+  if (m.ngon_subface[static_cast<std::size_t>(face)]) {  // quirk: 2× and 4× on n-gon sub-faces
+    s.p_u *= 0.5, s.p_v *= 0.5;
+    s.p_uu *= 0.25, s.p_uv *= 0.25, s.p_vv *= 0.25;
+  }
+  if (m.options.scheme == SubdivisionScheme::loop && m.patches->GetPatchParam(h).IsTriangleRotated()) {
+    s.p_uu = -s.p_uu, s.p_uv = -s.p_uv, s.p_vv = -s.p_vv;  // quirk: negated on rotated triangles
+  }
+  return s;
+}
+
+UVSample SubdivisionSurface::uv(int face, double u, double v) const {
+  const Impl& m = *impl_;
+  UVSample r;
+  if (!m.has_uvs) return r;
+  const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
+  double w[20], wu[20], wv[20];
+  m.patches->EvaluateBasisFaceVarying(h, u, v, w, wu, wv, nullptr, nullptr, nullptr, 0);
+  const Far::ConstIndexArray cvs = m.patches->GetPatchFVarValues(h, 0);
+  for (int k = 0; k < cvs.size(); ++k) {
+    const double* x = m.uvs[static_cast<std::size_t>(cvs[k])].x;
+    const Vec2 T(x[0], x[1]);
+    r.st += w[k] * T, r.st_u += wu[k] * T, r.st_v += wv[k] * T;
+  }
+  if (m.ngon_subface[static_cast<std::size_t>(face)]) r.st_u *= 0.5, r.st_v *= 0.5;
+  return r;
+}
+
+namespace {
+
+class SubdivisionFace final : public Surface {
+ public:
+  SubdivisionFace(std::shared_ptr<const SubdivisionSurface> s, int face) : s_(std::move(s)), face_(face) {}
+  SurfaceSample eval(double u, double v) const override { return s_->eval(face_, u, v); }
+  std::string type() const override { return "subdivision"; }
+
+ private:
+  std::shared_ptr<const SubdivisionSurface> s_;
+  int face_;
+};
+
+}  // namespace
+
+SurfacePtr SubdivisionSurface::face(int f) const {
+  if (f < 0 || f >= impl_->faces) throw std::out_of_range(impl_->name + ": face " + std::to_string(f) + " out of range");
+  return std::make_shared<SubdivisionFace>(shared_from_this(), f);
+}
+
+SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name) {
+  return std::make_shared<const SubdivisionSurface>(mesh, options, std::move(name));
+}
+
+}  // namespace wrinkle

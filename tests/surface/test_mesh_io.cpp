@@ -1,0 +1,57 @@
+#include <catch2/catch.hpp>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
+}  // namespace
+
+TEST_CASE("OBJ, OFF and PLY cubes read the same", "[mesh]") {
+  const ControlMesh obj = read_control_mesh(data("cube.obj"));
+  const ControlMesh off = read_control_mesh(data("cube.off"));
+  const ControlMesh ply = read_control_mesh(data("cube.ply"));
+  for (const ControlMesh* m : {&obj, &off, &ply}) {
+    CHECK(m->vertex_count() == 8);
+    CHECK(m->face_count() == 6);
+    CHECK(m->face_vertices == obj.face_vertices);
+    for (int i = 0; i < 8; ++i) CHECK(m->positions[i] == obj.positions[i]);
+  }
+}
+
+TEST_CASE("OBJ texture coordinates are welded per corner; tags become creases and corners", "[mesh]") {
+  const ControlMesh grid = read_control_mesh(data("grid.obj"));
+  CHECK(grid.face_count() == 25);
+  REQUIRE(grid.has_uvs());
+  CHECK(grid.uvs.size() == 36);  // 100 corners share 36 distinct values
+  CHECK(grid.face_uvs.size() == 100);
+  CHECK(grid.uvs[static_cast<std::size_t>(grid.face_uvs[2])].isApprox(Vec2(0.2, 0.2)));  // face 0, corner (1, 1)
+  const ControlMesh c = read_control_mesh(data("creased.obj"));
+  REQUIRE(c.creases.size() == 3);
+  CHECK(c.creases[2].v0 == 6);
+  CHECK(c.creases[2].v1 == 7);
+  CHECK(c.creases[2].sharpness == 10.0);
+  REQUIRE(c.corners.size() == 1);
+  CHECK(c.corners[0].vertex == 0);
+}
+
+TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"bad/nan.obj", "not finite"},
+      {"bad/two_vertices.obj", "has 2 vertices"},
+      {"bad/repeated_vertex.obj", "repeats vertex 1"},
+      {"bad/nonmanifold_edge.obj", "non-manifold"},
+      {"bad/index_out_of_range.obj", "index 7 out of range"},
+      {"bad/truncated.obj", "vertex needs three numbers"},
+      {"bad/truncated.ply", "cannot read"},
+      {"bad/repeated_vertex.off", "could not be added"},
+      {"bad/garbage.ply", "cannot read"},
+      {"bad/unknown.stl", "unknown mesh format"},
+      {"bad/does_not_exist.obj", "cannot open"},
+  };
+  for (const auto& [file, message] : cases) {
+    INFO(file);
+    CHECK_THROWS_WITH(read_control_mesh(data(file)), Catch::Contains(file) && Catch::Contains(message));
+  }
+}

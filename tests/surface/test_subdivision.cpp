@@ -1,0 +1,211 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+
+std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
+
+SubdivisionPtr load(const std::string& file, SubdivisionScheme scheme = SubdivisionScheme::catmull_clark,
+                    int level = 6) {
+  SubdivisionOptions o;
+  o.scheme = scheme;
+  o.level = level;
+  return make_subdivision_surface(read_control_mesh(data(file)), o, file);
+}
+
+// Uniform cubic B-spline basis and derivatives (the closed form of a regular patch).
+struct BSpline {
+  double b[4], db[4], ddb[4];
+  explicit BSpline(double t) {
+    const double s = 1 - t;
+    b[0] = s * s * s / 6, b[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
+    b[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6, b[3] = t * t * t / 6;
+    db[0] = -s * s / 2, db[1] = (3 * t * t - 4 * t) / 2, db[2] = (-3 * t * t + 2 * t + 1) / 2, db[3] = t * t / 2;
+    ddb[0] = s, ddb[1] = 3 * t - 2, ddb[2] = -3 * t + 1, ddb[3] = t;
+  }
+};
+
+// Worst relative error of analytic derivatives against central differences of p (first)
+// and of the analytic first derivatives (second) on one face.
+struct FdError {
+  double first = 0, second = 0;
+};
+FdError fd_error(const SubdivisionSurface& s, int face, double u, double v, double h = 1e-5) {
+  const SurfaceSample c = s.eval(face, u, v);
+  const SurfaceSample up = s.eval(face, u + h, v), um = s.eval(face, u - h, v);
+  const SurfaceSample vp = s.eval(face, u, v + h), vm = s.eval(face, u, v - h);
+  const double s1 = c.p_u.norm() + c.p_v.norm(), s2 = c.p_uu.norm() + c.p_uv.norm() + c.p_vv.norm() + s1;
+  FdError e;
+  e.first = std::max(((up.p - um.p) / (2 * h) - c.p_u).norm(), ((vp.p - vm.p) / (2 * h) - c.p_v).norm()) / s1;
+  e.second = std::max({((up.p_u - um.p_u) / (2 * h) - c.p_uu).norm(), ((vp.p_u - vm.p_u) / (2 * h) - c.p_uv).norm(),
+                       ((vp.p_v - vm.p_v) / (2 * h) - c.p_vv).norm()}) /
+             s2;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("A regular quad face is the bicubic B-spline patch of its 4x4 control points", "[subdivision]") {
+  const ControlMesh mesh = read_control_mesh(data("grid.obj"));
+  const SubdivisionPtr s = make_subdivision_surface(mesh, {}, "grid");
+  const int face = 2 * 5 + 2;  // the centre face of the 5 × 5 grid; its 1-ring is regular
+  for (const Vec2& q : test::random_points(40, 41, 0.0, 1.0)) {
+    const BSpline bu(q.x()), bv(q.y());
+    SurfaceSample ref;
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        const Vec3& P = mesh.positions[static_cast<std::size_t>((1 + j) * 6 + (1 + i))];
+        ref.p += bu.b[i] * bv.b[j] * P, ref.p_u += bu.db[i] * bv.b[j] * P, ref.p_v += bu.b[i] * bv.db[j] * P;
+        ref.p_uu += bu.ddb[i] * bv.b[j] * P, ref.p_uv += bu.db[i] * bv.db[j] * P, ref.p_vv += bu.b[i] * bv.ddb[j] * P;
+      }
+    const SurfaceSample x = s->eval(face, q.x(), q.y());
+    CHECK((x.p - ref.p).norm() < 1e-12);
+    CHECK((x.p_u - ref.p_u).norm() < 1e-12);
+    CHECK((x.p_v - ref.p_v).norm() < 1e-12);
+    CHECK((x.p_uu - ref.p_uu).norm() < 1e-12);
+    CHECK((x.p_uv - ref.p_uv).norm() < 1e-12);
+    CHECK((x.p_vv - ref.p_vv).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("Derivatives on regular patches match central differences", "[subdivision]") {
+  const SubdivisionPtr s = load("grid.obj");
+  for (int face = 0; face < s->face_count(); ++face)
+    for (const Vec2& q : test::random_points(6, 42 + static_cast<unsigned>(face), 0.05, 0.95)) {
+      const FdError e = fd_error(*s, face, q.x(), q.y());
+      INFO("face " << face << " at (" << q.x() << ", " << q.y() << ")");
+      CHECK(e.first <= 1e-7);
+      CHECK(e.second <= 1e-7);
+    }
+}
+
+TEST_CASE("n-gon sub-face derivatives are corrected (Far returns 2x and 4x)", "[subdivision][quirk]") {
+  const SubdivisionPtr s = load("prism.obj");
+  CHECK(s->face_count() == 5 + 5 + 5);  // two pentagons of five sub-faces each, five quads
+  for (int face = 0; face < 10; ++face)  // the sub-faces of the two pentagons
+    for (const Vec2& q : test::random_points(5, 43, 0.3, 0.7)) {
+      const FdError e = fd_error(*s, face, q.x(), q.y());
+      INFO("sub-face " << face);
+      CHECK(e.first <= 1e-6);
+      CHECK(e.second <= 1e-5);
+    }
+}
+
+TEST_CASE("Loop second derivatives are corrected on rotated triangles", "[subdivision][quirk]") {
+  const SubdivisionPtr s = load("icosahedron.obj", SubdivisionScheme::loop);
+  int checked = 0;
+  for (int face = 0; face < s->face_count(); ++face)
+    for (const Vec2& q : test::random_points(8, 44, 0.2, 0.4)) {  // u + v ≤ 0.8 < 1: inside the triangle
+      const FdError e = fd_error(*s, face, q.x(), q.y());
+      INFO("face " << face << " at (" << q.x() << ", " << q.y() << ")");
+      CHECK(e.first <= 1e-6);
+      CHECK(e.second <= 1e-4);
+      ++checked;
+    }
+  CHECK(checked == 160);
+}
+
+TEST_CASE("Cube vertices land on the Catmull-Clark limit points", "[subdivision]") {
+  const ControlMesh mesh = read_control_mesh(data("cube.obj"));
+  const SubdivisionPtr s = make_subdivision_surface(mesh, {}, "cube");
+  // v∞ = (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), n = 3: edge neighbours e_j, face-diagonal f_j.
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    const int v = mesh.face_vertices[static_cast<std::size_t>(4 * f)];
+    const Vec3 P = mesh.positions[static_cast<std::size_t>(v)];
+    Vec3 e = Vec3::Zero(), d = Vec3::Zero();
+    for (const Vec3& Q : mesh.positions) {
+      const int differ = (Q - P).cwiseAbs().unaryExpr([](double x) { return x > 1 ? 1.0 : 0.0; }).cast<int>().sum();
+      if (differ == 1) e += Q;
+      if (differ == 2) d += Q;
+    }
+    const Vec3 limit = (9 * P + 4 * e + d) / 24;
+    CHECK((s->eval(f, 0, 0).p - limit).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("Octahedron vertices land on the Loop limit points", "[subdivision]") {
+  const ControlMesh mesh = read_control_mesh(data("octahedron.obj"));
+  const SubdivisionPtr s = make_subdivision_surface(mesh, {SubdivisionScheme::loop, 6, {}}, "octahedron");
+  // v∞ = (1 − n ω) v + ω Σ v_j, ω = 1 / (n + 3/(8β)), β = (5/8 − (3/8 + cos(2π/n)/4)²) / n.
+  const int n = 4;
+  const double c = 3.0 / 8 + std::cos(kTwoPi / n) / 4, beta = (5.0 / 8 - c * c) / n;
+  const double omega = 1 / (n + 3 / (8 * beta));
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    const int v = mesh.face_vertices[static_cast<std::size_t>(3 * f)];
+    const Vec3 P = mesh.positions[static_cast<std::size_t>(v)];
+    Vec3 ring = Vec3::Zero();
+    for (const Vec3& Q : mesh.positions)
+      if ((Q - P).norm() > 0.1 && (Q + P).norm() > 0.1) ring += Q;  // the four neighbours
+    const Vec3 limit = (1 - n * omega) * P + omega * ring;
+    CHECK((s->eval(f, 0, 0).p - limit).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the isolation level", "[subdivision]") {
+  // 160 points log-spaced from 1e-3 to 0.3 from a valence-3 corner of the cube. A point
+  // closer than about 2^-level lies in a Gregory end cap, whose derivatives only approximate
+  // the limit's; raising the level moves the cap's region towards the corner, so the mean
+  // error must fall at every step (measured: 4.2e-3 at level 2 to 1.8e-3 at level 8).
+  const ControlMesh cube = read_control_mesh(data("cube.obj"));
+  std::vector<double> mean;
+  for (int level = 2; level <= 8; ++level) {
+    SubdivisionOptions o;
+    o.level = level;
+    const SubdivisionPtr s = make_subdivision_surface(cube, o, "cube");
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k < 40; ++k)
+      for (int j = 0; j < 4; ++j) {
+        const double t = 1e-3 * std::pow(300.0, k / 39.0);
+        const double u = t * (1 + 0.3 * j) / 1.9, v = t * (1.9 - 0.3 * j) / 1.9, h = 1e-7;
+        const SurfaceSample c = s->eval(0, u, v);
+        sum += ((s->eval(0, u + h, v).p - s->eval(0, u - h, v).p) / (2 * h) - c.p_u).norm() / c.p_u.norm();
+        ++n;
+      }
+    mean.push_back(sum / n);
+    INFO("level " << level << ": mean relative p_u error " << mean.back());
+    if (mean.size() > 1) CHECK(mean.back() < mean[mean.size() - 2]);
+  }
+  CHECK(mean.back() < 0.5 * mean.front());
+}
+
+TEST_CASE("Exact displaced normals on subdivision faces match the oracle; slope 2", "[subdivision][normals]") {
+  const SubdivisionPtr s = load("grid.obj");
+  const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":1,"fv":1})");
+  const SurfacePtr face = s->face(12);
+  for (const Vec2& q : test::random_points(30, 45, 0.05, 0.95)) {
+    const Vec3 e = displaced_normal(*face, *bump, q.x(), q.y(), NormalMethod::exact);
+    CHECK(angle_between(e, finite_difference_normal(*face, *bump, q.x(), q.y())) <= 1e-7);
+  }
+  const AccuracyReport r = accuracy_study(*face, bump, 16);
+  CHECK(r.slope == Approx(2).margin(0.1));
+  CHECK(r.bound_violations == 0);
+}
+
+TEST_CASE("Face-varying UVs and their derivatives", "[subdivision][uv]") {
+  const SubdivisionPtr s = load("grid.obj");
+  REQUIRE(s->has_uvs());
+  const double h = 1e-6;
+  for (const Vec2& q : test::random_points(20, 46, 0.05, 0.95)) {
+    const UVSample t = s->uv(12, q.x(), q.y());
+    CHECK(((s->uv(12, q.x() + h, q.y()).st - s->uv(12, q.x() - h, q.y()).st) / (2 * h) - t.st_u).norm() < 1e-8);
+    CHECK(((s->uv(12, q.x(), q.y() + h).st - s->uv(12, q.x(), q.y() - h).st) / (2 * h) - t.st_v).norm() < 1e-8);
+    // The grid's UVs are (x, y) / 5 of a uniform grid: the limit UVs are linear there.
+    CHECK(t.st.x() == Approx((2 + q.x()) / 5).margin(1e-12));
+    CHECK(t.st.y() == Approx((2 + q.y()) / 5).margin(1e-12));
+  }
+}
+
+TEST_CASE("Subdivision options and faces are validated", "[subdivision]") {
+  CHECK_THROWS_WITH(load("cube.obj", SubdivisionScheme::loop), Catch::Contains("Loop scheme takes triangles only"));
+  CHECK_THROWS_AS(load("cube.obj", SubdivisionScheme::catmull_clark, 0), SpecError);
+  const SubdivisionPtr s = load("cube.obj");
+  CHECK(s->face_count() == 6);
+  CHECK_THROWS_AS(s->eval(6, 0.5, 0.5), std::out_of_range);
+  CHECK_THROWS_AS(s->eval(-1, 0.5, 0.5), std::out_of_range);
+}
