@@ -21,10 +21,20 @@ namespace {
 
 using namespace wrinkle;
 
-// One "u v" pair per line; blank lines and lines starting with '#' are skipped.
+// One "u v" pair per line ("face u v" on subdivision surfaces); blank lines and lines
+// starting with '#' are skipped.
 struct InputPoints {
+  std::vector<int> face;
   std::vector<double> u, v;
 };
+
+bool parse_face(const char*& p, const char* end, int& out) {
+  while (p < end && (*p == ' ' || *p == '\t')) ++p;
+  const auto r = std::from_chars(p, end, out);
+  if (r.ec != std::errc() || out < 0) return false;
+  p = r.ptr;
+  return p == end || *p == ' ' || *p == '\t';
+}
 
 bool parse_double(const char*& p, const char* end, double& out) {
   while (p < end && (*p == ' ' || *p == '\t')) ++p;
@@ -35,7 +45,7 @@ bool parse_double(const char*& p, const char* end, double& out) {
   return true;
 }
 
-InputPoints read_points(std::istream& in, const std::string& name) {
+InputPoints read_points(std::istream& in, const std::string& name, bool with_face) {
   InputPoints pts;
   std::string line;
   long line_no = 0;
@@ -47,11 +57,14 @@ InputPoints read_points(std::istream& in, const std::string& name) {
     const char* p = line.data();
     const char* end = p + line.size();
     double u, v;
-    const bool ok = parse_double(p, end, u) && parse_double(p, end, v);
+    int face = 0;
+    const bool ok = (!with_face || parse_face(p, end, face)) && parse_double(p, end, u) && parse_double(p, end, v);
     while (ok && p < end && (*p == ' ' || *p == '\t')) ++p;
     if (!ok || p != end)
-      throw Error(name + ":" + std::to_string(line_no) + ": expected two finite numbers \"u v\", got \"" +
-                  line.substr(0, 80) + "\"");
+      throw Error(name + ":" + std::to_string(line_no) + ": expected " +
+                  (with_face ? "a face index and two finite numbers \"face u v\"" : "two finite numbers \"u v\"") +
+                  ", got \"" + line.substr(0, 80) + "\"");
+    if (with_face) pts.face.push_back(face);
     pts.u.push_back(u);
     pts.v.push_back(v);
   }
@@ -65,30 +78,36 @@ void print_row(std::FILE* out, const Vec3& a, const Vec3& b) {
 
 int run_eval(const std::string& surface_arg, const std::string& bump_arg, const std::string& method_name,
              const std::string& input) {
-  const SurfacePtr surface = make_surface(read_spec_argument(surface_arg));
+  const SurfaceSet surface = make_surface_set(read_spec_argument(surface_arg));
   const DisplacementPtr bump = make_displacement(read_spec_argument(bump_arg));
   const NormalMethod method = parse_normal_method(method_name);
+  const bool with_face = surface.subdivision != nullptr;
   InputPoints pts;
   if (input.empty() || input == "-") {
-    pts = read_points(std::cin, "<stdin>");
+    pts = read_points(std::cin, "<stdin>", with_face);
   } else {
     std::ifstream f(input);
     if (!f) throw Error("cannot open input file '" + input + "'");
-    pts = read_points(f, input);
+    pts = read_points(f, input, with_face);
   }
+  for (std::size_t i = 0; i < pts.face.size(); ++i)
+    if (pts.face[i] >= surface.face_count())
+      throw Error("input point " + std::to_string(i + 1) + ": face " + std::to_string(pts.face[i]) +
+                  " out of range (the surface has " + std::to_string(surface.face_count()) + " faces)");
   std::vector<Vec3> points(pts.u.size()), normals(pts.u.size());
-  displace_batch(*surface, *bump, pts.u, pts.v, method, points, normals);
+  displace_batch(surface, bump, pts.face, pts.u, pts.v, method, points, normals);
   for (std::size_t i = 0; i < points.size(); ++i) print_row(stdout, points[i], normals[i]);
   if (std::fflush(stdout) != 0) throw Error("cannot write the output");
   return 0;
 }
 
 int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, int grid) {
-  const SurfacePtr surface = make_surface(read_spec_argument(surface_arg));
+  const SurfaceSet surface = make_surface_set(read_spec_argument(surface_arg));
   const DisplacementPtr bump = make_displacement(read_spec_argument(bump_arg));
-  const AccuracyReport r = accuracy_study(*surface, bump, grid);
-  std::printf("surface %s, bump %s, %d x %d grid (%zu points)\n", surface->type().c_str(),
-              bump->type().c_str(), grid, grid, r.points);
+  const AccuracyReport r = accuracy_study(surface, bump, grid);
+  std::printf("surface %s (%d face%s), bump %s, %d x %d grid per face (%zu points)\n",
+              surface.subdivision ? "subdivision" : surface.faces[0]->type().c_str(), surface.face_count(),
+              surface.face_count() == 1 ? "" : "s", bump->type().c_str(), grid, grid, r.points);
   std::printf("%-34s %14s %14s %12s %12s\n", "angle", "max [rad]", "median [rad]", "max [deg]", "median [deg]");
   const auto row = [](const char* name, const AngleStats& s) {
     std::printf("%-34s %14.6e %14.6e %12.6g %12.6g\n", name, s.max, s.median, degrees(s.max), degrees(s.median));
@@ -116,7 +135,8 @@ int main(int argc, char** argv) {
   int grid = 64;
 
   CLI::App* eval = app.add_subcommand(
-      "eval", "Displaced points and normals: reads lines \"u v\", prints \"x y z nx ny nz\" (%.17g)");
+      "eval", "Displaced points and normals: reads lines \"u v\" (\"face u v\" on subdivision surfaces), "
+              "prints \"x y z nx ny nz\" (%.17g)");
   eval->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
   eval->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
   eval->add_option("--method", method, "exact | first-order | surface-gradient | finite-difference | none")
@@ -126,8 +146,8 @@ int main(int argc, char** argv) {
   eval->add_option("--input", input, "file of \"u v\" lines (default: standard input)");
 
   CLI::App* acc = app.add_subcommand(
-      "accuracy", "Angles between first-order and exact normals over a grid, the error bound, and the "
-                  "convergence slope");
+      "accuracy", "Angles between first-order and exact normals over a grid on every face, the error bound, "
+                  "and the convergence slope");
   acc->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
   acc->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
   acc->add_option("--grid", grid, "grid points per side")->check(CLI::Range(2, 4096))->capture_default_str();

@@ -24,7 +24,7 @@ namespace {
 // --- specs -------------------------------------------------------------------------------
 
 struct SurfaceHandle {
-  SurfacePtr ptr;
+  SurfaceSet set;
   std::string spec;
 };
 struct BumpHandle {
@@ -61,7 +61,7 @@ std::string spec_text(py::handle spec, const std::string& root) {
 SurfaceHandle make_surface_handle(py::handle spec) {
   if (py::isinstance<SurfaceHandle>(spec)) return spec.cast<SurfaceHandle>();
   std::string text = spec_text(spec, "surface");
-  return {make_surface(text), std::move(text)};
+  return {make_surface_set(text), std::move(text)};
 }
 
 BumpHandle make_bump_handle(py::handle spec) {
@@ -120,6 +120,35 @@ UV as_uv(py::handle u, py::handle v) {
   return r;
 }
 
+// Face indices for a multi-face surface: None for one-face surfaces, else n integers.
+std::vector<int> as_faces(const SurfaceSet& s, py::handle face, std::size_t n) {
+  if (face.is_none()) {
+    if (s.face_count() != 1)
+      throw py::value_error("face: this surface has " + std::to_string(s.face_count()) +
+                            " faces; pass face=, an integer array as long as u");
+    return {};
+  }
+  py::array_t<long long, py::array::c_style | py::array::forcecast> f;
+  if (py::isinstance<py::array>(face) && py::reinterpret_borrow<py::array>(face).dtype().kind() != 'i' &&
+      py::reinterpret_borrow<py::array>(face).dtype().kind() != 'u')
+    throw py::value_error("face: expected an integer array, got dtype " +
+                          py::str(py::reinterpret_borrow<py::array>(face).dtype()).cast<std::string>());
+  f = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(face);
+  if (!f || f.ndim() != 1 || static_cast<std::size_t>(f.size()) != n) {
+    PyErr_Clear();
+    throw py::value_error("face: expected a 1-D integer array as long as u (" + std::to_string(n) + ")");
+  }
+  std::vector<int> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long long x = f.data()[i];
+    if (x < 0 || x >= s.face_count())
+      throw py::value_error("face: index " + std::to_string(x) + " out of range (the surface has " +
+                            std::to_string(s.face_count()) + " faces)");
+    out[i] = static_cast<int>(x);
+  }
+  return out;
+}
+
 py::array_t<double> vec3_array(std::size_t n) {
   return py::array_t<double>({static_cast<py::ssize_t>(n), py::ssize_t{3}});
 }
@@ -133,40 +162,53 @@ NormalMethod method_from(const std::string& name) { return parse_normal_method(n
 // --- functions ---------------------------------------------------------------------------
 
 py::array_t<double> normals(py::handle surface, py::handle bump, py::handle u, py::handle v,
-                            const std::string& method) {
+                            const std::string& method, py::handle face) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   const NormalMethod m = method_from(method);
   const UV uv = as_uv(u, v);
+  const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out = vec3_array(uv.n);
   const std::span<Vec3> o = as_vec3(out);
   {
     py::gil_scoped_release release;
-    displace_batch(*s.ptr, *b.ptr, uv.su, uv.sv, m, {}, o);
+    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, m, {}, o);
   }
   return out;
 }
 
-py::array_t<double> displaced_points(py::handle surface, py::handle bump, py::handle u, py::handle v) {
+py::array_t<double> displaced_points(py::handle surface, py::handle bump, py::handle u, py::handle v,
+                                     py::handle face) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   const UV uv = as_uv(u, v);
+  const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out = vec3_array(uv.n);
   const std::span<Vec3> o = as_vec3(out);
   {
     py::gil_scoped_release release;
-    displace_batch(*s.ptr, *b.ptr, uv.su, uv.sv, NormalMethod::exact, o, {});
+    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, NormalMethod::exact, o, {});
   }
   return out;
 }
 
-py::dict sample(py::handle surface, py::handle u, py::handle v) {
+// Per-point evaluation on the right face (one batch call for one-face surfaces).
+template <class Fn>
+void for_points(const SurfaceSet& s, const std::vector<int>& faces, const UV& uv, Fn fn) {
+  for (std::size_t i = 0; i < uv.n; ++i) fn(i, s.face(faces.empty() ? 0 : faces[i]));
+}
+
+py::dict sample(py::handle surface, py::handle u, py::handle v, py::handle face) {
   const SurfaceHandle s = make_surface_handle(surface);
   const UV uv = as_uv(u, v);
+  const std::vector<int> faces = as_faces(s.set, face, uv.n);
   std::vector<SurfaceSample> samples(uv.n);
   {
     py::gil_scoped_release release;
-    s.ptr->eval_batch(uv.su, uv.sv, samples);
+    if (faces.empty())
+      s.set.faces[0]->eval_batch(uv.su, uv.sv, samples);
+    else
+      for_points(s.set, faces, uv, [&](std::size_t i, const Surface& f) { samples[i] = f.eval(uv.su[i], uv.sv[i]); });
   }
   py::dict d;
   const auto field = [&](const char* name, Vec3 SurfaceSample::*member) {
@@ -184,9 +226,10 @@ py::dict sample(py::handle surface, py::handle u, py::handle v) {
   return d;
 }
 
-py::dict frame(py::handle surface, py::handle u, py::handle v) {
+py::dict frame(py::handle surface, py::handle u, py::handle v, py::handle face) {
   const SurfaceHandle s = make_surface_handle(surface);
   const UV uv = as_uv(u, v);
+  const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> n = vec3_array(uv.n), nu = vec3_array(uv.n), nv = vec3_array(uv.n);
   py::array_t<double> J(static_cast<py::ssize_t>(uv.n)), K(static_cast<py::ssize_t>(uv.n)),
       H(static_cast<py::ssize_t>(uv.n));
@@ -196,11 +239,11 @@ py::dict frame(py::handle surface, py::handle u, py::handle v) {
   bool* od = deg.mutable_data();
   {
     py::gil_scoped_release release;
-    for (std::size_t i = 0; i < uv.n; ++i) {
-      const SurfaceFrame f = s.ptr->frame(uv.su[i], uv.sv[i]);
+    for_points(s.set, faces, uv, [&](std::size_t i, const Surface& surf) {
+      const SurfaceFrame f = surf.frame(uv.su[i], uv.sv[i]);
       on[i] = f.n, onu[i] = f.n_u, onv[i] = f.n_v;
       oJ[i] = f.J, oK[i] = f.K, oH[i] = f.H, od[i] = f.degenerate;
-    }
+    });
   }
   py::dict d;
   d["n"] = n, d["n_u"] = nu, d["n_v"] = nv, d["J"] = J, d["K"] = K, d["H"] = H, d["degenerate"] = deg;
@@ -224,15 +267,16 @@ py::dict bump_sample(py::handle bump, py::handle u, py::handle v) {
   return r;
 }
 
-py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle u, py::handle v) {
+py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle u, py::handle v, py::handle face) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   const UV uv = as_uv(u, v);
+  const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out(static_cast<py::ssize_t>(uv.n));
   const std::span<double> o(out.mutable_data(), uv.n);
   {
     py::gil_scoped_release release;
-    first_order_error_bound_batch(*s.ptr, *b.ptr, uv.su, uv.sv, o);
+    first_order_error_bound_batch(s.set, b.ptr, faces, uv.su, uv.sv, o);
   }
   return out;
 }
@@ -265,7 +309,7 @@ py::dict accuracy(py::handle surface, py::handle bump, int grid) {
   AccuracyReport r;
   {
     py::gil_scoped_release release;
-    r = accuracy_study(*s.ptr, b.ptr, grid);
+    r = accuracy_study(s.set, b.ptr, grid);
   }
   const auto stats = [](const AngleStats& a) {
     py::dict d;
@@ -304,14 +348,18 @@ PYBIND11_MODULE(wrinkle, m) {
   });
 
   py::class_<SurfaceHandle>(m, "Surface", "A surface built once from a spec (see wrinkle.surface).")
-      .def_property_readonly("type", [](const SurfaceHandle& s) { return s.ptr->type(); }, "the spec type")
+      .def_property_readonly(
+          "type", [](const SurfaceHandle& s) { return s.set.subdivision ? std::string("subdivision") : s.set.faces[0]->type(); },
+          "the spec type")
+      .def_property_readonly("face_count", [](const SurfaceHandle& s) { return s.set.face_count(); },
+                             "number of faces (1 for analytic surfaces; ptex faces for subdivision)")
       .def_property_readonly("spec", [](const SurfaceHandle& s) { return s.spec; }, "the spec as JSON text")
       .def_property_readonly(
           "domain", [](const SurfaceHandle& s) {
-            const Domain d = s.ptr->domain();
+            const Domain d = s.set.faces[0]->domain();
             return py::make_tuple(d.u0, d.u1, d.v0, d.v1);
           },
-          "parameter domain (u0, u1, v0, v1)")
+          "parameter domain (u0, u1, v0, v1) of each face")
       .def("__repr__", [](const SurfaceHandle& s) { return "wrinkle.Surface(" + s.spec + ")"; });
   py::class_<BumpHandle>(m, "Bump", "A displacement built once from a spec (see wrinkle.bump).")
       .def_property_readonly("type", [](const BumpHandle& b) { return b.ptr->type(); }, "the spec type")
@@ -323,27 +371,30 @@ PYBIND11_MODULE(wrinkle, m) {
   m.def("bump", &make_bump_handle, py::arg("spec"),
         "bump(spec) -> Bump\n\nBuilds a displacement once from a spec dict (or JSON text).");
   m.def("normals", &normals, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
-        py::arg("method") = "exact",
-        "normals(surface, bump, u, v, method='exact') -> (n, 3) float64\n\n"
+        py::arg("method") = "exact", py::arg("face") = py::none(),
+        "normals(surface, bump, u, v, method='exact', face=None) -> (n, 3) float64\n\n"
         "Unit normals of the displaced surface p + d n at (u[i], v[i]). method: 'exact',\n"
         "'first-order' (Blinn), 'surface-gradient' (Mikkelsen), 'finite-difference' (oracle),\n"
         "'none' (the undisplaced n) or 'course-printed' (the course's wrong-signed formula).\n"
+        "face: (n,) integer ptex face indices, required for subdivision surfaces.\n"
         "Identical, bit for bit, to `wrinkle eval` on the same inputs.");
   m.def("displaced_points", &displaced_points, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
-        "displaced_points(surface, bump, u, v) -> (n, 3) float64\n\nThe points p + d n, model units.");
-  m.def("sample", &sample, py::arg("surface"), py::arg("u"), py::arg("v"),
-        "sample(surface, u, v) -> dict\n\n"
+        py::arg("face") = py::none(),
+        "displaced_points(surface, bump, u, v, face=None) -> (n, 3) float64\n\nThe points p + d n, model units.");
+  m.def("sample", &sample, py::arg("surface"), py::arg("u"), py::arg("v"), py::arg("face") = py::none(),
+        "sample(surface, u, v, face=None) -> dict\n\n"
         "'p', 'p_u', 'p_v', 'p_uu', 'p_uv', 'p_vv': (n, 3) float64, the surface and its exact\n"
         "first and second partial derivatives.");
-  m.def("frame", &frame, py::arg("surface"), py::arg("u"), py::arg("v"),
-        "frame(surface, u, v) -> dict\n\n"
+  m.def("frame", &frame, py::arg("surface"), py::arg("u"), py::arg("v"), py::arg("face") = py::none(),
+        "frame(surface, u, v, face=None) -> dict\n\n"
         "'n', 'n_u', 'n_v': (n, 3) unit normal and its Weingarten derivatives; 'J': (n,) area\n"
         "element |p_u x p_v|; 'K', 'H': (n,) Gaussian and mean curvature (H < 0 for outward\n"
         "convex); 'degenerate': (n,) bool, True where J = 0 (fields are interior limits).");
   m.def("bump_sample", &bump_sample, py::arg("bump"), py::arg("u"), py::arg("v"),
         "bump_sample(bump, u, v) -> dict\n\n'd', 'd_u', 'd_v': (n,) float64, the displacement and its derivatives.");
   m.def("first_order_error_bound", &error_bound, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
-        "first_order_error_bound(surface, bump, u, v) -> (n,) float64\n\n"
+        py::arg("face") = py::none(),
+        "first_order_error_bound(surface, bump, u, v, face=None) -> (n,) float64\n\n"
         "An upper bound, in radians, on the angle between the first-order and exact normals.");
   m.def("angle_between", &angle_between_arrays, py::arg("a"), py::arg("b"),
         "angle_between(a, b) -> (n,) float64\n\nAngles in radians between rows of two (n, 3) arrays, "

@@ -9,6 +9,8 @@ add_library(wrinkle
   bump/procedural.cpp
   bump/normals.cpp
   bump/accuracy.cpp
+  bump/texture_space.cpp
+  scene/surface_set.cpp
   scene/spec.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC

@@ -16,6 +16,7 @@ TORUS = {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
 SPHERE = {"type": "sphere", "radius": 1.5}
 WAVES = {"type": "waves", "amplitude": 0.02, "fu": 3, "fv": 2}
 NOISE = {"type": "noise", "amplitude": 0.03, "frequency": 3, "octaves": 2, "seed": 4}
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "data")
 
 
 def random_uv(n, seed=1):
@@ -43,6 +44,29 @@ class AgreesWithCli(unittest.TestCase):
                 if method != "none":
                     points = wrinkle.displaced_points(surface, bump, u, v)
                     self.assertTrue(np.array_equal(cli[:, :3], points), f"{surface['type']} {method} points")
+
+
+    def test_subdivision_faces_bit_for_bit(self):
+        cube = {"type": "subdivision", "mesh": os.path.join(DATA, "cube.obj")}
+        rng = np.random.default_rng(9)
+        face = rng.integers(0, 6, 200)
+        u, v = rng.random(200), rng.random(200)
+        text = "".join(f"{f} {a!r} {b!r}\n" for f, a, b in zip(face.tolist(), u.tolist(), v.tolist()))
+        out = subprocess.run([os.environ["WRINKLE_CLI"], "eval", "--surface", json.dumps(cube), "--bump",
+                              json.dumps(WAVES)], input=text, capture_output=True, text=True, check=True).stdout
+        cli = np.array([[float(x) for x in line.split()] for line in out.splitlines()])
+        self.assertTrue(np.array_equal(cli[:, 3:], wrinkle.normals(cube, WAVES, u, v, face=face)))
+        self.assertTrue(np.array_equal(cli[:, :3], wrinkle.displaced_points(cube, WAVES, u, v, face=face)))
+        s = wrinkle.surface(cube)
+        self.assertEqual((s.type, s.face_count), ("subdivision", 6))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.normals(s, WAVES, u, v)
+        self.assertIn("pass face=", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.normals(s, WAVES, u, v, face=face + 6)
+        self.assertIn("out of range", str(e.exception))
+        with self.assertRaises(ValueError):
+            wrinkle.normals(s, WAVES, u, v, face=face.astype(float))
 
 
 class Errors(unittest.TestCase):

@@ -46,31 +46,21 @@ std::vector<double> angles(std::span<const Vec3> a, std::span<const Vec3> b) {
 
 }  // namespace
 
-AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid) {
-  if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
-  const Domain d = surface.domain();
-  const std::size_t n = static_cast<std::size_t>(grid) * static_cast<std::size_t>(grid);
-  std::vector<double> u(n), v(n);
-  for (int j = 0; j < grid; ++j)
-    for (int i = 0; i < grid; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j * grid + i);
-      u[k] = d.u0 + (i + 0.5) / grid * d.u_extent();
-      v[k] = d.v0 + (j + 0.5) / grid * d.v_extent();
-    }
+AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,
+                              const StudyBound& bound_of) {
   std::vector<Vec3> exact(n), first(n), course(n), base(n);
   std::vector<double> bound(n);
-  const auto run = [&](const Displacement& b) {
-    displace_batch(surface, b, u, v, NormalMethod::exact, {}, exact);
-    displace_batch(surface, b, u, v, NormalMethod::first_order, {}, first);
-    displace_batch(surface, b, u, v, NormalMethod::course_printed, {}, course);
+  const auto run = [&](const DisplacementPtr& b) {
+    normals(b, NormalMethod::exact, exact);
+    normals(b, NormalMethod::first_order, first);
+    normals(b, NormalMethod::course_printed, course);
   };
 
   AccuracyReport r;
-  r.grid = grid;
   r.points = n;
-  run(*bump);
-  displace_batch(surface, *bump, u, v, NormalMethod::none, {}, base);
-  first_order_error_bound_batch(surface, *bump, u, v, bound);
+  run(bump);
+  normals(bump, NormalMethod::none, base);
+  bound_of(bump, bound);
   const std::vector<double> err = angles(first, exact);
   for (std::size_t k = 0; k < n; ++k) {
     if (bound[k] < err[k]) ++r.bound_violations;
@@ -83,14 +73,32 @@ AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bum
 
   for (int k = 0; k < 13; ++k) {
     const double eps = std::pow(10.0, -4.0 + 3.0 * k / 12.0);
-    const Scaled scaled(eps, bump);
-    run(scaled);
+    run(std::make_shared<Scaled>(eps, bump));
     r.eps.push_back(eps);
     r.eps_error.push_back(stats(angles(first, exact)).max);
     r.eps_course.push_back(stats(angles(course, exact)).max);
   }
   r.slope = loglog_slope(r.eps, r.eps_error);
   r.course_slope = loglog_slope(r.eps, r.eps_course);
+  return r;
+}
+
+AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid) {
+  if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
+  const Domain d = surface.domain();
+  const std::size_t n = static_cast<std::size_t>(grid) * static_cast<std::size_t>(grid);
+  std::vector<double> u(n), v(n);
+  for (int j = 0; j < grid; ++j)
+    for (int i = 0; i < grid; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j * grid + i);
+      u[k] = d.u0 + (i + 0.5) / grid * d.u_extent();
+      v[k] = d.v0 + (j + 0.5) / grid * d.v_extent();
+    }
+  AccuracyReport r = accuracy_study(
+      n, bump,
+      [&](const DisplacementPtr& b, NormalMethod m, std::span<Vec3> out) { displace_batch(surface, *b, u, v, m, {}, out); },
+      [&](const DisplacementPtr& b, std::span<double> out) { first_order_error_bound_batch(surface, *b, u, v, out); });
+  r.grid = grid;
   return r;
 }
 

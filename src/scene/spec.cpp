@@ -13,7 +13,9 @@
 
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/surface/analytic.hpp"
+#include "wrinkle/surface/subdivision.hpp"
 
 namespace wrinkle {
 
@@ -57,6 +59,18 @@ class Reader {
   bool has(const std::string& key) const { return j_.contains(key); }
 
   double number(const std::string& key) { return as_number(field(key), at(key)); }
+  std::string string(const std::string& key) {
+    const json& v = field(key);
+    if (!v.is_string()) throw SpecError(at(key), "expected a string, got " + describe(v));
+    return v.get<std::string>();
+  }
+  std::string choice_or(const std::string& key, const std::vector<std::string>& allowed) {
+    if (!has(key)) return seen_.insert(key), allowed.front();
+    const std::string x = string(key);
+    if (std::find(allowed.begin(), allowed.end(), x) == allowed.end())
+      throw SpecError(at(key), "unknown value '" + x + "' (one of " + join(allowed) + ")");
+    return x;
+  }
   double number_or(const std::string& key, double fallback) {
     return has(key) ? number(key) : (seen_.insert(key), fallback);
   }
@@ -137,8 +151,8 @@ json parse(std::string_view text, std::string_view root) {
   }
 }
 
-const std::vector<std::string> kSurfaceTypes = {"plane",    "sphere", "torus",      "cylinder",
-                                                "cone",     "paraboloid", "bezier", "revolution"};
+const std::vector<std::string> kSurfaceTypes = {"plane", "sphere",     "torus",  "cylinder",  "cone",
+                                                "paraboloid", "bezier", "revolution", "subdivision"};
 const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "constant", "none", "sum", "scale"};
 
 SurfacePtr surface_from(const json& j, const std::string& path) {
@@ -172,9 +186,36 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
     std::array<Vec2, 4> pr;
     std::copy(pts.begin(), pts.end(), pr.begin());
     s = construct(r, [&] { return std::make_shared<Revolution>(pr); });
+  } else if (t == "subdivision") {
+    throw SpecError(r.at("type"), "a 'subdivision' surface has one surface per face: build it with make_surface_set");
   }
   r.finish();
   return s;
+}
+
+SurfaceSet surface_set_from(const json& j, const std::string& path) {
+  if (j.is_object() && j.value("type", "") == "subdivision") {
+    Reader r(j, path);
+    r.type(kSurfaceTypes);
+    const std::string mesh_path = r.string("mesh");
+    SubdivisionOptions o;
+    o.scheme = r.choice_or("scheme", {"catmull-clark", "loop"}) == "loop" ? SubdivisionScheme::loop
+                                                                           : SubdivisionScheme::catmull_clark;
+    o.level = static_cast<int>(r.integer_or("level", SubdivisionOptions{}.level, 1, 10));
+    o.boundary = r.choice_or("boundary", {"edge-only", "edge-and-corner"}) == "edge-only"
+                     ? BoundaryInterpolation::edge_only
+                     : BoundaryInterpolation::edge_and_corner;
+    const bool uv = r.choice_or("bump_coordinates", {"ptex", "uv"}) == "uv";
+    r.finish();
+    SurfaceSet set;
+    set.subdivision = make_subdivision_surface(read_control_mesh(mesh_path), o, mesh_path);
+    if (uv && !set.subdivision->has_uvs())
+      throw SpecError(r.at("bump_coordinates"), "'uv' needs a mesh with texture coordinates; " + mesh_path + " has none");
+    set.bump_in_uv_space = uv;
+    for (int f = 0; f < set.subdivision->face_count(); ++f) set.faces.push_back(set.subdivision->face(f));
+    return set;
+  }
+  return single_face(surface_from(j, path));
 }
 
 DisplacementPtr bump_from(const json& j, const std::string& path) {
@@ -222,6 +263,10 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
 
 SurfacePtr make_surface(std::string_view text, std::string_view root) {
   return surface_from(parse(text, root), std::string(root));
+}
+
+SurfaceSet make_surface_set(std::string_view text, std::string_view root) {
+  return surface_set_from(parse(text, root), std::string(root));
 }
 
 DisplacementPtr make_displacement(std::string_view text, std::string_view root) {

@@ -51,6 +51,19 @@ printf '0.1 nan\n' >"$tmp/nan.txt"
 STDIN="$tmp/nan.txt" expect_error "NaN input" "<stdin>:1:" "$W" eval --surface "$S" --bump "$B"
 expect_error "bad grid" "grid" "$W" accuracy --surface "$S" --bump "$B" --grid 1
 
+D=$(dirname "$0")/../data
+SUB="{\"type\":\"subdivision\",\"mesh\":\"$D/cube.obj\"}"
+printf '0 0.5 0.5\n5 0.25 0.75\n' | "$W" eval --surface "$SUB" --bump "$B" >"$tmp/sub"
+check "subdivision eval reads face u v" "[ \$(wc -l <'$tmp/sub') -eq 2 ]"
+STDIN=/dev/null expect_error "bad mesh names the file" "bad/nan.obj:2: vertex 2 is not finite" \
+  "$W" eval --surface "{\"type\":\"subdivision\",\"mesh\":\"$D/bad/nan.obj\"}" --bump "$B"
+printf '6 0.5 0.5\n' >"$tmp/face.txt"
+STDIN="$tmp/face.txt" expect_error "face out of range" "face 6 out of range" "$W" eval --surface "$SUB" --bump "$B"
+printf '0.5 0.5\n' >"$tmp/noface.txt"
+STDIN="$tmp/noface.txt" expect_error "subdivision needs a face column" "face u v" "$W" eval --surface "$SUB" --bump "$B"
+expect_error "Loop on quads" "Loop scheme takes triangles only" \
+  "$W" accuracy --surface "{\"type\":\"subdivision\",\"mesh\":\"$D/cube.obj\",\"scheme\":\"loop\"}" --bump "$B"
+
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \

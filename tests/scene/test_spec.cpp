@@ -69,3 +69,46 @@ TEST_CASE("Spec arguments: @file reads a file, a missing file is an error", "[sp
   CHECK(read_spec_argument(R"({"type":"plane"})") == R"({"type":"plane"})");
   CHECK_THROWS_WITH(read_spec_argument("@/nonexistent/spec.json"), Catch::Contains("/nonexistent/spec.json"));
 }
+
+TEST_CASE("Subdivision specs build surface sets; their errors name the field or file", "[spec][subdivision]") {
+  const std::string mesh = std::string(WRINKLE_TEST_DATA) + "/grid.obj";
+  const SurfaceSet set = make_surface_set(R"({"type":"subdivision","mesh":")" + mesh + R"(","level":4})");
+  CHECK(set.face_count() == 25);
+  REQUIRE(set.subdivision);
+  CHECK(set.subdivision->options().level == 4);
+  CHECK(make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})").face_count() == 1);
+  expect_spec_error(R"({"type":"subdivision","mesh":")" + mesh + R"("})", true, "surface.type", "make_surface_set");
+  const auto set_error = [&](const std::string& json, const std::string& field, const std::string& what) {
+    INFO(json);
+    try {
+      make_surface_set(json);
+      FAIL("no exception");
+    } catch (const SpecError& e) {
+      CHECK(e.field() == field);
+      CHECK_THAT(e.what(), Catch::Contains(what));
+    }
+  };
+  set_error(R"({"type":"subdivision"})", "surface.mesh", "missing");
+  set_error(R"({"type":"subdivision","mesh":")" + mesh + R"(","scheme":"doo-sabin"})", "surface.scheme",
+            "unknown value 'doo-sabin'");
+  set_error(R"({"type":"subdivision","mesh":")" + mesh + R"(","level":0})", "surface.level", "from 1 to 10");
+  set_error(R"({"type":"subdivision","mesh":")" + std::string(WRINKLE_TEST_DATA) +
+                R"(/cube.obj","bump_coordinates":"uv"})",
+            "surface.bump_coordinates", "has none");
+  CHECK_THROWS_AS(make_surface_set(R"({"type":"subdivision","mesh":"/nonexistent.obj"})"), MeshError);
+}
+
+TEST_CASE("Texture-space bumps on subdivision faces follow the chain rule", "[spec][subdivision]") {
+  const std::string mesh = std::string(WRINKLE_TEST_DATA) + "/grid.obj";
+  const SurfaceSet set = make_surface_set(R"({"type":"subdivision","mesh":")" + mesh + R"(","bump_coordinates":"uv"})");
+  const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":3,"fv":2})");
+  const DisplacementPtr d = set.bump_for_face(bump, 12);
+  const double h = 1e-6;
+  for (const Vec2& q : test::random_points(30, 47, 0.05, 0.95)) {
+    const BumpSample b = d->eval(q.x(), q.y());
+    CHECK(b.d_u == Approx((d->eval(q.x() + h, q.y()).d - d->eval(q.x() - h, q.y()).d) / (2 * h)).margin(1e-9));
+    CHECK(b.d_v == Approx((d->eval(q.x(), q.y() + h).d - d->eval(q.x(), q.y() - h).d) / (2 * h)).margin(1e-9));
+    // On the grid's centre face (s, t) = ((2 + u) / 5, (2 + v) / 5): d is the bump at (s, t).
+    CHECK(b.d == Approx(bump->eval((2 + q.x()) / 5, (2 + q.y()) / 5).d).margin(1e-14));
+  }
+}

@@ -11,9 +11,12 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/bump/normals.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
@@ -40,6 +43,14 @@ struct AccuracyReport {
 
 /// Runs the study above; `grid` ≥ 2 (std::invalid_argument otherwise).
 AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid);
+
+/// The study over any n points: `normals(bump, method, out)` fills out (size n) with the
+/// normals at the points for that bump, `bound(bump, out)` the error bounds. Used for
+/// multi-face surfaces (scene/surface_set.hpp).
+using StudyNormals = std::function<void(const DisplacementPtr&, NormalMethod, std::span<Vec3>)>;
+using StudyBound = std::function<void(const DisplacementPtr&, std::span<double>)>;
+AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,
+                              const StudyBound& bound);
 
 /// Least-squares slope of log(y) against log(x), over entries with x, y > 0.
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);

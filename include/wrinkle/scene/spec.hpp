@@ -14,12 +14,22 @@
 #include <vector>
 
 #include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
 
-/// A surface from JSON text; `root` names it in error messages.
+/// A one-face surface from JSON text; `root` names it in error messages. Subdivision
+/// specs have one surface per face: use make_surface_set for them.
 SurfacePtr make_surface(std::string_view json, std::string_view root = "surface");
+
+/// Any surface spec, subdivision included:
+///   {"type": "subdivision", "mesh": "cube.obj", "scheme": "catmull-clark" | "loop",
+///    "level": 1 … 10 (6), "boundary": "edge-only" | "edge-and-corner",
+///    "bump_coordinates": "ptex" | "uv"}
+/// (defaults first; `mesh` is read relative to the working directory; mesh errors are
+/// MeshError naming the file).
+SurfaceSet make_surface_set(std::string_view json, std::string_view root = "surface");
 
 /// A displacement from JSON text; `root` names it in error messages.
 DisplacementPtr make_displacement(std::string_view json, std::string_view root = "bump");

@@ -1,0 +1,25 @@
+// wrinkle/bump/texture_space.hpp — a displacement given in texture space d(s, t) on one face
+// of a subdivision surface, as a function of that face's (u, v):
+//   d(u, v) = h(s(u, v), t(u, v)),   d_u = h_s s_u + h_t t_u,   d_v = h_s s_v + h_t t_v
+// with (s, t) and their derivatives from the face-varying UVs (exact chain rule).
+#pragma once
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/surface/subdivision.hpp"
+
+namespace wrinkle {
+
+class TextureSpaceDisplacement final : public Displacement {
+ public:
+  /// Throws std::invalid_argument if `surface` has no UVs.
+  TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface, int face);
+  BumpSample eval(double u, double v) const override;
+  std::string type() const override { return "texture-space"; }
+
+ private:
+  DisplacementPtr bump_;
+  SubdivisionPtr surface_;
+  int face_;
+};
+
+}  // namespace wrinkle

@@ -1,0 +1,48 @@
+// wrinkle/scene/surface_set.hpp — what a surface spec builds: one Surface per face.
+//
+// An analytic surface is one face over its own domain; a subdivision surface is one face per
+// ptex face, each over [0,1]² (triangles u + v ≤ 1 for Loop). Points are addressed as
+// (face, u, v). The displacement is evaluated in each face's (u, v) — or, for a subdivision
+// surface with "bump_coordinates": "uv", in texture space (s, t) by the chain rule.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wrinkle/bump/accuracy.hpp"
+#include "wrinkle/bump/normals.hpp"
+#include "wrinkle/surface/subdivision.hpp"
+
+namespace wrinkle {
+
+struct SurfaceSet {
+  std::vector<SurfacePtr> faces;
+  SubdivisionPtr subdivision;     ///< set for subdivision specs
+  bool bump_in_uv_space = false;  ///< displacements take (s, t) instead of (u, v)
+
+  int face_count() const { return static_cast<int>(faces.size()); }
+  /// Face f; throws std::out_of_range naming it.
+  const Surface& face(int f) const;
+  /// The displacement as seen by face f (a texture-space wrapper when bump_in_uv_space).
+  DisplacementPtr bump_for_face(const DisplacementPtr& bump, int f) const;
+};
+
+/// A one-face set around an existing surface.
+SurfaceSet single_face(SurfacePtr surface);
+
+/// displace_batch over (faces[i], u[i], v[i]); `faces` may be empty for a one-face set.
+/// Consecutive points on the same face go through one batch call.
+void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump, std::span<const int> faces,
+                    std::span<const double> u, std::span<const double> v, NormalMethod method,
+                    std::span<Vec3> points, std::span<Vec3> normals);
+
+/// first_order_error_bound_batch over (faces[i], u[i], v[i]).
+void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
+                                   std::span<const int> faces, std::span<const double> u,
+                                   std::span<const double> v, std::span<double> out);
+
+/// The accuracy study (bump/accuracy.hpp) over a grid × grid of cell centres on every face.
+AccuracyReport accuracy_study(const SurfaceSet& surface, const DisplacementPtr& bump, int grid);
+
+}  // namespace wrinkle

@@ -1,0 +1,19 @@
+#include "wrinkle/bump/texture_space.hpp"
+
+#include <stdexcept>
+
+namespace wrinkle {
+
+TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface, int face)
+    : bump_(std::move(bump)), surface_(std::move(surface)), face_(face) {
+  if (!surface_->has_uvs())
+    throw std::invalid_argument("texture-space displacement: the mesh has no texture coordinates");
+}
+
+BumpSample TextureSpaceDisplacement::eval(double u, double v) const {
+  const UVSample t = surface_->uv(face_, u, v);
+  const BumpSample h = bump_->eval(t.st.x(), t.st.y());
+  return {h.d, h.d_u * t.st_u.x() + h.d_v * t.st_u.y(), h.d_u * t.st_v.x() + h.d_v * t.st_v.y()};
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,101 @@
+#include "wrinkle/scene/surface_set.hpp"
+
+#include <stdexcept>
+
+#include "wrinkle/bump/texture_space.hpp"
+
+namespace wrinkle {
+
+const Surface& SurfaceSet::face(int f) const {
+  if (f < 0 || f >= face_count())
+    throw std::out_of_range("face " + std::to_string(f) + " out of range (the surface has " +
+                            std::to_string(face_count()) + (face_count() == 1 ? " face)" : " faces)"));
+  return *faces[static_cast<std::size_t>(f)];
+}
+
+DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) const {
+  if (!bump_in_uv_space) return bump;
+  return std::make_shared<TextureSpaceDisplacement>(bump, subdivision, f);
+}
+
+SurfaceSet single_face(SurfacePtr surface) {
+  SurfaceSet s;
+  s.faces.push_back(std::move(surface));
+  return s;
+}
+
+namespace {
+
+// Calls fn(face, first, count) for each run of equal faces.
+template <class Fn>
+void for_each_run(const SurfaceSet& s, std::span<const int> faces, std::size_t n, Fn fn) {
+  if (faces.empty()) {
+    if (s.face_count() != 1)
+      throw std::invalid_argument("this surface has " + std::to_string(s.face_count()) +
+                                  " faces: every point needs a face index");
+    fn(0, std::size_t{0}, n);
+    return;
+  }
+  if (faces.size() != n) throw std::invalid_argument("faces, u and v must have one size");
+  std::size_t start = 0;
+  while (start < n) {
+    std::size_t end = start + 1;
+    while (end < n && faces[end] == faces[start]) ++end;
+    s.face(faces[start]);  // validates the index
+    fn(faces[start], start, end - start);
+    start = end;
+  }
+}
+
+bool inside(const SurfaceSet& s, double u, double v) {
+  if (!s.subdivision || s.subdivision->options().scheme != SubdivisionScheme::loop) return true;
+  return u + v <= 1.0;
+}
+
+}  // namespace
+
+void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
+                    std::span<const double> u, std::span<const double> v, NormalMethod method,
+                    std::span<Vec3> points, std::span<Vec3> normals) {
+  if (u.size() != v.size()) throw std::invalid_argument("u and v must have one size");
+  for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
+    displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count), v.subspan(first, count), method,
+                   points.empty() ? points : points.subspan(first, count),
+                   normals.empty() ? normals : normals.subspan(first, count));
+  });
+}
+
+void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
+                                   std::span<const double> u, std::span<const double> v, std::span<double> out) {
+  if (u.size() != v.size() || u.size() != out.size()) throw std::invalid_argument("u, v and out must have one size");
+  for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
+    first_order_error_bound_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
+                                  v.subspan(first, count), out.subspan(first, count));
+  });
+}
+
+AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, int grid) {
+  if (s.face_count() == 1 && !s.subdivision) return accuracy_study(*s.faces[0], bump, grid);
+  if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
+  std::vector<int> faces;
+  std::vector<double> u, v;
+  for (int f = 0; f < s.face_count(); ++f) {
+    const Domain d = s.face(f).domain();
+    for (int j = 0; j < grid; ++j)
+      for (int i = 0; i < grid; ++i) {
+        const double uu = d.u0 + (i + 0.5) / grid * d.u_extent(), vv = d.v0 + (j + 0.5) / grid * d.v_extent();
+        if (!inside(s, uu, vv)) continue;
+        faces.push_back(f), u.push_back(uu), v.push_back(vv);
+      }
+  }
+  AccuracyReport r = accuracy_study(
+      u.size(), bump,
+      [&](const DisplacementPtr& b, NormalMethod m, std::span<Vec3> out) {
+        displace_batch(s, b, faces, u, v, m, {}, out);
+      },
+      [&](const DisplacementPtr& b, std::span<double> out) { first_order_error_bound_batch(s, b, faces, u, v, out); });
+  r.grid = grid;
+  return r;
+}
+
+}  // namespace wrinkle
