@@ -2,6 +2,7 @@
 //
 //   wrinkle eval --surface SPEC --bump SPEC [--method M] [--input FILE]
 //   wrinkle accuracy --surface SPEC --bump SPEC [--grid N]
+//   wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
@@ -124,6 +125,22 @@ int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, in
   return 0;
 }
 
+int run_tessellate(const std::string& surface_arg, const std::string& bump_arg, bool displace,
+                   const std::string& method_name, int resolution, const std::string& output) {
+  const SurfaceSet surface = make_surface_set(read_spec_argument(surface_arg));
+  TessellateOptions o;
+  o.resolution = resolution;
+  o.displace = displace;
+  o.method = parse_normal_method(method_name);
+  if (!bump_arg.empty()) o.bump = make_displacement(read_spec_argument(bump_arg));
+  if (displace && !o.bump) throw Error("--displace needs --bump");
+  const Tessellation t = tessellate(surface, o);
+  write_triangle_mesh(output, t.mesh);
+  std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles\n", output.c_str(), t.mesh.positions.size(),
+               t.mesh.triangles.size());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -152,6 +169,21 @@ int main(int argc, char** argv) {
   acc->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
   acc->add_option("--grid", grid, "grid points per side")->check(CLI::Range(2, 4096))->capture_default_str();
 
+  std::string output;
+  bool displace = false;
+  int resolution = 16;
+  std::string tess_bump, tess_method = "exact";
+  CLI::App* tess = app.add_subcommand(
+      "tessellate", "Triangle mesh of a surface (optionally displaced), uniform per face, written as OBJ or PLY");
+  tess->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
+  tess->add_option("--bump", tess_bump, "displacement spec: JSON text or @file.json (normals follow --method)");
+  tess->add_flag("--displace", displace, "move the vertices to p + d n");
+  tess->add_option("--method", tess_method, "normals: exact | first-order | surface-gradient | finite-difference | none")
+      ->check(CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none"}))
+      ->capture_default_str();
+  tess->add_option("--resolution", resolution, "grid cells per face side")->check(CLI::Range(1, 4096))->capture_default_str();
+  tess->add_option("-o,--output", output, "output file: .obj or .ply")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -160,6 +192,7 @@ int main(int argc, char** argv) {
   try {
     if (*eval) return run_eval(surface, bump, method, input);
     if (*acc) return run_accuracy(surface, bump, grid);
+    if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
     return 1;

@@ -11,6 +11,7 @@ add_library(wrinkle
   bump/accuracy.cpp
   bump/texture_space.cpp
   scene/surface_set.cpp
+  scene/tessellate.cpp
   scene/spec.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC

@@ -11,7 +11,8 @@ add_executable(wrinkle_tests
   bump/test_displacement.cpp
   bump/test_normals.cpp
   bump/test_accuracy.cpp
-  scene/test_spec.cpp)
+  scene/test_spec.cpp
+  scene/test_tessellate.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)

@@ -12,6 +12,7 @@
 #include "wrinkle/core/types.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/scene/tessellate.hpp"
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/formula.hpp"
 #include "wrinkle/surface/frame.hpp"

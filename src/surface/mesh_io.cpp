@@ -3,7 +3,11 @@
 // tags, and drops bad faces silently where we must refuse them.
 #include "wrinkle/surface/mesh_io.hpp"
 
+#include <unistd.h>
+
 #include <charconv>
+#include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -281,6 +285,97 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
   for (const Crease& c : mesh.creases)
     if (!undirected_uses.count({std::min(c.v0, c.v1), std::max(c.v0, c.v1)}))
       throw MeshError(name + ": crease " + std::to_string(c.v0) + "-" + std::to_string(c.v1) + " is not an edge");
+}
+
+namespace {
+
+void write_obj(std::ostream& out, const TriangleMesh& m) {
+  char buf[128];
+  out << "# written by wrinkle\n";
+  for (const Vec3& p : m.positions) {
+    std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+    out << buf;
+  }
+  for (const Vec2& t : m.uvs) {
+    std::snprintf(buf, sizeof buf, "vt %.17g %.17g\n", t.x(), t.y());
+    out << buf;
+  }
+  for (const Vec3& n : m.normals) {
+    std::snprintf(buf, sizeof buf, "vn %.17g %.17g %.17g\n", n.x(), n.y(), n.z());
+    out << buf;
+  }
+  const bool t = !m.uvs.empty(), n = !m.normals.empty();
+  for (const auto& tri : m.triangles) {
+    out << 'f';
+    for (const int k : tri) {
+      const int i = k + 1;
+      out << ' ' << i;
+      if (t && n)
+        out << '/' << i << '/' << i;
+      else if (t)
+        out << '/' << i;
+      else if (n)
+        out << "//" << i;
+    }
+    out << '\n';
+  }
+}
+
+template <class T>
+void put(std::ostream& out, T x) {
+  out.write(reinterpret_cast<const char*>(&x), sizeof x);  // x86-64 and aarch64 are little-endian
+}
+
+void write_ply(std::ostream& out, const TriangleMesh& m) {
+  out << "ply\nformat binary_little_endian 1.0\ncomment written by wrinkle\n";
+  out << "element vertex " << m.positions.size() << "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (!m.normals.empty()) out << "property double nx\nproperty double ny\nproperty double nz\n";
+  if (!m.uvs.empty()) out << "property double s\nproperty double t\n";
+  out << "element face " << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    for (int c = 0; c < 3; ++c) put(out, m.positions[i][c]);
+    if (!m.normals.empty())
+      for (int c = 0; c < 3; ++c) put(out, m.normals[i][c]);
+    if (!m.uvs.empty())
+      for (int c = 0; c < 2; ++c) put(out, m.uvs[i][c]);
+  }
+  for (const auto& tri : m.triangles) {
+    put(out, static_cast<unsigned char>(3));
+    for (const int k : tri) put(out, static_cast<std::int32_t>(k));
+  }
+}
+
+}  // namespace
+
+void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
+  const std::string ext = lower_extension(path);
+  if (ext != "obj" && ext != "ply")
+    throw MeshError(path + ": unknown mesh format '." + ext + "' for writing (expected .obj or .ply)");
+  if ((!m.normals.empty() && m.normals.size() != m.positions.size()) ||
+      (!m.uvs.empty() && m.uvs.size() != m.positions.size()))
+    throw MeshError(path + ": normals and texture coordinates must be one per vertex");
+  for (const auto& tri : m.triangles)
+    for (const int k : tri)
+      if (k < 0 || k >= static_cast<int>(m.positions.size())) throw MeshError(path + ": triangle index out of range");
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw MeshError(path + ": cannot create (is the folder writable?)");
+    if (ext == "obj")
+      write_obj(out, m);
+    else
+      write_ply(out, m);
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw MeshError(path + ": write failed (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw MeshError(path + ": cannot replace the file");
+  }
 }
 
 ControlMesh read_control_mesh(const std::string& path) {

@@ -64,6 +64,15 @@ STDIN="$tmp/noface.txt" expect_error "subdivision needs a face column" "face u v
 expect_error "Loop on quads" "Loop scheme takes triangles only" \
   "$W" accuracy --surface "{\"type\":\"subdivision\",\"mesh\":\"$D/cube.obj\",\"scheme\":\"loop\"}" --bump "$B"
 
+"$W" tessellate --surface "$S" --bump "$B" --displace --resolution 8 -o "$tmp/t.obj" 2>"$tmp/te"
+check "tessellate writes an OBJ" "[ \$(grep -c '^v ' '$tmp/t.obj') -eq 81 ] && [ \$(grep -c '^f ' '$tmp/t.obj') -eq 128 ]"
+"$W" tessellate --surface "$SUB" --resolution 4 -o "$tmp/t.ply" 2>/dev/null
+check "tessellate writes a PLY of a subdivision surface" "head -c 200 '$tmp/t.ply' | grep -q 'element vertex 150'"
+expect_error "tessellate: bad resolution" "resolution" "$W" tessellate --surface "$S" --resolution 0 -o "$tmp/bad.obj"
+check "tessellate: no file on error" "[ ! -e '$tmp/bad.obj' ]"
+expect_error "tessellate: unknown format" "unknown mesh format" "$W" tessellate --surface "$S" -o "$tmp/bad.stl"
+check "tessellate: no file for an unknown format" "[ ! -e '$tmp/bad.stl' ]"
+
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \

@@ -11,6 +11,7 @@
 // than two faces, or twice in the same direction).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,19 @@ ControlMesh read_control_mesh(const std::string& path);
 
 /// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment.
 void validate_control_mesh(const ControlMesh& mesh, const std::string& name);
+
+/// A triangle mesh to write: positions, optional per-vertex normals and texture
+/// coordinates (empty or one per position), counter-clockwise triangles.
+struct TriangleMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<Vec2> uvs;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+/// Writes an OBJ (ASCII, %.17g: exact round trip) or PLY (binary little-endian doubles),
+/// chosen by the extension. The file is written to a temporary file in the same folder and
+/// renamed, so a failure never leaves a partial file; throws MeshError naming the path.
+void write_triangle_mesh(const std::string& path, const TriangleMesh& mesh);
 
 }  // namespace wrinkle

@@ -1,0 +1,35 @@
+// wrinkle/scene/tessellate.hpp — triangle meshes of any surface, with the parameter of each vertex.
+//
+// Each face's domain is sampled on a uniform (N+1)×(N+1) grid of (u, v) (a triangular grid
+// i + j ≤ N on Loop faces); each grid quad a = (i,j), b = (i+1,j), c = (i,j+1), d = (i+1,j+1)
+// becomes the triangles (a, b, d), (a, d, c), counter-clockwise in (u, v), so they face
+// along p_u × p_v. Faces do not share vertices (seams are duplicated): every vertex keeps
+// its own (face, u, v). Optionally the vertices are displaced to p + d n.
+#pragma once
+
+#include <vector>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/bump/normals.hpp"
+#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/surface/mesh_io.hpp"
+
+namespace wrinkle {
+
+struct Tessellation {
+  TriangleMesh mesh;                 ///< positions, normals (unit), triangles; uvs = (u, v)
+  std::vector<int> face;             ///< per vertex: the face it lies on
+  std::vector<Vec2> parameter;       ///< per vertex: its (u, v) on that face
+};
+
+struct TessellateOptions {
+  int resolution = 16;          ///< grid cells per face side, 1 … 4096
+  DisplacementPtr bump;         ///< optional; normals then follow `method`
+  bool displace = false;        ///< move vertices to p + d n (needs bump)
+  NormalMethod method = NormalMethod::exact;
+};
+
+/// The tessellation described above; throws std::invalid_argument for a bad resolution.
+Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& options);
+
+}  // namespace wrinkle

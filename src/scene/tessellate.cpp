@@ -1,0 +1,54 @@
+#include "wrinkle/scene/tessellate.hpp"
+
+#include <stdexcept>
+
+#include "wrinkle/bump/procedural.hpp"
+
+namespace wrinkle {
+
+Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
+  if (o.resolution < 1 || o.resolution > 4096)
+    throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " + std::to_string(o.resolution));
+  if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
+  const int N = o.resolution;
+  const bool triangles = surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
+  Tessellation t;
+  std::vector<double> u, v;
+  for (int f = 0; f < surface.face_count(); ++f) {
+    const Domain d = surface.face(f).domain();
+    const int base = static_cast<int>(u.size());
+    std::vector<int> index(static_cast<std::size_t>((N + 1) * (N + 1)), -1);
+    for (int j = 0; j <= N; ++j)
+      for (int i = 0; i <= N; ++i) {
+        if (triangles && i + j > N) continue;
+        index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(u.size()) - base;
+        u.push_back(d.u0 + d.u_extent() * i / N);
+        v.push_back(d.v0 + d.v_extent() * j / N);
+        t.face.push_back(f);
+      }
+    const auto at = [&](int i, int j) { return base + index[static_cast<std::size_t>(j * (N + 1) + i)]; };
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) {
+        if (triangles && i + j >= N) continue;
+        t.mesh.triangles.push_back({at(i, j), at(i + 1, j), triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});
+        if (!triangles || i + j + 1 < N) t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  const std::size_t n = u.size();
+  for (std::size_t k = 0; k < n; ++k) t.parameter.emplace_back(u[k], v[k]);
+  t.mesh.uvs = t.parameter;
+  t.mesh.positions.resize(n);
+  t.mesh.normals.resize(n);
+  const DisplacementPtr bump = o.bump ? o.bump : std::make_shared<Constant>(0.0);
+  const NormalMethod method = o.bump ? o.method : NormalMethod::none;
+  std::vector<Vec3> points(n);
+  displace_batch(surface, bump, t.face, u, v, method, points, t.mesh.normals);
+  if (o.displace) {
+    t.mesh.positions = std::move(points);
+  } else {
+    displace_batch(surface, bump, t.face, u, v, NormalMethod::none, t.mesh.positions, {});
+  }
+  return t;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,74 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("wrinkle_test_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+}  // namespace
+
+TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tessellate]") {
+  const SurfaceSet sphere = make_surface_set(R"({"type":"sphere","radius":2})");
+  TessellateOptions o;
+  o.resolution = 12;
+  const Tessellation t = tessellate(sphere, o);
+  CHECK(t.mesh.positions.size() == 13 * 13);
+  CHECK(t.mesh.triangles.size() == 2 * 12 * 12);
+  for (std::size_t k = 0; k < t.mesh.positions.size(); ++k) {
+    CHECK(t.mesh.positions[k] == sphere.face(0).eval(t.parameter[k].x(), t.parameter[k].y()).p);
+    CHECK(t.mesh.normals[k].norm() == Approx(1).epsilon(1e-14));
+  }
+  int outward = 0;
+  for (const auto& tri : t.mesh.triangles) {
+    const Vec3 &a = t.mesh.positions[tri[0]], &b = t.mesh.positions[tri[1]], &c = t.mesh.positions[tri[2]];
+    const Vec3 g = (b - a).cross(c - a);
+    if (g.norm() < 1e-12) continue;  // the pole rows' collapsed triangles
+    if (g.dot(a + b + c) > 0) ++outward;
+    else FAIL("inward triangle");
+  }
+  CHECK(outward >= 12 * 12 * 2 - 2 * 12);
+
+  const SurfaceSet ico = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" + data("icosahedron.obj") + "\"}");
+  o.resolution = 4;
+  const Tessellation l = tessellate(ico, o);
+  CHECK(l.mesh.positions.size() == 20u * 15u);   // (N+1)(N+2)/2 per triangle
+  CHECK(l.mesh.triangles.size() == 20u * 16u);  // N² per triangle
+  for (std::size_t k = 0; k < l.parameter.size(); ++k) CHECK(l.parameter[k].sum() <= 1.0);
+
+  const auto bump = make_displacement(R"({"type":"constant","value":0.5})");
+  o.resolution = 6;
+  o.bump = bump;
+  o.displace = true;
+  const Tessellation d = tessellate(sphere, o);
+  for (const Vec3& p : d.mesh.positions) CHECK(p.norm() == Approx(2.5).epsilon(1e-14));
+}
+
+TEST_CASE("Written OBJ and PLY meshes read back exactly; failed writes leave nothing", "[tessellate][mesh]") {
+  const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  TessellateOptions o;
+  o.resolution = 5;
+  const Tessellation t = tessellate(torus, o);
+  for (const char* ext : {"obj", "ply"}) {
+    const std::string path = temp(std::string("mesh.") + ext);
+    write_triangle_mesh(path, t.mesh);
+    const ControlMesh back = read_control_mesh(path);
+    INFO(ext);
+    REQUIRE(back.vertex_count() == static_cast<int>(t.mesh.positions.size()));
+    for (std::size_t k = 0; k < t.mesh.positions.size(); ++k) CHECK(back.positions[k] == t.mesh.positions[k]);
+    REQUIRE(back.face_count() == static_cast<int>(t.mesh.triangles.size()));
+    for (std::size_t f = 0; f < t.mesh.triangles.size(); ++f)
+      for (int c = 0; c < 3; ++c) CHECK(back.face_vertices[3 * f + c] == t.mesh.triangles[f][c]);
+    std::remove(path.c_str());
+  }
+  const std::string missing = "/nonexistent-folder/mesh.obj";
+  CHECK_THROWS_WITH(write_triangle_mesh(missing, t.mesh), Catch::Contains(missing));
+  CHECK_FALSE(std::filesystem::exists(missing));
+  CHECK_THROWS_WITH(write_triangle_mesh(temp("mesh.stl"), t.mesh), Catch::Contains("unknown mesh format"));
+}
