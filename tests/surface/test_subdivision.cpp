@@ -11,7 +11,7 @@ namespace {
 std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
 
 SubdivisionPtr load(const std::string& file, SubdivisionScheme scheme = SubdivisionScheme::catmull_clark,
-                    int level = 6) {
+                    int level = SubdivisionOptions{}.level) {
   SubdivisionOptions o;
   o.scheme = scheme;
   o.level = level;
@@ -130,7 +130,7 @@ TEST_CASE("Cube vertices land on the Catmull-Clark limit points", "[subdivision]
 
 TEST_CASE("Octahedron vertices land on the Loop limit points", "[subdivision]") {
   const ControlMesh mesh = read_control_mesh(data("octahedron.obj"));
-  const SubdivisionPtr s = make_subdivision_surface(mesh, {SubdivisionScheme::loop, 6, {}}, "octahedron");
+  const SubdivisionPtr s = make_subdivision_surface(mesh, {SubdivisionScheme::loop, SubdivisionOptions{}.level, {}}, "octahedron");
   // v∞ = (1 − n ω) v + ω Σ v_j, ω = 1 / (n + 3/(8β)), β = (5/8 − (3/8 + cos(2π/n)/4)²) / n.
   const int n = 4;
   const double c = 3.0 / 8 + std::cos(kTwoPi / n) / 4, beta = (5.0 / 8 - c * c) / n;

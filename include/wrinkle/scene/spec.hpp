@@ -25,7 +25,7 @@ SurfacePtr make_surface(std::string_view json, std::string_view root = "surface"
 
 /// Any surface spec, subdivision included:
 ///   {"type": "subdivision", "mesh": "cube.obj", "scheme": "catmull-clark" | "loop",
-///    "level": 1 … 10 (6), "boundary": "edge-only" | "edge-and-corner",
+///    "level": 1 … 10 (10), "boundary": "edge-only" | "edge-and-corner",
 ///    "bump_coordinates": "ptex" | "uv"}
 /// (defaults first; `mesh` is read relative to the working directory; mesh errors are
 /// MeshError naming the file).

@@ -40,7 +40,11 @@ enum class BoundaryInterpolation {
 
 struct SubdivisionOptions {
   SubdivisionScheme scheme = SubdivisionScheme::catmull_clark;
-  int level = 6;  ///< adaptive isolation level, 1 … 10
+  /// Adaptive isolation level, 1 … 10. Default 10, by measurement (cube, 160 points 1e-3 to
+  /// 0.3 from a corner): mean relative p_u error 3.4e-3 at level 6, 1.8e-3 at 8, 2.2e-5 at 10;
+  /// evaluation speed does not depend on the level and building costs 0.26 ms at level 6
+  /// against 0.43 ms at 10 (cube; 0.36 against 0.75 ms on the pentagonal prism).
+  int level = 10;
   BoundaryInterpolation boundary = BoundaryInterpolation::edge_only;
 };
 
