@@ -197,6 +197,13 @@ SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
   return s;
 }
 
+void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const double> u, std::span<const double> v,
+                                    std::span<SurfaceSample> out) const {
+  if (face.size() != u.size() || u.size() != v.size() || u.size() != out.size())
+    throw std::invalid_argument("SubdivisionSurface::eval_batch: face, u, v and out must have one size");
+  for (std::size_t i = 0; i < u.size(); ++i) out[i] = eval(face[i], u[i], v[i]);
+}
+
 UVSample SubdivisionSurface::uv(int face, double u, double v) const {
   const Impl& m = *impl_;
   UVSample r;

@@ -209,3 +209,44 @@ TEST_CASE("Subdivision options and faces are validated", "[subdivision]") {
   CHECK_THROWS_AS(s->eval(6, 0.5, 0.5), std::out_of_range);
   CHECK_THROWS_AS(s->eval(-1, 0.5, 0.5), std::out_of_range);
 }
+
+TEST_CASE("Boundary corners: smooth with edge-only, interpolated with edge-and-corner", "[subdivision][quirk]") {
+  // Pins generateLegacySharpCornerPatches = false: the legacy default makes the smooth
+  // valence-2 corner sharp even under edge-only interpolation.
+  const ControlMesh mesh = read_control_mesh(data("grid.obj"));
+  const Vec3 corner = mesh.positions[0], along_u = mesh.positions[1], along_v = mesh.positions[6];
+  SubdivisionOptions o;
+  const SubdivisionPtr smooth = make_subdivision_surface(mesh, o, "grid");
+  CHECK((smooth->eval(0, 0, 0).p - (along_u + 4 * corner + along_v) / 6).norm() < 1e-12);
+  o.boundary = BoundaryInterpolation::edge_and_corner;
+  const SubdivisionPtr sharp = make_subdivision_surface(mesh, o, "grid");
+  CHECK((sharp->eval(0, 0, 0).p - corner).norm() < 1e-12);
+  // Boundary faces have patches at all (the default interpolation would give them none).
+  CHECK_NOTHROW(smooth->eval(4, 0.5, 0.5));
+}
+
+TEST_CASE("Creases pull the limit surface towards the control edges", "[subdivision]") {
+  const ControlMesh creased = read_control_mesh(data("creased.obj"));
+  ControlMesh plain = creased;
+  plain.creases.clear();
+  plain.corners.clear();
+  const SubdivisionPtr c = make_subdivision_surface(creased, {}, "creased");
+  const SubdivisionPtr p = make_subdivision_surface(plain, {}, "plain");
+  // Face 1 is the top (vertices 4 5 6 7); (0.5, 0) is the middle of edge 4–5 (sharpness 2),
+  // (0.5, 1) of edge 6–7 (infinitely sharp): the control edge midpoint is (0, ±1, 1).
+  const auto distance = [](const SubdivisionPtr& s, double u, double v, const Vec3& target) {
+    return (s->eval(1, u, v).p - target).norm();
+  };
+  CHECK(distance(c, 0.5, 0, Vec3(0, -1, 1)) < 0.5 * distance(p, 0.5, 0, Vec3(0, -1, 1)));
+  CHECK(distance(c, 0.5, 1, Vec3(0, 1, 1)) < 0.5 * distance(p, 0.5, 1, Vec3(0, 1, 1)));
+  // The semi-sharp corner (vertex 0, sharpness 3) is pulled towards its control point too:
+  // face 0 starts there.
+  CHECK((c->eval(0, 0, 0).p - creased.positions[0]).norm() <
+        0.5 * (p->eval(0, 0, 0).p - creased.positions[0]).norm());
+  // Batch evaluation agrees with single evaluation.
+  const std::vector<int> f = {0, 1, 5};
+  const std::vector<double> u = {0.1, 0.5, 0.9}, v = {0.2, 0.5, 0.3};
+  std::vector<SurfaceSample> out(3);
+  c->eval_batch(f, u, v, out);
+  for (std::size_t i = 0; i < 3; ++i) CHECK(out[i].p == c->eval(f[i], u[i], v[i]).p);
+}

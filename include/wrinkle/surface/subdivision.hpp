@@ -66,6 +66,9 @@ class SubdivisionSurface : public std::enable_shared_from_this<SubdivisionSurfac
   int face_count() const;
   /// p and its derivatives on ptex face `face` at (u, v). Throws std::out_of_range for a bad face.
   SurfaceSample eval(int face, double u, double v) const;
+  /// eval at every (face[i], u[i], v[i]); the spans have one size.
+  void eval_batch(std::span<const int> face, std::span<const double> u, std::span<const double> v,
+                  std::span<SurfaceSample> out) const;
   /// Face-varying texture coordinates and their derivatives (zero if the mesh has none).
   UVSample uv(int face, double u, double v) const;
   bool has_uvs() const;
