@@ -4,6 +4,7 @@ add_library(wrinkle
   surface/frame.cpp
   surface/analytic.cpp
   surface/mesh_io.cpp
+  surface/openmesh_io.cpp
   surface/subdivision.cpp
   bump/displacement.cpp
   bump/procedural.cpp
@@ -22,3 +23,5 @@ target_link_libraries(wrinkle
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore $<BUILD_INTERFACE:wrinkle_flags>)
 set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# GCC 12 false positive inside OpenMesh's PropertyT<T>::push_back (seen at RelWithDebInfo).
+set_source_files_properties(surface/openmesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
