@@ -161,35 +161,31 @@ NormalMethod method_from(const std::string& name) { return parse_normal_method(n
 
 // --- functions ---------------------------------------------------------------------------
 
-py::array_t<double> normals(py::handle surface, py::handle bump, py::handle u, py::handle v,
-                            const std::string& method, py::handle face) {
+// displace_batch into a new (n, 3) array: the normals by `method`, or the points.
+py::array_t<double> displace(py::handle surface, py::handle bump, py::handle u, py::handle v, py::handle face,
+                             NormalMethod method, bool points) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
-  const NormalMethod m = method_from(method);
   const UV uv = as_uv(u, v);
   const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out = vec3_array(uv.n);
   const std::span<Vec3> o = as_vec3(out);
   {
     py::gil_scoped_release release;
-    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, m, {}, o);
+    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, method, points ? o : std::span<Vec3>{},
+                   points ? std::span<Vec3>{} : o);
   }
   return out;
 }
 
+py::array_t<double> normals(py::handle surface, py::handle bump, py::handle u, py::handle v,
+                            const std::string& method, py::handle face) {
+  return displace(surface, bump, u, v, face, method_from(method), false);
+}
+
 py::array_t<double> displaced_points(py::handle surface, py::handle bump, py::handle u, py::handle v,
                                      py::handle face) {
-  const SurfaceHandle s = make_surface_handle(surface);
-  const BumpHandle b = make_bump_handle(bump);
-  const UV uv = as_uv(u, v);
-  const std::vector<int> faces = as_faces(s.set, face, uv.n);
-  py::array_t<double> out = vec3_array(uv.n);
-  const std::span<Vec3> o = as_vec3(out);
-  {
-    py::gil_scoped_release release;
-    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, NormalMethod::exact, o, {});
-  }
-  return out;
+  return displace(surface, bump, u, v, face, NormalMethod::exact, true);
 }
 
 // Per-point evaluation on the right face (one batch call for one-face surfaces).
