@@ -33,6 +33,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 find_package(OpenSubdiv 3.4 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's config file is broken
 find_package(OpenMesh REQUIRED)        # no version: Debian ships no version file
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+find_package(OpenEXR 3 REQUIRED)
 
 # Flags shared by every target of ours (not exported to users).
 add_library(wrinkle_flags INTERFACE)

@@ -13,7 +13,11 @@ add_library(wrinkle
   bump/texture_space.cpp
   scene/surface_set.cpp
   scene/tessellate.cpp
-  scene/spec.cpp)
+  scene/spec.cpp
+  texture/image.cpp
+  texture/sampler.cpp
+  texture/height_map.cpp
+  texture/solid.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -21,7 +25,7 @@ target_include_directories(wrinkle PUBLIC
 target_compile_features(wrinkle PUBLIC cxx_std_20)
 target_link_libraries(wrinkle
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore $<BUILD_INTERFACE:wrinkle_flags>)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore PkgConfig::SPNG OpenEXR::OpenEXR $<BUILD_INTERFACE:wrinkle_flags>)
 set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # GCC 12 false positive inside OpenMesh's PropertyT<T>::push_back (seen at RelWithDebInfo).
 set_source_files_properties(surface/openmesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -12,7 +12,11 @@ add_executable(wrinkle_tests
   bump/test_normals.cpp
   bump/test_accuracy.cpp
   scene/test_spec.cpp
-  scene/test_tessellate.cpp)
+  scene/test_tessellate.cpp
+  texture/test_image.cpp
+  texture/test_sampler.cpp
+  texture/test_height_map.cpp
+  texture/test_solid.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)

@@ -9,6 +9,13 @@ void Displacement::eval_chunk(const double* u, const double* v, int n, BumpChunk
   for (int i = 0; i < n; ++i) out.set(i, eval(u[i], v[i]));
 }
 
+DisplacementPtr Displacement::bound_to(const SurfacePtr&) const { return nullptr; }
+
+DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {
+  DisplacementPtr b = bump->bound_to(surface);
+  return b ? b : bump;
+}
+
 void Displacement::eval_batch(std::span<const double> u, std::span<const double> v,
                               std::span<BumpSample> out) const {
   if (u.size() != v.size() || u.size() != out.size())

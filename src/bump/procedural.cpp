@@ -167,6 +167,22 @@ void Sum::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) co
   }
 }
 
+DisplacementPtr Sum::bound_to(const SurfacePtr& surface) const {
+  std::vector<DisplacementPtr> bound;
+  bool changed = false;
+  for (const auto& t : terms_) {
+    DisplacementPtr b = t->bound_to(surface);
+    changed |= static_cast<bool>(b);
+    bound.push_back(b ? b : t);
+  }
+  return changed ? std::make_shared<Sum>(std::move(bound)) : nullptr;
+}
+
+DisplacementPtr Scaled::bound_to(const SurfacePtr& surface) const {
+  DisplacementPtr b = bump_->bound_to(surface);
+  return b ? std::make_shared<Scaled>(factor_, b) : nullptr;
+}
+
 Scaled::Scaled(double factor, DisplacementPtr bump) : factor_(factor), bump_(std::move(bump)) {
   require_finite("factor", factor);
   if (!bump_) throw SpecError("bump", "is null");

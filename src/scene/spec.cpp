@@ -16,6 +16,8 @@
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/subdivision.hpp"
+#include "wrinkle/texture/height_map.hpp"
+#include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle {
 
@@ -153,7 +155,30 @@ json parse(std::string_view text, std::string_view root) {
 
 const std::vector<std::string> kSurfaceTypes = {"plane", "sphere",     "torus",  "cylinder",  "cone",
                                                 "paraboloid", "bezier", "revolution", "subdivision"};
-const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "constant", "none", "sum", "scale"};
+const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "image", "solid",
+                                             "constant", "none", "sum", "scale"};
+const std::vector<std::string> kSolidTypes = {"noise", "fbm", "turbulence", "marble", "wood", "checker"};
+
+SolidFieldPtr solid_from(const json& j, const std::string& path) {
+  Reader r(j, path);
+  const std::string t = r.type(kSolidTypes);
+  SolidParams p;
+  p.kind = static_cast<SolidKind>(std::find(kSolidTypes.begin(), kSolidTypes.end(), t) - kSolidTypes.begin());
+  if (t != "checker") {
+    p.noise.frequency = r.number_or("frequency", 1.0);
+    p.noise.octaves = static_cast<int>(r.integer_or("octaves", t == "noise" ? 1 : 4, 1, 16));
+    p.noise.seed = static_cast<std::uint32_t>(r.integer_or("seed", 0, 0, 4294967295LL));
+    p.noise.lacunarity = r.number_or("lacunarity", 2.0);
+    p.noise.gain = r.number_or("gain", 0.5);
+  }
+  if (t == "marble") p.stripes = r.number_or("stripes", 4.0);
+  if (t == "marble" || t == "wood") p.turbulence = r.number_or("turbulence", 1.0);
+  if (t == "wood") p.rings = r.number_or("rings", 8.0);
+  if (t == "checker") p.size = r.number_or("size", 0.25);
+  SolidFieldPtr f = construct(r, [&] { return make_solid_field(p); });
+  r.finish();
+  return f;
+}
 
 SurfacePtr surface_from(const json& j, const std::string& path) {
   Reader r(j, path);
@@ -237,6 +262,19 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
     p.lacunarity = r.number_or("lacunarity", 2.0);
     p.gain = r.number_or("gain", 0.5);
     b = construct(r, [&] { return std::make_shared<Noise>(p); });
+  } else if (t == "image") {
+    const std::string file = r.string("path");
+    const double a = r.number("amplitude");
+    const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
+    const Wrap wrap = w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+    const int channel = static_cast<int>(r.integer_or("channel", 0, 0, 3));
+    Image image = read_image(file);  // ImageError names the file
+    b = construct(r, [&] { return std::make_shared<HeightMap>(std::move(image), a, wrap, channel); });
+  } else if (t == "solid") {
+    const double a = r.number("amplitude");
+    const SolidFieldPtr field = solid_from(r.field("field"), r.at("field"));
+    // Unbound: SurfaceSet::bump_for_face binds it to each face it bumps.
+    b = construct(r, [&] { return std::make_shared<SolidDisplacement>(field, a, nullptr); });
   } else if (t == "constant") {
     const double c = r.number("value");
     b = construct(r, [&] { return std::make_shared<Constant>(c); });

@@ -14,6 +14,10 @@ const Surface& SurfaceSet::face(int f) const {
 }
 
 DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) const {
+  // Surface-dependent bumps (solid textures) bind to the face; they are spatial, so the
+  // texture-space option applies only to bumps that need no binding.
+  const DisplacementPtr bound = bump->bound_to(faces[static_cast<std::size_t>(f)]);
+  if (bound) return bound;
   if (!bump_in_uv_space) return bump;
   return std::make_shared<TextureSpaceDisplacement>(bump, subdivision, f);
 }
@@ -75,7 +79,6 @@ void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& b
 }
 
 AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, int grid) {
-  if (s.face_count() == 1 && !s.subdivision) return accuracy_study(*s.faces[0], bump, grid);
   if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
   std::vector<int> faces;
   std::vector<double> u, v;

@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 
+#include "../internal/atomic_write.hpp"
 #include "../internal/openmesh_io.hpp"
 
 namespace wrinkle {
@@ -283,8 +284,7 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
   for (const auto& tri : m.triangles)
     for (const int k : tri)
       if (k < 0 || k >= static_cast<int>(m.positions.size())) throw MeshError(path + ": triangle index out of range");
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
+  detail::write_atomically<MeshError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw MeshError(path + ": cannot create (is the folder writable?)");
     if (ext == "obj")
@@ -292,16 +292,8 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
     else
       write_ply(out, m);
     out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw MeshError(path + ": write failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw MeshError(path + ": cannot replace the file");
-  }
+    if (!out) throw MeshError(path + ": write failed (disk full?)");
+  });
 }
 
 ControlMesh read_control_mesh(const std::string& path) {

@@ -27,6 +27,9 @@ struct BumpChunk {
   BumpSample get(int i) const { return {d[i], d_u[i], d_v[i]}; }
 };
 
+class Displacement;
+using DisplacementPtr = std::shared_ptr<const Displacement>;
+
 /// A displacement with exact derivatives; immutable and thread-safe once built.
 class Displacement {
  public:
@@ -41,11 +44,17 @@ class Displacement {
   /// The spec `type` ("waves", "gaussian", "noise", "sum", ...).
   virtual std::string type() const = 0;
 
+  /// A displacement that depends on the surface it bumps (a solid texture T(p(u, v))) returns
+  /// its version bound to `surface`; the others return nullptr: "use me as I am". Sums and
+  /// scales pass the binding on to their terms. SurfaceSet::bump_for_face binds per face.
+  virtual DisplacementPtr bound_to(const SurfacePtr& surface) const;
+
   /// Samples at every (u[i], v[i]).
   void eval_batch(std::span<const double> u, std::span<const double> v,
                   std::span<BumpSample> out) const;
 };
 
-using DisplacementPtr = std::shared_ptr<const Displacement>;
+/// `bump` bound to `surface` (bump itself when it needs no binding).
+DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface);
 
 }  // namespace wrinkle

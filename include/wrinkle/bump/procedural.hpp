@@ -80,6 +80,7 @@ class Sum final : public Displacement {
   BumpSample eval(double u, double v) const override;
   void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
   std::string type() const override { return "sum"; }
+  DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 
  private:
   std::vector<DisplacementPtr> terms_;
@@ -92,6 +93,7 @@ class Scaled final : public Displacement {
   void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
   std::string type() const override { return "scale"; }
   double factor() const { return factor_; }
+  DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 
  private:
   double factor_;

@@ -4,8 +4,14 @@
 //   {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
 //   {"type": "waves", "amplitude": 0.01, "fu": 8, "fv": 8}
 //   {"type": "sum", "terms": [{…}, {…}]}     {"type": "scale", "factor": 2, "bump": {…}}
+//   {"type": "image", "path": "height.png", "amplitude": 0.01, "wrap": "repeat" | "clamp-to-edge" |
+//    "mirrored-repeat", "channel": 0}   (bicubic height map, texture/height_map.hpp)
+//   {"type": "solid", "amplitude": 0.02, "field": {"type": "noise" | "fbm" | "turbulence" | "marble" |
+//    "wood" | "checker", "frequency": 1, "octaves": 1 (4 for fbm…), "seed": 0, "lacunarity": 2,
+//    "gain": 0.5, "stripes": 4 (marble), "turbulence": 1 (marble, wood), "rings": 8 (wood),
+//    "size": 0.25 (checker)}}   (a·T(p(u, v)), texture/solid.hpp; bound to each face it bumps)
 // Every parameter is required unless documented with a default (noise: octaves 1, seed 0,
-// lacunarity 2, gain 0.5). Unknown fields are errors (a typo never passes silently).
+// lacunarity 2, gain 0.5; image: wrap repeat, channel 0). Unknown fields are errors (a typo never passes silently).
 // Errors are SpecError whose field() is the JSON path, e.g. "surface.minor_radius".
 #pragma once
 

@@ -1,0 +1,286 @@
+// Images: PNG through libspng, EXR through OpenEXR (both stay inside src/).
+#include "wrinkle/texture/image.hpp"
+
+#include <spng.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+#include "../internal/atomic_write.hpp"
+
+namespace wrinkle {
+
+Image::Image(int width, int height, int channels) : width_(width), height_(height), channels_(channels) {
+  if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide)
+    throw ImageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
+                     " outside 1 … " + std::to_string(kMaxImageSide) + " a side");
+  if (channels < 1 || channels > 4) throw ImageError("image channels must be 1 … 4, got " + std::to_string(channels));
+  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels),
+               0.0f);
+}
+
+Eigen::Vector4d Image::texel(int x, int y) const {
+  Eigen::Vector4d t(0, 0, 0, 1);
+  for (int c = 0; c < channels_; ++c) t[c] = at(x, y, c);
+  return t;
+}
+
+namespace {
+
+std::string extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+void check_budget(const std::string& path, std::size_t width, std::size_t height, std::size_t bytes_per_texel) {
+  if (width > static_cast<std::size_t>(kMaxImageSide) || height > static_cast<std::size_t>(kMaxImageSide))
+    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels exceeds " +
+                     std::to_string(kMaxImageSide) + " a side");
+  if (width * height * bytes_per_texel > kMaxImageBytes)
+    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                     " decodes to more than 1 GiB");
+}
+
+// --- PNG ---------------------------------------------------------------------------------
+
+struct SpngDeleter {
+  void operator()(spng_ctx* c) const { spng_ctx_free(c); }
+};
+using Spng = std::unique_ptr<spng_ctx, SpngDeleter>;
+
+Image read_png(const std::string& path, ImageInfo* info) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ImageError(path + ": cannot open");
+  const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Spng ctx(spng_ctx_new(0));
+  const auto fail = [&](int err) { return ImageError(path + ": not a valid PNG (" + spng_strerror(err) + ")"); };
+  spng_set_image_limits(ctx.get(), kMaxImageSide, kMaxImageSide);
+  spng_set_chunk_limits(ctx.get(), 64u << 20, 64u << 20);
+  int err = spng_set_png_buffer(ctx.get(), file.data(), file.size());
+  spng_ihdr ihdr{};
+  if (!err) err = spng_get_ihdr(ctx.get(), &ihdr);
+  if (err == SPNG_EWIDTH || err == SPNG_EHEIGHT || err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT)
+    throw ImageError(path + ": image too large (over " + std::to_string(kMaxImageSide) + " texels a side)");
+  if (err) throw fail(err);
+  const bool wide = ihdr.bit_depth == 16;
+  const int fmt = wide ? SPNG_FMT_RGBA16 : SPNG_FMT_RGBA8;
+  check_budget(path, ihdr.width, ihdr.height, wide ? 8 : 4);
+  std::size_t size = 0;
+  if ((err = spng_decoded_image_size(ctx.get(), fmt, &size))) throw fail(err);
+  std::vector<unsigned char> raw(size);
+  if ((err = spng_decode_image(ctx.get(), raw.data(), raw.size(), fmt, SPNG_DECODE_TRNS))) throw fail(err);
+  int channels = 4;
+  switch (ihdr.color_type) {
+    case SPNG_COLOR_TYPE_GRAYSCALE: channels = 1; break;
+    case SPNG_COLOR_TYPE_GRAYSCALE_ALPHA: channels = 2; break;
+    case SPNG_COLOR_TYPE_TRUECOLOR: channels = 3; break;
+    default: channels = 4; break;
+  }
+  // Gray+alpha keeps (gray, alpha) as channels 0 and 1.
+  const int source[4][4] = {{0}, {0, 3}, {0, 1, 2}, {0, 1, 2, 3}};
+  const int w = static_cast<int>(ihdr.width), h = static_cast<int>(ihdr.height);
+  Image img(w, h, channels);
+  const double scale = wide ? 1.0 / 65535.0 : 1.0 / 255.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        const std::size_t k = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4 +
+                              static_cast<std::size_t>(source[channels - 1][c]);
+        double v;
+        if (wide) {
+          std::uint16_t s;
+          std::memcpy(&s, raw.data() + 2 * k, 2);
+          v = s * scale;
+        } else {
+          v = raw[k] * scale;
+        }
+        img.at(x, h - 1 - y, c) = static_cast<float>(v);  // PNG rows run top to bottom
+      }
+  if (info) *info = {wide ? 16 : 8, channels};
+  return img;
+}
+
+void write_png_file(const std::string& path, const Image& img, int bits) {
+  if (bits != 8 && bits != 16) throw ImageError(path + ": PNG bit depth must be 8 or 16, got " + std::to_string(bits));
+  const int w = img.width(), h = img.height(), ch = img.channels();
+  const int color[4] = {SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA, SPNG_COLOR_TYPE_TRUECOLOR,
+                        SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
+  const double maxv = bits == 16 ? 65535.0 : 255.0;
+  const std::size_t bytes = static_cast<std::size_t>(bits / 8);
+  std::vector<unsigned char> raw(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(ch) * bytes);
+  std::size_t k = 0;
+  for (int y = h - 1; y >= 0; --y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < ch; ++c) {
+        const double v = std::clamp(static_cast<double>(img.at(x, y, c)), 0.0, 1.0);
+        const auto q = static_cast<std::uint32_t>(std::lround(v * maxv));
+        if (bits == 16) {  // SPNG_FMT_PNG samples are host-endian (only SPNG_FMT_RAW is big-endian)
+          const auto s16 = static_cast<std::uint16_t>(q);
+          std::memcpy(raw.data() + k, &s16, 2);
+          k += 2;
+        } else {
+          raw[k++] = static_cast<unsigned char>(q);
+        }
+      }
+  Spng ctx(spng_ctx_new(SPNG_CTX_ENCODER));
+  spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
+  spng_ihdr ihdr{};
+  ihdr.width = static_cast<std::uint32_t>(w);
+  ihdr.height = static_cast<std::uint32_t>(h);
+  ihdr.bit_depth = static_cast<std::uint8_t>(bits);
+  ihdr.color_type = static_cast<std::uint8_t>(color[ch - 1]);
+  int err = spng_set_ihdr(ctx.get(), &ihdr);
+  if (!err) err = spng_encode_image(ctx.get(), raw.data(), raw.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+  if (err) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
+  std::size_t size = 0;
+  void* png = spng_get_png_buffer(ctx.get(), &size, &err);
+  if (!png) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
+  const std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
+  detail::write_atomically<ImageError>(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw ImageError(path + ": cannot create (is the folder writable?)");
+    out.write(static_cast<const char*>(png), static_cast<std::streamsize>(size));
+    out.flush();
+    if (!out) throw ImageError(path + ": write failed (disk full?)");
+  });
+}
+
+// --- EXR ---------------------------------------------------------------------------------
+
+const char* const kRGBA[4] = {"R", "G", "B", "A"};
+
+Image read_exr(const std::string& path, ImageInfo* info) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw ImageError(path + ": cannot open");
+  }
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1, h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    if (w < 1 || h < 1) throw ImageError(path + ": empty data window");
+    const Imf::ChannelList& cl = file.header().channels();
+    std::vector<std::string> names;
+    if (cl.findChannel("Y") && !cl.findChannel("R")) {
+      names = {"Y"};
+      if (cl.findChannel("A")) names.push_back("A");
+    } else {
+      for (const char* n : kRGBA)
+        if (cl.findChannel(n)) names.push_back(n);
+    }
+    if (names.empty()) throw ImageError(path + ": no R, G, B, A or Y channel");
+    check_budget(path, static_cast<std::size_t>(w), static_cast<std::size_t>(h), 4 * names.size());
+    int bits = 16;
+    for (const std::string& n : names)
+      if (cl.findChannel(n)->type == Imf::FLOAT) bits = 32;
+    const int W = static_cast<int>(w), H = static_cast<int>(h), C = static_cast<int>(names.size());
+    std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * static_cast<std::size_t>(C));
+    Imf::FrameBuffer fb;
+    const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C), ys = xs * static_cast<std::size_t>(W);
+    char* base = reinterpret_cast<char*>(buf.data()) - static_cast<std::ptrdiff_t>(dw.min.x) * static_cast<std::ptrdiff_t>(xs) -
+                 static_cast<std::ptrdiff_t>(dw.min.y) * static_cast<std::ptrdiff_t>(ys);
+    for (int c = 0; c < C; ++c)
+      fb.insert(names[static_cast<std::size_t>(c)], Imf::Slice(Imf::FLOAT, base + sizeof(float) * static_cast<std::size_t>(c), xs, ys, 1, 1,
+                                         names[static_cast<std::size_t>(c)] == "A" ? 1.0 : 0.0));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    Image img(W, H, C);
+    for (int y = 0; y < H; ++y)  // EXR rows run top to bottom
+      std::memcpy(&img.at(0, H - 1 - y, 0), buf.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
+                  sizeof(float) * static_cast<std::size_t>(W * C));
+    if (info) *info = {bits, C};
+    return img;
+  } catch (const ImageError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ImageError(path + ": not a valid EXR (" + e.what() + ")");
+  }
+}
+
+void write_exr_file(const std::string& path, const Image& img) {
+  const int W = img.width(), H = img.height(), C = img.channels();
+  const std::vector<std::string> names =
+      C == 1 ? std::vector<std::string>{"Y"} : C == 2 ? std::vector<std::string>{"Y", "A"}
+                                                      : std::vector<std::string>(kRGBA, kRGBA + C);
+  std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * static_cast<std::size_t>(C));
+  for (int y = 0; y < H; ++y)
+    std::memcpy(buf.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
+                img.data() + static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W * C),
+                sizeof(float) * static_cast<std::size_t>(W * C));
+  detail::write_atomically<ImageError>(path, [&](const std::string& tmp) {
+    try {
+      Imf::Header header(W, H);
+      for (const std::string& n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+      Imf::OutputFile file(tmp.c_str(), header);
+      Imf::FrameBuffer fb;
+      const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C), ys = xs * static_cast<std::size_t>(W);
+      for (int c = 0; c < C; ++c)
+        fb.insert(names[static_cast<std::size_t>(c)],
+                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(buf.data()) + sizeof(float) * static_cast<std::size_t>(c), xs, ys));
+      file.setFrameBuffer(fb);
+      file.writePixels(H);
+    } catch (const std::exception& e) {
+      throw ImageError(path + ": EXR write failed (" + e.what() + ")");
+    }
+  });
+}
+
+}  // namespace
+
+Image read_image(const std::string& path, ImageInfo* info) {
+  const std::string ext = extension(path);
+  if (ext == "png") return read_png(path, info);
+  if (ext == "exr") return read_exr(path, info);
+  throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
+}
+
+void write_png(const std::string& path, const Image& image, int bits) {
+  if (image.empty()) throw ImageError(path + ": empty image");
+  write_png_file(path, image, bits);
+}
+
+void write_exr(const std::string& path, const Image& image) {
+  if (image.empty()) throw ImageError(path + ": empty image");
+  write_exr_file(path, image);
+}
+
+void write_image(const std::string& path, const Image& image) {
+  const std::string ext = extension(path);
+  if (ext == "png") return write_png(path, image);
+  if (ext == "exr") return write_exr(path, image);
+  throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
+}
+
+double srgb_to_linear(double e) { return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4); }
+double linear_to_srgb(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055; }
+
+namespace {
+Image map_colour(const Image& in, double (*f)(double)) {
+  Image out = in;
+  const int colour = std::min(in.channels(), 3) == 2 ? 1 : std::min(in.channels(), 3);  // gray+alpha: gray only
+  for (int y = 0; y < in.height(); ++y)
+    for (int x = 0; x < in.width(); ++x)
+      for (int c = 0; c < colour; ++c) out.at(x, y, c) = static_cast<float>(f(in.at(x, y, c)));
+  return out;
+}
+}  // namespace
+
+Image srgb_to_linear(const Image& encoded) {
+  return map_colour(encoded, static_cast<double (*)(double)>(&srgb_to_linear));
+}
+Image linear_to_srgb(const Image& linear) {
+  return map_colour(linear, static_cast<double (*)(double)>(&linear_to_srgb));
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,163 @@
+// Solid textures (formulas in include/wrinkle/texture/solid.hpp).
+#include "wrinkle/texture/solid.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "../internal/validate.hpp"
+#include "wrinkle/surface/surface.hpp"
+
+namespace wrinkle {
+
+namespace {
+
+// 3-D gradient noise with the quintic fade and its exact gradient.
+class Noise3 {
+ public:
+  explicit Noise3(std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::array<std::uint8_t, 256> p{};
+    std::iota(p.begin(), p.end(), std::uint8_t{0});
+    for (std::size_t i = 255; i > 0; --i) std::swap(p[i], p[rng() % (i + 1)]);
+    for (std::size_t i = 0; i < 512; ++i) perm_[i] = p[i & 255];
+    std::normal_distribution<double> N(0, 1);
+    for (auto& g : grad_) {
+      Vec3 v;
+      do v = Vec3(N(rng), N(rng), N(rng));
+      while (v.squaredNorm() < 1e-6);
+      g = v.normalized();
+    }
+  }
+
+  SolidSample eval(const Vec3& x) const {
+    const Vec3 f0 = x.array().floor();
+    const Vec3 f = x - f0;
+    const auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
+    const auto dfade = [](double t) { return 30 * t * t * (t - 1) * (t - 1); };
+    double w[3][2], dw[3][2];
+    std::size_t cell[3][2];
+    for (int a = 0; a < 3; ++a) {
+      w[a][1] = fade(f[a]), w[a][0] = 1 - w[a][1];
+      dw[a][1] = dfade(f[a]), dw[a][0] = -dw[a][1];
+      const long long c = static_cast<long long>(f0[a]);
+      cell[a][0] = static_cast<std::size_t>(c & 255), cell[a][1] = static_cast<std::size_t>((c + 1) & 255);
+    }
+    SolidSample r;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+          const Vec3& g = grad_[perm_[perm_[perm_[cell[0][i]] + cell[1][j]] + cell[2][k]]];
+          const Vec3 o(f.x() - i, f.y() - j, f.z() - k);
+          const double dot = g.dot(o), W = w[0][i] * w[1][j] * w[2][k];
+          r.value += W * dot;
+          r.gradient += W * g + dot * Vec3(dw[0][i] * w[1][j] * w[2][k], w[0][i] * dw[1][j] * w[2][k],
+                                           w[0][i] * w[1][j] * dw[2][k]);
+        }
+    return r;
+  }
+
+ private:
+  std::array<std::uint8_t, 512> perm_{};
+  std::array<Vec3, 256> grad_{};
+};
+
+class NoiseField final : public SolidField {
+ public:
+  NoiseField(const SolidParams& p) : p_(p), noise_(p.noise.seed) {}
+
+  SolidSample sum(const Vec3& x, bool absolute) const {
+    SolidSample r;
+    double f = p_.noise.frequency, a = 1.0;
+    for (int k = 0; k < p_.noise.octaves; ++k) {
+      // Per-octave offsets keep lattice points of different octaves apart.
+      const Vec3 offset = (k + 1) * Vec3(0.31830988618, 0.61803398875, 0.41421356237) * 13.0;
+      SolidSample n = noise_.eval(f * x + offset);
+      if (absolute && n.value < 0) n.value = -n.value, n.gradient = -n.gradient;
+      r.value += a * n.value;
+      r.gradient += (a * f) * n.gradient;
+      f *= p_.noise.lacunarity;
+      a *= p_.noise.gain;
+    }
+    return r;
+  }
+
+  SolidSample eval(const Vec3& x) const override {
+    switch (p_.kind) {
+      case SolidKind::noise:
+      case SolidKind::fbm: return sum(x, false);
+      case SolidKind::turbulence: return sum(x, true);
+      case SolidKind::marble: {
+        const SolidSample t = sum(x, true);
+        const double phase = p_.stripes * x.x() + p_.turbulence * t.value;
+        const double c = std::cos(phase);
+        return {0.5 + 0.5 * std::sin(phase), 0.5 * c * (p_.stripes * Vec3::UnitX() + p_.turbulence * t.gradient)};
+      }
+      case SolidKind::wood: {
+        const SolidSample n = sum(x, false);
+        const double rho = std::hypot(x.x(), x.y());
+        const Vec3 drho = rho > 0 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3::Zero();
+        const double phase = kTwoPi * (p_.rings * rho + p_.turbulence * n.value);
+        return {0.5 + 0.5 * std::sin(phase),
+                (0.5 * std::cos(phase) * kTwoPi) * (p_.rings * drho + p_.turbulence * n.gradient)};
+      }
+      case SolidKind::checker: {
+        const long long s = static_cast<long long>(std::floor(x.x() / p_.size)) +
+                            static_cast<long long>(std::floor(x.y() / p_.size)) +
+                            static_cast<long long>(std::floor(x.z() / p_.size));
+        return {static_cast<double>(((s % 2) + 2) % 2), Vec3::Zero()};
+      }
+    }
+    return {};
+  }
+
+  std::string type() const override {
+    static const char* names[] = {"noise", "fbm", "turbulence", "marble", "wood", "checker"};
+    return names[static_cast<int>(p_.kind)];
+  }
+
+ private:
+  SolidParams p_;
+  Noise3 noise_;
+};
+
+}  // namespace
+
+SolidFieldPtr make_solid_field(const SolidParams& p) {
+  detail::require_positive("frequency", p.noise.frequency);
+  detail::require_positive("lacunarity", p.noise.lacunarity);
+  detail::require_finite("gain", p.noise.gain);
+  detail::require_finite("stripes", p.stripes);
+  detail::require_finite("turbulence", p.turbulence);
+  detail::require_finite("rings", p.rings);
+  detail::require_positive("size", p.size);
+  if (p.noise.octaves < 1 || p.noise.octaves > 16)
+    throw SpecError("octaves", "must be a whole number from 1 to 16, got " + std::to_string(p.noise.octaves));
+  return std::make_shared<NoiseField>(p);
+}
+
+Vec3 solid_colour(const SolidField& field, const Vec3& p, const Vec3& c0, const Vec3& c1) {
+  const double t = std::clamp(field.eval(p).value, 0.0, 1.0);
+  return (1 - t) * c0 + t * c1;
+}
+
+SolidDisplacement::SolidDisplacement(SolidFieldPtr field, double amplitude, SurfacePtr surface)
+    : field_(std::move(field)), amplitude_(amplitude), surface_(std::move(surface)) {
+  detail::require_finite("amplitude", amplitude);
+  if (!field_) throw SpecError("field", "is null");
+}
+
+BumpSample SolidDisplacement::eval(double u, double v) const {
+  if (!surface_)
+    throw std::logic_error("a solid displacement needs its surface: bind it (wrinkle::bind) before evaluating");
+  const SurfaceSample s = surface_->eval(u, v);
+  const SolidSample t = field_->eval(s.p);
+  return {amplitude_ * t.value, amplitude_ * t.gradient.dot(s.p_u), amplitude_ * t.gradient.dot(s.p_v)};
+}
+
+DisplacementPtr SolidDisplacement::bound_to(const SurfacePtr& surface) const {
+  return std::make_shared<SolidDisplacement>(field_, amplitude_, surface);
+}
+
+}  // namespace wrinkle

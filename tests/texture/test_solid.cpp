@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+TEST_CASE("Solid field gradients match central differences", "[solid]") {
+  for (SolidKind k : {SolidKind::noise, SolidKind::fbm, SolidKind::turbulence, SolidKind::marble, SolidKind::wood}) {
+    SolidParams p;
+    p.kind = k;
+    p.noise.frequency = 2.5;
+    p.noise.octaves = k == SolidKind::noise ? 1 : 3;
+    p.noise.seed = 11;
+    const SolidFieldPtr f = make_solid_field(p);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(-1.3, 1.3);
+    int checked = 0;
+    double range = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Vec3 x(U(rng), U(rng), U(rng));
+      const SolidSample s = f->eval(x);
+      range = std::max(range, std::abs(s.value));
+      const double h = 1e-6;
+      Vec3 fd;
+      for (int a = 0; a < 3; ++a) fd[a] = (f->eval(x + h * Vec3::Unit(a)).value - f->eval(x - h * Vec3::Unit(a)).value) / (2 * h);
+      // Turbulence has kinks where an octave crosses zero: skip points within reach of one.
+      if (k == SolidKind::turbulence || k == SolidKind::marble) {
+        bool near_kink = false;
+        for (int a = 0; a < 3 && !near_kink; ++a) {
+          const double fwd = f->eval(x + h * Vec3::Unit(a)).value - s.value, bwd = s.value - f->eval(x - h * Vec3::Unit(a)).value;
+          near_kink = std::abs(fwd - bwd) > 1e-3 * (std::abs(fwd) + std::abs(bwd)) + 1e-12;
+        }
+        if (near_kink) continue;
+      }
+      INFO(f->type() << " at " << x.transpose());
+      CHECK((fd - s.gradient).norm() <= 1e-7 * (s.gradient.norm() + 1e-3));
+      ++checked;
+    }
+    CHECK(checked > 250);
+    CHECK(range > 0.1);  // not a trivial field
+  }
+}
+
+TEST_CASE("Checker alternates per cell and has no gradient", "[solid]") {
+  SolidParams p;
+  p.kind = SolidKind::checker;
+  p.size = 0.5;
+  const SolidFieldPtr f = make_solid_field(p);
+  CHECK(f->eval(Vec3(0.1, 0.1, 0.1)).value == 0);
+  CHECK(f->eval(Vec3(0.6, 0.1, 0.1)).value == 1);
+  CHECK(f->eval(Vec3(-0.1, 0.1, 0.1)).value == 1);
+  CHECK(f->eval(Vec3(0.6, 0.6, 0.1)).value == 0);
+  CHECK(f->eval(Vec3(0.3, 0.2, 0.7)).gradient == Vec3::Zero());
+  CHECK(solid_colour(*f, Vec3(0.6, 0.1, 0.1), Vec3(1, 0, 0), Vec3(0, 0, 1)) == Vec3(0, 0, 1));
+}
+
+TEST_CASE("A solid bump is a T(p(u, v)) with the chain rule, bound per face", "[solid][normals]") {
+  const auto bump = make_displacement(
+      R"({"type":"sum","terms":[{"type":"solid","amplitude":0.03,"field":{"type":"fbm","frequency":2,"octaves":2,"seed":3}},
+          {"type":"waves","amplitude":0.01,"fu":2,"fv":2}]})");
+  for (const char* spec : {R"({"type":"sphere","radius":1.2})", R"({"type":"torus","major_radius":1,"minor_radius":0.4})"}) {
+    const SurfaceSet set = make_surface_set(spec);
+    const DisplacementPtr d = set.bump_for_face(bump, 0);
+    const double h = 1e-6;
+    for (const Vec2& q : test::random_points(60, 53, 0.05, 0.95)) {
+      const BumpSample b = d->eval(q.x(), q.y());
+      CHECK(b.d_u == Approx((d->eval(q.x() + h, q.y()).d - d->eval(q.x() - h, q.y()).d) / (2 * h)).margin(1e-8));
+      CHECK(b.d_v == Approx((d->eval(q.x(), q.y() + h).d - d->eval(q.x(), q.y() - h).d) / (2 * h)).margin(1e-8));
+      // The exact normal of the solid-bumped surface against the finite-difference oracle.
+      const Vec3 e = displaced_normal(set.face(0), *d, q.x(), q.y(), NormalMethod::exact);
+      CHECK(angle_between(e, finite_difference_normal(set.face(0), *d, q.x(), q.y())) <= 1e-7);
+    }
+    const AccuracyReport r = accuracy_study(set, bump, 16);
+    CHECK(r.slope == Approx(2).margin(0.05));
+    CHECK(r.bound_violations == 0);
+  }
+  // Unbound, a solid bump refuses to guess its surface.
+  const auto solid = make_displacement(R"({"type":"solid","amplitude":1,"field":{"type":"noise"}})");
+  CHECK_THROWS_WITH(solid->eval(0.5, 0.5), Catch::Contains("bind"));
+  CHECK_THROWS_WITH(make_displacement(R"({"type":"solid","amplitude":1,"field":{"type":"granite"}})"),
+                    Catch::Contains("bump.field.type"));
+  CHECK_THROWS_WITH(make_displacement(R"({"type":"solid","amplitude":1,"field":{"type":"checker","size":-1}})"),
+                    Catch::Contains("bump.field.size"));
+}
