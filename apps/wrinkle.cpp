@@ -3,6 +3,8 @@
 //   wrinkle eval --surface SPEC --bump SPEC [--method M] [--input FILE]
 //   wrinkle accuracy --surface SPEC --bump SPEC [--grid N]
 //   wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
+//   wrinkle bake --surface SPEC --bump SPEC --size N [--bits 8|16] [--convention opengl|directx]
+//                [--method exact|first-order] -o map.png
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
@@ -141,6 +143,23 @@ int run_tessellate(const std::string& surface_arg, const std::string& bump_arg, 
   return 0;
 }
 
+int run_bake(const std::string& surface_arg, const std::string& bump_arg, int size, int bits,
+             const std::string& convention, const std::string& method, const std::string& output) {
+  const SurfaceSet surface = make_surface_set(read_spec_argument(surface_arg));
+  if (surface.face_count() != 1)
+    throw Error("bake: the surface has " + std::to_string(surface.face_count()) +
+                " faces; normal maps are baked over a one-face surface's (u, v) domain");
+  const DisplacementPtr bump = surface.bump_for_face(make_displacement(read_spec_argument(bump_arg)), 0);
+  BakeOptions o;
+  o.width = o.height = size;
+  o.method = parse_normal_method(method);
+  o.convention = convention == "directx" ? NormalMapConvention::directx : NormalMapConvention::opengl;
+  write_png(output, bake_normal_map(surface.face(0), bump, o), bits);
+  std::fprintf(stderr, "wrinkle: wrote %s: %d x %d, %d-bit, %s convention\n", output.c_str(), size, size, bits,
+               convention.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +203,21 @@ int main(int argc, char** argv) {
   tess->add_option("--resolution", resolution, "grid cells per face side")->check(CLI::Range(1, 4096))->capture_default_str();
   tess->add_option("-o,--output", output, "output file: .obj or .ply")->required();
 
+  int size = 256, bits = 8;
+  std::string convention = "opengl", bake_method = "first-order";
+  CLI::App* bake = app.add_subcommand("bake", "Bake the tangent-space normal map of a displacement over a surface (PNG)");
+  bake->add_option("--surface", surface, "surface spec (one face): JSON text or @file.json")->required();
+  bake->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  bake->add_option("--size", size, "map width and height in texels")->check(CLI::Range(1, 16384))->capture_default_str();
+  bake->add_option("--bits", bits, "bits per channel")->check(CLI::IsMember({8, 16}))->capture_default_str();
+  bake->add_option("--convention", convention, "opengl (+Y up) or directx (green flipped)")
+      ->check(CLI::IsMember({"opengl", "directx"}))
+      ->capture_default_str();
+  bake->add_option("--method", bake_method, "exact | first-order")
+      ->check(CLI::IsMember({"exact", "first-order"}))
+      ->capture_default_str();
+  bake->add_option("-o,--output", output, "output PNG")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -193,6 +227,7 @@ int main(int argc, char** argv) {
     if (*eval) return run_eval(surface, bump, method, input);
     if (*acc) return run_accuracy(surface, bump, grid);
     if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
+    if (*bake) return run_bake(surface, bump, size, bits, convention, bake_method, output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
     return 1;

@@ -17,7 +17,8 @@ add_library(wrinkle
   texture/image.cpp
   texture/sampler.cpp
   texture/height_map.cpp
-  texture/solid.cpp)
+  texture/solid.cpp
+  texture/normal_map.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

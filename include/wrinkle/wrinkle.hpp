@@ -21,5 +21,6 @@
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/surface/surface.hpp"
 #include "wrinkle/texture/image.hpp"
+#include "wrinkle/texture/normal_map.hpp"
 #include "wrinkle/texture/sampler.hpp"
 #include "wrinkle/texture/solid.hpp"

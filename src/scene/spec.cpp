@@ -17,6 +17,7 @@
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/texture/height_map.hpp"
+#include "wrinkle/texture/normal_map.hpp"
 #include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle {
@@ -155,7 +156,7 @@ json parse(std::string_view text, std::string_view root) {
 
 const std::vector<std::string> kSurfaceTypes = {"plane", "sphere",     "torus",  "cylinder",  "cone",
                                                 "paraboloid", "bezier", "revolution", "subdivision"};
-const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "image", "solid",
+const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "image", "solid", "normal_map",
                                              "constant", "none", "sum", "scale"};
 const std::vector<std::string> kSolidTypes = {"noise", "fbm", "turbulence", "marble", "wood", "checker"};
 
@@ -275,6 +276,17 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
     const SolidFieldPtr field = solid_from(r.field("field"), r.at("field"));
     // Unbound: SurfaceSet::bump_for_face binds it to each face it bumps.
     b = construct(r, [&] { return std::make_shared<SolidDisplacement>(field, a, nullptr); });
+  } else if (t == "normal_map") {
+    const std::string file = r.string("path");
+    const bool dx = r.choice_or("convention", {"opengl", "directx"}) == "directx";
+    const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
+    const Wrap wrap = w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+    Image image = read_image(file);
+    b = construct(r, [&] {
+      return std::make_shared<NormalMapDisplacement>(std::move(image),
+                                                     dx ? NormalMapConvention::directx : NormalMapConvention::opengl,
+                                                     wrap, nullptr);
+    });
   } else if (t == "constant") {
     const double c = r.number("value");
     b = construct(r, [&] { return std::make_shared<Constant>(c); });

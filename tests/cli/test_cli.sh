@@ -73,6 +73,11 @@ check "tessellate: no file on error" "[ ! -e '$tmp/bad.obj' ]"
 expect_error "tessellate: unknown format" "unknown mesh format" "$W" tessellate --surface "$S" -o "$tmp/bad.stl"
 check "tessellate: no file for an unknown format" "[ ! -e '$tmp/bad.stl' ]"
 
+"$W" bake --surface "$S" --bump "$B" --size 16 --bits 16 -o "$tmp/n.png" 2>/dev/null
+check "bake writes a PNG" "head -c 8 '$tmp/n.png' | grep -q PNG"
+expect_error "bake: multi-face surface" "one-face" "$W" bake --surface "$SUB" --bump "$B" -o "$tmp/nb.png"
+check "bake: no file on error" "[ ! -e '$tmp/nb.png' ]"
+
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \

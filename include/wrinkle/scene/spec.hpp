@@ -10,6 +10,8 @@
 //    "wood" | "checker", "frequency": 1, "octaves": 1 (4 for fbm…), "seed": 0, "lacunarity": 2,
 //    "gain": 0.5, "stripes": 4 (marble), "turbulence": 1 (marble, wood), "rings": 8 (wood),
 //    "size": 0.25 (checker)}}   (a·T(p(u, v)), texture/solid.hpp; bound to each face it bumps)
+//   {"type": "normal_map", "path": "n.png", "convention": "opengl" | "directx", "wrap": "repeat" …}
+//    (texture/normal_map.hpp: d = 0 with the map's surface gradient; bound to each face)
 // Every parameter is required unless documented with a default (noise: octaves 1, seed 0,
 // lacunarity 2, gain 0.5; image: wrap repeat, channel 0). Unknown fields are errors (a typo never passes silently).
 // Errors are SpecError whose field() is the JSON path, e.g. "surface.minor_radius".

@@ -1,0 +1,60 @@
+// wrinkle/texture/normal_map.hpp — tangent-space normal maps: baking and decoding (MATH.md §4).
+//
+// Frame at (u, v): T = normalize(p_u), B = n × T, n (right-handed; OpenGL/glTF convention,
+// +X right, +Y up; DirectX flips green). A normal n' is stored as (n'·T, n'·B, n'·n) encoded
+// rgb = ½ m + ½, quantised to 8 or 16 bits; a flat map is (0.5, 0.5, 1) — (128, 128, 255).
+//
+// Baking: texel (i, j) of a W × H map is the point (u, v) = ((i + ½)/W, (j + ½)/H) of a
+// one-face surface; its normal is the displaced normal by `method`.
+//
+// Decoding as a bump: a normal map has no height, but it defines the surface gradient: a
+// tangent-space normal (a, b, c) equals normalize(n − g) for g = −(a T + b B)/c, so the map acts
+// as a displacement with d = 0, d_u = g·p_u, d_v = g·p_v — exact and first-order normals then
+// both reproduce the map's normal exactly. Lookups are bilinear at texel centres (OpenGL), the
+// decoded vector renormalised. It depends on the surface's frame: bound per face, as solid bumps.
+#pragma once
+
+#include <string>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/bump/normals.hpp"
+#include "wrinkle/texture/image.hpp"
+#include "wrinkle/texture/sampler.hpp"
+
+namespace wrinkle {
+
+enum class NormalMapConvention { opengl, directx };
+
+struct BakeOptions {
+  int width = 256, height = 256;
+  NormalMethod method = NormalMethod::first_order;
+  NormalMapConvention convention = NormalMapConvention::opengl;
+};
+
+/// The tangent frame (T, B, n) at a sample (T = normalize(p_u), B = n × T).
+struct TangentFrame {
+  Vec3 T, B, n;
+};
+TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n);
+
+/// Bakes the tangent-space normal map (3 channels, values in [0, 1], not yet quantised).
+Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const BakeOptions& options);
+
+/// Decodes texel-space rgb into a unit tangent-space normal (flipping green for DirectX).
+Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention);
+
+class NormalMapDisplacement final : public Displacement {
+ public:
+  NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap, SurfacePtr surface);
+  BumpSample eval(double u, double v) const override;
+  std::string type() const override { return "normal_map"; }
+  DisplacementPtr bound_to(const SurfacePtr& surface) const override;
+
+ private:
+  std::shared_ptr<const Texture> map_;
+  NormalMapConvention convention_;
+  Wrap wrap_;
+  SurfacePtr surface_;
+};
+
+}  // namespace wrinkle

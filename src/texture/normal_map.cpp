@@ -1,0 +1,74 @@
+#include "wrinkle/texture/normal_map.hpp"
+
+#include <stdexcept>
+
+#include "wrinkle/surface/frame.hpp"
+
+namespace wrinkle {
+
+TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n) {
+  Vec3 t = s.p_u - n * n.dot(s.p_u);
+  if (t.squaredNorm() == 0) t = n.unitOrthogonal();  // degenerate p_u: any tangent
+  t.normalize();
+  return {t, n.cross(t), n};
+}
+
+Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const BakeOptions& o) {
+  Image img(o.width, o.height, 3);
+  const std::size_t n = static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height);
+  std::vector<double> u(n), v(n);
+  const Domain d = surface.domain();
+  for (int j = 0; j < o.height; ++j)
+    for (int i = 0; i < o.width; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(i);
+      u[k] = d.u0 + d.u_extent() * (i + 0.5) / o.width;
+      v[k] = d.v0 + d.v_extent() * (j + 0.5) / o.height;
+    }
+  std::vector<Vec3> normals(n);
+  displace_batch(surface, *bump, u, v, o.method, {}, normals);
+  const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
+  for (int j = 0; j < o.height; ++j)
+    for (int i = 0; i < o.width; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(i);
+      const SurfaceFrame f = surface.frame(u[k], v[k]);
+      const TangentFrame t = tangent_frame(surface.eval(u[k], v[k]), f.n);
+      const Vec3 m(normals[k].dot(t.T), green * normals[k].dot(t.B), normals[k].dot(t.n));
+      for (int c = 0; c < 3; ++c) img.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
+    }
+  return img;
+}
+
+Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention) {
+  Vec3 m(2 * rgb[0] - 1, 2 * rgb[1] - 1, 2 * rgb[2] - 1);
+  if (convention == NormalMapConvention::directx) m.y() = -m.y();
+  const double len = m.norm();
+  return len > 0 ? Vec3(m / len) : Vec3::UnitZ();
+}
+
+NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap, SurfacePtr surface)
+    : convention_(convention), wrap_(wrap), surface_(std::move(surface)) {
+  if (map.channels() < 3) throw SpecError("path", "a normal map needs 3 channels, got " + std::to_string(map.channels()));
+  map_ = std::make_shared<Texture>(map);
+}
+
+BumpSample NormalMapDisplacement::eval(double u, double v) const {
+  if (!surface_) throw std::logic_error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
+  const SurfaceSample s = surface_->eval(u, v);
+  const SurfaceFrame f = compute_frame(s);
+  const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;
+  const TangentFrame t = tangent_frame(s, n);
+  SamplerOptions o;
+  o.wrap_s = o.wrap_t = wrap_;
+  const Vec3 m = decode_normal(map_->sample(u, v, o), convention_);
+  const double c = std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
+  const Vec3 g = -(m.x() * t.T + m.y() * t.B) / c;
+  return {0.0, g.dot(s.p_u), g.dot(s.p_v)};
+}
+
+DisplacementPtr NormalMapDisplacement::bound_to(const SurfacePtr& surface) const {
+  auto b = std::make_shared<NormalMapDisplacement>(*this);
+  b->surface_ = surface;
+  return b;
+}
+
+}  // namespace wrinkle

@@ -1,0 +1,95 @@
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("wrinkle_nm_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+}  // namespace
+
+TEST_CASE("Bake then decode reproduces the first-order normal within quantisation", "[normal_map]") {
+  const SurfacePtr sphere = std::make_shared<Sphere>(1.0);
+  const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":4,"fv":3})");
+  BakeOptions o;
+  o.width = o.height = 48;
+  const Image map = bake_normal_map(*sphere, bump, o);
+  for (int bits : {8, 16}) {
+    const std::string path = temp("bake.png");
+    write_png(path, map, bits);
+    const NormalMapDisplacement decoded(read_image(path), NormalMapConvention::opengl, Wrap::repeat, sphere);
+    std::remove(path.c_str());
+    double worst = 0;
+    for (int j = 4; j < 44; ++j)  // away from the poles, where T = normalize(p_u) is undefined
+      for (int i = 0; i < 48; ++i) {
+        const double u = (i + 0.5) / 48, v = (j + 0.5) / 48;
+        const Vec3 want = displaced_normal(*sphere, *bump, u, v, NormalMethod::first_order);
+        const Vec3 got = displaced_normal(*sphere, decoded, u, v, NormalMethod::first_order);
+        worst = std::max(worst, (want - got).cwiseAbs().maxCoeff());
+        // With d = 0 the exact and first-order normals of a decoded map coincide.
+        CHECK(angle_between(got, displaced_normal(*sphere, decoded, u, v, NormalMethod::exact)) < 1e-14);
+      }
+    INFO(bits << " bits: worst component error " << worst);
+    CHECK(worst <= (bits == 8 ? 1 / 127.5 : 1e-4));
+    CHECK(worst > 0);  // quantisation is real
+  }
+}
+
+TEST_CASE("OpenGL and DirectX maps differ exactly in green; a flat bump bakes to (128, 128, 255)", "[normal_map]") {
+  const Torus torus(1, 0.4);
+  const auto bump = make_displacement(R"({"type":"gaussian","amplitude":0.05,"u0":0.5,"v0":0.5,"sigma":0.2})");
+  BakeOptions o;
+  o.width = o.height = 32;
+  const std::string gl_path = temp("gl.png"), dx_path = temp("dx.png");
+  write_png(gl_path, bake_normal_map(torus, bump, o));
+  o.convention = NormalMapConvention::directx;
+  write_png(dx_path, bake_normal_map(torus, bump, o));
+  const Image gl = read_image(gl_path), dx = read_image(dx_path);
+  int green_differs = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      CHECK(gl.at(x, y, 0) == dx.at(x, y, 0));
+      CHECK(gl.at(x, y, 2) == dx.at(x, y, 2));
+      const long g = std::lround(gl.at(x, y, 1) * 255), d = std::lround(dx.at(x, y, 1) * 255);
+      CHECK((g + d == 255 || (g == 128 && d == 128)));
+      green_differs += g != d;
+    }
+  CHECK(green_differs > 500);
+  o.convention = NormalMapConvention::opengl;
+  const std::string flat_path = temp("flat.png");
+  write_png(flat_path, bake_normal_map(torus, make_displacement(R"({"type":"none"})"), o));
+  const Image flat = read_image(flat_path);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      CHECK(std::lround(flat.at(x, y, 0) * 255) == 128);
+      CHECK(std::lround(flat.at(x, y, 1) * 255) == 128);
+      CHECK(std::lround(flat.at(x, y, 2) * 255) == 255);
+    }
+  for (const std::string& p : {gl_path, dx_path, flat_path}) std::remove(p.c_str());
+}
+
+TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps", "[normal_map][spec]") {
+  Image gray(4, 4, 1);
+  const std::string path = temp("gray.png");
+  write_png(path, gray);
+  CHECK_THROWS_WITH(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"), Catch::Contains("3 channels"));
+  Image flat(4, 4, 3);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) flat.at(x, y, 0) = flat.at(x, y, 1) = 0.5f, flat.at(x, y, 2) = 1.0f;
+  write_png(path, flat, 16);
+  const auto b = make_displacement(R"({"type":"normal_map","path":")" + path + R"(","convention":"directx"})");
+  const SurfaceSet set = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  std::vector<Vec3> n(1), base(1);
+  const std::vector<double> u = {0.3}, v = {0.6};
+  displace_batch(set, b, {}, u, v, NormalMethod::exact, {}, n);
+  displace_batch(set, b, {}, u, v, NormalMethod::none, {}, base);
+  CHECK(angle_between(n[0], base[0]) < 1e-4);  // a flat map leaves the normal alone (16-bit 0.5)
+  std::remove(path.c_str());
+}
