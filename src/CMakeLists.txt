@@ -18,7 +18,8 @@ add_library(wrinkle
   texture/sampler.cpp
   texture/height_map.cpp
   texture/solid.cpp
-  texture/normal_map.cpp)
+  texture/normal_map.cpp
+  texture/tangents.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -17,7 +17,8 @@ add_executable(wrinkle_tests
   texture/test_sampler.cpp
   texture/test_height_map.cpp
   texture/test_solid.cpp
-  texture/test_normal_map.cpp)
+  texture/test_normal_map.cpp
+  texture/test_tangents.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)

@@ -24,3 +24,4 @@
 #include "wrinkle/texture/normal_map.hpp"
 #include "wrinkle/texture/sampler.hpp"
 #include "wrinkle/texture/solid.hpp"
+#include "wrinkle/texture/tangents.hpp"
