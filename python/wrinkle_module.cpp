@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstring>
 #include <span>
 #include <string>
 
@@ -322,6 +323,80 @@ py::dict accuracy(py::handle surface, py::handle bump, int grid) {
   return d;
 }
 
+// --- images (numpy arrays in display order: row 0 is the top row) -------------------------
+
+py::array_t<float> image_to_array(const Image& img) {
+  const int H = img.height(), W = img.width(), C = img.channels();
+  py::array_t<float> a({static_cast<py::ssize_t>(H), static_cast<py::ssize_t>(W), static_cast<py::ssize_t>(C)});
+  float* o = a.mutable_data();
+  for (int y = 0; y < H; ++y)  // Image row 0 is the bottom row
+    std::memcpy(o + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
+                img.data() + static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W * C),
+                sizeof(float) * static_cast<std::size_t>(W * C));
+  return a;
+}
+
+Image array_to_image(py::handle obj) {
+  const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a || (a.ndim() != 2 && a.ndim() != 3)) {
+    PyErr_Clear();
+    throw py::value_error("image: expected an (H, W) or (H, W, C) array of numbers");
+  }
+  const int H = static_cast<int>(a.shape(0)), W = static_cast<int>(a.shape(1));
+  const int C = a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 1;
+  Image img(W, H, C);  // ImageError (→ RuntimeError) for bad sizes
+  for (int y = 0; y < H; ++y)
+    std::memcpy(img.data() + static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W * C),
+                a.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C), sizeof(float) * static_cast<std::size_t>(W * C));
+  return img;
+}
+
+Wrap wrap_from(const std::string& w) {
+  if (w == "repeat") return Wrap::repeat;
+  if (w == "clamp-to-edge") return Wrap::clamp_to_edge;
+  if (w == "mirrored-repeat") return Wrap::mirrored_repeat;
+  throw py::value_error("wrap: unknown value '" + w + "' (repeat, clamp-to-edge or mirrored-repeat)");
+}
+
+py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std::string& method,
+                        const std::string& convention) {
+  const SurfaceHandle s = make_surface_handle(surface);
+  const BumpHandle b = make_bump_handle(bump);
+  if (s.set.face_count() != 1) throw py::value_error("bake: normal maps are baked over a one-face surface");
+  if (size < 1 || size > kMaxImageSide) throw py::value_error("size: must be from 1 to 16384");
+  if (convention != "opengl" && convention != "directx")
+    throw py::value_error("convention: unknown value '" + convention + "' (opengl or directx)");
+  BakeOptions o;
+  o.width = o.height = size;
+  o.method = method_from(method);
+  o.convention = convention == "directx" ? NormalMapConvention::directx : NormalMapConvention::opengl;
+  Image img;
+  {
+    py::gil_scoped_release release;
+    img = bake_normal_map(s.set.face(0), s.set.bump_for_face(b.ptr, 0), o);
+  }
+  return image_to_array(img);
+}
+
+py::array_t<double> sample_texture(py::handle image, py::handle s, py::handle t, const std::string& wrap,
+                                   const std::string& filter, double lod) {
+  const Texture tex(array_to_image(image));
+  const UV st = as_uv(s, t);
+  SamplerOptions o;
+  o.wrap_s = o.wrap_t = wrap_from(wrap);
+  if (filter == "nearest") o.filter = Filter::nearest;
+  else if (filter == "bilinear") o.filter = Filter::bilinear;
+  else if (filter == "trilinear") o.filter = Filter::trilinear;
+  else throw py::value_error("filter: unknown value '" + filter + "' (nearest, bilinear or trilinear)");
+  py::array_t<double> out({static_cast<py::ssize_t>(st.n), py::ssize_t{4}});
+  double* p = out.mutable_data();
+  for (std::size_t i = 0; i < st.n; ++i) {
+    const Eigen::Vector4d v = tex.sample(st.su[i], st.sv[i], o, lod);
+    for (int c = 0; c < 4; ++c) p[4 * i + static_cast<std::size_t>(c)] = v[c];
+  }
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(wrinkle, m) {
@@ -337,6 +412,10 @@ PYBIND11_MODULE(wrinkle, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const SpecError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ImageError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const MeshError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const wrinkle::Error& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
@@ -401,5 +480,26 @@ PYBIND11_MODULE(wrinkle, m) {
         "('first_order_error', 'error_bound', 'perturbation', 'course_error'), 'bound_violations',\n"
         "'max_bound_ratio', and the convergence study 'eps', 'eps_error', 'eps_course' with the\n"
         "fitted log-log 'slope' and 'course_slope'.");
+  m.def("read_image", [](const std::string& path) { return image_to_array(read_image(path)); }, py::arg("path"),
+        "read_image(path) -> (H, W, C) float32\n\nA PNG (8/16-bit samples as k/255, k/65535) or EXR image, row 0 at "
+        "the top (display order; wrinkle's t = 0 is the bottom row). ValueError names a bad file.");
+  m.def("write_image", [](const std::string& path, py::handle image, int bits) {
+          const Image img = array_to_image(image);
+          if (path.size() >= 4 && path.substr(path.size() - 4) == ".png") write_png(path, img, bits);
+          else write_image(path, img);
+        }, py::arg("path"), py::arg("image"), py::arg("bits") = 8,
+        "write_image(path, image, bits=8)\n\nWrites an (H, W[, C]) array (row 0 at the top) as PNG (8 or 16 bits, "
+        "values clamped to [0, 1]) or EXR (32-bit float), atomically.");
+  m.def("bake", &bake, py::arg("surface"), py::arg("bump"), py::arg("size") = 256, py::arg("method") = "first-order",
+        py::arg("convention") = "opengl",
+        "bake(surface, bump, size=256, method='first-order', convention='opengl') -> (size, size, 3) float32\n\n"
+        "The tangent-space normal map (rgb = 0.5 n' + 0.5 in the frame T = normalize(p_u), B = n x T), row 0 at "
+        "the top; the same values `wrinkle bake` quantises.");
+  m.def("sample_texture", &sample_texture, py::arg("image"), py::arg("s"), py::arg("t"), py::arg("wrap") = "repeat",
+        py::arg("filter") = "bilinear", py::arg("lod") = 0.0,
+        "sample_texture(image, s, t, wrap='repeat', filter='bilinear', lod=0.0) -> (n, 4) float64\n\n"
+        "OpenGL texture lookups in an (H, W[, C]) image (row 0 at the top, so t = 0 is its last row): texel "
+        "centres at (i + 0.5)/W, wrap 'repeat' | 'clamp-to-edge' | 'mirrored-repeat', filter 'nearest' | "
+        "'bilinear' | 'trilinear' over the box-filtered mip chain at level `lod`. Missing channels read (0, 0, 0, 1).");
   m.attr("__version__") = "0.1.0";
 }

@@ -155,6 +155,47 @@ class Functions(unittest.TestCase):
             self.assertTrue(getattr(wrinkle, name).__doc__)
 
 
+class Textures(unittest.TestCase):
+    def test_image_round_trip_and_orientation(self):
+        import tempfile
+        rng = np.random.default_rng(2)
+        img = (rng.integers(0, 65536, (5, 7, 3)) / 65535.0).astype(np.float32)
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "x.png")
+            wrinkle.write_image(p, img, bits=16)
+            self.assertTrue(np.array_equal(wrinkle.read_image(p), img))
+            top = wrinkle.read_image(os.path.join(DATA, "top_left_white.png"))
+            self.assertEqual(top.shape, (2, 2, 1))
+            self.assertEqual(top[0, 0, 0], 1.0)  # row 0 is the top row in Python
+            with self.assertRaises(ValueError) as e:
+                wrinkle.read_image(os.path.join(d, "missing.png"))
+            self.assertIn("missing.png", str(e.exception))
+
+    def test_bake_matches_the_cli(self):
+        import tempfile
+        torus = {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
+        m = wrinkle.bake(torus, WAVES, size=16)
+        self.assertEqual(m.shape, (16, 16, 3))
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "n.png")
+            subprocess.run([os.environ["WRINKLE_CLI"], "bake", "--surface", json.dumps(torus), "--bump", json.dumps(WAVES),
+                            "--size", "16", "-o", p], check=True, capture_output=True)
+            cli = wrinkle.read_image(p)
+        self.assertTrue(np.array_equal(np.round(np.clip(m, 0, 1) * 255), np.round(cli * 255)))
+        flat = wrinkle.bake(torus, {"type": "none"}, size=8)
+        self.assertTrue(np.array_equal(np.round(flat * 255), np.broadcast_to([128, 128, 255], (8, 8, 3))))
+
+    def test_sample_texture(self):
+        ramp = np.tile(np.arange(8, dtype=np.float32), (4, 1))  # value = column index
+        s = np.array([0.5 / 8, 1.5 / 8, 2.0 / 8, 0.9])
+        t = np.full(4, 0.5)
+        out = wrinkle.sample_texture(ramp, s, t, wrap="clamp-to-edge")
+        self.assertTrue(np.allclose(out[:, 0], [0, 1, 1.5, 6.7], atol=1e-12))
+        self.assertTrue(np.array_equal(out[:, 3], np.ones(4)))
+        with self.assertRaises(ValueError):
+            wrinkle.sample_texture(ramp, s, t, filter="cubic")
+
+
 class ZeroCopy(unittest.TestCase):
     def test_peak_memory_is_the_output(self):
         n = 10 ** 7
