@@ -21,7 +21,8 @@ add_executable(wrinkle_tests
   texture/test_tangents.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain wrinkle_flags)
+# OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.
+target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain OpenEXR::OpenEXR wrinkle_flags)
 catch_discover_tests(wrinkle_tests)
 
 if(TARGET wrinkle_cli)

@@ -7,6 +7,10 @@
 #include <fstream>
 #include <random>
 
+#include <ImfChannelList.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+
 #include "test_common.hpp"
 
 using namespace wrinkle;
@@ -131,6 +135,16 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   const std::string short_exr = temp("short.exr");
   put(short_exr, std::vector<unsigned char>(eb.begin(), eb.begin() + static_cast<std::ptrdiff_t>(eb.size() * 2 / 3)));
   CHECK_THROWS_WITH(read_image(short_exr), Catch::Contains(short_exr));
+
+  // An EXR whose header claims 20000 × 20000 (no pixels written): refused from the header.
+  const std::string big_exr = temp("big.exr");
+  {
+    Imf::Header header(20000, 20000);
+    header.channels().insert("R", Imf::Channel(Imf::HALF));
+    Imf::OutputFile file(big_exr.c_str(), header);
+  }
+  CHECK_THROWS_WITH(read_image(big_exr), Catch::Contains(big_exr) && Catch::Contains("exceeds 16384"));
+  std::remove(big_exr.c_str());
 
   CHECK_THROWS_WITH(read_image(temp("x.tga")), Catch::Contains("unknown image format"));
   CHECK_THROWS_WITH(read_image(temp("missing.png")), Catch::Contains("cannot open"));
