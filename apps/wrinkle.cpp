@@ -5,11 +5,14 @@
 //   wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
 //   wrinkle bake --surface SPEC --bump SPEC --size N [--bits 8|16] [--convention opengl|directx]
 //                [--method exact|first-order] -o map.png
+//   wrinkle composite --src A.png --dst B.png --func SRC,DST[,SRC_ALPHA,DST_ALPHA]
+//                     --equation EQ[,EQ_ALPHA] [--constant r,g,b,a] -o OUT.png
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <cmath>
 #include <charconv>
 #include <cstdio>
 #include <cstdlib>
@@ -160,6 +163,70 @@ int run_bake(const std::string& surface_arg, const std::string& bump_arg, int si
   return 0;
 }
 
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+int run_composite(const std::string& src_path, const std::string& dst_path, const std::string& func,
+                  const std::string& equation, const std::string& constant, const std::string& output) {
+  BlendState st;
+  const std::vector<std::string> f = split_commas(func), e = split_commas(equation);
+  if (f.size() != 2 && f.size() != 4) throw Error("--func: expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" + func + "'");
+  if (e.size() != 1 && e.size() != 2) throw Error("--equation: expected EQ or EQ,EQ_ALPHA, got '" + equation + "'");
+  st.src_rgb = parse_blend_factor(f[0]);
+  st.dst_rgb = parse_blend_factor(f[1]);
+  st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
+  st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
+  st.equation_rgb = parse_blend_equation(e[0]);
+  st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
+  if (!constant.empty()) {
+    const std::vector<std::string> k = split_commas(constant);
+    if (k.size() != 4) throw Error("--constant: expected r,g,b,a, got '" + constant + "'");
+    for (int c = 0; c < 4; ++c) {
+      double x;
+      const auto r = std::from_chars(k[static_cast<std::size_t>(c)].data(), k[static_cast<std::size_t>(c)].data() + k[static_cast<std::size_t>(c)].size(), x);
+      if (r.ec != std::errc() || !std::isfinite(x)) throw Error("--constant: '" + k[static_cast<std::size_t>(c)] + "' is not a number");
+      st.constant[c] = x;
+    }
+  }
+  ImageInfo si, di;
+  const Image src = read_image(src_path, &si), dst = read_image(dst_path, &di);
+  if (src.width() != dst.width() || src.height() != dst.height())
+    throw Error("composite: " + src_path + " is " + std::to_string(src.width()) + " x " + std::to_string(src.height()) +
+                " but " + dst_path + " is " + std::to_string(dst.width()) + " x " + std::to_string(dst.height()));
+  const bool eight_bit = si.bits == 8 && di.bits == 8;
+  Image out(src.width(), src.height(), 4);
+  for (int y = 0; y < src.height(); ++y)
+    for (int x = 0; x < src.width(); ++x) {
+      const Eigen::Vector4d s = src.texel(x, y), d = dst.texel(x, y);
+      Eigen::Vector4d r;
+      if (eight_bit) {
+        Rgba8 s8, d8;
+        for (int c = 0; c < 4; ++c)
+          s8[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(s[c] * 255)),
+          d8[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(d[c] * 255));
+        const Rgba8 b = blend8(st, s8, d8);
+        for (int c = 0; c < 4; ++c) r[c] = b[static_cast<std::size_t>(c)] / 255.0;
+      } else {
+        r = blend(st, s, d);
+      }
+      for (int c = 0; c < 4; ++c) out.at(x, y, c) = static_cast<float>(r[c]);
+    }
+  if (output.size() >= 4 && output.substr(output.size() - 4) == ".png")
+    write_png(output, out, eight_bit ? 8 : 16);
+  else
+    write_image(output, out);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,6 +285,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bake->add_option("-o,--output", output, "output PNG")->required();
 
+  std::string comp_src, comp_dst, comp_func, comp_eq = "ADD", comp_constant;
+  CLI::App* comp = app.add_subcommand(
+      "composite", "Blend two equal-sized images with one OpenGL blend state (8-bit PNGs use GL's 8-bit arithmetic)");
+  comp->add_option("--src", comp_src, "source image (PNG or EXR)")->required();
+  comp->add_option("--dst", comp_dst, "destination image (PNG or EXR)")->required();
+  comp->add_option("--func", comp_func, "SRC,DST[,SRC_ALPHA,DST_ALPHA], GL factor names without GL_")->required();
+  comp->add_option("--equation", comp_eq, "EQ[,EQ_ALPHA]: ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX")->capture_default_str();
+  comp->add_option("--constant", comp_constant, "blend constant r,g,b,a");
+  comp->add_option("-o,--output", output, "output image (PNG: 8-bit for 8-bit inputs, else 16-bit; or EXR)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -228,6 +305,7 @@ int main(int argc, char** argv) {
     if (*acc) return run_accuracy(surface, bump, grid);
     if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
     if (*bake) return run_bake(surface, bump, size, bits, convention, bake_method, output);
+    if (*comp) return run_composite(comp_src, comp_dst, comp_func, comp_eq, comp_constant, output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
     return 1;

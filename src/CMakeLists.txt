@@ -19,7 +19,8 @@ add_library(wrinkle
   texture/height_map.cpp
   texture/solid.cpp
   texture/normal_map.cpp
-  texture/tangents.cpp)
+  texture/tangents.cpp
+  raster/blend.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -11,6 +11,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
 #include "wrinkle/core/types.hpp"
+#include "wrinkle/raster/blend.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/scene/tessellate.hpp"

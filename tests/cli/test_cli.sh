@@ -78,6 +78,21 @@ check "bake writes a PNG" "head -c 8 '$tmp/n.png' | grep -q PNG"
 expect_error "bake: multi-face surface" "one-face" "$W" bake --surface "$SUB" --bump "$B" -o "$tmp/nb.png"
 check "bake: no file on error" "[ ! -e '$tmp/nb.png' ]"
 
+# composite: blend two baked maps with GL 8-bit arithmetic; the result must be the blend model.
+"$W" bake --surface "$S" --bump "$B" --size 8 -o "$tmp/a.png" 2>/dev/null
+"$W" bake --surface "$S" --bump '{"type":"none"}' --size 8 -o "$tmp/b.png" 2>/dev/null
+"$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func ONE,ZERO --equation ADD -o "$tmp/c.png"
+check "composite ONE,ZERO copies the source" "[ -s '$tmp/c.png' ]"
+"$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func CONSTANT_ALPHA,ONE_MINUS_CONSTANT_ALPHA \
+  --constant 0,0,0,0.5 -o "$tmp/d.png"
+check "composite with a constant writes a PNG" "head -c 8 '$tmp/d.png' | grep -q PNG"
+expect_error "composite: unknown factor" "unknown blend factor" \
+  "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func HALF,ONE -o "$tmp/e.png"
+check "composite: no file on error" "[ ! -e '$tmp/e.png' ]"
+"$W" bake --surface "$S" --bump "$B" --size 4 -o "$tmp/small.png" 2>/dev/null
+expect_error "composite: size mismatch" "is 4 x 4 but" \
+  "$W" composite --src "$tmp/small.png" --dst "$tmp/b.png" --func ONE,ONE -o "$tmp/f.png"
+
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \

@@ -1,0 +1,54 @@
+// wrinkle/raster/blend.hpp — OpenGL blending (glBlendFuncSeparate, glBlendEquationSeparate).
+//
+//   result = eq(F_s ⊙ s, F_d ⊙ d)   per channel; RGB and alpha with their own factors/equations
+//   ADD x + y, SUBTRACT x − y, REVERSE_SUBTRACT y − x; MIN and MAX take min(s, d), max(s, d)
+//   and ignore the factors (GL 4.6 §17.3.6).
+// Factors (GL table 17.2): ZERO, ONE, SRC_COLOR, ONE_MINUS_SRC_COLOR, DST_COLOR,
+// ONE_MINUS_DST_COLOR, SRC_ALPHA, ONE_MINUS_SRC_ALPHA, DST_ALPHA, ONE_MINUS_DST_ALPHA,
+// CONSTANT_COLOR, ONE_MINUS_CONSTANT_COLOR, CONSTANT_ALPHA, ONE_MINUS_CONSTANT_ALPHA,
+// SRC_ALPHA_SATURATE (min(A_s, 1 − A_d) for RGB, 1 for alpha).
+//
+// Float targets: the formula in double, unclamped (as GL does for float buffers).
+// RGBA8 targets: GL's 8-bit fixed point — factors are 8-bit unorm (1 − x = 255 − x, the constant
+// colour rounded to 8 bits), each product rounded as (t + (t >> 8) + 0x80) >> 8 with t = a·b
+// (= round(a·b / 255)), then a saturating add or subtract.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+namespace wrinkle {
+
+enum class BlendFactor {
+  zero, one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha, one_minus_src_alpha,
+  dst_alpha, one_minus_dst_alpha, constant_color, one_minus_constant_color, constant_alpha,
+  one_minus_constant_alpha, src_alpha_saturate
+};
+enum class BlendEquation { add, subtract, reverse_subtract, min, max };
+
+struct BlendState {
+  BlendFactor src_rgb = BlendFactor::one, dst_rgb = BlendFactor::zero;
+  BlendFactor src_alpha = BlendFactor::one, dst_alpha = BlendFactor::zero;
+  BlendEquation equation_rgb = BlendEquation::add, equation_alpha = BlendEquation::add;
+  Eigen::Vector4d constant = Eigen::Vector4d::Zero();  ///< glBlendColor
+};
+
+using Rgba8 = std::array<std::uint8_t, 4>;
+
+/// Float blending: the formula, unclamped.
+Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src, const Eigen::Vector4d& dst);
+/// RGBA8 blending with GL's 8-bit arithmetic.
+Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
+
+/// GL names without the GL_ prefix ("ONE_MINUS_SRC_ALPHA", "REVERSE_SUBTRACT"), case-insensitive;
+/// std::invalid_argument naming the accepted values otherwise.
+BlendFactor parse_blend_factor(std::string_view name);
+BlendEquation parse_blend_equation(std::string_view name);
+std::string to_string(BlendFactor f);
+std::string to_string(BlendEquation e);
+
+}  // namespace wrinkle

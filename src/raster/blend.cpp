@@ -1,0 +1,116 @@
+#include "wrinkle/raster/blend.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+namespace wrinkle {
+
+namespace {
+
+const char* const kFactorNames[] = {"ZERO", "ONE", "SRC_COLOR", "ONE_MINUS_SRC_COLOR", "DST_COLOR",
+                                    "ONE_MINUS_DST_COLOR", "SRC_ALPHA", "ONE_MINUS_SRC_ALPHA", "DST_ALPHA",
+                                    "ONE_MINUS_DST_ALPHA", "CONSTANT_COLOR", "ONE_MINUS_CONSTANT_COLOR",
+                                    "CONSTANT_ALPHA", "ONE_MINUS_CONSTANT_ALPHA", "SRC_ALPHA_SATURATE"};
+const char* const kEquationNames[] = {"ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX"};
+
+std::string upper(std::string_view s) {
+  std::string r(s);
+  for (char& c : r) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (r.rfind("GL_", 0) == 0) r = r.substr(3);
+  return r;
+}
+
+// The factor for channel c (0–2 colour, 3 alpha), generic over the value type and "one".
+template <class T>
+T factor(BlendFactor f, int c, const T* s, const T* d, const T* k, T one) {
+  switch (f) {
+    case BlendFactor::zero: return T(0);
+    case BlendFactor::one: return one;
+    case BlendFactor::src_color: return s[c];
+    case BlendFactor::one_minus_src_color: return one - s[c];
+    case BlendFactor::dst_color: return d[c];
+    case BlendFactor::one_minus_dst_color: return one - d[c];
+    case BlendFactor::src_alpha: return s[3];
+    case BlendFactor::one_minus_src_alpha: return one - s[3];
+    case BlendFactor::dst_alpha: return d[3];
+    case BlendFactor::one_minus_dst_alpha: return one - d[3];
+    case BlendFactor::constant_color: return k[c];
+    case BlendFactor::one_minus_constant_color: return one - k[c];
+    case BlendFactor::constant_alpha: return k[3];
+    case BlendFactor::one_minus_constant_alpha: return one - k[3];
+    case BlendFactor::src_alpha_saturate: return c == 3 ? one : std::min(s[3], one - d[3]);
+  }
+  return T(0);
+}
+
+inline int mul8(int a, int b) {
+  const int t = a * b;
+  return (t + (t >> 8) + 0x80) >> 8;
+}
+
+}  // namespace
+
+Eigen::Vector4d blend(const BlendState& st, const Eigen::Vector4d& src, const Eigen::Vector4d& dst) {
+  Eigen::Vector4d r;
+  for (int c = 0; c < 4; ++c) {
+    const bool a = c == 3;
+    const BlendEquation eq = a ? st.equation_alpha : st.equation_rgb;
+    if (eq == BlendEquation::min) { r[c] = std::min(src[c], dst[c]); continue; }
+    if (eq == BlendEquation::max) { r[c] = std::max(src[c], dst[c]); continue; }
+    const double fs = factor(a ? st.src_alpha : st.src_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
+    const double fd = factor(a ? st.dst_alpha : st.dst_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
+    const double x = fs * src[c], y = fd * dst[c];
+    r[c] = eq == BlendEquation::add ? x + y : eq == BlendEquation::subtract ? x - y : y - x;
+  }
+  return r;
+}
+
+Rgba8 blend8(const BlendState& st, const Rgba8& src, const Rgba8& dst) {
+  int s[4], d[4], k[4];
+  for (int c = 0; c < 4; ++c) {
+    s[c] = src[static_cast<std::size_t>(c)], d[c] = dst[static_cast<std::size_t>(c)];
+    k[c] = static_cast<int>(std::lround(std::clamp(st.constant[c], 0.0, 1.0) * 255));
+  }
+  Rgba8 r;
+  for (int c = 0; c < 4; ++c) {
+    const bool a = c == 3;
+    const BlendEquation eq = a ? st.equation_alpha : st.equation_rgb;
+    int v;
+    if (eq == BlendEquation::min) {
+      v = std::min(s[c], d[c]);
+    } else if (eq == BlendEquation::max) {
+      v = std::max(s[c], d[c]);
+    } else {
+      const int x = mul8(s[c], factor(a ? st.src_alpha : st.src_rgb, c, s, d, k, 255));
+      const int y = mul8(d[c], factor(a ? st.dst_alpha : st.dst_rgb, c, s, d, k, 255));
+      v = eq == BlendEquation::add ? std::min(255, x + y) : eq == BlendEquation::subtract ? std::max(0, x - y)
+                                                                                          : std::max(0, y - x);
+    }
+    r[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(v);
+  }
+  return r;
+}
+
+BlendFactor parse_blend_factor(std::string_view name) {
+  const std::string n = upper(name);
+  for (int i = 0; i < 15; ++i)
+    if (n == kFactorNames[i]) return static_cast<BlendFactor>(i);
+  std::string all;
+  for (const char* f : kFactorNames) all += (all.empty() ? "" : ", ") + std::string(f);
+  throw std::invalid_argument("unknown blend factor '" + std::string(name) + "' (one of " + all + ")");
+}
+
+BlendEquation parse_blend_equation(std::string_view name) {
+  const std::string n = upper(name);
+  for (int i = 0; i < 5; ++i)
+    if (n == kEquationNames[i]) return static_cast<BlendEquation>(i);
+  throw std::invalid_argument("unknown blend equation '" + std::string(name) +
+                              "' (one of ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX)");
+}
+
+std::string to_string(BlendFactor f) { return kFactorNames[static_cast<int>(f)]; }
+std::string to_string(BlendEquation e) { return kEquationNames[static_cast<int>(e)]; }
+
+}  // namespace wrinkle
