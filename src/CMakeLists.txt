@@ -20,7 +20,9 @@ add_library(wrinkle
   texture/solid.cpp
   texture/normal_map.cpp
   texture/tangents.cpp
-  raster/blend.cpp)
+  raster/blend.cpp
+  raster/camera.cpp
+  raster/rasterizer.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

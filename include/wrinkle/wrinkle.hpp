@@ -12,6 +12,8 @@
 #include "wrinkle/core/math.hpp"
 #include "wrinkle/core/types.hpp"
 #include "wrinkle/raster/blend.hpp"
+#include "wrinkle/raster/camera.hpp"
+#include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/scene/tessellate.hpp"
