@@ -22,7 +22,8 @@ add_library(wrinkle
   texture/tangents.cpp
   raster/blend.cpp
   raster/camera.cpp
-  raster/rasterizer.cpp)
+  raster/rasterizer.cpp
+  raster/renderer.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
 target_include_directories(wrinkle PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -14,6 +14,7 @@
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
 #include "wrinkle/raster/rasterizer.hpp"
+#include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/scene/tessellate.hpp"
