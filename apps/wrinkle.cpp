@@ -7,11 +7,13 @@
 //                [--method exact|first-order] -o map.png
 //   wrinkle composite --src A.png --dst B.png --func SRC,DST[,SRC_ALPHA,DST_ALPHA]
 //                     --equation EQ[,EQ_ALPHA] [--constant r,g,b,a] -o OUT.png
+//   wrinkle render SCENE.json -o out.png [--width W] [--height H]
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <charconv>
 #include <cstdio>
@@ -227,6 +229,18 @@ int run_composite(const std::string& src_path, const std::string& dst_path, cons
   return 0;
 }
 
+int run_render(const std::string& scene_arg, int width, int height, const std::string& output) {
+  Scene scene = make_scene(read_spec_argument(scene_arg.empty() || scene_arg[0] == '{' ? scene_arg : "@" + scene_arg));
+  if (width > 0) scene.settings.width = width;
+  if (height > 0) scene.settings.height = height;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Image img = render(scene);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  write_image(output, img);
+  std::fprintf(stderr, "wrinkle: rendered %s: %d x %d in %.0f ms\n", output.c_str(), img.width(), img.height(), ms);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,6 +309,14 @@ int main(int argc, char** argv) {
   comp->add_option("--constant", comp_constant, "blend constant r,g,b,a");
   comp->add_option("-o,--output", output, "output image (PNG: 8-bit for 8-bit inputs, else 16-bit; or EXR)")->required();
 
+  std::string scene_file;
+  int render_width = 0, render_height = 0;
+  CLI::App* rend = app.add_subcommand("render", "Render a JSON scene (camera, lights, objects) to PNG or EXR");
+  rend->add_option("scene", scene_file, "scene file (JSON), or JSON text starting with '{'")->required();
+  rend->add_option("--width", render_width, "override the scene's width")->check(CLI::Range(1, 16384));
+  rend->add_option("--height", render_height, "override the scene's height")->check(CLI::Range(1, 16384));
+  rend->add_option("-o,--output", output, "output image (.png or .exr)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -306,6 +328,7 @@ int main(int argc, char** argv) {
     if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
     if (*bake) return run_bake(surface, bump, size, bits, convention, bake_method, output);
     if (*comp) return run_composite(comp_src, comp_dst, comp_func, comp_eq, comp_constant, output);
+    if (*rend) return run_render(scene_file, render_width, render_height, output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
     return 1;

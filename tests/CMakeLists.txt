@@ -26,6 +26,15 @@ target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain OpenEXR::OpenEXR wrinkle_flags)
+# catch_discover_tests splits names at ';' — a test named "a; b" would be registered as "a",
+# match nothing and pass without running. Refuse such names at configure time.
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS test_sources)
+  file(STRINGS ${src} bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(bad_names)
+    message(FATAL_ERROR "${src}: a TEST_CASE name contains ';', which CTest cannot run: ${bad_names}")
+  endif()
+endforeach()
 catch_discover_tests(wrinkle_tests)
 
 if(TARGET wrinkle_cli)

@@ -26,6 +26,7 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
     const RenderObject& ob = objects[oi];
     TessellateOptions to;
     to.resolution = ob.resolution;
+    to.resolution_v = ob.resolution_v;
     meshes.push_back(tessellate(ob.surface, to));
     const Tessellation& t = meshes.back();
     const Mat4 mvp = projection * view * ob.model;

@@ -53,6 +53,15 @@ class Reader {
     return t;
   }
 
+  /// For objects without a `type` (scenes, materials): unknown-field messages say so.
+  void type_optional() { type_ = path_.substr(path_.find_last_of('.') + 1); }
+  bool bool_or(const std::string& key, bool fallback) {
+    if (!has(key)) return seen_.insert(key), fallback;
+    const json& v = field(key);
+    if (!v.is_boolean()) throw SpecError(at(key), "expected true or false, got " + describe(v));
+    return v.get<bool>();
+  }
+
   const json& field(const std::string& key) {
     seen_.insert(key);
     const auto it = j_.find(key);
@@ -120,7 +129,7 @@ class Reader {
     for (const auto& [key, value] : j_.items())
       if (!seen_.count(key)) {
         std::vector<std::string> allowed(seen_.begin(), seen_.end());
-        throw SpecError(at(key), "unknown field for type '" + type_ + "' (fields: " + join(allowed) + ")");
+        throw SpecError(at(key), "unknown field in '" + type_ + "' (fields: " + join(allowed) + ")");
       }
   }
 
@@ -322,6 +331,141 @@ SurfaceSet make_surface_set(std::string_view text, std::string_view root) {
 DisplacementPtr make_displacement(std::string_view text, std::string_view root) {
   return bump_from(parse(text, root), std::string(root));
 }
+
+namespace {
+
+Vec3 vec3_of(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) throw SpecError(path, "expected an array of 3 numbers, got " + describe(j));
+  return Vec3(Reader::as_number(j[0], path + "[0]"), Reader::as_number(j[1], path + "[1]"),
+              Reader::as_number(j[2], path + "[2]"));
+}
+
+Mat4 transform_of(const json& j, const std::string& path) {
+  if (!j.is_array()) throw SpecError(path, "expected an array of transforms, got " + describe(j));
+  Mat4 m = Mat4::Identity();
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string p = path + "[" + std::to_string(k) + "]";
+    const json& t = j[k];
+    if (!t.is_object() || t.size() != 1) throw SpecError(p, "expected one of {\"translate\": …}, {\"rotate_x\": …}, "
+                                                            "{\"rotate_y\": …}, {\"rotate_z\": …}, {\"scale\": …}");
+    const std::string op = t.begin().key();
+    const json& a = t.begin().value();
+    if (op == "translate") {
+      m = m * translate(vec3_of(a, p + ".translate"));
+    } else if (op == "rotate_x" || op == "rotate_y" || op == "rotate_z") {
+      m = m * rotate(op.back() - 'x', Reader::as_number(a, p + "." + op));
+    } else if (op == "scale") {
+      const Vec3 s = a.is_array() ? vec3_of(a, p + ".scale") : Vec3::Constant(Reader::as_number(a, p + ".scale"));
+      if (!(s.array() != 0).all()) throw SpecError(p + ".scale", "must not be zero");
+      Mat4 sm = Mat4::Identity();
+      sm.diagonal().head<3>() = s;
+      m = m * sm;
+    } else {
+      throw SpecError(p + "." + op, "unknown transform (translate, rotate_x, rotate_y, rotate_z or scale)");
+    }
+  }
+  return m;
+}
+
+Scene scene_from(const json& j) {
+  Reader r(j, "scene");
+  Scene sc;
+  r.type_optional();
+  if (r.has("settings")) {
+    Reader s(r.field("settings"), r.at("settings"));
+    s.type_optional();
+    sc.settings.width = static_cast<int>(s.integer_or("width", 256, 1, 16384));
+    sc.settings.height = static_cast<int>(s.integer_or("height", 256, 1, 16384));
+    if (s.has("clear")) {
+      const json& c = s.field("clear");
+      if (!c.is_array() || (c.size() != 3 && c.size() != 4))
+        throw SpecError(s.at("clear"), "expected [r, g, b] or [r, g, b, a], got " + describe(c));
+      for (std::size_t k = 0; k < c.size(); ++k)
+        sc.settings.clear[static_cast<Eigen::Index>(k)] = Reader::as_number(c[k], s.at("clear") + "[" + std::to_string(k) + "]");
+    }
+    sc.settings.ambient = s.number_or("ambient", 0.1);
+    sc.settings.cull_back = s.bool_or("cull_back", true);
+    s.finish();
+  }
+  {
+    Reader c(r.field("camera"), r.at("camera"));
+    c.type_optional();
+    if (c.has("look_at")) {
+      Reader l(c.field("look_at"), c.at("look_at"));
+      l.type_optional();
+      sc.view = look_at(vec3_of(l.field("eye"), l.at("eye")), vec3_of(l.field("center"), l.at("center")),
+                        l.has("up") ? vec3_of(l.field("up"), l.at("up")) : Vec3(0, 0, 1));
+      l.finish();
+    } else {
+      sc.view = transform_of(c.field("view"), c.at("view"));
+    }
+    sc.fovy = c.number_or("fovy", 40);
+    sc.near = c.number_or("near", 0.5);
+    sc.far = c.number_or("far", 100);
+    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees");
+    if (!(sc.near > 0 && sc.far > sc.near)) throw SpecError(c.at("far"), "need 0 < near < far");
+    c.finish();
+  }
+  if (r.has("lights")) {
+    const json& ls = r.field("lights");
+    if (!ls.is_array()) throw SpecError(r.at("lights"), "expected an array, got " + describe(ls));
+    for (std::size_t k = 0; k < ls.size(); ++k) {
+      Reader l(ls[k], r.at("lights") + "[" + std::to_string(k) + "]");
+      l.type_optional();
+      Light light;
+      light.position = vec3_of(l.field("position"), l.at("position"));
+      if (l.has("colour")) light.colour = vec3_of(l.field("colour"), l.at("colour"));
+      light.directional = l.bool_or("directional", false);
+      l.finish();
+      sc.lights.push_back(light);
+    }
+  }
+  const json& obs = r.field("objects");
+  if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
+  for (std::size_t k = 0; k < obs.size(); ++k) {
+    const std::string path = r.at("objects") + "[" + std::to_string(k) + "]";
+    Reader o(obs[k], path);
+    o.type_optional();
+    RenderObject ob;
+    ob.surface = surface_set_from(o.field("surface"), o.at("surface"));
+    if (o.has("bump")) ob.bump = bump_from(o.field("bump"), o.at("bump"));
+    if (o.has("model")) ob.model = transform_of(o.field("model"), o.at("model"));
+    if (o.has("resolution") && o.field("resolution").is_array()) {
+      const json& rr = o.field("resolution");
+      if (rr.size() != 2 || !rr[0].is_number_integer() || !rr[1].is_number_integer() || rr[0].get<int>() < 1 ||
+          rr[1].get<int>() < 1 || rr[0].get<int>() > 4096 || rr[1].get<int>() > 4096)
+        throw SpecError(o.at("resolution"), "expected N or [N_u, N_v], whole numbers from 1 to 4096, got " + describe(rr));
+      ob.resolution = rr[0].get<int>();
+      ob.resolution_v = rr[1].get<int>();
+    } else {
+      ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
+    }
+    if (o.has("material")) {
+      Reader m(o.field("material"), o.at("material"));
+      m.type_optional();
+      if (m.has("albedo")) ob.material.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
+      ob.material.specular = m.number_or("specular", 0.0);
+      ob.material.shininess = m.number_or("shininess", 32.0);
+      const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
+      ob.material.bump_method = parse_normal_method(b);
+      m.finish();
+    }
+    o.finish();
+    sc.objects.push_back(std::move(ob));
+  }
+  r.finish();
+  return sc;
+}
+
+}  // namespace
+
+Mat4 Scene::projection() const {
+  return perspective(fovy, static_cast<double>(settings.width) / settings.height, near, far);
+}
+
+Scene make_scene(std::string_view text) { return scene_from(parse(text, "scene")); }
+
+Image render(const Scene& s) { return render(s.objects, s.view, s.projection(), s.lights, s.settings); }
 
 std::string read_spec_argument(std::string_view argument) {
   if (argument.empty() || argument.front() != '@') return std::string(argument);

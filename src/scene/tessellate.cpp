@@ -10,24 +10,27 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
   if (o.resolution < 1 || o.resolution > 4096)
     throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " + std::to_string(o.resolution));
   if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
+  if (o.resolution_v < 0 || o.resolution_v > 4096)
+    throw std::invalid_argument("tessellate: resolution_v must be from 0 to 4096, got " + std::to_string(o.resolution_v));
   const int N = o.resolution;
   const bool triangles = surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
+  const int M = triangles || o.resolution_v == 0 ? N : o.resolution_v;  // cells along v
   Tessellation t;
   std::vector<double> u, v;
   for (int f = 0; f < surface.face_count(); ++f) {
     const Domain d = surface.face(f).domain();
     const int base = static_cast<int>(u.size());
-    std::vector<int> index(static_cast<std::size_t>((N + 1) * (N + 1)), -1);
-    for (int j = 0; j <= N; ++j)
+    std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)), -1);
+    for (int j = 0; j <= M; ++j)
       for (int i = 0; i <= N; ++i) {
         if (triangles && i + j > N) continue;
         index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(u.size()) - base;
         u.push_back(d.u0 + d.u_extent() * i / N);
-        v.push_back(d.v0 + d.v_extent() * j / N);
+        v.push_back(d.v0 + d.v_extent() * j / M);
         t.face.push_back(f);
       }
     const auto at = [&](int i, int j) { return base + index[static_cast<std::size_t>(j * (N + 1) + i)]; };
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < M; ++j)
       for (int i = 0; i < N; ++i) {
         if (triangles && i + j >= N) continue;
         t.mesh.triangles.push_back({at(i, j), at(i + 1, j), triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});

@@ -95,7 +95,7 @@ TEST_CASE("Blinn's first-order normal equals Mikkelsen's surface-gradient normal
   }
 }
 
-TEST_CASE("Batch normals equal the scalar path; degenerate points give finite unit normals", "[normals][batch]") {
+TEST_CASE("Batch normals equal the scalar path, degenerate points give finite unit normals", "[normals][batch]") {
   for (const auto& ss : test::surface_specs()) {
     const SurfacePtr s = make_surface(ss.json);
     const auto b = make_displacement(test::bump_specs()[2].json);

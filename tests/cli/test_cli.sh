@@ -93,6 +93,12 @@ check "composite: no file on error" "[ ! -e '$tmp/e.png' ]"
 expect_error "composite: size mismatch" "is 4 x 4 but" \
   "$W" composite --src "$tmp/small.png" --dst "$tmp/b.png" --func ONE,ONE -o "$tmp/f.png"
 
+"$W" render "$(dirname "$0")/../../bench/scenes/torus_bump.json" --width 64 --height 36 -o "$tmp/r.png" 2>/dev/null
+check "render writes the benchmark scene" "head -c 8 '$tmp/r.png' | grep -q PNG"
+echo '{"camera":{"view":[]},"objects":[{"surface":{"type":"torus","major_radius":1,"minor_radius":3}}]}' >"$tmp/bad.json"
+expect_error "render: bad scene" "scene.objects\[0\].surface.minor_radius" "$W" render "$tmp/bad.json" -o "$tmp/bad.png"
+check "render: no file on error" "[ ! -e '$tmp/bad.png' ]"
+
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \

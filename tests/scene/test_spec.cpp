@@ -70,7 +70,7 @@ TEST_CASE("Spec arguments: @file reads a file, a missing file is an error", "[sp
   CHECK_THROWS_WITH(read_spec_argument("@/nonexistent/spec.json"), Catch::Contains("/nonexistent/spec.json"));
 }
 
-TEST_CASE("Subdivision specs build surface sets; their errors name the field or file", "[spec][subdivision]") {
+TEST_CASE("Subdivision specs build surface sets, their errors name the field or file", "[spec][subdivision]") {
   const std::string mesh = std::string(WRINKLE_TEST_DATA) + "/grid.obj";
   const SurfaceSet set = make_surface_set(R"({"type":"subdivision","mesh":")" + mesh + R"(","level":4})");
   CHECK(set.face_count() == 25);
@@ -111,4 +111,37 @@ TEST_CASE("Texture-space bumps on subdivision faces follow the chain rule", "[sp
     // On the grid's centre face (s, t) = ((2 + u) / 5, (2 + v) / 5): d is the bump at (s, t).
     CHECK(b.d == Approx(bump->eval((2 + q.x()) / 5, (2 + q.y()) / 5).d).margin(1e-14));
   }
+}
+
+TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scene]") {
+  const std::string good = R"({"camera":{"view":[{"translate":[0,0,-3]}],"fovy":40,"near":0.5,"far":10},
+    "lights":[{"position":[3,4,2]}],
+    "objects":[{"surface":{"type":"sphere","radius":1},"bump":{"type":"waves","amplitude":0.01,"fu":4,"fv":4},
+                "material":{"albedo":[0.2,0.6,0.3],"bump":"exact"},"model":[{"rotate_x":-90},{"scale":1.0}]}],
+    "settings":{"width":32,"height":24,"clear":[0,0,0,1]}})";
+  const Scene s = make_scene(good);
+  CHECK(s.objects.size() == 1);
+  CHECK(s.settings.width == 32);
+  const Image img = render(s);
+  CHECK(img.width() == 32);
+  CHECK(img.height() == 24);
+  CHECK(img.at(16, 12, 1) > img.at(16, 12, 0));  // the green sphere fills the centre
+  CHECK(img.at(0, 0, 0) == 0.0f);                 // clear colour in the corner
+  const auto error = [](const std::string& json, const std::string& field) {
+    INFO(json);
+    try {
+      make_scene(json);
+      FAIL("no exception");
+    } catch (const SpecError& e) {
+      CHECK(e.field() == field);
+    }
+  };
+  error(R"({"objects":[]})", "scene.camera");
+  error(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"sphere","radius":-1}}]})", "scene.objects[0].surface.radius");
+  error(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"material":{"albedo":[1,"x",0]}}]})",
+        "scene.objects[0].material.albedo[1]");
+  error(R"({"camera":{"view":[{"spin":3}]},"objects":[]})", "scene.camera.view[0].spin");
+  error(R"({"camera":{"view":[],"fovy":200},"objects":[]})", "scene.camera.fovy");
+  error(R"({"camera":{"view":[]},"objects":[],"settings":{"width":0}})", "scene.settings.width");
+  error(R"({"camera":{"view":[]},"objects":[],"extra":1})", "scene.extra");
 }

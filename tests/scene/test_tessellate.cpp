@@ -35,6 +35,13 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   }
   CHECK(outward >= 12 * 12 * 2 - 2 * 12);
 
+  o.resolution = 10;
+  o.resolution_v = 4;
+  const Tessellation r = tessellate(sphere, o);
+  CHECK(r.mesh.positions.size() == 11u * 5u);
+  CHECK(r.mesh.triangles.size() == 2u * 10u * 4u);
+  o.resolution_v = 0;
+
   const SurfaceSet ico = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" + data("icosahedron.obj") + "\"}");
   o.resolution = 4;
   const Tessellation l = tessellate(ico, o);
@@ -50,7 +57,7 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   for (const Vec3& p : d.mesh.positions) CHECK(p.norm() == Approx(2.5).epsilon(1e-14));
 }
 
-TEST_CASE("Written OBJ and PLY meshes read back exactly; failed writes leave nothing", "[tessellate][mesh]") {
+TEST_CASE("Written OBJ and PLY meshes read back exactly, failed writes leave nothing", "[tessellate][mesh]") {
   const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   TessellateOptions o;
   o.resolution = 5;
@@ -61,7 +68,14 @@ TEST_CASE("Written OBJ and PLY meshes read back exactly; failed writes leave not
     const ControlMesh back = read_control_mesh(path);
     INFO(ext);
     REQUIRE(back.vertex_count() == static_cast<int>(t.mesh.positions.size()));
-    for (std::size_t k = 0; k < t.mesh.positions.size(); ++k) CHECK(back.positions[k] == t.mesh.positions[k]);
+    // OBJ round-trips exactly (%.17g). PLY is written as doubles but read through OpenMesh,
+    // whose PLY reader passes every coordinate through a float: exact to float precision only.
+    for (std::size_t k = 0; k < t.mesh.positions.size(); ++k) {
+      if (std::string(ext) == "obj")
+        CHECK(back.positions[k] == t.mesh.positions[k]);
+      else
+        CHECK(back.positions[k] == t.mesh.positions[k].cast<float>().cast<double>());
+    }
     REQUIRE(back.face_count() == static_cast<int>(t.mesh.triangles.size()));
     for (std::size_t f = 0; f < t.mesh.triangles.size(); ++f)
       for (int c = 0; c < 3; ++c) CHECK(back.face_vertices[3 * f + c] == t.mesh.triangles[f][c]);

@@ -20,7 +20,7 @@ TEST_CASE("OBJ, OFF and PLY cubes read the same", "[mesh]") {
   }
 }
 
-TEST_CASE("OBJ texture coordinates are welded per corner; tags become creases and corners", "[mesh]") {
+TEST_CASE("OBJ texture coordinates are welded per corner, tags become creases and corners", "[mesh]") {
   const ControlMesh grid = read_control_mesh(data("grid.obj"));
   CHECK(grid.face_count() == 25);
   REQUIRE(grid.has_uvs());

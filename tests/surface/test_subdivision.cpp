@@ -174,7 +174,7 @@ TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the is
   CHECK(mean.back() < 0.5 * mean.front());
 }
 
-TEST_CASE("Exact displaced normals on subdivision faces match the oracle; slope 2", "[subdivision][normals]") {
+TEST_CASE("Exact displaced normals on subdivision faces match the oracle, slope 2", "[subdivision][normals]") {
   const SubdivisionPtr s = load("grid.obj");
   const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":1,"fv":1})");
   const SurfacePtr face = s->face(12);

@@ -42,7 +42,7 @@ TEST_CASE("Bake then decode reproduces the first-order normal within quantisatio
   }
 }
 
-TEST_CASE("OpenGL and DirectX maps differ exactly in green; a flat bump bakes to (128, 128, 255)", "[normal_map]") {
+TEST_CASE("OpenGL and DirectX maps differ exactly in green, a flat bump bakes to (128, 128, 255)", "[normal_map]") {
   const Torus torus(1, 0.4);
   const auto bump = make_displacement(R"({"type":"gaussian","amplitude":0.05,"u0":0.5,"v0":0.5,"sigma":0.2})");
   BakeOptions o;

@@ -22,7 +22,7 @@ TEST_CASE("Bilinear sampling of a linear ramp is exact", "[sampler]") {
   }
 }
 
-TEST_CASE("Every mip level of a constant image is constant; sizes halve", "[sampler]") {
+TEST_CASE("Every mip level of a constant image is constant, sizes halve", "[sampler]") {
   Image c(37, 12, 3);
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 37; ++x)

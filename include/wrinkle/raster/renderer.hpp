@@ -40,7 +40,8 @@ struct RenderObject {
   DisplacementPtr bump;  ///< may be null: no bump
   Material material;
   Mat4 model = Mat4::Identity();
-  int resolution = 32;  ///< tessellation grid cells per face side
+  int resolution = 32;    ///< tessellation grid cells per face along u
+  int resolution_v = 0;  ///< along v; 0: as along u
 };
 
 struct RenderSettings {

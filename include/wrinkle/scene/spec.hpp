@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -45,6 +46,31 @@ DisplacementPtr make_displacement(std::string_view json, std::string_view root =
 /// A command-line spec argument: JSON text as is, or the contents of `file` for "@file".
 /// Throws Error naming the file when it cannot be read.
 std::string read_spec_argument(std::string_view argument);
+
+/// A scene to render (raster/renderer.hpp), from JSON:
+///   {"camera": {"view": [TRANSFORM…] | "look_at": {"eye": [x,y,z], "center": […], "up": […]},
+///               "fovy": 40, "near": 0.5, "far": 10},
+///    "lights": [{"position": [x,y,z] (eye space), "colour": [1,1,1], "directional": false}],
+///    "objects": [{"surface": SPEC, "bump": SPEC, "model": [TRANSFORM…], "resolution": 32 | [N_u, N_v],
+///                 "material": {"albedo": [r,g,b], "specular": 0, "shininess": 32,
+///                              "bump": "exact" | "first-order" | "surface-gradient" | "none"}}],
+///    "settings": {"width": 256, "height": 256, "clear": [r,g,b,a], "ambient": 0.1, "cull_back": true}}
+/// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or
+/// {"scale": s | [sx,sy,sz]}; a list multiplies left to right (M = T0 · T1 · …, so the last acts
+/// first, as successive glRotate/glTranslate calls). Errors name the JSON path
+/// ("scene.objects[1].material.albedo[2]").
+struct Scene {
+  std::vector<RenderObject> objects;
+  std::vector<Light> lights;
+  Mat4 view = Mat4::Identity();
+  double fovy = 40, near = 0.5, far = 100;
+  RenderSettings settings;
+  /// gluPerspective for the settings' aspect ratio.
+  Mat4 projection() const;
+};
+Scene make_scene(std::string_view json);
+/// Renders a scene (render() with its camera).
+Image render(const Scene& scene);
 
 /// The accepted `type` names.
 std::vector<std::string> surface_types();

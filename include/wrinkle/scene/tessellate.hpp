@@ -1,6 +1,6 @@
 // wrinkle/scene/tessellate.hpp — triangle meshes of any surface, with the parameter of each vertex.
 //
-// Each face's domain is sampled on a uniform (N+1)×(N+1) grid of (u, v) (a triangular grid
+// Each face's domain is sampled on a uniform (N_u+1)×(N_v+1) grid of (u, v) (a triangular grid
 // i + j ≤ N on Loop faces); each grid quad a = (i,j), b = (i+1,j), c = (i,j+1), d = (i+1,j+1)
 // becomes the triangles (a, b, d), (a, d, c), counter-clockwise in (u, v), so they face
 // along p_u × p_v. Faces do not share vertices (seams are duplicated): every vertex keeps
@@ -23,7 +23,8 @@ struct Tessellation {
 };
 
 struct TessellateOptions {
-  int resolution = 16;          ///< grid cells per face side, 1 … 4096
+  int resolution = 16;          ///< grid cells per face along u, 1 … 4096
+  int resolution_v = 0;         ///< grid cells along v; 0: the same as along u (Loop faces: ignored)
   DisplacementPtr bump;         ///< optional; normals then follow `method`
   bool displace = false;        ///< move vertices to p + d n (needs bump)
   NormalMethod method = NormalMethod::exact;

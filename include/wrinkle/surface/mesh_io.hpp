@@ -51,6 +51,8 @@ struct ControlMesh {
 };
 
 /// Reads an OBJ, OFF or PLY control mesh (chosen by the file's extension) and validates it.
+/// OFF and PLY go through OpenMesh, whose readers store coordinates through a float (≈ 6e-8
+/// relative), even for PLY double properties; OBJ is read in full double precision.
 ControlMesh read_control_mesh(const std::string& path);
 
 /// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment.
