@@ -55,7 +55,9 @@ TEST_CASE("Exact and first-order bump renders converge as O(eps^2)", "[render]")
   s.width = s.height = 96;
   const std::vector<Light> lights = {{Vec3(3, 4, 2), Vec3(1, 1, 1), false}};
   std::vector<double> eps, diff;
-  for (double e : {0.02, 0.01, 0.005}) {
+  // Small amplitudes: at a = 0.02 the bump's slope a·2π·6 ≈ 0.75 is far from the asymptotic
+  // regime (the slope measured there is 1.83); at 0.004 … 0.001 it is 2.009.
+  for (double e : {0.004, 0.002, 0.001}) {
     RenderObject o;
     o.surface = make_surface_set(R"({"type":"sphere","radius":1})");
     o.bump = std::make_shared<Waves>(e, 6, 4);
@@ -74,7 +76,7 @@ TEST_CASE("Exact and first-order bump renders converge as O(eps^2)", "[render]")
   }
   INFO("image differences " << diff[0] << ", " << diff[1] << ", " << diff[2]);
   CHECK(diff[2] > 0);
-  CHECK(loglog_slope(eps, diff) == Approx(2).margin(0.25));  // float storage limits the smallest
+  CHECK(loglog_slope(eps, diff) == Approx(2).margin(0.05));
 }
 
 TEST_CASE("The nearer object hides the farther one", "[render]") {
