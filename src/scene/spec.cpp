@@ -190,6 +190,12 @@ SolidFieldPtr solid_from(const json& j, const std::string& path) {
   return f;
 }
 
+// The optional "wrap" field of texture-backed bumps (GL's names, lower case with hyphens).
+Wrap wrap_of(Reader& r) {
+  const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
+  return w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+}
+
 SurfacePtr surface_from(const json& j, const std::string& path) {
   Reader r(j, path);
   const std::string t = r.type(kSurfaceTypes);
@@ -275,8 +281,7 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
   } else if (t == "image") {
     const std::string file = r.string("path");
     const double a = r.number("amplitude");
-    const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
-    const Wrap wrap = w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+    const Wrap wrap = wrap_of(r);
     const int channel = static_cast<int>(r.integer_or("channel", 0, 0, 3));
     Image image = read_image(file);  // ImageError names the file
     b = construct(r, [&] { return std::make_shared<HeightMap>(std::move(image), a, wrap, channel); });
@@ -288,8 +293,7 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
   } else if (t == "normal_map") {
     const std::string file = r.string("path");
     const bool dx = r.choice_or("convention", {"opengl", "directx"}) == "directx";
-    const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
-    const Wrap wrap = w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+    const Wrap wrap = wrap_of(r);
     Image image = read_image(file);
     b = construct(r, [&] {
       return std::make_shared<NormalMapDisplacement>(std::move(image),

@@ -14,18 +14,12 @@
 #include <sstream>
 
 #include "../internal/atomic_write.hpp"
+#include "../internal/path.hpp"
 #include "../internal/openmesh_io.hpp"
 
 namespace wrinkle {
 
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 // --- OBJ ---------------------------------------------------------------------------------
 
@@ -275,7 +269,7 @@ void write_ply(std::ostream& out, const TriangleMesh& m) {
 }  // namespace
 
 void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = detail::lower_extension(path);
   if (ext != "obj" && ext != "ply")
     throw MeshError(path + ": unknown mesh format '." + ext + "' for writing (expected .obj or .ply)");
   if ((!m.normals.empty() && m.normals.size() != m.positions.size()) ||
@@ -297,7 +291,7 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
 }
 
 ControlMesh read_control_mesh(const std::string& path) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = detail::lower_extension(path);
   ControlMesh mesh;
   if (ext == "obj") {
     std::ifstream in(path);

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "../internal/atomic_write.hpp"
+#include "../internal/path.hpp"
 
 namespace wrinkle {
 
@@ -35,13 +36,6 @@ Eigen::Vector4d Image::texel(int x, int y) const {
 }
 
 namespace {
-
-std::string extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 void check_budget(const std::string& path, std::size_t width, std::size_t height, std::size_t bytes_per_texel) {
   if (width > static_cast<std::size_t>(kMaxImageSide) || height > static_cast<std::size_t>(kMaxImageSide))
@@ -239,7 +233,7 @@ void write_exr_file(const std::string& path, const Image& img) {
 }  // namespace
 
 Image read_image(const std::string& path, ImageInfo* info) {
-  const std::string ext = extension(path);
+  const std::string ext = detail::lower_extension(path);
   if (ext == "png") return read_png(path, info);
   if (ext == "exr") return read_exr(path, info);
   throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
@@ -256,7 +250,7 @@ void write_exr(const std::string& path, const Image& image) {
 }
 
 void write_image(const std::string& path, const Image& image) {
-  const std::string ext = extension(path);
+  const std::string ext = detail::lower_extension(path);
   if (ext == "png") return write_png(path, image);
   if (ext == "exr") return write_exr(path, image);
   throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
