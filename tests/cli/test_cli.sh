@@ -82,7 +82,7 @@ check "bake: no file on error" "[ ! -e '$tmp/nb.png' ]"
 "$W" bake --surface "$S" --bump "$B" --size 8 -o "$tmp/a.png" 2>/dev/null
 "$W" bake --surface "$S" --bump '{"type":"none"}' --size 8 -o "$tmp/b.png" 2>/dev/null
 "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func ONE,ZERO --equation ADD -o "$tmp/c.png"
-check "composite ONE,ZERO copies the source" "[ -s '$tmp/c.png' ]"
+check "composite ONE,ZERO writes a PNG" "head -c 8 '$tmp/c.png' | grep -q PNG"
 "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func CONSTANT_ALPHA,ONE_MINUS_CONSTANT_ALPHA \
   --constant 0,0,0,0.5 -o "$tmp/d.png"
 check "composite with a constant writes a PNG" "head -c 8 '$tmp/d.png' | grep -q PNG"

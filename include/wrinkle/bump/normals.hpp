@@ -22,7 +22,9 @@
 // The difference of the tangent parts is δ = A⁻¹ g − g = d A⁻¹ W g, |δ| ≤ |d| |W g| / (1 − s),
 // s = |d| max|κ_i|. For m1 = n − g, m2 = n − A⁻¹ g: |m1 × m2|² = |δ|² + |g × δ|² and
 // m1·m2 ≥ 1 + |g|² − |g| |δ|, hence
-//     tan ∠ ≤ |δ| sqrt(1 + |g|²) / (1 + |g|² − |g| |δ|).
+//     tan ∠ ≤ |δ| sqrt(1 + |g|²) / (1 + |g|² − |g| |δ|),
+// and since ∠ ≤ tan ∠, that right-hand side (capped at π) is returned as the bound itself: no
+// atan in the batch loop, so it vectorises, at a cost in tightness only for large angles.
 // The leading term is |d| |W ∇_S d|: zero where ∇d = 0 or the surface is flat, and
 // anisotropic (a bump sloping along a cylinder's axis has W g = 0 and no error at all).
 // Where s ≥ 1 (the offset surface folds) or the denominator is ≤ 0 the bound is π.

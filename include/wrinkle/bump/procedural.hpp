@@ -55,10 +55,10 @@ class Noise final : public Displacement {
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "noise"; }
 
+ private:
   /// One octave of unit gradient noise at (x, y): value and gradient (range about ±1).
   BumpSample lattice_noise(double x, double y, int period) const;
 
- private:
   NoiseParams params_;
   std::array<std::uint8_t, 512> perm_{};
   std::array<std::array<double, 2>, 256> grad_{};
