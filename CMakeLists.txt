@@ -35,6 +35,7 @@ find_package(OpenSubdiv 3.4 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's co
 find_package(OpenMesh REQUIRED)        # no version: Debian ships no version file
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 find_package(OpenEXR 3 REQUIRED)
+find_package(OpenMP REQUIRED)          # GCC's libgomp: the renderer's tiles
 
 # Flags shared by every target of ours (not exported to users).
 add_library(wrinkle_flags INTERFACE)

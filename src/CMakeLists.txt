@@ -22,6 +22,8 @@ add_library(wrinkle
   texture/tangents.cpp
   raster/blend.cpp
   raster/camera.cpp
+  raster/environment.cpp
+  raster/lighting.cpp
   raster/rasterizer.cpp
   raster/renderer.cpp)
 add_library(wrinkle::wrinkle ALIAS wrinkle)
@@ -31,7 +33,7 @@ target_include_directories(wrinkle PUBLIC
 target_compile_features(wrinkle PUBLIC cxx_std_20)
 target_link_libraries(wrinkle
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore PkgConfig::SPNG OpenEXR::OpenEXR $<BUILD_INTERFACE:wrinkle_flags>)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore PkgConfig::SPNG OpenEXR::OpenEXR OpenMP::OpenMP_CXX $<BUILD_INTERFACE:wrinkle_flags>)
 set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # GCC 12 false positive inside OpenMesh's PropertyT<T>::push_back (seen at RelWithDebInfo).
 set_source_files_properties(surface/openmesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

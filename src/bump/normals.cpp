@@ -244,8 +244,9 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
 
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
-                    std::span<Vec3> normals) {
+                    std::span<Vec3> normals, PointMode mode) {
   check_sizes(u.size(), v.size(), points.size(), normals.size(), "displace_batch");
+  const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
   const bool want_points = !points.empty(), want_normals = !normals.empty();
   if (!want_points && !want_normals) return;
   SampleChunk S;
@@ -270,7 +271,11 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
       // Points as for any displaced method; the normals are replaced below.
       case NormalMethod::finite_difference: chunk_first_order(S, B, n, o); break;
     }
-    interleave(o, n, want_normals ? normals[start].data() : nullptr, want_points ? points[start].data() : nullptr);
+    interleave(o, n, want_normals ? normals[start].data() : nullptr,
+               want_points && !surface_points ? points[start].data() : nullptr);
+    if (want_points && surface_points)
+      for (int i = 0; i < n; ++i)
+        points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
     const bool fd = method == NormalMethod::finite_difference;
     for (int i = 0; i < n; ++i) {
       const std::size_t k = start + static_cast<std::size_t>(i);
@@ -278,8 +283,7 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
       // Degenerate points (and the finite-difference oracle) take the scalar path.
       if (want_normals) normals[k] = displaced_normal(surface, bump, u[k], v[k], method);
       if (want_points && o.degenerate[i])
-        points[k] = method == NormalMethod::none ? surface.eval(u[k], v[k]).p
-                                                 : displaced_point(surface, bump, u[k], v[k]);
+        points[k] = surface_points ? surface.eval(u[k], v[k]).p : displaced_point(surface, bump, u[k], v[k]);
     }
   }
 }

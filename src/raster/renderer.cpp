@@ -1,100 +1,697 @@
+// The tiled visibility-buffer renderer (design in include/wrinkle/raster/renderer.hpp).
 #include "wrinkle/raster/renderer.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
+#include "../internal/lighting.hpp"
+#include "../internal/raster_core.hpp"
 #include "wrinkle/bump/procedural.hpp"
-#include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/scene/tessellate.hpp"
 
 namespace wrinkle {
 
-Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
-             const std::vector<Light>& lights, const RenderSettings& st) {
-  const int W = st.width, H = st.height;
-  if (W < 1 || H < 1 || W > 16384 || H > 16384) throw std::invalid_argument("render: width and height must be 1 … 16384");
-  const std::size_t npix = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
-  std::vector<double> depth(npix, std::numeric_limits<double>::infinity());
-  std::vector<int> object(npix, -1), triangle(npix, -1);
-  std::vector<Vec3> bary(npix);
+namespace {
 
-  // Pass 1: visibility.
-  std::vector<Tessellation> meshes;
-  for (std::size_t oi = 0; oi < objects.size(); ++oi) {
-    const RenderObject& ob = objects[oi];
+constexpr int kTile = 64;               // tile side in pixels
+constexpr int kChunkTriangles = 8192;   // triangles set up per task (fixed: results do not depend on threads)
+constexpr std::size_t kVertexBlock = 4096;
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+/// Runs body(i) for i in [0, n) on `threads` threads (dynamic schedule); the first exception
+/// thrown by any iteration is rethrown on the caller's thread after the loop.
+template <class Body>
+void parallel_for(int n, int threads, Body&& body) {
+  std::exception_ptr error;
+  std::mutex m;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int i = 0; i < n; ++i) {
+    try {
+      body(i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(m);
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+struct WorldLight {  // lights in world space: every pass sees them where they are
+  Vec3 position;     // or the direction towards a directional light
+  Vec3 colour;
+  bool directional;
+};
+
+std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& view) {
+  const Mat4 inv = view.inverse();
+  std::vector<WorldLight> out;
+  for (const Light& l : lights)
+    out.push_back({l.directional ? Vec3(inv.block<3, 3>(0, 0) * l.position) : Vec3((inv * l.position.homogeneous()).head<3>()),
+                   l.colour, l.directional});
+  return out;
+}
+
+// One render pass: a camera plus what the pass leaves out or changes.
+struct Pass {
+  std::vector<WorldLight> lights;
+  Mat4 view, projection;
+  bool flip_winding = false;         // a mirrored view: front faces are clockwise
+  std::optional<Vec4> clip_plane;    // clip coordinates
+  int exclude = -1;                  // object left out
+  bool reflections = true;           // false inside capture/mirror passes: no recursion
+};
+
+// An object ready to rasterize and shade.
+struct Prepared {
+  const RenderObject* ob = nullptr;
+  Tessellation t;
+  std::vector<Vec4> clip;           // per vertex
+  std::vector<raster::WinVertex> win;
+  std::vector<unsigned char> inside;  // per vertex: inside the view volume (no clipping needed)
+  Mat4 mv;
+  Eigen::Matrix3d normal_matrix;
+  bool translucent = false;
+  double sort_key = 0;               // eye-space z of the bounding-box centre (more negative: farther)
+  EnvironmentPtr env;                // what a reflective material sees
+  std::shared_ptr<const Image> mirror;  // planar mirror: the reflected render, pixel for pixel
+};
+
+struct Tri {
+  raster::Setup s;
+  int object, triangle, clip;  // clip: index into Chunk::clip_bary, or −1 (the triangle itself)
+};
+
+struct Chunk {
+  int object = 0, first = 0, count = 0;
+  std::vector<Tri> tris;
+  std::vector<std::array<Vec3, 3>> clip_bary;  // barycentrics of the original triangle per sub-vertex
+  std::vector<std::uint32_t> bin_offset;       // per tile: start in bin_items (size tiles + 1)
+  std::vector<std::uint32_t> bin_items;        // indices into tris, grouped by tile, in order
+};
+
+struct Framebuffer {
+  int W = 0, H = 0;
+  RenderTarget target = RenderTarget::rgba8;
+  std::vector<std::uint8_t> rgba8;
+  std::vector<float> rgbaf;
+};
+
+// round(clamp(x, 0, 1) · 255), ties away from zero (as std::lround), without the library call.
+std::uint8_t to_unorm8(double x) {
+  const double y = std::clamp(x, 0.0, 1.0) * 255.0;  // NaN → 0 (clamp keeps it; the test below drops it)
+  if (!(y > 0)) return 0;
+  const int i = static_cast<int>(y);
+  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
+}
+
+
+void store(Framebuffer& fb, std::size_t p, const Eigen::Vector4d& c) {
+  if (fb.target == RenderTarget::rgba8)
+    for (int k = 0; k < 4; ++k) fb.rgba8[4 * p + static_cast<std::size_t>(k)] = to_unorm8(c[k]);
+  else
+    for (int k = 0; k < 4; ++k) fb.rgbaf[4 * p + static_cast<std::size_t>(k)] = static_cast<float>(c[k]);
+}
+
+// A fragment waiting for its shading: pixel and triangle.
+struct Frag {
+  int x, y;
+  const Tri* tri;
+  double z;
+};
+
+class Renderer {
+ public:
+  Renderer(const World& world, const RenderSettings& st, const Pass& pass, int threads, RenderStats* stats)
+      : world_(world), st_(st), pass_(pass), threads_(threads), stats_(stats) {}
+
+  Framebuffer run();
+
+ private:
+  void prepare();
+  void setup_chunks();
+  void tile(int t, Framebuffer& fb);
+  void shade(const Prepared& P, std::span<const Frag> frags, std::vector<Eigen::Vector4d>& out) const;
+  Eigen::Vector4d background(int x, int y) const;
+
+  const World& world_;
+  const RenderSettings& st_;
+  Pass pass_;
+  int threads_;
+  RenderStats* stats_;
+  struct EyeLight {
+    Vec3 position, colour;  // eye space (a direction for directional lights)
+    bool directional;
+  };
+  std::vector<EyeLight> lights_;
+  std::vector<Prepared> objects_;
+  std::vector<Chunk> chunks_;
+  std::vector<int> translucent_order_;  // object indices, in drawing order
+  std::vector<std::vector<int>> object_chunks_;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  Mat4 inv_view_proj_;
+  Vec3 eye_world_;
+  Eigen::Matrix3d world_to_eye_, eye_to_world_;
+};
+
+Image render_pass(const World& world, const RenderSettings& st, const Pass& pass, RenderStats* stats);
+
+// The six faces of a cube map seen from `centre` (cube_direction orientation, 90° views).
+std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLight>& lights, const Vec3& centre, int size,
+                                   const RenderSettings& settings, int exclude, double near, double far) {
+  if (size < 1 || size > 4096) throw std::invalid_argument("cube-map capture: size must be 1 … 4096, got " + std::to_string(size));
+  if (!centre.allFinite()) throw std::invalid_argument("cube-map capture: the centre must be finite");
+  RenderSettings sub = settings;
+  sub.width = sub.height = size;
+  sub.target = RenderTarget::float32;
+  sub.progress = nullptr;
+  std::array<Image, 6> faces;
+  for (int f = 0; f < 6; ++f) {
+    const Vec3 F = cube_direction(f, 0.5, 0.5), R = cube_direction(f, 1, 0.5) - F, U = cube_direction(f, 0.5, 1) - F;
+    Mat4 v = Mat4::Identity();
+    v.block<1, 3>(0, 0) = R.transpose(), v.block<1, 3>(1, 0) = U.transpose(), v.block<1, 3>(2, 0) = -F.transpose();
+    Pass pass;
+    pass.lights = lights;
+    pass.view = v * translate(-centre);
+    pass.projection = perspective(90, 1, near, far);
+    pass.exclude = exclude;
+    pass.reflections = false;
+    faces[static_cast<std::size_t>(f)] = render_pass(world, sub, pass, nullptr);
+  }
+  return faces;
+}
+
+// The world-space plane of a flat object, oriented towards the eye; throws if not flat.
+Vec4 mirror_plane(const RenderObject& ob, const Vec3& eye) {
+  const Eigen::Matrix3d A = ob.model.block<3, 3>(0, 0);
+  const Eigen::Matrix3d Nm = A.inverse().transpose();
+  const Domain d0 = ob.surface.face(0).domain();
+  const SurfaceFrame f0 = ob.surface.face(0).frame(0.5 * (d0.u0 + d0.u1), 0.5 * (d0.v0 + d0.v1));
+  const Vec3 p0 = (ob.model * ob.surface.face(0).eval(0.5 * (d0.u0 + d0.u1), 0.5 * (d0.v0 + d0.v1)).p.homogeneous()).head<3>();
+  Vec3 n = (Nm * f0.n).normalized();
+  for (int f = 0; f < ob.surface.face_count(); ++f) {
+    const Domain d = ob.surface.face(f).domain();
+    for (double a : {0.0, 0.5, 1.0})
+      for (double b : {0.0, 0.5, 1.0}) {
+        const double u = d.u0 + a * d.u_extent(), v = d.v0 + b * d.v_extent();
+        const Vec3 p = (ob.model * ob.surface.face(f).eval(u, v).p.homogeneous()).head<3>();
+        const Vec3 m = (Nm * ob.surface.face(f).frame(u, v).n).normalized();
+        if (std::abs(n.dot(p - p0)) > 1e-9 * (1 + (p - p0).norm()) || (m.cross(n)).norm() > 1e-9)
+          throw std::invalid_argument("render: a planar mirror must be flat; this object's surface is not");
+      }
+  }
+  if (n.dot(eye - p0) < 0) n = -n;
+  return Vec4(n.x(), n.y(), n.z(), -n.dot(p0));
+}
+
+void Renderer::prepare() {
+  const auto t0 = Clock::now();
+  const Mat4 view_inv = pass_.view.inverse();
+  eye_world_ = view_inv.block<3, 1>(0, 3);
+  world_to_eye_ = pass_.view.block<3, 3>(0, 0);
+  eye_to_world_ = world_to_eye_.inverse();
+  inv_view_proj_ = (pass_.projection * pass_.view).inverse();
+  objects_.resize(world_.objects.size());
+  for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {
+    const RenderObject& ob = world_.objects[oi];
+    Prepared& P = objects_[oi];
+    P.ob = &ob;
+    if (static_cast<int>(oi) == pass_.exclude) continue;
+    if (ob.displace && !ob.bump) throw std::invalid_argument("render: object " + std::to_string(oi) + " is displaced but has no bump");
     TessellateOptions to;
     to.resolution = ob.resolution;
     to.resolution_v = ob.resolution_v;
-    meshes.push_back(tessellate(ob.surface, to));
-    const Tessellation& t = meshes.back();
-    const Mat4 mvp = projection * view * ob.model;
-    std::vector<Vec4> clip(t.mesh.positions.size());
-    for (std::size_t k = 0; k < clip.size(); ++k) clip[k] = mvp * t.mesh.positions[k].homogeneous();
-    const RasterOptions ro{W, H, st.cull_back};
-    for (std::size_t ti = 0; ti < t.mesh.triangles.size(); ++ti) {
-      const auto& tri = t.mesh.triangles[ti];
-      const Vec4 c[3] = {clip[static_cast<std::size_t>(tri[0])], clip[static_cast<std::size_t>(tri[1])],
-                         clip[static_cast<std::size_t>(tri[2])]};
-      rasterize_triangle(c, ro, [&](const Fragment& f) {
-        const std::size_t p = static_cast<std::size_t>(f.y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(f.x);
-        if (!(f.depth < depth[p])) return;  // LESS
-        depth[p] = f.depth, object[p] = static_cast<int>(oi), triangle[p] = static_cast<int>(ti), bary[p] = f.bary;
+    P.t = tessellate_grid(ob.surface, to);
+    P.mv = pass_.view * ob.model;
+    P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
+    P.translucent = ob.material.translucent();
+  }
+  // Vertex positions (undisplaced or displaced) in fixed blocks, in parallel.
+  struct Block {
+    int object;
+    std::size_t first, count;
+  };
+  std::vector<Block> blocks;
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    const std::size_t n = objects_[oi].t.parameter.size();
+    objects_[oi].t.mesh.positions.resize(n);
+    objects_[oi].clip.resize(n);
+    objects_[oi].win.resize(n);
+    objects_[oi].inside.resize(n);
+    for (std::size_t s = 0; s < n; s += kVertexBlock) blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
+  }
+  const DisplacementPtr flat = std::make_shared<Constant>(0.0);
+  parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
+    const Block& B = blocks[static_cast<std::size_t>(b)];
+    Prepared& P = objects_[static_cast<std::size_t>(B.object)];
+    std::vector<double> u(B.count), v(B.count);
+    for (std::size_t k = 0; k < B.count; ++k) u[k] = P.t.parameter[B.first + k].x(), v[k] = P.t.parameter[B.first + k].y();
+    const std::span<Vec3> pos(P.t.mesh.positions.data() + B.first, B.count);
+    const std::span<const int> faces(P.t.face.data() + B.first, B.count);
+    if (P.ob->displace)
+      displace_batch(P.ob->surface, P.ob->bump, faces, u, v, NormalMethod::exact, pos, {});
+    else
+      displace_batch(P.ob->surface, flat, faces, u, v, NormalMethod::none, pos, {});
+    const Mat4 mvp = pass_.projection * P.mv;
+    for (std::size_t k = 0; k < B.count; ++k) {
+      const Vec4 c = mvp * pos[k].homogeneous();
+      P.clip[B.first + k] = c;
+      const bool in = c.allFinite() && raster::inside_frustum(c) && (!pass_.clip_plane || pass_.clip_plane->dot(c) >= 0);
+      P.inside[B.first + k] = in;
+      if (in) P.win[B.first + k] = raster::to_window(c, st_.width, st_.height);
+    }
+  });
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    Prepared& P = objects_[oi];
+    if (P.t.parameter.empty()) continue;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Vec3& p : P.t.mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    P.sort_key = (P.mv * (0.5 * (lo + hi)).homogeneous()).z();
+    // Environments.
+    const Material& m = P.ob->material;
+    if (m.reflection == Reflection::none) continue;
+    if (!pass_.reflections || m.reflection == Reflection::environment) {
+      P.env = m.environment ? m.environment : world_.environment;
+      continue;
+    }
+    RenderSettings sub = st_;
+    sub.progress = nullptr;
+    Pass inner;
+    inner.lights = pass_.lights;
+    inner.reflections = false;
+    inner.exclude = static_cast<int>(oi);
+    if (m.reflection == Reflection::capture) {
+      const Vec3 centre = (P.ob->model * (0.5 * (lo + hi)).homogeneous()).head<3>();
+      std::optional<BoxProjection> box;
+      if (m.capture_box) box = BoxProjection{m.capture_box->lo, m.capture_box->hi, centre};
+      P.env = std::make_shared<CubeMap>(capture_faces(world_, pass_.lights, centre, m.capture_size, st_, static_cast<int>(oi), 0.05, 100), box);
+    } else {  // planar mirror: render the world reflected in the plane, cut at the plane
+      const Vec4 plane = mirror_plane(*P.ob, eye_world_);
+      const Vec3 n = plane.head<3>();
+      Mat4 R = Mat4::Identity();
+      R.block<3, 3>(0, 0) -= 2 * n * n.transpose();
+      R.block<3, 1>(0, 3) = -2 * plane.w() * n;
+      inner.view = pass_.view * R;
+      inner.projection = pass_.projection;
+      inner.flip_winding = !pass_.flip_winding;
+      // World plane π·X ≥ 0 (the eye's side) in the reflected pass's clip coordinates.
+      const Mat4 to_world = (inner.projection * inner.view).inverse();
+      inner.clip_plane = (plane.transpose() * to_world).transpose();
+      sub.target = RenderTarget::float32;
+      P.mirror = std::make_shared<Image>(render_pass(world_, sub, inner, nullptr));
+      P.env = world_.environment;
+    }
+  }
+  if (stats_) stats_->tessellate_ms += ms_since(t0);
+}
+
+void Renderer::setup_chunks() {
+  const auto t0 = Clock::now();
+  tiles_x_ = (st_.width + kTile - 1) / kTile;
+  tiles_y_ = (st_.height + kTile - 1) / kTile;
+  const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
+  object_chunks_.assign(objects_.size(), {});
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    const int n = static_cast<int>(objects_[oi].t.mesh.triangles.size());
+    for (int s = 0; s < n; s += kChunkTriangles) {
+      Chunk c;
+      c.object = static_cast<int>(oi), c.first = s, c.count = std::min(kChunkTriangles, n - s);
+      object_chunks_[oi].push_back(static_cast<int>(chunks_.size()));
+      chunks_.push_back(std::move(c));
+    }
+  }
+  const bool cull = st_.cull_back;
+  const bool flip = pass_.flip_winding;
+  const Vec4* user_plane = pass_.clip_plane ? &*pass_.clip_plane : nullptr;
+  const int W = st_.width, H = st_.height;
+  parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
+    Chunk& c = chunks_[static_cast<std::size_t>(ci)];
+    const Prepared& P = objects_[static_cast<std::size_t>(c.object)];
+    c.tris.reserve(static_cast<std::size_t>(c.count));
+    const auto add = [&](const raster::WinVertex (&w)[3], int triangle, int clip) {
+      Tri t;
+      // A mirrored pass culls the other winding: set up the triangle with its vertices swapped
+      // (the weights follow the slots, so the mapping back to the triangle stays right).
+      if (!raster::setup(w, cull && !flip, W, H, t.s)) return;
+      if (cull && flip && t.s.front) return;
+      t.object = c.object, t.triangle = triangle, t.clip = clip;
+      c.tris.push_back(t);
+    };
+    for (int k = 0; k < c.count; ++k) {
+      const int ti = c.first + k;
+      const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(ti)];
+      const std::size_t a = static_cast<std::size_t>(tri[0]), b = static_cast<std::size_t>(tri[1]), d = static_cast<std::size_t>(tri[2]);
+      if (P.inside[a] && P.inside[b] && P.inside[d]) {
+        const raster::WinVertex w[3] = {P.win[a], P.win[b], P.win[d]};
+        add(w, ti, -1);
+        continue;
+      }
+      const Vec4 clip[3] = {P.clip[a], P.clip[b], P.clip[d]};
+      raster::ClipVertex poly[raster::kMaxClipped];
+      const int n = raster::clip_triangle(clip, poly, user_plane);
+      raster::WinVertex win[raster::kMaxClipped];
+      for (int i = 0; i < n; ++i) win[i] = raster::to_window(poly[i].p, W, H);
+      for (int i = 1; i + 1 < n; ++i) {
+        const raster::WinVertex w[3] = {win[0], win[i], win[i + 1]};
+        c.clip_bary.push_back({poly[0].bary, poly[i].bary, poly[i + 1].bary});
+        add(w, ti, static_cast<int>(c.clip_bary.size()) - 1);
+      }
+    }
+    // Bin by tile (counting sort: tiles in order, triangles in order within each).
+    c.bin_offset.assign(tiles + 1, 0);
+    for (const Tri& t : c.tris)
+      for (int ty = t.s.y0 / kTile; ty <= t.s.y1 / kTile; ++ty)
+        for (int tx = t.s.x0 / kTile; tx <= t.s.x1 / kTile; ++tx) ++c.bin_offset[static_cast<std::size_t>(ty * tiles_x_ + tx) + 1];
+    for (std::size_t i = 1; i <= tiles; ++i) c.bin_offset[i] += c.bin_offset[i - 1];
+    c.bin_items.resize(c.bin_offset[tiles]);
+    std::vector<std::uint32_t> fill(c.bin_offset.begin(), c.bin_offset.end() - 1);
+    for (std::size_t i = 0; i < c.tris.size(); ++i) {
+      const Tri& t = c.tris[i];
+      for (int ty = t.s.y0 / kTile; ty <= t.s.y1 / kTile; ++ty)
+        for (int tx = t.s.x0 / kTile; tx <= t.s.x1 / kTile; ++tx)
+          c.bin_items[fill[static_cast<std::size_t>(ty * tiles_x_ + tx)]++] = static_cast<std::uint32_t>(i);
+    }
+  });
+  if (stats_) {
+    stats_->geometry_ms += ms_since(t0);
+    for (const Chunk& c : chunks_) stats_->triangles += static_cast<long long>(c.tris.size());
+  }
+}
+
+Eigen::Vector4d Renderer::background(int x, int y) const {
+  if (!st_.background_environment || !world_.environment) return st_.clear;
+  const Vec4 ndc(2 * (x + 0.5) / st_.width - 1, 2 * (y + 0.5) / st_.height - 1, 1, 1);
+  const Vec4 far = inv_view_proj_ * ndc;
+  EnvironmentQuery q;
+  q.world_direction = (far.head<3>() / far.w() - eye_world_).normalized();
+  q.eye_direction = world_to_eye_ * q.world_direction;
+  q.world_point = eye_world_;
+  q.world_to_eye = world_to_eye_;
+  Eigen::Vector4d c = world_.environment->lookup(q);
+  c[3] = 1;
+  return c;
+}
+
+void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector<Eigen::Vector4d>& out) const {
+  const RenderObject& ob = *P.ob;
+  const Material& m = ob.material;
+  const std::size_t n = frags.size();
+  // Scratch reused across tiles by each thread (no allocation in the steady state).
+  thread_local std::vector<int> face;
+  thread_local std::vector<double> u, v;
+  thread_local std::vector<Vec2> dst_dx, dst_dy;
+  thread_local std::vector<Vec3> points, normals;
+  face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
+  const bool textured = m.texture != nullptr;
+  if (textured) dst_dx.resize(n), dst_dy.resize(n);
+  const auto param_at = [&](const Tri& t, double x, double y, int& f) {
+    Vec3 b = raster::perspective_weights(t.s, x, y);
+    if (t.clip >= 0) {
+      const auto& cb = chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(t.object)][static_cast<std::size_t>(
+                                   (t.triangle) / kChunkTriangles)])]
+                           .clip_bary[static_cast<std::size_t>(t.clip)];
+      b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
+    }
+    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+    f = P.t.face[static_cast<std::size_t>(tri[0])];
+    Vec2 q = Vec2::Zero();
+    for (int k = 0; k < 3; ++k) q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+    return q;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Frag& fr = frags[k];
+    const double cx = fr.x + 0.5, cy = fr.y + 0.5;
+    const Vec2 q = param_at(*fr.tri, cx, cy, face[k]);
+    u[k] = q.x(), v[k] = q.y();
+    if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
+      const Domain d = ob.surface.face(face[k]).domain();
+      const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
+      int f2;
+      dst_dx[k] = (param_at(*fr.tri, cx + 1, cy, f2) - q).cwiseProduct(scale);
+      dst_dy[k] = (param_at(*fr.tri, cx, cy + 1, f2) - q).cwiseProduct(scale);
+    }
+  }
+  const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
+  static const DisplacementPtr flat = std::make_shared<Constant>(0.0);
+  displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat, std::span<const int>(face.data(), n),
+                 std::span<const double>(u.data(), n), std::span<const double>(v.data(), n),
+                 bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none),
+                 std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
+                 ob.displace ? PointMode::displaced : PointMode::surface);
+  out.resize(n);
+  const double alpha = std::clamp(m.opacity, 0.0, 1.0);
+  thread_local lighting::Batch B;
+  B.resize(n);
+  double affine[12], nm[9];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) affine[4 * r + c] = P.mv(r, c);
+    for (int c = 0; c < 3; ++c) nm[3 * r + c] = P.normal_matrix(r, c);
+  }
+  lighting::transform(affine, nm, points.data(), normals.data(), !st_.cull_back || P.translucent, B);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 kd = m.albedo;
+    if (textured) {
+      const Domain d = ob.surface.face(face[k]).domain();
+      const Eigen::Vector4d c = m.texture->sample((u[k] - d.u0) / d.u_extent(), (v[k] - d.v0) / d.v_extent(),
+                                                  dst_dx[k], dst_dy[k], m.sampler);
+      kd = kd.cwiseProduct(c.head<3>());
+    }
+    if (m.solid) kd = kd.cwiseProduct(solid_colour(*m.solid, points[k], m.solid_colours[0], m.solid_colours[1]));
+    B.kr[k] = kd.x(), B.kg[k] = kd.y(), B.kb[k] = kd.z();
+  }
+  lighting::ambient(st_.ambient, B);
+  const lighting::Model model = m.shading == ShadingModel::lambert ? lighting::Model::lambert
+                                : m.shading == ShadingModel::phong ? lighting::Model::phong
+                                                                   : lighting::Model::blinn_phong;
+  for (const EyeLight& l : lights_) lighting::add_light(l.position, l.directional, l.colour, model, m.specular, m.shininess, B);
+  const double r = std::clamp(m.reflectivity, 0.0, 1.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 colour(B.cr[k], B.cg[k], B.cb[k]);
+    if (m.reflection != Reflection::none) {
+      Eigen::Vector4d e = Eigen::Vector4d::Zero();
+      const Vec3 nn(B.nx[k], B.ny[k], B.nz[k]), V(B.vx[k], B.vy[k], B.vz[k]);
+      if (P.mirror) {
+        e = P.mirror->texel(frags[k].x, frags[k].y);
+      } else if (P.env) {
+        EnvironmentQuery q;
+        q.eye_direction = 2 * nn.dot(V) * nn - V;
+        q.world_direction = eye_to_world_ * q.eye_direction;
+        q.world_point = (ob.model * points[k].homogeneous()).head<3>();
+        q.world_to_eye = world_to_eye_;
+        e = glossy_lookup(*P.env, q, m.gloss);
+      }
+      colour = (1 - r) * colour + r * e.head<3>();
+    }
+    out[k] = Eigen::Vector4d(std::clamp(colour.x(), 0.0, 1.0), std::clamp(colour.y(), 0.0, 1.0),
+                             std::clamp(colour.z(), 0.0, 1.0), alpha);
+  }
+}
+
+void Renderer::tile(int t, Framebuffer& fb) {
+  const int tx = t % tiles_x_, ty = t / tiles_x_;
+  const int x0 = tx * kTile, y0 = ty * kTile;
+  const int x1 = std::min(st_.width, x0 + kTile) - 1, y1 = std::min(st_.height, y0 + kTile) - 1;
+  const int tw = x1 - x0 + 1;
+  const std::size_t npix = static_cast<std::size_t>(tw) * static_cast<std::size_t>(y1 - y0 + 1);
+  thread_local std::vector<double> depth;
+  thread_local std::vector<const Tri*> id;
+  depth.assign(npix, std::numeric_limits<double>::infinity());
+  id.assign(npix, nullptr);
+  const auto local = [&](int x, int y) { return static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(tw) + static_cast<std::size_t>(x - x0); };
+  const auto global = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(st_.width) + static_cast<std::size_t>(x); };
+  // Visibility of the opaque objects, in submission order.
+  for (const Chunk& c : chunks_) {
+    if (objects_[static_cast<std::size_t>(c.object)].translucent) continue;
+    for (std::uint32_t k = c.bin_offset[static_cast<std::size_t>(t)]; k < c.bin_offset[static_cast<std::size_t>(t) + 1]; ++k) {
+      const Tri& tr = c.tris[c.bin_items[k]];
+      raster::scan(tr.s, x0, y0, x1, y1, [&](int x, int y) {
+        const double z = raster::depth_at(tr.s, x + 0.5, y + 0.5);
+        const std::size_t p = local(x, y);
+        if (z < depth[p]) depth[p] = z, id[p] = &tr;
       });
     }
   }
-
-  // Pass 2: shading, batched per object.
-  Image img(W, H, 4);
-  for (std::size_t p = 0; p < npix; ++p)
-    for (int c = 0; c < 4; ++c) img.data()[4 * p + static_cast<std::size_t>(c)] = static_cast<float>(st.clear[c]);
-  const DisplacementPtr flat = std::make_shared<Constant>(0.0);
-  for (std::size_t oi = 0; oi < objects.size(); ++oi) {
-    const RenderObject& ob = objects[oi];
-    const Tessellation& t = meshes[oi];
-    std::vector<std::size_t> pixels;
-    std::vector<int> faces;
-    std::vector<double> u, v;
-    for (std::size_t p = 0; p < npix; ++p) {
-      if (object[p] != static_cast<int>(oi)) continue;
-      const auto& tri = t.mesh.triangles[static_cast<std::size_t>(triangle[p])];
-      Vec2 q = Vec2::Zero();
-      for (int k = 0; k < 3; ++k) q += bary[p][k] * t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
-      pixels.push_back(p);
-      faces.push_back(t.face[static_cast<std::size_t>(tri[0])]);
-      u.push_back(q.x());
-      v.push_back(q.y());
-    }
-    if (pixels.empty()) continue;
-    const bool bumped = ob.bump && ob.material.bump_method != NormalMethod::none;
-    std::vector<Vec3> points(pixels.size()), normals(pixels.size());
-    displace_batch(ob.surface, flat, faces, u, v, NormalMethod::none, points, {});
-    displace_batch(ob.surface, bumped ? ob.bump : flat, faces, u, v, bumped ? ob.material.bump_method : NormalMethod::none,
-                   {}, normals);
-    const Mat4 mv = view * ob.model;
-    const Eigen::Matrix3d normal_matrix = mv.block<3, 3>(0, 0).inverse().transpose();
-    const Material& m = ob.material;
-    for (std::size_t k = 0; k < pixels.size(); ++k) {
-      const Vec3 P = (mv * points[k].homogeneous()).head<3>();
-      Vec3 n = (normal_matrix * normals[k]).normalized();
-      const Vec3 V = (-P).normalized();
-      if (!st.cull_back && n.dot(V) < 0) n = -n;  // two-sided lighting for back faces
-      Vec3 colour = st.ambient * m.albedo;
-      for (const Light& l : lights) {
-        const Vec3 L = l.directional ? l.position.normalized() : Vec3((l.position - P).normalized());
-        const double nl = n.dot(L);
-        if (nl <= 0) continue;
-        const Vec3 Hv = (L + V).normalized();
-        const double spec = m.specular > 0 ? std::pow(std::max(n.dot(Hv), 0.0), m.shininess) * m.specular : 0.0;
-        colour += l.colour.cwiseProduct(nl * m.albedo + Vec3::Constant(spec));
+  // Shading, batched per object.
+  thread_local std::vector<Frag> frags;
+  thread_local std::vector<Eigen::Vector4d> colours;
+  long long shaded = 0;
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    frags.clear();
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const Tri* tr = id[local(x, y)];
+        if (tr && tr->object == static_cast<int>(oi)) frags.push_back({x, y, tr, depth[local(x, y)]});
       }
-      float* px = img.data() + 4 * pixels[k];
-      for (int c = 0; c < 3; ++c) px[c] = static_cast<float>(std::clamp(colour[c], 0.0, 1.0));
-      px[3] = 1.0f;
+    if (frags.empty()) continue;
+    shade(objects_[oi], frags, colours);
+    for (std::size_t k = 0; k < frags.size(); ++k) {
+      Eigen::Vector4d c = colours[k];
+      c[3] = 1;  // opaque
+      store(fb, global(frags[k].x, frags[k].y), c);
     }
+    shaded += static_cast<long long>(frags.size());
   }
+  const bool env_bg = st_.background_environment && world_.environment;
+  std::uint8_t clear8[4];
+  for (int k = 0; k < 4; ++k) clear8[k] = to_unorm8(st_.clear[k]);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      if (id[local(x, y)]) continue;
+      const std::size_t p = global(x, y);
+      if (env_bg)
+        store(fb, p, background(x, y));
+      else if (fb.target == RenderTarget::rgba8)
+        std::copy(clear8, clear8 + 4, &fb.rgba8[4 * p]);
+      else
+        for (std::size_t k = 0; k < 4; ++k) fb.rgbaf[4 * p + k] = static_cast<float>(st_.clear[static_cast<Eigen::Index>(k)]);
+    }
+  // Translucent objects, back to front, blended.
+  for (int oi : translucent_order_) {
+    const Prepared& P = objects_[static_cast<std::size_t>(oi)];
+    const Material& m = P.ob->material;
+    frags.clear();
+    for (int ci : object_chunks_[static_cast<std::size_t>(oi)]) {
+      const Chunk& c = chunks_[static_cast<std::size_t>(ci)];
+      for (std::uint32_t k = c.bin_offset[static_cast<std::size_t>(t)]; k < c.bin_offset[static_cast<std::size_t>(t) + 1]; ++k) {
+        const Tri& tr = c.tris[c.bin_items[k]];
+        raster::scan(tr.s, x0, y0, x1, y1, [&](int x, int y) {
+          const double z = raster::depth_at(tr.s, x + 0.5, y + 0.5);
+          const std::size_t p = local(x, y);
+          if (!(z < depth[p])) return;
+          if (m.depth_write) depth[p] = z;
+          frags.push_back({x, y, &tr, z});
+        });
+      }
+    }
+    if (frags.empty()) continue;
+    shade(P, frags, colours);
+    BlendState bs;
+    if (m.blend) {
+      bs = *m.blend;
+    } else {
+      bs.src_rgb = bs.src_alpha = BlendFactor::src_alpha;
+      bs.dst_rgb = bs.dst_alpha = BlendFactor::one_minus_src_alpha;
+    }
+    for (std::size_t k = 0; k < frags.size(); ++k) {
+      const std::size_t p = global(frags[k].x, frags[k].y);
+      if (fb.target == RenderTarget::rgba8) {
+        const Rgba8 src = {to_unorm8(colours[k][0]), to_unorm8(colours[k][1]), to_unorm8(colours[k][2]), to_unorm8(colours[k][3])};
+        const Rgba8 dst = {fb.rgba8[4 * p], fb.rgba8[4 * p + 1], fb.rgba8[4 * p + 2], fb.rgba8[4 * p + 3]};
+        const Rgba8 r = blend8(bs, src, dst);
+        for (std::size_t c = 0; c < 4; ++c) fb.rgba8[4 * p + c] = r[c];
+      } else {
+        const Eigen::Vector4d dst(fb.rgbaf[4 * p], fb.rgbaf[4 * p + 1], fb.rgbaf[4 * p + 2], fb.rgbaf[4 * p + 3]);
+        const Eigen::Vector4d r = blend(bs, colours[k], dst);
+        for (std::size_t c = 0; c < 4; ++c) fb.rgbaf[4 * p + c] = static_cast<float>(r[static_cast<Eigen::Index>(c)]);
+      }
+    }
+    shaded += static_cast<long long>(frags.size());
+  }
+  if (stats_) {
+#pragma omp atomic
+    stats_->fragments_shaded += shaded;
+  }
+}
+
+Framebuffer Renderer::run() {
+  const int W = st_.width, H = st_.height;
+  if (W < 1 || H < 1 || W > 16384 || H > 16384)
+    throw std::invalid_argument("render: width and height must be 1 … 16384, got " + std::to_string(W) + " x " + std::to_string(H));
+  if (!pass_.view.allFinite() || !pass_.projection.allFinite()) throw std::invalid_argument("render: the camera has a non-finite matrix");
+  for (const WorldLight& l : pass_.lights)
+    lights_.push_back({l.directional ? Vec3((pass_.view.block<3, 3>(0, 0) * l.position).normalized())
+                                     : Vec3((pass_.view * l.position.homogeneous()).head<3>()),
+                       l.colour, l.directional});
+  prepare();
+  setup_chunks();
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi)
+    if (objects_[oi].translucent && static_cast<int>(oi) != pass_.exclude) translucent_order_.push_back(static_cast<int>(oi));
+  if (st_.sort_translucent)
+    std::stable_sort(translucent_order_.begin(), translucent_order_.end(), [&](int a, int b) {
+      return objects_[static_cast<std::size_t>(a)].sort_key < objects_[static_cast<std::size_t>(b)].sort_key;
+    });
+  const auto t0 = Clock::now();
+  Framebuffer fb;
+  fb.W = W, fb.H = H, fb.target = st_.target;
+  const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4;
+  if (fb.target == RenderTarget::rgba8) fb.rgba8.resize(n); else fb.rgbaf.resize(n);
+  const int tiles = tiles_x_ * tiles_y_;
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  parallel_for(tiles, threads_, [&](int t) {
+    tile(t, fb);
+    const int d = ++done;
+    if (st_.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      st_.progress(static_cast<double>(d) / tiles);
+    }
+  });
+  if (stats_) stats_->raster_shade_ms += ms_since(t0);
+  return fb;
+}
+
+Framebuffer render_framebuffer(const World& world, const RenderSettings& st, const Pass& pass, RenderStats* stats) {
+  const int threads = st.threads > 0 ? st.threads : omp_get_max_threads();
+  Renderer r(world, st, pass, threads, stats);
+  return r.run();
+}
+
+Image to_image(const Framebuffer& fb) {
+  Image img(fb.W, fb.H, 4);
+  if (fb.target == RenderTarget::rgba8)
+    for (std::size_t i = 0; i < fb.rgba8.size(); ++i) img.data()[i] = static_cast<float>(fb.rgba8[i]) / 255.0f;
+  else
+    std::copy(fb.rgbaf.begin(), fb.rgbaf.end(), img.data());
   return img;
+}
+
+Image render_pass(const World& world, const RenderSettings& st, const Pass& pass, RenderStats* stats) {
+  return to_image(render_framebuffer(world, st, pass, stats));
+}
+
+Pass main_pass(const World& world, const Mat4& view, const Mat4& projection) {
+  Pass pass;
+  pass.view = view, pass.projection = projection;
+  pass.lights = to_world(world.lights, view);
+  return pass;
+}
+
+}  // namespace
+
+Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings, RenderStats* stats) {
+  if (stats) *stats = {};
+  return render_pass(world, settings, main_pass(world, view, projection), stats);
+}
+
+Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings,
+                        RenderStats* stats) {
+  if (stats) *stats = {};
+  settings.target = RenderTarget::rgba8;
+  Framebuffer fb = render_framebuffer(world, settings, main_pass(world, view, projection), stats);
+  return {fb.W, fb.H, std::move(fb.rgba8)};
+}
+
+Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
+             const std::vector<Light>& lights, const RenderSettings& settings) {
+  World w;
+  w.objects = objects;
+  w.lights = lights;
+  return render(w, view, projection, settings);
+}
+
+CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size, const RenderSettings& settings,
+                         int exclude, double near, double far) {
+  return CubeMap(capture_faces(world, to_world(world.lights, view), centre, size, settings, exclude, near, far));
 }
 
 }  // namespace wrinkle

@@ -469,7 +469,9 @@ Mat4 Scene::projection() const {
 
 Scene make_scene(std::string_view text) { return scene_from(parse(text, "scene")); }
 
-Image render(const Scene& s) { return render(s.objects, s.view, s.projection(), s.lights, s.settings); }
+Image render(const Scene& s, RenderStats* stats) {
+  return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings, stats);
+}
 
 std::string read_spec_argument(std::string_view argument) {
   if (argument.empty() || argument.front() != '@') return std::string(argument);

@@ -60,12 +60,12 @@ bool inside(const SurfaceSet& s, double u, double v) {
 
 void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
-                    std::span<Vec3> points, std::span<Vec3> normals) {
+                    std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
   if (u.size() != v.size()) throw std::invalid_argument("u and v must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count), v.subspan(first, count), method,
                    points.empty() ? points : points.subspan(first, count),
-                   normals.empty() ? normals : normals.subspan(first, count));
+                   normals.empty() ? normals : normals.subspan(first, count), mode);
   });
 }
 

@@ -6,7 +6,7 @@
 
 namespace wrinkle {
 
-Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
+Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o) {
   if (o.resolution < 1 || o.resolution > 4096)
     throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " + std::to_string(o.resolution));
   if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
@@ -37,8 +37,15 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
         if (!triangles || i + j + 1 < N) t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
       }
   }
-  const std::size_t n = u.size();
-  for (std::size_t k = 0; k < n; ++k) t.parameter.emplace_back(u[k], v[k]);
+  for (std::size_t k = 0; k < u.size(); ++k) t.parameter.emplace_back(u[k], v[k]);
+  return t;
+}
+
+Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
+  Tessellation t = tessellate_grid(surface, o);
+  const std::size_t n = t.parameter.size();
+  std::vector<double> u(n), v(n);
+  for (std::size_t k = 0; k < n; ++k) u[k] = t.parameter[k].x(), v[k] = t.parameter[k].y();
   t.mesh.uvs = t.parameter;
   t.mesh.positions.resize(n);
   t.mesh.normals.resize(n);

@@ -32,7 +32,7 @@ std::vector<int> coverage(const std::vector<std::array<Vec4, 3>>& tris, const Ra
 }  // namespace
 
 TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
-  const RasterOptions o{64, 48, false};
+  const RasterOptions o{64, 48, false, {}};
   // Fan around an off-centre point, reaching past every edge of the viewport (clipped).
   std::vector<std::array<Vec4, 3>> fan;
   const int n = 37;
@@ -65,7 +65,7 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
 
 TEST_CASE("Top-left rule on axis-aligned edges", "[raster]") {
   // A rectangle whose edges pass exactly through pixel centres: x = 2.5 … 6.5, y = 1.5 … 4.5.
-  const RasterOptions o{10, 8, false};
+  const RasterOptions o{10, 8, false, {}};
   const Vec4 a = at_window(2.5, 1.5, 10, 8), b = at_window(6.5, 1.5, 10, 8), c = at_window(6.5, 4.5, 10, 8),
              d = at_window(2.5, 4.5, 10, 8);
   const std::vector<int> cov = coverage({{a, b, c}, {a, c, d}}, o);
@@ -91,7 +91,7 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
   for (int i = 0; i < 3; ++i) clip[i] = P * q[i].homogeneous();
   int fragments = 0;
   double worst_ray = 0;
-  rasterize_triangle(clip, {W, H, false}, [&](const Fragment& f) {
+  rasterize_triangle(clip, {W, H, false, {}}, [&](const Fragment& f) {
     ++fragments;
     const Vec3 point = f.bary[0] * q[0] + f.bary[1] * q[1] + f.bary[2] * q[2];
     CHECK(f.bary.sum() == Approx(1).epsilon(1e-12));
@@ -112,7 +112,7 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
 }
 
 TEST_CASE("Degenerate, NaN, infinite, huge and behind-the-eye triangles are safe", "[raster]") {
-  const RasterOptions o{16, 16, false};
+  const RasterOptions o{16, 16, false, {}};
   const double inf = INFINITY, nan = NAN;
   const std::vector<std::array<Vec4, 3>> bad = {
       {Vec4(0, 0, 0, 1), Vec4(0, 0, 0, 1), Vec4(0.5, 0.5, 0, 1)},           // degenerate
@@ -132,9 +132,9 @@ TEST_CASE("Back faces are culled on request", "[raster]") {
   const Vec4 a = at_window(1, 1, 8, 8), b = at_window(7, 1, 8, 8), c = at_window(4, 7, 8, 8);
   int ccw = 0, cw = 0, cw_culled = 0;
   const Vec4 front[3] = {a, b, c}, back[3] = {a, c, b};
-  rasterize_triangle(front, {8, 8, true}, [&](const Fragment& f) { ccw += f.front; });
-  rasterize_triangle(back, {8, 8, false}, [&](const Fragment& f) { cw += !f.front; });
-  rasterize_triangle(back, {8, 8, true}, [&](const Fragment&) { ++cw_culled; });
+  rasterize_triangle(front, {8, 8, true, {}}, [&](const Fragment& f) { ccw += f.front; });
+  rasterize_triangle(back, {8, 8, false, {}}, [&](const Fragment& f) { cw += !f.front; });
+  rasterize_triangle(back, {8, 8, true, {}}, [&](const Fragment&) { ++cw_culled; });
   CHECK(ccw > 10);
   CHECK(cw == ccw);
   CHECK(cw_culled == 0);

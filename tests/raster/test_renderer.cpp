@@ -25,6 +25,7 @@ RenderObject plane_object(const DisplacementPtr& bump, NormalMethod method) {
 TEST_CASE("A plane lit head-on gives Kd (n·L) exactly", "[render]") {
   const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
+  s.target = RenderTarget::float32;  // exact values, not 8-bit ones
   s.width = s.height = 64;
   s.ambient = 0;
   s.clear = Vec4(0, 0, 0, 0);  // alpha 0 marks pixels no object covers
@@ -52,6 +53,7 @@ TEST_CASE("Exact and first-order bump renders converge as O(eps^2)", "[render]")
   // must fall with the square of the amplitude.
   const Mat4 view = translate(Vec3(0, 0, -3.5)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
+  s.target = RenderTarget::float32;  // exact values, not 8-bit ones
   s.width = s.height = 96;
   const std::vector<Light> lights = {{Vec3(3, 4, 2), Vec3(1, 1, 1), false}};
   std::vector<double> eps, diff;
@@ -82,6 +84,7 @@ TEST_CASE("Exact and first-order bump renders converge as O(eps^2)", "[render]")
 TEST_CASE("The nearer object hides the farther one", "[render]") {
   const Mat4 view = translate(Vec3(0, 0, -3)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
+  s.target = RenderTarget::float32;  // exact values, not 8-bit ones
   s.width = s.height = 32;
   s.ambient = 1;  // colour = Kd: identifies the object
   RenderObject near_plane = plane_object(nullptr, NormalMethod::none), far_plane = near_plane;

@@ -83,12 +83,16 @@ double first_order_error_bound(const Surface& surface, const Displacement& bump,
 
 // --- batch -------------------------------------------------------------------------------
 
+/// Which points displace_batch returns: the displaced p + d n, or the surface's own p (the
+/// shading point of bump mapping, whose geometry stays undisplaced).
+enum class PointMode { displaced, surface };
+
 /// Displaced points and unit normals at every (u[i], v[i]): points[i] = p + d n (p itself for
-/// `none`), normals[i] by `method`. Vectorised in chunks of kChunk; either output may be empty
-/// to skip it. Sizes must match (std::invalid_argument otherwise).
+/// `none` or PointMode::surface), normals[i] by `method`. Vectorised in chunks of kChunk;
+/// either output may be empty to skip it. Sizes must match (std::invalid_argument otherwise).
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
-                    std::span<Vec3> normals);
+                    std::span<Vec3> normals, PointMode mode = PointMode::displaced);
 
 /// first_order_error_bound at every (u[i], v[i]).
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,

@@ -6,7 +6,8 @@
 //      coordinates are cut down before any division); every clipped vertex carries its
 //      barycentric weights with respect to the original triangle. Near and far go first; a
 //      triangle with a vertex beyond 1e12 viewport widths after them is skipped, because no
-//      double-precision clip can place its intersections to a pixel.
+//      double-precision clip can place its intersections to a pixel. An optional user clip
+//      plane (glClipPlane, given in clip coordinates: dot(plane, p) ≥ 0 is kept) comes third.
 //   2. Window coordinates: x_w = (x/w + 1) W/2, y_w = (y/w + 1) H/2 (origin bottom-left, y up),
 //      z_w = (z/w + 1)/2 ∈ [0, 1]; pixel (i, j) has its centre at (i + ½, j + ½).
 //   3. Coverage by edge functions on window coordinates snapped to 1/256 pixel, in exact
@@ -21,6 +22,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 
 #include "wrinkle/raster/camera.hpp"
 
@@ -36,6 +38,7 @@ struct Fragment {
 struct RasterOptions {
   int width = 0, height = 0;
   bool cull_back = false;
+  std::optional<Vec4> clip_plane;  ///< in clip coordinates; points with dot(plane, p) < 0 are cut away
 };
 
 /// Rasterizes one triangle; `emit` is called once per covered pixel, only for pixels inside the

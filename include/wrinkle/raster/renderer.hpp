@@ -1,32 +1,81 @@
-// wrinkle/raster/renderer.hpp — a visibility-buffer renderer that shades with exact bump normals.
+// wrinkle/raster/renderer.hpp — a tiled visibility-buffer renderer that shades with exact bump normals.
 //
-// Pass 1 (visibility): every object is tessellated (the parameter (face, u, v) kept per vertex),
-// transformed to clip space by projection · view · model and rasterized (rasterizer.hpp); each
-// pixel keeps the nearest fragment (depth test LESS): object, triangle, barycentrics.
-// Pass 2 (shading): each covered pixel's (face, u, v) is interpolated from its triangle and the
-// surface and its displacement are *evaluated there* — no interpolated normals, so a coarse
-// tessellation shades like the true surface. The normal (by the material's method) goes to eye
-// space with the inverse transpose of view · model, then Blinn-Phong:
-//   V = normalize(−P), L = normalize(light − P) (or the light's direction), H = normalize(L + V)
-//   colour = ambient Kd + Σ_lights c_l (max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^shininess Ks)
-// clamped to [0, 1], no gamma. The positions stay those of the undisplaced surface (bump
-// mapping); the bump only changes normals.
+// 1. Geometry. Every object is tessellated (its (face, u, v) kept per vertex; in displacement
+//    mode the vertices move to p + d n), transformed to clip space by projection · view · model,
+//    clipped and set up (rasterizer.hpp rules) in fixed chunks of triangles, and binned to
+//    64 × 64-pixel tiles.
+// 2. Visibility, per tile. The opaque objects' triangles are rasterized in submission order;
+//    each pixel keeps the nearest fragment (depth test LESS): its triangle, nothing else.
+// 3. Shading, per tile. Each covered pixel's perspective-correct barycentrics give its
+//    (face, u, v), and the surface and its displacement are *evaluated there* (batched per object)
+//    — no interpolated normals, so a coarse tessellation shades like the true surface. The
+//    normal (by the material's method) goes to eye space with the inverse transpose of
+//    view · model. With V = normalize(−P), L = normalize(light − P) (or the light's direction),
+//    for each light of colour c:
+//      lambert      max(n·L, 0) Kd
+//      phong        max(n·L, 0) Kd + [n·L > 0] max(R·V, 0)^s Ks,  R = 2 (n·L) n − L
+//      blinn-phong  max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^s Ks,  H = normalize(L + V)
+//    summed with ambient · Kd, clamped to [0, 1], no gamma. Kd is the albedo times the material's
+//    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², trilinear with the pixel's
+//    footprint; or a solid texture at the model-space point). A reflective material mixes
+//    (1 − k) · that + k · E(r), r = 2 (n·v) n − v with the bumped normal, E the environment (the
+//    scene's, the material's own, a cube map captured from the object's centre, or — planar
+//    mirrors — the scene rendered reflected in the mirror's plane, the two-pass method).
+//    Bump mapping keeps the undisplaced position P; in displacement mode P is p + d n.
+// 4. Translucency, per tile. Translucent objects (opacity < 1 or a blend state) follow, sorted
+//    back to front by the eye-space depth of their bounding-box centre (unless sorting is off),
+//    each fragment depth-tested against what is drawn, shaded as above with alpha = opacity, and
+//    blended (blend.hpp: bit-exact GL 8-bit arithmetic on RGBA8 targets, the formula on float).
+//
+// Tiles are shaded independently (OpenMP) and every per-pixel result depends only on the
+// tile's own fixed work: the image is bit-identical whatever the thread count.
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
+#include "wrinkle/raster/environment.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/texture/image.hpp"
+#include "wrinkle/texture/sampler.hpp"
+#include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle {
 
+enum class ShadingModel { lambert, phong, blinn_phong };
+
+/// How a material reflects its surroundings.
+enum class Reflection {
+  none,
+  environment,   ///< the material's environment, or else the scene's
+  capture,       ///< a cube map rendered from the object's centre (the object itself left out)
+  planar_mirror  ///< the two-pass planar mirror (the object must be flat)
+};
+
 struct Material {
-  Vec3 albedo = Vec3(0.8, 0.8, 0.8);  ///< Kd
+  ShadingModel shading = ShadingModel::blinn_phong;
+  Vec3 albedo = Vec3(0.8, 0.8, 0.8);  ///< Kd (multiplied by a texture when there is one)
   double specular = 0.0;              ///< Ks
   double shininess = 32.0;
   NormalMethod bump_method = NormalMethod::exact;  ///< exact, first_order, surface_gradient or none
+  std::shared_ptr<const Texture> texture;           ///< albedo image at the face's (u, v)
+  SamplerOptions sampler{Wrap::repeat, Wrap::repeat, Filter::trilinear};
+  std::shared_ptr<const SolidField> solid;  ///< albedo: mix(solid_colours) by a solid texture
+  Vec3 solid_colours[2] = {Vec3(0.9, 0.9, 0.85), Vec3(0.3, 0.3, 0.35)};
+  Reflection reflection = Reflection::none;
+  double reflectivity = 1.0;      ///< k, the weight of the reflection (when reflecting)
+  double gloss = 0.0;             ///< Phong lobe exponent of glossy reflections; 0: a mirror
+  EnvironmentPtr environment;     ///< for Reflection::environment; null: the scene's
+  int capture_size = 128;         ///< face size of a captured cube map
+  std::optional<BoxProjection> capture_box;  ///< box-project the captured cube map in this room
+  double opacity = 1.0;               ///< alpha of the shaded colour
+  std::optional<BlendState> blend;    ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
+  bool depth_write = false;           ///< translucent objects: write depth (opaque ones always do)
+  bool translucent() const { return opacity < 1 || blend.has_value(); }
 };
 
 struct Light {
@@ -41,19 +90,64 @@ struct RenderObject {
   Material material;
   Mat4 model = Mat4::Identity();
   int resolution = 32;    ///< tessellation grid cells per face along u
-  int resolution_v = 0;  ///< along v; 0: as along u
+  int resolution_v = 0;   ///< along v; 0: as along u
+  bool displace = false;  ///< true displacement: move the vertices to p + d n (needs a bump)
 };
+
+/// What is rendered: objects, lights (eye space) and an optional environment, which
+/// reflective materials see and which can fill the background.
+struct World {
+  std::vector<RenderObject> objects;
+  std::vector<Light> lights;
+  EnvironmentPtr environment;
+};
+
+enum class RenderTarget { rgba8, float32 };
 
 struct RenderSettings {
   int width = 256, height = 256;
   Vec4 clear = Vec4(0, 0, 0, 1);  ///< glClearColor (RGBA)
+  bool background_environment = false;  ///< fill uncovered pixels with the environment instead
   double ambient = 0.1;
   bool cull_back = true;
+  bool sort_translucent = true;   ///< back to front; false: in the order given
+  RenderTarget target = RenderTarget::rgba8;
+  int threads = 0;                ///< 0: all hardware threads
+  /// Called now and then with the fraction of tiles done (from one thread at a time).
+  std::function<void(double)> progress;
 };
 
-/// Renders RGBA into a new image (row 0 at the bottom): the clear colour where no object is,
-/// alpha 1 where one is.
+/// Time spent in each stage of the last render(), in milliseconds.
+struct RenderStats {
+  double tessellate_ms = 0, geometry_ms = 0, raster_shade_ms = 0, passes_ms = 0;
+  long long triangles = 0, fragments_shaded = 0;
+};
+
+/// Renders RGBA into a new image (row 0 at the bottom): the clear colour where no object is.
+/// On an RGBA8 target every value is k/255 exactly. Throws std::invalid_argument for a bad
+/// size, a displacement object without a bump, or a planar mirror that is not flat.
+Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings,
+             RenderStats* stats = nullptr);
+
+/// The bytes of an RGBA8 render: 4 per pixel, row 0 at the bottom.
+struct Rgba8Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> data;
+};
+/// render() onto an RGBA8 target (settings.target is ignored), without the conversion to an
+/// Image of floats: what a GL framebuffer read back would hold.
+Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings,
+                        RenderStats* stats = nullptr);
+
+/// The same with the objects and lights given separately (no environment).
 Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
              const std::vector<Light>& lights, const RenderSettings& settings);
+
+/// A cube map of the world seen from `centre` (world space): six square renders with 90°
+/// views, one per face in the GL orientation (cube_direction: the camera's right is +s, its
+/// up +t), near/far as given. Object `exclude` (an index, or −1) is left out — the object that
+/// will reflect it. The world's lights are in the eye space of `view`, the main camera.
+CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size,
+                         const RenderSettings& settings, int exclude = -1, double near = 0.05, double far = 100);
 
 }  // namespace wrinkle

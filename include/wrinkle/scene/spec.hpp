@@ -62,6 +62,7 @@ std::string read_spec_argument(std::string_view argument);
 struct Scene {
   std::vector<RenderObject> objects;
   std::vector<Light> lights;
+  EnvironmentPtr environment;
   Mat4 view = Mat4::Identity();
   double fovy = 40, near = 0.5, far = 100;
   RenderSettings settings;
@@ -70,7 +71,7 @@ struct Scene {
 };
 Scene make_scene(std::string_view json);
 /// Renders a scene (render() with its camera).
-Image render(const Scene& scene);
+Image render(const Scene& scene, RenderStats* stats = nullptr);
 
 /// The accepted `type` names.
 std::vector<std::string> surface_types();

@@ -35,7 +35,7 @@ SurfaceSet single_face(SurfacePtr surface);
 /// Consecutive points on the same face go through one batch call.
 void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
-                    std::span<Vec3> points, std::span<Vec3> normals);
+                    std::span<Vec3> points, std::span<Vec3> normals, PointMode mode = PointMode::displaced);
 
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,

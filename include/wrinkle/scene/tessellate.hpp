@@ -33,4 +33,8 @@ struct TessellateOptions {
 /// The tessellation described above; throws std::invalid_argument for a bad resolution.
 Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& options);
 
+/// Its topology only: triangles, face and parameter per vertex; no positions, normals or uvs
+/// (for callers that evaluate the vertices themselves, e.g. in parallel).
+Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options);
+
 }  // namespace wrinkle

@@ -1,0 +1,63 @@
+// Frame time of the benchmark scene bench/scenes/torus_bump.json (issue 6: torus R = 1,
+// r = 0.4 as a 500 × 200 quad grid, waves bump a = 0.01, fu = fv = 20, first-order normal,
+// Blinn-Phong, 1920 × 1080, RGBA8), rendered repeatedly: at 1 and 2 threads, split into the
+// stages the renderer times (RenderStats), and scaled in resolution and triangle count.
+//
+//   build/release/bench/bench_render --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "wrinkle/wrinkle.hpp"
+
+#ifndef WRINKLE_BENCH_SCENE
+#error "WRINKLE_BENCH_SCENE must name bench/scenes/torus_bump.json"
+#endif
+
+namespace {
+
+using namespace wrinkle;
+
+const Scene& scene() {
+  static const Scene s = make_scene(read_spec_argument(std::string("@") + WRINKLE_BENCH_SCENE));
+  return s;
+}
+
+// args: threads, width, cells along u (v gets 2/5 of it, as in the scene)
+void BM_render(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = static_cast<int>(state.range(0));
+  if (state.range(1) != 1920) {
+    s.settings.width = static_cast<int>(state.range(1));
+    s.settings.height = static_cast<int>(state.range(1) * 9 / 16);
+  }
+  s.objects[0].resolution = static_cast<int>(state.range(2));
+  s.objects[0].resolution_v = static_cast<int>(state.range(2) * 2 / 5);
+  RenderStats total, st;
+  World w{s.objects, s.lights, s.environment};
+  for (auto _ : state) {
+    const Rgba8Image img = render_rgba8(w, s.view, s.projection(), s.settings, &st);
+    benchmark::DoNotOptimize(img.data.data());
+    total.tessellate_ms += st.tessellate_ms, total.geometry_ms += st.geometry_ms;
+    total.raster_shade_ms += st.raster_shade_ms;
+    total.triangles = st.triangles, total.fragments_shaded = st.fragments_shaded;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["vertices_ms"] = total.tessellate_ms / n;
+  state.counters["setup_bin_ms"] = total.geometry_ms / n;
+  state.counters["raster_shade_ms"] = total.raster_shade_ms / n;
+  state.counters["triangles"] = static_cast<double>(2 * s.objects[0].resolution * s.objects[0].resolution_v);
+  state.counters["front_tris"] = static_cast<double>(total.triangles);
+  state.counters["fragments"] = static_cast<double>(total.fragments_shaded);
+}
+
+}  // namespace
+
+// The benchmark scene itself, at 1 and 2 threads.
+BENCHMARK(BM_render)->Args({1, 1920, 500})->Args({2, 1920, 500})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Resolution scaling (2 threads, 200,000 triangles).
+BENCHMARK(BM_render)->Args({2, 480, 500})->Args({2, 960, 500})->Args({2, 3840, 500})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Triangle-count scaling (2 threads, 1920 × 1080): 8,000 … 800,000 triangles.
+BENCHMARK(BM_render)->Args({2, 1920, 100})->Args({2, 1920, 250})->Args({2, 1920, 1000})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
