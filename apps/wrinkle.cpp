@@ -7,7 +7,7 @@
 //                [--method exact|first-order] -o map.png
 //   wrinkle composite --src A.png --dst B.png --func SRC,DST[,SRC_ALPHA,DST_ALPHA]
 //                     --equation EQ[,EQ_ALPHA] [--constant r,g,b,a] -o OUT.png
-//   wrinkle render SCENE.json -o out.png [--width W] [--height H]
+//   wrinkle render SCENE.json -o out.png [--width W] [--height H] [--threads T]
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -229,12 +230,92 @@ int run_composite(const std::string& src_path, const std::string& dst_path, cons
   return 0;
 }
 
-int run_render(const std::string& scene_arg, int width, int height, const std::string& output) {
+// The mean of n equal-sized images, each weighted 1/n (GL's 8-bit arithmetic when all are 8-bit PNGs).
+int run_average(const std::vector<std::string>& inputs, const std::string& output) {
+  if (inputs.size() < 2) throw Error("average: give at least two images");
+  std::vector<Image> images;
+  bool eight_bit = true;
+  for (const std::string& p : inputs) {
+    ImageInfo info;
+    images.push_back(read_image(p, &info));
+    eight_bit = eight_bit && info.bits == 8;
+    if (images.back().width() != images[0].width() || images.back().height() != images[0].height())
+      throw Error("average: " + p + " is " + std::to_string(images.back().width()) + " x " +
+                  std::to_string(images.back().height()) + " but " + inputs[0] + " is " + std::to_string(images[0].width()) +
+                  " x " + std::to_string(images[0].height()));
+  }
+  const int W = images[0].width(), H = images[0].height();
+  Image out(W, H, 4);
+  std::vector<Rgba8> px8(images.size());
+  std::vector<Eigen::Vector4d> px(images.size());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      Eigen::Vector4d r;
+      for (std::size_t i = 0; i < images.size(); ++i) {
+        px[i] = images[i].texel(x, y);
+        for (int c = 0; c < 4; ++c) px8[i][static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(px[i][c] * 255));
+      }
+      if (eight_bit) {
+        const Rgba8 b = blend_average8(px8);
+        for (int c = 0; c < 4; ++c) r[c] = b[static_cast<std::size_t>(c)] / 255.0;
+      } else {
+        r = blend_average(px);
+      }
+      for (int c = 0; c < 4; ++c) out.at(x, y, c) = static_cast<float>(r[c]);
+    }
+  if (output.size() >= 4 && output.substr(output.size() - 4) == ".png")
+    write_png(output, out, eight_bit ? 8 : 16);
+  else
+    write_image(output, out);
+  std::fprintf(stderr, "wrinkle: averaged %zu images into %s (%s)\n", images.size(), output.c_str(),
+               eight_bit ? "GL 8-bit arithmetic" : "exact");
+  return 0;
+}
+
+// A progress bar on stderr, shown once a render has taken more than a second
+// (WRINKLE_PROGRESS_AFTER=seconds changes the delay; 0 shows it always).
+class ProgressBar {
+ public:
+  ProgressBar() {
+    if (const char* e = std::getenv("WRINKLE_PROGRESS_AFTER")) {
+      char* end = nullptr;
+      const double d = std::strtod(e, &end);
+      if (end != e && d >= 0) delay_ = d;
+    }
+  }
+  void operator()(double fraction) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const int percent = static_cast<int>(fraction * 100);
+    if (s < delay_ || percent == last_) return;
+    last_ = percent;
+    const int filled = percent * 40 / 100;
+    std::fprintf(stderr, "\rwrinkle: rendering [%.*s%*s] %3d%%", filled, "########################################",
+                 40 - filled, "", percent);
+    if (percent == 100) std::fputc('\n', stderr);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void finish() {
+    if (shown_ && last_ != 100) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  double delay_ = 1.0;
+  int last_ = -1;
+  bool shown_ = false;
+};
+
+int run_render(const std::string& scene_arg, int width, int height, int threads, const std::string& output) {
   Scene scene = make_scene(read_spec_argument(scene_arg.empty() || scene_arg[0] == '{' ? scene_arg : "@" + scene_arg));
   if (width > 0) scene.settings.width = width;
   if (height > 0) scene.settings.height = height;
+  if (threads > 0) scene.settings.threads = threads;
   const auto t0 = std::chrono::steady_clock::now();
+  auto bar = std::make_shared<ProgressBar>();
+  scene.settings.progress = [bar](double f) { (*bar)(f); };
   const Image img = render(scene);
+  bar->finish();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   write_image(output, img);
   std::fprintf(stderr, "wrinkle: rendered %s: %d x %d in %.0f ms\n", output.c_str(), img.width(), img.height(), ms);
@@ -309,6 +390,12 @@ int main(int argc, char** argv) {
   comp->add_option("--constant", comp_constant, "blend constant r,g,b,a");
   comp->add_option("-o,--output", output, "output image (PNG: 8-bit for 8-bit inputs, else 16-bit; or EXR)")->required();
 
+  std::vector<std::string> avg_inputs;
+  CLI::App* avg = app.add_subcommand(
+      "average", "Blend n equal-sized images, each weighted 1/n (CONSTANT_ALPHA, ONE; 8-bit PNGs use GL's 8-bit arithmetic)");
+  avg->add_option("images", avg_inputs, "input images (PNG or EXR), two or more")->required();
+  avg->add_option("-o,--output", output, "output image (.png or .exr)")->required();
+
   std::string scene_file;
   int render_width = 0, render_height = 0;
   CLI::App* rend = app.add_subcommand("render", "Render a JSON scene (camera, lights, objects) to PNG or EXR");
@@ -316,6 +403,9 @@ int main(int argc, char** argv) {
   rend->add_option("--width", render_width, "override the scene's width")->check(CLI::Range(1, 16384));
   rend->add_option("--height", render_height, "override the scene's height")->check(CLI::Range(1, 16384));
   rend->add_option("-o,--output", output, "output image (.png or .exr)")->required();
+  int render_threads = 0;
+  rend->add_option("--threads", render_threads, "worker threads (default: the scene's setting, else all cores)")
+      ->check(CLI::Range(1, 1024));
 
   try {
     app.parse(argc, argv);
@@ -328,7 +418,8 @@ int main(int argc, char** argv) {
     if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
     if (*bake) return run_bake(surface, bump, size, bits, convention, bake_method, output);
     if (*comp) return run_composite(comp_src, comp_dst, comp_func, comp_eq, comp_constant, output);
-    if (*rend) return run_render(scene_file, render_width, render_height, output);
+    if (*avg) return run_average(avg_inputs, output);
+    if (*rend) return run_render(scene_file, render_width, render_height, render_threads, output);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wrinkle: error: %s\n", e.what());
     return 1;

@@ -21,7 +21,8 @@ add_executable(wrinkle_tests
   texture/test_tangents.cpp
   raster/test_blend.cpp
   raster/test_rasterizer.cpp
-  raster/test_renderer.cpp)
+  raster/test_renderer.cpp
+  raster/test_environment.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.

@@ -6,6 +6,7 @@ import json
 import os
 import resource
 import subprocess
+import tempfile
 import unittest
 
 import numpy as np
@@ -194,6 +195,43 @@ class Textures(unittest.TestCase):
         self.assertTrue(np.array_equal(out[:, 3], np.ones(4)))
         with self.assertRaises(ValueError):
             wrinkle.sample_texture(ramp, s, t, filter="cubic")
+
+
+class Render(unittest.TestCase):
+    SCENE = {"camera": {"view": [{"translate": [0, 0, -3.6]}], "fovy": 40, "near": 0.5, "far": 10},
+             "lights": [{"position": [3, 4, 2]}],
+             "objects": [{"surface": {"type": "torus", "major_radius": 1, "minor_radius": 0.4},
+                          "bump": {"type": "waves", "amplitude": 0.01, "fu": 20, "fv": 20},
+                          "model": [{"rotate_x": -60}, {"rotate_z": 30}], "resolution": [60, 24],
+                          "material": {"albedo": [0.8, 0.45, 0.25], "specular": 0.6, "shininess": 64}}],
+             "settings": {"width": 96, "height": 54, "clear": [0.1, 0.1, 0.12, 1]}}
+
+    def test_matches_the_cli(self):
+        img = wrinkle.render(self.SCENE)
+        self.assertEqual(img.shape, (54, 96, 4))
+        self.assertEqual(img.dtype, np.uint8)
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "r.png")
+            subprocess.run([os.environ["WRINKLE_CLI"], "render", json.dumps(self.SCENE), "-o", p], check=True,
+                           stderr=subprocess.DEVNULL)
+            cli = np.round(wrinkle.read_image(p) * 255).astype(np.uint8)
+        self.assertTrue(np.array_equal(img, cli))
+        # Row 0 is the top: the clear colour in the corners, the torus in the middle band.
+        self.assertEqual(list(img[0, 0]), [26, 26, 31, 255])
+        self.assertGreater(int(np.count_nonzero(img[:, :, 0] != 26)), 500)
+        # Overrides and thread counts.
+        small = wrinkle.render(self.SCENE, width=32, height=18, threads=1)
+        self.assertEqual(small.shape, (18, 32, 4))
+        self.assertTrue(np.array_equal(small, wrinkle.render(self.SCENE, width=32, height=18, threads=2)))
+
+    def test_errors(self):
+        bad = json.loads(json.dumps(self.SCENE))
+        bad["objects"][0]["material"]["shininess"] = -3
+        with self.assertRaisesRegex(ValueError, r"scene\.objects\[0\]\.material\.shininess"):
+            wrinkle.render(bad)
+        bad["objects"][0]["material"]["shininess"] = float("nan")
+        with self.assertRaisesRegex(ValueError, "finite"):
+            wrinkle.render(bad)
 
 
 class ZeroCopy(unittest.TestCase):

@@ -113,4 +113,29 @@ BlendEquation parse_blend_equation(std::string_view name) {
 std::string to_string(BlendFactor f) { return kFactorNames[static_cast<int>(f)]; }
 std::string to_string(BlendEquation e) { return kEquationNames[static_cast<int>(e)]; }
 
+namespace {
+BlendState average_state(std::size_t n) {
+  BlendState st;
+  st.src_rgb = st.src_alpha = BlendFactor::constant_alpha;
+  st.dst_rgb = st.dst_alpha = BlendFactor::one;
+  st.constant = Eigen::Vector4d(0, 0, 0, 1.0 / static_cast<double>(n));
+  return st;
+}
+}  // namespace
+
+Eigen::Vector4d blend_average(std::span<const Eigen::Vector4d> sources) {
+  if (sources.empty()) throw std::invalid_argument("blend_average: no images");
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (const Eigen::Vector4d& s : sources) sum += s;
+  return sum / static_cast<double>(sources.size());
+}
+
+Rgba8 blend_average8(std::span<const Rgba8> sources) {
+  if (sources.empty()) throw std::invalid_argument("blend_average8: no images");
+  const BlendState st = average_state(sources.size());
+  Rgba8 d = {0, 0, 0, 0};
+  for (const Rgba8& s : sources) d = blend8(st, s, d);
+  return d;
+}
+
 }  // namespace wrinkle

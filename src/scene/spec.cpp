@@ -371,6 +371,167 @@ Mat4 transform_of(const json& j, const std::string& path) {
   return m;
 }
 
+Vec4 vec4_of(const json& j, const std::string& path) {
+  if (!j.is_array() || (j.size() != 3 && j.size() != 4))
+    throw SpecError(path, "expected [r, g, b] or [r, g, b, a], got " + describe(j));
+  Vec4 c(0, 0, 0, 1);
+  for (std::size_t k = 0; k < j.size(); ++k)
+    c[static_cast<Eigen::Index>(k)] = Reader::as_number(j[k], path + "[" + std::to_string(k) + "]");
+  return c;
+}
+
+double in_range(Reader& r, const std::string& key, double fallback, double lo, double hi) {
+  const double x = r.number_or(key, fallback);
+  if (!(x >= lo && x <= hi))
+    throw SpecError(r.at(key), "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + std::to_string(x));
+  return x;
+}
+
+// {"min": [x, y, z], "max": [x, y, z]}
+std::pair<Vec3, Vec3> box_of(const json& j, const std::string& path) {
+  Reader b(j, path);
+  b.type_optional();
+  const Vec3 lo = vec3_of(b.field("min"), b.at("min")), hi = vec3_of(b.field("max"), b.at("max"));
+  if (!(lo.array() < hi.array()).all()) throw SpecError(path, "needs min < max in every coordinate");
+  b.finish();
+  return {lo, hi};
+}
+
+//   {"type": "lat-long" | "sphere-map", "path": "env.exr"}
+//   {"type": "cube-map", "faces": [6 paths, +X −X +Y −Y +Z −Z], "box": {"min", "max"}, "centre": [x,y,z]}
+EnvironmentPtr environment_from(const json& j, const std::string& path) {
+  Reader r(j, path);
+  const std::string t = r.type({"lat-long", "sphere-map", "cube-map"});
+  EnvironmentPtr env;
+  if (t == "cube-map") {
+    const json& f = r.field("faces");
+    if (!f.is_array() || f.size() != 6)
+      throw SpecError(r.at("faces"), "expected an array of 6 image paths (+X, -X, +Y, -Y, +Z, -Z), got " + describe(f));
+    std::array<Image, 6> faces;
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!f[k].is_string()) throw SpecError(r.at("faces") + "[" + std::to_string(k) + "]", "expected a path, got " + describe(f[k]));
+      faces[k] = read_image(f[k].get<std::string>());
+    }
+    std::optional<BoxProjection> box;
+    if (r.has("box")) {
+      const auto [lo, hi] = box_of(r.field("box"), r.at("box"));
+      box = BoxProjection{lo, hi, vec3_of(r.field("centre"), r.at("centre"))};
+    }
+    try {
+      env = std::make_shared<CubeMap>(std::move(faces), box);
+    } catch (const std::invalid_argument& e) {
+      throw SpecError(r.at("box"), e.what());
+    } catch (const ImageError& e) {
+      throw SpecError(r.at("faces"), e.what());
+    }
+  } else {
+    Image image = read_image(r.string("path"));  // ImageError names the file
+    if (t == "lat-long") env = std::make_shared<LatLongMap>(std::move(image));
+    else env = std::make_shared<SphereMap>(std::move(image));
+  }
+  r.finish();
+  return env;
+}
+
+BlendState blend_of(const json& j, const std::string& path) {
+  Reader b(j, path);
+  b.type_optional();
+  BlendState st;
+  st.src_rgb = st.src_alpha = BlendFactor::src_alpha;
+  st.dst_rgb = st.dst_alpha = BlendFactor::one_minus_src_alpha;
+  const auto split = [](const std::string& x) {
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t c = x.find(',', start);
+      parts.push_back(x.substr(start, c == std::string::npos ? std::string::npos : c - start));
+      if (c == std::string::npos) return parts;
+      start = c + 1;
+    }
+  };
+  try {
+    if (b.has("func")) {
+      const auto f = split(b.string("func"));
+      if (f.size() != 2 && f.size() != 4) throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA");
+      st.src_rgb = parse_blend_factor(f[0]), st.dst_rgb = parse_blend_factor(f[1]);
+      st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
+      st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
+    }
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(b.at("func"), e.what());
+  }
+  try {
+    if (b.has("equation")) {
+      const auto e = split(b.string("equation"));
+      if (e.size() != 1 && e.size() != 2) throw std::invalid_argument("expected EQ or EQ,EQ_ALPHA");
+      st.equation_rgb = parse_blend_equation(e[0]);
+      st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
+    }
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(b.at("equation"), e.what());
+  }
+  if (b.has("constant")) st.constant = vec4_of(b.field("constant"), b.at("constant"));
+  b.finish();
+  return st;
+}
+
+Material material_from(const json& j, const std::string& path) {
+  Reader m(j, path);
+  m.type_optional();
+  Material mat;
+  const std::string sh = m.choice_or("shading", {"blinn-phong", "phong", "lambert"});
+  mat.shading = sh == "phong" ? ShadingModel::phong : sh == "lambert" ? ShadingModel::lambert : ShadingModel::blinn_phong;
+  if (m.has("albedo")) mat.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
+  mat.specular = in_range(m, "specular", 0.0, 0.0, 1e6);
+  mat.shininess = in_range(m, "shininess", 32.0, 0.0, 1e6);
+  const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
+  mat.bump_method = parse_normal_method(b);
+  if (m.has("texture")) {  // {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear", "srgb": false}
+    Reader t(m.field("texture"), m.at("texture"));
+    t.type_optional();
+    const std::string file = t.string("path");
+    const Wrap w = wrap_of(t);
+    const std::string f = t.choice_or("filter", {"trilinear", "bilinear", "nearest"});
+    const bool srgb = t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
+    t.finish();
+    mat.texture = std::make_shared<Texture>(read_image(file), srgb);
+    mat.sampler = {w, w, f == "trilinear" ? Filter::trilinear : f == "bilinear" ? Filter::bilinear : Filter::nearest};
+  }
+  if (m.has("solid")) {  // {"field": SOLID, "colours": [[r,g,b], [r,g,b]]}
+    Reader t(m.field("solid"), m.at("solid"));
+    t.type_optional();
+    mat.solid = solid_from(t.field("field"), t.at("field"));
+    if (t.has("colours")) {
+      const auto c = t.points<3>("colours", 2);
+      mat.solid_colours[0] = c[0], mat.solid_colours[1] = c[1];
+    }
+    t.finish();
+  }
+  if (m.has("reflection")) {
+    // {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
+    //  "environment": ENV (type environment), "size": 128, "box": {"min", "max"} (type capture)}
+    Reader t(m.field("reflection"), m.at("reflection"));
+    const std::string rt = t.type({"environment", "capture", "planar-mirror"});
+    mat.reflection = rt == "environment" ? Reflection::environment : rt == "capture" ? Reflection::capture : Reflection::planar_mirror;
+    mat.reflectivity = in_range(t, "amount", 1.0, 0.0, 1.0);
+    mat.gloss = in_range(t, "gloss", 0.0, 0.0, 1e6);
+    if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"));
+    if (rt == "capture") {
+      mat.capture_size = static_cast<int>(t.integer_or("size", 128, 1, 4096));
+      if (t.has("box")) {
+        const auto [lo, hi] = box_of(t.field("box"), t.at("box"));
+        mat.capture_box = BoxProjection{lo, hi, Vec3::Zero()};
+      }
+    }
+    t.finish();
+  }
+  mat.opacity = in_range(m, "opacity", 1.0, 0.0, 1.0);
+  if (m.has("blend")) mat.blend = blend_of(m.field("blend"), m.at("blend"));
+  mat.depth_write = m.bool_or("depth_write", false);
+  m.finish();
+  return mat;
+}
+
 Scene scene_from(const json& j) {
   Reader r(j, "scene");
   Scene sc;
@@ -380,15 +541,13 @@ Scene scene_from(const json& j) {
     s.type_optional();
     sc.settings.width = static_cast<int>(s.integer_or("width", 256, 1, 16384));
     sc.settings.height = static_cast<int>(s.integer_or("height", 256, 1, 16384));
-    if (s.has("clear")) {
-      const json& c = s.field("clear");
-      if (!c.is_array() || (c.size() != 3 && c.size() != 4))
-        throw SpecError(s.at("clear"), "expected [r, g, b] or [r, g, b, a], got " + describe(c));
-      for (std::size_t k = 0; k < c.size(); ++k)
-        sc.settings.clear[static_cast<Eigen::Index>(k)] = Reader::as_number(c[k], s.at("clear") + "[" + std::to_string(k) + "]");
-    }
+    if (s.has("clear")) sc.settings.clear = vec4_of(s.field("clear"), s.at("clear"));
     sc.settings.ambient = s.number_or("ambient", 0.1);
     sc.settings.cull_back = s.bool_or("cull_back", true);
+    sc.settings.sort_translucent = s.bool_or("sort_translucent", true);
+    sc.settings.background_environment = s.choice_or("background", {"clear", "environment"}) == "environment";
+    sc.settings.target = s.choice_or("target", {"rgba8", "float"}) == "float" ? RenderTarget::float32 : RenderTarget::rgba8;
+    sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }
   {
@@ -424,6 +583,7 @@ Scene scene_from(const json& j) {
       sc.lights.push_back(light);
     }
   }
+  if (r.has("environment")) sc.environment = environment_from(r.field("environment"), r.at("environment"));
   const json& obs = r.field("objects");
   if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
   for (std::size_t k = 0; k < obs.size(); ++k) {
@@ -444,16 +604,11 @@ Scene scene_from(const json& j) {
     } else {
       ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
     }
-    if (o.has("material")) {
-      Reader m(o.field("material"), o.at("material"));
-      m.type_optional();
-      if (m.has("albedo")) ob.material.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
-      ob.material.specular = m.number_or("specular", 0.0);
-      ob.material.shininess = m.number_or("shininess", 32.0);
-      const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
-      ob.material.bump_method = parse_normal_method(b);
-      m.finish();
-    }
+    if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"));
+    ob.displace = o.bool_or("displace", false);
+    if (ob.displace && !ob.bump) throw SpecError(o.at("displace"), "true displacement needs a bump");
+    if (ob.material.reflection == Reflection::planar_mirror && ob.surface.face_count() != 1)
+      throw SpecError(o.at("material.reflection"), "a planar mirror must be a one-face (flat) surface");
     o.finish();
     sc.objects.push_back(std::move(ob));
   }

@@ -98,6 +98,22 @@ check "render writes the benchmark scene" "head -c 8 '$tmp/r.png' | grep -q PNG"
 echo '{"camera":{"view":[]},"objects":[{"surface":{"type":"torus","major_radius":1,"minor_radius":3}}]}' >"$tmp/bad.json"
 expect_error "render: bad scene" "scene.objects\[0\].surface.minor_radius" "$W" render "$tmp/bad.json" -o "$tmp/bad.png"
 check "render: no file on error" "[ ! -e '$tmp/bad.png' ]"
+SCENE="$(dirname "$0")/../../bench/scenes/torus_bump.json"
+"$W" average "$tmp/a.png" "$tmp/b.png" "$tmp/a.png" -o "$tmp/avg.png" 2>"$tmp/avg.log"
+check "average of three 8-bit images uses the GL arithmetic" "grep -q 'GL 8-bit' '$tmp/avg.log'"
+"$W" average "$tmp/a.png" "$tmp/a.png" -o "$tmp/same.png" 2>/dev/null
+check "average writes a PNG" "head -c 8 '$tmp/same.png' | grep -q PNG"
+expect_error "average: size mismatch" "is 8 x 8 but" "$W" average "$tmp/small.png" "$tmp/b.png" -o "$tmp/g.png"
+check "average: no file on error" "[ ! -e '$tmp/g.png' ]"
+"$W" render "$SCENE" --width 150 --height 90 --threads 1 -o "$tmp/t1.png" 2>/dev/null
+"$W" render "$SCENE" --width 150 --height 90 --threads 2 -o "$tmp/t2.png" 2>/dev/null
+check "render: 1 and 2 threads give identical files" "cmp -s '$tmp/t1.png' '$tmp/t2.png'"
+check "render: the image is not blank" "[ \$(od -An -tu1 -v '$tmp/t1.png' | wc -w) -gt 1000 ]"
+WRINKLE_PROGRESS_AFTER=0 "$W" render "$SCENE" --width 150 --height 90 -o "$tmp/t3.png" 2>"$tmp/progress"
+check "render: progress bar on stderr" "grep -q 'rendering \[#*\] 100%' '$tmp/progress'"
+"$W" render "$SCENE" --width 150 --height 90 -o "$tmp/t4.png" 2>"$tmp/quiet"
+check "render: no progress bar for a quick render" "! grep -q rendering '$tmp/quiet'"
+expect_error "render: bad thread count" "threads" "$W" render "$SCENE" --threads 0 -o "$tmp/t5.png"
 
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"

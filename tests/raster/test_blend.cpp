@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "test_common.hpp"
 #include "wrinkle/raster/blend.hpp"
@@ -125,4 +127,47 @@ TEST_CASE("Blend names parse as in GL", "[blend]") {
   CHECK(parse_blend_equation("REVERSE_SUBTRACT") == BlendEquation::reverse_subtract);
   CHECK_THROWS_WITH(parse_blend_factor("HALF"), Catch::Contains("unknown blend factor 'HALF'"));
   CHECK_THROWS_WITH(parse_blend_equation("AVG"), Catch::Contains("unknown blend equation"));
+}
+
+TEST_CASE("Image blending: n images, each weighted 1/n", "[blend]") {
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> B(0, 255);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (std::size_t n : {2u, 3u, 4u, 5u, 7u, 15u}) {
+    // Float: the mean, exactly as summed in double.
+    std::vector<Eigen::Vector4d> f(n);
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (auto& x : f) x = Eigen::Vector4d(U(rng), U(rng), U(rng), U(rng)), sum += x;
+    CHECK((blend_average(f) - sum / static_cast<double>(n)).norm() == 0);
+    // 8-bit: the GL sequence d ← CONSTANT_ALPHA · s + ONE · d, with the constant 1/n in 8 bits.
+    BlendState st;
+    st.src_rgb = st.src_alpha = BlendFactor::constant_alpha;
+    st.dst_rgb = st.dst_alpha = BlendFactor::one;
+    st.constant = Eigen::Vector4d(0, 0, 0, 1.0 / static_cast<double>(n));
+    const int k = static_cast<int>(std::lround(255.0 / static_cast<double>(n)));  // the 8-bit constant
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Rgba8> s(n);
+      for (auto& x : s)
+        for (auto& c : x) c = static_cast<std::uint8_t>(B(rng));
+      Rgba8 d = {0, 0, 0, 0};
+      for (const Rgba8& x : s) d = blend8(st, x, d);
+      CHECK(blend_average8(s) == d);
+      // Each term is round(s k / 255), so the result is Σ round(s k/255), saturated at 255.
+      for (std::size_t c = 0; c < 4; ++c) {
+        int acc = 0;
+        for (const Rgba8& x : s) {
+          const int t = x[c] * k;
+          acc = std::min(255, acc + ((t + (t >> 8) + 0x80) >> 8));
+        }
+        CHECK(static_cast<int>(d[c]) == acc);
+        // When n divides 255 the constant is exact and the mean is off by at most n/2 steps of rounding.
+        if (255 % n == 0) {
+          double mean = 0;
+          for (const Rgba8& x : s) mean += x[c] / static_cast<double>(n);
+          CHECK(std::abs(d[c] - mean) <= 0.5 * static_cast<double>(n) + 1e-9);
+        }
+      }
+    }
+  }
+  CHECK_THROWS(blend_average8({}));
 }

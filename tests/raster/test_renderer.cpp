@@ -4,6 +4,9 @@
 
 #include "test_common.hpp"
 #include "wrinkle/raster/renderer.hpp"
+#include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/scene/spec.hpp"
+#include <algorithm>
 
 using namespace wrinkle;
 
@@ -98,4 +101,314 @@ TEST_CASE("The nearer object hides the farther one", "[render]") {
     CHECK(img.at(16, 16, 0) == 1.0f);  // centre: the near plane, whatever the drawing order
     CHECK(img.at(16, 16, 2) == 0.0f);
   }
+}
+
+namespace {
+
+// A world of several kinds of object: bumped torus, textured plane, reflective sphere in a
+// lat-long environment, a translucent square.
+World mixed_world() {
+  World w;
+  Image env(32, 16, 4);
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 32; ++i)
+      for (int c = 0; c < 4; ++c) env.at(i, j, c) = static_cast<float>(c == 3 ? 1.0 : 0.2 + 0.6 * ((i / 4 + j / 4 + c) % 2));
+  w.environment = std::make_shared<LatLongMap>(env);
+  RenderObject torus;
+  torus.surface = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  torus.bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":20,"fv":20})");
+  torus.material.specular = 0.5;
+  torus.model = rotate(0, -60);
+  torus.resolution = 40, torus.resolution_v = 16;
+  w.objects.push_back(torus);
+  RenderObject floor = plane_object(nullptr, NormalMethod::none);
+  Image tex(4, 4, 3);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 3; ++c) tex.at(i, j, c) = static_cast<float>((i + j + c) % 2);
+  floor.material.texture = std::make_shared<Texture>(tex);
+  floor.model = translate(Vec3(-2, -2, -1)) * Eigen::Affine3d(Eigen::Scaling(4.0)).matrix();
+  w.objects.push_back(floor);
+  RenderObject ball;
+  ball.surface = make_surface_set(R"({"type":"sphere","radius":0.3})");
+  ball.material.reflection = Reflection::environment;
+  ball.material.reflectivity = 0.7;
+  ball.model = translate(Vec3(1.2, 0.8, 0.2));
+  w.objects.push_back(ball);
+  RenderObject glass = plane_object(nullptr, NormalMethod::none);
+  glass.material.albedo = Vec3(0.2, 0.9, 0.3);
+  glass.material.opacity = 0.4;
+  glass.model = translate(Vec3(-0.8, -0.6, 0.8));
+  w.objects.push_back(glass);
+  w.lights = {{Vec3(3, 4, 2), Vec3(1, 1, 1), false}, {Vec3(-1, 0.5, 1), Vec3(0.3, 0.3, 0.4), true}};
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("Renders are bit-identical at 1, 2 and 3 threads", "[render]") {
+  const World w = mixed_world();
+  const Mat4 view = translate(Vec3(0, 0, -4.5)), proj = perspective(40, 1.5, 0.5, 20);
+  RenderSettings s;
+  s.width = 150, s.height = 100;  // tiles of 64: a partial column and row
+  s.background_environment = true;
+  Image ref;
+  for (RenderTarget target : {RenderTarget::rgba8, RenderTarget::float32})
+    for (int threads : {1, 2, 3}) {
+      s.target = target;
+      s.threads = threads;
+      const Image img = render(w, view, proj, s);
+      if (threads == 1) {
+        ref = img;
+        continue;
+      }
+      INFO("threads " << threads);
+      CHECK(std::equal(img.data(), img.data() + 150 * 100 * 4, ref.data()));
+    }
+  // The scene is not trivial: every object is visible.
+  RenderStats st;
+  render(w, view, proj, s, &st);
+  CHECK(st.fragments_shaded > 4000);
+  CHECK(st.triangles > 1000);
+}
+
+TEST_CASE("Translucent objects blend with GL's 8-bit arithmetic, back to front", "[render]") {
+  const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
+  RenderSettings s;
+  s.width = s.height = 64;
+  s.ambient = 1;  // colour = Kd exactly
+  s.clear = Vec4(0, 0, 1, 1);
+  RenderObject red = plane_object(nullptr, NormalMethod::none), green = red;
+  red.material.albedo = Vec3(1, 0, 0);
+  red.material.opacity = 0.5;
+  green.material.albedo = Vec3(0, 1, 0);
+  green.material.opacity = 0.25;
+  red.model = translate(Vec3(-0.6, -0.5, 0.1));    // nearer, shifted left
+  green.model = translate(Vec3(-0.4, -0.5, -0.1));  // farther, shifted right
+  BlendState over;
+  over.src_rgb = over.src_alpha = BlendFactor::src_alpha;
+  over.dst_rgb = over.dst_alpha = BlendFactor::one_minus_src_alpha;
+  const Rgba8 clear8 = {0, 0, 255, 255}, red8 = {255, 0, 0, 128}, green8 = {0, 255, 0, 64};
+  const Rgba8 over_red = blend8(over, red8, clear8), over_green = blend8(over, green8, clear8);
+  const Rgba8 sorted = blend8(over, red8, over_green), unsorted = blend8(over, green8, over_red);
+  const auto px = [](const Image& img, int x, int y) {
+    Rgba8 c;
+    for (int k = 0; k < 4; ++k) c[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(img.at(x, y, k) * 255));
+    return c;
+  };
+  // Drawn in the "wrong" order (near first): sorting puts the far one first.
+  const Image a = render({red, green}, view, proj, {}, s);
+  s.sort_translucent = false;
+  const Image b = render({red, green}, view, proj, {}, s);
+  int both = 0, differ_outside = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const Rgba8 ca = px(a, x, y), cb = px(b, x, y);
+      if (ca == sorted) {
+        ++both;
+        CHECK(cb == unsorted);
+      } else {
+        differ_outside += ca != cb;
+        CHECK((ca == over_red || ca == over_green || ca == clear8));
+      }
+    }
+  CHECK(both > 200);
+  CHECK(differ_outside == 0);  // sorting changes only where the two overlap
+  CHECK(sorted != unsorted);
+}
+
+TEST_CASE("True displacement moves the silhouette, bump mapping does not", "[render]") {
+  // A unit sphere displaced by the constant d = 0.25 is a sphere of radius 1.25: its image is a
+  // disc of the radius the projection of that sphere gives; bump mapping keeps radius 1.
+  const double dist = 6;
+  const Mat4 view = translate(Vec3(0, 0, -dist)), proj = perspective(30, 1, 0.5, 20);
+  RenderSettings s;
+  s.width = s.height = 200;
+  s.clear = Vec4(0, 0, 0, 0);
+  RenderObject o;
+  o.surface = make_surface_set(R"({"type":"sphere","radius":1})");
+  o.bump = make_displacement(R"({"type":"constant","value":0.25})");
+  o.resolution = 96;
+  for (bool displace : {false, true}) {
+    o.displace = displace;
+    const Image img = render({o}, view, proj, {}, s);
+    int covered = 0;
+    for (int y = 0; y < 200; ++y)
+      for (int x = 0; x < 200; ++x) covered += img.at(x, y, 3) > 0;
+    const double R = displace ? 1.25 : 1.0;
+    // The cone tangent to a sphere of radius R at distance D has half-angle asin(R/D).
+    const double r_px = std::tan(std::asin(R / dist)) / std::tan(15 * kPi / 180) * 100;
+    INFO("displace " << displace);
+    CHECK(covered == Approx(kPi * r_px * r_px).epsilon(0.01));
+  }
+  o.bump = nullptr;
+  CHECK_THROWS_WITH(render({o}, view, proj, {}, s), Catch::Contains("no bump"));
+}
+
+TEST_CASE("Lambert and Phong shading follow their formulas", "[render]") {
+  const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
+  RenderSettings s;
+  s.target = RenderTarget::float32;
+  s.width = s.height = 65;  // pixel 32 has its centre on the axis
+  s.ambient = 0.05;
+  RenderObject o = plane_object(nullptr, NormalMethod::none);
+  o.material.specular = 0.3;
+  o.material.shininess = 10;
+  o.material.albedo = Vec3(0.5, 0.3, 0.2);  // small enough that nothing clamps
+  const Vec3 light(0.5, 0.8, 1.0);  // eye space, a point light
+  const int x = 40, y = 28;
+  // The point of the plane z = −2 (eye space) seen through pixel (x, y).
+  const double t = std::tan(20 * kPi / 180);
+  const Vec3 dir((2 * (x + 0.5) / 65 - 1) * t, (2 * (y + 0.5) / 65 - 1) * t, -1);
+  const Vec3 P = 2 * dir, n(0, 0, 1), L = (light - P).normalized(), V = (-P).normalized();
+  const double nl = n.dot(L);
+  const Vec3 Kd = o.material.albedo;
+  for (ShadingModel m : {ShadingModel::lambert, ShadingModel::phong, ShadingModel::blinn_phong}) {
+    o.material.shading = m;
+    const Image img = render({o}, view, proj, {{light, Vec3(1, 1, 1), false}}, s);
+    double spec = 0;
+    if (m == ShadingModel::phong) spec = 0.3 * std::pow((2 * nl * n - L).dot(V), 10);
+    if (m == ShadingModel::blinn_phong) spec = 0.3 * std::pow(n.dot((L + V).normalized()), 10);
+    for (int c = 0; c < 3; ++c) {
+      REQUIRE(0.05 * Kd[c] + nl * Kd[c] + spec < 1);
+      CHECK(img.at(x, y, c) == Approx(0.05 * Kd[c] + nl * Kd[c] + spec).epsilon(1e-6));
+    }
+    if (m != ShadingModel::lambert) CHECK(spec > 0.01);  // the highlight is in the test
+  }
+}
+
+TEST_CASE("An albedo texture lands on the face's (u, v)", "[render]") {
+  const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
+  RenderSettings s;
+  s.target = RenderTarget::float32;
+  s.width = s.height = 64;
+  s.ambient = 1;
+  s.clear = Vec4(0, 0, 0, 0);
+  RenderObject o = plane_object(nullptr, NormalMethod::none);
+  o.material.albedo = Vec3(1, 1, 1);
+  Image tex(2, 2, 3);  // (0,0) red, (1,0) green, (0,1) blue, (1,1) white
+  const Vec3 colours[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  for (int k = 0; k < 4; ++k)
+    for (int c = 0; c < 3; ++c) tex.at(k % 2, k / 2, c) = static_cast<float>(colours[k][c]);
+  o.material.texture = std::make_shared<Texture>(tex);
+  o.material.sampler = {Wrap::clamp_to_edge, Wrap::clamp_to_edge, Filter::nearest};
+  const Image img = render({o}, view, proj, {}, s);
+  // The square spans ±0.5 at distance 2: pixels 32 ± 21.9. Quadrant centres at 32 ± 11.
+  const int at[4][2] = {{21, 21}, {43, 21}, {21, 43}, {43, 43}};
+  for (int k = 0; k < 4; ++k)
+    for (int c = 0; c < 3; ++c) CHECK(img.at(at[k][0], at[k][1], c) == static_cast<float>(colours[k][c]));
+}
+
+TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[render]") {
+  // Lat-long environment of a smooth field; at each pixel of the sphere r = reflect(v, n) is
+  // known from the ray–sphere intersection; the rendered colour equals the map there.
+  Image env(256, 128, 4);
+  for (int j = 0; j < 128; ++j)
+    for (int i = 0; i < 256; ++i) {
+      const Vec3 d = lat_long_direction((i + 0.5) / 256, (j + 0.5) / 128);
+      for (int c = 0; c < 3; ++c) env.at(i, j, c) = static_cast<float>(0.5 + 0.4 * d[c]);
+      env.at(i, j, 3) = 1;
+    }
+  World w;
+  w.environment = std::make_shared<LatLongMap>(env);
+  RenderObject ball;
+  ball.surface = make_surface_set(R"({"type":"sphere","radius":1})");
+  ball.resolution = 48;
+  ball.material.reflection = Reflection::environment;
+  ball.material.reflectivity = 1;
+  w.objects.push_back(ball);
+  const double D = 4;
+  const Mat4 view = rotate(0, -90) * translate(Vec3(0, D, 0));  // at (0, −4, 0) looking along +y, z up
+  RenderSettings s;
+  s.target = RenderTarget::float32;
+  s.width = s.height = 96;
+  const Image img = render(w, view, perspective(40, 1, 0.5, 20), s);
+  const Mat4 inv = view.inverse();
+  const Vec3 eye = inv.block<3, 1>(0, 3);
+  int checked = 0;
+  double worst = 0;
+  const double t = std::tan(20 * kPi / 180);
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const Vec3 d_eye((2 * (x + 0.5) / 96 - 1) * t, (2 * (y + 0.5) / 96 - 1) * t, -1);
+      const Vec3 d = (inv.block<3, 3>(0, 0) * d_eye).normalized();
+      const double b = eye.dot(d), c = eye.squaredNorm() - 1, disc = b * b - c;
+      if (disc < 0.05) continue;  // misses, or grazes the silhouette
+      const Vec3 p = eye + (-b - std::sqrt(disc)) * d, n = p;
+      const Vec3 r = d - 2 * d.dot(n) * n;
+      ++checked;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(img.at(x, y, k) - (0.5 + 0.4 * r[k])));
+    }
+  CHECK(checked > 1500);
+  CHECK(worst < 0.01);  // bilinear lookup of a 256 × 128 map (the exact per-pixel normal: no tessellation error)
+}
+
+TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[render]") {
+  // A mirror square in z = 0 and a red ball above it, seen obliquely: mirror pixels whose
+  // reflected ray hits the ball are red, those whose ray misses show the clear colour.
+  World w;
+  RenderObject mirror = plane_object(nullptr, NormalMethod::none);
+  mirror.model = translate(Vec3(-2, -2, 0)) * Eigen::Affine3d(Eigen::Scaling(4.0)).matrix();
+  mirror.material.reflection = Reflection::planar_mirror;
+  mirror.material.reflectivity = 1;
+  RenderObject ball;
+  ball.surface = make_surface_set(R"({"type":"sphere","radius":0.5})");
+  ball.model = translate(Vec3(0, 0.8, 0.7));
+  ball.material.albedo = Vec3(1, 0, 0);
+  ball.resolution = 48;
+  w.objects = {mirror, ball};
+  const Mat4 view = look_at(Vec3(0, -3, 1.5), Vec3(0, 0.5, 0), Vec3(0, 0, 1));
+  RenderSettings s;
+  s.target = RenderTarget::float32;
+  s.width = s.height = 96;
+  s.ambient = 1;  // the ball is flat red
+  s.clear = Vec4(0, 0, 1, 1);
+  const Image img = render(w, view, perspective(50, 1, 0.1, 20), s);
+  const Mat4 inv = view.inverse();
+  const Vec3 eye = inv.block<3, 1>(0, 3), centre(0, 0.8, 0.7);
+  const double t = std::tan(25 * kPi / 180);
+  int red = 0, blue = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const Vec3 d = (inv.block<3, 3>(0, 0) * Vec3((2 * (x + 0.5) / 96 - 1) * t, (2 * (y + 0.5) / 96 - 1) * t, -1)).normalized();
+      if (d.z() >= 0) continue;
+      const Vec3 p = eye + (-eye.z() / d.z()) * d;  // on the mirror plane
+      if (std::abs(p.x()) > 1.9 || std::abs(p.y()) > 1.9) continue;
+      // The direct view of the ball hides the mirror there: skip those pixels.
+      const auto hits = [&](const Vec3& o, const Vec3& dir, double margin) {
+        const Vec3 oc = o - centre;
+        const double b = oc.dot(dir), c = oc.squaredNorm() - 0.25;
+        return b * b - c > margin && -b > 0;
+      };
+      if (hits(eye, d, -0.05)) continue;
+      const Vec3 r(d.x(), d.y(), -d.z());
+      const bool h = hits(p, r, 0.03), miss = !hits(p, r, -0.03);
+      if (!h && !miss) continue;  // near the reflection's silhouette
+      const Eigen::Vector4d c(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2), img.at(x, y, 3));
+      if (h) {
+        ++red;
+        CHECK((c.head<3>() - Vec3(1, 0, 0)).norm() < 1e-6);
+      } else {
+        ++blue;
+        CHECK((c.head<3>() - Vec3(0, 0, 1)).norm() < 1e-6);
+      }
+    }
+  CHECK(red > 100);
+  CHECK(blue > 1000);
+  // A curved object cannot be a planar mirror.
+  w.objects[1].material.reflection = Reflection::planar_mirror;
+  CHECK_THROWS_WITH(render(w, view, perspective(50, 1, 0.1, 20), s), Catch::Contains("must be flat"));
+}
+
+TEST_CASE("Progress reaches 1 once, at the end", "[render]") {
+  RenderSettings s;
+  s.width = 200, s.height = 130;
+  std::vector<double> seen;
+  s.progress = [&](double f) { seen.push_back(f); };
+  s.threads = 2;
+  render({plane_object(nullptr, NormalMethod::none)}, translate(Vec3(0, 0, -2)), perspective(40, 1, 0.5, 10), {}, s);
+  REQUIRE(seen.size() == 12);  // 4 × 3 tiles of 64
+  CHECK(std::is_sorted(seen.begin(), seen.end()));
+  CHECK(seen.back() == 1.0);
+  CHECK(std::count(seen.begin(), seen.end(), 1.0) == 1);
 }

@@ -144,4 +144,51 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
   error(R"({"camera":{"view":[],"fovy":200},"objects":[]})", "scene.camera.fovy");
   error(R"({"camera":{"view":[]},"objects":[],"settings":{"width":0}})", "scene.settings.width");
   error(R"({"camera":{"view":[]},"objects":[],"extra":1})", "scene.extra");
+  // Materials, environments, blending and settings of the full renderer.
+  const std::string P = R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},)";
+  error(P + R"("material":{"shading":"toon"}}]})", "scene.objects[0].material.shading");
+  error(P + R"("material":{"opacity":1.5}}]})", "scene.objects[0].material.opacity");
+  error(P + R"("material":{"blend":{"func":"SRC_ALPHA,HALF"}}}]})", "scene.objects[0].material.blend.func");
+  error(P + R"("material":{"blend":{"equation":"ADD,MAX,MIN"}}}]})", "scene.objects[0].material.blend.equation");
+  error(P + R"("material":{"reflection":{"type":"mirror"}}}]})", "scene.objects[0].material.reflection.type");
+  error(P + R"("material":{"reflection":{"type":"capture","size":0}}}]})", "scene.objects[0].material.reflection.size");
+  error(P + R"("material":{"reflection":{"type":"capture","box":{"min":[0,0,0],"max":[1,-1,1]}}}}]})",
+        "scene.objects[0].material.reflection.box");
+  error(P + R"("material":{"texture":{"path":"a.png","filter":"cubic"}}}]})", "scene.objects[0].material.texture.filter");
+  error(P + R"("material":{"solid":{"field":{"type":"marble"},"colours":[[1,0,0]]}}}]})",
+        "scene.objects[0].material.solid.colours");
+  error(P + R"("displace":true}]})", "scene.objects[0].displace");
+  error(R"({"camera":{"view":[]},"objects":[],"environment":{"type":"cube-map","faces":["a.png"]}})", "scene.environment.faces");
+  error(R"({"camera":{"view":[]},"objects":[],"environment":{"type":"dome","path":"a.png"}})", "scene.environment.type");
+  error(R"({"camera":{"view":[]},"objects":[],"settings":{"background":"sky"}})", "scene.settings.background");
+  error(R"({"camera":{"view":[]},"objects":[],"settings":{"target":"rgb565"}})", "scene.settings.target");
+  error(R"({"camera":{"view":[]},"objects":[],"settings":{"threads":-1}})", "scene.settings.threads");
+  // A missing image names the file.
+  CHECK_THROWS_WITH(make_scene(R"({"camera":{"view":[]},"objects":[],"environment":{"type":"lat-long","path":"/nonexistent/env.exr"}})"),
+                    Catch::Contains("/nonexistent/env.exr"));
+  // Everything together parses to what it says.
+  const Scene full = make_scene(std::string(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"bump":{"type":"none"},
+    "displace":true,"material":{"shading":"phong","opacity":0.5,"blend":{"func":"ONE,ONE","equation":"MAX"},
+    "depth_write":true,"reflection":{"type":"capture","size":16,"gloss":8,"amount":0.3,
+    "box":{"min":[-1,-1,-1],"max":[1,1,1]}},"solid":{"field":{"type":"checker"}}}}],
+    "environment":{"type":"lat-long","path":")") + WRINKLE_TEST_DATA + R"(/top_left_white.png"},
+    "settings":{"background":"environment","target":"float","threads":3,"sort_translucent":false}})");
+  const Material& m = full.objects[0].material;
+  CHECK(full.objects[0].displace);
+  CHECK(m.shading == ShadingModel::phong);
+  CHECK(m.translucent());
+  CHECK(m.blend->src_rgb == BlendFactor::one);
+  CHECK(m.blend->equation_alpha == BlendEquation::max);
+  CHECK(m.depth_write);
+  CHECK(m.reflection == Reflection::capture);
+  CHECK(m.capture_size == 16);
+  CHECK(m.gloss == 8);
+  CHECK(m.reflectivity == 0.3);
+  CHECK(m.capture_box.has_value());
+  CHECK(m.solid != nullptr);
+  CHECK(full.environment != nullptr);
+  CHECK(full.settings.background_environment);
+  CHECK(full.settings.target == RenderTarget::float32);
+  CHECK(full.settings.threads == 3);
+  CHECK(!full.settings.sort_translucent);
 }

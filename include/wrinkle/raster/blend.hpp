@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -49,6 +50,14 @@ Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 BlendFactor parse_blend_factor(std::string_view name);
 BlendEquation parse_blend_equation(std::string_view name);
 std::string to_string(BlendFactor f);
+
+/// Image blending, the mean of n images each weighted 1/n, as GL draws it: every image blended
+/// in turn into a target cleared to 0 with glBlendColor(0, 0, 0, 1/n) and
+/// glBlendFunc(CONSTANT_ALPHA, ONE), i.e. d ← (1/n) s + d.
+/// Float: exactly Σ s_i / n (in double). RGBA8: GL's 8-bit arithmetic, 1/n rounded to 8 bits
+/// (exact for n dividing 255; for other n the sum drifts, e.g. n = 4 weights each image 64/255).
+Eigen::Vector4d blend_average(std::span<const Eigen::Vector4d> sources);
+Rgba8 blend_average8(std::span<const Rgba8> sources);
 std::string to_string(BlendEquation e);
 
 }  // namespace wrinkle
