@@ -23,7 +23,7 @@ const Scene& scene() {
   return s;
 }
 
-// args: threads, width, cells along u (v gets 2/5 of it, as in the scene)
+// args: threads, width, cells along u (v gets 2/5 of it, as in the scene), reuse a RenderCache (1) or not (0)
 void BM_render(benchmark::State& state) {
   Scene s = scene();
   s.settings.threads = static_cast<int>(state.range(0));
@@ -35,8 +35,14 @@ void BM_render(benchmark::State& state) {
   s.objects[0].resolution_v = static_cast<int>(state.range(2) * 2 / 5);
   RenderStats total, st;
   World w{s.objects, s.lights, s.environment};
+  RenderCache cache;  // an animation's steady state: buffers reused from frame to frame
+  Rgba8Image img;
+  const bool reuse = state.range(3) != 0;
   for (auto _ : state) {
-    const Rgba8Image img = render_rgba8(w, s.view, s.projection(), s.settings, &st);
+    if (reuse)
+      render_rgba8(w, s.view, s.projection(), s.settings, img, cache, &st);
+    else
+      img = render_rgba8(w, s.view, s.projection(), s.settings, &st);
     benchmark::DoNotOptimize(img.data.data());
     total.tessellate_ms += st.tessellate_ms, total.geometry_ms += st.geometry_ms;
     total.raster_shade_ms += st.raster_shade_ms;
@@ -53,11 +59,12 @@ void BM_render(benchmark::State& state) {
 
 }  // namespace
 
-// The benchmark scene itself, at 1 and 2 threads.
-BENCHMARK(BM_render)->Args({1, 1920, 500})->Args({2, 1920, 500})->Unit(benchmark::kMillisecond)->UseRealTime();
+// The benchmark scene itself, at 1 and 2 threads, as repeated frames (cache) and as one-off renders.
+BENCHMARK(BM_render)->Args({1, 1920, 500, 1})->Args({2, 1920, 500, 1})->Args({1, 1920, 500, 0})->Args({2, 1920, 500, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 // Resolution scaling (2 threads, 200,000 triangles).
-BENCHMARK(BM_render)->Args({2, 480, 500})->Args({2, 960, 500})->Args({2, 3840, 500})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_render)->Args({2, 480, 500, 1})->Args({2, 960, 500, 1})->Args({2, 3840, 500, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 // Triangle-count scaling (2 threads, 1920 × 1080): 8,000 … 800,000 triangles.
-BENCHMARK(BM_render)->Args({2, 1920, 100})->Args({2, 1920, 250})->Args({2, 1920, 1000})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_render)->Args({2, 1920, 100, 1})->Args({2, 1920, 250, 1})->Args({2, 1920, 1000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

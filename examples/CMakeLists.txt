@@ -8,3 +8,17 @@ if(WRINKLE_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
                    ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cpp)
 endif()
+
+# The gallery (examples/gallery/NN_name.cpp): each program renders one idea of the seed into
+# out/gallery and checks what its images must show; the suite runs each small with --check.
+file(GLOB gallery_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gallery/*.cpp)
+foreach(src IN LISTS gallery_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE wrinkle::wrinkle wrinkle_flags)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/gallery/bin)
+  if(WRINKLE_BUILD_TESTS)
+    add_test(NAME gallery_${name} COMMAND ${name} --size 96 --check --out ${PROJECT_BINARY_DIR}/gallery/out
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+endforeach()

@@ -13,6 +13,7 @@
 #include "wrinkle/core/types.hpp"
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
+#include "wrinkle/raster/environment.hpp"
 #include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/scene/spec.hpp"

@@ -130,12 +130,21 @@ struct Frag {
   double z;
 };
 
+// The big buffers of a render, kept by a RenderCache for the next one.
+struct Workspace {
+  std::vector<Prepared> objects;
+  std::vector<Chunk> chunks;
+  Framebuffer fb;
+};
+
 class Renderer {
  public:
-  Renderer(const World& world, const RenderSettings& st, const Pass& pass, int threads, RenderStats* stats)
-      : world_(world), st_(st), pass_(pass), threads_(threads), stats_(stats) {}
+  Renderer(const World& world, const RenderSettings& st, const Pass& pass, int threads, RenderStats* stats, Workspace& ws)
+      : world_(world), st_(st), pass_(pass), threads_(threads), stats_(stats), objects_(ws.objects), chunks_(ws.chunks),
+        fb_(ws.fb) {}
 
-  Framebuffer run();
+  /// Renders into the workspace's framebuffer.
+  void run();
 
  private:
   void prepare();
@@ -154,8 +163,9 @@ class Renderer {
     bool directional;
   };
   std::vector<EyeLight> lights_;
-  std::vector<Prepared> objects_;
-  std::vector<Chunk> chunks_;
+  std::vector<Prepared>& objects_;
+  std::vector<Chunk>& chunks_;
+  Framebuffer& fb_;
   std::vector<int> translucent_order_;  // object indices, in drawing order
   std::vector<std::vector<int>> object_chunks_;
   int tiles_x_ = 0, tiles_y_ = 0;
@@ -175,6 +185,7 @@ std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLi
   sub.width = sub.height = size;
   sub.target = RenderTarget::float32;
   sub.progress = nullptr;
+  sub.background_environment = world.environment != nullptr;  // a reflection sees the sky, whatever the main view's background
   std::array<Image, 6> faces;
   for (int f = 0; f < 6; ++f) {
     const Vec3 F = cube_direction(f, 0.5, 0.5), R = cube_direction(f, 1, 0.5) - F, U = cube_direction(f, 0.5, 1) - F;
@@ -226,12 +237,17 @@ void Renderer::prepare() {
     const RenderObject& ob = world_.objects[oi];
     Prepared& P = objects_[oi];
     P.ob = &ob;
-    if (static_cast<int>(oi) == pass_.exclude) continue;
+    P.env.reset(), P.mirror.reset();
+    P.translucent = false;
+    if (static_cast<int>(oi) == pass_.exclude) {
+      P.t.parameter.clear(), P.t.face.clear(), P.t.mesh.triangles.clear();
+      continue;
+    }
     if (ob.displace && !ob.bump) throw std::invalid_argument("render: object " + std::to_string(oi) + " is displaced but has no bump");
     TessellateOptions to;
     to.resolution = ob.resolution;
     to.resolution_v = ob.resolution_v;
-    P.t = tessellate_grid(ob.surface, to);
+    tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
     P.mv = pass_.view * ob.model;
     P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
     P.translucent = ob.material.translucent();
@@ -284,6 +300,7 @@ void Renderer::prepare() {
       P.env = m.environment ? m.environment : world_.environment;
       continue;
     }
+    const auto t_pass = Clock::now();
     RenderSettings sub = st_;
     sub.progress = nullptr;
     Pass inner;
@@ -311,8 +328,9 @@ void Renderer::prepare() {
       P.mirror = std::make_shared<Image>(render_pass(world_, sub, inner, nullptr));
       P.env = world_.environment;
     }
+    if (stats_) stats_->passes_ms += ms_since(t_pass);
   }
-  if (stats_) stats_->tessellate_ms += ms_since(t0);
+  if (stats_) stats_->tessellate_ms += ms_since(t0) - stats_->passes_ms;
 }
 
 void Renderer::setup_chunks() {
@@ -321,13 +339,18 @@ void Renderer::setup_chunks() {
   tiles_y_ = (st_.height + kTile - 1) / kTile;
   const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
   object_chunks_.assign(objects_.size(), {});
+  std::size_t count = 0;
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi)
+    count += (objects_[oi].t.mesh.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+  chunks_.resize(count);  // reused chunks keep their buffers' capacity
+  std::size_t next = 0;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const int n = static_cast<int>(objects_[oi].t.mesh.triangles.size());
     for (int s = 0; s < n; s += kChunkTriangles) {
-      Chunk c;
+      Chunk& c = chunks_[next];
       c.object = static_cast<int>(oi), c.first = s, c.count = std::min(kChunkTriangles, n - s);
-      object_chunks_[oi].push_back(static_cast<int>(chunks_.size()));
-      chunks_.push_back(std::move(c));
+      c.tris.clear(), c.clip_bary.clear();
+      object_chunks_[oi].push_back(static_cast<int>(next++));
     }
   }
   const bool cull = st_.cull_back;
@@ -603,7 +626,7 @@ void Renderer::tile(int t, Framebuffer& fb) {
   }
 }
 
-Framebuffer Renderer::run() {
+void Renderer::run() {
   const int W = st_.width, H = st_.height;
   if (W < 1 || H < 1 || W > 16384 || H > 16384)
     throw std::invalid_argument("render: width and height must be 1 … 16384, got " + std::to_string(W) + " x " + std::to_string(H));
@@ -621,10 +644,11 @@ Framebuffer Renderer::run() {
       return objects_[static_cast<std::size_t>(a)].sort_key < objects_[static_cast<std::size_t>(b)].sort_key;
     });
   const auto t0 = Clock::now();
-  Framebuffer fb;
+  Framebuffer& fb = fb_;
   fb.W = W, fb.H = H, fb.target = st_.target;
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4;
-  if (fb.target == RenderTarget::rgba8) fb.rgba8.resize(n); else fb.rgbaf.resize(n);
+  // Every pixel is written (shaded or background): a reused buffer needs no clearing.
+  if (fb.target == RenderTarget::rgba8) fb.rgba8.resize(n), fb.rgbaf.clear(); else fb.rgbaf.resize(n), fb.rgba8.clear();
   const int tiles = tiles_x_ * tiles_y_;
   std::atomic<int> done{0};
   std::mutex progress_mutex;
@@ -637,13 +661,21 @@ Framebuffer Renderer::run() {
     }
   });
   if (stats_) stats_->raster_shade_ms += ms_since(t0);
-  return fb;
+}
+
+// Renders into `ws` (a cache's or a temporary one).
+const Framebuffer& render_into(Workspace& ws, const World& world, const RenderSettings& st, const Pass& pass,
+                               RenderStats* stats) {
+  const int threads = st.threads > 0 ? st.threads : omp_get_max_threads();
+  Renderer r(world, st, pass, threads, stats, ws);
+  r.run();
+  return ws.fb;
 }
 
 Framebuffer render_framebuffer(const World& world, const RenderSettings& st, const Pass& pass, RenderStats* stats) {
-  const int threads = st.threads > 0 ? st.threads : omp_get_max_threads();
-  Renderer r(world, st, pass, threads, stats);
-  return r.run();
+  Workspace ws;
+  render_into(ws, world, st, pass, stats);
+  return std::move(ws.fb);
 }
 
 Image to_image(const Framebuffer& fb) {
@@ -668,17 +700,43 @@ Pass main_pass(const World& world, const Mat4& view, const Mat4& projection) {
 
 }  // namespace
 
-Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings, RenderStats* stats) {
+struct RenderCache::Impl {
+  Workspace ws;
+};
+RenderCache::RenderCache() : impl_(std::make_unique<Impl>()) {}
+RenderCache::~RenderCache() = default;
+RenderCache::RenderCache(RenderCache&&) noexcept = default;
+RenderCache& RenderCache::operator=(RenderCache&&) noexcept = default;
+
+Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings, RenderStats* stats,
+             RenderCache* cache) {
   if (stats) *stats = {};
-  return render_pass(world, settings, main_pass(world, view, projection), stats);
+  const Pass pass = main_pass(world, view, projection);
+  if (!cache) return render_pass(world, settings, pass, stats);
+  return to_image(render_into(cache->impl().ws, world, settings, pass, stats));
 }
 
 Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings,
-                        RenderStats* stats) {
+                        RenderStats* stats, RenderCache* cache) {
   if (stats) *stats = {};
   settings.target = RenderTarget::rgba8;
-  Framebuffer fb = render_framebuffer(world, settings, main_pass(world, view, projection), stats);
-  return {fb.W, fb.H, std::move(fb.rgba8)};
+  const Pass pass = main_pass(world, view, projection);
+  if (!cache) {
+    Framebuffer fb = render_framebuffer(world, settings, pass, stats);
+    return {fb.W, fb.H, std::move(fb.rgba8)};
+  }
+  const Framebuffer& fb = render_into(cache->impl().ws, world, settings, pass, stats);
+  return {fb.W, fb.H, fb.rgba8};
+}
+
+void render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings, Rgba8Image& out,
+                  RenderCache& cache, RenderStats* stats) {
+  if (stats) *stats = {};
+  settings.target = RenderTarget::rgba8;
+  const Framebuffer& fb = render_into(cache.impl().ws, world, settings, main_pass(world, view, projection), stats);
+  out.width = fb.W, out.height = fb.H;
+  out.data.resize(fb.rgba8.size());
+  std::copy(fb.rgba8.begin(), fb.rgba8.end(), out.data.begin());
 }
 
 Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,

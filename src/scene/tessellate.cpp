@@ -1,12 +1,13 @@
 #include "wrinkle/scene/tessellate.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "wrinkle/bump/procedural.hpp"
 
 namespace wrinkle {
 
-Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o) {
+void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tessellation& t) {
   if (o.resolution < 1 || o.resolution > 4096)
     throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " + std::to_string(o.resolution));
   if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
@@ -15,18 +16,19 @@ Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions&
   const int N = o.resolution;
   const bool triangles = surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
   const int M = triangles || o.resolution_v == 0 ? N : o.resolution_v;  // cells along v
-  Tessellation t;
-  std::vector<double> u, v;
+  // Cleared, not replaced: a reused Tessellation keeps its capacity.
+  t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
+  t.mesh.positions.clear(), t.mesh.normals.clear(), t.mesh.uvs.clear();
+  std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)), -1);
   for (int f = 0; f < surface.face_count(); ++f) {
     const Domain d = surface.face(f).domain();
-    const int base = static_cast<int>(u.size());
-    std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)), -1);
+    const int base = static_cast<int>(t.parameter.size());
+    std::fill(index.begin(), index.end(), -1);
     for (int j = 0; j <= M; ++j)
       for (int i = 0; i <= N; ++i) {
         if (triangles && i + j > N) continue;
-        index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(u.size()) - base;
-        u.push_back(d.u0 + d.u_extent() * i / N);
-        v.push_back(d.v0 + d.v_extent() * j / M);
+        index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(t.parameter.size()) - base;
+        t.parameter.emplace_back(d.u0 + d.u_extent() * i / N, d.v0 + d.v_extent() * j / M);
         t.face.push_back(f);
       }
     const auto at = [&](int i, int j) { return base + index[static_cast<std::size_t>(j * (N + 1) + i)]; };
@@ -37,7 +39,11 @@ Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions&
         if (!triangles || i + j + 1 < N) t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
       }
   }
-  for (std::size_t k = 0; k < u.size(); ++k) t.parameter.emplace_back(u[k], v[k]);
+}
+
+Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o) {
+  Tessellation t;
+  tessellate_grid(surface, o, t);
   return t;
 }
 

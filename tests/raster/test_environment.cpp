@@ -259,3 +259,32 @@ TEST_CASE("The unfolded cross puts neighbouring faces edge to edge", "[environme
   }
   CHECK(worst < 0.2);
 }
+
+TEST_CASE("Glossy lookups average the Phong lobe around r", "[environment]") {
+  // For an environment linear in the direction, the lobe mean is linear in the lobe's mean
+  // direction E[d] = E[cos θ] r, E[cos θ] = (g + 1)/(g + 2) for a cos^g lobe.
+  struct Linear final : Environment {
+    Eigen::Vector4d lookup(const EnvironmentQuery& q) const override { return sky(q.world_direction); }
+  } env;
+  std::mt19937 rng(12);
+  std::normal_distribution<double> N(0, 1);
+  for (double g : {1.0, 8.0, 64.0}) {
+    double worst = 0;
+    for (int k = 0; k < 200; ++k) {
+      EnvironmentQuery q;
+      q.world_direction = Vec3(N(rng), N(rng), N(rng)).normalized();
+      const Eigen::Vector4d got = glossy_lookup(env, q, g, 256);
+      const Vec3 expect = Vec3::Constant(0.5) + 0.4 * (g + 1) / (g + 2) * q.world_direction;
+      worst = std::max(worst, (got.head<3>() - expect).norm());
+    }
+    INFO("gloss " << g);
+    CHECK(worst < 2e-3);
+  }
+  // Gloss 0 is the mirror lookup itself; a very tight lobe approaches it.
+  EnvironmentQuery q;
+  q.world_direction = Vec3(0.2, 0.3, -0.9).normalized();
+  CHECK((glossy_lookup(env, q, 0) - env.lookup(q)).norm() == 0);
+  // The lobe's width is ~sqrt(2/g) = 1.4e-3 rad; 32 fixed samples leave ~1 % of it unbalanced.
+  CHECK((glossy_lookup(env, q, 1e6) - env.lookup(q)).norm() < 1e-4);
+  CHECK((glossy_lookup(env, q, 10) - env.lookup(q)).norm() > 1e-2);
+}

@@ -90,7 +90,7 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
   Vec4 clip[3];
   for (int i = 0; i < 3; ++i) clip[i] = P * q[i].homogeneous();
   int fragments = 0;
-  double worst_ray = 0;
+  double worst_ray = 0, worst_uv = 0;
   rasterize_triangle(clip, {W, H, false, {}}, [&](const Fragment& f) {
     ++fragments;
     const Vec3 point = f.bary[0] * q[0] + f.bary[1] * q[1] + f.bary[2] * q[2];
@@ -104,11 +104,21 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
     worst_ray = std::max({worst_ray, std::abs(xw - (f.x + 0.5)), std::abs(yw - (f.y + 0.5))});
     // Depth is z_w of that point.
     CHECK(f.depth == Approx((c.z() / c.w() + 1) / 2).margin(1e-9));
+    // (u, v) against the analytic (u, v): intersect the pixel's ray with the triangle's plane
+    // and take the barycentric coordinates of the hit point.
     const Vec2 t = f.bary[0] * uv[0] + f.bary[1] * uv[1] + f.bary[2] * uv[2];
-    CHECK(t.allFinite());
+    const double tx = std::tan(30 * kPi / 180);
+    const Vec3 ray(((f.x + 0.5) * 2 / W - 1) * tx * W / H, ((f.y + 0.5) * 2 / H - 1) * tx, -1);
+    const Vec3 nrm = (q[1] - q[0]).cross(q[2] - q[0]);
+    const Vec3 X = (nrm.dot(q[0]) / nrm.dot(ray)) * ray;
+    const double area = nrm.squaredNorm();
+    const double b1 = (X - q[0]).cross(q[2] - q[0]).dot(nrm) / area, b2 = (q[1] - q[0]).cross(X - q[0]).dot(nrm) / area;
+    const Vec2 exact = (1 - b1 - b2) * uv[0] + b1 * uv[1] + b2 * uv[2];
+    worst_uv = std::max(worst_uv, (t - exact).norm());
   });
   CHECK(fragments > 500);
   CHECK(worst_ray < 1e-6);
+  CHECK(worst_uv < 1e-9);
 }
 
 TEST_CASE("Degenerate, NaN, infinite, huge and behind-the-eye triangles are safe", "[raster]") {

@@ -412,3 +412,54 @@ TEST_CASE("Progress reaches 1 once, at the end", "[render]") {
   CHECK(seen.back() == 1.0);
   CHECK(std::count(seen.begin(), seen.end(), 1.0) == 1);
 }
+
+TEST_CASE("A captured cube map shows the room in the reflected directions", "[render]") {
+  // A mirror ball in a room of six flat-coloured walls, seen from inside the room. Where the
+  // ball's normal bisects the view direction and an axis, the reflection is that axis's wall.
+  World w;
+  const Mat4 S = Eigen::Affine3d(Eigen::Scaling(2.0)).matrix();
+  const Vec3 colours[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
+  const Mat4 models[6] = {translate(Vec3(1, -1, 1)) * rotate(1, 90) * S,  translate(Vec3(-1, -1, 1)) * rotate(1, 90) * S,
+                          translate(Vec3(-1, 1, -1)) * rotate(0, 90) * S, translate(Vec3(-1, -1, -1)) * rotate(0, 90) * S,
+                          translate(Vec3(-1, -1, 1)) * S,                 translate(Vec3(-1, -1, -1)) * S};
+  for (int k = 0; k < 6; ++k) {
+    RenderObject wall = plane_object(nullptr, NormalMethod::none);
+    wall.model = models[k];
+    wall.material.albedo = colours[k];
+    w.objects.push_back(wall);
+  }
+  RenderObject ball;
+  ball.surface = make_surface_set(R"({"type":"sphere","radius":0.3})");
+  ball.model = translate(Vec3(0, 0.3, 0));
+  ball.resolution = 48;
+  ball.material.reflection = Reflection::capture;
+  ball.material.capture_size = 32;
+  w.objects.push_back(ball);
+  const Mat4 view = look_at(Vec3(0, -0.8, 0), Vec3(0, 0.3, 0), Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05, 10);
+  RenderSettings s;
+  s.target = RenderTarget::float32;
+  s.width = s.height = 128;
+  s.ambient = 1;  // walls show their albedo
+  s.cull_back = false;
+  RenderStats st;
+  const Image img = render(w, view, proj, s, &st);
+  CHECK(st.passes_ms > 0);
+  const auto pixel_of = [&](const Vec3& p) {
+    const Vec4 c = proj * view * p.homogeneous();
+    return std::pair<int, int>(static_cast<int>((c.x() / c.w() + 1) * 64), static_cast<int>((c.y() / c.w() + 1) * 64));
+  };
+  const Vec3 centre(0, 0.3, 0);
+  const Vec3 eye(0, -0.8, 0);
+  // Normals halfway between the view direction (to the eye) and an axis reflect along that axis.
+  const struct {
+    Vec3 axis;
+    int wall;
+  } cases[] = {{{0, 0, 1}, 4}, {{0, 0, -1}, 5}, {{1, 0, 0}, 0}, {{-1, 0, 0}, 1}, {{0, -1, 0}, 3}};
+  for (const auto& c : cases) {
+    const Vec3 v = (eye - centre).normalized();
+    const Vec3 n = (v + c.axis).norm() > 1e-9 ? Vec3((v + c.axis).normalized()) : v;
+    const auto [x, y] = pixel_of(centre + 0.3 * n);
+    INFO("axis " << c.axis.transpose() << " pixel " << x << ", " << y);
+    for (int k = 0; k < 3; ++k) CHECK(img.at(x, y, k) == Approx(colours[c.wall][k]).margin(1e-6));
+  }
+}

@@ -32,6 +32,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -117,17 +118,36 @@ struct RenderSettings {
   std::function<void(double)> progress;
 };
 
-/// Time spent in each stage of the last render(), in milliseconds.
+/// Time spent in each stage of the last render(), in milliseconds: tessellation and vertex
+/// transforms; triangle setup and binning; rasterization and shading of the tiles; the extra
+/// passes of captured cube maps and planar mirrors.
 struct RenderStats {
   double tessellate_ms = 0, geometry_ms = 0, raster_shade_ms = 0, passes_ms = 0;
   long long triangles = 0, fragments_shaded = 0;
+};
+
+/// Working memory kept from one render to the next (frames of an animation, benchmarks): the
+/// tessellations, triangle setups, bins and framebuffer of a render are reused by the next,
+/// so the system need not hand out and zero fresh pages every frame (measured: that costs the
+/// benchmark scene more than a third of its single-thread frame time). One per thread that renders.
+class RenderCache {
+ public:
+  RenderCache();
+  ~RenderCache();
+  RenderCache(RenderCache&&) noexcept;
+  RenderCache& operator=(RenderCache&&) noexcept;
+  struct Impl;  ///< opaque: the renderer's buffers
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Renders RGBA into a new image (row 0 at the bottom): the clear colour where no object is.
 /// On an RGBA8 target every value is k/255 exactly. Throws std::invalid_argument for a bad
 /// size, a displacement object without a bump, or a planar mirror that is not flat.
 Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings,
-             RenderStats* stats = nullptr);
+             RenderStats* stats = nullptr, RenderCache* cache = nullptr);
 
 /// The bytes of an RGBA8 render: 4 per pixel, row 0 at the bottom.
 struct Rgba8Image {
@@ -137,7 +157,11 @@ struct Rgba8Image {
 /// render() onto an RGBA8 target (settings.target is ignored), without the conversion to an
 /// Image of floats: what a GL framebuffer read back would hold.
 Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings,
-                        RenderStats* stats = nullptr);
+                        RenderStats* stats = nullptr, RenderCache* cache = nullptr);
+/// The same into `out`, reusing its memory and the cache's: the steady state of an animation
+/// allocates nothing.
+void render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings, Rgba8Image& out,
+                  RenderCache& cache, RenderStats* stats = nullptr);
 
 /// The same with the objects and lights given separately (no environment).
 Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
@@ -146,7 +170,8 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
 /// A cube map of the world seen from `centre` (world space): six square renders with 90°
 /// views, one per face in the GL orientation (cube_direction: the camera's right is +s, its
 /// up +t), near/far as given. Object `exclude` (an index, or −1) is left out — the object that
-/// will reflect it. The world's lights are in the eye space of `view`, the main camera.
+/// will reflect it. The world's lights are in the eye space of `view`, the main camera; where no
+/// object is, the faces show the world's environment (if any), else the clear colour.
 CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size,
                          const RenderSettings& settings, int exclude = -1, double near = 0.05, double far = 100);
 

@@ -36,5 +36,7 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& opti
 /// Its topology only: triangles, face and parameter per vertex; no positions, normals or uvs
 /// (for callers that evaluate the vertices themselves, e.g. in parallel).
 Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options);
+/// The same into an existing Tessellation, reusing its memory (its other fields are cleared).
+void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options, Tessellation& out);
 
 }  // namespace wrinkle
