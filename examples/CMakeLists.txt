@@ -22,3 +22,13 @@ foreach(src IN LISTS gallery_sources)
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   endif()
 endforeach()
+
+# Every scene under examples/scenes renders (small) through the command line.
+if(WRINKLE_BUILD_TESTS AND TARGET wrinkle_cli)
+  file(GLOB example_scenes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.json)
+  foreach(scene IN LISTS example_scenes)
+    get_filename_component(name ${scene} NAME_WE)
+    add_test(NAME scene_${name} COMMAND wrinkle_cli render ${scene} --width 64 --height 64
+             -o ${PROJECT_BINARY_DIR}/gallery/scene_${name}.png)
+  endforeach()
+endif()

@@ -325,16 +325,28 @@ py::dict accuracy(py::handle surface, py::handle bump, int grid) {
 
 // --- images (numpy arrays in display order: row 0 is the top row) -------------------------
 
-// wrinkle.render(scene) → (H, W, 4) uint8, row 0 at the top (as images are shown).
-py::array_t<std::uint8_t> render_scene(py::handle spec, int width, int height, int threads) {
+py::array_t<float> image_to_array(const Image& img);
+
+// wrinkle.render(scene) → (H, W, 4) uint8 (RGBA8 target, the default) or float32 ("target":
+// "float"), row 0 at the top (as images are shown).
+py::array render_scene(py::handle spec, int width, int height, int threads) {
   Scene scene = make_scene(spec_text(spec, "scene"));
   if (width > 0) scene.settings.width = width;
   if (height > 0) scene.settings.height = height;
   if (threads > 0) scene.settings.threads = threads;
+  const World world{scene.objects, scene.lights, scene.environment};
+  if (scene.settings.target == RenderTarget::float32) {
+    Image img;
+    {
+      py::gil_scoped_release release;
+      img = render(world, scene.view, scene.projection(), scene.settings);
+    }
+    return image_to_array(img);
+  }
   Rgba8Image img;
   {
     py::gil_scoped_release release;
-    img = render_rgba8(World{scene.objects, scene.lights, scene.environment}, scene.view, scene.projection(), scene.settings);
+    img = render_rgba8(world, scene.view, scene.projection(), scene.settings);
   }
   const int H = img.height, W = img.width;
   py::array_t<std::uint8_t> a({static_cast<py::ssize_t>(H), static_cast<py::ssize_t>(W), static_cast<py::ssize_t>(4)});
@@ -501,9 +513,9 @@ PYBIND11_MODULE(wrinkle, m) {
         "'max_bound_ratio', and the convergence study 'eps', 'eps_error', 'eps_course' with the\n"
         "fitted log-log 'slope' and 'course_slope'.");
   m.def("render", &render_scene, py::arg("scene"), py::arg("width") = 0, py::arg("height") = 0, py::arg("threads") = 0,
-        "Render a scene (dict or JSON text, as for `wrinkle render`) into an (H, W, 4) uint8 RGBA array, row 0 at "
-        "the top; width/height/threads override the scene's settings when positive. Errors: ValueError naming the "
-        "JSON path.");
+        "Render a scene (dict or JSON text, as for `wrinkle render`) into an (H, W, 4) RGBA array, row 0 at the "
+        "top: uint8 for the default RGBA8 target, float32 for settings.target = 'float'. width/height/threads "
+        "override the scene's settings when positive. Errors: ValueError naming the JSON path.");
   m.def("read_image", [](const std::string& path) { return image_to_array(read_image(path)); }, py::arg("path"),
         "read_image(path) -> (H, W, C) float32\n\nA PNG (8/16-bit samples as k/255, k/65535) or EXR image, row 0 at "
         "the top (display order; wrinkle's t = 0 is the bottom row). ValueError names a bad file.");

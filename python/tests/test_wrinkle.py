@@ -224,6 +224,15 @@ class Render(unittest.TestCase):
         self.assertEqual(small.shape, (18, 32, 4))
         self.assertTrue(np.array_equal(small, wrinkle.render(self.SCENE, width=32, height=18, threads=2)))
 
+    def test_float_target(self):
+        scene = json.loads(json.dumps(self.SCENE))
+        scene["settings"]["target"] = "float"
+        f = wrinkle.render(scene)
+        self.assertEqual(f.dtype, np.float32)
+        self.assertEqual(f.shape, (54, 96, 4))
+        # Quantised, the float render is the RGBA8 render.
+        self.assertTrue(np.array_equal(np.round(np.clip(f, 0, 1) * 255).astype(np.uint8), wrinkle.render(self.SCENE)))
+
     def test_errors(self):
         bad = json.loads(json.dumps(self.SCENE))
         bad["objects"][0]["material"]["shininess"] = -3
