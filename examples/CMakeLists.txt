@@ -12,10 +12,19 @@ endif()
 # The gallery (examples/gallery/NN_name.cpp): each program renders one idea of the seed into
 # out/gallery and checks what its images must show; the suite runs each small with --check.
 file(GLOB gallery_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gallery/*.cpp)
+set(gallery_pch "")
 foreach(src IN LISTS gallery_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE wrinkle::wrinkle wrinkle_flags)
+  # One precompiled gallery.hpp (all of wrinkle.hpp, Eigen) shared by every example: the gallery
+  # builds in a fraction of the time (scripts/demo has 5 minutes, build included).
+  if(gallery_pch STREQUAL "")
+    target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/gallery.hpp)
+    set(gallery_pch ${name})
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${gallery_pch})
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/gallery/bin)
   if(WRINKLE_BUILD_TESTS)
     add_test(NAME gallery_${name} COMMAND ${name} --size 96 --check --out ${PROJECT_BINARY_DIR}/gallery/out
