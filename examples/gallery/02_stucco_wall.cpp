@@ -19,7 +19,7 @@ int main(int argc, char** argv) try {
   RenderSettings s;
   s.width = s.height = a.size;
   s.ambient = 0.05;
-  w.lights = {{Vec3(1, 0.25, 0.12).normalized(), Vec3(1, 1, 1), true}};  // 7° above the wall
+  w.lights = {{Vec3(1, 0.25, 0.28).normalized(), Vec3(1, 1, 1), true}};  // 15° above the wall
   const Image grazing = render(w, view, proj, s);
   w.lights = {{Vec3(0, 0, 1), Vec3(1, 1, 1), true}};
   const Image head_on = render(w, view, proj, s);
@@ -33,7 +33,7 @@ int main(int argc, char** argv) try {
   Checks check;
   check(cg > 3 * ch, "grazing light shows the relief: relative contrast " + fmt("%.3f", cg) + " vs " + fmt("%.3f", ch) + " head-on");
   save(a, "02_stucco_wall", hstack({grazing, head_on}), "Stucco wall",
-       "A plane bumped by 4-octave noise (a = 0.006), a 4 x 4 mesh shaded per pixel. Left: a directional light 7 degrees "
+       "A plane bumped by 4-octave noise (a = 0.006), a 4 x 4 mesh shaded per pixel. Left: a directional light 15 degrees "
        "above the wall; right: head-on. Relative contrast (std/mean) is the figure.",
        {{"contrast grazing", fmt("%.3f", cg)}, {"contrast head-on", fmt("%.3f", ch)}});
   return check.exit_code(a);
