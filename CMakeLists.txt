@@ -22,6 +22,7 @@ option(WRINKLE_BUILD_EXAMPLES "Build the examples" ${top_level})
 option(WRINKLE_BUILD_PYTHON "Build the Python module when pybind11 and python3-dev are found" ${top_level})
 option(WRINKLE_WERROR "Treat warnings as errors" OFF)
 option(WRINKLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WRINKLE_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang; implies ASan+UBSan instrumentation)" OFF)
 option(WRINKLE_NATIVE "Compile for this machine's CPU (-march=native); off keeps builds portable" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -49,10 +50,17 @@ target_compile_options(wrinkle_flags INTERFACE
   -fno-math-errno
   $<$<BOOL:${WRINKLE_WERROR}>:-Werror>
   $<$<BOOL:${WRINKLE_NATIVE}>:-march=native>)
-if(WRINKLE_SANITIZE)
+if(WRINKLE_SANITIZE OR WRINKLE_FUZZ)
   target_compile_options(wrinkle_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=all)
   target_link_options(wrinkle_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(WRINKLE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WRINKLE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation everywhere; the fuzzer's main only in the fuzz targets.
+  target_compile_options(wrinkle_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 if(WRINKLE_BUILD_TESTS)
@@ -85,6 +93,9 @@ if(WRINKLE_BUILD_TESTS)
 endif()
 if(WRINKLE_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(WRINKLE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(WRINKLE_BUILD_BENCH)
   find_package(benchmark QUIET)

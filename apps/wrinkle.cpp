@@ -24,62 +24,14 @@
 #include <string>
 #include <vector>
 
+#include "point_input.hpp"
 #include "wrinkle/wrinkle.hpp"
 
 namespace {
 
 using namespace wrinkle;
-
-// One "u v" pair per line ("face u v" on subdivision surfaces); blank lines and lines
-// starting with '#' are skipped.
-struct InputPoints {
-  std::vector<int> face;
-  std::vector<double> u, v;
-};
-
-bool parse_face(const char*& p, const char* end, int& out) {
-  while (p < end && (*p == ' ' || *p == '\t')) ++p;
-  const auto r = std::from_chars(p, end, out);
-  if (r.ec != std::errc() || out < 0) return false;
-  p = r.ptr;
-  return p == end || *p == ' ' || *p == '\t';
-}
-
-bool parse_double(const char*& p, const char* end, double& out) {
-  while (p < end && (*p == ' ' || *p == '\t')) ++p;
-  if (p == end) return false;
-  const auto r = std::from_chars(p, end, out);
-  if (r.ec != std::errc() || !std::isfinite(out)) return false;
-  p = r.ptr;
-  return true;
-}
-
-InputPoints read_points(std::istream& in, const std::string& name, bool with_face) {
-  InputPoints pts;
-  std::string line;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const char* p = line.data();
-    const char* end = p + line.size();
-    double u, v;
-    int face = 0;
-    const bool ok = (!with_face || parse_face(p, end, face)) && parse_double(p, end, u) && parse_double(p, end, v);
-    while (ok && p < end && (*p == ' ' || *p == '\t')) ++p;
-    if (!ok || p != end)
-      throw Error(name + ":" + std::to_string(line_no) + ": expected " +
-                  (with_face ? "a face index and two finite numbers \"face u v\"" : "two finite numbers \"u v\"") +
-                  ", got \"" + line.substr(0, 80) + "\"");
-    if (with_face) pts.face.push_back(face);
-    pts.u.push_back(u);
-    pts.v.push_back(v);
-  }
-  if (in.bad()) throw Error(name + ": read error");
-  return pts;
-}
+using cli::read_points;
+using cli::InputPoints;
 
 void print_row(std::FILE* out, const Vec3& a, const Vec3& b) {
   std::fprintf(out, "%.17g %.17g %.17g %.17g %.17g %.17g\n", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());

@@ -36,4 +36,6 @@ target_link_libraries(wrinkle
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::SLEEF OpenSubdiv::osdCPU OpenMeshCore PkgConfig::SPNG OpenEXR::OpenEXR OpenMP::OpenMP_CXX $<BUILD_INTERFACE:wrinkle_flags>)
 set_target_properties(wrinkle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 # GCC 12 false positive inside OpenMesh's PropertyT<T>::push_back (seen at RelWithDebInfo).
-set_source_files_properties(surface/openmesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(surface/openmesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

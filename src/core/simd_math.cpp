@@ -16,8 +16,9 @@ struct WrinkleSleefM128d2 { __m128d x, y; };
 struct WrinkleSleefM256d2 { __m256d x, y; };
 struct WrinkleSleefM512d2 { __m512d x, y; };
 WrinkleSleefM128d2 Sleef_sincosd2_u10sse2(__m128d);
-WrinkleSleefM256d2 Sleef_sincosd4_u10avx2(__m256d);
-WrinkleSleefM512d2 Sleef_sincosd8_u10avx512f(__m512d);
+// The target attributes make the vector ABI explicit (clang refuses AVX arguments otherwise).
+__attribute__((target("avx2,fma"))) WrinkleSleefM256d2 Sleef_sincosd4_u10avx2(__m256d);
+__attribute__((target("avx512f"))) WrinkleSleefM512d2 Sleef_sincosd8_u10avx512f(__m512d);
 }
 
 namespace wrinkle::simd {

@@ -71,8 +71,13 @@ inline int clip_triangle(const Vec4 (&clip)[3], ClipVertex (&out)[kMaxClipped], 
   if (n >= 3) apply(Vec4(0, 1, 0, 1));
   if (n >= 3) apply(Vec4(0, -1, 0, 1));
   if (n < 3) return 0;
-  for (int i = 0; i < n; ++i)
-    if (!(in[i].p.w() > 0)) return 0;  // only the w = 0 point of a degenerate triangle survives
+  for (int i = 0; i < n; ++i) {
+    // Only the w = 0 point of a degenerate triangle survives with w ≤ 0; a subnormal w makes 1/w
+    // overflow (found by fuzzing): both are skipped, no real camera puts a vertex 1e-300 from the eye.
+    if (!(in[i].p.w() >= 1e-300)) return 0;
+    // Interpolating between coordinates near ±1.8e308 overflows (found by fuzzing): skip.
+    if (!in[i].p.allFinite() || !in[i].bary.allFinite()) return 0;
+  }
   if (in != out) std::copy(in, in + n, out);
   return n;
 }

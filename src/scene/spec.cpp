@@ -235,7 +235,7 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
 }
 
 SurfaceSet surface_set_from(const json& j, const std::string& path) {
-  if (j.is_object() && j.value("type", "") == "subdivision") {
+  if (j.is_object() && j.contains("type") && j["type"].is_string() && j["type"].get<std::string>() == "subdivision") {
     Reader r(j, path);
     r.type(kSurfaceTypes);
     const std::string mesh_path = r.string("mesh");

@@ -4,8 +4,10 @@
 // inside OpenMesh's PropertyT<T>::push_back at RelWithDebInfo.
 #include "../internal/openmesh_io.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -49,9 +51,106 @@ long declared_faces(const std::string& path, const std::string& ext) {
   return -1;
 }
 
+// OpenMesh reserves memory for the element counts a header declares before reading them: a
+// 30-byte file declaring 10⁹ vertices made it allocate gigabytes and hang (found by fuzzing).
+// The header is checked first: a known OFF keyword, and no more elements than the file has
+// bytes (every element takes at least one).
+void check_header(const std::string& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw MeshError(path + ": cannot open");
+  const long long bytes = static_cast<long long>(in.tellg());
+  in.seekg(0);
+  const auto too_many = [&](long long n, const char* what) {
+    if (n < 0 || n > bytes)
+      throw MeshError(path + ": the header declares " + std::to_string(n) + " " + what + ", more than the file's " +
+                      std::to_string(bytes) + " bytes can hold");
+  };
+  std::string line;
+  if (ext == "off") {
+    std::string keyword;
+    if (!(in >> keyword)) throw MeshError(path + ": empty OFF file");
+    // [ST][C][N][4][n]OFF, optionally followed by BINARY.
+    std::size_t k = 0;
+    for (const char c : std::string("STCN4n"))
+      if (k < keyword.size() && keyword[k] == c) ++k;
+    if (keyword.substr(k) != "OFF") throw MeshError(path + ": not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
+    std::getline(in, line);
+    if (line.find("BINARY") != std::string::npos) {
+      unsigned char b[12];
+      if (!in.read(reinterpret_cast<char*>(b), 12)) throw MeshError(path + ": truncated OFF header");
+      for (int i = 0; i < 3; ++i)
+        too_many((static_cast<long long>(b[4 * i]) << 24) | (b[4 * i + 1] << 16) | (b[4 * i + 2] << 8) | b[4 * i + 3],
+                 i == 0 ? "vertices" : i == 1 ? "faces" : "edges");
+      return;
+    }
+    long long n[3] = {0, 0, 0};
+    int got = 0;
+    std::string tok;
+    while (got < 3 && in >> tok) {
+      if (tok[0] == '#') {
+        std::getline(in, line);
+        continue;
+      }
+      char* end = nullptr;
+      const long long x = std::strtoll(tok.c_str(), &end, 10);
+      if (end == tok.c_str() || *end) throw MeshError(path + ": OFF header: expected counts, got '" + tok.substr(0, 16) + "'");
+      n[got++] = x;
+    }
+    if (got < 2) throw MeshError(path + ": OFF header: missing vertex and face counts");
+    too_many(n[0], "vertices"), too_many(n[1], "faces"), too_many(n[2], "edges");
+    return;
+  }
+  // PLY: OpenMesh loops on a header without end_header or with a malformed property (fuzzing):
+  // the header must be well-formed before OpenMesh sees it.
+  static const std::set<std::string> types = {"char",  "uchar",  "short", "ushort", "int",    "uint",   "float",  "double",
+                                              "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
+  const auto bad = [&](const std::string& what) { throw MeshError(path + ": PLY header: " + what); };
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
+  long long total = 0;
+  bool ended = false, has_format = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") {
+      ended = true;
+      break;
+    }
+    std::istringstream ls(line);
+    std::string a;
+    if (!(ls >> a) || a == "comment" || a == "obj_info") continue;
+    if (a == "format") {
+      std::string f, v;
+      if (!(ls >> f >> v) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
+        bad("unknown format line '" + line.substr(0, 60) + "'");
+      has_format = true;
+    } else if (a == "element") {
+      std::string name, count;
+      if (!(ls >> name >> count)) bad("element without a name and count");
+      char* end = nullptr;
+      const long long n = std::strtoll(count.c_str(), &end, 10);
+      if (end == count.c_str() || *end) bad("element '" + name + "': count '" + count.substr(0, 16) + "' is not a number");
+      too_many(n, ("'" + name + "' elements").c_str());
+      total += n;
+      too_many(total, "elements");
+    } else if (a == "property") {
+      std::string t, t2, t3, name;
+      if (!(ls >> t)) bad("empty property");
+      if (t == "list") {
+        if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
+      } else if (!types.count(t) || !(ls >> name)) {
+        bad("malformed property '" + line.substr(0, 60) + "'");
+      }
+    } else {
+      bad("unknown header line '" + line.substr(0, 60) + "' (is end_header missing?)");
+    }
+  }
+  if (!has_format) bad("no format line");
+  if (!ended) bad("no end_header");
+}
+
 }  // namespace
 
 ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
+  check_header(path, ext);
   PolyMesh m;
   m.request_vertex_texcoords2D();
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;

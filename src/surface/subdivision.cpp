@@ -10,6 +10,7 @@
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "wrinkle/core/error.hpp"
@@ -174,8 +175,22 @@ int SubdivisionSurface::face_count() const { return impl_->faces; }
 bool SubdivisionSurface::has_uvs() const { return impl_->has_uvs; }
 const SubdivisionOptions& SubdivisionSurface::options() const { return impl_->options; }
 
+namespace {
+// (u, v) must lie in the face's domain (to rounding): outside it the patch polynomials
+// extrapolate into points that are not on the surface (found by fuzzing `wrinkle eval`).
+void check_domain(const std::string& name, int face, double u, double v, bool triangles) {
+  constexpr double tol = 1e-9;
+  if (u >= -tol && v >= -tol && u <= 1 + tol && v <= 1 + tol && (!triangles || u + v <= 1 + tol)) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ": (u, v) = (%.17g, %.17g) is outside face %d's domain %s", u, v, face,
+                triangles ? "(u, v >= 0, u + v <= 1)" : "[0, 1] x [0, 1]");
+  throw std::invalid_argument(name + buf);
+}
+}  // namespace
+
 SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
   const Impl& m = *impl_;
+  check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20], wuu[20], wuv[20], wvv[20];
   m.patches->EvaluateBasis(h, u, v, w, wu, wv, wuu, wuv, wvv);
@@ -208,6 +223,7 @@ UVSample SubdivisionSurface::uv(int face, double u, double v) const {
   const Impl& m = *impl_;
   UVSample r;
   if (!m.has_uvs) return r;
+  check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20];
   m.patches->EvaluateBasisFaceVarying(h, u, v, w, wu, wv, nullptr, nullptr, nullptr, 0);

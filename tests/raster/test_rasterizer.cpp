@@ -149,3 +149,20 @@ TEST_CASE("Back faces are culled on request", "[raster]") {
   CHECK(cw == ccw);
   CHECK(cw_culled == 0);
 }
+
+TEST_CASE("Overflowing clips and subnormal w are skipped (fuzzing regressions)", "[raster]") {
+  const RasterOptions o{24, 16, false, {}};
+  int n = 0;
+  const auto count = [&](const Fragment& f) {
+    ++n;
+    REQUIRE(f.x >= 0);
+    REQUIRE(f.x < 24);
+  };
+  // Interpolating between ±1.7e308 overflows to inf.
+  const Vec4 a[3] = {Vec4(-1.7e308, 0, 0, 1), Vec4(1.7e308, 0.5, 0, 1), Vec4(0, -1.7e308, 0, 1)};
+  rasterize_triangle(a, o, count);
+  // A vertex 3e-322 from the eye: 1/w overflows.
+  const Vec4 b[3] = {Vec4(-3.1e231, -3.1e231, -3.1e231, 3.1e-322), Vec4(0, 0, 1.8e-307, 1.8e-307), Vec4(3.5e-310, 0, 3.5e-310, 0)};
+  rasterize_triangle(b, o, count);
+  CHECK(n == 0);
+}

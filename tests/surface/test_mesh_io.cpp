@@ -46,7 +46,11 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/truncated.obj", "vertex needs three numbers"},
       {"bad/truncated.ply", "cannot read"},
       {"bad/repeated_vertex.off", "could not be added"},
-      {"bad/garbage.ply", "cannot read"},
+      {"bad/garbage.ply", "the first line must be 'ply'"},
+      // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
+      {"bad/huge_count.off", "declares 1000000000 vertices, more than the file's"},
+      {"bad/no_end_header.ply", "end_header missing"},
+      {"bad/bad_property.ply", "malformed property"},
       {"bad/unknown.stl", "unknown mesh format"},
       {"bad/does_not_exist.obj", "cannot open"},
   };

@@ -250,3 +250,16 @@ TEST_CASE("Creases pull the limit surface towards the control edges", "[subdivis
   c->eval_batch(f, u, v, out);
   for (std::size_t i = 0; i < 3; ++i) CHECK(out[i].p == c->eval(f[i], u[i], v[i]).p);
 }
+
+TEST_CASE("Parameters outside a face's domain are refused, not extrapolated", "[subdivision]") {
+  // Found by fuzzing `wrinkle eval`: (u, v) = (3e27, 0) gave a point 1e86 away and a zero normal.
+  const SubdivisionPtr cc = load("cube.obj", SubdivisionScheme::catmull_clark);
+  CHECK_NOTHROW(cc->eval(0, 0.0, 1.0));
+  CHECK_NOTHROW(cc->eval(0, 1.0 + 1e-12, -1e-12));  // rounding at the edge is fine
+  CHECK_THROWS_WITH(cc->eval(0, 1.5, 0.5), Catch::Contains("outside face 0's domain"));
+  CHECK_THROWS_WITH(cc->eval(2, 3e27, 0), Catch::Contains("outside face 2's domain"));
+  CHECK_THROWS(cc->eval(0, NAN, 0.5));
+  const SubdivisionPtr loop = load("octahedron.obj", SubdivisionScheme::loop);
+  CHECK_NOTHROW(loop->eval(0, 0.5, 0.5));
+  CHECK_THROWS_WITH(loop->eval(0, 0.7, 0.7), Catch::Contains("u + v <= 1"));
+}
