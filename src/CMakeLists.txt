@@ -1,5 +1,6 @@
 add_library(wrinkle
   core/simd_math.cpp
+  core/limits.cpp
   surface/surface.cpp
   surface/frame.cpp
   surface/analytic.cpp

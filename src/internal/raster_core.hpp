@@ -181,8 +181,10 @@ inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   return b;
 }
 
+/// z_w at (x, y), clamped to [0, 1] as GL clamps depth (a centre covered on the snapped grid
+/// may lie a hair outside the exact triangle, where the plane extrapolates; found by fuzzing).
 inline double depth_at(const Setup& s, double x, double y) {
-  return s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]);
+  return std::clamp(s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]), 0.0, 1.0);
 }
 
 /// Calls f(x, y) for every covered pixel centre inside [rx0, rx1] × [ry0, ry1] (inclusive).

@@ -16,6 +16,7 @@
 #include "../internal/lighting.hpp"
 #include "../internal/raster_core.hpp"
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "wrinkle/scene/tessellate.hpp"
 
 namespace wrinkle {
@@ -232,6 +233,19 @@ void Renderer::prepare() {
   world_to_eye_ = pass_.view.block<3, 3>(0, 0);
   eye_to_world_ = world_to_eye_.inverse();
   inv_view_proj_ = (pass_.projection * pass_.view).inverse();
+  // What the render will allocate, estimated before anything is: per vertex its parameter,
+  // position, clip and window coordinates; per triangle its indices and set-up record; the
+  // framebuffer. Over the memory budget the scene is refused (core/limits.hpp).
+  {
+    double bytes = static_cast<double>(st_.width) * st_.height * (st_.target == RenderTarget::rgba8 ? 4 : 16);
+    for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {
+      const RenderObject& ob = world_.objects[oi];
+      const double n = std::max(1, ob.resolution), m = ob.resolution_v > 0 ? ob.resolution_v : n;
+      const double faces = std::max(1, ob.surface.face_count());
+      bytes += faces * ((n + 1) * (m + 1) * 120.0 + 2 * n * m * 210.0);
+    }
+    check_memory(static_cast<std::size_t>(std::min(bytes, 1e18)), "render: the scene (tessellations and framebuffer)");
+  }
   objects_.resize(world_.objects.size());
   for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {
     const RenderObject& ob = world_.objects[oi];

@@ -13,6 +13,7 @@
 
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "wrinkle/scene/surface_set.hpp"
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/subdivision.hpp"
@@ -156,8 +157,17 @@ auto construct(const Reader& r, Make make) {
 }
 
 json parse(std::string_view text, std::string_view root) {
+  // Oversized or deeply nested JSON is refused before it is built (the readers recurse per level).
+  if (text.size() > kMaxJsonBytes)
+    throw SpecError(std::string(root), "JSON of " + std::to_string(text.size()) + " bytes is over the limit of " +
+                                           std::to_string(kMaxJsonBytes) + " bytes");
+  const json::parser_callback_t depth_limit = [root](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxJsonDepth)
+      throw SpecError(std::string(root), "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    return true;
+  };
   try {
-    return json::parse(text.begin(), text.end());
+    return json::parse(text.begin(), text.end(), depth_limit);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw SpecError(std::string(root), std::string("invalid JSON: ") + e.what());
   }

@@ -9,11 +9,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "../internal/atomic_write.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "../internal/path.hpp"
 #include "../internal/openmesh_io.hpp"
 
@@ -292,6 +294,19 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
 
 ControlMesh read_control_mesh(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
+  {
+    // A mesh in memory (ours, OpenMesh's kernel while reading, the refiner later) takes at most
+    // ~64 bytes per byte of its file: larger files are refused before reading (core/limits.hpp).
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      try {
+        check_memory(static_cast<std::size_t>(bytes) * 64, path + ": a mesh file of " + std::to_string(bytes) + " bytes");
+      } catch (const Error& e) {
+        throw MeshError(e.what());
+      }
+    }
+  }
   ControlMesh mesh;
   if (ext == "obj") {
     std::ifstream in(path);

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -98,6 +99,29 @@ void check_header(const std::string& path, const std::string& ext) {
     }
     if (got < 2) throw MeshError(path + ": OFF header: missing vertex and face counts");
     too_many(n[0], "vertices"), too_many(n[1], "faces"), too_many(n[2], "edges");
+    // OpenMesh reads a face's declared vertex count of indices whatever follows (a face line
+    // "3429496729 …" kept it looping for minutes; fuzzing): each face line must list its count.
+    std::getline(in, line);  // the rest of the counts line
+    long long vertices_left = n[0], faces_left = n[1];
+    while (faces_left > 0 && std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::vector<std::string> words;
+      for (std::string t; ls >> t;) {
+        if (t[0] == '#') break;
+        words.push_back(t);
+      }
+      if (words.empty()) continue;
+      if (vertices_left > 0) {
+        --vertices_left;
+        continue;
+      }
+      --faces_left;
+      char* end = nullptr;
+      const long long valence = std::strtoll(words[0].c_str(), &end, 10);
+      if (end == words[0].c_str() || *end || valence < 1 || valence > static_cast<long long>(words.size()) - 1)
+        throw MeshError(path + ": OFF face line declares " + words[0].substr(0, 20) + " vertices but lists " +
+                        std::to_string(words.size() - 1));
+    }
     return;
   }
   // PLY: OpenMesh loops on a header without end_header or with a malformed property (fuzzing):
@@ -107,7 +131,8 @@ void check_header(const std::string& path, const std::string& ext) {
   const auto bad = [&](const std::string& what) { throw MeshError(path + ": PLY header: " + what); };
   if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
   long long total = 0;
-  bool ended = false, has_format = false;
+  bool ended = false, has_format = false, ascii = false;
+  std::vector<std::pair<long long, bool>> elements;  // count, first property is a list
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line == "end_header") {
@@ -122,6 +147,7 @@ void check_header(const std::string& path, const std::string& ext) {
       if (!(ls >> f >> v) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
         bad("unknown format line '" + line.substr(0, 60) + "'");
       has_format = true;
+      ascii = f == "ascii";
     } else if (a == "element") {
       std::string name, count;
       if (!(ls >> name >> count)) bad("element without a name and count");
@@ -131,11 +157,15 @@ void check_header(const std::string& path, const std::string& ext) {
       too_many(n, ("'" + name + "' elements").c_str());
       total += n;
       too_many(total, "elements");
+      elements.emplace_back(n, false);
     } else if (a == "property") {
+      // OpenMesh dereferences the current element: a property before any crashed it (fuzzing).
+      if (elements.empty()) bad("property before any element");
       std::string t, t2, t3, name;
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
         if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
+        if (!elements.empty() && !elements.back().second) elements.back().second = true;
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
       }
@@ -145,6 +175,26 @@ void check_header(const std::string& path, const std::string& ext) {
   }
   if (!has_format) bad("no format line");
   if (!ended) bad("no end_header");
+  if (!ascii) return;  // binary lists have 1-byte or fixed-width counts read with the data
+  // ASCII lists: OpenMesh reads a list's declared length of values whatever the line holds
+  // (fuzzing: a face "342949672 …" made it loop); each list line must hold what it declares.
+  long long line_no = 0;
+  for (const auto& [count, list_first] : elements) {
+    for (long long i = 0; i < count; ++i) {
+      if (!std::getline(in, line)) return;  // truncated: OpenMesh's own check reports it
+      ++line_no;
+      if (!list_first) continue;
+      std::istringstream ls(line);
+      std::vector<std::string> tok;
+      for (std::string t; ls >> t;) tok.push_back(t);
+      if (tok.empty()) bad("empty list line " + std::to_string(line_no) + " after the header");
+      char* end = nullptr;
+      const long long k = std::strtoll(tok[0].c_str(), &end, 10);
+      if (end == tok[0].c_str() || *end || k < 0 || k > static_cast<long long>(tok.size()) - 1)
+        bad("line " + std::to_string(line_no) + " after the header declares " + tok[0].substr(0, 20) + " values but lists " +
+            std::to_string(tok.size() - 1));
+    }
+  }
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "../internal/atomic_write.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "../internal/path.hpp"
 
 namespace wrinkle {
@@ -42,8 +43,13 @@ void check_budget(const std::string& path, std::size_t width, std::size_t height
     throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels exceeds " +
                      std::to_string(kMaxImageSide) + " a side");
   if (width * height * bytes_per_texel > kMaxImageBytes)
-    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) +
-                     " decodes to more than 1 GiB");
+    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) + " decodes to more than 1 GiB");
+  // Decoded texels plus the decoder's own buffer of the same order: twice the image.
+  try {
+    check_memory(2 * width * height * bytes_per_texel, path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels");
+  } catch (const Error& e) {
+    throw ImageError(e.what());
+  }
 }
 
 // --- PNG ---------------------------------------------------------------------------------

@@ -192,3 +192,29 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
   CHECK(full.settings.threads == 3);
   CHECK(!full.settings.sort_translucent);
 }
+
+TEST_CASE("Oversized and deeply nested JSON is refused", "[spec][limits]") {
+  std::string deep = R"({"type":"sum","terms":[)";
+  for (int k = 0; k < 40; ++k) deep += R"({"type":"sum","terms":[)";
+  deep += R"({"type":"none"})";
+  for (int k = 0; k < 41; ++k) deep += "]}";
+  CHECK_THROWS_WITH(make_displacement(deep), Catch::Contains("nested deeper than 64 levels"));
+  std::string nested(100000, '[');  // would recurse 10⁵ levels deep in a naive reader
+  CHECK_THROWS_WITH(make_surface(nested), Catch::Contains("nested deeper than 64"));
+  std::string shallow = R"({"type":"sum","terms":[{"type":"sum","terms":[{"type":"none"}]}]})";
+  CHECK_NOTHROW(make_displacement(shallow));
+}
+
+TEST_CASE("Inputs over the memory budget are refused before allocating", "[limits]") {
+  struct Restore {
+    ~Restore() { set_memory_budget(0); }
+  } restore;
+  set_memory_budget(16);  // bytes: less than even the 2 × 2 test image decodes to (32)
+  CHECK_THROWS_WITH(read_image(std::string(WRINKLE_TEST_DATA) + "/top_left_white.png"), Catch::Contains("over the memory budget"));
+  CHECK_THROWS_WITH(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), Catch::Contains("over the memory budget"));
+  const Scene s = make_scene(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"}}],"settings":{"width":64,"height":64}})");
+  CHECK_THROWS_WITH(render(s), Catch::Contains("render: the scene") && Catch::Contains("over the memory budget"));
+  set_memory_budget(0);
+  CHECK(memory_budget() >= (std::size_t{1} << 20));
+  CHECK_NOTHROW(render(s));
+}

@@ -51,6 +51,7 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/huge_count.off", "declares 1000000000 vertices, more than the file's"},
       {"bad/no_end_header.ply", "end_header missing"},
       {"bad/bad_property.ply", "malformed property"},
+      {"bad/property_first.ply", "property before any element"},
       {"bad/unknown.stl", "unknown mesh format"},
       {"bad/does_not_exist.obj", "cannot open"},
   };

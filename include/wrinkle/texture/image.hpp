@@ -7,7 +7,8 @@
 // k/65535 (no colour-space conversion: see srgb_to_linear), EXR half/float to float.
 //
 // Reading refuses, with an ImageError naming the file: unknown formats, truncated or corrupt
-// files, images over 16384 texels a side or over 1 GiB decoded. Writing goes through a
+// files, images over 16384 texels a side, over 1 GiB decoded or over the memory budget
+// (core/limits.hpp; estimated before decoding). Writing goes through a
 // temporary file and a rename, so a failed write leaves no damaged file.
 #pragma once
 
