@@ -5,7 +5,10 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+
+#include "fuzz_common.hpp"
 
 namespace wrinkle::fuzz {
 
@@ -17,6 +20,27 @@ inline std::string as_file(const std::uint8_t* data, std::size_t size, const cha
   if (size && std::fwrite(data, 1, size, f) != size) std::abort();
   std::fclose(f);
   return path;
+}
+
+}  // namespace wrinkle::fuzz
+
+namespace wrinkle::fuzz {
+
+/// The body of the mesh targets: read a control mesh of any format; small accepted meshes
+/// become limit surfaces whose faces are exercised.
+inline int fuzz_mesh(const std::uint8_t* data, std::size_t size, const char* suffix) {
+  const std::string path = as_file(data, size, suffix);
+  guard([&] {
+    const ControlMesh m = read_control_mesh(path);
+    if (m.face_count() > 64 || m.vertex_count() > 256) return;  // keep each execution short
+    SubdivisionOptions o;
+    o.level = 4;
+    SurfaceSet s;
+    s.subdivision = make_subdivision_surface(m, o);
+    for (int f = 0; f < s.subdivision->face_count(); ++f) s.faces.push_back(s.subdivision->face(f));
+    exercise(s);
+  });
+  return 0;
 }
 
 }  // namespace wrinkle::fuzz
