@@ -11,6 +11,7 @@ add_executable(wrinkle_tests
   bump/test_displacement.cpp
   bump/test_normals.cpp
   bump/test_accuracy.cpp
+  bump/test_robustness.cpp
   scene/test_spec.cpp
   scene/test_tessellate.cpp
   texture/test_image.cpp

@@ -80,7 +80,10 @@ T limit_inward(const Surface& s, double u, double v, double step, Fn value, T fa
 
 // --- per-point formulas ------------------------------------------------------------------
 Vec3 exact_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  return kernel::vec(kernel::exact(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v));
+  const kernel::Frame k = to_kernel(f);
+  const D3 m = kernel::exact(k, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v);
+  if (kernel::usable(m)) return kernel::vec(m);
+  return kernel::vec(kernel::first_order(k, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
 }
 Vec3 first_order_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
   return kernel::vec(kernel::first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
@@ -124,7 +127,11 @@ Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u
         [&](double uu, double vv) { return displaced_normal(surface, bump, uu, vv, method); },
         surface.frame(u, v).n);
   }
-  return kernel::vec(analytic_normal(method, f, kernel::d3(s.p_u), kernel::d3(s.p_v), bump.eval(u, v)));
+  const BumpSample b = bump.eval(u, v);
+  const D3 m = analytic_normal(method, f, kernel::d3(s.p_u), kernel::d3(s.p_v), b);
+  if (kernel::usable(m) || method != NormalMethod::exact) return kernel::vec(m);
+  // The displaced surface is singular here (p'_u × p'_v = 0): no exact normal exists.
+  return kernel::vec(kernel::first_order(f, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
 }
 
 Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,
@@ -195,7 +202,8 @@ template <NormalMethod M>
     o.p[0][i] = S.p[0][i] + dd * f.n.x;
     o.p[1][i] = S.p[1][i] + dd * f.n.y;
     o.p[2][i] = S.p[2][i] + dd * f.n.z;
-    o.degenerate[i] = f.degenerate;
+    // Singular displaced points (exact: p'_u × p'_v = 0) take the scalar path's fallback.
+    o.degenerate[i] = f.degenerate | (M == NormalMethod::exact && !kernel::usable(m));
   }
 }
 

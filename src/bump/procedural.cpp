@@ -13,6 +13,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
+#include "../internal/cells.hpp"
 #include "../internal/simd.hpp"
 #include "../internal/validate.hpp"
 
@@ -79,8 +80,7 @@ Noise::Noise(const NoiseParams& p) : params_(p) {
   require_positive("frequency", p.frequency);
   require_positive("lacunarity", p.lacunarity);
   require_finite("gain", p.gain);
-  if (p.octaves < 1 || p.octaves > 16)
-    throw SpecError("octaves", "must be a whole number from 1 to 16, got " + std::to_string(p.octaves));
+  detail::require_octaves(p.octaves, p.amplitude, p.frequency, p.lacunarity, p.gain);
   std::mt19937 rng(p.seed);
   std::array<std::uint8_t, 256> perm{};
   std::iota(perm.begin(), perm.end(), std::uint8_t{0});
@@ -97,7 +97,7 @@ BumpSample Noise::lattice_noise(double x, double y, int period) const {
   const double fx0 = std::floor(x), fy0 = std::floor(y);
   const double fx = x - fx0, fy = y - fy0;
   auto wrap = [period](double cell) {
-    long long c = static_cast<long long>(cell);
+    long long c = detail::lattice_cell(cell);
     if (period > 0) c = ((c % period) + period) % period;
     return static_cast<std::size_t>(c & 255);
   };

@@ -59,12 +59,25 @@ inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
   return f;
 }
 
-/// normalize(p'_u × p'_v), p'_u = p_u + d_u n + d n_u, p'_v = p_v + d_v n + d n_v.
-inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
-  const D3 qu = (pu + du * f.n) + d * f.n_u;
-  const D3 qv = (pv + dv * f.n) + d * f.n_v;
-  return normalize(cross(qu, qv));
+/// p'_u × p'_v with p'_u = a + d_u n, p'_v = b + d_v n (a = p_u + d n_u, b = p_v + d n_v),
+/// expanded as a × b + d_u (n × b) − d_v (n × a): the d_u d_v (n × n) term is zero and is
+/// not formed. Crossing p'_u and p'_v as they stand would cancel it numerically, and for
+/// steep bumps (|d_u| ≫ |p_u|) a and b drown in d_u n: the cross product then lost all its
+/// digits (found by the robustness test at slopes of 1e26).
+inline D3 exact_cross(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
+  const D3 a = pu + d * f.n_u, b = pv + d * f.n_v;
+  return (cross(a, b) + du * cross(f.n, b)) - dv * cross(f.n, a);
 }
+
+/// normalize(p'_u × p'_v). Where the displaced surface is itself singular (p'_u × p'_v = 0)
+/// there is no normal and the result is NaN: callers fall back (displaced_normal).
+inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
+  return normalize(exact_cross(f, pu, pv, d, du, dv));
+}
+
+/// Whether a normalised result is usable (finite; NaN where the vector was 0 or overflowed).
+/// (x − x is 0 exactly for finite x and NaN otherwise; branch-free, so the chunk loops vectorise.)
+inline bool usable(D3 m) { return ((m.x - m.x) + (m.y - m.y)) + (m.z - m.z) == 0; }
 
 /// Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J).
 inline D3 first_order(const Frame& f, D3 pu, D3 pv, double du, double dv) {

@@ -23,7 +23,11 @@ CubeCoord cube_face(const Vec3& r) {
     face = r.z() >= 0 ? 4 : 5, ma = az;
     sc = r.z() >= 0 ? r.x() : -r.x(), tc = -r.y();
   }
-  return {face, 0.5 * (sc / ma + 1), 0.5 * (tc / ma + 1)};
+  const double s = 0.5 * (sc / ma + 1), t = 0.5 * (tc / ma + 1);
+  // A zero or non-finite direction has no face: the centre of the one chosen (never NaN,
+  // which would reach a float-to-int conversion in the lookups).
+  if (!(std::isfinite(s) && std::isfinite(t))) return {face, 0.5, 0.5};
+  return {face, s, t};
 }
 
 Vec3 cube_direction(int face, double s, double t) {

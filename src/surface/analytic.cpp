@@ -183,8 +183,8 @@ SurfaceSample Paraboloid::eval(double u, double v) const {
 // --- bicubic Bézier patch -----------------------------------------------------------------
 BezierPatch::BezierPatch(const std::array<Vec3, 16>& control_points) : cp_(control_points) {
   for (std::size_t k = 0; k < 16; ++k)
-    if (!cp_[k].allFinite())
-      throw SpecError("control_points[" + std::to_string(k) + "]", "must have finite coordinates");
+    if (!detail::in_range(cp_[k]))
+      throw SpecError("control_points[" + std::to_string(k) + "]", "must have finite coordinates of magnitude at most 1e30");
 }
 
 SurfaceSample BezierPatch::eval(double u, double v) const {
@@ -208,7 +208,7 @@ SurfaceSample BezierPatch::eval(double u, double v) const {
 Revolution::Revolution(const std::array<Vec2, 4>& profile) : profile_(profile) {
   for (std::size_t k = 0; k < 4; ++k) {
     const std::string f = "profile[" + std::to_string(k) + "]";
-    if (!profile_[k].allFinite()) throw SpecError(f, "must have finite coordinates");
+    if (!detail::in_range(profile_[k])) throw SpecError(f, "must have finite coordinates of magnitude at most 1e30");
     if (profile_[k].x() < 0)
       throw SpecError(f, "radius r must be non-negative, got " + num(profile_[k].x()));
   }

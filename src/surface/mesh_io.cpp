@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "../internal/atomic_write.hpp"
+#include "../internal/validate.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "../internal/path.hpp"
 #include "../internal/openmesh_io.hpp"
@@ -172,7 +173,9 @@ struct ObjParser {
 void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
   if (mesh.face_count() == 0) throw MeshError(name + ": no faces");
   for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-    if (!mesh.positions[i].allFinite()) throw MeshError(name + ": vertex " + std::to_string(i) + " is not finite");
+    if (!detail::in_range(mesh.positions[i]))
+      throw MeshError(name + ": vertex " + std::to_string(i) +
+                      (mesh.positions[i].allFinite() ? " has a coordinate of magnitude over 1e30" : " is not finite"));
   std::map<std::pair<int, int>, int> directed;  // directed edge → face
   std::map<std::pair<int, int>, int> undirected_uses;
   std::size_t offset = 0;

@@ -10,6 +10,7 @@
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -186,11 +187,17 @@ void check_domain(const std::string& name, int face, double u, double v, bool tr
                 triangles ? "(u, v >= 0, u + v <= 1)" : "[0, 1] x [0, 1]");
   throw std::invalid_argument(name + buf);
 }
+
+// OpenSubdiv's patch bases return NaN for subnormal coordinates (below about 1e-310, at
+// extraordinary corners; found by the robustness test). A coordinate under 2^-1000 moves the
+// point by less than 1e-301 of the patch size, far below rounding: evaluate it as 0.
+double flush_tiny(double x) { return std::abs(x) < 0x1p-1000 ? 0.0 : x; }
 }  // namespace
 
 SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
   const Impl& m = *impl_;
   check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
+  u = flush_tiny(u), v = flush_tiny(v);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20], wuu[20], wuv[20], wvv[20];
   m.patches->EvaluateBasis(h, u, v, w, wu, wv, wuu, wuv, wvv);
@@ -224,6 +231,7 @@ UVSample SubdivisionSurface::uv(int face, double u, double v) const {
   UVSample r;
   if (!m.has_uvs) return r;
   check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
+  u = flush_tiny(u), v = flush_tiny(v);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20];
   m.patches->EvaluateBasisFaceVarying(h, u, v, w, wu, wv, nullptr, nullptr, nullptr, 0);

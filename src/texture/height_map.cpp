@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../internal/cells.hpp"
 #include "../internal/validate.hpp"
 
 namespace wrinkle {
@@ -37,7 +38,7 @@ BumpSample HeightMap::eval(double u, double v) const {
   double wx[4], dwx[4], wy[4], dwy[4];
   catmull_rom(x - fx, wx, dwx);
   catmull_rom(y - fy, wy, dwy);
-  const int i0 = static_cast<int>(fx) - 1, j0 = static_cast<int>(fy) - 1;
+  const int i0 = detail::texel_cell(fx, W, wrap_) - 1, j0 = detail::texel_cell(fy, H, wrap_) - 1;
   double h = 0, hu = 0, hv = 0;
   for (int n = 0; n < 4; ++n) {
     const int j = wrap_index(j0 + n, H, wrap_);

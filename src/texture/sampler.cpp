@@ -1,5 +1,7 @@
 #include "wrinkle/texture/sampler.hpp"
 
+#include "../internal/cells.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -73,8 +75,8 @@ Texture::Texture(const Image& image, bool srgb) {
 }
 
 Eigen::Vector4d Texture::nearest(const Image& img, double s, double t, const SamplerOptions& o) const {
-  const int i = wrap_index(static_cast<int>(std::floor(s * img.width())), img.width(), o.wrap_s);
-  const int j = wrap_index(static_cast<int>(std::floor(t * img.height())), img.height(), o.wrap_t);
+  const int i = wrap_index(detail::texel_cell(std::floor(s * img.width()), img.width(), o.wrap_s), img.width(), o.wrap_s);
+  const int j = wrap_index(detail::texel_cell(std::floor(t * img.height()), img.height(), o.wrap_t), img.height(), o.wrap_t);
   return img.texel(i, j);
 }
 
@@ -82,7 +84,7 @@ Eigen::Vector4d Texture::bilinear(const Image& img, double s, double t, const Sa
   const double x = s * img.width() - 0.5, y = t * img.height() - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const double a = x - fx, b = y - fy;
-  const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
+  const int i0 = detail::texel_cell(fx, img.width(), o.wrap_s), j0 = detail::texel_cell(fy, img.height(), o.wrap_t);
   const int i = wrap_index(i0, img.width(), o.wrap_s), i1 = wrap_index(i0 + 1, img.width(), o.wrap_s);
   const int j = wrap_index(j0, img.height(), o.wrap_t), j1 = wrap_index(j0 + 1, img.height(), o.wrap_t);
   return (1 - a) * (1 - b) * img.texel(i, j) + a * (1 - b) * img.texel(i1, j) + (1 - a) * b * img.texel(i, j1) +

@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "../internal/cells.hpp"
 #include "../internal/validate.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -41,7 +42,7 @@ class Noise3 {
     for (int a = 0; a < 3; ++a) {
       w[a][1] = fade(f[a]), w[a][0] = 1 - w[a][1];
       dw[a][1] = dfade(f[a]), dw[a][0] = -dw[a][1];
-      const long long c = static_cast<long long>(f0[a]);
+      const long long c = detail::lattice_cell(f0[a]);
       cell[a][0] = static_cast<std::size_t>(c & 255), cell[a][1] = static_cast<std::size_t>((c + 1) & 255);
     }
     SolidSample r;
@@ -103,10 +104,11 @@ class NoiseField final : public SolidField {
                 (0.5 * std::cos(phase) * kTwoPi) * (p_.rings * drho + p_.turbulence * n.gradient)};
       }
       case SolidKind::checker: {
-        const long long s = static_cast<long long>(std::floor(x.x() / p_.size)) +
-                            static_cast<long long>(std::floor(x.y() / p_.size)) +
-                            static_cast<long long>(std::floor(x.z() / p_.size));
-        return {static_cast<double>(((s % 2) + 2) % 2), Vec3::Zero()};
+        // The parity of the cell-index sum: the xor of the three parities (no overflow).
+        const long long s = detail::lattice_cell(std::floor(x.x() / p_.size)) ^
+                            detail::lattice_cell(std::floor(x.y() / p_.size)) ^
+                            detail::lattice_cell(std::floor(x.z() / p_.size));
+        return {static_cast<double>(s & 1), Vec3::Zero()};
       }
     }
     return {};
@@ -132,8 +134,7 @@ SolidFieldPtr make_solid_field(const SolidParams& p) {
   detail::require_finite("turbulence", p.turbulence);
   detail::require_finite("rings", p.rings);
   detail::require_positive("size", p.size);
-  if (p.noise.octaves < 1 || p.noise.octaves > 16)
-    throw SpecError("octaves", "must be a whole number from 1 to 16, got " + std::to_string(p.noise.octaves));
+  detail::require_octaves(p.noise.octaves, 1, p.noise.frequency, p.noise.lacunarity, p.noise.gain);
   return std::make_shared<NoiseField>(p);
 }
 

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "test_common.hpp"
 
@@ -262,4 +263,20 @@ TEST_CASE("Parameters outside a face's domain are refused, not extrapolated", "[
   const SubdivisionPtr loop = load("octahedron.obj", SubdivisionScheme::loop);
   CHECK_NOTHROW(loop->eval(0, 0.5, 0.5));
   CHECK_THROWS_WITH(loop->eval(0, 0.7, 0.7), Catch::Contains("u + v <= 1"));
+}
+
+TEST_CASE("Subnormal coordinates at an extraordinary corner evaluate as the corner", "[subdivision]") {
+  // Found by the robustness test: OpenSubdiv's bases gave NaN for (1, 5e-324) on the cube.
+  const SubdivisionPtr cc = load("cube.obj", SubdivisionScheme::catmull_clark);
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  for (int f = 0; f < cc->face_count(); ++f) {
+    for (double t : {tiny, 1e-315, -1e-320}) {
+      const SurfaceSample a = cc->eval(f, 1, t), b = cc->eval(f, 1, 0);
+      REQUIRE(a.p.allFinite());
+      CHECK(a.p == b.p);
+      CHECK(a.p_u == b.p_u);
+      const SurfaceSample c = cc->eval(f, t, t), d = cc->eval(f, 0, 0);
+      CHECK(c.p == d.p);
+    }
+  }
 }

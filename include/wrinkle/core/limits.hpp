@@ -1,6 +1,7 @@
-// wrinkle/core/limits.hpp — the memory budget: how much one input (an image, a mesh, a scene's
-// render) may make wrinkle allocate. Every reader and the renderer estimate what an input needs
-// *before* allocating and refuse it over the budget with an Error naming the figures.
+// wrinkle/core/limits.hpp — what wrinkle accepts: the memory budget (how much one input, an
+// image, a mesh, a scene's render, may make it allocate: every reader and the renderer estimate
+// what an input needs *before* allocating and refuse it over the budget with an Error naming the
+// figures), the JSON limits, and the range of numeric parameters.
 #pragma once
 
 #include <cstddef>
@@ -21,5 +22,14 @@ void check_memory(std::size_t bytes, const std::string& what);
 /// JSON input limits: at most this many bytes and this nesting depth.
 inline constexpr std::size_t kMaxJsonBytes = std::size_t{64} << 20;
 inline constexpr int kMaxJsonDepth = 64;
+
+/// Numeric parameters of surfaces, bumps and solid fields (radii, heights, control points,
+/// mesh coordinates, amplitudes, frequencies) must be finite with |x| ≤ kMaxMagnitude, and
+/// positive ones (radii, heights, sigma, frequencies, sizes) at least kMinPositive. Inside this
+/// range every evaluation is finite: fourth powers of lengths (E G − F²) and products of
+/// amplitude and frequency stay within the double range. Outside it constructors throw
+/// SpecError (MeshError for meshes) naming the parameter.
+inline constexpr double kMaxMagnitude = 1e30;
+inline constexpr double kMinPositive = 1e-30;
 
 }  // namespace wrinkle

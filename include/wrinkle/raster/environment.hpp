@@ -48,7 +48,7 @@ class Environment {
 };
 using EnvironmentPtr = std::shared_ptr<const Environment>;
 
-/// Face index and (s, t) of a cube-map direction (non-zero, finite).
+/// Face index and (s, t) of a cube-map direction; a zero or non-finite one gives (s, t) = (0.5, 0.5).
 struct CubeCoord {
   int face;
   double s, t;
