@@ -1,7 +1,7 @@
 // The `wrinkle` command line: evaluate displaced surfaces and measure first-order accuracy.
 //
 //   wrinkle eval --surface SPEC --bump SPEC [--method M] [--input FILE]
-//   wrinkle accuracy --surface SPEC --bump SPEC [--grid N]
+//   wrinkle accuracy --surface SPEC --bump SPEC [--grid N] [--json report.json]
 //   wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
 //   wrinkle bake --surface SPEC --bump SPEC --size N [--bits 8|16] [--convention opengl|directx]
 //                [--method exact|first-order] -o map.png
@@ -62,10 +62,11 @@ int run_eval(const std::string& surface_arg, const std::string& bump_arg, const 
   return 0;
 }
 
-int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, int grid) {
+int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, int grid, const std::string& json) {
   const SurfaceSet surface = make_surface_set(read_spec_argument(surface_arg));
   const DisplacementPtr bump = make_displacement(read_spec_argument(bump_arg));
   const AccuracyReport r = accuracy_study(surface, bump, grid);
+  if (!json.empty()) write_file(json, accuracy_report_json(r));  // first: a failure prints nothing
   std::printf("surface %s (%d face%s), bump %s, %d x %d grid per face (%zu points)\n",
               surface.subdivision ? "subdivision" : surface.faces[0]->type().c_str(), surface.face_count(),
               surface.face_count() == 1 ? "" : "s", bump->type().c_str(), grid, grid, r.points);
@@ -281,7 +282,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "wrinkle 0.1.0");
 
-  std::string surface, bump, method = "exact", input;
+  std::string surface, bump, method = "exact", input, accuracy_json;
   int grid = 64;
 
   CLI::App* eval = app.add_subcommand(
@@ -301,6 +302,7 @@ int main(int argc, char** argv) {
   acc->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
   acc->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
   acc->add_option("--grid", grid, "grid points per side")->check(CLI::Range(2, 4096))->capture_default_str();
+  acc->add_option("--json", accuracy_json, "also write the report as JSON to this file");
 
   std::string output;
   bool displace = false;
@@ -366,7 +368,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*eval) return run_eval(surface, bump, method, input);
-    if (*acc) return run_accuracy(surface, bump, grid);
+    if (*acc) return run_accuracy(surface, bump, grid, accuracy_json);
     if (*tess) return run_tessellate(surface, tess_bump, displace, tess_method, resolution, output);
     if (*bake) return run_bake(surface, bump, size, bits, convention, bake_method, output);
     if (*comp) return run_composite(comp_src, comp_dst, comp_func, comp_eq, comp_constant, output);

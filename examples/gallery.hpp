@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -84,11 +85,12 @@ inline std::string json_escape(const std::string& s) {
 inline void save(const Args& a, const std::string& name, const Image& img, const std::string& title,
                  const std::string& caption, const std::vector<std::pair<std::string, std::string>>& numbers) {
   write_png(a.out + "/" + name + ".png", img, 8);
-  std::ofstream j(a.out + "/" + name + ".json");
+  std::ostringstream j;
   j << "{\"title\": \"" << json_escape(title) << "\", \"caption\": \"" << json_escape(caption) << "\", \"numbers\": {";
   for (std::size_t k = 0; k < numbers.size(); ++k)
     j << (k ? ", " : "") << "\"" << json_escape(numbers[k].first) << "\": \"" << json_escape(numbers[k].second) << "\"";
   j << "}}\n";
+  write_file(a.out + "/" + name + ".json", j.str());  // atomically, as every wrinkle output
   std::printf("wrote %s/%s.png (%d x %d)\n", a.out.c_str(), name.c_str(), img.width(), img.height());
 }
 

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,14 @@ inline std::string as_file(const std::uint8_t* data, std::size_t size, const cha
   if (size && std::fwrite(data, 1, size, f) != size) std::abort();
   std::fclose(f);
   return path;
+}
+
+/// Image targets: a compressed image of a few hundred bytes may declare (and legitimately
+/// decode to) as many texels as the budget allows, so each such input would spend its time
+/// filling up to 256 MiB. The budget check is what is under test, not memset: images are
+/// held to 1 MiB here.
+inline void limit_image_budget() {
+  set_memory_budget(std::min<std::size_t>(memory_budget(), std::size_t{1} << 20));
 }
 
 }  // namespace wrinkle::fuzz

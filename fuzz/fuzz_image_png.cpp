@@ -2,6 +2,11 @@
 #include "fuzz_common.hpp"
 #include "fuzz_file_common.hpp"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  wrinkle::fuzz::limit_image_budget();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = wrinkle::fuzz::as_file(data, size, ".png");
   wrinkle::fuzz::guard([&] {

@@ -1,6 +1,7 @@
 add_library(wrinkle
   core/simd_math.cpp
   core/limits.cpp
+  core/file.cpp
   surface/surface.cpp
   surface/frame.cpp
   surface/analytic.cpp

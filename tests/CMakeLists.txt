@@ -4,6 +4,7 @@ include(Catch)
 add_executable(wrinkle_tests
   test_common.hpp
   core/test_autodiff.cpp
+  core/test_file.cpp
   surface/test_analytic.cpp
   surface/test_frame.cpp
   surface/test_mesh_io.cpp

@@ -9,6 +9,7 @@
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/bump/texture_space.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/core/file.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/math.hpp"
 #include "wrinkle/core/types.hpp"

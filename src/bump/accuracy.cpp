@@ -1,5 +1,7 @@
 #include "wrinkle/bump/accuracy.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -100,6 +102,22 @@ AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bum
       [&](const DisplacementPtr& b, std::span<double> out) { first_order_error_bound_batch(surface, *b, u, v, out); });
   r.grid = grid;
   return r;
+}
+
+std::string accuracy_report_json(const AccuracyReport& r) {
+  const auto stats = [](const AngleStats& a) { return nlohmann::json{{"max", a.max}, {"median", a.median}}; };
+  const nlohmann::json j = {{"grid", r.grid},
+                            {"points", r.points},
+                            {"first_order_error", stats(r.first_order_error)},
+                            {"error_bound", stats(r.error_bound)},
+                            {"perturbation", stats(r.perturbation)},
+                            {"course_error", stats(r.course_error)},
+                            {"bound_violations", r.bound_violations},
+                            {"max_bound_ratio", r.max_bound_ratio},
+                            {"convergence", {{"eps", r.eps}, {"first_order", r.eps_error}, {"course", r.eps_course}}},
+                            {"slope", r.slope},
+                            {"course_slope", r.course_slope}};
+  return j.dump(2) + "\n";
 }
 
 }  // namespace wrinkle

@@ -290,7 +290,7 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
       write_obj(out, m);
     else
       write_ply(out, m);
-    out.flush();
+    out.close();
     if (!out) throw MeshError(path + ": write failed (disk full?)");
   });
 }

@@ -10,6 +10,7 @@
 #include <ImfOutputFile.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -151,7 +152,7 @@ void write_png_file(const std::string& path, const Image& img, int bits) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ImageError(path + ": cannot create (is the folder writable?)");
     out.write(static_cast<const char*>(png), static_cast<std::streamsize>(size));
-    out.flush();
+    out.close();
     if (!out) throw ImageError(path + ": write failed (disk full?)");
   });
 }
@@ -160,10 +161,110 @@ void write_png_file(const std::string& path, const Image& img, int bits) {
 
 const char* const kRGBA[4] = {"R", "G", "B", "A"};
 
+// OpenEXR allocates what a header declares before reading it: a 300-byte file declaring a
+// 1.6 GB attribute made it allocate 1.6 GB (the size is an int32), found as a fuzzing slowdown.
+// Its typed attribute readers also consume what their type needs, not the declared size, so a
+// size that disagrees with the type desynchronises the header and garbage becomes the next
+// size. So the header is walked first (OpenEXR file layout: magic, version, then attributes
+// "name\0type\0<int32 size><value>" up to an empty name; multi-part files repeat headers up to
+// an empty one): every size must fit in the file and agree with its type, and the first part's
+// data window and channels must fit the budget, before OpenEXR sees the file.
+std::size_t exr_fixed_size(const std::string& type) {
+  static const std::pair<const char*, std::size_t> sizes[] = {
+      {"box2i", 16},         {"box2f", 16},        {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},
+      {"deepImageState", 1}, {"float", 4},         {"double", 8},      {"int", 4},       {"v2i", 8},
+      {"v2f", 8},            {"v2d", 16},          {"v3i", 12},        {"v3f", 12},      {"v3d", 24},
+      {"m33f", 36},          {"m33d", 72},         {"m44f", 64},       {"m44d", 128},    {"tiledesc", 9},
+      {"timecode", 8},       {"keycode", 28},      {"rational", 8},    {"chromaticities", 32}};
+  for (const auto& [name, size] : sizes)
+    if (type == name) return size;
+  return 0;  // variable: string, stringvector, floatvector, chlist, preview, opaque types
+}
+
+void prescan_exr(const std::string& path, std::ifstream& in) {
+  in.seekg(0, std::ios::end);
+  const auto file_bytes = static_cast<long long>(in.tellg());
+  in.seekg(0);
+  const auto bad = [&](const std::string& why) { return ImageError(path + ": not a valid EXR (" + why + ")"); };
+  unsigned char head[8];
+  if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 ||
+      head[3] != 0x01)
+    throw bad("no EXR magic number");
+  const bool long_names = head[5] & 0x04, multipart = head[5] & 0x10;
+  const std::size_t max_name = long_names ? 255 : 31;
+  const auto read_string = [&](const char* what) {
+    std::string r;
+    for (char c; in.get(c) && c != 0;) {
+      if (r.size() == max_name) throw bad(std::string(what) + " longer than " + std::to_string(max_name) + " bytes");
+      r += c;
+    }
+    if (!in) throw bad("truncated header");
+    return r;
+  };
+  const auto read_i32 = [&] {
+    unsigned char b[4];
+    if (!in.read(reinterpret_cast<char*>(b), 4)) throw bad("truncated header");
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+                                     static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24);
+  };
+  const auto pos = [&] { return static_cast<long long>(in.tellg()); };
+  for (int part = 0;; ++part) {
+    long long w = -1, h = -1;
+    std::size_t texel_channels = 0;  // of R, G, B, A, Y: what read_exr decodes
+    int attributes = 0;
+    for (;; ++attributes) {
+      const std::string name = read_string("an attribute name");
+      if (name.empty()) break;
+      const std::string type = read_string("an attribute type");
+      const std::int32_t size = read_i32();
+      const long long start = pos(), end = start + size;
+      const std::string what = "attribute '" + name + "' of type " + type;
+      if (size < 0 || size > file_bytes - start)
+        throw bad("attribute '" + name + "' declares " + std::to_string(size) + " bytes, " +
+                  std::to_string(file_bytes - start) + " left in the file");
+      const std::size_t fixed = exr_fixed_size(type);
+      if (fixed && static_cast<std::size_t>(size) != fixed)
+        throw bad(what + " has " + std::to_string(size) + " bytes, not " + std::to_string(fixed));
+      if (type == "chlist") {  // entries "name\0" + 16 bytes, then "\0" exactly at the end
+        for (;;) {
+          if (pos() >= end) throw bad(what + ": the channel list overruns its size");
+          const std::string c = read_string("a channel name");
+          if (c.empty()) break;
+          for (int k = 0; k < 4; ++k) read_i32();  // pixel type, pLinear + reserved, x and y sampling
+          if (part == 0 && (c == "R" || c == "G" || c == "B" || c == "A" || c == "Y")) ++texel_channels;
+        }
+        if (pos() != end) throw bad(what + ": the channel list does not fill its size");
+      } else if (type == "preview") {  // width, height, then 4 bytes per texel
+        const auto pw = static_cast<std::uint32_t>(read_i32()), ph = static_cast<std::uint32_t>(read_i32());
+        if (size != 8 + 4.0 * pw * ph) throw bad(what + ": a " + std::to_string(pw) + " x " + std::to_string(ph) + " preview in " + std::to_string(size) + " bytes");
+      } else if (type == "stringvector") {  // (int32 length, bytes)… filling the size
+        while (pos() < end) {
+          const std::int32_t n = read_i32();
+          if (n < 0 || n > end - pos()) throw bad(what + ": a string of " + std::to_string(n) + " bytes overruns it");
+          in.seekg(n, std::ios::cur);
+        }
+        if (pos() != end) throw bad(what + ": the strings overrun its size");
+      } else if (part == 0 && name == "dataWindow" && type == "box2i") {
+        const long long x0 = read_i32(), y0 = read_i32(), x1 = read_i32(), y1 = read_i32();
+        w = x1 - x0 + 1, h = y1 - y0 + 1;
+      }
+      in.seekg(end);
+    }
+    if (attributes == 0) {
+      if (multipart && part > 0) return;  // the empty header that ends a multi-part list
+      throw bad("empty header");
+    }
+    if (part == 0 && w > 0 && h > 0 && texel_channels > 0)
+      check_budget(path, static_cast<std::size_t>(w), static_cast<std::size_t>(h), 4 * std::min<std::size_t>(texel_channels, 4));
+    if (!multipart) return;
+  }
+}
+
 Image read_exr(const std::string& path, ImageInfo* info) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw ImageError(path + ": cannot open");
+    prescan_exr(path, probe);
   }
   try {
     Imf::InputFile file(path.c_str());

@@ -120,6 +120,11 @@ check "accuracy exits 0" "[ $? -eq 0 ]"
 check "accuracy reports a slope near 2" \
   "awk '/log-log slope/{for(i=1;i<=NF;i++) if(\$i==\"first-order\"){s=\$(i+1); sub(\",\",\"\",s); if (s<1.95||s>2.05) exit 1; found=1}} END{exit !found}' '$tmp/acc'"
 check "accuracy reports bound >= error" "grep -q 'bound >= error at every point: yes' '$tmp/acc'"
+"$W" accuracy --surface "$S" --bump "$B" --grid 16 --json "$tmp/acc.json" >"$tmp/acc2"
+check "accuracy --json prints the same table" "cmp -s '$tmp/acc' '$tmp/acc2'"
+check "accuracy --json: the report's slope and grid as printed" \
+  "python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); assert r[\"grid\"]==16 and r[\"points\"]==256 and 1.95<r[\"slope\"]<2.05 and r[\"bound_violations\"]==0 and len(r[\"convergence\"][\"eps\"])>3' '$tmp/acc.json'"
+expect_error "accuracy --json: unwritable path" "cannot create" "$W" accuracy --surface "$S" --bump "$B" --grid 4 --json /nonexistent-folder/r.json
 "$W" --help >/dev/null && "$W" eval --help | grep -q -- "--method"
 check "--help works" "[ $? -eq 0 ]"
 

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -145,6 +147,39 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   }
   CHECK_THROWS_WITH(read_image(big_exr), Catch::Contains(big_exr) && Catch::Contains("exceeds 16384"));
   std::remove(big_exr.c_str());
+
+  // Found by fuzzing: OpenEXR allocates an attribute's declared size before reading it (a
+  // 300-byte file made it allocate 20 MB). Sizes beyond the file are refused first.
+  {
+    std::vector<unsigned char> lie = eb;
+    const std::string key = "compression";
+    const auto at = std::search(lie.begin(), lie.end(), key.begin(), key.end());
+    REQUIRE(at != lie.end());
+    const auto size = at + 2 * static_cast<std::ptrdiff_t>(key.size() + 1);  // "compression\0compression\0"
+    REQUIRE(*size == 1);
+    size[0] = 0xff, size[1] = 0xff, size[2] = 0xff, size[3] = 0x7f;  // 2^31 − 1 bytes
+    const std::string lie_exr = temp("lie.exr");
+    put(lie_exr, lie);
+    CHECK_THROWS_WITH(read_image(lie_exr), Catch::Contains(lie_exr) && Catch::Contains("attribute 'compression' declares 2147483647 bytes"));
+    std::remove(lie_exr.c_str());
+  }
+  // Found by fuzzing: a channel list shorter than its declared size desynchronised OpenEXR's
+  // header reader, which then allocated 1.6 GB for a garbage attribute size.
+  CHECK_THROWS_WITH(read_image(std::string(WRINKLE_TEST_DATA) + "/bad/chlist_desync.exr"),
+                    Catch::Contains("the channel list does not fill its size"));
+  // A data window within the side limit but over the memory budget: refused from the prescan.
+  {
+    const std::string wide = temp("wide.exr");
+    {
+      Imf::Header header(16000, 16000);
+      header.channels().insert("R", Imf::Channel(Imf::HALF));
+      Imf::OutputFile file(wide.c_str(), header);
+    }
+    set_memory_budget(std::size_t{64} << 20);
+    CHECK_THROWS_WITH(read_image(wide), Catch::Contains(wide) && Catch::Contains("over the memory budget"));
+    set_memory_budget(0);
+    std::remove(wide.c_str());
+  }
 
   CHECK_THROWS_WITH(read_image(temp("x.tga")), Catch::Contains("unknown image format"));
   CHECK_THROWS_WITH(read_image(temp("missing.png")), Catch::Contains("cannot open"));

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "wrinkle/bump/displacement.hpp"
@@ -51,6 +52,11 @@ using StudyNormals = std::function<void(const DisplacementPtr&, NormalMethod, st
 using StudyBound = std::function<void(const DisplacementPtr&, std::span<double>)>;
 AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,
                               const StudyBound& bound);
+
+/// The report as JSON: {"grid", "points", "first_order_error": {"max", "median"} (radians),
+/// "error_bound", "perturbation", "course_error", "bound_violations", "max_bound_ratio",
+/// "convergence": {"eps": […], "first_order": […], "course": […]}, "slope", "course_slope"}.
+std::string accuracy_report_json(const AccuracyReport& report);
 
 /// Least-squares slope of log(y) against log(x), over entries with x, y > 0.
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
