@@ -10,11 +10,13 @@
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/core/limits.hpp"
 
 namespace wrinkle {
 
@@ -58,6 +60,37 @@ struct SubdivisionSurface::Impl {
   }
 };
 
+std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options) {
+  const bool loop = options.scheme == SubdivisionScheme::loop;
+  const double level = std::clamp(options.level, 1, 10);
+  std::vector<int> incident(mesh.positions.size(), 0);
+  double irregular = 0;
+  for (std::size_t f = 0, offset = 0; f < mesh.face_sizes.size(); offset += static_cast<std::size_t>(mesh.face_sizes[f]), ++f) {
+    const int n = mesh.face_sizes[f];
+    if (!loop && n != 4) irregular += n;
+    for (int k = 0; k < n && offset + static_cast<std::size_t>(k) < mesh.face_vertices.size(); ++k) {
+      const int v = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
+      if (v >= 0 && static_cast<std::size_t>(v) < incident.size()) ++incident[static_cast<std::size_t>(v)];
+    }
+  }
+  // Regular: 4 faces around an interior vertex (6 for Loop), 2 on a boundary (3 for Loop).
+  const int interior = loop ? 6 : 4, boundary = loop ? 3 : 2;
+  for (const int c : incident)
+    if (c != 0 && c != interior && c != boundary) irregular += 1;
+  irregular += static_cast<double>(mesh.corners.size());
+  double creases = 0;
+  for (const Crease& c : mesh.creases) {
+    if (c.sharpness >= 10) {
+      irregular += 2;  // infinitely sharp: an irregular feature at each end, no refinement along it
+    } else if (c.sharpness > 0) {
+      creases += std::exp2(std::min(level, std::ceil(c.sharpness)));
+    }
+  }
+  const double bytes =
+      4e6 + 1.5e3 * static_cast<double>(mesh.face_sizes.size()) + 10e3 * irregular * level + 6e3 * creases;
+  return static_cast<std::size_t>(std::min(bytes, 1e18));
+}
+
 SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -66,6 +99,15 @@ SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const Subdivisio
   if (options.level < 1 || options.level > 10)
     throw SpecError("level", "must be a whole number from 1 to 10, got " + std::to_string(options.level));
   validate_control_mesh(mesh, m.name);
+  try {
+    char what[200];
+    std::snprintf(what, sizeof what, ": the level-%d limit surface of %d faces", options.level, mesh.face_count());
+    check_memory(subdivision_memory_estimate(mesh, options), m.name + what);
+  } catch (const MeshError&) {
+    throw;
+  } catch (const Error& e) {
+    throw MeshError(e.what());
+  }
   const bool loop = options.scheme == SubdivisionScheme::loop;
   if (loop)
     for (int f = 0; f < mesh.face_count(); ++f)

@@ -1,7 +1,15 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
 #include <limits>
+
+#include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "test_common.hpp"
 
@@ -279,4 +287,90 @@ TEST_CASE("Subnormal coordinates at an extraordinary corner evaluate as the corn
       CHECK(c.p == d.p);
     }
   }
+}
+
+namespace {
+// An n × n grid of quads, split into triangles or not, with a semi-sharp crease on each cell's
+// bottom edge or not: the kinds of meshes whose refinement the memory estimate was fitted on.
+// A "Vm…:" figure of /proc/self/status, in KiB.
+double status_kib(const char* key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::strlen(key)));
+  return -1;
+}
+
+ControlMesh refinement_grid(int n, bool triangles, bool creases) {
+  ControlMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.positions.emplace_back(i, j, 0.1 * ((i * 7 + j * 3) % 5));
+  const auto id = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (triangles) {
+        m.face_sizes.insert(m.face_sizes.end(), {3, 3});
+        m.face_vertices.insert(m.face_vertices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        m.face_sizes.push_back(4);
+        m.face_vertices.insert(m.face_vertices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      }
+      if (creases) m.creases.push_back({id(i, j), id(i + 1, j), 9.5});
+    }
+  return m;
+}
+}  // namespace
+
+TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget", "[subdivision][limits]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SKIP("peak memory under AddressSanitizer includes its shadow and quarantine");
+#else
+  struct Case {
+    int n;
+    bool triangles, creases;
+    int level;
+  };
+  for (const Case c : {Case{8, true, false, 10}, Case{8, false, true, 7}, Case{4, true, true, 10}, Case{16, false, false, 10},
+                       Case{8, true, false, 1}}) {
+    const ControlMesh m = refinement_grid(c.n, c.triangles, c.creases);
+    SubdivisionOptions o;
+    o.level = c.level;
+    const double estimate = static_cast<double>(subdivision_memory_estimate(m, o));
+    // The peak in a child process: this process's earlier tests would hide it.
+    int fds[2];
+    REQUIRE(::pipe(fds) == 0);
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      // Free memory back to the system and reset the high-water mark (Linux ≥ 4.0), so that
+      // the peak counts what the construction itself makes resident.
+      ::malloc_trim(0);
+      if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) std::fputs("5", f), std::fclose(f);
+      const double before = status_kib("VmRSS:");
+      const SubdivisionPtr s = make_subdivision_surface(m, o);
+      const double grown = 1024.0 * (status_kib("VmHWM:") - before);
+      (void)!::write(fds[1], &grown, sizeof grown);
+      ::_exit(s->face_count() > 0 ? 0 : 1);
+    }
+    double peak = -1;
+    REQUIRE(::read(fds[0], &peak, sizeof peak) == sizeof peak);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(fds[0]), ::close(fds[1]);
+    INFO("n " << c.n << (c.triangles ? " triangles" : " quads") << (c.creases ? " creased" : "") << " level " << c.level
+              << ": peak " << peak / 1e6 << " MB, estimate " << estimate / 1e6 << " MB");
+    CHECK(WIFEXITED(status));
+    CHECK(peak <= estimate);
+    CHECK(estimate <= 12 * peak + 12e6);  // an estimate, not a refusal of everything
+  }
+#endif
+  // Refused before OpenSubdiv runs: 2048 triangles at level 10 need ~0.6 GB.
+  const ControlMesh big = refinement_grid(32, true, false);
+  SubdivisionOptions o;
+  set_memory_budget(std::size_t{128} << 20);
+  CHECK_THROWS_WITH(make_subdivision_surface(big, o, "grid.obj"),
+                    Catch::Contains("grid.obj: the level-10 limit surface of 2048 faces needs") &&
+                        Catch::Contains("over the memory budget"));
+  o.level = 1;
+  CHECK_NOTHROW(make_subdivision_surface(big, o, "grid.obj"));
+  set_memory_budget(0);
 }

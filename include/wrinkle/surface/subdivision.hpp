@@ -84,6 +84,20 @@ class SubdivisionSurface : public std::enable_shared_from_this<SubdivisionSurfac
 
 using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
 
+/// An upper estimate, in bytes, of what building the limit surface of `mesh` with `options`
+/// allocates (OpenSubdiv's refiner, patch table and refined points). Adaptive refinement
+/// isolates every irregular feature down to the level, so the cost is, with F faces, I
+/// irregular features (corners of non-quad faces under Catmull-Clark, vertices of irregular
+/// valence, sharp corners, infinitely sharp crease edges) and semi-sharp creases of sharpness s:
+///   4 MB + 1.5 KB · F + 10 KB · I · level + 6 KB · Σ 2^min(level, ⌈s⌉)
+/// (semi-sharp creases are refined along their whole length, doubling per level). Constants
+/// set above the peak memory measured for triangle grids, creased quad and triangle grids and
+/// regular quad grids (4² … 64² cells, levels 1 … 10: the estimate is 1.3 … 11 times the
+/// peak; tests/surface/test_subdivision.cpp checks that it bounds it). Building is about 4 s
+/// per GB estimated on this project's machine. The constructor refuses meshes whose estimate is over the memory budget
+/// (core/limits.hpp) before calling OpenSubdiv, with a MeshError naming the figures.
+std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options);
+
 /// A shared SubdivisionSurface (needed by face()).
 SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options,
                                         std::string name = "mesh");
