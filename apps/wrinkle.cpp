@@ -134,15 +134,16 @@ std::vector<std::string> split_commas(const std::string& s) {
 int run_composite(const std::string& src_path, const std::string& dst_path, const std::string& func,
                   const std::string& equation, const std::string& constant, const std::string& output) {
   BlendState st;
-  const std::vector<std::string> f = split_commas(func), e = split_commas(equation);
-  if (f.size() != 2 && f.size() != 4) throw Error("--func: expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" + func + "'");
-  if (e.size() != 1 && e.size() != 2) throw Error("--equation: expected EQ or EQ,EQ_ALPHA, got '" + equation + "'");
-  st.src_rgb = parse_blend_factor(f[0]);
-  st.dst_rgb = parse_blend_factor(f[1]);
-  st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
-  st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
-  st.equation_rgb = parse_blend_equation(e[0]);
-  st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
+  try {
+    parse_blend_func(func, st);
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("--func: ") + e.what());
+  }
+  try {
+    parse_blend_equations(equation, st);
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("--equation: ") + e.what());
+  }
   if (!constant.empty()) {
     const std::vector<std::string> k = split_commas(constant);
     if (k.size() != 4) throw Error("--constant: expected r,g,b,a, got '" + constant + "'");

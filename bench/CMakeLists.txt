@@ -5,3 +5,5 @@ target_link_libraries(bench_subdivision PRIVATE wrinkle::wrinkle OpenSubdiv::osd
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE wrinkle::wrinkle benchmark::benchmark wrinkle_flags)
 target_compile_definitions(bench_render PRIVATE WRINKLE_BENCH_SCENE="${PROJECT_SOURCE_DIR}/bench/scenes/torus_bump.json")
+add_executable(bench_parsers bench_parsers.cpp)
+target_link_libraries(bench_parsers PRIVATE wrinkle::wrinkle benchmark::benchmark wrinkle_flags)

@@ -4,6 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
 
 namespace wrinkle {
 
@@ -108,6 +111,35 @@ BlendEquation parse_blend_equation(std::string_view name) {
     if (n == kEquationNames[i]) return static_cast<BlendEquation>(i);
   throw std::invalid_argument("unknown blend equation '" + std::string(name) +
                               "' (one of ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX)");
+}
+
+namespace {
+std::vector<std::string_view> split_commas(std::string_view s) {
+  std::vector<std::string_view> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t c = s.find(',', start);
+    parts.push_back(s.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
+    if (c == std::string_view::npos) return parts;
+    start = c + 1;
+  }
+}
+}  // namespace
+
+void parse_blend_func(std::string_view func, BlendState& st) {
+  const auto f = split_commas(func);
+  if (f.size() != 2 && f.size() != 4)
+    throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" + std::string(func) + "'");
+  st.src_rgb = parse_blend_factor(f[0]), st.dst_rgb = parse_blend_factor(f[1]);
+  st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
+  st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
+}
+
+void parse_blend_equations(std::string_view equation, BlendState& st) {
+  const auto e = split_commas(equation);
+  if (e.size() != 1 && e.size() != 2)
+    throw std::invalid_argument("expected EQ or EQ,EQ_ALPHA, got '" + std::string(equation) + "'");
+  st.equation_rgb = parse_blend_equation(e[0]);
+  st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
 }
 
 std::string to_string(BlendFactor f) { return kFactorNames[static_cast<int>(f)]; }

@@ -23,6 +23,12 @@ namespace wrinkle {
 
 namespace {
 
+// d = 0: what objects without a bump (or with bump mapping off) are evaluated with.
+const DisplacementPtr& flat_displacement() {
+  static const DisplacementPtr flat = std::make_shared<Constant>(0.0);
+  return flat;
+}
+
 constexpr int kTile = 64;               // tile side in pixels
 constexpr int kChunkTriangles = 8192;   // triangles set up per task (fixed: results do not depend on threads)
 constexpr std::size_t kVertexBlock = 4096;
@@ -280,7 +286,7 @@ void Renderer::prepare() {
     objects_[oi].inside.resize(n);
     for (std::size_t s = 0; s < n; s += kVertexBlock) blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
   }
-  const DisplacementPtr flat = std::make_shared<Constant>(0.0);
+  const DisplacementPtr& flat = flat_displacement();
   parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
     const Block& B = blocks[static_cast<std::size_t>(b)];
     Prepared& P = objects_[static_cast<std::size_t>(B.object)];
@@ -479,8 +485,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
     }
   }
   const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
-  static const DisplacementPtr flat = std::make_shared<Constant>(0.0);
-  displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat, std::span<const int>(face.data(), n),
+  displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(), std::span<const int>(face.data(), n),
                  std::span<const double>(u.data(), n), std::span<const double>(v.data(), n),
                  bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none),
                  std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),

@@ -449,34 +449,13 @@ BlendState blend_of(const json& j, const std::string& path) {
   BlendState st;
   st.src_rgb = st.src_alpha = BlendFactor::src_alpha;
   st.dst_rgb = st.dst_alpha = BlendFactor::one_minus_src_alpha;
-  const auto split = [](const std::string& x) {
-    std::vector<std::string> parts;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t c = x.find(',', start);
-      parts.push_back(x.substr(start, c == std::string::npos ? std::string::npos : c - start));
-      if (c == std::string::npos) return parts;
-      start = c + 1;
-    }
-  };
   try {
-    if (b.has("func")) {
-      const auto f = split(b.string("func"));
-      if (f.size() != 2 && f.size() != 4) throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA");
-      st.src_rgb = parse_blend_factor(f[0]), st.dst_rgb = parse_blend_factor(f[1]);
-      st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
-      st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
-    }
+    if (b.has("func")) parse_blend_func(b.string("func"), st);
   } catch (const std::invalid_argument& e) {
     throw SpecError(b.at("func"), e.what());
   }
   try {
-    if (b.has("equation")) {
-      const auto e = split(b.string("equation"));
-      if (e.size() != 1 && e.size() != 2) throw std::invalid_argument("expected EQ or EQ,EQ_ALPHA");
-      st.equation_rgb = parse_blend_equation(e[0]);
-      st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
-    }
+    if (b.has("equation")) parse_blend_equations(b.string("equation"), st);
   } catch (const std::invalid_argument& e) {
     throw SpecError(b.at("equation"), e.what());
   }

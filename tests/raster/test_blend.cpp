@@ -171,3 +171,24 @@ TEST_CASE("Image blending: n images, each weighted 1/n", "[blend]") {
   }
   CHECK_THROWS(blend_average8({}));
 }
+
+TEST_CASE("Blend-state strings: two or four factors, one or two equations", "[blend]") {
+  BlendState st;
+  parse_blend_func("src_alpha,ONE_MINUS_SRC_ALPHA", st);
+  CHECK(st.src_rgb == BlendFactor::src_alpha);
+  CHECK(st.src_alpha == BlendFactor::src_alpha);
+  CHECK(st.dst_alpha == BlendFactor::one_minus_src_alpha);
+  parse_blend_func("ONE,ZERO,CONSTANT_ALPHA,ONE", st);
+  CHECK(st.src_rgb == BlendFactor::one);
+  CHECK(st.dst_rgb == BlendFactor::zero);
+  CHECK(st.src_alpha == BlendFactor::constant_alpha);
+  CHECK(st.dst_alpha == BlendFactor::one);
+  parse_blend_equations("REVERSE_SUBTRACT,max", st);
+  CHECK(st.equation_rgb == BlendEquation::reverse_subtract);
+  CHECK(st.equation_alpha == BlendEquation::max);
+  parse_blend_equations("MIN", st);
+  CHECK(st.equation_alpha == BlendEquation::min);
+  CHECK_THROWS_WITH(parse_blend_func("ONE,ZERO,ONE", st), Catch::Contains("got 'ONE,ZERO,ONE'"));
+  CHECK_THROWS_WITH(parse_blend_func("ONE,HALF", st), Catch::Contains("'HALF'"));
+  CHECK_THROWS_WITH(parse_blend_equations("ADD,ADD,ADD", st), Catch::Contains("expected EQ or EQ,EQ_ALPHA"));
+}

@@ -50,6 +50,11 @@ Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 BlendFactor parse_blend_factor(std::string_view name);
 BlendEquation parse_blend_equation(std::string_view name);
 std::string to_string(BlendFactor f);
+/// Blend-state strings as the CLI and scenes write them, into `state`: "SRC,DST" or
+/// "SRC,DST,SRC_ALPHA,DST_ALPHA" (glBlendFunc / glBlendFuncSeparate) and "EQ" or "EQ,EQ_ALPHA"
+/// (glBlendEquation / glBlendEquationSeparate); std::invalid_argument naming what was wrong.
+void parse_blend_func(std::string_view func, BlendState& state);
+void parse_blend_equations(std::string_view equation, BlendState& state);
 
 /// Image blending, the mean of n images each weighted 1/n, as GL draws it: every image blended
 /// in turn into a target cleared to 0 with glBlendColor(0, 0, 0, 1/n) and

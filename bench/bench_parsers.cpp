@@ -1,0 +1,147 @@
+// Parser throughput: every reader of user input on large valid inputs, reported as bytes per
+// second of input (Google Benchmark's bytes_per_second). The hardening promise is "no parser
+// spends more than about a second per megabyte": every figure here must stay above 1 MB/s.
+// Inputs are generated at start-up into a temporary folder (nothing shipped).
+//
+//   build/release/bench/bench_parsers
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "../apps/point_input.hpp"
+#include "wrinkle/wrinkle.hpp"
+
+namespace {
+
+using namespace wrinkle;
+namespace fs = std::filesystem;
+
+const fs::path& folder() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("wrinkle-bench-parsers-" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+// A 400 × 400 quad grid (160,000 faces) with a wavy height, as OBJ, OFF and PLY.
+const std::string& mesh_file(const std::string& ext) {
+  static std::map<std::string, std::string> files;
+  auto& f = files[ext];
+  if (!f.empty()) return f;
+  constexpr int n = 400;
+  f = (folder() / ("grid." + ext)).string();
+  std::ofstream out(f);
+  out.precision(17);
+  const int nv = (n + 1) * (n + 1), nf = n * n;
+  const auto z = [](int i, int j) { return 0.1 * std::sin(0.3 * i) * std::cos(0.2 * j); };
+  if (ext == "off") out << "OFF\n" << nv << ' ' << nf << " 0\n";
+  if (ext == "ply")
+    out << "ply\nformat ascii 1.0\nelement vertex " << nv << "\nproperty double x\nproperty double y\nproperty double z\n"
+        << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) out << (ext == "obj" ? "v " : "") << i * 0.01 << ' ' << j * 0.01 << ' ' << z(i, j) << '\n';
+  const int base = ext == "obj" ? 1 : 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i + base;
+      out << (ext == "obj" ? "f " : "4 ") << a << ' ' << a + 1 << ' ' << a + n + 2 << ' ' << a + n + 1 << '\n';
+    }
+  return f;
+}
+
+const std::string& image_file(const std::string& ext) {
+  static std::map<std::string, std::string> files;
+  auto& f = files[ext];
+  if (!f.empty()) return f;
+  f = (folder() / ("noise." + ext)).string();
+  Image img(1024, 1024, 4);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> U(0, 1);
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      for (int c = 0; c < 4; ++c) img.at(x, y, c) = U(rng);
+  write_image(f, img);
+  return f;
+}
+
+void run_file(benchmark::State& state, const std::string& path, void (*read)(const std::string&)) {
+  for (auto _ : state) read(path);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(fs::file_size(path)));
+}
+
+void BM_Mesh(benchmark::State& state, const char* ext) {
+  run_file(state, mesh_file(ext), [](const std::string& p) { benchmark::DoNotOptimize(read_control_mesh(p)); });
+}
+BENCHMARK_CAPTURE(BM_Mesh, obj, "obj")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, off, "off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, ply, "ply")->Unit(benchmark::kMillisecond);
+
+void BM_Image(benchmark::State& state, const char* ext) {
+  run_file(state, image_file(ext), [](const std::string& p) { benchmark::DoNotOptimize(read_image(p)); });
+}
+BENCHMARK_CAPTURE(BM_Image, png, "png")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Image, exr, "exr")->Unit(benchmark::kMillisecond);
+
+// A displacement spec of 5,000 summed terms (about 0.4 MB of JSON).
+void BM_BumpSpec(benchmark::State& state) {
+  std::ostringstream j;
+  j << R"({"type":"sum","terms":[)";
+  for (int k = 0; k < 5000; ++k)
+    j << (k ? "," : "") << R"({"type":"waves","amplitude":)" << 0.001 * (k % 7) << R"(,"fu":)" << k % 13 << R"(,"fv":3})";
+  j << "]}";
+  const std::string text = j.str();
+  for (auto _ : state) benchmark::DoNotOptimize(make_displacement(text));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_BumpSpec)->Unit(benchmark::kMillisecond);
+
+// A scene of 2,000 objects (about 0.5 MB of JSON): parsing and building, no rendering.
+void BM_SceneSpec(benchmark::State& state) {
+  std::ostringstream j;
+  j << R"({"camera":{"look_at":{"eye":[0,-8,3],"center":[0,0,0]}},"lights":[{"position":[2,2,5]}],"objects":[)";
+  for (int k = 0; k < 2000; ++k)
+    j << (k ? "," : "") << R"({"surface":{"type":"sphere","radius":0.1},"bump":{"type":"noise","amplitude":0.01,"frequency":4},)"
+      << R"("model":[{"translate":[)" << k % 40 * 0.2 - 4 << ',' << k / 40 * 0.2 - 5 << R"(,0]}],"resolution":8,)"
+      << R"("material":{"shading":"phong","albedo":[0.8,0.4,0.2],"specular":0.5,"shininess":40}})";
+  j << R"(],"settings":{"width":64,"height":64}})";
+  const std::string text = j.str();
+  for (auto _ : state) benchmark::DoNotOptimize(make_scene(text));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_SceneSpec)->Unit(benchmark::kMillisecond);
+
+// 500,000 "face u v" lines of `wrinkle eval` input (about 20 MB).
+void BM_EvalLines(benchmark::State& state) {
+  std::ostringstream s;
+  s.precision(17);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int k = 0; k < 500000; ++k) s << k % 6 << ' ' << U(rng) << ' ' << U(rng) << '\n';
+  const std::string text = s.str();
+  for (auto _ : state) {
+    std::istringstream in(text);
+    benchmark::DoNotOptimize(cli::read_points(in, "bench", true));
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_EvalLines)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  fs::remove_all(folder());
+  return 0;
+}
