@@ -293,7 +293,7 @@ namespace {
 // An n × n grid of quads, split into triangles or not, with a semi-sharp crease on each cell's
 // bottom edge or not: the kinds of meshes whose refinement the memory estimate was fitted on.
 // A "Vm…:" figure of /proc/self/status, in KiB.
-double status_kib(const char* key) {
+[[maybe_unused]] double status_kib(const char* key) {
   std::ifstream in("/proc/self/status");
   for (std::string line; std::getline(in, line);)
     if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::strlen(key)));
@@ -322,7 +322,7 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
 
 TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget", "[subdivision][limits]") {
 #if defined(__SANITIZE_ADDRESS__)
-  SKIP("peak memory under AddressSanitizer includes its shadow and quarantine");
+  WARN("peak memory not measured: under AddressSanitizer it includes the shadow and the quarantine");
 #else
   struct Case {
     int n;
