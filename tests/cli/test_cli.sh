@@ -40,6 +40,10 @@ expect_error() { # name, expected text, command...
 }
 expect_error "negative radius" "surface.radius: must be positive, got -1" \
   "$W" eval --surface '{"type":"sphere","radius":-1}' --bump "$B"
+expect_error "radius beyond the parameter range" "surface.radius: must have magnitude at most 1e30" \
+  "$W" eval --surface '{"type":"sphere","radius":1e40}' --bump "$B"
+expect_error "noise octaves overflowing" "bump.lacunarity: frequency" \
+  "$W" eval --surface "$S" --bump '{"type":"noise","amplitude":1,"frequency":1e20,"octaves":16,"lacunarity":1e3}'
 expect_error "minor >= major" "surface.minor_radius" \
   "$W" eval --surface '{"type":"torus","major_radius":1,"minor_radius":2}' --bump "$B"
 expect_error "unknown bump type" "bump.type: unknown type" "$W" eval --surface "$S" --bump '{"type":"wave"}'

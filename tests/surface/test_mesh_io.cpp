@@ -60,3 +60,14 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
     CHECK_THROWS_WITH(read_control_mesh(data(file)), Catch::Contains(file) && Catch::Contains(message));
   }
 }
+
+TEST_CASE("Control-mesh coordinates beyond the parameter range are refused", "[mesh][limits]") {
+  ControlMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1e30, 0)};
+  m.face_sizes = {3};
+  m.face_vertices = {0, 1, 2};
+  CHECK_NOTHROW(validate_control_mesh(m, "tri.obj"));  // 1e30 itself is in range
+  m.positions[2].y() = 2e30;
+  CHECK_THROWS_WITH(validate_control_mesh(m, "tri.obj"),
+                    Catch::Contains("tri.obj: vertex 2 has a coordinate of magnitude over 1e30"));
+}
