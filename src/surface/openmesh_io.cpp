@@ -76,51 +76,34 @@ void check_header(const std::string& path, const std::string& ext) {
       if (k < keyword.size() && keyword[k] == c) ++k;
     if (keyword.substr(k) != "OFF") throw MeshError(path + ": not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
     std::getline(in, line);
-    if (line.find("BINARY") != std::string::npos) {
-      unsigned char b[12];
-      if (!in.read(reinterpret_cast<char*>(b), 12)) throw MeshError(path + ": truncated OFF header");
-      for (int i = 0; i < 3; ++i)
-        too_many((static_cast<long long>(b[4 * i]) << 24) | (b[4 * i + 1] << 16) | (b[4 * i + 2] << 8) | b[4 * i + 3],
-                 i == 0 ? "vertices" : i == 1 ? "faces" : "edges");
-      return;
+    // OpenMesh reads binary OFF in the machine's byte order (the format is big-endian), so a
+    // file written elsewhere would be misread: refused rather than guessed.
+    if (line.find("BINARY") != std::string::npos)
+      throw MeshError(path + ": binary OFF is not supported (write it as ASCII OFF, OBJ or PLY)");
+    // From here the same extractions as OpenMesh's ASCII reader, so that what is checked is
+    // what it will read: counts and indices as unsigned (a "-1" is 4294967295), coordinates as
+    // float, the rest of each vertex line skipped, faces read token by token ("3 0 1 2 -1"
+    // leaves "-1" as the next face's count: a fuzzed file that made it push 4·10⁹ indices).
+    const bool normals = keyword.find('N') < k, colours = keyword.find('C') < k;
+    unsigned counts[3] = {0, 0, 0};
+    for (unsigned& c : counts)
+      if (!(in >> c)) return;  // OpenMesh's stream fails here too and reads nothing more
+    too_many(counts[0], "vertices"), too_many(counts[1], "faces"), too_many(counts[2], "edges");
+    float x;
+    for (unsigned i = 0; i < counts[0] && !in.eof(); ++i) {
+      for (int c = 0; c < (normals ? 6 : 3); ++c) in >> x;
+      std::getline(in, line);
     }
-    long long n[3] = {0, 0, 0};
-    int got = 0;
-    std::string tok;
-    while (got < 3 && in >> tok) {
-      if (tok[0] == '#') {
-        std::getline(in, line);
-        continue;
-      }
-      char* end = nullptr;
-      const long long x = std::strtoll(tok.c_str(), &end, 10);
-      if (end == tok.c_str() || *end) throw MeshError(path + ": OFF header: expected counts, got '" + tok.substr(0, 16) + "'");
-      n[got++] = x;
-    }
-    if (got < 2) throw MeshError(path + ": OFF header: missing vertex and face counts");
-    too_many(n[0], "vertices"), too_many(n[1], "faces"), too_many(n[2], "edges");
-    // OpenMesh reads a face's declared vertex count of indices whatever follows (a face line
-    // "3429496729 …" kept it looping for minutes; fuzzing): each face line must list its count.
-    std::getline(in, line);  // the rest of the counts line
-    long long vertices_left = n[0], faces_left = n[1];
-    while (faces_left > 0 && std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::vector<std::string> words;
-      for (std::string t; ls >> t;) {
-        if (t[0] == '#') break;
-        words.push_back(t);
-      }
-      if (words.empty()) continue;
-      if (vertices_left > 0) {
-        --vertices_left;
-        continue;
-      }
-      --faces_left;
-      char* end = nullptr;
-      const long long valence = std::strtoll(words[0].c_str(), &end, 10);
-      if (end == words[0].c_str() || *end || valence < 1 || valence > static_cast<long long>(words.size()) - 1)
-        throw MeshError(path + ": OFF face line declares " + words[0].substr(0, 20) + " vertices but lists " +
-                        std::to_string(words.size() - 1));
+    for (unsigned f = 0; f < counts[1]; ++f) {
+      unsigned valence = 0, index = 0;
+      if (!(in >> valence)) return;
+      const long long left = bytes - static_cast<long long>(in.tellg());
+      if (valence > left / 2 + 1)
+        throw MeshError(path + ": OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
+                        " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
+      for (unsigned j = 0; j < valence; ++j)
+        if (!(in >> index)) return;
+      if (colours) std::getline(in, line);
     }
     return;
   }
@@ -131,8 +114,17 @@ void check_header(const std::string& path, const std::string& ext) {
   const auto bad = [&](const std::string& what) { throw MeshError(path + ": PLY header: " + what); };
   if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
   long long total = 0;
-  bool ended = false, has_format = false, ascii = false;
-  std::vector<std::pair<long long, bool>> elements;  // count, first property is a list
+  bool ended = false, has_format = false, ascii = false, big_endian = false;
+  struct Property {
+    bool list = false;
+    std::string count_type, type;  // count_type for lists only
+  };
+  struct Element {
+    std::string name;
+    long long count = 0;
+    std::vector<Property> properties;
+  };
+  std::vector<Element> elements;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line == "end_header") {
@@ -142,12 +134,26 @@ void check_header(const std::string& path, const std::string& ext) {
     std::istringstream ls(line);
     std::string a;
     if (!(ls >> a) || a == "comment" || a == "obj_info") continue;
+    // OpenMesh parses the header word by word, so a stray word is read as the next keyword
+    // (a fuzzed "property float face perst …" made it loop on "Unsupported keyword"): every
+    // line must have exactly its words, printable ones.
+    std::size_t words = 1;
+    for (std::string w; ls >> w;) ++words;
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') bad("a control character in line '" + line.substr(0, 40) + "'");
+    const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (line.find(" list ") != std::string::npos ? 5 : 3) : 0;
+    if (expected && words != expected)
+      bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " + std::to_string(expected));
+    ls.clear();
+    ls.seekg(0);
+    ls >> a;
     if (a == "format") {
       std::string f, v;
       if (!(ls >> f >> v) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
         bad("unknown format line '" + line.substr(0, 60) + "'");
       has_format = true;
       ascii = f == "ascii";
+      big_endian = f == "binary_big_endian";
     } else if (a == "element") {
       std::string name, count;
       if (!(ls >> name >> count)) bad("element without a name and count");
@@ -157,7 +163,7 @@ void check_header(const std::string& path, const std::string& ext) {
       too_many(n, ("'" + name + "' elements").c_str());
       total += n;
       too_many(total, "elements");
-      elements.emplace_back(n, false);
+      elements.push_back({name, n, {}});
     } else if (a == "property") {
       // OpenMesh dereferences the current element: a property before any crashed it (fuzzing).
       if (elements.empty()) bad("property before any element");
@@ -165,9 +171,11 @@ void check_header(const std::string& path, const std::string& ext) {
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
         if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
-        if (!elements.empty() && !elements.back().second) elements.back().second = true;
+        elements.back().properties.push_back({true, t2, t3});
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
+      } else {
+        elements.back().properties.push_back({false, "", t});
       }
     } else {
       bad("unknown header line '" + line.substr(0, 60) + "' (is end_header missing?)");
@@ -175,24 +183,56 @@ void check_header(const std::string& path, const std::string& ext) {
   }
   if (!has_format) bad("no format line");
   if (!ended) bad("no end_header");
-  if (!ascii) return;  // binary lists have 1-byte or fixed-width counts read with the data
-  // ASCII lists: OpenMesh reads a list's declared length of values whatever the line holds
-  // (fuzzing: a face "342949672 …" made it loop); each list line must hold what it declares.
-  long long line_no = 0;
-  for (const auto& [count, list_first] : elements) {
-    for (long long i = 0; i < count; ++i) {
-      if (!std::getline(in, line)) return;  // truncated: OpenMesh's own check reports it
-      ++line_no;
-      if (!list_first) continue;
-      std::istringstream ls(line);
-      std::vector<std::string> tok;
-      for (std::string t; ls >> t;) tok.push_back(t);
-      if (tok.empty()) bad("empty list line " + std::to_string(line_no) + " after the header");
-      char* end = nullptr;
-      const long long k = std::strtoll(tok[0].c_str(), &end, 10);
-      if (end == tok[0].c_str() || *end || k < 0 || k > static_cast<long long>(tok.size()) - 1)
-        bad("line " + std::to_string(line_no) + " after the header declares " + tok[0].substr(0, 20) + " values but lists " +
-            std::to_string(tok.size() - 1));
+  // The body, walked as OpenMesh reads it: ASCII token by token (a list's count is followed by
+  // that many values whatever the lines hold: "3 0 1 2 -1" left "-1" as the next face's count,
+  // and OpenMesh looped on it; fuzzing), binary by the declared types and byte order. Every
+  // list count must be non-negative and fit in the rest of the file.
+  const auto size_of = [](const std::string& t) -> int {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "double" || t == "float64") return 8;
+    return 4;
+  };
+  const auto bad_row = [&](const std::string& element, long long row, const std::string& what) {
+    throw MeshError(path + ": PLY " + element + " " + std::to_string(row) + ": " + what);
+  };
+  std::string element;
+  long long row = 0;
+  const auto check_count = [&](long long n, long long left, int item_bytes) {
+    if (n < 0 || n > left / item_bytes + 1)
+      bad_row(element, row, "a list of " + std::to_string(n) + " values, more than the rest of the file (" +
+                                std::to_string(left) + " bytes) holds");
+  };
+  std::string tok;
+  for (const Element& e : elements) {
+    element = e.name;
+    for (row = 0; row < e.count; ++row) {
+      for (const Property& p : e.properties) {
+        if (ascii) {
+          if (!(in >> tok)) return;  // truncated: OpenMesh's own check reports it
+          if (!p.list) continue;
+          char* end = nullptr;
+          const long long n = std::strtoll(tok.c_str(), &end, 10);
+          if (end == tok.c_str() || *end) bad_row(element, row, "list count '" + tok.substr(0, 20) + "' is not a whole number");
+          check_count(n, bytes - static_cast<long long>(in.tellg()), 2);
+          for (long long k = 0; k < n; ++k)
+            if (!(in >> tok)) return;
+        } else if (!p.list) {
+          if (!in.seekg(size_of(p.type), std::ios::cur)) return;
+        } else {
+          const int cb = size_of(p.count_type);
+          unsigned char b[8] = {};
+          if (!in.read(reinterpret_cast<char*>(b), cb)) return;
+          unsigned long long u = 0;
+          for (int k = 0; k < cb; ++k) u |= static_cast<unsigned long long>(b[big_endian ? cb - 1 - k : k]) << (8 * k);
+          long long n = static_cast<long long>(u);
+          const bool is_signed = p.count_type[0] != 'u';
+          if (is_signed && cb < 8 && (u >> (8 * cb - 1)) & 1) n -= 1LL << (8 * cb);  // sign-extend
+          const int ib = size_of(p.type);
+          check_count(n, bytes - static_cast<long long>(in.tellg()), ib);
+          if (!in.seekg(n * ib, std::ios::cur)) return;
+        }
+      }
     }
   }
 }

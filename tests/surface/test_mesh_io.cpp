@@ -49,6 +49,13 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/garbage.ply", "the first line must be 'ply'"},
       // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
       {"bad/huge_count.off", "declares 1000000000 vertices, more than the file's"},
+      // A face line with one token too many: OpenMesh reads faces token by token, so "-1" became
+      // the next face's vertex count, 4294967295 (it pushed indices for minutes).
+      {"bad/token_valence.off", "OFF face 1 declares 4294967295 vertices, more than the rest of the file"},
+      {"bad/binary.off", "binary OFF is not supported"},
+      {"bad/token_valence.ply", "PLY face 1: a list of -1 values"},
+      {"bad/binary_list.ply", "PLY face 0: a list of -1 values"},
+      {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
       {"bad/no_end_header.ply", "end_header missing"},
       {"bad/bad_property.ply", "malformed property"},
       {"bad/property_first.ply", "property before any element"},
