@@ -52,7 +52,10 @@ struct ControlMesh {
 
 /// Reads an OBJ, OFF or PLY control mesh (chosen by the file's extension) and validates it.
 /// OFF and PLY go through OpenMesh, whose readers store coordinates through a float (≈ 6e-8
-/// relative), even for PLY double properties; OBJ is read in full double precision.
+/// relative), even for PLY double properties; OBJ is read in full double precision. OFF and PLY
+/// files are first walked as OpenMesh will read them (counts against the file size, list
+/// lengths, header words) so that a malformed file is refused instead of hanging or exhausting
+/// memory in OpenMesh; binary OFF is refused (OpenMesh reads it in the host's byte order).
 ControlMesh read_control_mesh(const std::string& path);
 
 /// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment.
