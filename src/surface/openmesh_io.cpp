@@ -86,23 +86,30 @@ void check_header(const std::string& path, const std::string& ext) {
     // leaves "-1" as the next face's count: a fuzzed file that made it push 4·10⁹ indices).
     const bool normals = keyword.find('N') < k, colours = keyword.find('C') < k;
     unsigned counts[3] = {0, 0, 0};
+    // A failed extraction leaves OpenMesh's variable untouched (uninitialised for the counts: a
+    // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything
+    // the header declares.
+    const auto truncated = [&](const std::string& what) {
+      throw MeshError(path + ": truncated or malformed OFF (" + what + ")");
+    };
     for (unsigned& c : counts)
-      if (!(in >> c)) return;  // OpenMesh's stream fails here too and reads nothing more
+      if (!(in >> c)) truncated("missing vertex and face counts");
     too_many(counts[0], "vertices"), too_many(counts[1], "faces"), too_many(counts[2], "edges");
     float x;
     for (unsigned i = 0; i < counts[0] && !in.eof(); ++i) {
-      for (int c = 0; c < (normals ? 6 : 3); ++c) in >> x;
+      for (int c = 0; c < (normals ? 6 : 3); ++c)
+        if (!(in >> x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
       std::getline(in, line);
     }
     for (unsigned f = 0; f < counts[1]; ++f) {
       unsigned valence = 0, index = 0;
-      if (!(in >> valence)) return;
+      if (!(in >> valence)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
       const long long left = bytes - static_cast<long long>(in.tellg());
       if (valence > left / 2 + 1)
         throw MeshError(path + ": OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
                         " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
       for (unsigned j = 0; j < valence; ++j)
-        if (!(in >> index)) return;
+        if (!(in >> index)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
       if (colours) std::getline(in, line);
     }
     return;
@@ -209,20 +216,20 @@ void check_header(const std::string& path, const std::string& ext) {
     for (row = 0; row < e.count; ++row) {
       for (const Property& p : e.properties) {
         if (ascii) {
-          if (!(in >> tok)) return;  // truncated: OpenMesh's own check reports it
+          if (!(in >> tok)) bad_row(element, row, "the body ends before the values the header declares");
           if (!p.list) continue;
           char* end = nullptr;
           const long long n = std::strtoll(tok.c_str(), &end, 10);
           if (end == tok.c_str() || *end) bad_row(element, row, "list count '" + tok.substr(0, 20) + "' is not a whole number");
           check_count(n, bytes - static_cast<long long>(in.tellg()), 2);
           for (long long k = 0; k < n; ++k)
-            if (!(in >> tok)) return;
+            if (!(in >> tok)) bad_row(element, row, "the body ends inside a list");
         } else if (!p.list) {
           if (!in.seekg(size_of(p.type), std::ios::cur)) return;
         } else {
           const int cb = size_of(p.count_type);
           unsigned char b[8] = {};
-          if (!in.read(reinterpret_cast<char*>(b), cb)) return;
+          if (!in.read(reinterpret_cast<char*>(b), cb)) bad_row(element, row, "the body ends before the values the header declares");
           unsigned long long u = 0;
           for (int k = 0; k < cb; ++k) u |= static_cast<unsigned long long>(b[big_endian ? cb - 1 - k : k]) << (8 * k);
           long long n = static_cast<long long>(u);

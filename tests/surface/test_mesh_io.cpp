@@ -44,7 +44,7 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/nonmanifold_edge.obj", "non-manifold"},
       {"bad/index_out_of_range.obj", "index 7 out of range"},
       {"bad/truncated.obj", "vertex needs three numbers"},
-      {"bad/truncated.ply", "cannot read"},
+      {"bad/truncated.ply", "PLY vertex 4: the body ends before the values the header declares"},
       {"bad/repeated_vertex.off", "could not be added"},
       {"bad/garbage.ply", "the first line must be 'ply'"},
       // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
@@ -53,6 +53,8 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       // the next face's vertex count, 4294967295 (it pushed indices for minutes).
       {"bad/token_valence.off", "OFF face 1 declares 4294967295 vertices, more than the rest of the file"},
       {"bad/binary.off", "binary OFF is not supported"},
+      // "NOFF" and nothing else: OpenMesh's counts stayed uninitialised (it reserved gigabytes).
+      {"bad/no_counts.off", "truncated or malformed OFF (missing vertex and face counts)"},
       {"bad/token_valence.ply", "PLY face 1: a list of -1 values"},
       {"bad/binary_list.ply", "PLY face 0: a list of -1 values"},
       {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
