@@ -52,6 +52,19 @@ long declared_faces(const std::string& path, const std::string& ext) {
   return -1;
 }
 
+// One whitespace-separated token read as T with `>>`, refused unless the number is the whole
+// token. OpenMesh's readers extract numbers with `>>`, which stops inside a token ("6-1" is two
+// numbers to it: a fuzzed PLY shifted every later count that way), so the walks below accept
+// only clean tokens, on which they and OpenMesh read the same values and fail alike.
+template <class T>
+bool clean_number(std::istream& in, T& out) {
+  std::string tok;
+  if (!(in >> tok)) return false;
+  std::istringstream ts(tok);
+  ts >> out;
+  return !ts.fail() && ts.peek() == std::char_traits<char>::eof();
+}
+
 // OpenMesh reserves memory for the element counts a header declares before reading them: a
 // 30-byte file declaring 10⁹ vertices made it allocate gigabytes and hang (found by fuzzing).
 // The header is checked first: a known OFF keyword, and no more elements than the file has
@@ -93,23 +106,23 @@ void check_header(const std::string& path, const std::string& ext) {
       throw MeshError(path + ": truncated or malformed OFF (" + what + ")");
     };
     for (unsigned& c : counts)
-      if (!(in >> c)) truncated("missing vertex and face counts");
+      if (!clean_number(in, c)) truncated("missing vertex and face counts");
     too_many(counts[0], "vertices"), too_many(counts[1], "faces"), too_many(counts[2], "edges");
     float x;
     for (unsigned i = 0; i < counts[0] && !in.eof(); ++i) {
       for (int c = 0; c < (normals ? 6 : 3); ++c)
-        if (!(in >> x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
+        if (!clean_number(in, x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
       std::getline(in, line);
     }
     for (unsigned f = 0; f < counts[1]; ++f) {
       unsigned valence = 0, index = 0;
-      if (!(in >> valence)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
+      if (!clean_number(in, valence)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
       const long long left = bytes - static_cast<long long>(in.tellg());
       if (valence > left / 2 + 1)
         throw MeshError(path + ": OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
                         " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
       for (unsigned j = 0; j < valence; ++j)
-        if (!(in >> index)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
+        if (!clean_number(in, index)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
       if (colours) std::getline(in, line);
     }
     return;
@@ -124,7 +137,7 @@ void check_header(const std::string& path, const std::string& ext) {
   bool ended = false, has_format = false, ascii = false, big_endian = false;
   struct Property {
     bool list = false;
-    std::string count_type, type;  // count_type for lists only
+    std::string count_type, type, name;  // count_type for lists only
   };
   struct Element {
     std::string name;
@@ -178,11 +191,11 @@ void check_header(const std::string& path, const std::string& ext) {
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
         if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
-        elements.back().properties.push_back({true, t2, t3});
+        elements.back().properties.push_back({true, t2, t3, name});
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
       } else {
-        elements.back().properties.push_back({false, "", t});
+        elements.back().properties.push_back({false, "", t, name});
       }
     } else {
       bad("unknown header line '" + line.substr(0, 60) + "' (is end_header missing?)");
@@ -212,18 +225,29 @@ void check_header(const std::string& path, const std::string& ext) {
   };
   std::string tok;
   for (const Element& e : elements) {
+    if (element == "face") return;  // OpenMesh stops reading after the faces
     element = e.name;
     for (row = 0; row < e.count; ++row) {
       for (const Property& p : e.properties) {
         if (ascii) {
-          if (!(in >> tok)) bad_row(element, row, "the body ends before the values the header declares");
-          if (!p.list) continue;
-          char* end = nullptr;
-          const long long n = std::strtoll(tok.c_str(), &end, 10);
-          if (end == tok.c_str() || *end) bad_row(element, row, "list count '" + tok.substr(0, 20) + "' is not a whole number");
-          check_count(n, bytes - static_cast<long long>(in.tellg()), 2);
-          for (long long k = 0; k < n; ++k)
-            if (!(in >> tok)) bad_row(element, row, "the body ends inside a list");
+          // As OpenMesh reads ASCII: only the face element's vertex_indices list is read as a
+          // list (unsigned count, unsigned indices); any other list is one word to it; float
+          // scalars as float, integer ones as int.
+          const bool indices = element == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
+          const char* ends = "the body ends or holds a malformed number before the values the header declares";
+          if (p.list && indices) {
+            unsigned n = 0, index = 0;
+            if (!clean_number(in, n)) bad_row(element, row, ends);
+            check_count(n, bytes - static_cast<long long>(in.tellg()), 2);
+            for (unsigned k = 0; k < n; ++k)
+              if (!clean_number(in, index)) bad_row(element, row, ends);
+          } else if (p.list || (p.type[0] != 'f' && p.type != "double")) {
+            int value = 0;
+            if (p.list ? !(in >> tok) : !clean_number(in, value)) bad_row(element, row, ends);
+          } else {
+            float value = 0;
+            if (!clean_number(in, value)) bad_row(element, row, ends);
+          }
         } else if (!p.list) {
           if (!in.seekg(size_of(p.type), std::ios::cur)) return;
         } else {

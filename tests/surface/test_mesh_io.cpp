@@ -44,7 +44,7 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/nonmanifold_edge.obj", "non-manifold"},
       {"bad/index_out_of_range.obj", "index 7 out of range"},
       {"bad/truncated.obj", "vertex needs three numbers"},
-      {"bad/truncated.ply", "PLY vertex 4: the body ends before the values the header declares"},
+      {"bad/truncated.ply", "PLY vertex 4: the body ends or holds a malformed number"},
       {"bad/repeated_vertex.off", "could not be added"},
       {"bad/garbage.ply", "the first line must be 'ply'"},
       // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
@@ -55,9 +55,11 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/binary.off", "binary OFF is not supported"},
       // "NOFF" and nothing else: OpenMesh's counts stayed uninitialised (it reserved gigabytes).
       {"bad/no_counts.off", "truncated or malformed OFF (missing vertex and face counts)"},
-      {"bad/token_valence.ply", "PLY face 1: a list of -1 values"},
+      {"bad/token_valence.ply", "PLY face 1: a list of 4294967295 values"},
       {"bad/binary_list.ply", "PLY face 0: a list of -1 values"},
       {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
+      // "6-1" is one word but two numbers to OpenMesh's `>>`: every later count shifted (fuzzing).
+      {"bad/split_token.ply", "PLY face 3: the body ends or holds a malformed number"},
       {"bad/no_end_header.ply", "end_header missing"},
       {"bad/bad_property.ply", "malformed property"},
       {"bad/property_first.ply", "property before any element"},
