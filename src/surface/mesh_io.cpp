@@ -107,14 +107,35 @@ struct ObjParser {
   void tag(std::istringstream& s) {
     std::string kind, counts;
     if (!(s >> kind >> counts)) fail("malformed tag");
-    int ni = 0, nf = 0, ns = 0;
-    if (std::sscanf(counts.c_str(), "%d/%d/%d", &ni, &nf, &ns) != 3) fail("malformed tag counts '" + counts + "'");
-    std::vector<long> ints(static_cast<std::size_t>(std::max(ni, 0)));
-    std::vector<double> floats(static_cast<std::size_t>(std::max(nf, 0)));
+    // "ni/nf/ns", each a whole number no larger than the words left on the line (a fuzzed
+    // "2/5555…51/0" asked for 4 GB of arguments; sscanf's %d on it was undefined behaviour).
+    std::vector<std::string> rest;
+    for (std::string w; s >> w;) rest.push_back(w);
+    s.clear();
+    int n[3] = {0, 0, 0};
+    {
+      const char* p = counts.data();
+      const char* const end = counts.data() + counts.size();
+      for (int k = 0; k < 3; ++k) {
+        const auto r = std::from_chars(p, end, n[k]);
+        if (r.ec != std::errc() || n[k] < 0 || static_cast<std::size_t>(n[k]) > rest.size() || (k < 2 && (r.ptr == end || *r.ptr != '/')) ||
+            (k == 2 && r.ptr != end))
+          fail("malformed tag counts '" + counts.substr(0, 40) + "' (expected ni/nf/ns, at most the arguments on the line)");
+        p = r.ptr + (k < 2 ? 1 : 0);
+      }
+    }
+    const int ni = n[0], nf = n[1];
+    std::vector<long> ints(static_cast<std::size_t>(ni));
+    std::vector<double> floats(static_cast<std::size_t>(nf));
+    std::istringstream args([&] {
+      std::string joined;
+      for (const std::string& w : rest) joined += w + ' ';
+      return joined;
+    }());
     for (long& x : ints)
-      if (!(s >> x)) fail("tag '" + kind + "': missing integer argument");
+      if (!(args >> x)) fail("tag '" + kind + "': missing integer argument");
     for (double& x : floats)
-      if (!(s >> x)) fail("tag '" + kind + "': missing float argument");
+      if (!(args >> x)) fail("tag '" + kind + "': missing float argument");
     const auto vertex = [&](long i) {
       if (i < 0 || i >= static_cast<long>(mesh.positions.size()))
         fail("tag '" + kind + "': vertex " + std::to_string(i) + " out of range");

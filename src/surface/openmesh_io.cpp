@@ -171,6 +171,9 @@ void check_header(const std::string& path, const std::string& ext) {
       std::string f, v;
       if (!(ls >> f >> v) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
         bad("unknown format line '" + line.substr(0, 60) + "'");
+      // OpenMesh takes the first format line (a fuzzed header with a second one, binary, made
+      // the body walk and OpenMesh disagree, and OpenMesh hung): one only.
+      if (has_format) bad("more than one format line");
       has_format = true;
       ascii = f == "ascii";
       big_endian = f == "binary_big_endian";
@@ -183,6 +186,8 @@ void check_header(const std::string& path, const std::string& ext) {
       too_many(n, ("'" + name + "' elements").c_str());
       total += n;
       too_many(total, "elements");
+      for (const Element& e : elements)
+        if (e.name == name) bad("element '" + name.substr(0, 40) + "' declared twice");
       elements.push_back({name, n, {}});
     } else if (a == "property") {
       // OpenMesh dereferences the current element: a property before any crashed it (fuzzing).

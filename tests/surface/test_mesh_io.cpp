@@ -60,6 +60,9 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
       // "6-1" is one word but two numbers to OpenMesh's `>>`: every later count shifted (fuzzing).
       {"bad/split_token.ply", "PLY face 3: the body ends or holds a malformed number"},
+      {"bad/two_formats.ply", "more than one format line"},
+      // OBJ tag counts beyond the line's arguments (asked for 4 GB; found by fuzzing).
+      {"bad/huge_tag.obj", "malformed tag counts"},
       {"bad/no_end_header.ply", "end_header missing"},
       {"bad/bad_property.ply", "malformed property"},
       {"bad/property_first.ply", "property before any element"},
