@@ -92,9 +92,9 @@ using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
 ///   4 MB + 1.5 KB · F + 10 KB · I · level + 6 KB · Σ 2^min(level, ⌈s⌉)
 /// (semi-sharp creases are refined along their whole length, doubling per level). Constants
 /// set above the peak memory measured for triangle grids, creased quad and triangle grids and
-/// regular quad grids (4² … 64² cells, levels 1 … 10: the estimate is 1.3 … 11 times the
-/// peak; tests/surface/test_subdivision.cpp checks that it bounds it). Building is about 4 s
-/// per GB estimated on this project's machine. The constructor refuses meshes whose estimate is over the memory budget
+/// regular quad grids (4² … 64² cells, levels 1 … 10); the suite measures estimate / peak RSS
+/// at 1.5 … 3.5 (tests/surface/test_subdivision.cpp checks peak ≤ estimate ≤ 12 peak + 12 MB).
+/// Building is about 4 s per GB estimated on this project's machine. The constructor refuses meshes whose estimate is over the memory budget
 /// (core/limits.hpp) before calling OpenSubdiv, with a MeshError naming the figures.
 std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options);
 
