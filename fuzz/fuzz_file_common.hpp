@@ -13,9 +13,22 @@
 
 namespace wrinkle::fuzz {
 
-/// Writes the input to /tmp/wrinkle-fuzz-<pid><suffix> and returns the path (reused per process).
+/// The folder for the per-process input file: memory-backed /dev/shm where there is one (on a
+/// disk-backed /tmp, writing and truncating the file each execution cost the mesh targets more
+/// than half their time in ext4 and the block layer), else $TMPDIR, else /tmp.
+inline const std::string& scratch_folder() {
+  static const std::string folder = [] {
+    if (::access("/dev/shm", W_OK | X_OK) == 0) return std::string("/dev/shm");
+    const char* t = std::getenv("TMPDIR");
+    return std::string(t && *t ? t : "/tmp");
+  }();
+  return folder;
+}
+
+/// Writes the input to <scratch>/wrinkle-fuzz-<pid><suffix> and returns the path (reused per
+/// process).
 inline std::string as_file(const std::uint8_t* data, std::size_t size, const char* suffix) {
-  const std::string path = "/tmp/wrinkle-fuzz-" + std::to_string(::getpid()) + suffix;
+  const std::string path = scratch_folder() + "/wrinkle-fuzz-" + std::to_string(::getpid()) + suffix;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) std::abort();
   if (size && std::fwrite(data, 1, size, f) != size) std::abort();
