@@ -42,10 +42,17 @@ kernel::Frame to_kernel(const SurfaceFrame& f) {
   return {d3(f.n), d3(f.n_u), d3(f.n_v), f.J, f.E, f.F, f.G, f.L, f.M, f.N, f.degenerate};
 }
 
+// The exact normal, or the first-order one where the displaced surface itself is singular
+// (p'_u × p'_v = 0: no exact normal exists there).
+D3 exact_or_first_order(const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& b) {
+  const D3 m = kernel::exact(f, pu, pv, b.d, b.d_u, b.d_v);
+  return kernel::usable(m) ? m : kernel::first_order(f, pu, pv, b.d_u, b.d_v);
+}
+
 // The analytic methods on one non-degenerate point.
 D3 analytic_normal(NormalMethod m, const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& b) {
   switch (m) {
-    case NormalMethod::exact: return kernel::exact(f, pu, pv, b.d, b.d_u, b.d_v);
+    case NormalMethod::exact: return exact_or_first_order(f, pu, pv, b);
     case NormalMethod::first_order: return kernel::first_order(f, pu, pv, b.d_u, b.d_v);
     case NormalMethod::surface_gradient: return kernel::surface_gradient_normal(f, pu, pv, b.d_u, b.d_v);
     case NormalMethod::course_printed: return kernel::course_printed(f, pu, pv, b.d_u, b.d_v);
@@ -80,10 +87,7 @@ T limit_inward(const Surface& s, double u, double v, double step, Fn value, T fa
 
 // --- per-point formulas ------------------------------------------------------------------
 Vec3 exact_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  const kernel::Frame k = to_kernel(f);
-  const D3 m = kernel::exact(k, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v);
-  if (kernel::usable(m)) return kernel::vec(m);
-  return kernel::vec(kernel::first_order(k, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+  return kernel::vec(exact_or_first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b));
 }
 Vec3 first_order_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
   return kernel::vec(kernel::first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
@@ -128,10 +132,7 @@ Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u
         surface.frame(u, v).n);
   }
   const BumpSample b = bump.eval(u, v);
-  const D3 m = analytic_normal(method, f, kernel::d3(s.p_u), kernel::d3(s.p_v), b);
-  if (kernel::usable(m) || method != NormalMethod::exact) return kernel::vec(m);
-  // The displaced surface is singular here (p'_u × p'_v = 0): no exact normal exists.
-  return kernel::vec(kernel::first_order(f, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+  return kernel::vec(analytic_normal(method, f, kernel::d3(s.p_u), kernel::d3(s.p_v), b));
 }
 
 Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,

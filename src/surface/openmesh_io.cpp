@@ -52,100 +52,127 @@ long declared_faces(const std::string& path, const std::string& ext) {
   return -1;
 }
 
-// One whitespace-separated token read as T with `>>`, refused unless the number is the whole
-// token. OpenMesh's readers extract numbers with `>>`, which stops inside a token ("6-1" is two
-// numbers to it: a fuzzed PLY shifted every later count that way), so the walks below accept
-// only clean tokens, on which they and OpenMesh read the same values and fail alike.
-template <class T>
-bool clean_number(std::istream& in, T& out) {
-  std::string tok;
-  if (!(in >> tok)) return false;
-  std::istringstream ts(tok);
-  ts >> out;
-  return !ts.fail() && ts.peek() == std::char_traits<char>::eof();
+// The file under check, read as OpenMesh will read it.
+class Source {
+ public:
+  explicit Source(const std::string& path) : in(path, std::ios::binary | std::ios::ate), path_(path) {
+    if (!in) throw MeshError(path + ": cannot open");
+    bytes_ = static_cast<long long>(in.tellg());
+    in.seekg(0);
+  }
+
+  std::ifstream in;
+
+  [[noreturn]] void fail(const std::string& what) const { throw MeshError(path_ + ": " + what); }
+  long long bytes() const { return bytes_; }
+  long long left() { return bytes_ - static_cast<long long>(in.tellg()); }
+
+  // OpenMesh reserves memory for the element counts a header declares before reading them: a
+  // 30-byte file declaring 10⁹ vertices made it allocate gigabytes and hang (found by fuzzing).
+  // No more elements than the file has bytes (every element takes at least one).
+  void at_most_bytes(long long n, const std::string& what) const {
+    if (n < 0 || n > bytes_)
+      fail("the header declares " + std::to_string(n) + " " + what + ", more than the file's " + std::to_string(bytes_) +
+           " bytes can hold");
+  }
+
+  // One whitespace-separated token read as T with `>>`, refused unless the number is the whole
+  // token. OpenMesh's readers extract numbers with `>>`, which stops inside a token ("6-1" is
+  // two numbers to it: a fuzzed PLY shifted every later count that way), so the walks accept
+  // only clean tokens, on which they and OpenMesh read the same values and fail alike. One
+  // string stream serves every token (constructing one per token was most of the walk's time).
+  template <class T>
+  bool clean_number(T& out) {
+    if (!(in >> token_)) return false;
+    token_stream_.clear();
+    token_stream_.str(token_);
+    token_stream_ >> out;
+    return !token_stream_.fail() && token_stream_.peek() == std::char_traits<char>::eof();
+  }
+
+  bool skip_token() { return static_cast<bool>(in >> token_); }
+
+ private:
+  std::string path_;
+  long long bytes_ = 0;
+  std::string token_;
+  std::istringstream token_stream_;
+};
+
+// OFF: a known keyword, then the same extractions as OpenMesh's ASCII reader, so that what is
+// checked is what it will read.
+void check_off(Source& src) {
+  std::string keyword, line;
+  if (!(src.in >> keyword)) src.fail("empty OFF file");
+  // [ST][C][N][4][n]OFF, optionally followed by BINARY.
+  std::size_t k = 0;
+  for (const char c : std::string("STCN4n"))
+    if (k < keyword.size() && keyword[k] == c) ++k;
+  if (keyword.substr(k) != "OFF") src.fail("not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
+  std::getline(src.in, line);
+  // OpenMesh reads binary OFF in the machine's byte order (the format is big-endian), so a file
+  // written elsewhere would be misread: refused rather than guessed.
+  if (line.find("BINARY") != std::string::npos) src.fail("binary OFF is not supported (write it as ASCII OFF, OBJ or PLY)");
+  // Counts and indices as unsigned (a "-1" is 4294967295), coordinates as float, the rest of
+  // each vertex line skipped, faces read token by token ("3 0 1 2 -1" leaves "-1" as the next
+  // face's count: a fuzzed file that made it push 4·10⁹ indices).
+  const bool normals = keyword.find('N') < k, colours = keyword.find('C') < k;
+  // A failed extraction leaves OpenMesh's variable untouched (uninitialised for the counts: a
+  // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything the
+  // header declares.
+  const auto truncated = [&](const std::string& what) { src.fail("truncated or malformed OFF (" + what + ")"); };
+  unsigned counts[3] = {0, 0, 0};
+  for (unsigned& c : counts)
+    if (!src.clean_number(c)) truncated("missing vertex and face counts");
+  src.at_most_bytes(counts[0], "vertices");
+  src.at_most_bytes(counts[1], "faces");
+  src.at_most_bytes(counts[2], "edges");
+  float x;
+  for (unsigned i = 0; i < counts[0] && !src.in.eof(); ++i) {
+    for (int c = 0; c < (normals ? 6 : 3); ++c)
+      if (!src.clean_number(x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
+    std::getline(src.in, line);
+  }
+  for (unsigned f = 0; f < counts[1]; ++f) {
+    const auto face = [&] { return "face " + std::to_string(f) + " of " + std::to_string(counts[1]); };
+    unsigned valence = 0, index = 0;
+    if (!src.clean_number(valence)) truncated(face());
+    const long long left = src.left();
+    if (valence > left / 2 + 1)
+      src.fail("OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
+               " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
+    for (unsigned j = 0; j < valence; ++j)
+      if (!src.clean_number(index)) truncated(face());
+    if (colours) std::getline(src.in, line);
+  }
 }
 
-// OpenMesh reserves memory for the element counts a header declares before reading them: a
-// 30-byte file declaring 10⁹ vertices made it allocate gigabytes and hang (found by fuzzing).
-// The header is checked first: a known OFF keyword, and no more elements than the file has
-// bytes (every element takes at least one).
-void check_header(const std::string& path, const std::string& ext) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw MeshError(path + ": cannot open");
-  const long long bytes = static_cast<long long>(in.tellg());
-  in.seekg(0);
-  const auto too_many = [&](long long n, const char* what) {
-    if (n < 0 || n > bytes)
-      throw MeshError(path + ": the header declares " + std::to_string(n) + " " + what + ", more than the file's " +
-                      std::to_string(bytes) + " bytes can hold");
-  };
-  std::string line;
-  if (ext == "off") {
-    std::string keyword;
-    if (!(in >> keyword)) throw MeshError(path + ": empty OFF file");
-    // [ST][C][N][4][n]OFF, optionally followed by BINARY.
-    std::size_t k = 0;
-    for (const char c : std::string("STCN4n"))
-      if (k < keyword.size() && keyword[k] == c) ++k;
-    if (keyword.substr(k) != "OFF") throw MeshError(path + ": not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
-    std::getline(in, line);
-    // OpenMesh reads binary OFF in the machine's byte order (the format is big-endian), so a
-    // file written elsewhere would be misread: refused rather than guessed.
-    if (line.find("BINARY") != std::string::npos)
-      throw MeshError(path + ": binary OFF is not supported (write it as ASCII OFF, OBJ or PLY)");
-    // From here the same extractions as OpenMesh's ASCII reader, so that what is checked is
-    // what it will read: counts and indices as unsigned (a "-1" is 4294967295), coordinates as
-    // float, the rest of each vertex line skipped, faces read token by token ("3 0 1 2 -1"
-    // leaves "-1" as the next face's count: a fuzzed file that made it push 4·10⁹ indices).
-    const bool normals = keyword.find('N') < k, colours = keyword.find('C') < k;
-    unsigned counts[3] = {0, 0, 0};
-    // A failed extraction leaves OpenMesh's variable untouched (uninitialised for the counts: a
-    // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything
-    // the header declares.
-    const auto truncated = [&](const std::string& what) {
-      throw MeshError(path + ": truncated or malformed OFF (" + what + ")");
-    };
-    for (unsigned& c : counts)
-      if (!clean_number(in, c)) truncated("missing vertex and face counts");
-    too_many(counts[0], "vertices"), too_many(counts[1], "faces"), too_many(counts[2], "edges");
-    float x;
-    for (unsigned i = 0; i < counts[0] && !in.eof(); ++i) {
-      for (int c = 0; c < (normals ? 6 : 3); ++c)
-        if (!clean_number(in, x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
-      std::getline(in, line);
-    }
-    for (unsigned f = 0; f < counts[1]; ++f) {
-      unsigned valence = 0, index = 0;
-      if (!clean_number(in, valence)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
-      const long long left = bytes - static_cast<long long>(in.tellg());
-      if (valence > left / 2 + 1)
-        throw MeshError(path + ": OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
-                        " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
-      for (unsigned j = 0; j < valence; ++j)
-        if (!clean_number(in, index)) truncated("face " + std::to_string(f) + " of " + std::to_string(counts[1]));
-      if (colours) std::getline(in, line);
-    }
-    return;
-  }
-  // PLY: OpenMesh loops on a header without end_header or with a malformed property (fuzzing):
-  // the header must be well-formed before OpenMesh sees it.
+struct PlyProperty {
+  bool list = false;
+  std::string count_type, type, name;  // count_type for lists only
+};
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+struct PlyHeader {
+  bool ascii = false, big_endian = false;
+  std::vector<PlyElement> elements;
+};
+
+// PLY header: OpenMesh loops on a header without end_header or with a malformed property
+// (fuzzing), so it must be well-formed before OpenMesh sees it. Leaves `src` at the body.
+PlyHeader check_ply_header(Source& src) {
   static const std::set<std::string> types = {"char",  "uchar",  "short", "ushort", "int",    "uint",   "float",  "double",
                                               "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
-  const auto bad = [&](const std::string& what) { throw MeshError(path + ": PLY header: " + what); };
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
+  const auto bad = [&](const std::string& what) { src.fail("PLY header: " + what); };
+  std::string line;
+  if (!std::getline(src.in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
+  PlyHeader h;
   long long total = 0;
-  bool ended = false, has_format = false, ascii = false, big_endian = false;
-  struct Property {
-    bool list = false;
-    std::string count_type, type, name;  // count_type for lists only
-  };
-  struct Element {
-    std::string name;
-    long long count = 0;
-    std::vector<Property> properties;
-  };
-  std::vector<Element> elements;
-  while (std::getline(in, line)) {
+  bool ended = false, has_format = false;
+  while (std::getline(src.in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line == "end_header") {
       ended = true;
@@ -154,9 +181,9 @@ void check_header(const std::string& path, const std::string& ext) {
     std::istringstream ls(line);
     std::string a;
     if (!(ls >> a) || a == "comment" || a == "obj_info") continue;
-    // OpenMesh parses the header word by word, so a stray word is read as the next keyword
-    // (a fuzzed "property float face perst …" made it loop on "Unsupported keyword"): every
-    // line must have exactly its words, printable ones.
+    // OpenMesh parses the header word by word, so a stray word is read as the next keyword (a
+    // fuzzed "property float face perst …" made it loop on "Unsupported keyword"): every line
+    // must have exactly its words, printable ones.
     std::size_t words = 1;
     for (std::string w; ls >> w;) ++words;
     for (const char c : line)
@@ -175,32 +202,32 @@ void check_header(const std::string& path, const std::string& ext) {
       // the body walk and OpenMesh disagree, and OpenMesh hung): one only.
       if (has_format) bad("more than one format line");
       has_format = true;
-      ascii = f == "ascii";
-      big_endian = f == "binary_big_endian";
+      h.ascii = f == "ascii";
+      h.big_endian = f == "binary_big_endian";
     } else if (a == "element") {
       std::string name, count;
       if (!(ls >> name >> count)) bad("element without a name and count");
       char* end = nullptr;
       const long long n = std::strtoll(count.c_str(), &end, 10);
       if (end == count.c_str() || *end) bad("element '" + name + "': count '" + count.substr(0, 16) + "' is not a number");
-      too_many(n, ("'" + name + "' elements").c_str());
+      src.at_most_bytes(n, "'" + name + "' elements");
       total += n;
-      too_many(total, "elements");
-      for (const Element& e : elements)
+      src.at_most_bytes(total, "elements");
+      for (const PlyElement& e : h.elements)
         if (e.name == name) bad("element '" + name.substr(0, 40) + "' declared twice");
-      elements.push_back({name, n, {}});
+      h.elements.push_back({name, n, {}});
     } else if (a == "property") {
       // OpenMesh dereferences the current element: a property before any crashed it (fuzzing).
-      if (elements.empty()) bad("property before any element");
+      if (h.elements.empty()) bad("property before any element");
       std::string t, t2, t3, name;
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
         if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
-        elements.back().properties.push_back({true, t2, t3, name});
+        h.elements.back().properties.push_back({true, t2, t3, name});
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
       } else {
-        elements.back().properties.push_back({false, "", t, name});
+        h.elements.back().properties.push_back({false, "", t, name});
       }
     } else {
       bad("unknown header line '" + line.substr(0, 60) + "' (is end_header missing?)");
@@ -208,75 +235,90 @@ void check_header(const std::string& path, const std::string& ext) {
   }
   if (!has_format) bad("no format line");
   if (!ended) bad("no end_header");
-  // The body, walked as OpenMesh reads it: ASCII token by token (a list's count is followed by
-  // that many values whatever the lines hold: "3 0 1 2 -1" left "-1" as the next face's count,
-  // and OpenMesh looped on it; fuzzing), binary by the declared types and byte order. Every
-  // list count must be non-negative and fit in the rest of the file.
+  return h;
+}
+
+// PLY body, walked as OpenMesh reads it: ASCII token by token (a list's count is followed by
+// that many values whatever the lines hold: "3 0 1 2 -1" left "-1" as the next face's count,
+// and OpenMesh looped on it; fuzzing), binary by the declared types and byte order. Every list
+// count must be non-negative and fit in the rest of the file.
+void check_ply_body(Source& src, const PlyHeader& h) {
   const auto size_of = [](const std::string& t) -> int {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
     if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
     if (t == "double" || t == "float64") return 8;
     return 4;
   };
-  const auto bad_row = [&](const std::string& element, long long row, const std::string& what) {
-    throw MeshError(path + ": PLY " + element + " " + std::to_string(row) + ": " + what);
-  };
   std::string element;
   long long row = 0;
-  const auto check_count = [&](long long n, long long left, int item_bytes) {
+  const auto bad_row = [&](const std::string& what) { src.fail("PLY " + element + " " + std::to_string(row) + ": " + what); };
+  const auto check_count = [&](long long n, int item_bytes) {
+    const long long left = src.left();
     if (n < 0 || n > left / item_bytes + 1)
-      bad_row(element, row, "a list of " + std::to_string(n) + " values, more than the rest of the file (" +
-                                std::to_string(left) + " bytes) holds");
+      bad_row("a list of " + std::to_string(n) + " values, more than the rest of the file (" + std::to_string(left) +
+              " bytes) holds");
   };
-  std::string tok;
-  for (const Element& e : elements) {
+  const char* ends = "the body ends or holds a malformed number before the values the header declares";
+  for (const PlyElement& e : h.elements) {
     if (element == "face") return;  // OpenMesh stops reading after the faces
     element = e.name;
     for (row = 0; row < e.count; ++row) {
-      for (const Property& p : e.properties) {
-        if (ascii) {
+      for (const PlyProperty& p : e.properties) {
+        if (h.ascii) {
           // As OpenMesh reads ASCII: only the face element's vertex_indices list is read as a
           // list (unsigned count, unsigned indices); any other list is one word to it; float
           // scalars as float, integer ones as int.
           const bool indices = element == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
-          const char* ends = "the body ends or holds a malformed number before the values the header declares";
           if (p.list && indices) {
             unsigned n = 0, index = 0;
-            if (!clean_number(in, n)) bad_row(element, row, ends);
-            check_count(n, bytes - static_cast<long long>(in.tellg()), 2);
+            if (!src.clean_number(n)) bad_row(ends);
+            check_count(n, 2);
             for (unsigned k = 0; k < n; ++k)
-              if (!clean_number(in, index)) bad_row(element, row, ends);
-          } else if (p.list || (p.type[0] != 'f' && p.type != "double")) {
+              if (!src.clean_number(index)) bad_row(ends);
+          } else if (p.list) {
+            if (!src.skip_token()) bad_row(ends);
+          } else if (p.type[0] != 'f' && p.type != "double") {
             int value = 0;
-            if (p.list ? !(in >> tok) : !clean_number(in, value)) bad_row(element, row, ends);
+            if (!src.clean_number(value)) bad_row(ends);
           } else {
             float value = 0;
-            if (!clean_number(in, value)) bad_row(element, row, ends);
+            if (!src.clean_number(value)) bad_row(ends);
           }
         } else if (!p.list) {
-          if (!in.seekg(size_of(p.type), std::ios::cur)) return;
+          if (!src.in.seekg(size_of(p.type), std::ios::cur)) return;
         } else {
           const int cb = size_of(p.count_type);
           unsigned char b[8] = {};
-          if (!in.read(reinterpret_cast<char*>(b), cb)) bad_row(element, row, "the body ends before the values the header declares");
+          if (!src.in.read(reinterpret_cast<char*>(b), cb)) bad_row("the body ends before the values the header declares");
           unsigned long long u = 0;
-          for (int k = 0; k < cb; ++k) u |= static_cast<unsigned long long>(b[big_endian ? cb - 1 - k : k]) << (8 * k);
+          for (int k = 0; k < cb; ++k) u |= static_cast<unsigned long long>(b[h.big_endian ? cb - 1 - k : k]) << (8 * k);
           long long n = static_cast<long long>(u);
           const bool is_signed = p.count_type[0] != 'u';
           if (is_signed && cb < 8 && (u >> (8 * cb - 1)) & 1) n -= 1LL << (8 * cb);  // sign-extend
           const int ib = size_of(p.type);
-          check_count(n, bytes - static_cast<long long>(in.tellg()), ib);
-          if (!in.seekg(n * ib, std::ios::cur)) return;
+          check_count(n, ib);
+          if (!src.in.seekg(n * ib, std::ios::cur)) return;
         }
       }
     }
   }
 }
 
+// Everything OpenMesh would hang, crash or allocate without bound on is refused here first.
+void check_before_openmesh(const std::string& path, const std::string& ext) {
+  Source src(path);
+  if (ext == "off") {
+    check_off(src);
+  } else {
+    const PlyHeader h = check_ply_header(src);
+    check_ply_body(src, h);
+  }
+}
+
 }  // namespace
 
 ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
-  check_header(path, ext);
+  check_before_openmesh(path, ext);
   PolyMesh m;
   m.request_vertex_texcoords2D();
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;
