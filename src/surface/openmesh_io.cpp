@@ -27,31 +27,6 @@ struct Traits : OpenMesh::DefaultTraits {
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 
-// The face count a file's header declares, to catch faces OpenMesh dropped.
-long declared_faces(const std::string& path, const std::string& ext) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (ext == "off") {
-    while (std::getline(in, line)) {
-      std::istringstream s(line);
-      std::string first;
-      if (!(s >> first) || first[0] == '#' || first.find("OFF") != std::string::npos) continue;
-      long nv, nf;
-      std::istringstream c(line);
-      if (c >> nv >> nf) return nf;
-      return -1;
-    }
-  } else {
-    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
-      std::istringstream s(line);
-      std::string a, b;
-      long n;
-      if (s >> a >> b >> n && a == "element" && b == "face") return n;
-    }
-  }
-  return -1;
-}
-
 // The file under check, read as OpenMesh will read it.
 class Source {
  public:
@@ -101,7 +76,7 @@ class Source {
 
 // OFF: a known keyword, then the same extractions as OpenMesh's ASCII reader, so that what is
 // checked is what it will read.
-void check_off(Source& src) {
+long long check_off(Source& src) {
   std::string keyword, line;
   if (!(src.in >> keyword)) src.fail("empty OFF file");
   // [ST][C][N][4][n]OFF, optionally followed by BINARY.
@@ -145,6 +120,7 @@ void check_off(Source& src) {
       if (!src.clean_number(index)) truncated(face());
     if (colours) std::getline(src.in, line);
   }
+  return counts[1];
 }
 
 struct PlyProperty {
@@ -161,8 +137,29 @@ struct PlyHeader {
   std::vector<PlyElement> elements;
 };
 
+// How OpenMesh's PLY reader treats a property (PLYReader.cc, read_ascii/read_binary).
+enum class PlyRole {
+  indices,     // the face element's vertex_indices (or vertex_index) list
+  coordinate,  // vertex x y z, nx ny nz, u v / s t: read as float (binary: float or double only)
+  colour,      // vertex or face red green blue alpha (and vertex diffuse_*): float or integer
+  other,       // anything else: one scalar of the declared type, skipped
+};
+PlyRole ply_role(const std::string& element, const PlyProperty& p) {
+  static const std::set<std::string> coordinates = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t"};
+  static const std::set<std::string> vertex_colours = {"red",         "green",         "blue",        "alpha",
+                                                       "diffuse_red", "diffuse_green", "diffuse_blue"};
+  static const std::set<std::string> face_colours = {"red", "green", "blue", "alpha"};
+  if (element == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) return PlyRole::indices;
+  if (element == "vertex" && !p.list && coordinates.count(p.name)) return PlyRole::coordinate;
+  if (!p.list && ((element == "vertex" && vertex_colours.count(p.name)) || (element == "face" && face_colours.count(p.name))))
+    return PlyRole::colour;
+  return PlyRole::other;
+}
+bool is_float_type(const std::string& t) { return t == "float" || t == "float32" || t == "double" || t == "float64"; }
+
 // PLY header: OpenMesh loops on a header without end_header or with a malformed property
-// (fuzzing), so it must be well-formed before OpenMesh sees it. Leaves `src` at the body.
+// (fuzzing), so it must be well-formed before OpenMesh sees it, and every property it reads must
+// be one it reads as declared. Leaves `src` at the body.
 PlyHeader check_ply_header(Source& src) {
   static const std::set<std::string> types = {"char",  "uchar",  "short", "ushort", "int",    "uint",   "float",  "double",
                                               "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
@@ -172,7 +169,13 @@ PlyHeader check_ply_header(Source& src) {
   PlyHeader h;
   long long total = 0;
   bool ended = false, has_format = false;
+  // Byte offsets: `at` is where the next line starts; `last_word_end` is where OpenMesh's header
+  // stream stands after the last word it read before end_header (after a comment, which it reads
+  // with getline, that is the start of the next line).
+  long long at = static_cast<long long>(line.size()) + 1, last_word_end = at;
   while (std::getline(src.in, line)) {
+    const long long line_start = at;
+    at += static_cast<long long>(line.size()) + (src.in.eof() ? 0 : 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line == "end_header") {
       ended = true;
@@ -180,14 +183,26 @@ PlyHeader check_ply_header(Source& src) {
     }
     std::istringstream ls(line);
     std::string a;
-    if (!(ls >> a) || a == "comment" || a == "obj_info") continue;
+    if (!(ls >> a)) continue;
+    if (a == "comment") {
+      last_word_end = at;
+      continue;
+    }
+    last_word_end = line_start + static_cast<long long>(line.find_last_not_of(" \t\v\f")) + 1;
     // OpenMesh parses the header word by word, so a stray word is read as the next keyword (a
     // fuzzed "property float face perst …" made it loop on "Unsupported keyword"): every line
     // must have exactly its words, printable ones.
     std::size_t words = 1;
-    for (std::string w; ls >> w;) ++words;
+    bool keyword_inside = false;
+    for (std::string w; ls >> w; ++words)
+      keyword_inside = keyword_inside || w == "element" || w == "property" || w == "comment" || w == "end_header";
     for (const char c : line)
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t') bad("a control character in line '" + line.substr(0, 40) + "'");
+    if (a == "obj_info") {
+      // OpenMesh reads "obj_info" as an unknown keyword and its words as the next keywords.
+      if (keyword_inside) bad("a header keyword inside '" + line.substr(0, 60) + "'");
+      continue;
+    }
     const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (line.find(" list ") != std::string::npos ? 5 : 3) : 0;
     if (expected && words != expected)
       bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " + std::to_string(expected));
@@ -223,18 +238,67 @@ PlyHeader check_ply_header(Source& src) {
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
         if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
+        // The only list counts OpenMesh reads.
+        if (t2 != "uchar" && t2 != "uint8" && t2 != "uint16" && t2 != "int")
+          bad("list property '" + name.substr(0, 40) + "' has count type " + t2 + " (OpenMesh reads uchar, uint8, uint16 or int)");
         h.elements.back().properties.push_back({true, t2, t3, name});
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
       } else {
         h.elements.back().properties.push_back({false, "", t, name});
       }
+      // OpenMesh takes whichever of the two words is a type name as the type, looking for
+      // "float" before "short": "property short float" would be a float to it.
+      if (types.count(name)) bad("property name '" + name + "' is a type name");
     } else {
       bad("unknown header line '" + line.substr(0, 60) + "' (is end_header missing?)");
     }
   }
   if (!has_format) bad("no format line");
   if (!ended) bad("no end_header");
+
+  // Properties of the elements OpenMesh reads (up to the faces) must be read as declared: it
+  // reads a binary integer coordinate, a double colour or float indices as zero bytes (a fuzzed
+  // binary file with a short z: every later count came from the wrong bytes, and it pushed
+  // indices without end), and any list but the faces' vertex_indices as one scalar.
+  for (const PlyElement& e : h.elements) {
+    for (const PlyProperty& p : e.properties) {
+      const std::string what = e.name.substr(0, 40) + " property '" + p.name.substr(0, 40) + "'";
+      switch (ply_role(e.name, p)) {
+        case PlyRole::indices:
+          if (is_float_type(p.type)) bad(what + " lists " + p.type + " values; vertex indices must be integers");
+          break;
+        case PlyRole::coordinate:
+          if (!h.ascii && !is_float_type(p.type))
+            bad(what + " is " + p.type + "; binary coordinates, normals and texture coordinates must be float or double");
+          break;
+        case PlyRole::colour:
+          if (p.type == "double" || p.type == "float64") bad(what + " is " + p.type + "; colours must be float or integers");
+          break;
+        case PlyRole::other:
+          if (p.list) bad(what + " is a list; the only list read is the face element's vertex_indices");
+          break;
+      }
+    }
+    if (e.name == "face") break;  // OpenMesh stops reading after the faces
+  }
+
+  // OpenMesh finds a binary body 12 bytes after the last header word before end_header (14 if
+  // the byte there starts "\r\n"): right for "…word\nend_header\n", wrong after a comment, a
+  // blank line, trailing spaces or mixed line endings.
+  if (!h.ascii) {
+    char c[2] = {0, 0};
+    src.in.clear();
+    src.in.seekg(last_word_end);
+    src.in.read(c, 2);
+    const long long openmesh_body = last_word_end + (c[0] == '\r' && c[1] == '\n' ? 14 : 12);
+    if (openmesh_body != at)
+      bad("OpenMesh would start the binary body at byte " + std::to_string(openmesh_body) + ", not " + std::to_string(at) +
+          " (end_header must follow the last element or property line directly, with one line ending, no comment, blank "
+          "line or trailing space)");
+    src.in.clear();
+    src.in.seekg(at);
+  }
   return h;
 }
 
@@ -262,29 +326,31 @@ void check_ply_body(Source& src, const PlyHeader& h) {
   for (const PlyElement& e : h.elements) {
     if (element == "face") return;  // OpenMesh stops reading after the faces
     element = e.name;
+    std::vector<PlyRole> roles;  // lists are indices (the header refused others)
+    for (const PlyProperty& p : e.properties) roles.push_back(ply_role(element, p));
     for (row = 0; row < e.count; ++row) {
-      for (const PlyProperty& p : e.properties) {
+      for (std::size_t i = 0; i < e.properties.size(); ++i) {
+        const PlyProperty& p = e.properties[i];
+        const PlyRole role = roles[i];
         if (h.ascii) {
-          // As OpenMesh reads ASCII: only the face element's vertex_indices list is read as a
-          // list (unsigned count, unsigned indices); any other list is one word to it; float
-          // scalars as float, integer ones as int.
-          const bool indices = element == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
-          if (p.list && indices) {
+          // As OpenMesh reads ASCII: indices as unsigned, coordinates as float, colours as
+          // float or int by type, anything else as one word.
+          if (role == PlyRole::indices) {
             unsigned n = 0, index = 0;
             if (!src.clean_number(n)) bad_row(ends);
             check_count(n, 2);
             for (unsigned k = 0; k < n; ++k)
               if (!src.clean_number(index)) bad_row(ends);
-          } else if (p.list) {
-            if (!src.skip_token()) bad_row(ends);
-          } else if (p.type[0] != 'f' && p.type != "double") {
-            int value = 0;
-            if (!src.clean_number(value)) bad_row(ends);
-          } else {
+          } else if (role == PlyRole::coordinate || (role == PlyRole::colour && is_float_type(p.type))) {
             float value = 0;
             if (!src.clean_number(value)) bad_row(ends);
+          } else if (role == PlyRole::colour) {
+            int value = 0;
+            if (!src.clean_number(value)) bad_row(ends);
+          } else if (!src.skip_token()) {
+            bad_row(ends);
           }
-        } else if (!p.list) {
+        } else if (role != PlyRole::indices) {
           if (!src.in.seekg(size_of(p.type), std::ios::cur)) return;
         } else {
           const int cb = size_of(p.count_type);
@@ -305,20 +371,22 @@ void check_ply_body(Source& src, const PlyHeader& h) {
 }
 
 // Everything OpenMesh would hang, crash or allocate without bound on is refused here first.
-void check_before_openmesh(const std::string& path, const std::string& ext) {
+// Returns the face count the file declares (-1 for a PLY without faces), to catch faces
+// OpenMesh drops.
+long long check_before_openmesh(const std::string& path, const std::string& ext) {
   Source src(path);
-  if (ext == "off") {
-    check_off(src);
-  } else {
-    const PlyHeader h = check_ply_header(src);
-    check_ply_body(src, h);
-  }
+  if (ext == "off") return check_off(src);
+  const PlyHeader h = check_ply_header(src);
+  check_ply_body(src, h);
+  for (const PlyElement& e : h.elements)
+    if (e.name == "face") return e.count;
+  return -1;
 }
 
 }  // namespace
 
 ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
-  check_before_openmesh(path, ext);
+  const long long declared = check_before_openmesh(path, ext);
   PolyMesh m;
   m.request_vertex_texcoords2D();
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;
@@ -328,9 +396,8 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
   const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
   std::cerr.rdbuf(old);
   if (!ok) throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
-  const long declared = declared_faces(path, ext);
-  if (declared >= 0 && static_cast<long>(m.n_faces()) != declared)
-    throw MeshError(path + ": " + std::to_string(declared - static_cast<long>(m.n_faces())) + " of " +
+  if (declared >= 0 && static_cast<long long>(m.n_faces()) != declared)
+    throw MeshError(path + ": " + std::to_string(declared - static_cast<long long>(m.n_faces())) + " of " +
                     std::to_string(declared) +
                     " faces could not be added (a repeated vertex, fewer than 3 vertices, or a non-manifold edge)");
   if (sink.str().find("complex") != std::string::npos)

@@ -20,6 +20,16 @@ TEST_CASE("OBJ, OFF and PLY cubes read the same", "[mesh]") {
   }
 }
 
+TEST_CASE("A binary PLY with a CRLF header reads as the ASCII one", "[mesh]") {
+  // OpenMesh seeks 14 bytes past the last header word when "\r\n" follows it: the header check
+  // must agree with it here, not only on "\n" files.
+  const ControlMesh ascii = read_control_mesh(data("cube.ply"));
+  const ControlMesh binary = read_control_mesh(data("cube_binary_crlf.ply"));
+  CHECK(binary.face_vertices == ascii.face_vertices);
+  CHECK(binary.face_sizes == ascii.face_sizes);
+  CHECK(binary.positions == ascii.positions);
+}
+
 TEST_CASE("OBJ texture coordinates are welded per corner, tags become creases and corners", "[mesh]") {
   const ControlMesh grid = read_control_mesh(data("grid.obj"));
   CHECK(grid.face_count() == 25);
@@ -66,6 +76,17 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/no_end_header.ply", "end_header missing"},
       {"bad/bad_property.ply", "malformed property"},
       {"bad/property_first.ply", "property before any element"},
+      // Properties OpenMesh 9.0 reads otherwise than declared (PLYReader.cc; each file checked
+      // against the library): a binary short z is read as zero bytes, so the next count came from
+      // the wrong bytes and it pushed 1.3e9 indices (found by fuzzing).
+      {"bad/binary_short_z.ply", "vertex property 'z' is short; binary coordinates"},
+      {"bad/short_coordinates.ply", "vertex property 'x' is short; binary coordinates"},
+      {"bad/double_colour.ply", "vertex property 'red' is double; colours must be float or integers"},
+      {"bad/face_texcoord_list.ply", "face property 'texcoord' is a list"},
+      {"bad/type_name.ply", "property name 'float' is a type name"},
+      {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
+      // OpenMesh seeks 12 bytes past the last header word: one byte late after a comment.
+      {"bad/late_comment.ply", "OpenMesh would start the binary body at byte 199, not 198"},
       {"bad/unknown.stl", "unknown mesh format"},
       {"bad/does_not_exist.obj", "cannot open"},
   };
