@@ -184,6 +184,9 @@ PlyHeader check_ply_header(Source& src) {
     std::istringstream ls(line);
     std::string a;
     if (!(ls >> a)) continue;
+    // OpenMesh takes the three words after "ply" as the format line, whatever they are (a
+    // comment's words could make it binary): the format comes first.
+    if (!has_format && a != "format") bad("the format line must follow 'ply'");
     if (a == "comment") {
       last_word_end = at;
       continue;

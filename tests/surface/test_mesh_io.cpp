@@ -85,6 +85,8 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/face_texcoord_list.ply", "face property 'texcoord' is a list"},
       {"bad/type_name.ply", "property name 'float' is a type name"},
       {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
+      // OpenMesh takes the three words after "ply" as the format: this ASCII file became binary.
+      {"bad/comment_first.ply", "the format line must follow 'ply'"},
       // OpenMesh seeks 12 bytes past the last header word: one byte late after a comment.
       {"bad/late_comment.ply", "OpenMesh would start the binary body at byte 199, not 198"},
       {"bad/unknown.stl", "unknown mesh format"},
