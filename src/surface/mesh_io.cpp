@@ -199,6 +199,9 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
                       (mesh.positions[i].allFinite() ? " has a coordinate of magnitude over 1e30" : " is not finite"));
   std::map<std::pair<int, int>, int> directed;  // directed edge → face
   std::map<std::pair<int, int>, int> undirected_uses;
+  // The last face each vertex was seen in: a repeat inside a face in O(1), not O(n) per corner
+  // (a 65,536-gon took seconds to check pairwise).
+  std::vector<int> seen_in(mesh.positions.size(), -1);
   std::size_t offset = 0;
   for (int f = 0; f < mesh.face_count(); ++f) {
     const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
@@ -210,9 +213,9 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
       const int b = mesh.face_vertices[offset + static_cast<std::size_t>((k + 1) % n)];
       if (a < 0 || a >= mesh.vertex_count())
         throw MeshError(face + ": vertex index " + std::to_string(a) + " out of range");
-      for (int j = 0; j < k; ++j)
-        if (mesh.face_vertices[offset + static_cast<std::size_t>(j)] == a)
-          throw MeshError(face + " repeats vertex " + std::to_string(a));
+      int& last = seen_in[static_cast<std::size_t>(a)];
+      if (last == f) throw MeshError(face + " repeats vertex " + std::to_string(a));
+      last = f;
       if (!directed.emplace(std::make_pair(a, b), f).second)
         throw MeshError(name + ": edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in the same direction (faces " +
                         std::to_string(directed[{a, b}]) + " and " + std::to_string(f) +

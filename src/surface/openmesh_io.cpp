@@ -27,6 +27,12 @@ struct Traits : OpenMesh::DefaultTraits {
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 
+// OpenMesh's importer compares every pair of a face's vertices (ImporterT::add_face): a face of
+// 65,535 vertices in a 131 KB file took over a second to import. At 1024 that costs under
+// 0.3 s per MB of input in the worst case.
+constexpr long long kMaxFaceVertices = 1024;
+const std::string kFaceLimit = "; OFF and PLY faces may have at most 1024 (OpenMesh's import compares every pair of a face's vertices)";
+
 // The file under check, read as OpenMesh will read it.
 class Source {
  public:
@@ -116,6 +122,7 @@ long long check_off(Source& src) {
     if (valence > left / 2 + 1)
       src.fail("OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
                " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
+    if (valence > kMaxFaceVertices) src.fail("OFF face " + std::to_string(f) + " has " + std::to_string(valence) + " vertices" + kFaceLimit);
     for (unsigned j = 0; j < valence; ++j)
       if (!src.clean_number(index)) truncated(face());
     if (colours) std::getline(src.in, line);
@@ -324,6 +331,7 @@ void check_ply_body(Source& src, const PlyHeader& h) {
     if (n < 0 || n > left / item_bytes + 1)
       bad_row("a list of " + std::to_string(n) + " values, more than the rest of the file (" + std::to_string(left) +
               " bytes) holds");
+    if (n > kMaxFaceVertices) bad_row("a face of " + std::to_string(n) + " vertices" + kFaceLimit);
   };
   const char* ends = "the body ends or holds a malformed number before the values the header declares";
   for (const PlyElement& e : h.elements) {

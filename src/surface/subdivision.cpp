@@ -64,10 +64,13 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
   const bool loop = options.scheme == SubdivisionScheme::loop;
   const double level = std::clamp(options.level, 1, 10);
   std::vector<int> incident(mesh.positions.size(), 0);
-  double irregular = 0;
+  // `squares`: the patches around a vertex of valence v (an n-gon becomes one of valence n)
+  // hold stencils of O(v) points each, O(v²) in all: 220-340 MB at v = 1024, measured for a
+  // 1024-gon at level 1 and a vertex in 1024 quads at level 10.
+  double irregular = 0, squares = 0;
   for (std::size_t f = 0, offset = 0; f < mesh.face_sizes.size(); offset += static_cast<std::size_t>(mesh.face_sizes[f]), ++f) {
     const int n = mesh.face_sizes[f];
-    if (!loop && n != 4) irregular += n;
+    if (!loop && n != 4) irregular += n, squares += static_cast<double>(n) * n;
     for (int k = 0; k < n && offset + static_cast<std::size_t>(k) < mesh.face_vertices.size(); ++k) {
       const int v = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
       if (v >= 0 && static_cast<std::size_t>(v) < incident.size()) ++incident[static_cast<std::size_t>(v)];
@@ -76,7 +79,7 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
   // Regular: 4 faces around an interior vertex (6 for Loop), 2 on a boundary (3 for Loop).
   const int interior = loop ? 6 : 4, boundary = loop ? 3 : 2;
   for (const int c : incident)
-    if (c != 0 && c != interior && c != boundary) irregular += 1;
+    if (c != 0 && c != interior && c != boundary) irregular += 1, squares += static_cast<double>(c) * c;
   irregular += static_cast<double>(mesh.corners.size());
   double creases = 0;
   for (const Crease& c : mesh.creases) {
@@ -87,7 +90,7 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
     }
   }
   const double bytes =
-      4e6 + 1.5e3 * static_cast<double>(mesh.face_sizes.size()) + 10e3 * irregular * level + 6e3 * creases;
+      4e6 + 1.5e3 * static_cast<double>(mesh.face_sizes.size()) + 10e3 * irregular * level + 6e3 * creases + 400 * squares;
   return static_cast<std::size_t>(std::min(bytes, 1e18));
 }
 

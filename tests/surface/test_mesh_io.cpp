@@ -1,5 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
 #include "test_common.hpp"
 
 using namespace wrinkle;
@@ -28,6 +35,36 @@ TEST_CASE("A binary PLY with a CRLF header reads as the ASCII one", "[mesh]") {
   CHECK(binary.face_vertices == ascii.face_vertices);
   CHECK(binary.face_sizes == ascii.face_sizes);
   CHECK(binary.positions == ascii.positions);
+}
+
+TEST_CASE("OFF and PLY faces of more than 1024 vertices are refused before OpenMesh", "[mesh][limits]") {
+  // OpenMesh's importer compares every pair of a face's vertices: a 65,535-gon took seconds.
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/wrinkle_face_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  for (const int n : {1024, 1025}) {
+    std::ofstream off(dir + "/f.off"), ply(dir + "/f.ply");
+    off << "OFF\n" << n << " 1 0\n";
+    ply << "ply\nformat ascii 1.0\nelement vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n"
+        << "element face 1\nproperty list uint16 int vertex_indices\nend_header\n";
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n;
+      off << std::cos(a) << ' ' << std::sin(a) << " 0\n";
+      ply << std::cos(a) << ' ' << std::sin(a) << " 0\n";
+    }
+    off << n, ply << n;
+    for (int i = 0; i < n; ++i) off << ' ' << i, ply << ' ' << i;
+    off << '\n', ply << '\n';
+    off.close(), ply.close();
+    INFO("a face of " << n << " vertices");
+    if (n == 1024) {
+      CHECK(read_control_mesh(dir + "/f.off").face_sizes == std::vector<int>{1024});
+      CHECK(read_control_mesh(dir + "/f.ply").face_sizes == std::vector<int>{1024});
+    } else {
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.off"), Catch::Contains("OFF face 0 has 1025 vertices; OFF and PLY faces may have at most 1024"));
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.ply"), Catch::Contains("PLY face 0: a face of 1025 vertices"));
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("OBJ texture coordinates are welded per corner, tags become creases and corners", "[mesh]") {

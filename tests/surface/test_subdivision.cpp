@@ -318,6 +318,31 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
     }
   return m;
 }
+
+// One n-gon (n > 0), or a vertex in -n quads (a wheel): both isolate a vertex of valence |n|.
+ControlMesh high_valence(int n) {
+  ControlMesh m;
+  const int v = std::abs(n);
+  const auto ring = [&](double r, double shift) {
+    for (int i = 0; i < v; ++i) {
+      const double a = 2 * M_PI * (i + shift) / v;
+      m.positions.emplace_back(r * std::cos(a), r * std::sin(a), 0);
+    }
+  };
+  if (n > 0) {
+    ring(1, 0);
+    m.face_sizes.push_back(n);
+    for (int i = 0; i < n; ++i) m.face_vertices.push_back(i);
+  } else {
+    m.positions.emplace_back(0, 0, 0.3);
+    ring(1, 0), ring(2, 0.5);
+    for (int i = 0; i < v; ++i) {
+      m.face_sizes.push_back(4);
+      m.face_vertices.insert(m.face_vertices.end(), {0, 1 + i, 1 + v + i, 1 + (i + 1) % v});
+    }
+  }
+  return m;
+}
 }  // namespace
 
 TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget", "[subdivision][limits]") {
@@ -325,13 +350,14 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
   WARN("peak memory not measured: under AddressSanitizer it includes the shadow and the quarantine");
 #else
   struct Case {
-    int n;
+    int n;  // grid cells per side; 0: high_valence(valence)
     bool triangles, creases;
-    int level;
+    int level, valence = 0;
   };
+  // The peak of the high-valence cases grows as the valence squared (a 1024-gon: 340 MB).
   for (const Case c : {Case{8, true, false, 10}, Case{8, false, true, 7}, Case{4, true, true, 10}, Case{16, false, false, 10},
-                       Case{8, true, false, 1}}) {
-    const ControlMesh m = refinement_grid(c.n, c.triangles, c.creases);
+                       Case{8, true, false, 1}, Case{0, false, false, 1, 384}, Case{0, false, false, 10, -384}}) {
+    const ControlMesh m = c.n ? refinement_grid(c.n, c.triangles, c.creases) : high_valence(c.valence);
     SubdivisionOptions o;
     o.level = c.level;
     const double estimate = static_cast<double>(subdivision_memory_estimate(m, o));
@@ -356,7 +382,7 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
     int status = 0;
     ::waitpid(pid, &status, 0);
     ::close(fds[0]), ::close(fds[1]);
-    INFO("n " << c.n << (c.triangles ? " triangles" : " quads") << (c.creases ? " creased" : "") << " level " << c.level
+    INFO("n " << c.n << (c.triangles ? " triangles" : " quads") << (c.creases ? " creased" : "") << " valence " << c.valence << " level " << c.level
               << ": peak " << peak / 1e6 << " MB, estimate " << estimate / 1e6 << " MB");
     CHECK(WIFEXITED(status));
     CHECK(peak <= estimate);

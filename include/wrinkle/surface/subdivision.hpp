@@ -89,10 +89,13 @@ using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
 /// isolates every irregular feature down to the level, so the cost is, with F faces, I
 /// irregular features (corners of non-quad faces under Catmull-Clark, vertices of irregular
 /// valence, sharp corners, infinitely sharp crease edges) and semi-sharp creases of sharpness s:
-///   4 MB + 1.5 KB · F + 10 KB · I · level + 6 KB · Σ 2^min(level, ⌈s⌉)
-/// (semi-sharp creases are refined along their whole length, doubling per level). Constants
-/// set above the peak memory measured for triangle grids, creased quad and triangle grids and
-/// regular quad grids (4² … 64² cells, levels 1 … 10); the suite measures estimate / peak RSS
+///   4 MB + 1.5 KB · F + 10 KB · I · level + 6 KB · Σ 2^min(level, ⌈s⌉) + 400 B · Σ v²
+/// (semi-sharp creases are refined along their whole length, doubling per level; v runs over
+/// the sizes of non-quad faces and the valences of irregular vertices, whose patches hold
+/// stencils of O(v) points each: a 131 KB PLY of one 65,535-gon grew to 23 GB before this term).
+/// Constants set above the peak memory measured for triangle grids, creased quad and triangle
+/// grids, regular quad grids (4² … 64² cells, levels 1 … 10), single n-gons and vertices of
+/// valence up to 1024; the suite measures estimate / peak RSS
 /// at 1.5 … 3.5 (tests/surface/test_subdivision.cpp checks peak ≤ estimate ≤ 12 peak + 12 MB).
 /// Building is about 4 s per GB estimated on this project's machine. The constructor refuses meshes whose estimate is over the memory budget
 /// (core/limits.hpp) before calling OpenSubdiv, with a MeshError naming the figures.
