@@ -33,6 +33,11 @@ using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 constexpr long long kMaxFaceVertices = 1024;
 const std::string kFaceLimit = "; OFF and PLY faces may have at most 1024 (OpenMesh's import compares every pair of a face's vertices)";
 
+// The element counts a file declares.
+struct Declared {
+  long long vertices = 0, faces = 0;
+};
+
 // The file under check, read as OpenMesh will read it.
 class Source {
  public:
@@ -82,7 +87,7 @@ class Source {
 
 // OFF: a known keyword, then the same extractions as OpenMesh's ASCII reader, so that what is
 // checked is what it will read.
-long long check_off(Source& src) {
+Declared check_off(Source& src) {
   std::string keyword, line;
   if (!(src.in >> keyword)) src.fail("empty OFF file");
   // [ST][C][N][4][n]OFF, optionally followed by BINARY.
@@ -127,7 +132,7 @@ long long check_off(Source& src) {
       if (!src.clean_number(index)) truncated(face());
     if (colours) std::getline(src.in, line);
   }
-  return counts[1];
+  return {counts[0], counts[1]};
 }
 
 struct PlyProperty {
@@ -213,7 +218,14 @@ PlyHeader check_ply_header(Source& src) {
       if (keyword_inside) bad("a header keyword inside '" + line.substr(0, 60) + "'");
       continue;
     }
-    const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (line.find(" list ") != std::string::npos ? 5 : 3) : 0;
+    // A property is a list when its second word is "list" ("property float z list property"
+    // has five words but is no list: OpenMesh read "property" as the next keyword; fuzzing).
+    std::string second;
+    {
+      std::istringstream ws(line);
+      ws >> second >> second;
+    }
+    const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (second == "list" ? 5 : 3) : 0;
     if (expected && words != expected)
       bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " + std::to_string(expected));
     ls.clear();
@@ -382,44 +394,54 @@ void check_ply_body(Source& src, const PlyHeader& h) {
 }
 
 // Everything OpenMesh would hang, crash or allocate without bound on is refused here first.
-// Returns the face count the file declares (-1 for a PLY without faces), to catch faces
-// OpenMesh drops.
-long long check_before_openmesh(const std::string& path, const std::string& ext) {
+// Returns the counts the file declares, to catch what OpenMesh drops or adds.
+Declared check_before_openmesh(const std::string& path, const std::string& ext) {
   Source src(path);
   if (ext == "off") return check_off(src);
   const PlyHeader h = check_ply_header(src);
   check_ply_body(src, h);
-  for (const PlyElement& e : h.elements)
-    if (e.name == "face") return e.count;
-  return -1;
+  Declared d;
+  for (const PlyElement& e : h.elements) {
+    if (e.name == "vertex") d.vertices = e.count;
+    if (e.name == "face") d.faces = e.count;
+  }
+  return d;
 }
 
 }  // namespace
 
 ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
-  const long long declared = check_before_openmesh(path, ext);
+  const Declared declared = check_before_openmesh(path, ext);
   PolyMesh m;
   m.request_vertex_texcoords2D();
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;
-  // OpenMesh reports problems on its own streams; wrinkle reports them as errors instead.
+  // OpenMesh reports problems on its own streams (omerr on std::cerr, omlog on std::clog);
+  // wrinkle reports them as errors instead, so both are silenced while it reads.
   std::ostringstream sink;
-  std::streambuf* old = std::cerr.rdbuf(sink.rdbuf());
+  std::streambuf* old_err = std::cerr.rdbuf(sink.rdbuf());
+  std::streambuf* old_log = std::clog.rdbuf(sink.rdbuf());
   const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
-  std::cerr.rdbuf(old);
+  std::cerr.rdbuf(old_err);
+  std::clog.rdbuf(old_log);
   if (!ok) throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
-  if (declared >= 0 && static_cast<long long>(m.n_faces()) != declared)
-    throw MeshError(path + ": " + std::to_string(declared - static_cast<long long>(m.n_faces())) + " of " +
-                    std::to_string(declared) +
+  const auto faces = static_cast<long long>(m.n_faces());
+  if (faces != declared.faces)
+    throw MeshError(path + ": " + std::to_string(declared.faces - faces) + " of " + std::to_string(declared.faces) +
                     " faces could not be added (a repeated vertex, fewer than 3 vertices, or a non-manifold edge)");
-  if (sink.str().find("complex") != std::string::npos)
-    throw MeshError(path + ": non-manifold edge (OpenMesh: complex edge)");
+  // A face OpenMesh cannot attach (an edge already used in its direction) is added on copies of
+  // its vertices and marked: the mesh would silently fall apart there. Its messages cannot tell
+  // (the PLY reader mutes them while it reads), its marks can.
+  for (const auto f : m.faces())
+    if (m.status(f).fixed_nonmanifold())
+      throw MeshError(path + ": face " + std::to_string(f.idx()) +
+                      " has an edge already used by another face in the same direction (non-manifold or inconsistently oriented)");
+  if (static_cast<long long>(m.n_vertices()) != declared.vertices)
+    throw MeshError(path + ": " + std::to_string(m.n_vertices()) + " vertices read, " + std::to_string(declared.vertices) + " declared");
   ControlMesh mesh;
   for (const auto v : m.vertices()) {
     const auto p = m.point(v);
     mesh.positions.emplace_back(p[0], p[1], p[2]);
   }
-  if (static_cast<std::size_t>(m.n_vertices()) != mesh.positions.size())
-    throw MeshError(path + ": vertex count mismatch");
   for (const auto f : m.faces()) {
     int n = 0;
     for (const auto v : m.fv_range(f)) mesh.face_vertices.push_back(v.idx()), ++n;

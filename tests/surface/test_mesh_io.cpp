@@ -122,6 +122,12 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/face_texcoord_list.ply", "face property 'texcoord' is a list"},
       {"bad/type_name.ply", "property name 'float' is a type name"},
       {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
+      // A third face on edge 0-1: OpenMesh attaches it to copies of its vertices, and its PLY
+      // reader mutes the message that said so (this file was accepted, 5 vertices read as 8).
+      {"bad/nonmanifold.ply", "face 2 has an edge already used by another face in the same direction"},
+      {"bad/nonmanifold.off", "face 2 has an edge already used by another face in the same direction"},
+      // Five words but no list: OpenMesh read "property" as the next keyword (fuzzing).
+      {"bad/list_word.ply", "'property float z list property' has 5 words, not 3"},
       // OpenMesh takes the three words after "ply" as the format: this ASCII file became binary.
       {"bad/comment_first.ply", "the format line must follow 'ply'"},
       // OpenMesh seeks 12 bytes past the last header word: one byte late after a comment.
