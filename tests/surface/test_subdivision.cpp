@@ -320,7 +320,8 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
 }
 
 // One n-gon (n > 0), or a vertex in -n quads (a wheel): both isolate a vertex of valence |n|.
-ControlMesh high_valence(int n) {
+// Unused under AddressSanitizer, where peak memory is not measured.
+[[maybe_unused]] ControlMesh high_valence(int n) {
   ControlMesh m;
   const int v = std::abs(n);
   const auto ring = [&](double r, double shift) {
