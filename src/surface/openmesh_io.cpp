@@ -27,9 +27,9 @@ struct Traits : OpenMesh::DefaultTraits {
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 
-// OpenMesh's importer compares every pair of a face's vertices (ImporterT::add_face): a face of
-// 65,535 vertices in a 131 KB file took over a second to import. At 1024 that costs under
-// 0.3 s per MB of input in the worst case.
+// OpenMesh's importer compares every pair of a face's vertices (ImporterT::add_face), n²/2 for
+// a face of n: a 65,535-gon in a 131 KB file is 2·10⁹ comparisons; at 1024, at most 256 per
+// byte of a binary file.
 constexpr long long kMaxFaceVertices = 1024;
 const std::string kFaceLimit = "; OFF and PLY faces may have at most 1024 (OpenMesh's import compares every pair of a face's vertices)";
 
