@@ -209,8 +209,11 @@ PlyHeader check_ply_header(Source& src) {
     // must have exactly its words, printable ones.
     std::size_t words = 1;
     bool keyword_inside = false;
-    for (std::string w; ls >> w; ++words)
+    std::string second;
+    for (std::string w; ls >> w; ++words) {
+      if (words == 1) second = w;
       keyword_inside = keyword_inside || w == "element" || w == "property" || w == "comment" || w == "end_header";
+    }
     for (const char c : line)
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t') bad("a control character in line '" + line.substr(0, 40) + "'");
     if (a == "obj_info") {
@@ -220,11 +223,6 @@ PlyHeader check_ply_header(Source& src) {
     }
     // A property is a list when its second word is "list" ("property float z list property"
     // has five words but is no list: OpenMesh read "property" as the next keyword; fuzzing).
-    std::string second;
-    {
-      std::istringstream ws(line);
-      ws >> second >> second;
-    }
     const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (second == "list" ? 5 : 3) : 0;
     if (expected && words != expected)
       bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " + std::to_string(expected));
