@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wrinkle/core/error.hpp"
+
 namespace wrinkle {
 
 Mat4 perspective(double fovy, double aspect, double n, double f) {
@@ -19,7 +21,19 @@ Mat4 perspective(double fovy, double aspect, double n, double f) {
 }
 
 Mat4 look_at(const Vec3& eye, const Vec3& center, const Vec3& up) {
-  const Vec3 fwd = (center - eye).normalized();
+  // gluLookAt has no answer when the view direction is zero or parallel to up (its matrix is
+  // then NaN or rank-deficient and every pixel lands nowhere): refuse, naming the argument.
+  if (!eye.allFinite()) throw SpecError("eye", "must be finite");
+  if (!center.allFinite()) throw SpecError("center", "must be finite");
+  if (!up.allFinite()) throw SpecError("up", "must be finite");
+  const Vec3 d = center - eye;
+  if (!(d.norm() > 0) || !d.allFinite()) throw SpecError("center", "must differ from eye (the view direction is center - eye)");
+  if (!(up.norm() > 0)) throw SpecError("up", "must not be the zero vector");
+  const Vec3 fwd = d.normalized();
+  // sin of the angle between up and the view direction; below 1e-9 rad the side vector fwd × up
+  // is lost to rounding.
+  if (!(fwd.cross(up.normalized()).norm() > 1e-9))
+    throw SpecError("up", "is parallel to the view direction center - eye; choose an up vector across it");
   const Vec3 s = fwd.cross(up).normalized();
   const Vec3 u = s.cross(fwd);
   Mat4 M = Mat4::Identity();

@@ -457,7 +457,12 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
   face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
   const bool textured = m.texture != nullptr;
   if (textured) dst_dx.resize(n), dst_dy.resize(n);
-  const auto param_at = [&](const Tri& t, double x, double y, int& f) {
+  // (face, u, v) at window point (x, y). A pixel centre covered on the snapped grid may lie a
+  // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
+  // displaced cube's edge), so the weights are clamped to the triangle and the result to the
+  // face's domain, which every vertex of the triangle lies in. `clamp` is false for the
+  // footprint's neighbour points, which are differences, not evaluation points.
+  const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp) {
     Vec3 b = raster::perspective_weights(t.s, x, y);
     if (t.clip >= 0) {
       const auto& cb = chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(t.object)][static_cast<std::size_t>(
@@ -465,23 +470,27 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
                            .clip_bary[static_cast<std::size_t>(t.clip)];
       b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
     }
+    if (clamp && (b.array() < 0).any()) {
+      b = b.cwiseMax(0.0);
+      b /= b.sum();  // > 0: the weights summed to 1 before clamping
+    }
     const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
     f = P.t.face[static_cast<std::size_t>(tri[0])];
     Vec2 q = Vec2::Zero();
     for (int k = 0; k < 3; ++k) q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
-    return q;
+    return clamp ? ob.surface.clamp_to_face(f, q) : q;
   };
   for (std::size_t k = 0; k < n; ++k) {
     const Frag& fr = frags[k];
     const double cx = fr.x + 0.5, cy = fr.y + 0.5;
-    const Vec2 q = param_at(*fr.tri, cx, cy, face[k]);
+    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true);
     u[k] = q.x(), v[k] = q.y();
     if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
       const Domain d = ob.surface.face(face[k]).domain();
       const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
       int f2;
-      dst_dx[k] = (param_at(*fr.tri, cx + 1, cy, f2) - q).cwiseProduct(scale);
-      dst_dy[k] = (param_at(*fr.tri, cx, cy + 1, f2) - q).cwiseProduct(scale);
+      dst_dx[k] = (param_at(*fr.tri, cx + 1, cy, f2, false) - q).cwiseProduct(scale);
+      dst_dy[k] = (param_at(*fr.tri, cx, cy + 1, f2, false) - q).cwiseProduct(scale);
     }
   }
   const bool bumped = ob.bump && m.bump_method != NormalMethod::none;

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -27,6 +28,32 @@ namespace {
 
 using nlohmann::json;
 
+// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions): how far a
+// misspelt key is from an accepted one ("minor_raduis" is 1 from "minor_radius").
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// The candidate nearest to `word`, if one is near enough to be a typo of it (at most 2 edits,
+// and fewer than half its letters), else "".
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::min<std::size_t>(3, (word.size() + 1) / 2);
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d && c != word) best = c, best_d = d;
+  }
+  return best;
+}
+
 std::string describe(const json& j) {
   std::string s = j.dump();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
@@ -48,8 +75,11 @@ class Reader {
     if (it == j_.end()) throw SpecError(at("type"), "missing (one of " + join(known) + ")");
     if (!it->is_string()) throw SpecError(at("type"), "expected a string, got " + describe(*it));
     const std::string t = it->get<std::string>();
-    if (std::find(known.begin(), known.end(), t) == known.end())
-      throw SpecError(at("type"), "unknown type '" + t + "' (one of " + join(known) + ")");
+    if (std::find(known.begin(), known.end(), t) == known.end()) {
+      const std::string near = nearest(t, known);
+      throw SpecError(at("type"), "unknown type '" + t + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                                      " (one of " + join(known) + ")");
+    }
     type_ = t;
     return t;
   }
@@ -66,7 +96,16 @@ class Reader {
   const json& field(const std::string& key) {
     seen_.insert(key);
     const auto it = j_.find(key);
-    if (it == j_.end()) throw SpecError(at(key), "missing (required for type '" + type_ + "')");
+    if (it == j_.end()) {
+      // A required field is missing: a misspelling of it is the likeliest reason, so name the
+      // nearest field the spec has that nothing has read yet.
+      std::vector<std::string> unread;
+      for (const auto& [k, value] : j_.items())
+        if (!seen_.count(k)) unread.push_back(k);
+      const std::string near = nearest(key, unread);
+      throw SpecError(at(key), "missing (required for type '" + type_ + "')" +
+                                   (near.empty() ? "" : "; the spec has an unknown field '" + near + "': did you mean '" + key + "'?"));
+    }
     return *it;
   }
   bool has(const std::string& key) const { return j_.contains(key); }
@@ -89,13 +128,23 @@ class Reader {
   }
   long long integer_or(const std::string& key, long long fallback, long long lo, long long hi) {
     if (!has(key)) return seen_.insert(key), fallback;
-    const json& v = field(key);
-    if (!v.is_number_integer() && !v.is_number_unsigned())
-      throw SpecError(at(key), "expected a whole number, got " + describe(v));
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi)
-      throw SpecError(at(key), "must be from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                                   ", got " + std::to_string(x));
+    return as_integer(field(key), at(key), lo, hi);
+  }
+
+  /// A whole number in [lo, hi], range-checked in the JSON value's own type before any
+  /// conversion (an unsigned 4294967297 must not become 1 as an int, nor 2^64 − 1 become −1).
+  static long long as_integer(const json& v, const std::string& path, long long lo, long long hi) {
+    const auto out_of_range = [&](const std::string& got) {
+      return SpecError(path, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + got);
+    };
+    if (v.is_number_unsigned()) {
+      const auto x = v.get<json::number_unsigned_t>();
+      if (hi < 0 || x > static_cast<json::number_unsigned_t>(hi) || static_cast<long long>(x) < lo) throw out_of_range(v.dump());
+      return static_cast<long long>(x);
+    }
+    if (!v.is_number_integer()) throw SpecError(path, "expected a whole number, got " + describe(v));
+    const auto x = v.get<json::number_integer_t>();
+    if (x < lo || x > hi) throw out_of_range(v.dump());
     return x;
   }
 
@@ -130,7 +179,9 @@ class Reader {
     for (const auto& [key, value] : j_.items())
       if (!seen_.count(key)) {
         std::vector<std::string> allowed(seen_.begin(), seen_.end());
-        throw SpecError(at(key), "unknown field in '" + type_ + "' (fields: " + join(allowed) + ")");
+        const std::string near = nearest(key, allowed);
+        throw SpecError(at(key), "unknown field in '" + type_ + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                                     " (fields: " + join(allowed) + ")");
       }
   }
 
@@ -153,6 +204,40 @@ auto construct(const Reader& r, Make make) {
     return make();
   } catch (const SpecError& e) {
     throw SpecError(r.path() + "." + e.field(), e.detail());
+  }
+}
+
+// Where a spec came from: relative file paths in it resolve against `folder` (a spec or scene
+// file's folder, as pbrt, Mitsuba and glTF resolve them); empty for JSON given inline, whose
+// paths stay relative to the working directory.
+struct Context {
+  std::filesystem::path folder;
+
+  std::string resolve(const std::string& file) const {
+    if (folder.empty() || file.empty() || std::filesystem::path(file).is_absolute()) return file;
+    return (folder / file).lexically_normal().string();
+  }
+};
+
+// read(resolved file) for the file named `file` at JSON path `path`. A file error keeps its
+// type and gets the JSON path in front, and for a relative name the folder it was resolved
+// against: "scene.objects[0].bump.path: /data/h.png: cannot open ('h.png' relative to /data)".
+template <class Read>
+auto read_named_file(const Context& cx, const std::string& path, const std::string& file, Read read) {
+  const std::string resolved = cx.resolve(file);
+  const auto where = [&] {
+    if (std::filesystem::path(file).is_absolute()) return std::string();
+    std::error_code ec;
+    const std::filesystem::path base = cx.folder.empty() ? std::filesystem::current_path(ec) : cx.folder;
+    return " ('" + file + "' relative to " + (cx.folder.empty() ? "the working directory " : "the spec file's folder ") +
+           base.string() + ")";
+  };
+  try {
+    return read(resolved);
+  } catch (const MeshError& e) {
+    throw MeshError(path + ": " + e.what() + where());
+  } catch (const ImageError& e) {
+    throw ImageError(path + ": " + e.what() + where());
   }
 }
 
@@ -244,11 +329,12 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
   return s;
 }
 
-SurfaceSet surface_set_from(const json& j, const std::string& path) {
+SurfaceSet surface_set_from(const json& j, const std::string& path, const Context& cx) {
   if (j.is_object() && j.contains("type") && j["type"].is_string() && j["type"].get<std::string>() == "subdivision") {
     Reader r(j, path);
     r.type(kSurfaceTypes);
-    const std::string mesh_path = r.string("mesh");
+    const std::string mesh_name = r.string("mesh");
+    const std::string mesh_path = cx.resolve(mesh_name);
     SubdivisionOptions o;
     o.scheme = r.choice_or("scheme", {"catmull-clark", "loop"}) == "loop" ? SubdivisionScheme::loop
                                                                            : SubdivisionScheme::catmull_clark;
@@ -259,7 +345,8 @@ SurfaceSet surface_set_from(const json& j, const std::string& path) {
     const bool uv = r.choice_or("bump_coordinates", {"ptex", "uv"}) == "uv";
     r.finish();
     SurfaceSet set;
-    set.subdivision = make_subdivision_surface(read_control_mesh(mesh_path), o, mesh_path);
+    set.subdivision = make_subdivision_surface(
+        read_named_file(cx, r.at("mesh"), mesh_name, [](const std::string& f) { return read_control_mesh(f); }), o, mesh_path);
     if (uv && !set.subdivision->has_uvs())
       throw SpecError(r.at("bump_coordinates"), "'uv' needs a mesh with texture coordinates; " + mesh_path + " has none");
     set.bump_in_uv_space = uv;
@@ -269,7 +356,7 @@ SurfaceSet surface_set_from(const json& j, const std::string& path) {
   return single_face(surface_from(j, path));
 }
 
-DisplacementPtr bump_from(const json& j, const std::string& path) {
+DisplacementPtr bump_from(const json& j, const std::string& path, const Context& cx) {
   Reader r(j, path);
   const std::string t = r.type(kBumpTypes);
   DisplacementPtr b;
@@ -293,7 +380,7 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
     const double a = r.number("amplitude");
     const Wrap wrap = wrap_of(r);
     const int channel = static_cast<int>(r.integer_or("channel", 0, 0, 3));
-    Image image = read_image(file);  // ImageError names the file
+    Image image = read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
     b = construct(r, [&] { return std::make_shared<HeightMap>(std::move(image), a, wrap, channel); });
   } else if (t == "solid") {
     const double a = r.number("amplitude");
@@ -304,7 +391,7 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
     const std::string file = r.string("path");
     const bool dx = r.choice_or("convention", {"opengl", "directx"}) == "directx";
     const Wrap wrap = wrap_of(r);
-    Image image = read_image(file);
+    Image image = read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
     b = construct(r, [&] {
       return std::make_shared<NormalMapDisplacement>(std::move(image),
                                                      dx ? NormalMapConvention::directx : NormalMapConvention::opengl,
@@ -321,11 +408,11 @@ DisplacementPtr bump_from(const json& j, const std::string& path) {
       throw SpecError(r.at("terms"), "expected a non-empty array of bump specs, got " + describe(terms));
     std::vector<DisplacementPtr> parts;
     for (std::size_t k = 0; k < terms.size(); ++k)
-      parts.push_back(bump_from(terms[k], r.at("terms") + "[" + std::to_string(k) + "]"));
+      parts.push_back(bump_from(terms[k], r.at("terms") + "[" + std::to_string(k) + "]", cx));
     b = std::make_shared<Sum>(std::move(parts));
   } else if (t == "scale") {
     const double f = r.number("factor");
-    DisplacementPtr inner = bump_from(r.field("bump"), r.at("bump"));
+    DisplacementPtr inner = bump_from(r.field("bump"), r.at("bump"), cx);
     b = construct(r, [&] { return std::make_shared<Scaled>(f, inner); });
   }
   r.finish();
@@ -338,12 +425,20 @@ SurfacePtr make_surface(std::string_view text, std::string_view root) {
   return surface_from(parse(text, root), std::string(root));
 }
 
-SurfaceSet make_surface_set(std::string_view text, std::string_view root) {
-  return surface_set_from(parse(text, root), std::string(root));
+SurfaceSet make_surface_set(std::string_view text, std::string_view root, const std::filesystem::path& folder) {
+  return surface_set_from(parse(text, root), std::string(root), Context{folder});
 }
 
-DisplacementPtr make_displacement(std::string_view text, std::string_view root) {
-  return bump_from(parse(text, root), std::string(root));
+SurfaceSet make_surface_set(const SpecSource& spec, std::string_view root) {
+  return make_surface_set(spec.json, root, spec.folder);
+}
+
+DisplacementPtr make_displacement(std::string_view text, std::string_view root, const std::filesystem::path& folder) {
+  return bump_from(parse(text, root), std::string(root), Context{folder});
+}
+
+DisplacementPtr make_displacement(const SpecSource& spec, std::string_view root) {
+  return make_displacement(spec.json, root, spec.folder);
 }
 
 namespace {
@@ -409,7 +504,7 @@ std::pair<Vec3, Vec3> box_of(const json& j, const std::string& path) {
 
 //   {"type": "lat-long" | "sphere-map", "path": "env.exr"}
 //   {"type": "cube-map", "faces": [6 paths, +X −X +Y −Y +Z −Z], "box": {"min", "max"}, "centre": [x,y,z]}
-EnvironmentPtr environment_from(const json& j, const std::string& path) {
+EnvironmentPtr environment_from(const json& j, const std::string& path, const Context& cx) {
   Reader r(j, path);
   const std::string t = r.type({"lat-long", "sphere-map", "cube-map"});
   EnvironmentPtr env;
@@ -420,7 +515,8 @@ EnvironmentPtr environment_from(const json& j, const std::string& path) {
     std::array<Image, 6> faces;
     for (std::size_t k = 0; k < 6; ++k) {
       if (!f[k].is_string()) throw SpecError(r.at("faces") + "[" + std::to_string(k) + "]", "expected a path, got " + describe(f[k]));
-      faces[k] = read_image(f[k].get<std::string>());
+      faces[k] = read_named_file(cx, r.at("faces") + "[" + std::to_string(k) + "]", f[k].get<std::string>(),
+                                 [](const std::string& file) { return read_image(file); });
     }
     std::optional<BoxProjection> box;
     if (r.has("box")) {
@@ -435,7 +531,7 @@ EnvironmentPtr environment_from(const json& j, const std::string& path) {
       throw SpecError(r.at("faces"), e.what());
     }
   } else {
-    Image image = read_image(r.string("path"));  // ImageError names the file
+    Image image = read_named_file(cx, r.at("path"), r.string("path"), [](const std::string& f) { return read_image(f); });
     if (t == "lat-long") env = std::make_shared<LatLongMap>(std::move(image));
     else env = std::make_shared<SphereMap>(std::move(image));
   }
@@ -464,7 +560,7 @@ BlendState blend_of(const json& j, const std::string& path) {
   return st;
 }
 
-Material material_from(const json& j, const std::string& path) {
+Material material_from(const json& j, const std::string& path, const Context& cx) {
   Reader m(j, path);
   m.type_optional();
   Material mat;
@@ -483,7 +579,8 @@ Material material_from(const json& j, const std::string& path) {
     const std::string f = t.choice_or("filter", {"trilinear", "bilinear", "nearest"});
     const bool srgb = t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
     t.finish();
-    mat.texture = std::make_shared<Texture>(read_image(file), srgb);
+    mat.texture = std::make_shared<Texture>(
+        read_named_file(cx, t.at("path"), file, [](const std::string& name) { return read_image(name); }), srgb);
     mat.sampler = {w, w, f == "trilinear" ? Filter::trilinear : f == "bilinear" ? Filter::bilinear : Filter::nearest};
   }
   if (m.has("solid")) {  // {"field": SOLID, "colours": [[r,g,b], [r,g,b]]}
@@ -504,7 +601,7 @@ Material material_from(const json& j, const std::string& path) {
     mat.reflection = rt == "environment" ? Reflection::environment : rt == "capture" ? Reflection::capture : Reflection::planar_mirror;
     mat.reflectivity = in_range(t, "amount", 1.0, 0.0, 1.0);
     mat.gloss = in_range(t, "gloss", 0.0, 0.0, 1e6);
-    if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"));
+    if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);
     if (rt == "capture") {
       mat.capture_size = static_cast<int>(t.integer_or("size", 128, 1, 4096));
       if (t.has("box")) {
@@ -521,7 +618,7 @@ Material material_from(const json& j, const std::string& path) {
   return mat;
 }
 
-Scene scene_from(const json& j) {
+Scene scene_from(const json& j, const Context& cx) {
   Reader r(j, "scene");
   Scene sc;
   r.type_optional();
@@ -545,17 +642,20 @@ Scene scene_from(const json& j) {
     if (c.has("look_at")) {
       Reader l(c.field("look_at"), c.at("look_at"));
       l.type_optional();
-      sc.view = look_at(vec3_of(l.field("eye"), l.at("eye")), vec3_of(l.field("center"), l.at("center")),
-                        l.has("up") ? vec3_of(l.field("up"), l.at("up")) : Vec3(0, 0, 1));
+      const Vec3 eye = vec3_of(l.field("eye"), l.at("eye")), center = vec3_of(l.field("center"), l.at("center"));
+      const Vec3 up = l.has("up") ? vec3_of(l.field("up"), l.at("up")) : Vec3(0, 0, 1);
       l.finish();
+      sc.view = construct(l, [&] { return look_at(eye, center, up); });  // a degenerate camera names its field
     } else {
       sc.view = transform_of(c.field("view"), c.at("view"));
     }
     sc.fovy = c.number_or("fovy", 40);
     sc.near = c.number_or("near", 0.5);
     sc.far = c.number_or("far", 100);
-    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees");
-    if (!(sc.near > 0 && sc.far > sc.near)) throw SpecError(c.at("far"), "need 0 < near < far");
+    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + std::to_string(sc.fovy));
+    if (!(sc.near > 0)) throw SpecError(c.at("near"), "must be positive, got " + std::to_string(sc.near));
+    if (!(sc.far > sc.near))
+      throw SpecError(c.at("far"), "must be greater than near (" + std::to_string(sc.near) + "), got " + std::to_string(sc.far));
     c.finish();
   }
   if (r.has("lights")) {
@@ -572,7 +672,7 @@ Scene scene_from(const json& j) {
       sc.lights.push_back(light);
     }
   }
-  if (r.has("environment")) sc.environment = environment_from(r.field("environment"), r.at("environment"));
+  if (r.has("environment")) sc.environment = environment_from(r.field("environment"), r.at("environment"), cx);
   const json& obs = r.field("objects");
   if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
   for (std::size_t k = 0; k < obs.size(); ++k) {
@@ -580,20 +680,19 @@ Scene scene_from(const json& j) {
     Reader o(obs[k], path);
     o.type_optional();
     RenderObject ob;
-    ob.surface = surface_set_from(o.field("surface"), o.at("surface"));
-    if (o.has("bump")) ob.bump = bump_from(o.field("bump"), o.at("bump"));
+    ob.surface = surface_set_from(o.field("surface"), o.at("surface"), cx);
+    if (o.has("bump")) ob.bump = bump_from(o.field("bump"), o.at("bump"), cx);
     if (o.has("model")) ob.model = transform_of(o.field("model"), o.at("model"));
     if (o.has("resolution") && o.field("resolution").is_array()) {
       const json& rr = o.field("resolution");
-      if (rr.size() != 2 || !rr[0].is_number_integer() || !rr[1].is_number_integer() || rr[0].get<int>() < 1 ||
-          rr[1].get<int>() < 1 || rr[0].get<int>() > 4096 || rr[1].get<int>() > 4096)
+      if (rr.size() != 2)
         throw SpecError(o.at("resolution"), "expected N or [N_u, N_v], whole numbers from 1 to 4096, got " + describe(rr));
-      ob.resolution = rr[0].get<int>();
-      ob.resolution_v = rr[1].get<int>();
+      ob.resolution = static_cast<int>(Reader::as_integer(rr[0], o.at("resolution") + "[0]", 1, 4096));
+      ob.resolution_v = static_cast<int>(Reader::as_integer(rr[1], o.at("resolution") + "[1]", 1, 4096));
     } else {
       ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
     }
-    if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"));
+    if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"), cx);
     ob.displace = o.bool_or("displace", false);
     if (ob.displace && !ob.bump) throw SpecError(o.at("displace"), "true displacement needs a bump");
     if (ob.material.reflection == Reflection::planar_mirror && ob.surface.face_count() != 1)
@@ -611,21 +710,32 @@ Mat4 Scene::projection() const {
   return perspective(fovy, static_cast<double>(settings.width) / settings.height, near, far);
 }
 
-Scene make_scene(std::string_view text) { return scene_from(parse(text, "scene")); }
+Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
+  return scene_from(parse(text, "scene"), Context{folder});
+}
+
+Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
 
 Image render(const Scene& s, RenderStats* stats) {
   return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings, stats);
 }
 
-std::string read_spec_argument(std::string_view argument) {
-  if (argument.empty() || argument.front() != '@') return std::string(argument);
-  const std::string file(argument.substr(1));
+SpecSource read_spec_argument(std::string_view argument) {
+  if (argument.empty() || argument.front() != '@') return {std::string(argument), {}};
+  return read_spec_file(std::string(argument.substr(1)));
+}
+
+SpecSource read_spec_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error("cannot read spec file '" + file + "'");
+  if (!in) throw Error("cannot read spec file '" + file.string() + "'");
   std::ostringstream s;
   s << in.rdbuf();
-  if (in.bad()) throw Error("error reading spec file '" + file + "'");
-  return s.str();
+  if (in.bad()) throw Error("error reading spec file '" + file.string() + "'");
+  std::error_code ec;
+  std::filesystem::path folder = std::filesystem::absolute(file, ec).parent_path();
+  if (ec || folder.empty()) folder = file.parent_path();
+  if (folder.empty()) folder = ".";
+  return {s.str(), folder};
 }
 
 std::vector<std::string> surface_types() { return kSurfaceTypes; }

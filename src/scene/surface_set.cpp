@@ -1,5 +1,6 @@
 #include "wrinkle/scene/surface_set.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "wrinkle/bump/texture_space.hpp"
@@ -20,6 +21,23 @@ DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) co
   if (bound) return bound;
   if (!bump_in_uv_space) return bump;
   return std::make_shared<TextureSpaceDisplacement>(bump, subdivision, f);
+}
+
+bool SurfaceSet::triangular(int f) const {
+  face(f);  // range check
+  return subdivision && subdivision->options().scheme == SubdivisionScheme::loop;
+}
+
+Vec2 SurfaceSet::clamp_to_face(int f, Vec2 uv) const {
+  const Domain d = face(f).domain();
+  uv.x() = std::clamp(uv.x(), d.u0, d.u1);
+  uv.y() = std::clamp(uv.y(), d.v0, d.v1);
+  if (triangular(f) && uv.x() + uv.y() > 1) {
+    const double s = uv.x() + uv.y();
+    uv.x() = std::min(uv.x() / s, 1.0);
+    uv.y() = std::min(uv.y() / s, 1.0 - uv.x());
+  }
+  return uv;
 }
 
 SurfaceSet single_face(SurfacePtr surface) {

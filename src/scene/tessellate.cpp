@@ -28,7 +28,8 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
       for (int i = 0; i <= N; ++i) {
         if (triangles && i + j > N) continue;
         index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(t.parameter.size()) - base;
-        t.parameter.emplace_back(d.u0 + d.u_extent() * i / N, d.v0 + d.v_extent() * j / M);
+        // The last row and column are the domain's ends exactly (u0 + extent can round past u1).
+        t.parameter.emplace_back(i == N ? d.u1 : d.u0 + d.u_extent() * i / N, j == M ? d.v1 : d.v0 + d.v_extent() * j / M);
         t.face.push_back(f);
       }
     const auto at = [&](int i, int j) { return base + index[static_cast<std::size_t>(j * (N + 1) + i)]; };

@@ -463,3 +463,32 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     for (int k = 0; k < 3; ++k) CHECK(img.at(x, y, k) == Approx(colours[c.wall][k]).margin(1e-6));
   }
 }
+
+TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[render][issue15]") {
+  // Issue 15.1: interpolated parameters at a pixel on a face edge left the domain by rounding
+  // and the snapped-edge coverage (cube.obj, displaced, eye (-4, -3, 2.5): (0.367, -1.4e-5) on
+  // face 2). Subdivision faces refuse points outside their domain, so a render that makes one
+  // throws. Many cameras around a Catmull-Clark and a Loop mesh, displaced and bump-mapped.
+  const std::string data = WRINKLE_TEST_DATA;
+  const DisplacementPtr bump = make_displacement(R"({"type":"solid","amplitude":0.05,"field":{"type":"fbm","frequency":2}})");
+  int renders = 0;
+  for (const auto& [mesh, scheme] : {std::pair{"cube.obj", "catmull-clark"}, std::pair{"octahedron.obj", "loop"}})
+    for (const bool displace : {true, false}) {
+      RenderObject o;
+      o.surface = make_surface_set(R"({"type":"subdivision","mesh":")" + data + "/" + mesh + R"(","scheme":")" + scheme + R"("})");
+      o.bump = bump;
+      o.displace = displace;
+      o.resolution = displace ? 64 : 8;
+      RenderSettings s;
+      s.width = 800, s.height = 600;
+      for (int k = 0; k < 12; ++k) {
+        // Eyes on a spiral around the mesh, the issue's eye first.
+        const double phi = 3.7850937623830774 + 2.399963229728653 * k, z = 2.5 - 0.45 * k;
+        const Vec3 eye(5 * std::cos(phi), 5 * std::sin(phi), z);
+        INFO(mesh << (displace ? " displaced" : " bumped") << ", eye " << eye.transpose());
+        CHECK_NOTHROW(render({o}, look_at(eye, Vec3::Zero(), Vec3(0, 0, 1)), perspective(30, 800.0 / 600, 0.5, 100), {}, s));
+        ++renders;
+      }
+    }
+  CHECK(renders == 48);
+}

@@ -1,5 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
 #include "test_common.hpp"
 
 using namespace wrinkle;
@@ -66,7 +72,8 @@ TEST_CASE("Bad bump specs name the field and the value", "[spec]") {
 }
 
 TEST_CASE("Spec arguments: @file reads a file, a missing file is an error", "[spec]") {
-  CHECK(read_spec_argument(R"({"type":"plane"})") == R"({"type":"plane"})");
+  CHECK(read_spec_argument(R"({"type":"plane"})").json == R"({"type":"plane"})");
+  CHECK(read_spec_argument(R"({"type":"plane"})").folder.empty());
   CHECK_THROWS_WITH(read_spec_argument("@/nonexistent/spec.json"), Catch::Contains("/nonexistent/spec.json"));
 }
 
@@ -217,4 +224,142 @@ TEST_CASE("Inputs over the memory budget are refused before allocating", "[limit
   set_memory_budget(0);
   CHECK(memory_budget() >= (std::size_t{1} << 20));
   CHECK_NOTHROW(render(s));
+}
+
+namespace {
+// A temporary folder removed at the end of the test.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    path = std::filesystem::temp_directory_path() / ("wrinkle_spec_" + std::to_string(::getpid()) + "_" +
+                                                      std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+std::string scene_error(const std::string& json) {
+  try {
+    make_scene(json);
+  } catch (const SpecError& e) {
+    return e.field() + " | " + e.detail();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("A degenerate camera is refused, naming its field", "[spec][issue15]") {
+  // Issue 15.3: eye = center or up ∥ view direction rendered a black image and exited 0.
+  CHECK_THROWS_AS(look_at(Vec3(1, 2, 3), Vec3(1, 2, 3), Vec3(0, 0, 1)), SpecError);
+  CHECK_THROWS_WITH(look_at(Vec3(0, 0, 5), Vec3(0, 0, 0), Vec3(0, 0, 1)), Catch::Contains("up: is parallel"));
+  CHECK_THROWS_WITH(look_at(Vec3(0, 0, 5), Vec3(0, 0, 0), Vec3(0, 0, -3)), Catch::Contains("up: is parallel"));
+  CHECK_THROWS_WITH(look_at(Vec3(0, 0, 5), Vec3(0, 0, 0), Vec3::Zero()), Catch::Contains("up: must not be the zero"));
+  CHECK_THROWS_WITH(look_at(Vec3(0, 0, NAN), Vec3(0, 0, 0), Vec3(0, 1, 0)), Catch::Contains("eye: must be finite"));
+  // Nearly parallel but still a camera: accepted, and orthonormal.
+  const Mat4 v = look_at(Vec3(0, 0, 5), Vec3(0, 0, 0), Vec3(1e-6, 0, 1));
+  CHECK((v.block<3, 3>(0, 0) * v.block<3, 3>(0, 0).transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+  const std::string pre = R"({"objects":[],"camera":{"look_at":)";
+  CHECK(scene_error(pre + R"({"eye":[1,1,1],"center":[1,1,1]}}})").rfind("scene.camera.look_at.center | must differ from eye", 0) == 0);
+  CHECK(scene_error(pre + R"({"eye":[0,0,4],"center":[0,0,0]}}})").rfind("scene.camera.look_at.up | is parallel", 0) == 0);
+  CHECK(scene_error(pre + R"({"eye":[0,0,4],"center":[0,0,0],"up":[0,1,0]}}})") == "no error");
+}
+
+TEST_CASE("Camera range errors name the field that is wrong", "[spec][issue15]") {
+  // Issue 15.5: near = -1 was reported as "far".
+  const std::string pre = R"({"objects":[],"camera":{"view":[],)";
+  CHECK(scene_error(pre + R"("near":-1}})") == "scene.camera.near | must be positive, got -1.000000");
+  CHECK(scene_error(pre + R"("near":2,"far":1}})").rfind("scene.camera.far | must be greater than near (2", 0) == 0);
+  CHECK(scene_error(pre + R"("fovy":180}})").rfind("scene.camera.fovy", 0) == 0);
+}
+
+TEST_CASE("A misspelt field is named, with the nearest accepted one", "[spec][issue15]") {
+  // Issue 15.5: "minor_raduis" reported only "minor_radius: missing".
+  expect_spec_error(R"({"type":"torus","major_radius":1,"minor_raduis":0.4})", true, "surface.minor_radius",
+                    "unknown field 'minor_raduis': did you mean 'minor_radius'?");
+  expect_spec_error(R"({"type":"torus","major_raduis":1,"minor_radius":0.4})", true, "surface.major_radius",
+                    "unknown field 'major_raduis': did you mean 'major_radius'?");
+  expect_spec_error(R"({"type":"noise","amplitude":0.1,"frequency":2,"octave":3})", false, "bump.octave",
+                    "did you mean 'octaves'?");
+  expect_spec_error(R"({"type":"torsu","major_radius":1,"minor_radius":0.4})", true, "surface.type", "did you mean 'torus'?");
+  // Nothing near: no guess.
+  try {
+    make_surface(R"({"type":"sphere","colour":1})");
+    FAIL("accepted");
+  } catch (const SpecError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("surface.radius: missing") && !Catch::Contains("did you mean"));
+  }
+}
+
+TEST_CASE("Integer fields are range-checked before they are converted", "[spec][issue15]") {
+  // Issue 15.8: [4294967297, 3] rendered, as get<int>() ran before the check (4294967297 → 1).
+  const std::string pre = R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"resolution":)";
+  CHECK(scene_error(pre + "[4294967297, 3]}]}") == "scene.objects[0].resolution[0] | must be from 1 to 4096, got 4294967297");
+  CHECK(scene_error(pre + "[3, 18446744073709551615]}]}") ==
+        "scene.objects[0].resolution[1] | must be from 1 to 4096, got 18446744073709551615");
+  CHECK(scene_error(pre + "[-4294967295, 3]}]}") == "scene.objects[0].resolution[0] | must be from 1 to 4096, got -4294967295");
+  CHECK(scene_error(pre + "18446744073709551615}]}") ==
+        "scene.objects[0].resolution | must be from 1 to 4096, got 18446744073709551615");
+  CHECK(scene_error(pre + "[2.5, 3]}]}").rfind("scene.objects[0].resolution[0] | expected a whole number", 0) == 0);
+  CHECK(scene_error(pre + "[4096, 1]}]}") == "no error");
+  expect_spec_error(R"({"type":"noise","amplitude":0.1,"frequency":2,"seed":4294967296})", false, "bump.seed",
+                    "must be from 0 to 4294967295, got 4294967296");
+  expect_spec_error(R"({"type":"noise","amplitude":0.1,"frequency":2,"octaves":18446744073709551615})", false,
+                    "bump.octaves", "got 18446744073709551615");
+}
+
+TEST_CASE("Files in a scene resolve against the scene file's folder", "[spec][issue15]") {
+  // Issue 15.4: paths resolved against the working directory. A file's relative paths are
+  // relative to the file (pbrt, Mitsuba, glTF); inline JSON keeps the working directory.
+  TempDir dir;
+  std::filesystem::create_directories(dir.path / "scenes" / "assets");
+  std::filesystem::copy_file(std::string(WRINKLE_TEST_DATA) + "/cube.obj", dir.path / "scenes" / "assets" / "cube.obj");
+  std::filesystem::copy_file(std::string(WRINKLE_TEST_DATA) + "/top_left_white.png", dir.path / "scenes" / "assets" / "h.png");
+  const std::string scene = R"({"camera":{"view":[]},"objects":[{"surface":{"type":"subdivision","mesh":"assets/cube.obj"},
+    "bump":{"type":"image","path":"assets/h.png","amplitude":0.01},"material":{"texture":{"path":"assets/h.png"}}}],
+    "environment":{"type":"lat-long","path":"assets/h.png"}})";
+  write_text(dir.path / "scenes" / "a.json", scene);
+  const Scene s = make_scene(read_spec_file(dir.path / "scenes" / "a.json"));
+  CHECK(s.objects[0].surface.face_count() == 6);
+  CHECK(s.objects[0].material.texture != nullptr);
+  // Inline, the same JSON looks in the working directory, and the error names the JSON path,
+  // the resolved file and what it was relative to.
+  try {
+    make_scene(scene);
+    FAIL("inline JSON found files relative to a folder it does not know");
+  } catch (const ImageError& e) {  // the environment is read first
+    CHECK_THAT(e.what(), Catch::StartsWith("scene.environment.path: assets/h.png: cannot open") &&
+                             Catch::Contains("relative to the working directory"));
+  }
+  try {
+    make_scene(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"subdivision","mesh":"assets/cube.obj"}}]})");
+    FAIL("inline JSON found a mesh relative to a folder it does not know");
+  } catch (const MeshError& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("scene.objects[0].surface.mesh: assets/cube.obj: cannot open") &&
+                             Catch::Contains("relative to the working directory"));
+  }
+  // A missing file beside the scene names the resolved path.
+  write_text(dir.path / "scenes" / "b.json", R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},
+    "bump":{"type":"normal_map","path":"missing.png"}}]})");
+  try {
+    make_scene(read_spec_file(dir.path / "scenes" / "b.json"));
+    FAIL("a missing normal map was accepted");
+  } catch (const ImageError& e) {
+    const std::string resolved = (dir.path / "scenes" / "missing.png").string();
+    CHECK_THAT(e.what(), Catch::StartsWith("scene.objects[0].bump.path: " + resolved + ": cannot open") &&
+                             Catch::Contains("'missing.png' relative to the spec file's folder"));
+  }
+  // Absolute paths are used as they are; spec files for surfaces and bumps resolve the same way.
+  write_text(dir.path / "scenes" / "surface.json", R"({"type":"subdivision","mesh":"assets/cube.obj","scheme":"catmull-clark"})");
+  const std::string at_surface = std::string("@").append((dir.path / "scenes" / "surface.json").string());
+  CHECK(make_surface_set(read_spec_argument(at_surface)).face_count() == 6);
+  write_text(dir.path / "scenes" / "bump.json", R"({"type":"image","path":")" + (dir.path / "scenes" / "assets" / "h.png").string() + R"(","amplitude":1})");
+  const std::string at_bump = std::string("@").append((dir.path / "scenes" / "bump.json").string());
+  CHECK(make_displacement(read_spec_argument(at_bump)) != nullptr);
 }

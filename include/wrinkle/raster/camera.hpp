@@ -17,7 +17,8 @@ using Vec4 = Eigen::Vector4d;
 
 /// gluPerspective; fovy in degrees; throws std::invalid_argument for a bad frustum.
 Mat4 perspective(double fovy_degrees, double aspect, double near, double far);
-/// gluLookAt.
+/// gluLookAt. Throws SpecError whose field() is "eye", "center" or "up" for a degenerate
+/// camera: a non-finite argument, eye = center, a zero up, or up parallel to center − eye.
 Mat4 look_at(const Vec3& eye, const Vec3& center, const Vec3& up);
 Mat4 translate(const Vec3& t);
 /// Rotation about a coordinate axis (0 = x, 1 = y, 2 = z) by degrees, right-handed.

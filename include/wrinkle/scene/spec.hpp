@@ -17,6 +17,7 @@
 // Errors are SpecError whose field() is the JSON path, e.g. "surface.minor_radius".
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,16 +37,32 @@ SurfacePtr make_surface(std::string_view json, std::string_view root = "surface"
 ///   {"type": "subdivision", "mesh": "cube.obj", "scheme": "catmull-clark" | "loop",
 ///    "level": 1 … 10 (10), "boundary": "edge-only" | "edge-and-corner",
 ///    "bump_coordinates": "ptex" | "uv"}
-/// (defaults first; `mesh` is read relative to the working directory; mesh errors are
-/// MeshError naming the file).
-SurfaceSet make_surface_set(std::string_view json, std::string_view root = "surface");
+/// (defaults first). Relative file paths (`mesh`, an image bump's `path`) resolve against
+/// `folder`; an empty folder leaves them relative to the working directory. Mesh and image
+/// errors are MeshError / ImageError naming the JSON path and the resolved file.
+SurfaceSet make_surface_set(std::string_view json, std::string_view root = "surface",
+                            const std::filesystem::path& folder = {});
 
-/// A displacement from JSON text; `root` names it in error messages.
-DisplacementPtr make_displacement(std::string_view json, std::string_view root = "bump");
+/// A displacement from JSON text; `root` names it in error messages; files as for make_surface_set.
+DisplacementPtr make_displacement(std::string_view json, std::string_view root = "bump",
+                                  const std::filesystem::path& folder = {});
 
-/// A command-line spec argument: JSON text as is, or the contents of `file` for "@file".
-/// Throws Error naming the file when it cannot be read.
-std::string read_spec_argument(std::string_view argument);
+/// JSON text and the folder its relative file paths resolve against (empty: the working directory).
+struct SpecSource {
+  std::string json;
+  std::filesystem::path folder;
+};
+
+/// The contents of a spec or scene file, with the file's folder: paths inside a file are
+/// relative to that file, as in pbrt, Mitsuba and glTF. Throws Error naming the file.
+SpecSource read_spec_file(const std::filesystem::path& file);
+
+/// A command-line spec argument: JSON text as is (paths relative to the working directory),
+/// or read_spec_file(file) for "@file".
+SpecSource read_spec_argument(std::string_view argument);
+
+SurfaceSet make_surface_set(const SpecSource& spec, std::string_view root = "surface");
+DisplacementPtr make_displacement(const SpecSource& spec, std::string_view root = "bump");
 
 /// A scene to render (raster/renderer.hpp), from JSON:
 ///   {"camera": {"view": [TRANSFORM…] | "look_at": {"eye": [x,y,z], "center": […], "up": […] (0,0,1)},
@@ -72,8 +89,11 @@ std::string read_spec_argument(std::string_view argument);
 ///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "centre": [x,y,z]}
 /// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or
 /// {"scale": s | [sx,sy,sz]}; a list multiplies left to right (M = T0 · T1 · …, so the last acts
-/// first, as successive glRotate/glTranslate calls). Files are read relative to the working
-/// directory. Errors name the JSON path ("scene.objects[1].material.albedo[2]").
+/// first, as successive glRotate/glTranslate calls). Relative file paths resolve against
+/// `folder` (make_scene(read_spec_file("scenes/a.json")) reads them beside the scene file);
+/// inline JSON with an empty folder reads them from the working directory. Errors name the
+/// JSON path ("scene.objects[1].material.albedo[2]"); a degenerate camera (eye = center, up
+/// parallel to the view direction) is a SpecError at "scene.camera.look_at.center" or ".up".
 struct Scene {
   std::vector<RenderObject> objects;
   std::vector<Light> lights;
@@ -84,7 +104,8 @@ struct Scene {
   /// gluPerspective for the settings' aspect ratio.
   Mat4 projection() const;
 };
-Scene make_scene(std::string_view json);
+Scene make_scene(std::string_view json, const std::filesystem::path& folder = {});
+Scene make_scene(const SpecSource& spec);
 /// Renders a scene (render() with its camera).
 Image render(const Scene& scene, RenderStats* stats = nullptr);
 

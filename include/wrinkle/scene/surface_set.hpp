@@ -26,6 +26,12 @@ struct SurfaceSet {
   const Surface& face(int f) const;
   /// The displacement as seen by face f (a texture-space wrapper when bump_in_uv_space).
   DisplacementPtr bump_for_face(const DisplacementPtr& bump, int f) const;
+  /// True when face f's domain is the triangle u, v ≥ 0, u + v ≤ 1 (Loop faces), false for a
+  /// rectangle (Surface::domain()).
+  bool triangular(int f) const;
+  /// (u, v) moved onto face f's domain: clamped to the rectangle, and for a triangular face
+  /// pulled back along the ray from the origin onto u + v = 1. Points inside are unchanged.
+  Vec2 clamp_to_face(int f, Vec2 uv) const;
 };
 
 /// A one-face set around an existing surface.
