@@ -102,6 +102,7 @@ struct ObjParser {
     if (with_uv != (mesh.face_uvs.size() == mesh.face_vertices.size()))
       fail("some faces have texture coordinates and others do not");
     mesh.face_sizes.push_back(count);
+    mesh.face_lines.push_back(line_no);
   }
 
   void tag(std::istringstream& s) {
@@ -170,7 +171,7 @@ struct ObjParser {
       if (key == "v") {
         Vec3 p;
         if (!(number(s, p.x()) && number(s, p.y()) && number(s, p.z()))) fail("vertex needs three numbers");
-        if (!p.allFinite()) fail("vertex " + std::to_string(mesh.positions.size() + 1) + " is not finite");
+        if (!p.allFinite()) fail("vertex " + std::to_string(mesh.positions.size() + 1) + " (counting from 1) is not finite");
         mesh.positions.push_back(p);
       } else if (key == "vt") {
         Vec2 t;
@@ -185,17 +186,47 @@ struct ObjParser {
     }
     if (in.bad()) throw MeshError(name + ": read error");
     if (!mesh.has_uvs()) mesh.uvs.clear();
+    mesh.file_index_base = 1;
     return std::move(mesh);
   }
 };
 
 }  // namespace
 
+namespace {
+// How validation messages name things: "<file>:<line>: face 3 (counting from 1)" and
+// "vertex 7 (counting from 1, as OBJ numbers them)" — the file's own numbering.
+struct MeshNames {
+  const ControlMesh& mesh;
+  const std::string& name;
+
+  std::string numbering() const {
+    return mesh.file_index_base == 1 ? "counting from 1, as OBJ numbers them" : "counting from 0";
+  }
+  std::string vertex(int v) const { return "vertex " + std::to_string(v + mesh.file_index_base) + " (" + numbering() + ")"; }
+  std::string edge(int a, int b) const {
+    return "edge " + std::to_string(a + mesh.file_index_base) + "-" + std::to_string(b + mesh.file_index_base) + " (vertices " +
+           numbering() + ")";
+  }
+  // "<file>:<line>: face 3 (counting from 1)" or "<file>: face 3 (counting from 1)".
+  std::string face(int f) const {
+    const std::size_t k = static_cast<std::size_t>(f);
+    const std::string where = k < mesh.face_lines.size() ? name + ":" + std::to_string(mesh.face_lines[k]) : name;
+    return where + ": face " + std::to_string(f + 1) + " (counting from 1)";
+  }
+  std::string face_ref(int f) const {
+    const std::size_t k = static_cast<std::size_t>(f);
+    return std::to_string(f + 1) + (k < mesh.face_lines.size() ? " (line " + std::to_string(mesh.face_lines[k]) + ")" : "");
+  }
+};
+}  // namespace
+
 void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
+  const MeshNames at{mesh, name};
   if (mesh.face_count() == 0) throw MeshError(name + ": no faces");
   for (std::size_t i = 0; i < mesh.positions.size(); ++i)
     if (!detail::in_range(mesh.positions[i]))
-      throw MeshError(name + ": vertex " + std::to_string(i) +
+      throw MeshError(name + ": " + at.vertex(static_cast<int>(i)) +
                       (mesh.positions[i].allFinite() ? " has a coordinate of magnitude over 1e30" : " is not finite"));
   std::map<std::pair<int, int>, int> directed;  // directed edge → face
   std::map<std::pair<int, int>, int> undirected_uses;
@@ -206,36 +237,47 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
   std::size_t offset = 0;
   for (int f = 0; f < mesh.face_count(); ++f) {
     const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
-    const std::string face = name + ": face " + std::to_string(f);
+    const std::string face = at.face(f);
     if (n < 3) throw MeshError(face + " has " + std::to_string(n) + " vertices (at least 3 needed)");
     if (offset + static_cast<std::size_t>(n) > mesh.face_vertices.size()) throw MeshError(face + " is truncated");
     for (int k = 0; k < n; ++k) {
       const int a = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
       const int b = mesh.face_vertices[offset + static_cast<std::size_t>((k + 1) % n)];
       if (a < 0 || a >= mesh.vertex_count())
-        throw MeshError(face + ": vertex index " + std::to_string(a) + " out of range");
+        throw MeshError(face + ": " + at.vertex(a) + " out of range (the mesh has " + std::to_string(mesh.vertex_count()) +
+                        " vertices)");
       int& last = seen_in[static_cast<std::size_t>(a)];
-      if (last == f) throw MeshError(face + " repeats vertex " + std::to_string(a));
+      if (last == f) throw MeshError(face + " repeats " + at.vertex(a));
       last = f;
       if (!directed.emplace(std::make_pair(a, b), f).second)
-        throw MeshError(name + ": edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in the same direction (faces " +
-                        std::to_string(directed[{a, b}]) + " and " + std::to_string(f) +
-                        "): non-manifold or inconsistently oriented");
+        throw MeshError(face + ": " + at.edge(a, b) + " is used twice in the same direction (faces " +
+                        at.face_ref(directed[{a, b}]) + " and " + at.face_ref(f) +
+                        ", counting from 1): non-manifold or inconsistently oriented");
       if (++undirected_uses[{std::min(a, b), std::max(a, b)}] > 2)
-        throw MeshError(name + ": edge " + std::to_string(a) + "-" + std::to_string(b) +
-                        " is shared by more than two faces (non-manifold)");
+        throw MeshError(face + ": " + at.edge(a, b) + " is shared by more than two faces (non-manifold)");
     }
     offset += static_cast<std::size_t>(n);
   }
   if (offset != mesh.face_vertices.size()) throw MeshError(name + ": face index array has extra entries");
   if (mesh.has_uvs()) {
-    if (mesh.face_uvs.size() != mesh.face_vertices.size()) throw MeshError(name + ": texture coordinates per corner mismatch");
-    for (int t : mesh.face_uvs)
-      if (t < 0 || t >= static_cast<int>(mesh.uvs.size())) throw MeshError(name + ": texture index out of range");
+    if (mesh.face_uvs.size() != mesh.face_vertices.size())
+      throw MeshError(name + ": " + std::to_string(mesh.face_uvs.size()) + " texture-coordinate indices (face_uvs) for " +
+                      std::to_string(mesh.face_vertices.size()) + " face corners (face_vertices): one per corner is needed");
+    std::size_t corner = 0;
+    for (int f = 0; f < mesh.face_count(); ++f)
+      for (int k = 0; k < mesh.face_sizes[static_cast<std::size_t>(f)]; ++k, ++corner) {
+        const int t = mesh.face_uvs[corner];
+        if (t < 0 || t >= static_cast<int>(mesh.uvs.size()))
+          throw MeshError(at.face(f) + ", corner " + std::to_string(k + 1) + ": texture index " + std::to_string(t) +
+                          " out of range (0-based, " + std::to_string(mesh.uvs.size()) + " texture coordinates)");
+      }
   }
+  // Creases and corners come from OBJ 't' tags, whose vertex indices count from 0 (OpenSubdiv's
+  // shape files), whatever the file's own numbering.
   for (const Crease& c : mesh.creases)
     if (!undirected_uses.count({std::min(c.v0, c.v1), std::max(c.v0, c.v1)}))
-      throw MeshError(name + ": crease " + std::to_string(c.v0) + "-" + std::to_string(c.v1) + " is not an edge");
+      throw MeshError(name + ": crease " + std::to_string(c.v0) + "-" + std::to_string(c.v1) +
+                      " (vertices counting from 0, as 't' tags number them) is not an edge");
 }
 
 namespace {

@@ -120,14 +120,16 @@ Declared check_off(Source& src) {
     std::getline(src.in, line);
   }
   for (unsigned f = 0; f < counts[1]; ++f) {
-    const auto face = [&] { return "face " + std::to_string(f) + " of " + std::to_string(counts[1]); };
+    // Faces count from 1 in messages ("face 2 of 6"), as in validate_control_mesh.
+    const auto face = [&] { return "face " + std::to_string(f + 1) + " of " + std::to_string(counts[1]); };
     unsigned valence = 0, index = 0;
     if (!src.clean_number(valence)) truncated(face());
     const long long left = src.left();
     if (valence > left / 2 + 1)
-      src.fail("OFF face " + std::to_string(f) + " declares " + std::to_string(valence) +
+      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) declares " + std::to_string(valence) +
                " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
-    if (valence > kMaxFaceVertices) src.fail("OFF face " + std::to_string(f) + " has " + std::to_string(valence) + " vertices" + kFaceLimit);
+    if (valence > kMaxFaceVertices)
+      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) has " + std::to_string(valence) + " vertices" + kFaceLimit);
     for (unsigned j = 0; j < valence; ++j)
       if (!src.clean_number(index)) truncated(face());
     if (colours) std::getline(src.in, line);
@@ -335,7 +337,9 @@ void check_ply_body(Source& src, const PlyHeader& h) {
   };
   std::string element;
   long long row = 0;
-  const auto bad_row = [&](const std::string& what) { src.fail("PLY " + element + " " + std::to_string(row) + ": " + what); };
+  const auto bad_row = [&](const std::string& what) {
+    src.fail("PLY " + element + " " + std::to_string(row + 1) + " (counting from 1): " + what);
+  };
   const auto check_count = [&](long long n, int item_bytes) {
     const long long left = src.left();
     if (n < 0 || n > left / item_bytes + 1)
@@ -431,7 +435,7 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
   // (the PLY reader mutes them while it reads), its marks can.
   for (const auto f : m.faces())
     if (m.status(f).fixed_nonmanifold())
-      throw MeshError(path + ": face " + std::to_string(f.idx()) +
+      throw MeshError(path + ": face " + std::to_string(f.idx() + 1) + " (counting from 1)" +
                       " has an edge already used by another face in the same direction (non-manifold or inconsistently oriented)");
   if (static_cast<long long>(m.n_vertices()) != declared.vertices)
     throw MeshError(path + ": " + std::to_string(m.n_vertices()) + " vertices read, " + std::to_string(declared.vertices) + " declared");

@@ -59,7 +59,7 @@ D=$(dirname "$0")/../data
 SUB="{\"type\":\"subdivision\",\"mesh\":\"$D/cube.obj\"}"
 printf '0 0.5 0.5\n5 0.25 0.75\n' | "$W" eval --surface "$SUB" --bump "$B" >"$tmp/sub"
 check "subdivision eval reads face u v" "[ \$(wc -l <'$tmp/sub') -eq 2 ]"
-STDIN=/dev/null expect_error "bad mesh names the file" "bad/nan.obj:2: vertex 2 is not finite" \
+STDIN=/dev/null expect_error "bad mesh names the file" "bad/nan.obj:2: vertex 2 (counting from 1) is not finite" \
   "$W" eval --surface "{\"type\":\"subdivision\",\"mesh\":\"$D/bad/nan.obj\"}" --bump "$B"
 printf '6 0.5 0.5\n' >"$tmp/face.txt"
 STDIN="$tmp/face.txt" expect_error "face out of range" "face 6 out of range" "$W" eval --surface "$SUB" --bump "$B"

@@ -60,8 +60,8 @@ TEST_CASE("OFF and PLY faces of more than 1024 vertices are refused before OpenM
       CHECK(read_control_mesh(dir + "/f.off").face_sizes == std::vector<int>{1024});
       CHECK(read_control_mesh(dir + "/f.ply").face_sizes == std::vector<int>{1024});
     } else {
-      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.off"), Catch::Contains("OFF face 0 has 1025 vertices; OFF and PLY faces may have at most 1024"));
-      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.ply"), Catch::Contains("PLY face 0: a face of 1025 vertices"));
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.off"), Catch::Contains("OFF face 1 (counting from 1) has 1025 vertices; OFF and PLY faces may have at most 1024"));
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.ply"), Catch::Contains("PLY face 1 (counting from 1): a face of 1025 vertices"));
     }
   }
   std::filesystem::remove_all(dir);
@@ -87,26 +87,26 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"bad/nan.obj", "not finite"},
       {"bad/two_vertices.obj", "has 2 vertices"},
-      {"bad/repeated_vertex.obj", "repeats vertex 1"},
-      {"bad/nonmanifold_edge.obj", "non-manifold"},
+      {"bad/repeated_vertex.obj", "repeated_vertex.obj:5: face 1 (counting from 1) repeats vertex 2 (counting from 1, as OBJ numbers them)"},
+      {"bad/nonmanifold_edge.obj", "nonmanifold_edge.obj:8: face 3 (counting from 1): edge 1-2 (vertices counting from 1, as OBJ numbers them) is used twice in the same direction (faces 1 (line 6) and 3 (line 8)"},
       {"bad/index_out_of_range.obj", "index 7 out of range"},
       {"bad/truncated.obj", "vertex needs three numbers"},
-      {"bad/truncated.ply", "PLY vertex 4: the body ends or holds a malformed number"},
+      {"bad/truncated.ply", "PLY vertex 5 (counting from 1): the body ends or holds a malformed number"},
       {"bad/repeated_vertex.off", "could not be added"},
       {"bad/garbage.ply", "the first line must be 'ply'"},
       // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
       {"bad/huge_count.off", "declares 1000000000 vertices, more than the file's"},
       // A face line with one token too many: OpenMesh reads faces token by token, so "-1" became
       // the next face's vertex count, 4294967295 (it pushed indices for minutes).
-      {"bad/token_valence.off", "OFF face 1 declares 4294967295 vertices, more than the rest of the file"},
+      {"bad/token_valence.off", "OFF face 2 (counting from 1) declares 4294967295 vertices, more than the rest of the file"},
       {"bad/binary.off", "binary OFF is not supported"},
       // "NOFF" and nothing else: OpenMesh's counts stayed uninitialised (it reserved gigabytes).
       {"bad/no_counts.off", "truncated or malformed OFF (missing vertex and face counts)"},
-      {"bad/token_valence.ply", "PLY face 1: a list of 4294967295 values"},
-      {"bad/binary_list.ply", "PLY face 0: a list of -1 values"},
+      {"bad/token_valence.ply", "PLY face 2 (counting from 1): a list of 4294967295 values"},
+      {"bad/binary_list.ply", "PLY face 1 (counting from 1): a list of -1 values"},
       {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
       // "6-1" is one word but two numbers to OpenMesh's `>>`: every later count shifted (fuzzing).
-      {"bad/split_token.ply", "PLY face 3: the body ends or holds a malformed number"},
+      {"bad/split_token.ply", "PLY face 4 (counting from 1): the body ends or holds a malformed number"},
       {"bad/two_formats.ply", "more than one format line"},
       // OBJ tag counts beyond the line's arguments (asked for 4 GB; found by fuzzing).
       {"bad/huge_tag.obj", "malformed tag counts"},
@@ -124,8 +124,8 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
       // A third face on edge 0-1: OpenMesh attaches it to copies of its vertices, and its PLY
       // reader mutes the message that said so (this file was accepted, 5 vertices read as 8).
-      {"bad/nonmanifold.ply", "face 2 has an edge already used by another face in the same direction"},
-      {"bad/nonmanifold.off", "face 2 has an edge already used by another face in the same direction"},
+      {"bad/nonmanifold.ply", "face 3 (counting from 1) has an edge already used by another face in the same direction"},
+      {"bad/nonmanifold.off", "face 3 (counting from 1) has an edge already used by another face in the same direction"},
       // Five words but no list: OpenMesh read "property" as the next keyword (fuzzing).
       {"bad/list_word.ply", "'property float z list property' has 5 words, not 3"},
       // OpenMesh takes the three words after "ply" as the format: this ASCII file became binary.
@@ -149,5 +149,34 @@ TEST_CASE("Control-mesh coordinates beyond the parameter range are refused", "[m
   CHECK_NOTHROW(validate_control_mesh(m, "tri.obj"));  // 1e30 itself is in range
   m.positions[2].y() = 2e30;
   CHECK_THROWS_WITH(validate_control_mesh(m, "tri.obj"),
-                    Catch::Contains("tri.obj: vertex 2 has a coordinate of magnitude over 1e30"));
+                    Catch::Contains("tri.obj: vertex 2 (counting from 0) has a coordinate of magnitude over 1e30"));
+}
+
+TEST_CASE("Mesh messages give the file's line and say how they count", "[mesh][issue15]") {
+  // Issue 15.5: messages numbered vertices and faces from 0 where OBJ users count from 1, and
+  // "texture coordinates per corner mismatch" named no face.
+  ControlMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)};
+  m.face_sizes = {3, 3};
+  m.face_vertices = {0, 1, 2, 1, 3, 2};
+  m.uvs = {Vec2(0, 0), Vec2(1, 0)};
+  m.face_uvs = {0, 1, 0, 1, 1};
+  CHECK_THROWS_WITH(validate_control_mesh(m, "quad"),
+                    Catch::Equals("quad: 5 texture-coordinate indices (face_uvs) for 6 face corners (face_vertices): one per corner is needed"));
+  m.face_uvs = {0, 1, 0, 1, 1, 2};
+  CHECK_THROWS_WITH(validate_control_mesh(m, "quad"),
+                    Catch::Equals("quad: face 2 (counting from 1), corner 3: texture index 2 out of range (0-based, 2 texture coordinates)"));
+  // The same mesh as an OBJ: the face's line, vertices as OBJ numbers them.
+  m.face_lines = {7, 9};
+  m.file_index_base = 1;
+  m.face_uvs.clear(), m.uvs.clear();
+  m.face_vertices = {0, 1, 2, 1, 3, 4};
+  CHECK_THROWS_WITH(validate_control_mesh(m, "quad.obj"),
+                    Catch::Equals("quad.obj:9: face 2 (counting from 1): vertex 5 (counting from 1, as OBJ numbers them) out of range (the mesh has 4 vertices)"));
+  // Read from a file, the line is the file's.
+  const ControlMesh obj = read_control_mesh(data("cube.obj"));
+  REQUIRE(obj.face_lines.size() == 6);
+  CHECK(obj.face_lines[0] == 10);
+  CHECK(obj.file_index_base == 1);
+  CHECK(read_control_mesh(data("cube.off")).file_index_base == 0);
 }

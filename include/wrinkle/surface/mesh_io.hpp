@@ -44,6 +44,11 @@ struct ControlMesh {
   std::vector<int> face_uvs;       ///< per corner, an index into uvs; empty if no UVs
   std::vector<Crease> creases;
   std::vector<Corner> corners;
+  /// Where the mesh came from, for messages only: the line of each face in its file (OBJ;
+  /// empty when unknown) and how the file numbers vertices (1 for OBJ, 0 for OFF, PLY and
+  /// meshes built in code). Every index in this struct is 0-based whatever the file's base.
+  std::vector<long> face_lines;
+  int file_index_base = 0;
 
   int vertex_count() const { return static_cast<int>(positions.size()); }
   int face_count() const { return static_cast<int>(face_sizes.size()); }
@@ -58,7 +63,10 @@ struct ControlMesh {
 /// memory in OpenMesh; binary OFF is refused (OpenMesh reads it in the host's byte order).
 ControlMesh read_control_mesh(const std::string& path);
 
-/// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment.
+/// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment. The
+/// message gives the file's line where it is known ("cube.obj:12: face 3 …") and says which
+/// numbering each figure uses: faces count from 1 in file order, vertices as the file numbers
+/// them (from 1 in OBJ, from 0 in OFF and PLY).
 void validate_control_mesh(const ControlMesh& mesh, const std::string& name);
 
 /// A triangle mesh to write: positions, optional per-vertex normals and texture
