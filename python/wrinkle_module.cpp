@@ -33,30 +33,46 @@ struct BumpHandle {
   std::string spec;
 };
 
-// JSON cannot carry NaN or infinity: name the field here, as the C++ parser would.
-void check_finite(py::handle x, const std::string& path) {
-  if (py::isinstance<py::bool_>(x)) return;
+// A spec value as plain JSON data: numpy scalars (np.int64, np.float32, np.bool_) become
+// Python numbers, numpy arrays lists, tuples lists. JSON cannot carry NaN or infinity, so they
+// are refused here naming the field, as the C++ parser would; so is anything JSON has no form for.
+py::object json_ready(py::handle x, const std::string& path) {
+  static const py::object numpy_generic = py::module_::import("numpy").attr("generic");
+  static const py::object numpy_ndarray = py::module_::import("numpy").attr("ndarray");
+  if (x.is_none() || py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x) || py::isinstance<py::int_>(x))
+    return py::reinterpret_borrow<py::object>(x);
   if (py::isinstance<py::float_>(x)) {
     const double d = x.cast<double>();
     if (!std::isfinite(d)) throw SpecError(path, "must be a finite number, got " + py::str(x).cast<std::string>());
-  } else if (py::isinstance<py::dict>(x)) {
+    return py::float_(d);  // np.float64 is a float subclass: plain float for json
+  }
+  if (py::isinstance(x, numpy_generic) || py::isinstance(x, numpy_ndarray)) {
+    if (py::isinstance(x, numpy_generic)) return json_ready(x.attr("item")(), path);
+    return json_ready(x.attr("tolist")(), path);
+  }
+  if (py::isinstance<py::dict>(x)) {
+    py::dict out;
     for (auto item : x.cast<py::dict>()) {
       if (!py::isinstance<py::str>(item.first))
         throw SpecError(path, "keys must be strings, got " + py::repr(item.first).cast<std::string>());
-      check_finite(item.second, path + "." + item.first.cast<std::string>());
+      out[item.first] = json_ready(item.second, path + "." + item.first.cast<std::string>());
     }
-  } else if (py::isinstance<py::list>(x) || py::isinstance<py::tuple>(x)) {
-    std::size_t k = 0;
-    for (auto item : x) check_finite(item, path + "[" + std::to_string(k++) + "]");
+    return out;
   }
+  if (py::isinstance<py::list>(x) || py::isinstance<py::tuple>(x)) {
+    py::list out;
+    std::size_t k = 0;
+    for (auto item : x) out.append(json_ready(item, path + "[" + std::to_string(k++) + "]"));
+    return out;
+  }
+  throw SpecError(path, "expected a number, string, bool, list or dict, got " + py::repr(x).cast<std::string>());
 }
 
 std::string spec_text(py::handle spec, const std::string& root) {
   if (py::isinstance<py::str>(spec)) return spec.cast<std::string>();
   if (!py::isinstance<py::dict>(spec))
     throw SpecError(root, "expected a dict (or JSON text), got " + py::str(py::type::of(spec)).cast<std::string>());
-  check_finite(spec, root);
-  return py::module_::import("json").attr("dumps")(spec).cast<std::string>();
+  return py::module_::import("json").attr("dumps")(json_ready(spec, root), py::arg("allow_nan") = false).cast<std::string>();
 }
 
 SurfaceHandle make_surface_handle(py::handle spec) {
@@ -110,14 +126,25 @@ struct UV {
   std::size_t n;
 };
 
-UV as_uv(py::handle u, py::handle v) {
-  UV r{as_1d(u, "u"), as_1d(v, "v"), {}, {}, 0};
+// NaN and infinity are no parameters: the CLI refuses them, and so does every array here,
+// naming the first bad element ("u[3]: must be a finite number, got nan").
+void check_finite(std::span<const double> x, const char* name) {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]))
+      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "]: must be a finite number, got " +
+                            py::str(py::float_(x[i])).cast<std::string>());
+}
+
+UV as_uv(py::handle u, py::handle v, const char* u_name = "u", const char* v_name = "v") {
+  UV r{as_1d(u, u_name), as_1d(v, v_name), {}, {}, 0};
   if (r.u.size() != r.v.size())
-    throw py::value_error("u and v must have the same length, got " + std::to_string(r.u.size()) + " and " +
-                          std::to_string(r.v.size()));
+    throw py::value_error(std::string(u_name) + " and " + v_name + " must have the same length, got " +
+                          std::to_string(r.u.size()) + " and " + std::to_string(r.v.size()));
   r.n = static_cast<std::size_t>(r.u.size());
   r.su = {r.u.data(), r.n};
   r.sv = {r.v.data(), r.n};
+  check_finite(r.su, u_name);
+  check_finite(r.sv, v_name);
   return r;
 }
 
@@ -292,6 +319,8 @@ py::array_t<double> angle_between_arrays(py::handle a, py::handle b) {
   const DArray x = as_n3(a, "a"), y = as_n3(b, "b");
   if (x.shape(0) != y.shape(0)) throw py::value_error("a and b must have the same number of rows");
   const std::size_t n = static_cast<std::size_t>(x.shape(0));
+  check_finite({x.data(), 3 * n}, "a (flattened)");
+  check_finite({y.data(), 3 * n}, "b (flattened)");
   py::array_t<double> out(static_cast<py::ssize_t>(n));
   const Vec3* px = reinterpret_cast<const Vec3*>(x.data());
   const Vec3* py_ = reinterpret_cast<const Vec3*>(y.data());
@@ -413,7 +442,8 @@ py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std
 py::array_t<double> sample_texture(py::handle image, py::handle s, py::handle t, const std::string& wrap,
                                    const std::string& filter, double lod) {
   const Texture tex(array_to_image(image));
-  const UV st = as_uv(s, t);
+  const UV st = as_uv(s, t, "s", "t");
+  if (!std::isfinite(lod)) throw py::value_error("lod: must be a finite number");
   SamplerOptions o;
   o.wrap_s = o.wrap_t = wrap_from(wrap);
   if (filter == "nearest") o.filter = Filter::nearest;

@@ -261,3 +261,58 @@ class ZeroCopy(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class RefusesNonFinite(unittest.TestCase):
+    """Issue 15.2: NaN and inf were accepted (normals (0, 0, 1), bound pi); numpy scalars in specs
+    raised 'not JSON serializable'."""
+
+    def test_nan_and_inf_name_the_first_bad_index(self):
+        u, v = random_uv(10)
+        for bad, name in [(np.nan, "nan"), (np.inf, "inf"), (-np.inf, "-inf")]:
+            for fn in (lambda a, b: wrinkle.normals(TORUS, WAVES, a, b),
+                       lambda a, b: wrinkle.displaced_points(TORUS, WAVES, a, b),
+                       lambda a, b: wrinkle.first_order_error_bound(TORUS, WAVES, a, b),
+                       lambda a, b: wrinkle.sample(TORUS, a, b),
+                       lambda a, b: wrinkle.frame(TORUS, a, b),
+                       lambda a, b: wrinkle.bump_sample(WAVES, a, b)):
+                uu = u.copy()
+                uu[3], uu[7] = bad, bad
+                with self.assertRaises(ValueError) as e:
+                    fn(uu, v)
+                self.assertEqual(str(e.exception), f"u[3]: must be a finite number, got {name}")
+                vv = v.copy()
+                vv[5] = bad
+                with self.assertRaises(ValueError) as e:
+                    fn(u, vv)
+                self.assertEqual(str(e.exception), f"v[5]: must be a finite number, got {name}")
+        a = np.ones((4, 3))
+        b = a.copy()
+        b[2, 1] = np.nan
+        with self.assertRaises(ValueError) as e:
+            wrinkle.angle_between(a, b)
+        self.assertIn("b (flattened)[7]: must be a finite number", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.sample_texture(np.ones((2, 2, 3), np.float32), [0.5, np.nan], [0.5, 0.5])
+        self.assertEqual(str(e.exception), "s[1]: must be a finite number, got nan")
+        # Lists go through the same check.
+        with self.assertRaises(ValueError):
+            wrinkle.normals(TORUS, WAVES, [0.1, float("nan")], [0.2, 0.3])
+
+    def test_numpy_scalars_in_specs(self):
+        torus = {"type": "torus", "major_radius": np.int64(1), "minor_radius": np.float64(0.4)}
+        waves = {"type": "waves", "amplitude": np.float32(0.02), "fu": np.int32(3), "fv": np.uint8(2)}
+        u, v = random_uv(50)
+        self.assertTrue(np.array_equal(wrinkle.normals(torus, waves, u, v),
+                                       wrinkle.normals(TORUS, {"type": "waves", "amplitude": float(np.float32(0.02)),
+                                                               "fu": 3, "fv": 2}, u, v)))
+        noise = {"type": "noise", "amplitude": 0.1, "frequency": 2, "octaves": np.int64(3), "seed": np.uint32(7)}
+        self.assertEqual(wrinkle.bump(noise).type, "noise")
+        bezier = {"type": "bezier", "control_points": np.array([[i % 4, i // 4, 0.1 * i] for i in range(16)], float)}
+        self.assertEqual(wrinkle.surface(bezier).type, "bezier")
+        with self.assertRaises(ValueError) as e:
+            wrinkle.surface({"type": "sphere", "radius": np.float64("nan")})
+        self.assertEqual(str(e.exception), "surface.radius: must be a finite number, got nan")
+        with self.assertRaises(ValueError) as e:
+            wrinkle.surface({"type": "sphere", "radius": object()})
+        self.assertIn("surface.radius: expected a number, string, bool, list or dict", str(e.exception))
