@@ -12,6 +12,8 @@
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -95,6 +97,11 @@ int run_tessellate(const std::string& surface_arg, const std::string& bump_arg, 
   o.method = parse_normal_method(method_name);
   if (!bump_arg.empty()) o.bump = make_displacement(read_spec_argument(bump_arg));
   if (displace && !o.bump) throw Error("--displace needs --bump");
+  // The file is checked against the memory budget before the mesh is computed, not after.
+  const TessellationSize n = tessellation_size(surface, o);
+  check_memory(mesh_file_bytes(output, n.vertices, n.triangles, true, true),
+               output + ": a mesh file of " + std::to_string(n.vertices) + " vertices and " + std::to_string(n.triangles) +
+                   " triangles (--resolution " + std::to_string(resolution) + ")");
   const Tessellation t = tessellate(surface, o);
   write_triangle_mesh(output, t.mesh);
   std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles\n", output.c_str(), t.mesh.positions.size(),
@@ -227,10 +234,12 @@ int run_average(const std::vector<std::string>& inputs, const std::string& outpu
 }
 
 // A progress bar on stderr, shown once a render has taken more than a second
-// (WRINKLE_PROGRESS_AFTER=seconds changes the delay; 0 shows it always).
+// (WRINKLE_PROGRESS_AFTER=seconds changes the delay; 0 shows it always). When stderr is not a
+// terminal (a log file, a pipe, CI) the bar would be a flood of carriage returns: it prints
+// one line at the end instead.
 class ProgressBar {
  public:
-  ProgressBar() {
+  ProgressBar() : terminal_(isatty(fileno(stderr)) == 1) {
     if (const char* e = std::getenv("WRINKLE_PROGRESS_AFTER")) {
       char* end = nullptr;
       const double d = std::strtod(e, &end);
@@ -242,22 +251,32 @@ class ProgressBar {
     const int percent = static_cast<int>(fraction * 100);
     if (s < delay_ || percent == last_) return;
     last_ = percent;
-    const int filled = percent * 40 / 100;
-    std::fprintf(stderr, "\rwrinkle: rendering [%.*s%*s] %3d%%", filled, "########################################",
-                 40 - filled, "", percent);
+    if (!terminal_) return;
+    draw(percent);
     if (percent == 100) std::fputc('\n', stderr);
     std::fflush(stderr);
-    shown_ = true;
   }
   void finish() {
-    if (shown_ && last_ != 100) std::fputc('\n', stderr);
+    if (last_ < 0) return;  // never shown: a quick render
+    if (!terminal_) {
+      draw(last_);
+      std::fputc('\n', stderr);
+    } else if (last_ != 100) {
+      std::fputc('\n', stderr);
+    }
   }
 
  private:
+  void draw(int percent) const {
+    const int filled = percent * 40 / 100;
+    std::fprintf(stderr, "%swrinkle: rendering [%.*s%*s] %3d%%", terminal_ ? "\r" : "", filled,
+                 "########################################", 40 - filled, "", percent);
+  }
+
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  bool terminal_;
   double delay_ = 1.0;
   int last_ = -1;
-  bool shown_ = false;
 };
 
 int run_render(const std::string& scene_arg, int width, int height, int threads, const std::string& output) {

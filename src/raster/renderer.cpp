@@ -678,14 +678,16 @@ void Renderer::run() {
   // Every pixel is written (shaded or background): a reused buffer needs no clearing.
   if (fb.target == RenderTarget::rgba8) fb.rgba8.resize(n), fb.rgbaf.clear(); else fb.rgbaf.resize(n), fb.rgba8.clear();
   const int tiles = tiles_x_ * tiles_y_;
-  std::atomic<int> done{0};
+  // Progress: the count is taken and reported under one lock, so reports arrive in order
+  // (counted outside it, a slow callback saw 20 of 20 renders out of order and 4 never saw 1.0)
+  // and the last one is tiles / tiles = 1.0 exactly.
+  int done = 0;
   std::mutex progress_mutex;
   parallel_for(tiles, threads_, [&](int t) {
     tile(t, fb);
-    const int d = ++done;
     if (st_.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
-      st_.progress(static_cast<double>(d) / tiles);
+      st_.progress(static_cast<double>(++done) / tiles);
     }
   });
   if (stats_) stats_->raster_shade_ms += ms_since(t0);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/core/limits.hpp"
 
 namespace wrinkle {
 
@@ -42,6 +43,16 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
   }
 }
 
+TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOptions& o) {
+  if (o.resolution < 1 || o.resolution > 4096 || o.resolution_v < 0 || o.resolution_v > 4096) return {};
+  const std::size_t N = static_cast<std::size_t>(o.resolution);
+  const std::size_t faces = static_cast<std::size_t>(surface.face_count());
+  if (surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop)
+    return {faces * (N + 1) * (N + 2) / 2, faces * N * N};
+  const std::size_t M = o.resolution_v > 0 ? static_cast<std::size_t>(o.resolution_v) : N;
+  return {faces * (N + 1) * (M + 1), faces * 2 * N * M};
+}
+
 Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o) {
   Tessellation t;
   tessellate_grid(surface, o, t);
@@ -49,6 +60,14 @@ Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions&
 }
 
 Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
+  {
+    // What the mesh will hold, checked against the memory budget before anything is made (a
+    // cube at resolution 4096 is 10⁸ vertices): per vertex its (u, v) and face (20 B), position,
+    // normal and uv (64 B) and the batch's u, v, points (40 B); per triangle 12 B.
+    const TessellationSize n = tessellation_size(surface, o);
+    check_memory(n.vertices * 124 + n.triangles * 12,
+                 "tessellate: " + std::to_string(n.vertices) + " vertices and " + std::to_string(n.triangles) + " triangles");
+  }
   Tessellation t = tessellate_grid(surface, o);
   const std::size_t n = t.parameter.size();
   std::vector<double> u(n), v(n);

@@ -340,6 +340,21 @@ void write_ply(std::ostream& out, const TriangleMesh& m) {
 
 }  // namespace
 
+std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles, bool normals, bool uvs) {
+  const std::string ext = detail::lower_extension(path);
+  if (ext != "obj" && ext != "ply")
+    throw MeshError(path + ": unknown mesh format '." + ext + "' for writing (expected .obj or .ply)");
+  const std::size_t values = 3 + (normals ? 3 : 0) + (uvs ? 2 : 0);
+  // PLY: doubles, and per triangle a count byte and three int32. OBJ: "%.17g" is at most 24
+  // characters plus a separator, a line key and newline per attribute, and a corner "a/b/c" of
+  // up to three indices of the vertex count's digits, its slashes and a space.
+  if (ext == "ply") return 512 + vertices * values * 8 + triangles * 13;
+  std::size_t digits = 1;
+  for (std::size_t v = vertices; v >= 10; v /= 10) ++digits;
+  const std::size_t attributes = 1 + (normals ? 1 : 0) + (uvs ? 1 : 0);
+  return 32 + vertices * (values * 25 + attributes * 4) + triangles * (3 * (attributes * (digits + 1) + 1) + 3);
+}
+
 void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
   const std::string ext = detail::lower_extension(path);
   if (ext != "obj" && ext != "ply")
@@ -350,6 +365,10 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
   for (const auto& tri : m.triangles)
     for (const int k : tri)
       if (k < 0 || k >= static_cast<int>(m.positions.size())) throw MeshError(path + ": triangle index out of range");
+  // No multi-gigabyte file appears without a word.
+  check_memory(mesh_file_bytes(path, m.positions.size(), m.triangles.size(), !m.normals.empty(), !m.uvs.empty()),
+               path + ": a mesh file of " + std::to_string(m.positions.size()) + " vertices and " +
+                   std::to_string(m.triangles.size()) + " triangles");
   detail::write_atomically<MeshError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw MeshError(path + ": cannot create (is the folder writable?)");

@@ -7,12 +7,14 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 namespace wrinkle {
 
@@ -412,19 +414,44 @@ Declared check_before_openmesh(const std::string& path, const std::string& ext) 
 
 }  // namespace
 
+// Disables OpenMesh's log streams for its lifetime, restoring each one's previous state.
+class QuietOpenMesh {
+ public:
+  QuietOpenMesh() {
+    for (std::size_t k = 0; k < 3; ++k) {
+      was_enabled_[k] = streams_[k]->is_enabled();
+      streams_[k]->disable();
+    }
+  }
+  ~QuietOpenMesh() {
+    for (std::size_t k = 0; k < 3; ++k)
+      if (was_enabled_[k]) streams_[k]->enable();
+  }
+  QuietOpenMesh(const QuietOpenMesh&) = delete;
+  QuietOpenMesh& operator=(const QuietOpenMesh&) = delete;
+
+ private:
+  OpenMesh::mostream* streams_[3] = {&omerr(), &omlog(), &omout()};
+  bool was_enabled_[3] = {};
+};
+
 ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) {
   const Declared declared = check_before_openmesh(path, ext);
   PolyMesh m;
   m.request_vertex_texcoords2D();
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexTexCoord;
-  // OpenMesh reports problems on its own streams (omerr on std::cerr, omlog on std::clog);
-  // wrinkle reports them as errors instead, so both are silenced while it reads.
-  std::ostringstream sink;
-  std::streambuf* old_err = std::cerr.rdbuf(sink.rdbuf());
-  std::streambuf* old_log = std::clog.rdbuf(sink.rdbuf());
-  const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
-  std::cerr.rdbuf(old_err);
-  std::clog.rdbuf(old_log);
+  bool ok = false;
+  {
+    // OpenMesh reports problems on its own streams (omerr, omlog, omout); wrinkle reports them as
+    // errors instead, so they are switched off while it reads — OpenMesh's streams, not the
+    // process's std::cerr, which other threads may be using. Both the switch and OpenMesh's
+    // IOManager are process-wide, so reads are serialised, and the guard restores the streams
+    // however the read ends (a throw included).
+    static std::mutex openmesh_mutex;
+    const std::lock_guard<std::mutex> lock(openmesh_mutex);
+    const QuietOpenMesh quiet;
+    ok = OpenMesh::IO::read_mesh(m, path, opt);
+  }
   if (!ok) throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
   const auto faces = static_cast<long long>(m.n_faces());
   if (faces != declared.faces)

@@ -27,6 +27,10 @@ Image::Image(int width, int height, int channels) : width_(width), height_(heigh
     throw ImageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
                      " outside 1 … " + std::to_string(kMaxImageSide) + " a side");
   if (channels < 1 || channels > 4) throw ImageError("image channels must be 1 … 4, got " + std::to_string(channels));
+  // Every image, read, baked or rendered, goes through the memory budget before it is allocated.
+  const std::size_t bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels) * sizeof(float);
+  if (bytes > memory_budget())
+    check_memory(bytes, "an image of " + std::to_string(width) + " x " + std::to_string(height) + " x " + std::to_string(channels) + " floats");
   data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels),
                0.0f);
 }

@@ -72,6 +72,9 @@ expect_error "Loop on quads" "Loop scheme takes triangles only" \
 check "tessellate writes an OBJ" "[ \$(grep -c '^v ' '$tmp/t.obj') -eq 81 ] && [ \$(grep -c '^f ' '$tmp/t.obj') -eq 128 ]"
 "$W" tessellate --surface "$SUB" --resolution 4 -o "$tmp/t.ply" 2>/dev/null
 check "tessellate writes a PLY of a subdivision surface" "head -c 200 '$tmp/t.ply' | grep -q 'element vertex 150'"
+# Issue 15.6: an output over the memory budget is refused before it is computed, and no file appears.
+expect_error "tessellate: a huge mesh file is refused" "over the memory budget" "$W" tessellate --surface "$S" --resolution 4096 -o "$tmp/huge.obj"
+check "tessellate: no file when refused" "[ ! -e '$tmp/huge.obj' ]"
 expect_error "tessellate: bad resolution" "resolution" "$W" tessellate --surface "$S" --resolution 0 -o "$tmp/bad.obj"
 check "tessellate: no file on error" "[ ! -e '$tmp/bad.obj' ]"
 expect_error "tessellate: unknown format" "unknown mesh format" "$W" tessellate --surface "$S" -o "$tmp/bad.stl"
@@ -115,6 +118,12 @@ check "render: 1 and 2 threads give identical files" "cmp -s '$tmp/t1.png' '$tmp
 check "render: the image is not blank" "[ \$(od -An -tu1 -v '$tmp/t1.png' | wc -w) -gt 1000 ]"
 WRINKLE_PROGRESS_AFTER=0 "$W" render "$SCENE" --width 150 --height 90 -o "$tmp/t3.png" 2>"$tmp/progress"
 check "render: progress bar on stderr" "grep -q 'rendering \[#*\] 100%' '$tmp/progress'"
+# Issue 15.6: not a terminal, so no carriage-return flood: one line at the end.
+check "render: one progress line when stderr is a file" "[ \$(grep -c rendering '$tmp/progress') -eq 1 ] && ! grep -q \$'\\r' '$tmp/progress'"
+if command -v script >/dev/null; then  # a pseudo-terminal (util-linux): the bar redraws in place
+  WRINKLE_PROGRESS_AFTER=0 script -qec "'$W' render '$SCENE' --width 150 --height 90 -o '$tmp/t3b.png'" /dev/null >"$tmp/progress_tty" 2>&1
+  check "render: a redrawn bar on a terminal" "grep -q \$'\\r'wrinkle '$tmp/progress_tty' && grep -q '100%' '$tmp/progress_tty'"
+fi
 "$W" render "$SCENE" --width 150 --height 90 -o "$tmp/t4.png" 2>"$tmp/quiet"
 check "render: no progress bar for a quick render" "! grep -q rendering '$tmp/quiet'"
 expect_error "render: bad thread count" "threads" "$W" render "$SCENE" --threads 0 -o "$tmp/t5.png"

@@ -7,6 +7,8 @@
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 using namespace wrinkle;
 
@@ -400,17 +402,25 @@ TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[rend
   CHECK_THROWS_WITH(render(w, view, perspective(50, 1, 0.1, 20), s), Catch::Contains("must be flat"));
 }
 
-TEST_CASE("Progress reaches 1 once, at the end", "[render]") {
+TEST_CASE("Progress reaches 1 once, at the end, in order", "[render][issue15]") {
+  // Issue 15.7: the count was taken outside the callback's lock. With a 2 ms callback, 20 of 20
+  // renders reported out of order and 4 of 20 never reported 1.0. A slow callback on 3 threads
+  // makes the race all but certain without the fix.
   RenderSettings s;
   s.width = 200, s.height = 130;
   std::vector<double> seen;
-  s.progress = [&](double f) { seen.push_back(f); };
-  s.threads = 2;
-  render({plane_object(nullptr, NormalMethod::none)}, translate(Vec3(0, 0, -2)), perspective(40, 1, 0.5, 10), {}, s);
-  REQUIRE(seen.size() == 12);  // 4 × 3 tiles of 64
-  CHECK(std::is_sorted(seen.begin(), seen.end()));
-  CHECK(seen.back() == 1.0);
-  CHECK(std::count(seen.begin(), seen.end(), 1.0) == 1);
+  s.progress = [&](double f) {
+    seen.push_back(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  s.threads = 3;
+  for (int run = 0; run < 5; ++run) {
+    seen.clear();
+    render({plane_object(nullptr, NormalMethod::none)}, translate(Vec3(0, 0, -2)), perspective(40, 1, 0.5, 10), {}, s);
+    REQUIRE(seen.size() == 12);  // 4 × 3 tiles of 64
+    for (std::size_t k = 0; k < seen.size(); ++k) CHECK(seen[k] == static_cast<double>(k + 1) / 12);
+    CHECK(seen.back() == 1.0);
+  }
 }
 
 TEST_CASE("A captured cube map shows the room in the reflected directions", "[render]") {

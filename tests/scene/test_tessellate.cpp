@@ -86,3 +86,46 @@ TEST_CASE("Written OBJ and PLY meshes read back exactly, failed writes leave not
   CHECK_FALSE(std::filesystem::exists(missing));
   CHECK_THROWS_WITH(write_triangle_mesh(temp("mesh.stl"), t.mesh), Catch::Contains("unknown mesh format"));
 }
+
+TEST_CASE("Tessellations and mesh files go through the memory budget", "[tessellate][limits][issue15]") {
+  // Issue 15.6: `tessellate --resolution 4096` wrote 1.5 GB without a word.
+  struct Restore {
+    ~Restore() { set_memory_budget(0); }
+  } restore;
+  const SurfaceSet cube = make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + R"("})");
+  const SurfaceSet loop = make_surface_set(R"({"type":"subdivision","mesh":")" + data("octahedron.obj") + R"(","scheme":"loop"})");
+  const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  for (const SurfaceSet* s : {&cube, &loop, &torus}) {
+    TessellateOptions o;
+    o.resolution = 7;
+    o.resolution_v = s == &torus ? 5 : 0;
+    const Tessellation t = tessellate(*s, o);
+    const TessellationSize n = tessellation_size(*s, o);
+    CHECK(n.vertices == t.mesh.positions.size());
+    CHECK(n.triangles == t.mesh.triangles.size());
+    // The file estimate bounds the file from above: PLY within its 512-byte header allowance,
+    // OBJ within 1.6× (measured 1.19× on a 300² torus).
+    for (const char* ext : {"obj", "ply"}) {
+      const std::string path = temp(std::string("budget.") + ext);
+      write_triangle_mesh(path, t.mesh);
+      const double actual = static_cast<double>(std::filesystem::file_size(path));
+      const double estimate = static_cast<double>(mesh_file_bytes(path, n.vertices, n.triangles, true, true));
+      INFO(ext << ": " << actual << " bytes, estimated " << estimate);
+      CHECK(estimate >= actual);
+      CHECK(estimate <= (ext == std::string("ply") ? actual + 512 : 1.6 * actual));
+      std::filesystem::remove(path);
+    }
+  }
+  // Over the budget: refused before anything is made or written, with the figures.
+  TessellateOptions big;
+  big.resolution = 4096;
+  CHECK_THROWS_WITH(tessellate(cube, big), Catch::Contains("tessellate: 100712454 vertices and 201326592 triangles") &&
+                                               Catch::Contains("over the memory budget"));
+  TessellateOptions o;
+  o.resolution = 40;
+  const Tessellation t = tessellate(torus, o);
+  set_memory_budget(mesh_file_bytes("x.ply", t.mesh.positions.size(), t.mesh.triangles.size(), true, true) - 1);
+  const std::string path = temp("over.ply");
+  CHECK_THROWS_WITH(write_triangle_mesh(path, t.mesh), Catch::Contains("a mesh file of 1681 vertices") && Catch::Contains("over the memory budget"));
+  CHECK(!std::filesystem::exists(path));
+}

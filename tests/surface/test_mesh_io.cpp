@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <iostream>
+#include <thread>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -179,4 +183,34 @@ TEST_CASE("Mesh messages give the file's line and say how they count", "[mesh][i
   CHECK(obj.face_lines[0] == 10);
   CHECK(obj.file_index_base == 1);
   CHECK(read_control_mesh(data("cube.off")).file_index_base == 0);
+}
+
+TEST_CASE("Concurrent OFF/PLY reads leave the standard streams alone", "[mesh][issue15]") {
+  // Issue 15.7: OpenMesh's messages were silenced by pointing std::cerr/std::clog at a local
+  // stream with no guard: two threads reading meshes raced on them, and the one finishing last
+  // restored the other's dead stream.
+  std::streambuf* const cerr_buf = std::cerr.rdbuf();
+  std::streambuf* const clog_buf = std::clog.rdbuf();
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 40; ++k) {
+        try {
+          const ControlMesh m = read_control_mesh(data((t + k) % 2 ? "cube.off" : "cube.ply"));
+          if (m.face_count() != 6 || m.vertex_count() != 8) ++wrong;
+        } catch (...) {
+          ++wrong;
+        }
+        try {  // a refused file: OpenMesh complains, the caller gets a MeshError
+          read_control_mesh(data("bad/nonmanifold.off"));
+          ++wrong;
+        } catch (const MeshError&) {
+        }
+      }
+    });
+  for (auto& th : threads) th.join();
+  CHECK(wrong == 0);
+  CHECK(std::cerr.rdbuf() == cerr_buf);
+  CHECK(std::clog.rdbuf() == clog_buf);
 }

@@ -114,7 +114,8 @@ struct RenderSettings {
   bool sort_translucent = true;   ///< back to front; false: in the order given
   RenderTarget target = RenderTarget::rgba8;
   int threads = 0;                ///< 0: all hardware threads
-  /// Called now and then with the fraction of tiles done (from one thread at a time).
+  /// Called once per tile with the fraction of tiles done, one call at a time: the fractions
+  /// increase strictly and the last is exactly 1.0. A slow callback holds up the other threads.
   std::function<void(double)> progress;
 };
 

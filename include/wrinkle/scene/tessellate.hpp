@@ -30,8 +30,16 @@ struct TessellateOptions {
   NormalMethod method = NormalMethod::exact;
 };
 
-/// The tessellation described above; throws std::invalid_argument for a bad resolution.
+/// The tessellation described above; throws std::invalid_argument for a bad resolution, and
+/// Error when the mesh would need more memory than the budget (core/limits.hpp), before
+/// allocating it.
 Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& options);
+
+/// How many vertices and triangles tessellate() makes, without making them.
+struct TessellationSize {
+  std::size_t vertices = 0, triangles = 0;
+};
+TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOptions& options);
 
 /// Its topology only: triangles, face and parameter per vertex; no positions, normals or uvs
 /// (for callers that evaluate the vertices themselves, e.g. in parallel).

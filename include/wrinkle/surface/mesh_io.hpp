@@ -81,6 +81,12 @@ struct TriangleMesh {
 /// Writes an OBJ (ASCII, %.17g: exact round trip) or PLY (binary little-endian doubles),
 /// chosen by the extension. The file is written to a temporary file in the same folder and
 /// renamed, so a failure never leaves a partial file; throws MeshError naming the path.
+/// The file goes through the memory budget (core/limits.hpp) like inputs do: a mesh whose file
+/// (mesh_file_bytes) would exceed it is refused before anything is written.
 void write_triangle_mesh(const std::string& path, const TriangleMesh& mesh);
+
+/// An upper estimate of the file write_triangle_mesh makes (PLY: exact but for the header;
+/// OBJ: 25 characters a number). Throws MeshError for an extension other than .obj or .ply.
+std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles, bool normals, bool uvs);
 
 }  // namespace wrinkle
