@@ -87,10 +87,8 @@ Noise::Noise(const NoiseParams& p) : params_(p) {
   // Fisher–Yates with our own index draw: std::shuffle's sequence is not portable.
   for (std::size_t i = 255; i > 0; --i) std::swap(perm[i], perm[rng() % (i + 1)]);
   for (std::size_t i = 0; i < 512; ++i) perm_[i] = perm[i & 255];
-  for (std::size_t i = 0; i < 256; ++i) {
-    const double angle = kTwoPi * (static_cast<double>(rng()) / 4294967296.0);
-    grad_[i] = {std::cos(angle), std::sin(angle)};
-  }
+  // Gradients uniform on the circle without cos/sin, whose last bits differ between libms.
+  for (std::size_t i = 0; i < 256; ++i) grad_[i] = detail::portable_unit_vector<2>(rng);
 }
 
 BumpSample Noise::lattice_noise(double x, double y, int period) const {

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 #include "wrinkle/texture/sampler.hpp"
 
@@ -27,6 +30,29 @@ inline int texel_cell(double f, int n, Wrap wrap) {
   if (!std::isfinite(f)) return 0;
   if (wrap == Wrap::clamp_to_edge) return f > 0 ? n + 8 : -8;
   return static_cast<int>(std::fmod(f, 2.0 * n));
+}
+
+/// A random unit vector in D dimensions that is the same with every standard library and
+/// libm: std::mt19937's sequence is fixed by the standard, while the distributions
+/// (std::normal_distribution, std::uniform_real_distribution) and std::cos/std::sin are not.
+/// Rejection sampling in the cube [−1, 1]^D: each coordinate is 2k/2³² − 1 for a 32-bit draw k
+/// (exact in a double), points outside the unit ball or within 0.1 of its centre are drawn
+/// again, and the kept point is divided by its length — only +, ×, ÷ and √, which IEEE 754
+/// rounds the same everywhere (the library builds with -ffp-contract=off). Isotropic.
+template <int D>
+std::array<double, D> portable_unit_vector(std::mt19937& rng) {
+  while (true) {
+    std::array<double, D> x{};
+    double r2 = 0;
+    for (int k = 0; k < D; ++k) {
+      x[static_cast<std::size_t>(k)] = static_cast<double>(rng()) * 0x1p-31 - 1.0;
+      r2 += x[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(k)];
+    }
+    if (r2 > 1.0 || r2 < 0.01) continue;
+    const double r = std::sqrt(r2);
+    for (double& c : x) c /= r;
+    return x;
+  }
 }
 
 }  // namespace wrinkle::detail

@@ -58,6 +58,8 @@ struct SubdivisionSurface::Impl {
     if (!h) throw std::logic_error(name + ": no patch at face " + std::to_string(face));
     return *h;
   }
+  SurfaceSample eval(int face, double u, double v) const;
+  UVSample uv(int face, double u, double v) const;
 };
 
 std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options) {
@@ -95,7 +97,7 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
 }
 
 SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_shared<Impl>()) {
   Impl& m = *impl_;
   m.options = options;
   m.name = std::move(name);
@@ -239,9 +241,11 @@ void check_domain(const std::string& name, int face, double u, double v, bool tr
 double flush_tiny(double x) { return std::abs(x) < 0x1p-1000 ? 0.0 : x; }
 }  // namespace
 
-SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
-  const Impl& m = *impl_;
-  check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
+SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const { return impl_->eval(face, u, v); }
+
+SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const {
+  const Impl& m = *this;
+  check_domain(m.name, face, u, v, options.scheme == SubdivisionScheme::loop);
   u = flush_tiny(u), v = flush_tiny(v);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20], wuu[20], wuv[20], wvv[20];
@@ -271,11 +275,13 @@ void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const d
   for (std::size_t i = 0; i < u.size(); ++i) out[i] = eval(face[i], u[i], v[i]);
 }
 
-UVSample SubdivisionSurface::uv(int face, double u, double v) const {
-  const Impl& m = *impl_;
+UVSample SubdivisionSurface::uv(int face, double u, double v) const { return impl_->uv(face, u, v); }
+
+UVSample SubdivisionSurface::Impl::uv(int face, double u, double v) const {
+  const Impl& m = *this;
   UVSample r;
   if (!m.has_uvs) return r;
-  check_domain(m.name, face, u, v, options().scheme == SubdivisionScheme::loop);
+  check_domain(m.name, face, u, v, options.scheme == SubdivisionScheme::loop);
   u = flush_tiny(u), v = flush_tiny(v);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
   double w[20], wu[20], wv[20];
@@ -290,24 +296,22 @@ UVSample SubdivisionSurface::uv(int face, double u, double v) const {
   return r;
 }
 
-namespace {
-
-class SubdivisionFace final : public Surface {
+// One ptex face. It shares the limit surface's data, not the SubdivisionSurface object, so a
+// face works however its surface was made (on the stack too) and outlives it.
+class SubdivisionSurface::Face final : public Surface {
  public:
-  SubdivisionFace(std::shared_ptr<const SubdivisionSurface> s, int face) : s_(std::move(s)), face_(face) {}
-  SurfaceSample eval(double u, double v) const override { return s_->eval(face_, u, v); }
+  Face(std::shared_ptr<const Impl> impl, int face) : impl_(std::move(impl)), face_(face) {}
+  SurfaceSample eval(double u, double v) const override { return impl_->eval(face_, u, v); }
   std::string type() const override { return "subdivision"; }
 
  private:
-  std::shared_ptr<const SubdivisionSurface> s_;
+  std::shared_ptr<const Impl> impl_;
   int face_;
 };
 
-}  // namespace
-
 SurfacePtr SubdivisionSurface::face(int f) const {
   if (f < 0 || f >= impl_->faces) throw std::out_of_range(impl_->name + ": face " + std::to_string(f) + " out of range");
-  return std::make_shared<SubdivisionFace>(shared_from_this(), f);
+  return std::make_shared<Face>(impl_, f);
 }
 
 SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name) {

@@ -23,12 +23,11 @@ class Noise3 {
     std::iota(p.begin(), p.end(), std::uint8_t{0});
     for (std::size_t i = 255; i > 0; --i) std::swap(p[i], p[rng() % (i + 1)]);
     for (std::size_t i = 0; i < 512; ++i) perm_[i] = p[i & 255];
-    std::normal_distribution<double> N(0, 1);
+    // Gradients uniform on the sphere, the same with every standard library (the normal
+    // distribution used before is implementation-defined: another library, another texture).
     for (auto& g : grad_) {
-      Vec3 v;
-      do v = Vec3(N(rng), N(rng), N(rng));
-      while (v.squaredNorm() < 1e-6);
-      g = v.normalized();
+      const std::array<double, 3> v = detail::portable_unit_vector<3>(rng);
+      g = Vec3(v[0], v[1], v[2]);
     }
   }
 

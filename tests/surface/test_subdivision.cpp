@@ -401,3 +401,20 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
   CHECK_NOTHROW(make_subdivision_surface(big, o, "grid.obj"));
   set_memory_budget(0);
 }
+
+TEST_CASE("A directly constructed SubdivisionSurface has working faces", "[subdivision][issue15]") {
+  // Issue 15.10: the public constructor made an object whose face() threw bad_weak_ptr
+  // (face() called shared_from_this). Faces now share the surface's data instead.
+  SurfacePtr face;
+  SurfaceSample direct;
+  {
+    const SubdivisionSurface s(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), {});
+    REQUIRE_NOTHROW(face = s.face(2));
+    direct = s.eval(2, 0.3, 0.6);
+  }  // the surface is gone; its face still evaluates, to the same values
+  const SurfaceSample via_face = face->eval(0.3, 0.6);
+  CHECK(via_face.p == direct.p);
+  CHECK(via_face.p_uv == direct.p_uv);
+  const auto shared = make_subdivision_surface(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), {});
+  CHECK(shared->face(2)->eval(0.3, 0.6).p == direct.p);
+}

@@ -84,3 +84,40 @@ TEST_CASE("A solid bump is a T(p(u, v)) with the chain rule, bound per face", "[
   CHECK_THROWS_WITH(make_displacement(R"({"type":"solid","amplitude":1,"field":{"type":"checker","size":-1}})"),
                     Catch::Contains("bump.field.size"));
 }
+
+TEST_CASE("A seed gives the same noise with any standard library: golden values", "[solid][noise][issue15]") {
+  // Issue 15.9: the 3-D gradients came from std::normal_distribution, whose values are the
+  // library's own choice, and the 2-D ones from std::cos/std::sin. Both are now drawn from
+  // std::mt19937 (fixed by the standard) with only IEEE-rounded arithmetic, so these values,
+  // computed once here, hold everywhere. The tolerance (1e-13 relative) allows a different
+  // summation order, nothing more: another gradient table moves every value at the 1e-1 level.
+  const auto same = [](double got, double want) { return std::abs(got - want) <= 1e-13 * std::max(1.0, std::abs(want)); };
+  const DisplacementPtr n2 = make_displacement(R"({"type":"noise","amplitude":1,"frequency":3,"octaves":2,"seed":7})");
+  const double golden2[3][5] = {{0.10, 0.20, 0.12433401400249953, 6.0885034791270751, -0.53783124896541512},
+                                {0.55, 0.31, -0.057005854649911883, 0.013151042133908053, 4.9197353001281741},
+                                {0.90, 0.77, 0.32372803556268509, -2.0427299211204408, -0.16993288442225918}};
+  for (const auto& g : golden2) {
+    const BumpSample b = n2->eval(g[0], g[1]);
+    INFO("2-D noise at " << g[0] << ", " << g[1] << ": " << b.d << " " << b.d_u << " " << b.d_v);
+    CHECK(same(b.d, g[2]));
+    CHECK(same(b.d_u, g[3]));
+    CHECK(same(b.d_v, g[4]));
+  }
+  SolidParams p;
+  p.kind = SolidKind::fbm;
+  p.noise.frequency = 2, p.noise.octaves = 3, p.noise.seed = 11;
+  const SolidFieldPtr f = make_solid_field(p);
+  const double golden3[3][7] = {
+      {0.1, 0.2, 0.3, -0.40307416770497578, 0.62383531228308531, 2.1751025427979203, -0.76826275835353552},
+      {-1.3, 0.7, 2.1, -0.20135709386275716, 0.56783064942352091, 2.4874134050207304, -2.8703960166773497},
+      {5.5, -2.25, 0.125, -0.090919866563942991, -2.4489171237251499, 1.2915650545906481, 0.16343495284269474}};
+  for (const auto& g : golden3) {
+    const SolidSample s = f->eval(Vec3(g[0], g[1], g[2]));
+    INFO("fbm at " << g[0] << ", " << g[1] << ", " << g[2] << ": " << s.value << " " << s.gradient.transpose());
+    CHECK(same(s.value, g[3]));
+    for (int k = 0; k < 3; ++k) CHECK(same(s.gradient[k], g[4 + k]));
+  }
+  // Different seeds give different fields (the seed is used).
+  p.noise.seed = 12;
+  CHECK(!same(make_solid_field(p)->eval(Vec3(0.1, 0.2, 0.3)).value, golden3[0][3]));
+}

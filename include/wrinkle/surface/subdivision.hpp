@@ -53,7 +53,9 @@ struct UVSample {
   Vec2 st = Vec2::Zero(), st_u = Vec2::Zero(), st_v = Vec2::Zero();
 };
 
-class SubdivisionSurface : public std::enable_shared_from_this<SubdivisionSurface> {
+/// A limit surface. Build it directly or with make_subdivision_surface (a shared one); its
+/// faces (face()) share its data and stay valid after it is gone.
+class SubdivisionSurface {
  public:
   /// Builds the limit surface; throws MeshError (e.g. a non-triangle for Loop) or SpecError
   /// (a level outside 1 … 10).
@@ -79,7 +81,8 @@ class SubdivisionSurface : public std::enable_shared_from_this<SubdivisionSurfac
 
  private:
   struct Impl;
-  std::unique_ptr<Impl> impl_;
+  class Face;
+  std::shared_ptr<Impl> impl_;
 };
 
 using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
@@ -101,7 +104,7 @@ using SubdivisionPtr = std::shared_ptr<const SubdivisionSurface>;
 /// (core/limits.hpp) before calling OpenSubdiv, with a MeshError naming the figures.
 std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options);
 
-/// A shared SubdivisionSurface (needed by face()).
+/// A shared SubdivisionSurface (what SurfaceSet holds).
 SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options,
                                         std::string name = "mesh");
 
