@@ -88,6 +88,7 @@ struct Prepared {
   std::vector<unsigned char> inside;  // per vertex: inside the view volume (no clipping needed)
   Mat4 mv;
   Eigen::Matrix3d normal_matrix;
+  Vec3 world_lo, world_hi;           // world-space bounding box of the vertices (empty object: lo > hi)
   bool translucent = false;
   double sort_key = 0;               // eye-space z of the bounding-box centre (more negative: farther)
   EnvironmentPtr env;                // what a reflective material sees
@@ -313,6 +314,12 @@ void Renderer::prepare() {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const Vec3& p : P.t.mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     P.sort_key = (P.mv * (0.5 * (lo + hi)).homogeneous()).z();
+    P.world_lo = Vec3::Constant(std::numeric_limits<double>::infinity()), P.world_hi = -P.world_lo;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+      const Vec3 w = (P.ob->model * corner.homogeneous()).head<3>();
+      P.world_lo = P.world_lo.cwiseMin(w), P.world_hi = P.world_hi.cwiseMax(w);
+    }
     // Environments.
     const Material& m = P.ob->material;
     if (m.reflection == Reflection::none) continue;
@@ -331,7 +338,15 @@ void Renderer::prepare() {
       const Vec3 centre = (P.ob->model * (0.5 * (lo + hi)).homogeneous()).head<3>();
       std::optional<BoxProjection> box;
       if (m.capture_box) box = BoxProjection{m.capture_box->lo, m.capture_box->hi, centre};
-      P.env = std::make_shared<CubeMap>(capture_faces(world_, pass_.lights, centre, m.capture_size, st_, static_cast<int>(oi), 0.05, 100), box);
+      // Clip planes from the other objects' bounds (fixed ones clipped rooms over 100 units).
+      // Their boxes are final: every object's vertices were computed above.
+      std::vector<std::pair<Vec3, Vec3>> boxes;
+      for (std::size_t k = 0; k < objects_.size(); ++k)
+        if (k != oi && !objects_[k].t.parameter.empty()) boxes.emplace_back(objects_[k].world_lo, objects_[k].world_hi);
+      auto [near, far] = capture_clip_range(centre, boxes);
+      if (m.capture_near > 0) near = m.capture_near;
+      if (m.capture_far > 0) far = m.capture_far;
+      P.env = std::make_shared<CubeMap>(capture_faces(world_, pass_.lights, centre, m.capture_size, st_, static_cast<int>(oi), near, far), box);
     } else {  // planar mirror: render the world reflected in the plane, cut at the plane
       const Vec4 plane = mirror_plane(*P.ob, eye_world_);
       const Vec3 n = plane.head<3>();
@@ -777,8 +792,44 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
   return render(w, view, projection, settings);
 }
 
+std::pair<double, double> capture_clip_range(const Vec3& centre, const std::vector<std::pair<Vec3, Vec3>>& boxes) {
+  double far = 0;
+  for (const auto& [lo, hi] : boxes)
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+      if (corner.allFinite()) far = std::max(far, (corner - centre).norm());
+    }
+  far = far > 0 ? 1.01 * far : 1.0;
+  return {far * 1e-5, far};
+}
+
 CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size, const RenderSettings& settings,
                          int exclude, double near, double far) {
+  if (!(near > 0) || !(far > 0)) {
+    // The objects' bounds, from the vertices the capture will render.
+    std::vector<std::pair<Vec3, Vec3>> boxes;
+    for (std::size_t k = 0; k < world.objects.size(); ++k) {
+      if (static_cast<int>(k) == exclude) continue;
+      const RenderObject& ob = world.objects[k];
+      TessellateOptions to;
+      to.resolution = ob.resolution, to.resolution_v = ob.resolution_v;
+      const Tessellation t = tessellate_grid(ob.surface, to);
+      std::vector<double> u(t.parameter.size()), v(t.parameter.size());
+      for (std::size_t i = 0; i < u.size(); ++i) u[i] = t.parameter[i].x(), v[i] = t.parameter[i].y();
+      std::vector<Vec3> p(u.size());
+      displace_batch(ob.surface, ob.displace ? ob.bump : flat_displacement(), t.face, u, v,
+                     ob.displace ? NormalMethod::exact : NormalMethod::none, p, {});
+      Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (const Vec3& x : p) {
+        const Vec3 w = (ob.model * x.homogeneous()).head<3>();
+        lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
+      }
+      if (!p.empty()) boxes.emplace_back(lo, hi);
+    }
+    const auto range = capture_clip_range(centre, boxes);
+    if (!(near > 0)) near = range.first;
+    if (!(far > 0)) far = range.second;
+  }
   return CubeMap(capture_faces(world, to_world(world.lights, view), centre, size, settings, exclude, near, far));
 }
 

@@ -604,6 +604,11 @@ Material material_from(const json& j, const std::string& path, const Context& cx
     if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);
     if (rt == "capture") {
       mat.capture_size = static_cast<int>(t.integer_or("size", 128, 1, 4096));
+      // Clip planes of the six views; by default from the scene's bounds.
+      mat.capture_near = in_range(t, "near", 0, 0, 1e30);  // 0: derived
+      mat.capture_far = in_range(t, "far", 0, 0, 1e30);
+      if (mat.capture_near > 0 && mat.capture_far > 0 && !(mat.capture_far > mat.capture_near))
+        throw SpecError(t.at("far"), "must be greater than near (" + std::to_string(mat.capture_near) + ")");
       if (t.has("box")) {
         const auto [lo, hi] = box_of(t.field("box"), t.at("box"));
         mat.capture_box = BoxProjection{lo, hi, Vec3::Zero()};

@@ -423,55 +423,63 @@ TEST_CASE("Progress reaches 1 once, at the end, in order", "[render][issue15]") 
   }
 }
 
-TEST_CASE("A captured cube map shows the room in the reflected directions", "[render]") {
+TEST_CASE("A captured cube map shows the room in the reflected directions", "[render][issue15]") {
   // A mirror ball in a room of six flat-coloured walls, seen from inside the room. Where the
   // ball's normal bisects the view direction and an axis, the reflection is that axis's wall.
-  World w;
-  const Mat4 S = Eigen::Affine3d(Eigen::Scaling(2.0)).matrix();
-  const Vec3 colours[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
-  const Mat4 models[6] = {translate(Vec3(1, -1, 1)) * rotate(1, 90) * S,  translate(Vec3(-1, -1, 1)) * rotate(1, 90) * S,
-                          translate(Vec3(-1, 1, -1)) * rotate(0, 90) * S, translate(Vec3(-1, -1, -1)) * rotate(0, 90) * S,
-                          translate(Vec3(-1, -1, 1)) * S,                 translate(Vec3(-1, -1, -1)) * S};
-  for (int k = 0; k < 6; ++k) {
-    RenderObject wall = plane_object(nullptr, NormalMethod::none);
-    wall.model = models[k];
-    wall.material.albedo = colours[k];
-    w.objects.push_back(wall);
+  // Issue 15.11: the capture's clip planes were fixed at 0.05 … 100, so a room 300 units wide
+  // (k = 150) or 2 cm wide (k = 0.01) reflected nothing; they now come from the scene's bounds.
+  for (const double k : {1.0, 150.0, 0.01}) {
+    INFO("room scale " << k);
+    World w;
+    const Mat4 S = Eigen::Affine3d(Eigen::Scaling(2.0 * k)).matrix();
+    const Vec3 colours[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
+    const Mat4 models[6] = {translate(k * Vec3(1, -1, 1)) * rotate(1, 90) * S,  translate(k * Vec3(-1, -1, 1)) * rotate(1, 90) * S,
+                            translate(k * Vec3(-1, 1, -1)) * rotate(0, 90) * S, translate(k * Vec3(-1, -1, -1)) * rotate(0, 90) * S,
+                            translate(k * Vec3(-1, -1, 1)) * S,                 translate(k * Vec3(-1, -1, -1)) * S};
+    for (int c = 0; c < 6; ++c) {
+      RenderObject wall = plane_object(nullptr, NormalMethod::none);
+      wall.model = models[c];
+      wall.material.albedo = colours[c];
+      w.objects.push_back(wall);
+    }
+    RenderObject ball;
+    ball.surface = make_surface_set(R"({"type":"sphere","radius":0.3})");
+    ball.model = translate(Vec3(0, 0.3 * k, 0)) * Eigen::Affine3d(Eigen::Scaling(k)).matrix();
+    ball.resolution = 48;
+    ball.material.reflection = Reflection::capture;
+    ball.material.capture_size = 32;
+    w.objects.push_back(ball);
+    const Vec3 centre(0, 0.3 * k, 0), eye(0, -0.8 * k, 0);
+    const Mat4 view = look_at(eye, centre, Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05 * k, 10 * k);
+    RenderSettings s;
+    s.target = RenderTarget::float32;
+    s.width = s.height = 128;
+    s.ambient = 1;  // walls show their albedo
+    s.cull_back = false;
+    RenderStats st;
+    const Image img = render(w, view, proj, s, &st);
+    CHECK(st.passes_ms > 0);
+    const auto pixel_of = [&](const Vec3& p) {
+      const Vec4 c = proj * view * p.homogeneous();
+      return std::pair<int, int>(static_cast<int>((c.x() / c.w() + 1) * 64), static_cast<int>((c.y() / c.w() + 1) * 64));
+    };
+    // Normals halfway between the view direction (to the eye) and an axis reflect along that axis.
+    const struct {
+      Vec3 axis;
+      int wall;
+    } cases[] = {{{0, 0, 1}, 4}, {{0, 0, -1}, 5}, {{1, 0, 0}, 0}, {{-1, 0, 0}, 1}, {{0, -1, 0}, 3}};
+    for (const auto& c : cases) {
+      const Vec3 v = (eye - centre).normalized();
+      const Vec3 n = (v + c.axis).norm() > 1e-9 ? Vec3((v + c.axis).normalized()) : v;
+      const auto [x, y] = pixel_of(centre + 0.3 * k * n);
+      INFO("axis " << c.axis.transpose() << " pixel " << x << ", " << y);
+      for (int q = 0; q < 3; ++q) CHECK(img.at(x, y, q) == Approx(colours[c.wall][q]).margin(1e-6));
+    }
   }
-  RenderObject ball;
-  ball.surface = make_surface_set(R"({"type":"sphere","radius":0.3})");
-  ball.model = translate(Vec3(0, 0.3, 0));
-  ball.resolution = 48;
-  ball.material.reflection = Reflection::capture;
-  ball.material.capture_size = 32;
-  w.objects.push_back(ball);
-  const Mat4 view = look_at(Vec3(0, -0.8, 0), Vec3(0, 0.3, 0), Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05, 10);
-  RenderSettings s;
-  s.target = RenderTarget::float32;
-  s.width = s.height = 128;
-  s.ambient = 1;  // walls show their albedo
-  s.cull_back = false;
-  RenderStats st;
-  const Image img = render(w, view, proj, s, &st);
-  CHECK(st.passes_ms > 0);
-  const auto pixel_of = [&](const Vec3& p) {
-    const Vec4 c = proj * view * p.homogeneous();
-    return std::pair<int, int>(static_cast<int>((c.x() / c.w() + 1) * 64), static_cast<int>((c.y() / c.w() + 1) * 64));
-  };
-  const Vec3 centre(0, 0.3, 0);
-  const Vec3 eye(0, -0.8, 0);
-  // Normals halfway between the view direction (to the eye) and an axis reflect along that axis.
-  const struct {
-    Vec3 axis;
-    int wall;
-  } cases[] = {{{0, 0, 1}, 4}, {{0, 0, -1}, 5}, {{1, 0, 0}, 0}, {{-1, 0, 0}, 1}, {{0, -1, 0}, 3}};
-  for (const auto& c : cases) {
-    const Vec3 v = (eye - centre).normalized();
-    const Vec3 n = (v + c.axis).norm() > 1e-9 ? Vec3((v + c.axis).normalized()) : v;
-    const auto [x, y] = pixel_of(centre + 0.3 * n);
-    INFO("axis " << c.axis.transpose() << " pixel " << x << ", " << y);
-    for (int k = 0; k < 3; ++k) CHECK(img.at(x, y, k) == Approx(colours[c.wall][k]).margin(1e-6));
-  }
+  // The derived range: far 1 % beyond the farthest corner, near 1e-5 of it.
+  const auto [near, far] = capture_clip_range(Vec3::Zero(), {{Vec3(-1, -2, -2), Vec3(1, 2, 2)}});
+  CHECK(far == Approx(3.03).epsilon(1e-12));
+  CHECK(near == Approx(3.03e-5).epsilon(1e-12));
 }
 
 TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[render][issue15]") {

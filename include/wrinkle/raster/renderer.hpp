@@ -73,6 +73,9 @@ struct Material {
   EnvironmentPtr environment;     ///< for Reflection::environment; null: the scene's
   int capture_size = 128;         ///< face size of a captured cube map
   std::optional<BoxProjection> capture_box;  ///< box-project the captured cube map in this room
+  /// Clip planes of the capture's six views; 0: derived from the scene (far just beyond the
+  /// farthest corner of the other objects' bounding boxes, near = far · 1e-5).
+  double capture_near = 0, capture_far = 0;
   double opacity = 1.0;               ///< alpha of the shaded colour
   std::optional<BlendState> blend;    ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
   bool depth_write = false;           ///< translucent objects: write depth (opaque ones always do)
@@ -170,10 +173,15 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
 
 /// A cube map of the world seen from `centre` (world space): six square renders with 90°
 /// views, one per face in the GL orientation (cube_direction: the camera's right is +s, its
-/// up +t), near/far as given. Object `exclude` (an index, or −1) is left out — the object that
-/// will reflect it. The world's lights are in the eye space of `view`, the main camera; where no
+/// up +t), near/far as given, or when 0 derived from the scene (capture_clip_range). Object
+/// `exclude` (an index, or −1) is left out — the object that will reflect it. The world's lights are in the eye space of `view`, the main camera; where no
 /// object is, the faces show the world's environment (if any), else the clear colour.
 CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size,
-                         const RenderSettings& settings, int exclude = -1, double near = 0.05, double far = 100);
+                         const RenderSettings& settings, int exclude = -1, double near = 0, double far = 0);
+
+/// Clip planes that see every world-space box in `boxes` (min, max corners) from `centre`: far
+/// 1 % beyond the farthest box corner, near = far · 1e-5 (depth is kept in double precision, so
+/// the ratio costs no visible precision). With no boxes, (1e-5, 1).
+std::pair<double, double> capture_clip_range(const Vec3& centre, const std::vector<std::pair<Vec3, Vec3>>& boxes);
 
 }  // namespace wrinkle

@@ -82,7 +82,9 @@ DisplacementPtr make_displacement(const SpecSource& spec, std::string_view root 
 ///            "solid": {"field": SOLID (as in the solid bump), "colours": [[r,g,b], [r,g,b]]},
 ///            "reflection": {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
 ///                           "environment": ENV (environment; else the scene's),
-///                           "size": 128, "box": {"min": […], "max": […]} (capture: box-projected)},
+///                           "size": 128, "box": {"min": […], "max": […]} (capture: box-projected),
+///                           "near": 0, "far": 0 (capture: clip planes; 0 derives them from the
+///                           scene's bounds, far 1 % beyond the farthest object, near = far · 1e-5)},
 ///            "opacity": 1, "blend": {"func": "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", "equation": "ADD",
 ///                                    "constant": [r,g,b,a]}, "depth_write": false}
 /// ENV: {"type": "lat-long" | "sphere-map", "path": "env.exr"} or
