@@ -23,17 +23,28 @@ void catmull_rom(double f, double w[4], double dw[4]) {
 }  // namespace
 
 HeightMap::HeightMap(Image image, double amplitude, Wrap wrap, int channel)
-    : image_(std::move(image)), amplitude_(amplitude), wrap_(wrap), channel_(channel) {
+    : image_(std::make_shared<const Image>(std::move(image))), amplitude_(amplitude), wrap_(wrap), channel_(channel) {
   detail::require_finite("amplitude", amplitude);
-  if (image_.empty()) throw SpecError("path", "the height image is empty");
-  if (channel < 0 || channel >= image_.channels())
-    throw SpecError("channel", "must be from 0 to " + std::to_string(image_.channels() - 1) + ", got " +
+  if (image_->empty()) throw SpecError("path", "the height image is empty");
+  if (channel < 0 || channel >= image_->channels())
+    throw SpecError("channel", "must be from 0 to " + std::to_string(image_->channels() - 1) + ", got " +
                                    std::to_string(channel));
 }
 
+DisplacementPtr HeightMap::bound_to(const SurfacePtr& surface) const {
+  const Domain d = surface->domain();
+  if (d.u0 == 0 && d.u1 == 1 && d.v0 == 0 && d.v1 == 1) return nullptr;
+  auto b = std::make_shared<HeightMap>(*this);
+  b->domain_ = d;
+  return b;
+}
+
 BumpSample HeightMap::eval(double u, double v) const {
-  const int W = image_.width(), H = image_.height();
-  const double x = u * W - 0.5, y = v * H - 0.5;
+  const Image& image = *image_;
+  const int W = image.width(), H = image.height();
+  // Domain-normalised texture coordinates (see the header).
+  const double su = 1 / domain_.u_extent(), sv = 1 / domain_.v_extent();
+  const double x = (u - domain_.u0) * su * W - 0.5, y = (v - domain_.v0) * sv * H - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   double wx[4], dwx[4], wy[4], dwy[4];
   catmull_rom(x - fx, wx, dwx);
@@ -44,7 +55,7 @@ BumpSample HeightMap::eval(double u, double v) const {
     const int j = wrap_index(j0 + n, H, wrap_);
     double row = 0, drow = 0;
     for (int m = 0; m < 4; ++m) {
-      const double t = image_.at(wrap_index(i0 + m, W, wrap_), j, channel_);
+      const double t = image.at(wrap_index(i0 + m, W, wrap_), j, channel_);
       row += wx[m] * t;
       drow += dwx[m] * t;
     }
@@ -52,7 +63,7 @@ BumpSample HeightMap::eval(double u, double v) const {
     hu += wy[n] * drow;
     hv += dwy[n] * row;
   }
-  return {amplitude_ * h, amplitude_ * W * hu, amplitude_ * H * hv};
+  return {amplitude_ * h, amplitude_ * W * su * hu, amplitude_ * H * sv * hv};
 }
 
 }  // namespace wrinkle

@@ -59,7 +59,10 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
   const TangentFrame t = tangent_frame(s, n);
   SamplerOptions o;
   o.wrap_s = o.wrap_t = wrap_;
-  const Vec3 m = decode_normal(map_->sample(u, v, o), convention_);
+  // Domain-normalised texture coordinates, as bake_normal_map writes them (texel (i, j) at
+  // u0 + (i + ½)/W · (u1 − u0)).
+  const Domain d = surface_->domain();
+  const Vec3 m = decode_normal(map_->sample((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent(), o), convention_);
   const double c = std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
   const Vec3 g = -(m.x() * t.T + m.y() * t.B) / c;
   return {0.0, g.dot(s.p_u), g.dot(s.p_v)};

@@ -93,3 +93,47 @@ TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps", "[
   CHECK(angle_between(n[0], base[0]) < 1e-4);  // a flat map leaves the normal alone (16-bit 0.5)
   std::remove(path.c_str());
 }
+
+TEST_CASE("Bake, decode and height maps share one texture convention on any domain", "[normal_map][height_map][issue15]") {
+  // Issue 15.12: bake (and the renderer) used domain-normalised (u, v), the height-map and
+  // normal-map lookups raw (u, v), so bake → decode broke on a domain other than [0, 1]².
+  // A formula surface over [0, 2π] × [−1, 1] (an elliptic cylinder).
+  const SurfacePtr s = make_formula_surface(
+      [](auto u, auto v) {
+        using std::cos, std::sin;
+        return std::array{1.5 * cos(u), sin(u), 0.8 * v};
+      },
+      Domain{0, 2 * kPi, -1, 1});
+  const auto bump = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":0.5,"fv":1})");
+  BakeOptions o;
+  o.width = 64, o.height = 32;
+  const std::string path = temp("domain.png");
+  write_png(path, bake_normal_map(*s, bump, o), 16);
+  const DisplacementPtr decoded = wrinkle::bind(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"), s);
+  std::remove(path.c_str());
+  double worst = 0;
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 64; ++i) {  // texel centres: bilinear lookups return the texel itself
+      const double u = 2 * kPi * (i + 0.5) / 64, v = -1 + 2 * (j + 0.5) / 32;
+      const Vec3 want = displaced_normal(*s, *bump, u, v, NormalMethod::first_order);
+      worst = std::max(worst, angle_between(want, displaced_normal(*s, *decoded, u, v, NormalMethod::first_order)));
+    }
+  INFO("worst angle " << worst);
+  CHECK(worst < 2e-4);  // 16-bit quantisation: ≤ 1/65535 per component
+  // A height map bound to the surface covers its whole domain: d at (u0 + s Δu, v0 + t Δv)
+  // is the unbound map's d at (s, t), its derivatives divided by Δu and Δv.
+  Image h(8, 4, 1);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) h.at(x, y, 0) = static_cast<float>(std::sin(x + 2.0 * y));
+  const DisplacementPtr plain = std::make_shared<HeightMap>(h, 0.1);
+  const DisplacementPtr on_s = wrinkle::bind(plain, s);
+  REQUIRE(on_s != plain);
+  CHECK(wrinkle::bind(plain, std::make_shared<Sphere>(1.0)) == plain);  // [0, 1]²: as is
+  for (const Vec2& st : test::random_points(50, 3)) {
+    const BumpSample a = plain->eval(st.x(), st.y());
+    const BumpSample b = on_s->eval(2 * kPi * st.x(), -1 + 2 * st.y());
+    CHECK(b.d == Approx(a.d).margin(1e-14));
+    CHECK(b.d_u == Approx(a.d_u / (2 * kPi)).margin(1e-12));
+    CHECK(b.d_v == Approx(a.d_v / 2).margin(1e-12));
+  }
+}

@@ -4,8 +4,10 @@
 // +X right, +Y up; DirectX flips green). A normal n' is stored as (n'·T, n'·B, n'·n) encoded
 // rgb = ½ m + ½, quantised to 8 or 16 bits; a flat map is (0.5, 0.5, 1) — (128, 128, 255).
 //
-// Baking: texel (i, j) of a W × H map is the point (u, v) = ((i + ½)/W, (j + ½)/H) of a
-// one-face surface; its normal is the displaced normal by `method`.
+// Baking: texel (i, j) of a W × H map is the point (u, v) = (u0 + (i + ½)/W · (u1 − u0),
+// v0 + (j + ½)/H · (v1 − v0)) of a one-face surface over [u0, u1] × [v0, v1]; its normal is the
+// displaced normal by `method`. Decoding looks the map up at the same domain-normalised
+// coordinates, as height maps and albedo textures do: one texture convention everywhere.
 //
 // Decoding as a bump: a normal map has no height, but it defines the surface gradient: a
 // tangent-space normal (a, b, c) equals normalize(n − g) for g = −(a T + b B)/c, so the map acts
