@@ -111,8 +111,32 @@ TEST_CASE("Batch normals equal the scalar path, degenerate points give finite un
         REQUIRE(nrm[i].allFinite());
         REQUIRE(pts[i].allFinite());
         CHECK(nrm[i].norm() == Approx(1).epsilon(1e-14));
-        const Vec3 scalar = displaced_normal(*s, *b, u[i], v[i], m);
-        CHECK(angle_between(scalar, nrm[i]) <= 1e-13);
+        // Issue 15.13: on finite-difference and degenerate lanes the batch *calls* the scalar
+        // path, so comparing the two there could not fail. Those lanes are checked against
+        // computations that share no code with it: the finite-difference oracle against the
+        // exact normal (agreement 1e-8 rad, MATH.md §3), a degenerate point against the limit
+        // it stands for, extrapolated here from its own interior points (2 g(η) − g(2η) at
+        // η = 1e-7 along v, where the library uses 1e-6: the two agree to O(1e-12)).
+        const bool degenerate = compute_frame(s->eval(u[i], v[i])).degenerate;
+        if (degenerate) {
+          const auto g = [&](double eta) -> Vec3 {
+            const double vin = v[i] < 0.5 ? v[i] + eta : v[i] - eta;
+            REQUIRE(!compute_frame(s->eval(u[i], vin)).degenerate);
+            if (m == NormalMethod::none) return s->frame(u[i], vin).n;
+            return displaced_normal(*s, *b, u[i], vin, m == NormalMethod::finite_difference ? NormalMethod::exact : m);
+          };
+          const Vec3 limit = (2.0 * g(1e-7) - g(2e-7)).normalized();
+          // The oracle's own limit comes from stencils 1e-5 wide around points 1e-6 from the
+          // pole, whose one-sided differences are good to about 5e-6 rad there (measured).
+          CHECK(angle_between(limit, nrm[i]) <= (m == NormalMethod::finite_difference ? 2e-5 : 1e-7));
+        } else if (m == NormalMethod::finite_difference) {
+          CHECK(angle_between(displaced_normal(*s, *b, u[i], v[i], NormalMethod::exact), nrm[i]) <= 1e-7);
+        } else {
+          // Analytic lanes: the batch's vectorised kernels (SLEEF sin/cos, SoA loops) against
+          // the scalar path (libm, one point at a time).
+          const Vec3 scalar = displaced_normal(*s, *b, u[i], v[i], m);
+          CHECK(angle_between(scalar, nrm[i]) <= 1e-13);
+        }
         const Vec3 p = m == NormalMethod::none ? s->eval(u[i], v[i]).p : displaced_point(*s, *b, u[i], v[i]);
         CHECK((p - pts[i]).norm() <= 1e-14 * (1 + p.norm()));
       }
