@@ -109,25 +109,38 @@ inline D3 course_printed(const Frame& f, D3 pu, D3 pv, double du, double dv) {
 /// normals carries a few ulp of error even where the true difference is 0.
 inline constexpr double kBoundRoundoff = 2e-15;
 
+/// Relative allowance of the bound: both computed normals, and the bound itself, carry
+/// rounding relative to the angle (measured: under 1e-13 of it on the robustness test's
+/// steepest bumps and near poles, where |g| reaches 1e6); 1e-10 keeps the bound a bound there
+/// at no visible cost in tightness.
+inline constexpr double kBoundRelative = 1e-10;
+
 /// Upper bound on ∠(first-order, exact); see bump/normals.hpp for the derivation.
+/// tan ∠ = sqrt(|δ|² + |g × δ|²) / (1 + |g|² + g·δ),  δ = d A⁻¹ W g,  A = I − d W,
+/// with A⁻¹ W g = ((1 − d tr W) W g + d W² g) / det A by Cayley–Hamilton on the tangent plane.
 inline double first_order_error_bound(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
   double a, b;
   const D3 g = surface_gradient(f, pu, pv, du, dv, a, b);
-  const D3 w = -1.0 * (a * f.n_u + b * f.n_v);  // W ∇_S d, W the shape operator
+  const D3 w = -1.0 * (a * f.n_u + b * f.n_v);  // W g, W the shape operator (n_u = −W p_u)
   const double det = f.degenerate ? 1.0 : f.J * f.J;
-  const double K = (f.L * f.N - f.M * f.M) / det;
-  const double H = (f.E * f.N - 2 * f.F * f.M + f.G * f.L) / (2 * det);
-  const double disc = H * H - K;
-  const double kappa = std::abs(H) + std::sqrt(disc > 0 ? disc : 0.0);  // max |k_i|
-  const double s = std::abs(d) * kappa;
-  const double gamma2 = dot(g, g), gamma = std::sqrt(gamma2);
-  const double delta = std::abs(d) * std::sqrt(dot(w, w)) / (1 - s);
-  const double den = (1 + gamma2) - gamma * delta;
-  const double t = delta * std::sqrt(1 + gamma2) / den;
+  // W² g: w's coefficients in (p_u, p_v), as g's are found from (d_u, d_v).
+  const double wu = dot(w, pu), wv = dot(w, pv);
+  const double alpha = (f.G * wu - f.F * wv) / det, beta = (f.E * wv - f.F * wu) / det;
+  const D3 w2 = -1.0 * (alpha * f.n_u + beta * f.n_v);
+  const double trW = (f.E * f.N - 2 * f.F * f.M + f.G * f.L) / det;  // k1 + k2 = 2H
+  const double K = (f.L * f.N - f.M * f.M) / det;                      // k1 k2
+  const double detA = (1 - d * trW) + d * d * K;                       // (1 − d k1)(1 − d k2)
+  const D3 delta = (d / detA) * ((1 - d * trW) * w + d * w2);
+  const D3 c = cross(g, delta);
+  const double num = std::sqrt(dot(delta, delta) + dot(c, c));
+  const double den = (1 + dot(g, g)) + dot(g, delta);
+  const double t = num / den;
   // θ ≤ atan(t) ≤ t: using t itself keeps the loop free of libm calls (it vectorises) and
-  // costs tightness only where t is large (0.3 % at t = 0.1).
-  const double bound = t < kPi ? t : kPi;
-  return ((s < 1) & (den > 0)) ? bound + kBoundRoundoff : kPi;
+  // costs tightness only where t is large (tan θ / θ = 1.0033 at θ = 0.1).
+  const double bound = t * (1 + kBoundRelative) + kBoundRoundoff;
+  // det A ≤ 0: the offset surface folds (the exact normal turns over); den ≤ 0: the angle is
+  // beyond 90°. Both, and anything non-finite, give π.
+  return ((detA > 0) & (den > 0) & (bound < kPi)) ? bound : kPi;
 }
 
 }  // namespace wrinkle::kernel

@@ -193,7 +193,7 @@ TEST_CASE("The error bound is anisotropic and vanishes where the math says", "[n
     const double err = angle_between(displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::first_order),
                                      displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::exact));
     CHECK(bound >= err);
-    if (err > 1e-12) CHECK(bound <= 3 * err);
+    if (err > 1e-12) CHECK(bound <= 1.01 * err);
   }
   // Where ∇d = 0 (the top of a gaussian) the first-order normal is exact.
   const Sphere sphere(1);
