@@ -80,7 +80,7 @@ int run_accuracy(const std::string& surface_arg, const std::string& bump_arg, in
   row("error bound", r.error_bound);
   row("n vs exact (perturbation)", r.perturbation);
   row("course formula vs exact", r.course_error);
-  std::printf("bound >= error at every point: %s (%zu violations); max bound/error %.3g\n",
+  std::printf("bound >= error at every point: %s (%zu violations); max bound/error %.6f\n",
               r.bound_violations == 0 ? "yes" : "NO", r.bound_violations, r.max_bound_ratio);
   std::printf("log-log slope of max error vs amplitude scale eps in [1e-4, 1e-1]: first-order %.4f, "
               "course formula %.4f\n",

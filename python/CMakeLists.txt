@@ -11,7 +11,12 @@ target_compile_options(wrinkle_python PRIVATE -Wno-shadow -Wno-conversion)
 
 set(WRINKLE_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
     CACHE STRING "Where cmake --install puts the Python module (relative to the prefix)")
-install(TARGETS wrinkle_python LIBRARY DESTINATION ${WRINKLE_PYTHON_INSTALL_DIR})
+# OPTIONAL: `cmake --install` works after any build, including one of only some targets
+# (scripts/demo builds the CLI and the gallery); a module that was not built is reported.
+install(TARGETS wrinkle_python LIBRARY DESTINATION ${WRINKLE_PYTHON_INSTALL_DIR} OPTIONAL)
+install(CODE "if(NOT EXISTS \"$<TARGET_FILE:wrinkle_python>\")
+  message(STATUS \"wrinkle: the Python module was not built (cmake --build <dir> --target wrinkle_python); not installed\")
+endif()")
 
 if(WRINKLE_BUILD_TESTS)
   set(py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")

@@ -49,4 +49,8 @@ if(WRINKLE_TEST_INSTALL)
   add_test(NAME install_consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+  # Install after a build of only some targets (what scripts/demo builds): a fresh Debug build.
+  add_test(NAME install_after_partial_build
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
+                   ${PROJECT_SOURCE_DIR} - ${CMAKE_CURRENT_SOURCE_DIR}/consumer partial)
 endif()

@@ -1,4 +1,4 @@
-// wrinkle/bump/normals.hpp — normals of the displaced surface p' = p + d n (MATH.md §3).
+// wrinkle/bump/normals.hpp — normals of the displaced surface p' = p + d n (docs/MATH.md §3).
 //
 // Differentiating p' = p + d n:   p'_u = p_u + d_u n + d n_u,   p'_v = p_v + d_v n + d n_v.
 //
@@ -15,20 +15,25 @@
 //                     so its error is O(ε), not O(ε²). On the plane with d = a v the true
 //                     normal is ∝ (0, −a, 1); the printed formula gives (0, +a, 1).
 //
-// First-order error bound. With the shape operator W (n_u = −W p_u, n_v = −W p_v),
-// p'_u = A q_u and p'_v = A q_v for A = I − d W (tangent plane; A n = n) and the
-// first-order tangents q = p + d_u n…, so N' = cof(A) (q_u × q_v) and, for |d| κ < 1,
+// First-order error bound (docs/MATH.md §3.3). With the shape operator W (n_u = −W p_u,
+// n_v = −W p_v; symmetric, W n = 0), p'_u = A q_u and p'_v = A q_v for A = I − d W and the
+// first-order tangents q_u = p_u + d_u n, q_v = p_v + d_v n, so N' = cof(A) (q_u × q_v) =
+// det(A) A⁻¹ (q_u × q_v) and, where det A = (1 − d k1)(1 − d k2) > 0, exactly
 //     n'_exact ∝ n − A⁻¹ g,   n'_first ∝ n − g,   g = ∇_S d.
-// The difference of the tangent parts is δ = A⁻¹ g − g = d A⁻¹ W g, |δ| ≤ |d| |W g| / (1 − s),
-// s = |d| max|κ_i|. For m1 = n − g, m2 = n − A⁻¹ g: |m1 × m2|² = |δ|² + |g × δ|² and
-// m1·m2 ≥ 1 + |g|² − |g| |δ|, hence
-//     tan ∠ ≤ |δ| sqrt(1 + |g|²) / (1 + |g|² − |g| |δ|),
-// and since ∠ ≤ tan ∠, that right-hand side (capped at π) is returned as the bound itself: no
-// atan in the batch loop, so it vectorises, at a cost in tightness only for large angles.
-// The leading term is |d| |W ∇_S d|: zero where ∇d = 0 or the surface is flat, and
-// anisotropic (a bump sloping along a cylinder's axis has W g = 0 and no error at all).
-// Where s ≥ 1 (the offset surface folds) or the denominator is ≤ 0 the bound is π.
-// A rounding allowance of 2e-15 rad is added, so the bound also covers measured errors.
+// Their tangent parts differ by δ = A⁻¹ g − g = d A⁻¹ W g; on the tangent plane
+// Cayley–Hamilton gives A⁻¹ = (tr A − A) / det A, so δ = d ((1 − d tr W) W g + d W² g) / det A
+// with tr W = 2H, det W = K — a few dot products, no solve. For m1 = n − g, m2 = m1 − δ:
+// |m1 × m2|² = |δ|² + |g × δ|² and m1·m2 = 1 + |g|² + g·δ, both exact, so
+//     tan ∠ = sqrt(|δ|² + |g × δ|²) / (1 + |g|² + g·δ),
+// and since ∠ ≤ tan ∠ that value is returned as the bound: no atan in the batch loop (it
+// vectorises), bound/error = tan θ/θ ≈ 1 + θ²/3. Its leading term is |d| |W ∇_S d|: zero where
+// ∇d = 0 or the surface is flat, and anisotropic (a bump sloping along a cylinder's axis has
+// W g = 0 and no error at all). The direction matters: an earlier bound took |δ| ≤ |d| |W g| /
+// (1 − |d| max|κ|) and the worst case of g·δ and g × δ, and was π near creases (|d| max|κ| ≥ 1
+// without a fold) and 1.5·10⁵ times the error near the sphere's poles (W g ∥ g there).
+// Where det A ≤ 0 (the offset surface folds and the exact normal turns over) or the angle
+// exceeds 90° (denominator ≤ 0) the bound is π. Rounding allowances of 1e-10 relative and
+// 2e-15 rad absolute are added, so the bound also covers the measured (computed) errors.
 //
 // Degenerate points (J = 0): every whole-surface function below returns the limit from
 // the domain's interior (Richardson extrapolation from 1e-6 and 2e-6 of the domain
