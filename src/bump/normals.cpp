@@ -1,5 +1,5 @@
 // Displaced normals: scalar and batch paths over the shared kernels (src/internal/kernels.hpp).
-// Derivations and conventions: include/wrinkle/bump/normals.hpp and ../shared/MATH.md §3.
+// Derivations and conventions: include/wrinkle/bump/normals.hpp and docs/MATH.md §3.
 #include "wrinkle/bump/normals.hpp"
 
 #include <algorithm>

@@ -7,7 +7,7 @@
 
 using namespace wrinkle;
 
-// The theorem of MATH.md §3, made executable: first-order error O(ε²), the course's printed
+// The theorem of docs/MATH.md §3, made executable: first-order error O(ε²), the course's printed
 // formula O(ε), and the a-priori bound ≥ the error everywhere and within 3× of it.
 TEST_CASE("Convergence: first-order slope 2, printed course formula slope 1", "[accuracy]") {
   for (const char* surface : {"sphere", "torus", "cylinder", "paraboloid"}) {

@@ -114,7 +114,7 @@ TEST_CASE("Batch normals equal the scalar path, degenerate points give finite un
         // Issue 15.13: on finite-difference and degenerate lanes the batch *calls* the scalar
         // path, so comparing the two there could not fail. Those lanes are checked against
         // computations that share no code with it: the finite-difference oracle against the
-        // exact normal (agreement 1e-8 rad, MATH.md §3), a degenerate point against the limit
+        // exact normal (agreement 1e-8 rad, docs/MATH.md §3), a degenerate point against the limit
         // it stands for, extrapolated here from its own interior points (2 g(η) − g(2η) at
         // η = 1e-7 along v, where the library uses 1e-6: the two agree to O(1e-12)).
         const bool degenerate = compute_frame(s->eval(u[i], v[i])).degenerate;

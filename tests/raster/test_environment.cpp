@@ -174,7 +174,7 @@ TEST_CASE("Sphere-map and lat-long lookups equal their formulas", "[environment]
 }
 
 TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the colour seen in the direction n(u, v)", "[environment]") {
-  // MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrisation.
+  // docs/MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrisation.
   const SurfacePtr sphere = make_surface(R"({"type":"sphere","radius":1})");
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> U(0.001, 0.999);

@@ -15,7 +15,7 @@ TEST_CASE("Sphere: K = 1/R², |H| = 1/R, n = p/R", "[frame]") {
     REQUIRE_FALSE(f.degenerate);
     CHECK(f.K == Approx(1 / (R * R)).epsilon(1e-12));
     CHECK(std::abs(f.H) == Approx(1 / R).epsilon(1e-12));
-    CHECK(f.H < 0);  // outward normal, MATH.md sign convention
+    CHECK(f.H < 0);  // outward normal, docs/MATH.md sign convention
     CHECK((f.n - x.p / R).norm() < 1e-14);
     CHECK(f.k1 == Approx(-1 / R).epsilon(1e-7));  // umbilic: sqrt(H² − K) ≈ 0 amplifies rounding
     CHECK((f.J * f.J - (f.E * f.G - f.F * f.F)) == Approx(0).margin(1e-12 * f.E * f.G));

@@ -6,7 +6,7 @@
 //   perturbation       ∠(n, n'_exact), how far the bump tilts the normal
 //   course error       ∠(course-printed formula, n'_exact)
 // and the log-log slope of the max first-order (and course) error when the bump is scaled
-// by ε over 13 log-spaced values in [1e-4, 1e-1] (the theorem of MATH.md §3: slope 2 on
+// by ε over 13 log-spaced values in [1e-4, 1e-1] (the theorem of docs/MATH.md §3: slope 2 on
 // curved surfaces; 1 for the printed course formula). Angles atan2-based, in radians.
 #pragma once
 

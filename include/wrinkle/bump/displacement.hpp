@@ -2,7 +2,7 @@
 //
 // A displacement is a scalar field on the surface's parameter domain with exact first
 // derivatives; the displaced surface is p'(u,v) = p(u,v) + d(u,v) n(u,v), d in model
-// units (MATH.md §2). Batch evaluation works on chunks as Surface does.
+// units (docs/MATH.md §2). Batch evaluation works on chunks as Surface does.
 #pragma once
 
 #include <memory>

@@ -1,6 +1,6 @@
 // wrinkle/raster/camera.hpp — the transforms of the fixed-function pipeline (OpenGL conventions).
 //
-// Camera space is right-handed and looks along −z (MATH.md §5). perspective() is gluPerspective:
+// Camera space is right-handed and looks along −z (docs/MATH.md §5). perspective() is gluPerspective:
 //   f = cot(fovy/2),  P = [[f/aspect, 0, 0, 0], [0, f, 0, 0],
 //                         [0, 0, (far+near)/(near−far), 2 far near/(near−far)], [0, 0, −1, 0]]
 // so that z_ndc = −1 at the near plane and +1 at the far plane.

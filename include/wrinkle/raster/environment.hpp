@@ -1,6 +1,6 @@
 // wrinkle/raster/environment.hpp — environment maps: cube maps, sphere maps, lat-long maps.
 //
-// Conventions (../shared/MATH.md §5):
+// Conventions (docs/MATH.md §5):
 // - Cube maps follow the OpenGL specification (4.6 §8.13, table 8.19): the face is the major
 //   axis of r (ties go to x, then y, then z), and with (sc, tc, ma) from the table
 //       +X: (−rz, −ry, rx)   −X: (+rz, −ry, rx)   +Y: (+rx, +rz, ry)

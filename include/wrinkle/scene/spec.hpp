@@ -1,6 +1,6 @@
 // wrinkle/scene/spec.hpp — surfaces and displacements from JSON specs.
 //
-// A spec is a JSON object with a `type` and the parameters of ../shared/MATH.md §1–2:
+// A spec is a JSON object with a `type` and the parameters of docs/MATH.md §1–2:
 //   {"type": "torus", "major_radius": 1, "minor_radius": 0.4}
 //   {"type": "waves", "amplitude": 0.01, "fu": 8, "fv": 8}
 //   {"type": "sum", "terms": [{…}, {…}]}     {"type": "scale", "factor": 2, "bump": {…}}

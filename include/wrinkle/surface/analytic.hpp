@@ -1,4 +1,4 @@
-// wrinkle/surface/analytic.hpp — the eight built-in analytic surfaces (MATH.md §1).
+// wrinkle/surface/analytic.hpp — the eight built-in analytic surfaces (docs/MATH.md §1).
 //
 // Each has closed-form first and second derivatives, checked in tests against central
 // differences and against the autodiff FormulaSurface of the same formula. φ = 2πu.

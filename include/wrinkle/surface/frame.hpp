@@ -10,7 +10,7 @@
 // EG − F² is evaluated as |p_u × p_v|², which does not cancel when p_u ∥ p_v nearly.
 // Sign convention: the shape operator W maps p_u ↦ −n_u; its eigenvalues k1 ≥ k2 are the
 // principal curvatures. With the outward normal a sphere of radius R has k1 = k2 = H = −1/R
-// and K = 1/R² (MATH.md's H formula with L = p_uu·n).
+// and K = 1/R² (docs/MATH.md's H formula with L = p_uu·n).
 //
 // Degenerate samples (J ≤ 1e-10 (E + G)): `degenerate` is set and n is the limit of the
 // normal along +v (or +u if p_v × … vanishes too), from the first-order Taylor expansion

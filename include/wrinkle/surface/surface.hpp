@@ -1,7 +1,7 @@
 // wrinkle/surface/surface.hpp — the parametric surface interface p(u, v).
 //
 // A surface exposes p and its exact first and second partial derivatives at (u, v)
-// (../shared/MATH.md §1). Everything else — normal, fundamental forms, curvatures,
+// (docs/MATH.md §1). Everything else — normal, fundamental forms, curvatures,
 // displaced normals — is derived from these six vectors, never from finite differences.
 //
 // Batch evaluation works on chunks of at most kChunk points in structure-of-arrays

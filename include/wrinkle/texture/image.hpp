@@ -2,7 +2,7 @@
 //
 // An Image holds width × height texels of 1 to 4 float channels. Row 0 is the *bottom* row
 // of the image as displayed, so texel (x, y) sits at texture coordinates ((x + ½)/w, (y + ½)/h)
-// with t = 0 at the bottom, as in OpenGL (MATH.md §5); the PNG and EXR readers and writers flip
+// with t = 0 at the bottom, as in OpenGL (docs/MATH.md §5); the PNG and EXR readers and writers flip
 // rows accordingly. Values are stored as read: 8- and 16-bit PNG samples map to k/255 and
 // k/65535 (no colour-space conversion: see srgb_to_linear), EXR half/float to float.
 //

@@ -1,4 +1,4 @@
-// wrinkle/texture/normal_map.hpp — tangent-space normal maps: baking and decoding (MATH.md §4).
+// wrinkle/texture/normal_map.hpp — tangent-space normal maps: baking and decoding (docs/MATH.md §4).
 //
 // Frame at (u, v): T = normalize(p_u), B = n × T, n (right-handed; OpenGL/glTF convention,
 // +X right, +Y up; DirectX flips green). A normal n' is stored as (n'·T, n'·B, n'·n) encoded
