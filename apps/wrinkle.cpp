@@ -308,8 +308,8 @@ int main(int argc, char** argv) {
   CLI::App* eval = app.add_subcommand(
       "eval", "Displaced points and normals: reads lines \"u v\" (\"face u v\" on subdivision surfaces), "
               "prints \"x y z nx ny nz\" (%.17g)");
-  eval->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
-  eval->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  eval->add_option("--surface", surface, "surface spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
+  eval->add_option("--bump", bump, "displacement spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
   eval->add_option("--method", method, "exact | first-order | surface-gradient | finite-difference | none")
       ->check(CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none",
                              "course-printed"}))
@@ -319,8 +319,8 @@ int main(int argc, char** argv) {
   CLI::App* acc = app.add_subcommand(
       "accuracy", "Angles between first-order and exact normals over a grid on every face, the error bound, "
                   "and the convergence slope");
-  acc->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
-  acc->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  acc->add_option("--surface", surface, "surface spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
+  acc->add_option("--bump", bump, "displacement spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
   acc->add_option("--grid", grid, "grid points per side")->check(CLI::Range(2, 4096))->capture_default_str();
   acc->add_option("--json", accuracy_json, "also write the report as JSON to this file");
 
@@ -330,20 +330,20 @@ int main(int argc, char** argv) {
   std::string tess_bump, tess_method = "exact";
   CLI::App* tess = app.add_subcommand(
       "tessellate", "Triangle mesh of a surface (optionally displaced), uniform per face, written as OBJ or PLY");
-  tess->add_option("--surface", surface, "surface spec: JSON text or @file.json")->required();
+  tess->add_option("--surface", surface, "surface spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
   tess->add_option("--bump", tess_bump, "displacement spec: JSON text or @file.json (normals follow --method)");
   tess->add_flag("--displace", displace, "move the vertices to p + d n");
   tess->add_option("--method", tess_method, "normals: exact | first-order | surface-gradient | finite-difference | none")
       ->check(CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none"}))
       ->capture_default_str();
-  tess->add_option("--resolution", resolution, "grid cells per face side")->check(CLI::Range(1, 4096))->capture_default_str();
+  tess->add_option("--resolution", resolution, "grid cells per face side (the file is checked against WRINKLE_MEMORY_BUDGET before it is computed)")->check(CLI::Range(1, 4096))->capture_default_str();
   tess->add_option("-o,--output", output, "output file: .obj or .ply")->required();
 
   int size = 256, bits = 8;
   std::string convention = "opengl", bake_method = "first-order";
   CLI::App* bake = app.add_subcommand("bake", "Bake the tangent-space normal map of a displacement over a surface (PNG)");
   bake->add_option("--surface", surface, "surface spec (one face): JSON text or @file.json")->required();
-  bake->add_option("--bump", bump, "displacement spec: JSON text or @file.json")->required();
+  bake->add_option("--bump", bump, "displacement spec: JSON text, or @file.json (its relative paths read beside the file)")->required();
   bake->add_option("--size", size, "map width and height in texels")->check(CLI::Range(1, 16384))->capture_default_str();
   bake->add_option("--bits", bits, "bits per channel")->check(CLI::IsMember({8, 16}))->capture_default_str();
   bake->add_option("--convention", convention, "opengl (+Y up) or directx (green flipped)")
@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
   std::string scene_file;
   int render_width = 0, render_height = 0;
   CLI::App* rend = app.add_subcommand("render", "Render a JSON scene (camera, lights, objects) to PNG or EXR");
-  rend->add_option("scene", scene_file, "scene file (JSON), or JSON text starting with '{'")->required();
+  rend->add_option("scene", scene_file, "scene file (JSON; its relative paths are read beside it), or JSON text starting with '{' (paths from the working directory)")->required();
   rend->add_option("--width", render_width, "override the scene's width")->check(CLI::Range(1, 16384));
   rend->add_option("--height", render_height, "override the scene's height")->check(CLI::Range(1, 16384));
   rend->add_option("-o,--output", output, "output image (.png or .exr)")->required();
