@@ -2,6 +2,7 @@
 #include "wrinkle/scene/spec.hpp"
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +53,13 @@ std::string nearest(const std::string& word, const std::vector<std::string>& can
     if (d < best_d && c != word) best = c, best_d = d;
   }
   return best;
+}
+
+// A number as the shortest text that reads back as it ("0.05", "-1", "1e+30"), for messages.
+std::string num(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 std::string describe(const json& j) {
@@ -108,7 +116,12 @@ class Reader {
     }
     return *it;
   }
-  bool has(const std::string& key) const { return j_.contains(key); }
+  /// Whether an optional field is there; asking makes it a known field of this object (for
+  /// the unknown-field check and its suggestions), as reading it does.
+  bool has(const std::string& key) {
+    seen_.insert(key);
+    return j_.contains(key);
+  }
 
   double number(const std::string& key) { return as_number(field(key), at(key)); }
   std::string string(const std::string& key) {
@@ -488,7 +501,7 @@ Vec4 vec4_of(const json& j, const std::string& path) {
 double in_range(Reader& r, const std::string& key, double fallback, double lo, double hi) {
   const double x = r.number_or(key, fallback);
   if (!(x >= lo && x <= hi))
-    throw SpecError(r.at(key), "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + std::to_string(x));
+    throw SpecError(r.at(key), "must be from " + num(lo) + " to " + num(hi) + ", got " + num(x));
   return x;
 }
 
@@ -608,7 +621,7 @@ Material material_from(const json& j, const std::string& path, const Context& cx
       mat.capture_near = in_range(t, "near", 0, 0, 1e30);  // 0: derived
       mat.capture_far = in_range(t, "far", 0, 0, 1e30);
       if (mat.capture_near > 0 && mat.capture_far > 0 && !(mat.capture_far > mat.capture_near))
-        throw SpecError(t.at("far"), "must be greater than near (" + std::to_string(mat.capture_near) + ")");
+        throw SpecError(t.at("far"), "must be greater than near (" + num(mat.capture_near) + ")");
       if (t.has("box")) {
         const auto [lo, hi] = box_of(t.field("box"), t.at("box"));
         mat.capture_box = BoxProjection{lo, hi, Vec3::Zero()};
@@ -657,10 +670,10 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.fovy = c.number_or("fovy", 40);
     sc.near = c.number_or("near", 0.5);
     sc.far = c.number_or("far", 100);
-    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + std::to_string(sc.fovy));
-    if (!(sc.near > 0)) throw SpecError(c.at("near"), "must be positive, got " + std::to_string(sc.near));
+    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + num(sc.fovy));
+    if (!(sc.near > 0)) throw SpecError(c.at("near"), "must be positive, got " + num(sc.near));
     if (!(sc.far > sc.near))
-      throw SpecError(c.at("far"), "must be greater than near (" + std::to_string(sc.near) + "), got " + std::to_string(sc.far));
+      throw SpecError(c.at("far"), "must be greater than near (" + num(sc.near) + "), got " + num(sc.far));
     c.finish();
   }
   if (r.has("lights")) {

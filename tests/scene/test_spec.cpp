@@ -274,7 +274,8 @@ TEST_CASE("A degenerate camera is refused, naming its field", "[spec][issue15]")
 TEST_CASE("Camera range errors name the field that is wrong", "[spec][issue15]") {
   // Issue 15.5: near = -1 was reported as "far".
   const std::string pre = R"({"objects":[],"camera":{"view":[],)";
-  CHECK(scene_error(pre + R"("near":-1}})") == "scene.camera.near | must be positive, got -1.000000");
+  CHECK(scene_error(pre + R"("near":-1}})") == "scene.camera.near | must be positive, got -1");
+  CHECK(scene_error(pre + R"("near":0.05,"far":0.01}})") == "scene.camera.far | must be greater than near (0.05), got 0.01");
   CHECK(scene_error(pre + R"("near":2,"far":1}})").rfind("scene.camera.far | must be greater than near (2", 0) == 0);
   CHECK(scene_error(pre + R"("fovy":180}})").rfind("scene.camera.fovy", 0) == 0);
 }
@@ -288,6 +289,10 @@ TEST_CASE("A misspelt field is named, with the nearest accepted one", "[spec][is
   expect_spec_error(R"({"type":"noise","amplitude":0.1,"frequency":2,"octave":3})", false, "bump.octave",
                     "did you mean 'octaves'?");
   expect_spec_error(R"({"type":"torsu","major_radius":1,"minor_radius":0.4})", true, "surface.type", "did you mean 'torus'?");
+  // Optional fields count as known, so a misspelt one is matched to them too.
+  CHECK_THAT(scene_error(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"material":{"albedoo":[1,0,0]}}]})"),
+             Catch::StartsWith("scene.objects[0].material.albedoo | unknown field in 'material'; did you mean 'albedo'?") &&
+                 Catch::Contains("texture"));
   // Nothing near: no guess.
   try {
     make_surface(R"({"type":"sphere","colour":1})");
