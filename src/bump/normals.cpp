@@ -249,12 +249,22 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
     throw std::invalid_argument(std::string(what) + ": u, v and outputs must have one size");
 }
 
+// NaN and infinity are no parameters: refused, naming the first, instead of a silent (0, 0, 1)
+// (issue 15.2). About 0.1 ns a point against the evaluation's 13.
+void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
+  for (std::size_t i = 0; i < u.size(); ++i)
+    if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
+      throw std::invalid_argument(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" + std::to_string(u[i]) +
+                                  ", " + std::to_string(v[i]) + ") is not finite");
+}
+
 }  // namespace
 
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
                     std::span<Vec3> normals, PointMode mode) {
   check_sizes(u.size(), v.size(), points.size(), normals.size(), "displace_batch");
+  check_finite(u, v, "displace_batch");
   const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
   const bool want_points = !points.empty(), want_normals = !normals.empty();
   if (!want_points && !want_normals) return;
@@ -301,6 +311,7 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
                                    std::span<const double> u, std::span<const double> v,
                                    std::span<double> out) {
   check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
+  check_finite(u, v, "first_order_error_bound_batch");
   SampleChunk S;
   BumpChunk B;
   ChunkOut o;

@@ -207,3 +207,18 @@ TEST_CASE("Method names round-trip and unknown names are refused", "[normals]") 
     CHECK(parse_normal_method(to_string(m)) == m);
   CHECK_THROWS_WITH(parse_normal_method("blinn"), Catch::Contains("unknown normal method 'blinn'"));
 }
+
+TEST_CASE("Batch functions refuse NaN and infinite parameters, naming the first", "[normals][batch][issue15]") {
+  // Issue 15.2, in C++: a NaN gave the normal (0, 0, 1) and the bound π without a word.
+  const SurfacePtr s = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  std::vector<double> u = {0.1, 0.2, NAN, 0.4}, v = {0.1, 0.2, 0.3, INFINITY};
+  std::vector<Vec3> n(4);
+  std::vector<double> bound(4);
+  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n), Catch::Contains("(u, v)[2] = (nan, 0.3"));
+  CHECK_THROWS_WITH(first_order_error_bound_batch(*s, *b, u, v, bound), Catch::Contains("(u, v)[2]"));
+  u[2] = 0.3;
+  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n), Catch::Contains("(u, v)[3] = (0.4") && Catch::Contains("inf"));
+  v[3] = 0.4;
+  CHECK_NOTHROW(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n));
+}
