@@ -13,8 +13,8 @@ add_library(wrinkle
   bump/normals.cpp
   bump/accuracy.cpp
   bump/texture_space.cpp
-  scene/surface_set.cpp
-  scene/tessellate.cpp
+  bump/surface_set.cpp
+  bump/tessellate.cpp
   scene/spec.cpp
   texture/image.cpp
   texture/sampler.cpp

@@ -14,7 +14,7 @@ add_executable(wrinkle_tests
   bump/test_accuracy.cpp
   bump/test_robustness.cpp
   scene/test_spec.cpp
-  scene/test_tessellate.cpp
+  bump/test_tessellate.cpp
   texture/test_image.cpp
   texture/test_sampler.cpp
   texture/test_height_map.cpp

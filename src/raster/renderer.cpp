@@ -17,7 +17,7 @@
 #include "../internal/raster_core.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/limits.hpp"
-#include "wrinkle/scene/tessellate.hpp"
+#include "wrinkle/bump/tessellate.hpp"
 
 namespace wrinkle {
 

@@ -16,7 +16,7 @@
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
-#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/texture/height_map.hpp"

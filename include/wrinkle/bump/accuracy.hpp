@@ -47,7 +47,7 @@ AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bum
 
 /// The study over any n points: `normals(bump, method, out)` fills out (size n) with the
 /// normals at the points for that bump, `bound(bump, out)` the error bounds. Used for
-/// multi-face surfaces (scene/surface_set.hpp).
+/// multi-face surfaces (bump/surface_set.hpp).
 using StudyNormals = std::function<void(const DisplacementPtr&, NormalMethod, std::span<Vec3>)>;
 using StudyBound = std::function<void(const DisplacementPtr&, std::span<double>)>;
 AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,

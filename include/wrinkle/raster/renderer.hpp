@@ -40,7 +40,7 @@
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
 #include "wrinkle/raster/environment.hpp"
-#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/texture/image.hpp"
 #include "wrinkle/texture/sampler.hpp"
 #include "wrinkle/texture/solid.hpp"

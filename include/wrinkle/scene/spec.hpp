@@ -24,7 +24,7 @@
 
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/raster/renderer.hpp"
-#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {

@@ -1,4 +1,4 @@
-// wrinkle/scene/tessellate.hpp — triangle meshes of any surface, with the parameter of each vertex.
+// wrinkle/bump/tessellate.hpp — triangle meshes of any surface, with the parameter of each vertex.
 //
 // Each face's domain is sampled on a uniform (N_u+1)×(N_v+1) grid of (u, v) (a triangular grid
 // i + j ≤ N on Loop faces); each grid quad a = (i,j), b = (i+1,j), c = (i,j+1), d = (i+1,j+1)
@@ -11,7 +11,7 @@
 
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/bump/normals.hpp"
-#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/surface/mesh_io.hpp"
 
 namespace wrinkle {

@@ -1,4 +1,4 @@
-#include "wrinkle/scene/surface_set.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "wrinkle/scene/tessellate.hpp"
+#include "wrinkle/bump/tessellate.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// wrinkle/scene/surface_set.hpp — what a surface spec builds: one Surface per face.
+// wrinkle/bump/surface_set.hpp — what a surface spec builds: one Surface per face.
 //
 // An analytic surface is one face over its own domain; a subdivision surface is one face per
 // ptex face, each over [0,1]² (triangles u + v ≤ 1 for Loop). Points are addressed as
