@@ -1,12 +1,12 @@
-// Displaced normals: scalar and batch paths over the shared kernels (src/internal/kernels.hpp).
+// Displaced normals: scalar and batch paths over the kernels of src/bump/detail/normal_kernels.hpp.
 // Derivations and conventions: include/wrinkle/bump/normals.hpp and docs/MATH.md §3.
 #include "wrinkle/bump/normals.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "../internal/kernels.hpp"
-#include "../internal/simd.hpp"
+#include "detail/normal_kernels.hpp"
+#include "../core/detail/simd.hpp"
 #include "wrinkle/core/error.hpp"
 
 

@@ -13,9 +13,9 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
-#include "../internal/cells.hpp"
-#include "../internal/simd.hpp"
-#include "../internal/validate.hpp"
+#include "detail/lattice.hpp"
+#include "../core/detail/simd.hpp"
+#include "../core/detail/validate.hpp"
 
 namespace wrinkle {
 

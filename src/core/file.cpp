@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "../internal/atomic_write.hpp"
+#include "detail/atomic_write.hpp"
 #include "wrinkle/core/error.hpp"
 
 namespace wrinkle {

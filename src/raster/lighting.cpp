@@ -1,9 +1,9 @@
-// Per-pixel lighting on SoA batches (src/internal/lighting.hpp).
-#include "../internal/lighting.hpp"
+// Per-pixel lighting on SoA batches (src/raster/detail/lighting.hpp).
+#include "detail/lighting.hpp"
 
 #include <cmath>
 
-#include "../internal/simd.hpp"
+#include "../core/detail/simd.hpp"
 
 namespace wrinkle::lighting {
 

@@ -1,10 +1,10 @@
 // Rasterization (rules in include/wrinkle/raster/rasterizer.hpp; the pieces in
-// src/internal/raster_core.hpp are shared with the tiled renderer).
+// src/raster/detail/raster_core.hpp are shared with the tiled renderer).
 #include "wrinkle/raster/rasterizer.hpp"
 
 #include <stdexcept>
 
-#include "../internal/raster_core.hpp"
+#include "detail/raster_core.hpp"
 
 namespace wrinkle {
 

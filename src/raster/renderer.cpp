@@ -13,8 +13,8 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "../internal/lighting.hpp"
-#include "../internal/raster_core.hpp"
+#include "detail/lighting.hpp"
+#include "detail/raster_core.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/bump/tessellate.hpp"

@@ -6,8 +6,8 @@
 
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
-#include "../internal/simd.hpp"
-#include "../internal/validate.hpp"
+#include "../core/detail/simd.hpp"
+#include "../core/detail/validate.hpp"
 
 namespace wrinkle {
 

@@ -1,11 +1,11 @@
 // compute_frame: the formulas of include/wrinkle/surface/frame.hpp. The normal, forms and
-// Weingarten derivatives come from the shared kernel (src/internal/kernels.hpp), so a
+// Weingarten derivatives come from the shared kernel (src/surface/detail/frame_kernel.hpp), so a
 // frame rounds exactly as the batch paths do.
 #include "wrinkle/surface/frame.hpp"
 
 #include <cmath>
 
-#include "../internal/kernels.hpp"
+#include "detail/frame_kernel.hpp"
 #include "wrinkle/core/math.hpp"
 
 namespace wrinkle {

@@ -14,11 +14,11 @@
 #include <map>
 #include <sstream>
 
-#include "../internal/atomic_write.hpp"
-#include "../internal/validate.hpp"
+#include "../core/detail/atomic_write.hpp"
+#include "../core/detail/validate.hpp"
 #include "wrinkle/core/limits.hpp"
-#include "../internal/path.hpp"
-#include "../internal/openmesh_io.hpp"
+#include "../core/detail/path.hpp"
+#include "detail/openmesh_io.hpp"
 
 namespace wrinkle {
 

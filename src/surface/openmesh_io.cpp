@@ -2,7 +2,7 @@
 //
 // Built with -Wno-maybe-uninitialized (src/CMakeLists.txt): GCC 12 reports a false positive
 // inside OpenMesh's PropertyT<T>::push_back at RelWithDebInfo.
-#include "../internal/openmesh_io.hpp"
+#include "detail/openmesh_io.hpp"
 
 #include <cstdlib>
 #include <fstream>

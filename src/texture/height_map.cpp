@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "../internal/cells.hpp"
-#include "../internal/validate.hpp"
+#include "detail/texels.hpp"
+#include "../core/detail/validate.hpp"
 
 namespace wrinkle {
 

@@ -16,9 +16,9 @@
 #include <fstream>
 #include <memory>
 
-#include "../internal/atomic_write.hpp"
+#include "../core/detail/atomic_write.hpp"
 #include "wrinkle/core/limits.hpp"
-#include "../internal/path.hpp"
+#include "../core/detail/path.hpp"
 
 namespace wrinkle {
 

@@ -1,6 +1,6 @@
 #include "wrinkle/texture/sampler.hpp"
 
-#include "../internal/cells.hpp"
+#include "detail/texels.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "../internal/cells.hpp"
-#include "../internal/validate.hpp"
+#include "../bump/detail/lattice.hpp"
+#include "../core/detail/validate.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {

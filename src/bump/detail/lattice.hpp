@@ -1,15 +1,14 @@
-// Internal: lattice and texel indices from doubles without undefined behaviour. A cast of a
-// double outside the integer range is UB (UBSan: a marble field of frequency 7.8e119), and the
-// plane is defined on all of R², so coordinates far outside [0, 1] are legal input.
+// bump/detail: lattice indices from doubles without undefined behaviour, and portable random
+// unit vectors, for the gradient-noise tables (bump/procedural.cpp; texture/solid.cpp above).
+// A cast of a double outside the integer range is UB (UBSan: a marble field of frequency
+// 7.8e119), and the plane is defined on all of R², so coordinates far outside [0, 1] are legal.
 #pragma once
 
-#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <random>
-
-#include "wrinkle/texture/sampler.hpp"
 
 namespace wrinkle::detail {
 
@@ -20,16 +19,6 @@ inline long long lattice_cell(double f) {
   if (std::abs(f) < 0x1p62) return static_cast<long long>(f);
   if (!std::isfinite(f)) return 0;
   return static_cast<long long>(std::fmod(f, 0x1p62));
-}
-
-/// A whole-number texel coordinate as an int that wrap_index(· + k, n, wrap) maps like f + k
-/// for |k| ≤ 8: f itself while |f| < 2^30, else f mod 2n for the repeating modes (exact) and a
-/// point beyond the edge for clamp-to-edge; non-finite → 0.
-inline int texel_cell(double f, int n, Wrap wrap) {
-  if (std::abs(f) < 0x1p30) return static_cast<int>(f);
-  if (!std::isfinite(f)) return 0;
-  if (wrap == Wrap::clamp_to_edge) return f > 0 ? n + 8 : -8;
-  return static_cast<int>(std::fmod(f, 2.0 * n));
 }
 
 /// A random unit vector in D dimensions that is the same with every standard library and

@@ -1,63 +1,17 @@
-// Internal: the per-point arithmetic of frames and displaced normals, on plain doubles.
-//
-// Every path — compute_frame, the scalar normal functions, and the vectorised chunk loops
-// — calls these inline functions, so they round identically (with -ffp-contract=off the
-// SIMD clones perform the same operations in the same order). They are branch-free so
-// that GCC vectorises the chunk loops across points; degenerate points are flagged, not
-// handled here. Formulas: include/wrinkle/surface/frame.hpp and bump/normals.hpp.
+// bump/detail: the per-point arithmetic of the displaced normals and the first-order error
+// bound, next to bump/normals.hpp whose formulas they compute (docs/MATH.md §3):
+//   exact            normalize(p'_u × p'_v), p'_u = p_u + d_u n + d n_u  (exact_cross)
+//   first_order      Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J)
+//   surface_gradient Mikkelsen: normalize(n − ∇_S d)
+//   bound            tan θ = sqrt(|δ|² + |g × δ|²) / (1 + |g|² + g·δ), δ = d A⁻¹ W g
+// Branch-free and shared by the scalar and the vectorised paths, so both round alike.
 #pragma once
 
 #include <cmath>
 
-#include "wrinkle/core/types.hpp"
-#include "wrinkle/surface/frame.hpp"
+#include "../../surface/detail/frame_kernel.hpp"
 
 namespace wrinkle::kernel {
-
-// A bare 3-vector for the kernels only: trivially scalarised by the vectoriser, and its
-// rounding order is written out here (the API uses Eigen::Vector3d).
-struct D3 {
-  double x, y, z;
-};
-inline D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline D3 operator*(double s, D3 a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(D3 a, D3 b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
-inline D3 cross(D3 a, D3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline D3 normalize(D3 a) {
-  const double len = std::sqrt(dot(a, a));
-  return {a.x / len, a.y / len, a.z / len};
-}
-inline D3 d3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-inline Vec3 vec(D3 a) { return {a.x, a.y, a.z}; }
-
-/// The first-order part of the frame: what the displaced normals need.
-struct Frame {
-  D3 n, n_u, n_v;
-  double J, E, F, G, L, M, N;
-  bool degenerate;
-};
-
-inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
-  Frame f;
-  f.E = dot(pu, pu);
-  f.F = dot(pu, pv);
-  f.G = dot(pv, pv);
-  const D3 N = cross(pu, pv);
-  f.J = std::sqrt(dot(N, N));
-  f.degenerate = !(f.J > kDegenerateJ * (f.E + f.G));
-  const double J = f.degenerate ? 1.0 : f.J;  // keep degenerate lanes finite
-  f.n = {N.x / J, N.y / J, N.z / J};
-  f.L = dot(puu, f.n);
-  f.M = dot(puv, f.n);
-  f.N = dot(pvv, f.n);
-  const double det = J * J;  // EG − F² = |p_u × p_v|², free of cancellation
-  f.n_u = ((f.M * f.F - f.L * f.G) / det) * pu + ((f.L * f.F - f.M * f.E) / det) * pv;
-  f.n_v = ((f.N * f.F - f.M * f.G) / det) * pu + ((f.M * f.F - f.N * f.E) / det) * pv;
-  return f;
-}
 
 /// p'_u × p'_v with p'_u = a + d_u n, p'_v = b + d_v n (a = p_u + d n_u, b = p_v + d n_v),
 /// expanded as a × b + d_u (n × b) − d_v (n × a): the d_u d_v (n × n) term is zero and is
