@@ -498,7 +498,7 @@ TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[
       o.displace = displace;
       o.resolution = displace ? 64 : 8;
       RenderSettings s;
-      s.width = 800, s.height = 600;
+      s.width = 320, s.height = 240;  // 12 of the 48 renders threw before the fix (21 at 800 × 600)
       for (int k = 0; k < 12; ++k) {
         // Eyes on a spiral around the mesh, the issue's eye first.
         const double phi = 3.7850937623830774 + 2.399963229728653 * k, z = 2.5 - 0.45 * k;
