@@ -16,6 +16,7 @@ add_library(wrinkle
   bump/surface_set.cpp
   bump/tessellate.cpp
   scene/spec.cpp
+  scene/scene.cpp
   texture/image.cpp
   texture/sampler.cpp
   texture/height_map.cpp

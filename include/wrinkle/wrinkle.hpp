@@ -18,6 +18,7 @@
 #include "wrinkle/raster/environment.hpp"
 #include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/raster/renderer.hpp"
+#include "wrinkle/scene/scene.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/bump/tessellate.hpp"

@@ -5,7 +5,7 @@
 #include "test_common.hpp"
 #include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/bump/procedural.hpp"
-#include "wrinkle/scene/spec.hpp"
+#include "wrinkle/scene/scene.hpp"
 #include <algorithm>
 #include <chrono>
 #include <thread>

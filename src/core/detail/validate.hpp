@@ -2,6 +2,7 @@
 // parameter, and spec.cpp prefixes the JSON path.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -11,12 +12,12 @@
 
 namespace wrinkle::detail {
 
-/// A double as %.17g would print it.
+/// A double as the shortest text that reads back as it ("0.05", "-1", "1e+40"): the one number
+/// format of every message.
 inline std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 // Parameters are held to the range of core/limits.hpp (kMaxMagnitude, kMinPositive): a

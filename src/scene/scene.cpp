@@ -1,0 +1,310 @@
+// JSON scenes → Scene (camera, lights, environment, objects with materials), above the renderer.
+#include "wrinkle/scene/scene.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include "detail/json_reader.hpp"
+#include "detail/spec_readers.hpp"
+
+namespace wrinkle {
+
+namespace {
+
+using detail::bump_from;
+using detail::construct;
+using detail::Context;
+using detail::describe;
+using detail::json;
+using detail::num;
+using detail::parse;
+using detail::read_named_file;
+using detail::Reader;
+using detail::solid_from;
+using detail::surface_set_from;
+using detail::wrap_of;
+
+
+Vec3 vec3_of(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) throw SpecError(path, "expected an array of 3 numbers, got " + describe(j));
+  return Vec3(Reader::as_number(j[0], path + "[0]"), Reader::as_number(j[1], path + "[1]"),
+              Reader::as_number(j[2], path + "[2]"));
+}
+
+Mat4 transform_of(const json& j, const std::string& path) {
+  if (!j.is_array()) throw SpecError(path, "expected an array of transforms, got " + describe(j));
+  Mat4 m = Mat4::Identity();
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string p = path + "[" + std::to_string(k) + "]";
+    const json& t = j[k];
+    if (!t.is_object() || t.size() != 1) throw SpecError(p, "expected one of {\"translate\": …}, {\"rotate_x\": …}, "
+                                                            "{\"rotate_y\": …}, {\"rotate_z\": …}, {\"scale\": …}");
+    const std::string op = t.begin().key();
+    const json& a = t.begin().value();
+    if (op == "translate") {
+      m = m * translate(vec3_of(a, p + ".translate"));
+    } else if (op == "rotate_x" || op == "rotate_y" || op == "rotate_z") {
+      m = m * rotate(op.back() - 'x', Reader::as_number(a, p + "." + op));
+    } else if (op == "scale") {
+      const Vec3 s = a.is_array() ? vec3_of(a, p + ".scale") : Vec3::Constant(Reader::as_number(a, p + ".scale"));
+      if (!(s.array() != 0).all()) throw SpecError(p + ".scale", "must not be zero");
+      Mat4 sm = Mat4::Identity();
+      sm.diagonal().head<3>() = s;
+      m = m * sm;
+    } else {
+      throw SpecError(p + "." + op, "unknown transform (translate, rotate_x, rotate_y, rotate_z or scale)");
+    }
+  }
+  return m;
+}
+
+Vec4 vec4_of(const json& j, const std::string& path) {
+  if (!j.is_array() || (j.size() != 3 && j.size() != 4))
+    throw SpecError(path, "expected [r, g, b] or [r, g, b, a], got " + describe(j));
+  Vec4 c(0, 0, 0, 1);
+  for (std::size_t k = 0; k < j.size(); ++k)
+    c[static_cast<Eigen::Index>(k)] = Reader::as_number(j[k], path + "[" + std::to_string(k) + "]");
+  return c;
+}
+
+double in_range(Reader& r, const std::string& key, double fallback, double lo, double hi) {
+  const double x = r.number_or(key, fallback);
+  if (!(x >= lo && x <= hi))
+    throw SpecError(r.at(key), "must be from " + num(lo) + " to " + num(hi) + ", got " + num(x));
+  return x;
+}
+
+// {"min": [x, y, z], "max": [x, y, z]}
+std::pair<Vec3, Vec3> box_of(const json& j, const std::string& path) {
+  Reader b(j, path);
+  b.type_optional();
+  const Vec3 lo = vec3_of(b.field("min"), b.at("min")), hi = vec3_of(b.field("max"), b.at("max"));
+  if (!(lo.array() < hi.array()).all()) throw SpecError(path, "needs min < max in every coordinate");
+  b.finish();
+  return {lo, hi};
+}
+
+//   {"type": "lat-long" | "sphere-map", "path": "env.exr"}
+//   {"type": "cube-map", "faces": [6 paths, +X −X +Y −Y +Z −Z], "box": {"min", "max"}, "centre": [x,y,z]}
+EnvironmentPtr environment_from(const json& j, const std::string& path, const Context& cx) {
+  Reader r(j, path);
+  const std::string t = r.type({"lat-long", "sphere-map", "cube-map"});
+  EnvironmentPtr env;
+  if (t == "cube-map") {
+    const json& f = r.field("faces");
+    if (!f.is_array() || f.size() != 6)
+      throw SpecError(r.at("faces"), "expected an array of 6 image paths (+X, -X, +Y, -Y, +Z, -Z), got " + describe(f));
+    std::array<Image, 6> faces;
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!f[k].is_string()) throw SpecError(r.at("faces") + "[" + std::to_string(k) + "]", "expected a path, got " + describe(f[k]));
+      faces[k] = read_named_file(cx, r.at("faces") + "[" + std::to_string(k) + "]", f[k].get<std::string>(),
+                                 [](const std::string& file) { return read_image(file); });
+    }
+    std::optional<BoxProjection> box;
+    if (r.has("box")) {
+      const auto [lo, hi] = box_of(r.field("box"), r.at("box"));
+      box = BoxProjection{lo, hi, vec3_of(r.field("centre"), r.at("centre"))};
+    }
+    try {
+      env = std::make_shared<CubeMap>(std::move(faces), box);
+    } catch (const std::invalid_argument& e) {
+      throw SpecError(r.at("box"), e.what());
+    } catch (const ImageError& e) {
+      throw SpecError(r.at("faces"), e.what());
+    }
+  } else {
+    Image image = read_named_file(cx, r.at("path"), r.string("path"), [](const std::string& f) { return read_image(f); });
+    if (t == "lat-long") env = std::make_shared<LatLongMap>(std::move(image));
+    else env = std::make_shared<SphereMap>(std::move(image));
+  }
+  r.finish();
+  return env;
+}
+
+BlendState blend_of(const json& j, const std::string& path) {
+  Reader b(j, path);
+  b.type_optional();
+  BlendState st;
+  st.src_rgb = st.src_alpha = BlendFactor::src_alpha;
+  st.dst_rgb = st.dst_alpha = BlendFactor::one_minus_src_alpha;
+  try {
+    if (b.has("func")) parse_blend_func(b.string("func"), st);
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(b.at("func"), e.what());
+  }
+  try {
+    if (b.has("equation")) parse_blend_equations(b.string("equation"), st);
+  } catch (const std::invalid_argument& e) {
+    throw SpecError(b.at("equation"), e.what());
+  }
+  if (b.has("constant")) st.constant = vec4_of(b.field("constant"), b.at("constant"));
+  b.finish();
+  return st;
+}
+
+Material material_from(const json& j, const std::string& path, const Context& cx) {
+  Reader m(j, path);
+  m.type_optional();
+  Material mat;
+  const std::string sh = m.choice_or("shading", {"blinn-phong", "phong", "lambert"});
+  mat.shading = sh == "phong" ? ShadingModel::phong : sh == "lambert" ? ShadingModel::lambert : ShadingModel::blinn_phong;
+  if (m.has("albedo")) mat.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
+  mat.specular = in_range(m, "specular", 0.0, 0.0, 1e6);
+  mat.shininess = in_range(m, "shininess", 32.0, 0.0, 1e6);
+  const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
+  mat.bump_method = parse_normal_method(b);
+  if (m.has("texture")) {  // {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear", "srgb": false}
+    Reader t(m.field("texture"), m.at("texture"));
+    t.type_optional();
+    const std::string file = t.string("path");
+    const Wrap w = wrap_of(t);
+    const std::string f = t.choice_or("filter", {"trilinear", "bilinear", "nearest"});
+    const bool srgb = t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
+    t.finish();
+    mat.texture = std::make_shared<Texture>(
+        read_named_file(cx, t.at("path"), file, [](const std::string& name) { return read_image(name); }), srgb);
+    mat.sampler = {w, w, f == "trilinear" ? Filter::trilinear : f == "bilinear" ? Filter::bilinear : Filter::nearest};
+  }
+  if (m.has("solid")) {  // {"field": SOLID, "colours": [[r,g,b], [r,g,b]]}
+    Reader t(m.field("solid"), m.at("solid"));
+    t.type_optional();
+    mat.solid = solid_from(t.field("field"), t.at("field"));
+    if (t.has("colours")) {
+      const auto c = t.points<3>("colours", 2);
+      mat.solid_colours[0] = c[0], mat.solid_colours[1] = c[1];
+    }
+    t.finish();
+  }
+  if (m.has("reflection")) {
+    // {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
+    //  "environment": ENV (type environment), "size": 128, "box": {"min", "max"} (type capture)}
+    Reader t(m.field("reflection"), m.at("reflection"));
+    const std::string rt = t.type({"environment", "capture", "planar-mirror"});
+    mat.reflection = rt == "environment" ? Reflection::environment : rt == "capture" ? Reflection::capture : Reflection::planar_mirror;
+    mat.reflectivity = in_range(t, "amount", 1.0, 0.0, 1.0);
+    mat.gloss = in_range(t, "gloss", 0.0, 0.0, 1e6);
+    if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);
+    if (rt == "capture") {
+      mat.capture_size = static_cast<int>(t.integer_or("size", 128, 1, 4096));
+      // Clip planes of the six views; by default from the scene's bounds.
+      mat.capture_near = in_range(t, "near", 0, 0, 1e30);  // 0: derived
+      mat.capture_far = in_range(t, "far", 0, 0, 1e30);
+      if (mat.capture_near > 0 && mat.capture_far > 0 && !(mat.capture_far > mat.capture_near))
+        throw SpecError(t.at("far"), "must be greater than near (" + num(mat.capture_near) + ")");
+      if (t.has("box")) {
+        const auto [lo, hi] = box_of(t.field("box"), t.at("box"));
+        mat.capture_box = BoxProjection{lo, hi, Vec3::Zero()};
+      }
+    }
+    t.finish();
+  }
+  mat.opacity = in_range(m, "opacity", 1.0, 0.0, 1.0);
+  if (m.has("blend")) mat.blend = blend_of(m.field("blend"), m.at("blend"));
+  mat.depth_write = m.bool_or("depth_write", false);
+  m.finish();
+  return mat;
+}
+
+Scene scene_from(const json& j, const Context& cx) {
+  Reader r(j, "scene");
+  Scene sc;
+  r.type_optional();
+  if (r.has("settings")) {
+    Reader s(r.field("settings"), r.at("settings"));
+    s.type_optional();
+    sc.settings.width = static_cast<int>(s.integer_or("width", 256, 1, 16384));
+    sc.settings.height = static_cast<int>(s.integer_or("height", 256, 1, 16384));
+    if (s.has("clear")) sc.settings.clear = vec4_of(s.field("clear"), s.at("clear"));
+    sc.settings.ambient = s.number_or("ambient", 0.1);
+    sc.settings.cull_back = s.bool_or("cull_back", true);
+    sc.settings.sort_translucent = s.bool_or("sort_translucent", true);
+    sc.settings.background_environment = s.choice_or("background", {"clear", "environment"}) == "environment";
+    sc.settings.target = s.choice_or("target", {"rgba8", "float"}) == "float" ? RenderTarget::float32 : RenderTarget::rgba8;
+    sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
+    s.finish();
+  }
+  {
+    Reader c(r.field("camera"), r.at("camera"));
+    c.type_optional();
+    if (c.has("look_at")) {
+      Reader l(c.field("look_at"), c.at("look_at"));
+      l.type_optional();
+      const Vec3 eye = vec3_of(l.field("eye"), l.at("eye")), center = vec3_of(l.field("center"), l.at("center"));
+      const Vec3 up = l.has("up") ? vec3_of(l.field("up"), l.at("up")) : Vec3(0, 0, 1);
+      l.finish();
+      sc.view = construct(l, [&] { return look_at(eye, center, up); });  // a degenerate camera names its field
+    } else {
+      sc.view = transform_of(c.field("view"), c.at("view"));
+    }
+    sc.fovy = c.number_or("fovy", 40);
+    sc.near = c.number_or("near", 0.5);
+    sc.far = c.number_or("far", 100);
+    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + num(sc.fovy));
+    if (!(sc.near > 0)) throw SpecError(c.at("near"), "must be positive, got " + num(sc.near));
+    if (!(sc.far > sc.near))
+      throw SpecError(c.at("far"), "must be greater than near (" + num(sc.near) + "), got " + num(sc.far));
+    c.finish();
+  }
+  if (r.has("lights")) {
+    const json& ls = r.field("lights");
+    if (!ls.is_array()) throw SpecError(r.at("lights"), "expected an array, got " + describe(ls));
+    for (std::size_t k = 0; k < ls.size(); ++k) {
+      Reader l(ls[k], r.at("lights") + "[" + std::to_string(k) + "]");
+      l.type_optional();
+      Light light;
+      light.position = vec3_of(l.field("position"), l.at("position"));
+      if (l.has("colour")) light.colour = vec3_of(l.field("colour"), l.at("colour"));
+      light.directional = l.bool_or("directional", false);
+      l.finish();
+      sc.lights.push_back(light);
+    }
+  }
+  if (r.has("environment")) sc.environment = environment_from(r.field("environment"), r.at("environment"), cx);
+  const json& obs = r.field("objects");
+  if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
+  for (std::size_t k = 0; k < obs.size(); ++k) {
+    const std::string path = r.at("objects") + "[" + std::to_string(k) + "]";
+    Reader o(obs[k], path);
+    o.type_optional();
+    RenderObject ob;
+    ob.surface = surface_set_from(o.field("surface"), o.at("surface"), cx);
+    if (o.has("bump")) ob.bump = bump_from(o.field("bump"), o.at("bump"), cx);
+    if (o.has("model")) ob.model = transform_of(o.field("model"), o.at("model"));
+    if (o.has("resolution") && o.field("resolution").is_array()) {
+      const json& rr = o.field("resolution");
+      if (rr.size() != 2)
+        throw SpecError(o.at("resolution"), "expected N or [N_u, N_v], whole numbers from 1 to 4096, got " + describe(rr));
+      ob.resolution = static_cast<int>(Reader::as_integer(rr[0], o.at("resolution") + "[0]", 1, 4096));
+      ob.resolution_v = static_cast<int>(Reader::as_integer(rr[1], o.at("resolution") + "[1]", 1, 4096));
+    } else {
+      ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
+    }
+    if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"), cx);
+    ob.displace = o.bool_or("displace", false);
+    if (ob.displace && !ob.bump) throw SpecError(o.at("displace"), "true displacement needs a bump");
+    if (ob.material.reflection == Reflection::planar_mirror && ob.surface.face_count() != 1)
+      throw SpecError(o.at("material.reflection"), "a planar mirror must be a one-face (flat) surface");
+    o.finish();
+    sc.objects.push_back(std::move(ob));
+  }
+  r.finish();
+  return sc;
+}
+
+}  // namespace
+
+Mat4 Scene::projection() const {
+  return perspective(fovy, static_cast<double>(settings.width) / settings.height, near, far);
+}
+
+Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
+  return scene_from(parse(text, "scene"), Context{folder});
+}
+
+Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
+
+Image render(const Scene& s, RenderStats* stats) {
+  return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings, stats);
+}
+
+}  // namespace wrinkle
