@@ -126,18 +126,6 @@ int run_bake(const std::string& surface_arg, const std::string& bump_arg, int si
   return 0;
 }
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 int run_composite(const std::string& src_path, const std::string& dst_path, const std::string& func,
                   const std::string& equation, const std::string& constant, const std::string& output) {
   BlendState st;
@@ -151,15 +139,10 @@ int run_composite(const std::string& src_path, const std::string& dst_path, cons
   } catch (const std::invalid_argument& e) {
     throw Error(std::string("--equation: ") + e.what());
   }
-  if (!constant.empty()) {
-    const std::vector<std::string> k = split_commas(constant);
-    if (k.size() != 4) throw Error("--constant: expected r,g,b,a, got '" + constant + "'");
-    for (int c = 0; c < 4; ++c) {
-      double x;
-      const auto r = std::from_chars(k[static_cast<std::size_t>(c)].data(), k[static_cast<std::size_t>(c)].data() + k[static_cast<std::size_t>(c)].size(), x);
-      if (r.ec != std::errc() || !std::isfinite(x)) throw Error("--constant: '" + k[static_cast<std::size_t>(c)] + "' is not a number");
-      st.constant[c] = x;
-    }
+  try {
+    if (!constant.empty()) parse_blend_constant(constant, st);
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("--constant: ") + e.what());
   }
   ImageInfo si, di;
   const Image src = read_image(src_path, &si), dst = read_image(dst_path, &di);

@@ -1,6 +1,7 @@
 #include "wrinkle/raster/blend.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
@@ -140,6 +141,18 @@ void parse_blend_equations(std::string_view equation, BlendState& st) {
     throw std::invalid_argument("expected EQ or EQ,EQ_ALPHA, got '" + std::string(equation) + "'");
   st.equation_rgb = parse_blend_equation(e[0]);
   st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
+}
+
+void parse_blend_constant(std::string_view constant, BlendState& st) {
+  const auto k = split_commas(constant);
+  if (k.size() != 4) throw std::invalid_argument("expected r,g,b,a, got '" + std::string(constant) + "'");
+  for (std::size_t c = 0; c < 4; ++c) {
+    double x;
+    const auto r = std::from_chars(k[c].data(), k[c].data() + k[c].size(), x);
+    if (r.ec != std::errc() || r.ptr != k[c].data() + k[c].size() || !std::isfinite(x))
+      throw std::invalid_argument("'" + std::string(k[c]) + "' is not a finite number");
+    st.constant[static_cast<Eigen::Index>(c)] = x;
+  }
 }
 
 std::string to_string(BlendFactor f) { return kFactorNames[static_cast<int>(f)]; }

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "../core/detail/parallel.hpp"
 #include "detail/lighting.hpp"
 #include "detail/raster_core.hpp"
 #include "wrinkle/bump/procedural.hpp"
@@ -35,24 +36,6 @@ constexpr std::size_t kVertexBlock = 4096;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-/// Runs body(i) for i in [0, n) on `threads` threads (dynamic schedule); the first exception
-/// thrown by any iteration is rethrown on the caller's thread after the loop.
-template <class Body>
-void parallel_for(int n, int threads, Body&& body) {
-  std::exception_ptr error;
-  std::mutex m;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    try {
-      body(i);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(m);
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
-}
 
 struct WorldLight {  // lights in world space: every pass sees them where they are
   Vec3 position;     // or the direction towards a directional light
@@ -288,7 +271,7 @@ void Renderer::prepare() {
     for (std::size_t s = 0; s < n; s += kVertexBlock) blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
   }
   const DisplacementPtr& flat = flat_displacement();
-  parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
+  detail::parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
     const Block& B = blocks[static_cast<std::size_t>(b)];
     Prepared& P = objects_[static_cast<std::size_t>(B.object)];
     std::vector<double> u(B.count), v(B.count);
@@ -392,7 +375,7 @@ void Renderer::setup_chunks() {
   const bool flip = pass_.flip_winding;
   const Vec4* user_plane = pass_.clip_plane ? &*pass_.clip_plane : nullptr;
   const int W = st_.width, H = st_.height;
-  parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
+  detail::parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
     Chunk& c = chunks_[static_cast<std::size_t>(ci)];
     const Prepared& P = objects_[static_cast<std::size_t>(c.object)];
     c.tris.reserve(static_cast<std::size_t>(c.count));
@@ -698,7 +681,7 @@ void Renderer::run() {
   // and the last one is tiles / tiles = 1.0 exactly.
   int done = 0;
   std::mutex progress_mutex;
-  parallel_for(tiles, threads_, [&](int t) {
+  detail::parallel_for(tiles, threads_, [&](int t) {
     tile(t, fb);
     if (st_.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);

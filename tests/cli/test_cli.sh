@@ -93,6 +93,7 @@ check "composite ONE,ZERO writes a PNG" "head -c 8 '$tmp/c.png' | grep -q PNG"
 "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func CONSTANT_ALPHA,ONE_MINUS_CONSTANT_ALPHA \
   --constant 0,0,0,0.5 -o "$tmp/d.png"
 check "composite with a constant writes a PNG" "head -c 8 '$tmp/d.png' | grep -q PNG"
+expect_error "composite: a bad constant is named" "--constant: .0.5x. is not a finite number" "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func SRC_ALPHA,ONE --constant 0,0,0,0.5x -o "$tmp/e.png"
 expect_error "composite: unknown factor" "unknown blend factor" \
   "$W" composite --src "$tmp/a.png" --dst "$tmp/b.png" --func HALF,ONE -o "$tmp/e.png"
 check "composite: no file on error" "[ ! -e '$tmp/e.png' ]"

@@ -55,6 +55,8 @@ std::string to_string(BlendFactor f);
 /// (glBlendEquation / glBlendEquationSeparate); std::invalid_argument naming what was wrong.
 void parse_blend_func(std::string_view func, BlendState& state);
 void parse_blend_equations(std::string_view equation, BlendState& state);
+/// "r,g,b,a" (glBlendColor) into state.constant: four finite numbers.
+void parse_blend_constant(std::string_view constant, BlendState& state);
 
 /// Image blending, the mean of n images each weighted 1/n, as GL draws it: every image blended
 /// in turn into a target cleared to 0 with glBlendColor(0, 0, 0, 1/n) and
