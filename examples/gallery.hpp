@@ -118,7 +118,7 @@ inline Image hstack(const std::vector<Image>& panels, int gap = 4) {
   return out;
 }
 
-/// A perceptual-ish colour ramp (dark blue → cyan → yellow → red) for t in [0, 1].
+/// A perceptual-ish color ramp (dark blue → cyan → yellow → red) for t in [0, 1].
 inline Vec3 heat(double t) {
   t = std::clamp(t, 0.0, 1.0);
   const Vec3 stops[5] = {{0.05, 0.05, 0.3}, {0.1, 0.4, 0.9}, {0.2, 0.85, 0.8}, {0.95, 0.9, 0.2}, {0.85, 0.1, 0.1}};
@@ -127,8 +127,8 @@ inline Vec3 heat(double t) {
   return stops[i] + (s - i) * (stops[i + 1] - stops[i]);
 }
 
-/// A vertical colour bar of the ramp, `w` × `h`, bottom = 0, top = 1.
-inline Image colour_bar(int w, int h) {
+/// A vertical color bar of the ramp, `w` × `h`, bottom = 0, top = 1.
+inline Image color_bar(int w, int h) {
   Image img(w, h, 4);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

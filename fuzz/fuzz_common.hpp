@@ -30,7 +30,7 @@ inline void require(bool ok, const char* what) {
   }
 }
 
-/// Evaluates every face at its corners and centre: finite points, unit normals.
+/// Evaluates every face at its corners and center: finite points, unit normals.
 inline void exercise(const SurfaceSet& s) {
   const int faces = std::min(s.face_count(), 8);
   for (int f = 0; f < faces; ++f) {

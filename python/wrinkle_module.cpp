@@ -538,7 +538,7 @@ PYBIND11_MODULE(wrinkle, m) {
         "atan2(|a x b|, a.b): accurate at every angle (acos is not).");
   m.def("accuracy", &accuracy, py::arg("surface"), py::arg("bump"), py::arg("grid") = 64,
         "accuracy(surface, bump, grid=64) -> dict\n\n"
-        "The `wrinkle accuracy` study: max/median angles over a grid x grid of cell centres\n"
+        "The `wrinkle accuracy` study: max/median angles over a grid x grid of cell centers\n"
         "('first_order_error', 'error_bound', 'perturbation', 'course_error'), 'bound_violations',\n"
         "'max_bound_ratio', and the convergence study 'eps', 'eps_error', 'eps_course' with the\n"
         "fitted log-log 'slope' and 'course_slope'.");
@@ -565,7 +565,7 @@ PYBIND11_MODULE(wrinkle, m) {
         py::arg("filter") = "bilinear", py::arg("lod") = 0.0,
         "sample_texture(image, s, t, wrap='repeat', filter='bilinear', lod=0.0) -> (n, 4) float64\n\n"
         "OpenGL texture lookups in an (H, W[, C]) image (row 0 at the top, so t = 0 is its last row): texel "
-        "centres at (i + 0.5)/W, wrap 'repeat' | 'clamp-to-edge' | 'mirrored-repeat', filter 'nearest' | "
+        "centers at (i + 0.5)/W, wrap 'repeat' | 'clamp-to-edge' | 'mirrored-repeat', filter 'nearest' | "
         "'bilinear' | 'trilinear' over the box-filtered mip chain at level `lod`. Missing channels read (0, 0, 0, 1).");
   m.attr("__version__") = "0.1.0";
 }

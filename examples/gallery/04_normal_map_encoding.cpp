@@ -1,4 +1,4 @@
-// 04 — The normal map itself: tangent-space normals encoded as colour, rgb = (n + 1)/2, the
+// 04 — The normal map itself: tangent-space normals encoded as color, rgb = (n + 1)/2, the
 // familiar purple (flat texels are (0.5, 0.5, 1)). Left: OpenGL convention (+Y up, green grows
 // towards +v); right: DirectX (green flipped). Red and blue are identical, green is mirrored.
 #include "../gallery.hpp"
@@ -33,7 +33,7 @@ int main(int argc, char** argv) try {
   const double g_north = gl.at(a.size / 2, a.size / 2 + a.size / 8, 1);
   check(g_north > 0.55, "OpenGL: on the dome's north flank the normal leans to +v, green > 0.5 (" + fmt("%.3f", g_north) + ")");
   save(a, "04_normal_map_encoding", hstack({gl, dx}), "The normal map itself: OpenGL and DirectX",
-       "Tangent-space normals as colour, rgb = (n + 1)/2, of a Gaussian dome on gentle waves. Left OpenGL (+Y), right "
+       "Tangent-space normals as color, rgb = (n + 1)/2, of a Gaussian dome on gentle waves. Left OpenGL (+Y), right "
        "DirectX (green flipped).",
        {{"max |dR|", fmt("%.1e", worst_r)}, {"max |G_gl - (1 - G_dx)|", fmt("%.1e", worst_g)}, {"mean B", fmt("%.3f", mean_b)}});
   return check.exit_code(a);

@@ -1,5 +1,5 @@
 // 06 — Exact vs first-order: the angle between Blinn's first-order normal and the exact normal
-// of p + d n, as a heat map painted on the torus (a texture at the face's (u, v)), with its colour
+// of p + d n, as a heat map painted on the torus (a texture at the face's (u, v)), with its color
 // bar (bottom 0, top = the maximum), and the bound of bump/normals.hpp checked at every texel.
 #include "../gallery.hpp"
 
@@ -37,7 +37,7 @@ int main(int argc, char** argv) try {
   const Mat4 view = translate(Vec3(0, 0, -4.3)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
   s.width = s.height = a.size;
-  s.ambient = 1;  // the colour is the map: no lighting
+  s.ambient = 1;  // the color is the map: no lighting
   s.clear = Vec4(0.08, 0.08, 0.1, 1);
   const Image img = render(w, view, proj, s);
   const AccuracyReport rep = accuracy_study(torus, bump, 128);
@@ -51,9 +51,9 @@ int main(int argc, char** argv) try {
   std::size_t violations = 0;
   for (std::size_t k = 0; k < u.size(); ++k) violations += bound[k] < err[k];
   check(violations == 0, "the error bound holds at all " + std::to_string(u.size()) + " texels");
-  save(a, "06_first_order_error_map", hstack({img, colour_bar(std::max(8, a.size / 16), a.size)}),
+  save(a, "06_first_order_error_map", hstack({img, color_bar(std::max(8, a.size / 16), a.size)}),
        "Exact vs first-order: the angular error",
-       "Torus R = 1, r = 0.4 with waves a = 0.02 (12 x 6). Colour: angle(first-order, exact) from 0 (bottom of the bar) "
+       "Torus R = 1, r = 0.4 with waves a = 0.02 (12 x 6). Color: angle(first-order, exact) from 0 (bottom of the bar) "
        "to " + fmt("%.2e", emax) + " rad (top).",
        {{"max error (rad)", fmt("%.3e", emax)}, {"study max (rad)", fmt("%.3e", rep.first_order_error.max)},
         {"max bound (rad)", fmt("%.3e", rep.error_bound.max)}, {"slope first-order", fmt("%.3f", rep.slope)}});

@@ -1,5 +1,5 @@
 // 07 — A mirror sphere in a room. Its cube map is captured by rendering the room six times from
-// the sphere's centre (90° views, the sphere left out); beside the render, the six faces
+// the sphere's center (90° views, the sphere left out); beside the render, the six faces
 // unfolded into the GL cross. Where the sphere's normal bisects the view and an axis, the
 // reflection shows that axis's wall.
 #include "../gallery.hpp"
@@ -7,7 +7,7 @@
 using namespace gallery;
 
 namespace {
-const Vec3 kColours[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85}, {0.9, 0.8, 0.2}, {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
+const Vec3 kColors[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85}, {0.9, 0.8, 0.2}, {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
 const char* kNames[6] = {"+x red", "-x green", "+y blue", "-y yellow", "+z magenta", "-z cyan"};
 }  // namespace
 
@@ -21,9 +21,9 @@ int main(int argc, char** argv) try {
   SolidParams checker;
   checker.kind = SolidKind::checker;
   for (int k = 0; k < 6; ++k) {
-    RenderObject wall = quad(walls[k], kColours[k]);
+    RenderObject wall = quad(walls[k], kColors[k]);
     wall.material.solid = make_solid_field(checker);  // a checker, so directions read
-    wall.material.solid_colours[0] = Vec3(1, 1, 1), wall.material.solid_colours[1] = Vec3(0.7, 0.7, 0.7);
+    wall.material.solid_colors[0] = Vec3(1, 1, 1), wall.material.solid_colors[1] = Vec3(0.7, 0.7, 0.7);
     w.objects.push_back(wall);
   }
   RenderObject ball;
@@ -37,7 +37,7 @@ int main(int argc, char** argv) try {
   const Mat4 view = look_at(eye, Vec3(0, 0.25, 0), Vec3(0, 0, 1)), proj = perspective(45, 1, 0.05, 10);
   RenderSettings s;
   s.width = s.height = a.size;
-  s.ambient = 1;  // flat walls: the colour is the albedo
+  s.ambient = 1;  // flat walls: the color is the albedo
   s.cull_back = false;
   RenderStats st;
   const Image img = render(w, view, proj, s, &st);
@@ -50,25 +50,25 @@ int main(int argc, char** argv) try {
       for (int k = 0; k < 4; ++k)
         cross_scaled.at(x, y, k) = cross.at(x * cross.width() / cross_scaled.width(), y * cross.height() / cross_scaled.height(), k);
   Checks check;
-  const Vec3 centre(0, 0.25, 0), v = (eye - centre).normalized();
+  const Vec3 center(0, 0.25, 0), v = (eye - center).normalized();
   const Vec3 axes[5] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, -1, 0}};
   const int wall_of[5] = {4, 5, 0, 1, 3};
   for (int k = 0; k < 5; ++k) {
     const Vec3 n = (v + axes[k]).norm() > 1e-9 ? Vec3((v + axes[k]).normalized()) : v;
-    const Vec4 c = proj * view * (centre + 0.35 * n).homogeneous();
+    const Vec4 c = proj * view * (center + 0.35 * n).homogeneous();
     const int x = static_cast<int>((c.x() / c.w() + 1) * a.size / 2), y = static_cast<int>((c.y() / c.w() + 1) * a.size / 2);
-    // The reflected wall's hue: which of its colours is closest (the checker only scales brightness).
+    // The reflected wall's hue: which of its colors is closest (the checker only scales brightness).
     const Vec3 got(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2));
     int best = 0;
     double best_d = 1e9;
     for (int q = 0; q < 6; ++q) {
-      const double d = (got.normalized() - kColours[q].normalized()).norm();
+      const double d = (got.normalized() - kColors[q].normalized()).norm();
       if (d < best_d) best_d = d, best = q;
     }
     check(best == wall_of[k], std::string("reflection along ") + kNames[wall_of[k]] + " wall: sees " + kNames[best]);
   }
   save(a, "07_mirror_room", hstack({img, cross_scaled}), "A mirror sphere in a room, and its captured cube map",
-       "The cube map is rendered six times (90 degree views) from the sphere's centre, the sphere left out, " +
+       "The cube map is rendered six times (90 degree views) from the sphere's center, the sphere left out, " +
            std::to_string(ball.material.capture_size) + " pixels a face; right: its faces unfolded (-X +Z +X -Z across, +Y above, -Y below).",
        {{"cube face size", std::to_string(ball.material.capture_size)}, {"capture + render ms", fmt("%.0f", st.passes_ms + st.raster_shade_ms + st.geometry_ms + st.tessellate_ms)}});
   return check.exit_code(a);

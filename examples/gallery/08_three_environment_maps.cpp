@@ -91,7 +91,7 @@ int main(int argc, char** argv) try {
       }
     return out;
   };
-  Image sm_panel = fit(sphere_img);  // a square squeezed to 2:1 would mislead: show it square, centred
+  Image sm_panel = fit(sphere_img);  // a square squeezed to 2:1 would mislead: show it square, centerd
   sm_panel = Image(a.size, a.size / 2, 4);
   for (int y = 0; y < a.size / 2; ++y)
     for (int x = 0; x < a.size / 2; ++x)

@@ -1,6 +1,6 @@
-// 09 — The off-centre drawback of cube maps, and its cure. A mirror ball sits near a corner of
-// a room; the room's cube map was captured at the room's centre. Left: the plain lookup uses
-// r alone, as if the ball were at the centre — the reflected walls are in the wrong places.
+// 09 — The off-center drawback of cube maps, and its cure. A mirror ball sits near a corner of
+// a room; the room's cube map was captured at the room's center. Left: the plain lookup uses
+// r alone, as if the ball were at the center — the reflected walls are in the wrong places.
 // Right: the box-projected (parallax-corrected) lookup intersects the reflected ray with the
 // room's box first, and the reflection lands where ray tracing says it must.
 #include "../gallery.hpp"
@@ -8,13 +8,13 @@
 using namespace gallery;
 
 namespace {
-const Vec3 kColours[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85}, {0.9, 0.8, 0.2}, {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
+const Vec3 kColors[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85}, {0.9, 0.8, 0.2}, {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
 
 int closest_wall(const Vec3& c) {
   int best = 0;
   double bd = 1e9;
   for (int q = 0; q < 6; ++q) {
-    const double d = (c.normalized() - kColours[q].normalized()).norm();  // hue: the checker only scales brightness
+    const double d = (c.normalized() - kColors[q].normalized()).norm();  // hue: the checker only scales brightness
     if (d < bd) bd = d, best = q;
   }
   return best;
@@ -30,9 +30,9 @@ int main(int argc, char** argv) try {
   checker.kind = SolidKind::checker;
   checker.size = 0.25;
   const auto wall = [&](const Mat4& m, int k) {
-    RenderObject o = quad(m, kColours[k]);
+    RenderObject o = quad(m, kColors[k]);
     o.material.solid = make_solid_field(checker);
-    o.material.solid_colours[0] = Vec3(1, 1, 1), o.material.solid_colours[1] = Vec3(0.72, 0.72, 0.72);
+    o.material.solid_colors[0] = Vec3(1, 1, 1), o.material.solid_colors[1] = Vec3(0.72, 0.72, 0.72);
     room.objects.push_back(o);
   };
   wall(translate(Vec3(hi.x(), lo.y(), hi.z())) * rotate(1, 90) * scale(Vec3(ext.z(), ext.y(), 1)), 0);  // +x
@@ -46,14 +46,14 @@ int main(int argc, char** argv) try {
   s.ambient = 1;
   s.cull_back = false;
   s.target = RenderTarget::float32;
-  const Vec3 centre = 0.5 * (lo + hi);
+  const Vec3 center = 0.5 * (lo + hi);
   const Vec3 eye(-0.3, -1.6, 0.6), ball_at(1.1, 0.9, -0.3);
   const Mat4 view = look_at(eye, ball_at, Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05, 20);
-  const CubeMap captured = capture_cube_map(room, view, centre, 128, s);
+  const CubeMap captured = capture_cube_map(room, view, center, 128, s);
   std::array<Image, 6> faces;
   for (int f = 0; f < 6; ++f) faces[static_cast<std::size_t>(f)] = captured.face(f);
   const auto plain = std::make_shared<CubeMap>(faces);
-  const auto projected = std::make_shared<CubeMap>(faces, BoxProjection{lo, hi, centre});
+  const auto projected = std::make_shared<CubeMap>(faces, BoxProjection{lo, hi, center});
   RenderObject ball;
   const double R = 0.5;
   ball.surface = make_surface_set(R"({"type":"sphere","radius":0.5})");
@@ -97,8 +97,8 @@ int main(int argc, char** argv) try {
   check(n > a.size * a.size / 30, "the ball covers " + std::to_string(n) + " ray-traced pixels");
   check(fq > 99, "box-projected: the reflected wall is the ray-traced one at " + fmt("%.1f", fq) + " % of pixels");
   check(fp < fq - 10, "plain cube map: only " + fmt("%.1f", fp) + " %");
-  save(a, "09_parallax_corrected", hstack({renders[0], renders[1]}), "An off-centre mirror ball: plain vs parallax-corrected cube map",
-       "The cube map is captured at the room's centre; the ball is near a corner. Left: lookup by r alone. Right: box "
+  save(a, "09_parallax_corrected", hstack({renders[0], renders[1]}), "An off-center mirror ball: plain vs parallax-corrected cube map",
+       "The cube map is captured at the room's center; the ball is near a corner. Left: lookup by r alone. Right: box "
        "projection (the reflected ray is intersected with the room's box). Pixels reflecting the wall that ray tracing "
        "hits: plain " + fmt("%.1f", fp) + " %, corrected " + fmt("%.1f", fq) + " %.",
        {{"plain: right wall", fmt("%.1f", fp) + " %"}, {"corrected: right wall", fmt("%.1f", fq) + " %"}});

@@ -1,4 +1,4 @@
-// 10 — Translucent polygons. Three coloured squares at different depths, handed to the renderer
+// 10 — Translucent polygons. Three colored squares at different depths, handed to the renderer
 // nearest first. Left: sorted back to front (the renderer's default) with "over" blending
 // (SRC_ALPHA, ONE_MINUS_SRC_ALPHA); middle: the same unsorted — where squares overlap, the far
 // one is blended over the near one, wrongly; right: additive blending (SRC_ALPHA, ONE), which
@@ -10,10 +10,10 @@ using namespace gallery;
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   World w;
-  const Vec3 colours[3] = {{0.9, 0.15, 0.1}, {0.1, 0.8, 0.2}, {0.15, 0.3, 0.95}};
+  const Vec3 colors[3] = {{0.9, 0.15, 0.1}, {0.1, 0.8, 0.2}, {0.15, 0.3, 0.95}};
   const Vec3 offsets[3] = {{-0.75, -0.55, 0.4}, {-0.35, -0.2, 0.0}, {-0.05, -0.65, -0.4}};  // nearest first
   for (int k = 0; k < 3; ++k) {
-    RenderObject q = quad(translate(offsets[k]) * scale(0.9), colours[k]);
+    RenderObject q = quad(translate(offsets[k]) * scale(0.9), colors[k]);
     q.material.opacity = 0.55;
     w.objects.push_back(q);
   }

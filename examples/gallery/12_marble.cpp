@@ -1,4 +1,4 @@
-// 12 — An object "sculpted from a block" of marble. The colour is a solid texture — a function
+// 12 — An object "sculpted from a block" of marble. The color is a solid texture — a function
 // of the point p in space, marble(p) = a sine of x perturbed by turbulence — so the object looks
 // carved from one block: no seams, no stretching at the poles, whatever its parametrisation.
 // The same field, as a solid bump d = a·T(p), roughens the surface. Left: sphere; right: torus.
@@ -28,13 +28,13 @@ int main(int argc, char** argv) try {
     ob.resolution = 48;
     ob.material.albedo = Vec3(1, 1, 1);
     ob.material.solid = marble;
-    ob.material.solid_colours[0] = Vec3(0.93, 0.92, 0.88), ob.material.solid_colours[1] = Vec3(0.28, 0.3, 0.36);
+    ob.material.solid_colors[0] = Vec3(0.93, 0.92, 0.88), ob.material.solid_colors[1] = Vec3(0.28, 0.3, 0.36);
     ob.material.specular = 0.5, ob.material.shininess = 60;
     w.objects = {ob};
     w.lights = {{Vec3(2, 3, 3), Vec3(0.9, 0.9, 0.9), false}};
     panels.push_back(render(w, view, proj, s));
   }
-  // Check: unlit and unbumped, a pixel's colour is exactly the field's colour at the point its ray
+  // Check: unlit and unbumped, a pixel's color is exactly the field's color at the point its ray
   // hits — the texture belongs to the block, not to the surface. (On a flat face, where the
   // tessellation is exact, so that the ray's hit point is the shaded point.)
   World w;
@@ -57,10 +57,10 @@ int main(int argc, char** argv) try {
       const Vec3 o = (inv_model * eye.homogeneous()).head<3>(), dm = inv_model.block<3, 3>(0, 0) * d;
       const Vec3 pm = o + (-o.z() / dm.z()) * dm;
       if (pm.x() < 0.02 || pm.x() > 0.98 || pm.y() < 0.02 || pm.y() > 0.98) continue;
-      const Vec3 expect = solid_colour(*marble, pm, ob.material.solid_colours[0], ob.material.solid_colours[1]);
+      const Vec3 expect = solid_color(*marble, pm, ob.material.solid_colors[0], ob.material.solid_colors[1]);
       const Vec3 got(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2));
       worst = std::max(worst, (got - expect).cwiseAbs().maxCoeff());
-      spread = std::max(spread, (expect - ob.material.solid_colours[1]).norm());
+      spread = std::max(spread, (expect - ob.material.solid_colors[1]).norm());
       ++n;
     }
   Checks check;
@@ -70,7 +70,7 @@ int main(int argc, char** argv) try {
   save(a, "12_marble", hstack(panels), "Sculpted from a block: solid-texture marble",
        "Albedo marble(p) (a sine of x with 5-octave turbulence) and a solid fbm bump d = 0.003 fbm(18 p), on a sphere and "
        "a torus: the veins run through space, not along (u, v).",
-       {{"ray-traced pixels checked", std::to_string(n)}, {"max |colour - marble(p)|", fmt("%.1e", worst)}});
+       {{"ray-traced pixels checked", std::to_string(n)}, {"max |color - marble(p)|", fmt("%.1e", worst)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "12_marble: error: %s\n", e.what());

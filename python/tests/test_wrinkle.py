@@ -216,7 +216,7 @@ class Render(unittest.TestCase):
                            stderr=subprocess.DEVNULL)
             cli = np.round(wrinkle.read_image(p) * 255).astype(np.uint8)
         self.assertTrue(np.array_equal(img, cli))
-        # Row 0 is the top: the clear colour in the corners, the torus in the middle band.
+        # Row 0 is the top: the clear color in the corners, the torus in the middle band.
         self.assertEqual(list(img[0, 0]), [26, 26, 31, 255])
         self.assertGreater(int(np.count_nonzero(img[:, :, 0] != 26)), 500)
         # Overrides and thread counts.

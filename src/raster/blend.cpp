@@ -26,7 +26,7 @@ std::string upper(std::string_view s) {
   return r;
 }
 
-// The factor for channel c (0–2 colour, 3 alpha), generic over the value type and "one".
+// The factor for channel c (0–2 color, 3 alpha), generic over the value type and "one".
 template <class T>
 T factor(BlendFactor f, int c, const T* s, const T* d, const T* k, T one) {
   switch (f) {

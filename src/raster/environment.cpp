@@ -24,7 +24,7 @@ CubeCoord cube_face(const Vec3& r) {
     sc = r.z() >= 0 ? r.x() : -r.x(), tc = -r.y();
   }
   const double s = 0.5 * (sc / ma + 1), t = 0.5 * (tc / ma + 1);
-  // A zero or non-finite direction has no face: the centre of the one chosen (never NaN,
+  // A zero or non-finite direction has no face: the center of the one chosen (never NaN,
   // which would reach a float-to-int conversion in the lookups).
   if (!(std::isfinite(s) && std::isfinite(t))) return {face, 0.5, 0.5};
   return {face, s, t};
@@ -54,10 +54,10 @@ CubeMap::CubeMap(std::array<Image, 6> faces, std::optional<BoxProjection> box) :
   }
   if (box_) {
     const BoxProjection& b = *box_;
-    if (!b.lo.allFinite() || !b.hi.allFinite() || !b.centre.allFinite() || !(b.lo.array() < b.hi.array()).all())
+    if (!b.lo.allFinite() || !b.hi.allFinite() || !b.center.allFinite() || !(b.lo.array() < b.hi.array()).all())
       throw std::invalid_argument("cube map: the projection box needs finite lo < hi");
-    if (!(b.centre.array() > b.lo.array()).all() || !(b.centre.array() < b.hi.array()).all())
-      throw std::invalid_argument("cube map: the capture centre must lie inside the projection box");
+    if (!(b.center.array() > b.lo.array()).all() || !(b.center.array() < b.hi.array()).all())
+      throw std::invalid_argument("cube map: the capture center must lie inside the projection box");
   }
 }
 
@@ -69,7 +69,7 @@ Eigen::Vector4d CubeMap::texel(int face, int i, int j) const {
     const int ci = std::clamp(i, 0, n - 1), cj = std::clamp(j, 0, n - 1);
     return (texel(face, ci, cj) + texel(face, i, cj) + texel(face, ci, j)) / 3.0;
   }
-  // One step beyond an edge: the texel of the neighbouring face holding this texel centre's direction.
+  // One step beyond an edge: the texel of the neighbouring face holding this texel center's direction.
   const CubeCoord c = cube_face(cube_direction(face, (i + 0.5) / n, (j + 0.5) / n));
   const int ni = std::clamp(static_cast<int>(std::floor(c.s * n)), 0, n - 1);
   const int nj = std::clamp(static_cast<int>(std::floor(c.t * n)), 0, n - 1);
@@ -96,7 +96,7 @@ Vec3 CubeMap::lookup_direction(const Vec3& p, const Vec3& r) const {
     if (r[k] < 0) t_exit = std::min(t_exit, (box_->lo[k] - p[k]) / r[k]);
   }
   if (!(t_exit > 0) || !std::isfinite(t_exit)) return r;  // outside the box: no correction
-  return p + t_exit * r - box_->centre;
+  return p + t_exit * r - box_->center;
 }
 
 Eigen::Vector4d CubeMap::lookup(const EnvironmentQuery& q) const {
@@ -121,7 +121,7 @@ Image CubeMap::unfolded() const {
 
 Vec2 sphere_map_st(const Vec3& r) {
   const double m = 2 * std::sqrt(r.x() * r.x() + r.y() * r.y() + (r.z() + 1) * (r.z() + 1));
-  if (!(m > 0)) return {0.5, 0.5};  // r = (0, 0, −1): the map's rim, any point of it; take the centre's ray
+  if (!(m > 0)) return {0.5, 0.5};  // r = (0, 0, −1): the map's rim, any point of it; take the center's ray
   return {r.x() / m + 0.5, r.y() / m + 0.5};
 }
 

@@ -107,7 +107,7 @@ void ambient(double a, Batch& b) {
   for (std::size_t k = 0; k < b.n; ++k) b.cr[k] = a * b.kr[k], b.cg[k] = a * b.kg[k], b.cb[k] = a * b.kb[k];
 }
 
-void add_light(const Vec3& position, bool directional, const Vec3& colour, Model model, double ks, double shininess,
+void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks, double shininess,
                Batch& b) {
   light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong, b.n, b.px.data(),
                b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(), b.vx.data(), b.vy.data(), b.vz.data(),
@@ -123,7 +123,7 @@ void add_light(const Vec3& position, bool directional, const Vec3& colour, Model
       for (std::size_t k = 0; k < b.n; ++k) b.t1[k] = std::pow(b.t1[k], shininess);
     }
   }
-  accumulate_kernel(colour.x(), colour.y(), colour.z(), specular ? ks : 0.0, b.n, b.t0.data(), b.t1.data(), b.kr.data(),
+  accumulate_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n, b.t0.data(), b.t1.data(), b.kr.data(),
                     b.kg.data(), b.kb.data(), b.cr.data(), b.cg.data(), b.cb.data());
 }
 

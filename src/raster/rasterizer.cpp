@@ -23,7 +23,7 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o, const std
     raster::scan(s, 0, 0, o.width - 1, o.height - 1, [&](int x, int y) {
       const double cx = x + 0.5, cy = y + 0.5;
       // Coverage was decided on the snapped grid; the weights come from the exact window
-      // coordinates, so that interpolated points land on the pixel centre's ray.
+      // coordinates, so that interpolated points land on the pixel center's ray.
       const Vec3 b = raster::perspective_weights(s, cx, cy);
       Fragment f;
       f.x = x, f.y = y, f.front = s.front;

@@ -39,7 +39,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 struct WorldLight {  // lights in world space: every pass sees them where they are
   Vec3 position;     // or the direction towards a directional light
-  Vec3 colour;
+  Vec3 color;
   bool directional;
 };
 
@@ -48,7 +48,7 @@ std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& v
   std::vector<WorldLight> out;
   for (const Light& l : lights)
     out.push_back({l.directional ? Vec3(inv.block<3, 3>(0, 0) * l.position) : Vec3((inv * l.position.homogeneous()).head<3>()),
-                   l.colour, l.directional});
+                   l.color, l.directional});
   return out;
 }
 
@@ -73,7 +73,7 @@ struct Prepared {
   Eigen::Matrix3d normal_matrix;
   Vec3 world_lo, world_hi;           // world-space bounding box of the vertices (empty object: lo > hi)
   bool translucent = false;
-  double sort_key = 0;               // eye-space z of the bounding-box centre (more negative: farther)
+  double sort_key = 0;               // eye-space z of the bounding-box center (more negative: farther)
   EnvironmentPtr env;                // what a reflective material sees
   std::shared_ptr<const Image> mirror;  // planar mirror: the reflected render, pixel for pixel
 };
@@ -150,7 +150,7 @@ class Renderer {
   int threads_;
   RenderStats* stats_;
   struct EyeLight {
-    Vec3 position, colour;  // eye space (a direction for directional lights)
+    Vec3 position, color;  // eye space (a direction for directional lights)
     bool directional;
   };
   std::vector<EyeLight> lights_;
@@ -167,11 +167,11 @@ class Renderer {
 
 Image render_pass(const World& world, const RenderSettings& st, const Pass& pass, RenderStats* stats);
 
-// The six faces of a cube map seen from `centre` (cube_direction orientation, 90° views).
-std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLight>& lights, const Vec3& centre, int size,
+// The six faces of a cube map seen from `center` (cube_direction orientation, 90° views).
+std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLight>& lights, const Vec3& center, int size,
                                    const RenderSettings& settings, int exclude, double near, double far) {
   if (size < 1 || size > 4096) throw std::invalid_argument("cube-map capture: size must be 1 … 4096, got " + std::to_string(size));
-  if (!centre.allFinite()) throw std::invalid_argument("cube-map capture: the centre must be finite");
+  if (!center.allFinite()) throw std::invalid_argument("cube-map capture: the center must be finite");
   RenderSettings sub = settings;
   sub.width = sub.height = size;
   sub.target = RenderTarget::float32;
@@ -184,7 +184,7 @@ std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLi
     v.block<1, 3>(0, 0) = R.transpose(), v.block<1, 3>(1, 0) = U.transpose(), v.block<1, 3>(2, 0) = -F.transpose();
     Pass pass;
     pass.lights = lights;
-    pass.view = v * translate(-centre);
+    pass.view = v * translate(-center);
     pass.projection = perspective(90, 1, near, far);
     pass.exclude = exclude;
     pass.reflections = false;
@@ -318,18 +318,18 @@ void Renderer::prepare() {
     inner.reflections = false;
     inner.exclude = static_cast<int>(oi);
     if (m.reflection == Reflection::capture) {
-      const Vec3 centre = (P.ob->model * (0.5 * (lo + hi)).homogeneous()).head<3>();
+      const Vec3 center = (P.ob->model * (0.5 * (lo + hi)).homogeneous()).head<3>();
       std::optional<BoxProjection> box;
-      if (m.capture_box) box = BoxProjection{m.capture_box->lo, m.capture_box->hi, centre};
+      if (m.capture_box) box = BoxProjection{m.capture_box->lo, m.capture_box->hi, center};
       // Clip planes from the other objects' bounds (fixed ones clipped rooms over 100 units).
       // Their boxes are final: every object's vertices were computed above.
       std::vector<std::pair<Vec3, Vec3>> boxes;
       for (std::size_t k = 0; k < objects_.size(); ++k)
         if (k != oi && !objects_[k].t.parameter.empty()) boxes.emplace_back(objects_[k].world_lo, objects_[k].world_hi);
-      auto [near, far] = capture_clip_range(centre, boxes);
+      auto [near, far] = capture_clip_range(center, boxes);
       if (m.capture_near > 0) near = m.capture_near;
       if (m.capture_far > 0) far = m.capture_far;
-      P.env = std::make_shared<CubeMap>(capture_faces(world_, pass_.lights, centre, m.capture_size, st_, static_cast<int>(oi), near, far), box);
+      P.env = std::make_shared<CubeMap>(capture_faces(world_, pass_.lights, center, m.capture_size, st_, static_cast<int>(oi), near, far), box);
     } else {  // planar mirror: render the world reflected in the plane, cut at the plane
       const Vec4 plane = mirror_plane(*P.ob, eye_world_);
       const Vec3 n = plane.head<3>();
@@ -455,7 +455,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
   face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
   const bool textured = m.texture != nullptr;
   if (textured) dst_dx.resize(n), dst_dy.resize(n);
-  // (face, u, v) at window point (x, y). A pixel centre covered on the snapped grid may lie a
+  // (face, u, v) at window point (x, y). A pixel center covered on the snapped grid may lie a
   // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
   // displaced cube's edge), so the weights are clamped to the triangle and the result to the
   // face's domain, which every vertex of the triangle lies in. `clamp` is false for the
@@ -515,17 +515,17 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
                                                   dst_dx[k], dst_dy[k], m.sampler);
       kd = kd.cwiseProduct(c.head<3>());
     }
-    if (m.solid) kd = kd.cwiseProduct(solid_colour(*m.solid, points[k], m.solid_colours[0], m.solid_colours[1]));
+    if (m.solid) kd = kd.cwiseProduct(solid_color(*m.solid, points[k], m.solid_colors[0], m.solid_colors[1]));
     B.kr[k] = kd.x(), B.kg[k] = kd.y(), B.kb[k] = kd.z();
   }
   lighting::ambient(st_.ambient, B);
   const lighting::Model model = m.shading == ShadingModel::lambert ? lighting::Model::lambert
                                 : m.shading == ShadingModel::phong ? lighting::Model::phong
                                                                    : lighting::Model::blinn_phong;
-  for (const EyeLight& l : lights_) lighting::add_light(l.position, l.directional, l.colour, model, m.specular, m.shininess, B);
+  for (const EyeLight& l : lights_) lighting::add_light(l.position, l.directional, l.color, model, m.specular, m.shininess, B);
   const double r = std::clamp(m.reflectivity, 0.0, 1.0);
   for (std::size_t k = 0; k < n; ++k) {
-    Vec3 colour(B.cr[k], B.cg[k], B.cb[k]);
+    Vec3 color(B.cr[k], B.cg[k], B.cb[k]);
     if (m.reflection != Reflection::none) {
       Eigen::Vector4d e = Eigen::Vector4d::Zero();
       const Vec3 nn(B.nx[k], B.ny[k], B.nz[k]), V(B.vx[k], B.vy[k], B.vz[k]);
@@ -539,10 +539,10 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
         q.world_to_eye = world_to_eye_;
         e = glossy_lookup(*P.env, q, m.gloss);
       }
-      colour = (1 - r) * colour + r * e.head<3>();
+      color = (1 - r) * color + r * e.head<3>();
     }
-    out[k] = Eigen::Vector4d(std::clamp(colour.x(), 0.0, 1.0), std::clamp(colour.y(), 0.0, 1.0),
-                             std::clamp(colour.z(), 0.0, 1.0), alpha);
+    out[k] = Eigen::Vector4d(std::clamp(color.x(), 0.0, 1.0), std::clamp(color.y(), 0.0, 1.0),
+                             std::clamp(color.z(), 0.0, 1.0), alpha);
   }
 }
 
@@ -572,7 +572,7 @@ void Renderer::tile(int t, Framebuffer& fb) {
   }
   // Shading, batched per object.
   thread_local std::vector<Frag> frags;
-  thread_local std::vector<Eigen::Vector4d> colours;
+  thread_local std::vector<Eigen::Vector4d> colors;
   long long shaded = 0;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     frags.clear();
@@ -582,9 +582,9 @@ void Renderer::tile(int t, Framebuffer& fb) {
         if (tr && tr->object == static_cast<int>(oi)) frags.push_back({x, y, tr, depth[local(x, y)]});
       }
     if (frags.empty()) continue;
-    shade(objects_[oi], frags, colours);
+    shade(objects_[oi], frags, colors);
     for (std::size_t k = 0; k < frags.size(); ++k) {
-      Eigen::Vector4d c = colours[k];
+      Eigen::Vector4d c = colors[k];
       c[3] = 1;  // opaque
       store(fb, global(frags[k].x, frags[k].y), c);
     }
@@ -623,7 +623,7 @@ void Renderer::tile(int t, Framebuffer& fb) {
       }
     }
     if (frags.empty()) continue;
-    shade(P, frags, colours);
+    shade(P, frags, colors);
     BlendState bs;
     if (m.blend) {
       bs = *m.blend;
@@ -634,13 +634,13 @@ void Renderer::tile(int t, Framebuffer& fb) {
     for (std::size_t k = 0; k < frags.size(); ++k) {
       const std::size_t p = global(frags[k].x, frags[k].y);
       if (fb.target == RenderTarget::rgba8) {
-        const Rgba8 src = {to_unorm8(colours[k][0]), to_unorm8(colours[k][1]), to_unorm8(colours[k][2]), to_unorm8(colours[k][3])};
+        const Rgba8 src = {to_unorm8(colors[k][0]), to_unorm8(colors[k][1]), to_unorm8(colors[k][2]), to_unorm8(colors[k][3])};
         const Rgba8 dst = {fb.rgba8[4 * p], fb.rgba8[4 * p + 1], fb.rgba8[4 * p + 2], fb.rgba8[4 * p + 3]};
         const Rgba8 r = blend8(bs, src, dst);
         for (std::size_t c = 0; c < 4; ++c) fb.rgba8[4 * p + c] = r[c];
       } else {
         const Eigen::Vector4d dst(fb.rgbaf[4 * p], fb.rgbaf[4 * p + 1], fb.rgbaf[4 * p + 2], fb.rgbaf[4 * p + 3]);
-        const Eigen::Vector4d r = blend(bs, colours[k], dst);
+        const Eigen::Vector4d r = blend(bs, colors[k], dst);
         for (std::size_t c = 0; c < 4; ++c) fb.rgbaf[4 * p + c] = static_cast<float>(r[static_cast<Eigen::Index>(c)]);
       }
     }
@@ -660,7 +660,7 @@ void Renderer::run() {
   for (const WorldLight& l : pass_.lights)
     lights_.push_back({l.directional ? Vec3((pass_.view.block<3, 3>(0, 0) * l.position).normalized())
                                      : Vec3((pass_.view * l.position.homogeneous()).head<3>()),
-                       l.colour, l.directional});
+                       l.color, l.directional});
   prepare();
   setup_chunks();
   for (std::size_t oi = 0; oi < objects_.size(); ++oi)
@@ -775,18 +775,18 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
   return render(w, view, projection, settings);
 }
 
-std::pair<double, double> capture_clip_range(const Vec3& centre, const std::vector<std::pair<Vec3, Vec3>>& boxes) {
+std::pair<double, double> capture_clip_range(const Vec3& center, const std::vector<std::pair<Vec3, Vec3>>& boxes) {
   double far = 0;
   for (const auto& [lo, hi] : boxes)
     for (int c = 0; c < 8; ++c) {
       const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
-      if (corner.allFinite()) far = std::max(far, (corner - centre).norm());
+      if (corner.allFinite()) far = std::max(far, (corner - center).norm());
     }
   far = far > 0 ? 1.01 * far : 1.0;
   return {far * 1e-5, far};
 }
 
-CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size, const RenderSettings& settings,
+CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& center, int size, const RenderSettings& settings,
                          int exclude, double near, double far) {
   if (!(near > 0) || !(far > 0)) {
     // The objects' bounds, from the vertices the capture will render.
@@ -809,11 +809,11 @@ CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centr
       }
       if (!p.empty()) boxes.emplace_back(lo, hi);
     }
-    const auto range = capture_clip_range(centre, boxes);
+    const auto range = capture_clip_range(center, boxes);
     if (!(near > 0)) near = range.first;
     if (!(far > 0)) far = range.second;
   }
-  return CubeMap(capture_faces(world, to_world(world.lights, view), centre, size, settings, exclude, near, far));
+  return CubeMap(capture_faces(world, to_world(world.lights, view), center, size, settings, exclude, near, far));
 }
 
 }  // namespace wrinkle

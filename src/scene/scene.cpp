@@ -85,7 +85,7 @@ std::pair<Vec3, Vec3> box_of(const json& j, const std::string& path) {
 }
 
 //   {"type": "lat-long" | "sphere-map", "path": "env.exr"}
-//   {"type": "cube-map", "faces": [6 paths, +X −X +Y −Y +Z −Z], "box": {"min", "max"}, "centre": [x,y,z]}
+//   {"type": "cube-map", "faces": [6 paths, +X −X +Y −Y +Z −Z], "box": {"min", "max"}, "center": [x,y,z]}
 EnvironmentPtr environment_from(const json& j, const std::string& path, const Context& cx) {
   Reader r(j, path);
   const std::string t = r.type({"lat-long", "sphere-map", "cube-map"});
@@ -103,7 +103,7 @@ EnvironmentPtr environment_from(const json& j, const std::string& path, const Co
     std::optional<BoxProjection> box;
     if (r.has("box")) {
       const auto [lo, hi] = box_of(r.field("box"), r.at("box"));
-      box = BoxProjection{lo, hi, vec3_of(r.field("centre"), r.at("centre"))};
+      box = BoxProjection{lo, hi, vec3_of(r.field("center"), r.at("center"))};
     }
     try {
       env = std::make_shared<CubeMap>(std::move(faces), box);
@@ -165,13 +165,13 @@ Material material_from(const json& j, const std::string& path, const Context& cx
         read_named_file(cx, t.at("path"), file, [](const std::string& name) { return read_image(name); }), srgb);
     mat.sampler = {w, w, f == "trilinear" ? Filter::trilinear : f == "bilinear" ? Filter::bilinear : Filter::nearest};
   }
-  if (m.has("solid")) {  // {"field": SOLID, "colours": [[r,g,b], [r,g,b]]}
+  if (m.has("solid")) {  // {"field": SOLID, "colors": [[r,g,b], [r,g,b]]}
     Reader t(m.field("solid"), m.at("solid"));
     t.type_optional();
     mat.solid = solid_from(t.field("field"), t.at("field"));
-    if (t.has("colours")) {
-      const auto c = t.points<3>("colours", 2);
-      mat.solid_colours[0] = c[0], mat.solid_colours[1] = c[1];
+    if (t.has("colors")) {
+      const auto c = t.points<3>("colors", 2);
+      mat.solid_colors[0] = c[0], mat.solid_colors[1] = c[1];
     }
     t.finish();
   }
@@ -253,7 +253,7 @@ Scene scene_from(const json& j, const Context& cx) {
       l.type_optional();
       Light light;
       light.position = vec3_of(l.field("position"), l.at("position"));
-      if (l.has("colour")) light.colour = vec3_of(l.field("colour"), l.at("colour"));
+      if (l.has("color")) light.color = vec3_of(l.field("color"), l.at("color"));
       light.directional = l.bool_or("directional", false);
       l.finish();
       sc.lights.push_back(light);

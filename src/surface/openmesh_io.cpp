@@ -104,7 +104,7 @@ Declared check_off(Source& src) {
   // Counts and indices as unsigned (a "-1" is 4294967295), coordinates as float, the rest of
   // each vertex line skipped, faces read token by token ("3 0 1 2 -1" leaves "-1" as the next
   // face's count: a fuzzed file that made it push 4·10⁹ indices).
-  const bool normals = keyword.find('N') < k, colours = keyword.find('C') < k;
+  const bool normals = keyword.find('N') < k, colors = keyword.find('C') < k;
   // A failed extraction leaves OpenMesh's variable untouched (uninitialised for the counts: a
   // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything the
   // header declares.
@@ -134,7 +134,7 @@ Declared check_off(Source& src) {
       src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) has " + std::to_string(valence) + " vertices" + kFaceLimit);
     for (unsigned j = 0; j < valence; ++j)
       if (!src.clean_number(index)) truncated(face());
-    if (colours) std::getline(src.in, line);
+    if (colors) std::getline(src.in, line);
   }
   return {counts[0], counts[1]};
 }
@@ -157,18 +157,18 @@ struct PlyHeader {
 enum class PlyRole {
   indices,     // the face element's vertex_indices (or vertex_index) list
   coordinate,  // vertex x y z, nx ny nz, u v / s t: read as float (binary: float or double only)
-  colour,      // vertex or face red green blue alpha (and vertex diffuse_*): float or integer
+  color,      // vertex or face red green blue alpha (and vertex diffuse_*): float or integer
   other,       // anything else: one scalar of the declared type, skipped
 };
 PlyRole ply_role(const std::string& element, const PlyProperty& p) {
   static const std::set<std::string> coordinates = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t"};
-  static const std::set<std::string> vertex_colours = {"red",         "green",         "blue",        "alpha",
+  static const std::set<std::string> vertex_colors = {"red",         "green",         "blue",        "alpha",
                                                        "diffuse_red", "diffuse_green", "diffuse_blue"};
-  static const std::set<std::string> face_colours = {"red", "green", "blue", "alpha"};
+  static const std::set<std::string> face_colors = {"red", "green", "blue", "alpha"};
   if (element == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) return PlyRole::indices;
   if (element == "vertex" && !p.list && coordinates.count(p.name)) return PlyRole::coordinate;
-  if (!p.list && ((element == "vertex" && vertex_colours.count(p.name)) || (element == "face" && face_colours.count(p.name))))
-    return PlyRole::colour;
+  if (!p.list && ((element == "vertex" && vertex_colors.count(p.name)) || (element == "face" && face_colors.count(p.name))))
+    return PlyRole::color;
   return PlyRole::other;
 }
 bool is_float_type(const std::string& t) { return t == "float" || t == "float32" || t == "double" || t == "float64"; }
@@ -282,7 +282,7 @@ PlyHeader check_ply_header(Source& src) {
   if (!ended) bad("no end_header");
 
   // Properties of the elements OpenMesh reads (up to the faces) must be read as declared: it
-  // reads a binary integer coordinate, a double colour or float indices as zero bytes (a fuzzed
+  // reads a binary integer coordinate, a double color or float indices as zero bytes (a fuzzed
   // binary file with a short z: every later count came from the wrong bytes, and it pushed
   // indices without end), and any list but the faces' vertex_indices as one scalar.
   for (const PlyElement& e : h.elements) {
@@ -296,8 +296,8 @@ PlyHeader check_ply_header(Source& src) {
           if (!h.ascii && !is_float_type(p.type))
             bad(what + " is " + p.type + "; binary coordinates, normals and texture coordinates must be float or double");
           break;
-        case PlyRole::colour:
-          if (p.type == "double" || p.type == "float64") bad(what + " is " + p.type + "; colours must be float or integers");
+        case PlyRole::color:
+          if (p.type == "double" || p.type == "float64") bad(what + " is " + p.type + "; colors must be float or integers");
           break;
         case PlyRole::other:
           if (p.list) bad(what + " is a list; the only list read is the face element's vertex_indices");
@@ -360,7 +360,7 @@ void check_ply_body(Source& src, const PlyHeader& h) {
         const PlyProperty& p = e.properties[i];
         const PlyRole role = roles[i];
         if (h.ascii) {
-          // As OpenMesh reads ASCII: indices as unsigned, coordinates as float, colours as
+          // As OpenMesh reads ASCII: indices as unsigned, coordinates as float, colors as
           // float or int by type, anything else as one word.
           if (role == PlyRole::indices) {
             unsigned n = 0, index = 0;
@@ -368,10 +368,10 @@ void check_ply_body(Source& src, const PlyHeader& h) {
             check_count(n, 2);
             for (unsigned k = 0; k < n; ++k)
               if (!src.clean_number(index)) bad_row(ends);
-          } else if (role == PlyRole::coordinate || (role == PlyRole::colour && is_float_type(p.type))) {
+          } else if (role == PlyRole::coordinate || (role == PlyRole::color && is_float_type(p.type))) {
             float value = 0;
             if (!src.clean_number(value)) bad_row(ends);
-          } else if (role == PlyRole::colour) {
+          } else if (role == PlyRole::color) {
             int value = 0;
             if (!src.clean_number(value)) bad_row(ends);
           } else if (!src.skip_token()) {

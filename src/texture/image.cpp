@@ -371,21 +371,21 @@ double srgb_to_linear(double e) { return e <= 0.04045 ? e / 12.92 : std::pow((e 
 double linear_to_srgb(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055; }
 
 namespace {
-Image map_colour(const Image& in, double (*f)(double)) {
+Image map_color(const Image& in, double (*f)(double)) {
   Image out = in;
-  const int colour = std::min(in.channels(), 3) == 2 ? 1 : std::min(in.channels(), 3);  // gray+alpha: gray only
+  const int color = std::min(in.channels(), 3) == 2 ? 1 : std::min(in.channels(), 3);  // gray+alpha: gray only
   for (int y = 0; y < in.height(); ++y)
     for (int x = 0; x < in.width(); ++x)
-      for (int c = 0; c < colour; ++c) out.at(x, y, c) = static_cast<float>(f(in.at(x, y, c)));
+      for (int c = 0; c < color; ++c) out.at(x, y, c) = static_cast<float>(f(in.at(x, y, c)));
   return out;
 }
 }  // namespace
 
 Image srgb_to_linear(const Image& encoded) {
-  return map_colour(encoded, static_cast<double (*)(double)>(&srgb_to_linear));
+  return map_color(encoded, static_cast<double (*)(double)>(&srgb_to_linear));
 }
 Image linear_to_srgb(const Image& linear) {
-  return map_colour(linear, static_cast<double (*)(double)>(&linear_to_srgb));
+  return map_color(linear, static_cast<double (*)(double)>(&linear_to_srgb));
 }
 
 }  // namespace wrinkle

@@ -137,7 +137,7 @@ SolidFieldPtr make_solid_field(const SolidParams& p) {
   return std::make_shared<NoiseField>(p);
 }
 
-Vec3 solid_colour(const SolidField& field, const Vec3& p, const Vec3& c0, const Vec3& c1) {
+Vec3 solid_color(const SolidField& field, const Vec3& p, const Vec3& c0, const Vec3& c1) {
   const double t = std::clamp(field.eval(p).value, 0.0, 1.0);
   return (1 - t) * c0 + t * c1;
 }

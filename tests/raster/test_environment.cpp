@@ -11,7 +11,7 @@ using namespace wrinkle;
 
 namespace {
 
-// A smooth colour of a direction: what a known environment shows.
+// A smooth color of a direction: what a known environment shows.
 Eigen::Vector4d sky(const Vec3& r) {
   const Vec3 d = r.normalized();
   return Eigen::Vector4d(0.5 + 0.4 * d.x(), 0.5 + 0.4 * d.y(), 0.5 + 0.4 * d.z(), 1);
@@ -90,10 +90,10 @@ TEST_CASE("Cube-map axis and edge directions follow the GL table", "[environment
 
 TEST_CASE("Seamless cube-map filtering is continuous across every edge and corner", "[environment]") {
   // Walk great circles that cross every edge (and pass next to the corners) in small steps; the
-  // sampled colour must change by at most (largest texel-to-texel difference) · (step / texel).
+  // sampled color must change by at most (largest texel-to-texel difference) · (step / texel).
   const int n = 16;
   const CubeMap cube = labelled_cube(n);
-  double texel_jump = 0;  // the largest difference of neighbouring texel centres' colours: ~0.4 · (2/n) · √2
+  double texel_jump = 0;  // the largest difference of neighbouring texel centers' colors: ~0.4 · (2/n) · √2
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j + 1 < n; ++j)
       for (int i = 0; i + 1 < n; ++i)
@@ -117,7 +117,7 @@ TEST_CASE("Seamless cube-map filtering is continuous across every edge and corne
       const int face = cube_face(d).face;
       face_changes += face != prev_face;
       // The step is at most 2π/steps rad; near an edge a texel spans ≥ (2/n)/√3·(1/√3)… rad, so
-      // the colour may move by at most texel_jump per (π/2/n/3) rad: a bound with margin 1.5.
+      // the color may move by at most texel_jump per (π/2/n/3) rad: a bound with margin 1.5.
       const double allowed = 1.5 * texel_jump * (kTwoPi / steps) / (kPi / 2 / n / 3);
       worst = std::max(worst, (col - prev).norm() / allowed);
       prev = col, prev_face = face, prev_dir = d;
@@ -137,7 +137,7 @@ TEST_CASE("Seamless cube-map filtering is continuous across every edge and corne
                         c2 = cube.sample(corner + Vec3(0, 0, 1e-9));
   CHECK((c0 - c1).norm() < 1e-6);
   CHECK((c0 - c2).norm() < 1e-6);
-  // And the filter reproduces a smooth field between texel centres to second order.
+  // And the filter reproduces a smooth field between texel centers to second order.
   double err = 0;
   for (int k = 0; k < 2000; ++k) {
     const Vec3 d(N(rng), N(rng), N(rng));
@@ -163,7 +163,7 @@ TEST_CASE("Sphere-map and lat-long lookups equal their formulas", "[environment]
     CHECK(ll.y() == Approx(std::acos(-r.z()) / kPi).margin(1e-15));
     CHECK((lat_long_direction(ll.x(), ll.y()) - r).norm() < 1e-12);
   }
-  // The sphere map's centre looks straight back at the viewer; its rim straight away.
+  // The sphere map's center looks straight back at the viewer; its rim straight away.
   CHECK((sphere_map_st(Vec3(0, 0, 1)) - Vec2(0.5, 0.5)).norm() == 0);
   const Image img = lat_long_image(64, 32);
   const LatLongMap ll(img);
@@ -173,7 +173,7 @@ TEST_CASE("Sphere-map and lat-long lookups equal their formulas", "[environment]
   CHECK((ll.lookup(q) - ll.texture().sample(st.x(), st.y(), {Wrap::repeat, Wrap::clamp_to_edge, Filter::bilinear})).norm() == 0);
 }
 
-TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the colour seen in the direction n(u, v)", "[environment]") {
+TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the color seen in the direction n(u, v)", "[environment]") {
   // docs/MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrisation.
   const SurfacePtr sphere = make_surface(R"({"type":"sphere","radius":1})");
   std::mt19937 rng(8);
@@ -186,7 +186,7 @@ TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the colour seen in the 
   }
 }
 
-TEST_CASE("A cube map captured at the centre of a lat-long environment reproduces it", "[environment]") {
+TEST_CASE("A cube map captured at the center of a lat-long environment reproduces it", "[environment]") {
   World w;
   w.environment = std::make_shared<LatLongMap>(lat_long_image(256, 128));
   RenderSettings s;
@@ -204,7 +204,7 @@ TEST_CASE("A cube map captured at the centre of a lat-long environment reproduce
   // Two bilinear resamplings of a field with gradient 0.4·√3 per radian over texels of
   // ≤ (π/2)/32 rad: the error is second order, a few 1e-3.
   CHECK(worst < 5e-3);
-  // And each face's centre texel looks along its axis.
+  // And each face's center texel looks along its axis.
   for (int f = 0; f < 6; ++f) {
     q.world_direction = cube_direction(f, 0.5, 0.5);
     CHECK((cube.sample(q.world_direction) - sky(q.world_direction)).norm() < 2e-3);
@@ -232,9 +232,9 @@ TEST_CASE("Box projection sends the reflection to where the ray leaves the box",
       }
     const Vec3 hit = p + t * r;
     const Vec3 d = projected.lookup_direction(p, r);
-    CHECK((d.normalized() - (hit - box.centre).normalized()).norm() < 1e-12);
-    // From the capture centre itself the correction changes nothing.
-    CHECK((projected.lookup_direction(box.centre, r).normalized() - r).norm() < 1e-12);
+    CHECK((d.normalized() - (hit - box.center).normalized()).norm() < 1e-12);
+    // From the capture center itself the correction changes nothing.
+    CHECK((projected.lookup_direction(box.center, r).normalized() - r).norm() < 1e-12);
   }
   CHECK_THROWS_WITH(CubeMap(faces, BoxProjection{Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(2, 0.5, 0.5)}),
                     Catch::Contains("inside the projection box"));
@@ -249,7 +249,7 @@ TEST_CASE("The unfolded cross puts neighbouring faces edge to edge", "[environme
   CHECK(u.width() == 4 * n);
   CHECK(u.height() == 3 * n);
   // Across the middle row, adjacent texels of neighbouring faces look in nearby directions:
-  // the colour difference is that of neighbouring texels, never of opposite sides.
+  // the color difference is that of neighbouring texels, never of opposite sides.
   const int y = 3 * n / 2;
   double worst = 0;
   for (int x = 0; x + 1 < 4 * n; ++x) {

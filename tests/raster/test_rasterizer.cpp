@@ -33,7 +33,7 @@ std::vector<int> coverage(const std::vector<std::array<Vec4, 3>>& tris, const Ra
 
 TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
   const RasterOptions o{64, 48, false, {}};
-  // Fan around an off-centre point, reaching past every edge of the viewport (clipped).
+  // Fan around an off-center point, reaching past every edge of the viewport (clipped).
   std::vector<std::array<Vec4, 3>> fan;
   const int n = 37;
   for (int k = 0; k < n; ++k) {
@@ -42,7 +42,7 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
                    at_window(30.3 + 90 * std::cos(a1), 21.7 + 90 * std::sin(a1), 64, 48)});
   }
   for (int c : coverage(fan, o)) REQUIRE(c == 1);
-  // A jittered grid of quads split into two triangles each, vertices on and off pixel centres.
+  // A jittered grid of quads split into two triangles each, vertices on and off pixel centers.
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> J(-0.45, 0.45);
   const int G = 9;
@@ -51,7 +51,7 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
     for (int i = 0; i <= G; ++i) {
       const bool edge = i == 0 || j == 0 || i == G || j == G;
       const double x = i * 64.0 / G + (edge ? 0 : J(rng) * 3), y = j * 48.0 / G + (edge ? 0 : J(rng) * 3);
-      p.emplace_back(i % 3 == 0 ? std::round(x) + 0.5 : x, y);  // some vertices exactly on centres
+      p.emplace_back(i % 3 == 0 ? std::round(x) + 0.5 : x, y);  // some vertices exactly on centers
     }
   std::vector<std::array<Vec4, 3>> grid;
   const auto V = [&](int i, int j) { const Vec2 q = p[static_cast<std::size_t>(j * (G + 1) + i)]; return at_window(q.x(), q.y(), 64, 48); };
@@ -64,7 +64,7 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
 }
 
 TEST_CASE("Top-left rule on axis-aligned edges", "[raster]") {
-  // A rectangle whose edges pass exactly through pixel centres: x = 2.5 … 6.5, y = 1.5 … 4.5.
+  // A rectangle whose edges pass exactly through pixel centers: x = 2.5 … 6.5, y = 1.5 … 4.5.
   const RasterOptions o{10, 8, false, {}};
   const Vec4 a = at_window(2.5, 1.5, 10, 8), b = at_window(6.5, 1.5, 10, 8), c = at_window(6.5, 4.5, 10, 8),
              d = at_window(2.5, 4.5, 10, 8);
@@ -82,7 +82,7 @@ TEST_CASE("Top-left rule on axis-aligned edges", "[raster]") {
 TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]") {
   // A tilted plane z = −2 − 0.5 y (camera space), seen through gluPerspective; it crosses the
   // near plane, so part of it is clipped. Every fragment's interpolated point must lie on the
-  // viewing ray through its pixel centre, and its (u, v) be the plane's own.
+  // viewing ray through its pixel center, and its (u, v) be the plane's own.
   const int W = 80, H = 60;
   const Mat4 P = perspective(60, double(W) / H, 0.5, 20);
   const Vec3 q[3] = {Vec3(-3, -3, -0.2), Vec3(3, -3, -0.2), Vec3(0, 4, -6)};  // q[0], q[1] in front of near
@@ -98,7 +98,7 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
     CHECK(point.z() <= -0.5 + 1e-9);  // in front of the near plane
     CHECK(f.depth >= 0);
     CHECK(f.depth <= 1);
-    // Project the interpolated point: it must land on the pixel centre.
+    // Project the interpolated point: it must land on the pixel center.
     const Vec4 c = P * point.homogeneous();
     const double xw = (c.x() / c.w() + 1) * W / 2, yw = (c.y() / c.w() + 1) * H / 2;
     worst_ray = std::max({worst_ray, std::abs(xw - (f.x + 0.5)), std::abs(yw - (f.y + 0.5))});

@@ -20,7 +20,7 @@ RenderObject plane_object(const DisplacementPtr& bump, NormalMethod method) {
   o.bump = bump;
   o.material.albedo = Vec3(0.8, 0.45, 0.25);
   o.material.bump_method = method;
-  o.model = translate(Vec3(-0.5, -0.5, 0));  // the unit square centred on the axis
+  o.model = translate(Vec3(-0.5, -0.5, 0));  // the unit square centerd on the axis
   o.resolution = 2;
   return o;
 }
@@ -91,7 +91,7 @@ TEST_CASE("The nearer object hides the farther one", "[render]") {
   RenderSettings s;
   s.target = RenderTarget::float32;  // exact values, not 8-bit ones
   s.width = s.height = 32;
-  s.ambient = 1;  // colour = Kd: identifies the object
+  s.ambient = 1;  // color = Kd: identifies the object
   RenderObject near_plane = plane_object(nullptr, NormalMethod::none), far_plane = near_plane;
   near_plane.material.albedo = Vec3(1, 0, 0);
   far_plane.material.albedo = Vec3(0, 0, 1);
@@ -100,7 +100,7 @@ TEST_CASE("The nearer object hides the farther one", "[render]") {
   far_plane.model = translate(Vec3(-1, -1, -1)) * scale;  // twice as large, and behind
   for (const auto& order : {std::vector<RenderObject>{near_plane, far_plane}, std::vector<RenderObject>{far_plane, near_plane}}) {
     const Image img = render(order, view, proj, {}, s);
-    CHECK(img.at(16, 16, 0) == 1.0f);  // centre: the near plane, whatever the drawing order
+    CHECK(img.at(16, 16, 0) == 1.0f);  // center: the near plane, whatever the drawing order
     CHECK(img.at(16, 16, 2) == 0.0f);
   }
 }
@@ -178,7 +178,7 @@ TEST_CASE("Translucent objects blend with GL's 8-bit arithmetic, back to front",
   const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
   s.width = s.height = 64;
-  s.ambient = 1;  // colour = Kd exactly
+  s.ambient = 1;  // color = Kd exactly
   s.clear = Vec4(0, 0, 1, 1);
   RenderObject red = plane_object(nullptr, NormalMethod::none), green = red;
   red.material.albedo = Vec3(1, 0, 0);
@@ -251,7 +251,7 @@ TEST_CASE("Lambert and Phong shading follow their formulas", "[render]") {
   const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
   s.target = RenderTarget::float32;
-  s.width = s.height = 65;  // pixel 32 has its centre on the axis
+  s.width = s.height = 65;  // pixel 32 has its center on the axis
   s.ambient = 0.05;
   RenderObject o = plane_object(nullptr, NormalMethod::none);
   o.material.specular = 0.3;
@@ -289,21 +289,21 @@ TEST_CASE("An albedo texture lands on the face's (u, v)", "[render]") {
   RenderObject o = plane_object(nullptr, NormalMethod::none);
   o.material.albedo = Vec3(1, 1, 1);
   Image tex(2, 2, 3);  // (0,0) red, (1,0) green, (0,1) blue, (1,1) white
-  const Vec3 colours[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  const Vec3 colors[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
   for (int k = 0; k < 4; ++k)
-    for (int c = 0; c < 3; ++c) tex.at(k % 2, k / 2, c) = static_cast<float>(colours[k][c]);
+    for (int c = 0; c < 3; ++c) tex.at(k % 2, k / 2, c) = static_cast<float>(colors[k][c]);
   o.material.texture = std::make_shared<Texture>(tex);
   o.material.sampler = {Wrap::clamp_to_edge, Wrap::clamp_to_edge, Filter::nearest};
   const Image img = render({o}, view, proj, {}, s);
-  // The square spans ±0.5 at distance 2: pixels 32 ± 21.9. Quadrant centres at 32 ± 11.
+  // The square spans ±0.5 at distance 2: pixels 32 ± 21.9. Quadrant centers at 32 ± 11.
   const int at[4][2] = {{21, 21}, {43, 21}, {21, 43}, {43, 43}};
   for (int k = 0; k < 4; ++k)
-    for (int c = 0; c < 3; ++c) CHECK(img.at(at[k][0], at[k][1], c) == static_cast<float>(colours[k][c]));
+    for (int c = 0; c < 3; ++c) CHECK(img.at(at[k][0], at[k][1], c) == static_cast<float>(colors[k][c]));
 }
 
 TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[render]") {
   // Lat-long environment of a smooth field; at each pixel of the sphere r = reflect(v, n) is
-  // known from the ray–sphere intersection; the rendered colour equals the map there.
+  // known from the ray–sphere intersection; the rendered color equals the map there.
   Image env(256, 128, 4);
   for (int j = 0; j < 128; ++j)
     for (int i = 0; i < 256; ++i) {
@@ -347,7 +347,7 @@ TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[
 
 TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[render]") {
   // A mirror square in z = 0 and a red ball above it, seen obliquely: mirror pixels whose
-  // reflected ray hits the ball are red, those whose ray misses show the clear colour.
+  // reflected ray hits the ball are red, those whose ray misses show the clear color.
   World w;
   RenderObject mirror = plane_object(nullptr, NormalMethod::none);
   mirror.model = translate(Vec3(-2, -2, 0)) * Eigen::Affine3d(Eigen::Scaling(4.0)).matrix();
@@ -367,7 +367,7 @@ TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[rend
   s.clear = Vec4(0, 0, 1, 1);
   const Image img = render(w, view, perspective(50, 1, 0.1, 20), s);
   const Mat4 inv = view.inverse();
-  const Vec3 eye = inv.block<3, 1>(0, 3), centre(0, 0.8, 0.7);
+  const Vec3 eye = inv.block<3, 1>(0, 3), center(0, 0.8, 0.7);
   const double t = std::tan(25 * kPi / 180);
   int red = 0, blue = 0;
   for (int y = 0; y < 96; ++y)
@@ -378,7 +378,7 @@ TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[rend
       if (std::abs(p.x()) > 1.9 || std::abs(p.y()) > 1.9) continue;
       // The direct view of the ball hides the mirror there: skip those pixels.
       const auto hits = [&](const Vec3& o, const Vec3& dir, double margin) {
-        const Vec3 oc = o - centre;
+        const Vec3 oc = o - center;
         const double b = oc.dot(dir), c = oc.squaredNorm() - 0.25;
         return b * b - c > margin && -b > 0;
       };
@@ -424,7 +424,7 @@ TEST_CASE("Progress reaches 1 once, at the end, in order", "[render][issue15]") 
 }
 
 TEST_CASE("A captured cube map shows the room in the reflected directions", "[render][issue15]") {
-  // A mirror ball in a room of six flat-coloured walls, seen from inside the room. Where the
+  // A mirror ball in a room of six flat-colored walls, seen from inside the room. Where the
   // ball's normal bisects the view direction and an axis, the reflection is that axis's wall.
   // Issue 15.11: the capture's clip planes were fixed at 0.05 … 100, so a room 300 units wide
   // (k = 150) or 2 cm wide (k = 0.01) reflected nothing; they now come from the scene's bounds.
@@ -432,14 +432,14 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     INFO("room scale " << k);
     World w;
     const Mat4 S = Eigen::Affine3d(Eigen::Scaling(2.0 * k)).matrix();
-    const Vec3 colours[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
+    const Vec3 colors[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
     const Mat4 models[6] = {translate(k * Vec3(1, -1, 1)) * rotate(1, 90) * S,  translate(k * Vec3(-1, -1, 1)) * rotate(1, 90) * S,
                             translate(k * Vec3(-1, 1, -1)) * rotate(0, 90) * S, translate(k * Vec3(-1, -1, -1)) * rotate(0, 90) * S,
                             translate(k * Vec3(-1, -1, 1)) * S,                 translate(k * Vec3(-1, -1, -1)) * S};
     for (int c = 0; c < 6; ++c) {
       RenderObject wall = plane_object(nullptr, NormalMethod::none);
       wall.model = models[c];
-      wall.material.albedo = colours[c];
+      wall.material.albedo = colors[c];
       w.objects.push_back(wall);
     }
     RenderObject ball;
@@ -449,8 +449,8 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     ball.material.reflection = Reflection::capture;
     ball.material.capture_size = 32;
     w.objects.push_back(ball);
-    const Vec3 centre(0, 0.3 * k, 0), eye(0, -0.8 * k, 0);
-    const Mat4 view = look_at(eye, centre, Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05 * k, 10 * k);
+    const Vec3 center(0, 0.3 * k, 0), eye(0, -0.8 * k, 0);
+    const Mat4 view = look_at(eye, center, Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05 * k, 10 * k);
     RenderSettings s;
     s.target = RenderTarget::float32;
     s.width = s.height = 128;
@@ -469,11 +469,11 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
       int wall;
     } cases[] = {{{0, 0, 1}, 4}, {{0, 0, -1}, 5}, {{1, 0, 0}, 0}, {{-1, 0, 0}, 1}, {{0, -1, 0}, 3}};
     for (const auto& c : cases) {
-      const Vec3 v = (eye - centre).normalized();
+      const Vec3 v = (eye - center).normalized();
       const Vec3 n = (v + c.axis).norm() > 1e-9 ? Vec3((v + c.axis).normalized()) : v;
-      const auto [x, y] = pixel_of(centre + 0.3 * k * n);
+      const auto [x, y] = pixel_of(center + 0.3 * k * n);
       INFO("axis " << c.axis.transpose() << " pixel " << x << ", " << y);
-      for (int q = 0; q < 3; ++q) CHECK(img.at(x, y, q) == Approx(colours[c.wall][q]).margin(1e-6));
+      for (int q = 0; q < 3; ++q) CHECK(img.at(x, y, q) == Approx(colors[c.wall][q]).margin(1e-6));
     }
   }
   // The derived range: far 1 % beyond the farthest corner, near 1e-5 of it.

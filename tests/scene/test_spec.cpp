@@ -115,7 +115,7 @@ TEST_CASE("Texture-space bumps on subdivision faces follow the chain rule", "[sp
     const BumpSample b = d->eval(q.x(), q.y());
     CHECK(b.d_u == Approx((d->eval(q.x() + h, q.y()).d - d->eval(q.x() - h, q.y()).d) / (2 * h)).margin(1e-9));
     CHECK(b.d_v == Approx((d->eval(q.x(), q.y() + h).d - d->eval(q.x(), q.y() - h).d) / (2 * h)).margin(1e-9));
-    // On the grid's centre face (s, t) = ((2 + u) / 5, (2 + v) / 5): d is the bump at (s, t).
+    // On the grid's center face (s, t) = ((2 + u) / 5, (2 + v) / 5): d is the bump at (s, t).
     CHECK(b.d == Approx(bump->eval((2 + q.x()) / 5, (2 + q.y()) / 5).d).margin(1e-14));
   }
 }
@@ -132,8 +132,8 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
   const Image img = render(s);
   CHECK(img.width() == 32);
   CHECK(img.height() == 24);
-  CHECK(img.at(16, 12, 1) > img.at(16, 12, 0));  // the green sphere fills the centre
-  CHECK(img.at(0, 0, 0) == 0.0f);                 // clear colour in the corner
+  CHECK(img.at(16, 12, 1) > img.at(16, 12, 0));  // the green sphere fills the center
+  CHECK(img.at(0, 0, 0) == 0.0f);                 // clear color in the corner
   const auto error = [](const std::string& json, const std::string& field) {
     INFO(json);
     try {
@@ -162,8 +162,8 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
   error(P + R"("material":{"reflection":{"type":"capture","box":{"min":[0,0,0],"max":[1,-1,1]}}}}]})",
         "scene.objects[0].material.reflection.box");
   error(P + R"("material":{"texture":{"path":"a.png","filter":"cubic"}}}]})", "scene.objects[0].material.texture.filter");
-  error(P + R"("material":{"solid":{"field":{"type":"marble"},"colours":[[1,0,0]]}}}]})",
-        "scene.objects[0].material.solid.colours");
+  error(P + R"("material":{"solid":{"field":{"type":"marble"},"colors":[[1,0,0]]}}}]})",
+        "scene.objects[0].material.solid.colors");
   error(P + R"("displace":true}]})", "scene.objects[0].displace");
   error(R"({"camera":{"view":[]},"objects":[],"environment":{"type":"cube-map","faces":["a.png"]}})", "scene.environment.faces");
   error(R"({"camera":{"view":[]},"objects":[],"environment":{"type":"dome","path":"a.png"}})", "scene.environment.type");
@@ -289,13 +289,17 @@ TEST_CASE("A misspelt field is named, with the nearest accepted one", "[spec][is
   expect_spec_error(R"({"type":"noise","amplitude":0.1,"frequency":2,"octave":3})", false, "bump.octave",
                     "did you mean 'octaves'?");
   expect_spec_error(R"({"type":"torsu","major_radius":1,"minor_radius":0.4})", true, "surface.type", "did you mean 'torus'?");
+  // The British spellings of before (issue 16: American throughout, as GL and glTF) are
+  // refused with the new name.
+  CHECK_THAT(scene_error(R"({"camera":{"view":[]},"objects":[],"lights":[{"position":[0,0,1],"colour":[1,1,1]}]})"),
+             Catch::StartsWith("scene.lights[0].colour | unknown field in 'lights[0]'; did you mean 'color'?"));
   // Optional fields count as known, so a misspelt one is matched to them too.
   CHECK_THAT(scene_error(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"material":{"albedoo":[1,0,0]}}]})"),
              Catch::StartsWith("scene.objects[0].material.albedoo | unknown field in 'material'; did you mean 'albedo'?") &&
                  Catch::Contains("texture"));
   // Nothing near: no guess.
   try {
-    make_surface(R"({"type":"sphere","colour":1})");
+    make_surface(R"({"type":"sphere","color":1})");
     FAIL("accepted");
   } catch (const SpecError& e) {
     CHECK_THAT(e.what(), Catch::Contains("surface.radius: missing") && !Catch::Contains("did you mean"));

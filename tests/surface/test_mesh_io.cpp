@@ -122,7 +122,7 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       // the wrong bytes and it pushed 1.3e9 indices (found by fuzzing).
       {"bad/binary_short_z.ply", "vertex property 'z' is short; binary coordinates"},
       {"bad/short_coordinates.ply", "vertex property 'x' is short; binary coordinates"},
-      {"bad/double_colour.ply", "vertex property 'red' is double; colours must be float or integers"},
+      {"bad/double_color.ply", "vertex property 'red' is double; colors must be float or integers"},
       {"bad/face_texcoord_list.ply", "face property 'texcoord' is a list"},
       {"bad/type_name.ply", "property name 'float' is a type name"},
       {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},

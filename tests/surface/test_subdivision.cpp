@@ -62,7 +62,7 @@ FdError fd_error(const SubdivisionSurface& s, int face, double u, double v, doub
 TEST_CASE("A regular quad face is the bicubic B-spline patch of its 4x4 control points", "[subdivision]") {
   const ControlMesh mesh = read_control_mesh(data("grid.obj"));
   const SubdivisionPtr s = make_subdivision_surface(mesh, {}, "grid");
-  const int face = 2 * 5 + 2;  // the centre face of the 5 × 5 grid; its 1-ring is regular
+  const int face = 2 * 5 + 2;  // the center face of the 5 × 5 grid; its 1-ring is regular
   for (const Vec2& q : test::random_points(40, 41, 0.0, 1.0)) {
     const BSpline bu(q.x()), bv(q.y());
     SurfaceSample ref;

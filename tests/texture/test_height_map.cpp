@@ -18,7 +18,7 @@ TEST_CASE("Height-map derivatives match central differences away from texel boun
     const double e = 1e-7;
     int checked = 0;
     for (const Vec2& q : test::random_points(400, 52, 0.0, 1.0)) {
-      // Stay 1e-4 texel away from texel centres, where the second derivative jumps.
+      // Stay 1e-4 texel away from texel centers, where the second derivative jumps.
       const double fx = q.x() * 12 - 0.5 - std::floor(q.x() * 12 - 0.5), fy = q.y() * 9 - 0.5 - std::floor(q.y() * 9 - 0.5);
       if (std::min({fx, 1 - fx, fy, 1 - fy}) < 1e-4) continue;
       const BumpSample b = h.eval(q.x(), q.y());
@@ -33,14 +33,14 @@ TEST_CASE("Height-map derivatives match central differences away from texel boun
   }
 }
 
-TEST_CASE("Height map interpolates texel centres and is C1 across texel boundaries", "[height_map]") {
+TEST_CASE("Height map interpolates texel centers and is C1 across texel boundaries", "[height_map]") {
   Image img(6, 6, 1);
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 6; ++x) img.at(x, y, 0) = static_cast<float>(std::sin(x) * std::cos(y));
   const HeightMap h(img, 2.0);
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 6; ++x) CHECK(h.eval((x + 0.5) / 6, (y + 0.5) / 6).d == Approx(2 * img.at(x, y, 0)).margin(1e-12));
-  // The derivative is continuous across a texel centre (where the kernel pieces meet).
+  // The derivative is continuous across a texel center (where the kernel pieces meet).
   const double c = 2.5 / 6, e = 1e-9;
   CHECK(h.eval(c - e, 0.3).d_u == Approx(h.eval(c + e, 0.3).d_u).margin(1e-6));
 }

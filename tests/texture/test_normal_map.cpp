@@ -113,7 +113,7 @@ TEST_CASE("Bake, decode and height maps share one texture convention on any doma
   std::remove(path.c_str());
   double worst = 0;
   for (int j = 0; j < 32; ++j)
-    for (int i = 0; i < 64; ++i) {  // texel centres: bilinear lookups return the texel itself
+    for (int i = 0; i < 64; ++i) {  // texel centers: bilinear lookups return the texel itself
       const double u = 2 * kPi * (i + 0.5) / 64, v = -1 + 2 * (j + 0.5) / 32;
       const Vec3 want = displaced_normal(*s, *bump, u, v, NormalMethod::first_order);
       worst = std::max(worst, angle_between(want, displaced_normal(*s, *decoded, u, v, NormalMethod::first_order)));

@@ -7,14 +7,14 @@
 using namespace wrinkle;
 
 TEST_CASE("Bilinear sampling of a linear ramp is exact", "[sampler]") {
-  // value(i) = 2 i + 1 at texel centres: between centres bilinear reproduces the line.
+  // value(i) = 2 i + 1 at texel centers: between centers bilinear reproduces the line.
   Image ramp(16, 8, 1);
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 16; ++x) ramp.at(x, y, 0) = static_cast<float>(2 * x + 3 * y + 1);
   const Texture tex(ramp);
   SamplerOptions o;
   o.wrap_s = o.wrap_t = Wrap::clamp_to_edge;
-  // Between the outermost texel centres (beyond them clamp-to-edge holds the edge value).
+  // Between the outermost texel centers (beyond them clamp-to-edge holds the edge value).
   for (const Vec2& q : test::random_points(200, 51, 0, 1)) {
     const double s = 0.5 / 16 + q.x() * (1 - 1.0 / 16), t = 0.5 / 8 + q.y() * (1 - 1.0 / 8);
     const double x = s * 16 - 0.5, y = t * 8 - 0.5;

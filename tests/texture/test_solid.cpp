@@ -53,7 +53,7 @@ TEST_CASE("Checker alternates per cell and has no gradient", "[solid]") {
   CHECK(f->eval(Vec3(-0.1, 0.1, 0.1)).value == 1);
   CHECK(f->eval(Vec3(0.6, 0.6, 0.1)).value == 0);
   CHECK(f->eval(Vec3(0.3, 0.2, 0.7)).gradient == Vec3::Zero());
-  CHECK(solid_colour(*f, Vec3(0.6, 0.1, 0.1), Vec3(1, 0, 0), Vec3(0, 0, 1)) == Vec3(0, 0, 1));
+  CHECK(solid_color(*f, Vec3(0.6, 0.1, 0.1), Vec3(1, 0, 0), Vec3(0, 0, 1)) == Vec3(0, 0, 1));
 }
 
 TEST_CASE("A solid bump is a T(p(u, v)) with the chain rule, bound per face", "[solid][normals]") {

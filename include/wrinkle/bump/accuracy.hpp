@@ -1,6 +1,6 @@
 // wrinkle/bump/accuracy.hpp — how far the first-order normal is from the exact one.
 //
-// Over an N×N grid of cell centres of the surface's domain:
+// Over an N×N grid of cell centers of the surface's domain:
 //   first-order error  ∠(n'_first, n'_exact)
 //   error bound        first_order_error_bound (bump/normals.hpp), and its ratio to the error
 //   perturbation       ∠(n, n'_exact), how far the bump tilts the normal

@@ -48,7 +48,7 @@ void first_order_error_bound_batch(const SurfaceSet& surface, const Displacement
                                    std::span<const int> faces, std::span<const double> u,
                                    std::span<const double> v, std::span<double> out);
 
-/// The accuracy study (bump/accuracy.hpp) over a grid × grid of cell centres on every face.
+/// The accuracy study (bump/accuracy.hpp) over a grid × grid of cell centers on every face.
 AccuracyReport accuracy_study(const SurfaceSet& surface, const DisplacementPtr& bump, int grid);
 
 }  // namespace wrinkle

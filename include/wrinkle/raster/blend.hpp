@@ -10,7 +10,7 @@
 //
 // Float targets: the formula in double, unclamped (as GL does for float buffers).
 // RGBA8 targets: GL's 8-bit fixed point — factors are 8-bit unorm (1 − x = 255 − x, the constant
-// colour rounded to 8 bits), each product rounded as (t + (t >> 8) + 0x80) >> 8 with t = a·b
+// color rounded to 8 bits), each product rounded as (t + (t >> 8) + 0x80) >> 8 with t = a·b
 // (= round(a·b / 255)), then a saturating add or subtract.
 #pragma once
 

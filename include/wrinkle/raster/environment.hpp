@@ -8,18 +8,18 @@
 //   s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2. Faces are ordered +X, −X, +Y, −Y, +Z, −Z; each is
 //   a square Image with t = 0 in row 0 (as every wrinkle image). Filtering is *seamless*
 //   bilinear (GL_TEXTURE_CUBE_MAP_SEAMLESS): a texel beyond a face's edge is the texel of the
-//   neighbouring face that contains its centre's direction; beyond a corner (two of the four
+//   neighbouring face that contains its center's direction; beyond a corner (two of the four
 //   texels off the face in both s and t) it is the mean of the three texels that meet there,
 //   as the specification recommends.
 // - Sphere maps are GL_SPHERE_MAP: m = 2 sqrt(rx² + ry² + (rz + 1)²), (s, t) = (rx/m + ½, ry/m + ½)
 //   with r in *eye* space; bilinear, clamp to edge.
 // - Lat-long maps: (s, t) = (atan2(ry, rx)/(2π) mod 1, acos(−rz)/π) with r in world space (z up);
 //   bilinear, repeat in s, clamp in t. A unit sphere textured with the image shows at (u, v)
-//   the colour seen in the direction n(u, v).
+//   the color seen in the direction n(u, v).
 // - A cube map can be box-projected (parallax-corrected): with the box [lo, hi] of the room it
 //   was captured in and the capture point c, the lookup for a reflection r from point P
 //   uses the direction h − c, h = P + t r the point where the ray leaves the box — so an
-//   off-centre object sees what a ray from *it* would hit, not what a ray from c would.
+//   off-center object sees what a ray from *it* would hit, not what a ray from c would.
 #pragma once
 
 #include <array>
@@ -59,7 +59,7 @@ Vec3 cube_direction(int face, double s, double t);
 
 struct BoxProjection {
   Vec3 lo, hi;  ///< the room's box (world space)
-  Vec3 centre;  ///< where the cube map was captured (inside the box)
+  Vec3 center;  ///< where the cube map was captured (inside the box)
 };
 
 class CubeMap final : public Environment {

@@ -9,10 +9,10 @@
 //      double-precision clip can place its intersections to a pixel. An optional user clip
 //      plane (glClipPlane, given in clip coordinates: dot(plane, p) ≥ 0 is kept) comes third.
 //   2. Window coordinates: x_w = (x/w + 1) W/2, y_w = (y/w + 1) H/2 (origin bottom-left, y up),
-//      z_w = (z/w + 1)/2 ∈ [0, 1]; pixel (i, j) has its centre at (i + ½, j + ½).
+//      z_w = (z/w + 1)/2 ∈ [0, 1]; pixel (i, j) has its center at (i + ½, j + ½).
 //   3. Coverage by edge functions on window coordinates snapped to 1/256 pixel, in exact
 //      64-bit integer arithmetic, so that an edge shared by two triangles is decided identically
-//      from both sides: every pixel centre is covered once. Centres exactly on an edge belong to
+//      from both sides: every pixel center is covered once. Centers exactly on an edge belong to
 //      the triangle for which that edge is a top or a left edge (top-left rule, y up: an edge
 //      is "top" if horizontal with the interior below, "left" if the interior is to its right
 //      going down). Back faces (clockwise in window coordinates) are skipped when culling.

@@ -11,7 +11,7 @@
 //    — no interpolated normals, so a coarse tessellation shades like the true surface. The
 //    normal (by the material's method) goes to eye space with the inverse transpose of
 //    view · model. With V = normalize(−P), L = normalize(light − P) (or the light's direction),
-//    for each light of colour c:
+//    for each light of color c:
 //      lambert      max(n·L, 0) Kd
 //      phong        max(n·L, 0) Kd + [n·L > 0] max(R·V, 0)^s Ks,  R = 2 (n·L) n − L
 //      blinn-phong  max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^s Ks,  H = normalize(L + V)
@@ -19,11 +19,11 @@
 //    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², trilinear with the pixel's
 //    footprint; or a solid texture at the model-space point). A reflective material mixes
 //    (1 − k) · that + k · E(r), r = 2 (n·v) n − v with the bumped normal, E the environment (the
-//    scene's, the material's own, a cube map captured from the object's centre, or — planar
+//    scene's, the material's own, a cube map captured from the object's center, or — planar
 //    mirrors — the scene rendered reflected in the mirror's plane, the two-pass method).
 //    Bump mapping keeps the undisplaced position P; in displacement mode P is p + d n.
 // 4. Translucency, per tile. Translucent objects (opacity < 1 or a blend state) follow, sorted
-//    back to front by the eye-space depth of their bounding-box centre (unless sorting is off),
+//    back to front by the eye-space depth of their bounding-box center (unless sorting is off),
 //    each fragment depth-tested against what is drawn, shaded as above with alpha = opacity, and
 //    blended (blend.hpp: bit-exact GL 8-bit arithmetic on RGBA8 targets, the formula on float).
 //
@@ -53,7 +53,7 @@ enum class ShadingModel { lambert, phong, blinn_phong };
 enum class Reflection {
   none,
   environment,   ///< the material's environment, or else the scene's
-  capture,       ///< a cube map rendered from the object's centre (the object itself left out)
+  capture,       ///< a cube map rendered from the object's center (the object itself left out)
   planar_mirror  ///< the two-pass planar mirror (the object must be flat)
 };
 
@@ -65,8 +65,8 @@ struct Material {
   NormalMethod bump_method = NormalMethod::exact;  ///< exact, first_order, surface_gradient or none
   std::shared_ptr<const Texture> texture;           ///< albedo image at the face's (u, v)
   SamplerOptions sampler{Wrap::repeat, Wrap::repeat, Filter::trilinear};
-  std::shared_ptr<const SolidField> solid;  ///< albedo: mix(solid_colours) by a solid texture
-  Vec3 solid_colours[2] = {Vec3(0.9, 0.9, 0.85), Vec3(0.3, 0.3, 0.35)};
+  std::shared_ptr<const SolidField> solid;  ///< albedo: mix(solid_colors) by a solid texture
+  Vec3 solid_colors[2] = {Vec3(0.9, 0.9, 0.85), Vec3(0.3, 0.3, 0.35)};
   Reflection reflection = Reflection::none;
   double reflectivity = 1.0;      ///< k, the weight of the reflection (when reflecting)
   double gloss = 0.0;             ///< Phong lobe exponent of glossy reflections; 0: a mirror
@@ -76,7 +76,7 @@ struct Material {
   /// Clip planes of the capture's six views; 0: derived from the scene (far just beyond the
   /// farthest corner of the other objects' bounding boxes, near = far · 1e-5).
   double capture_near = 0, capture_far = 0;
-  double opacity = 1.0;               ///< alpha of the shaded colour
+  double opacity = 1.0;               ///< alpha of the shaded color
   std::optional<BlendState> blend;    ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
   bool depth_write = false;           ///< translucent objects: write depth (opaque ones always do)
   bool translucent() const { return opacity < 1 || blend.has_value(); }
@@ -84,7 +84,7 @@ struct Material {
 
 struct Light {
   Vec3 position = Vec3(0, 0, 1);  ///< eye space; for a directional light, the direction *towards* it
-  Vec3 colour = Vec3(1, 1, 1);
+  Vec3 color = Vec3(1, 1, 1);
   bool directional = false;
 };
 
@@ -147,7 +147,7 @@ class RenderCache {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Renders RGBA into a new image (row 0 at the bottom): the clear colour where no object is.
+/// Renders RGBA into a new image (row 0 at the bottom): the clear color where no object is.
 /// On an RGBA8 target every value is k/255 exactly. Throws std::invalid_argument for a bad
 /// size, a displacement object without a bump, or a planar mirror that is not flat.
 Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings,
@@ -171,17 +171,17 @@ void render_rgba8(const World& world, const Mat4& view, const Mat4& projection, 
 Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
              const std::vector<Light>& lights, const RenderSettings& settings);
 
-/// A cube map of the world seen from `centre` (world space): six square renders with 90°
+/// A cube map of the world seen from `center` (world space): six square renders with 90°
 /// views, one per face in the GL orientation (cube_direction: the camera's right is +s, its
 /// up +t), near/far as given, or when 0 derived from the scene (capture_clip_range). Object
 /// `exclude` (an index, or −1) is left out — the object that will reflect it. The world's lights are in the eye space of `view`, the main camera; where no
-/// object is, the faces show the world's environment (if any), else the clear colour.
-CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& centre, int size,
+/// object is, the faces show the world's environment (if any), else the clear color.
+CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& center, int size,
                          const RenderSettings& settings, int exclude = -1, double near = 0, double far = 0);
 
-/// Clip planes that see every world-space box in `boxes` (min, max corners) from `centre`: far
+/// Clip planes that see every world-space box in `boxes` (min, max corners) from `center`: far
 /// 1 % beyond the farthest box corner, near = far · 1e-5 (depth is kept in double precision, so
 /// the ratio costs no visible precision). With no boxes, (1e-5, 1).
-std::pair<double, double> capture_clip_range(const Vec3& centre, const std::vector<std::pair<Vec3, Vec3>>& boxes);
+std::pair<double, double> capture_clip_range(const Vec3& center, const std::vector<std::pair<Vec3, Vec3>>& boxes);
 
 }  // namespace wrinkle

@@ -14,7 +14,7 @@ namespace wrinkle {
 /// A scene to render (raster/renderer.hpp), from JSON:
 ///   {"camera": {"view": [TRANSFORM…] | "look_at": {"eye": [x,y,z], "center": […], "up": […] (0,0,1)},
 ///               "fovy": 40, "near": 0.5, "far": 100},
-///    "lights": [{"position": [x,y,z] (eye space), "colour": [1,1,1], "directional": false}],
+///    "lights": [{"position": [x,y,z] (eye space), "color": [1,1,1], "directional": false}],
 ///    "environment": ENV,
 ///    "objects": [{"surface": SPEC, "bump": SPEC, "model": [TRANSFORM…], "resolution": 32 | [N_u, N_v],
 ///                 "displace": false (true displacement: vertices moved to p + d n),
@@ -26,7 +26,7 @@ namespace wrinkle {
 ///            "specular": 0, "shininess": 32, "bump": "exact" | "first-order" | "surface-gradient" | "none",
 ///            "texture": {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear" | "bilinear" | "nearest",
 ///                        "srgb": false},
-///            "solid": {"field": SOLID (as in the solid bump), "colours": [[r,g,b], [r,g,b]]},
+///            "solid": {"field": SOLID (as in the solid bump), "colors": [[r,g,b], [r,g,b]]},
 ///            "reflection": {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
 ///                           "environment": ENV (environment; else the scene's),
 ///                           "size": 128, "box": {"min": […], "max": […]} (capture: box-projected),
@@ -35,7 +35,7 @@ namespace wrinkle {
 ///            "opacity": 1, "blend": {"func": "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", "equation": "ADD",
 ///                                    "constant": [r,g,b,a]}, "depth_write": false}
 /// ENV: {"type": "lat-long" | "sphere-map", "path": "env.exr"} or
-///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "centre": [x,y,z]}
+///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "center": [x,y,z]}
 /// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or
 /// {"scale": s | [sx,sy,sz]}; a list multiplies left to right (M = T0 · T1 · …, so the last acts
 /// first, as successive glRotate/glTranslate calls). Relative file paths resolve against

@@ -3,7 +3,7 @@
 // Catmull-Clark (quads and n-gons) and Loop (triangles only) limit surfaces, evaluated with
 // exact first and second derivatives in OpenSubdiv's ptex parametrisation (docs/MATH.md §1): a
 // quad is one face [0,1]², (0,0) at its first vertex, u towards the second, v towards the
-// last; an n-gon is n sub-faces, sub-face k with (0,0) at corner k and (1,1) at the centre;
+// last; an n-gon is n sub-faces, sub-face k with (0,0) at corner k and (1,1) at the center;
 // a Loop face is the triangle u, v ≥ 0, u + v ≤ 1.
 //
 // OpenSubdiv 3.5's quirks, corrected here and each pinned by a test:

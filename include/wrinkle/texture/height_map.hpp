@@ -1,9 +1,9 @@
 // wrinkle/texture/height_map.hpp — a displacement from a height image, C¹ with analytic derivatives.
 //
 // d(u, v) = a · h(u, v), h the bicubic Catmull-Rom interpolation (Keys, a = −½) of one channel
-// of the image, texel centres at ((i + ½)/w, (j + ½)/h) as in OpenGL, wrapped per `wrap`:
+// of the image, texel centers at ((i + ½)/w, (j + ½)/h) as in OpenGL, wrapped per `wrap`:
 //   x = u w − ½, i = ⌊x⌋, f = x − i,  h = Σ_m Σ_n K(f − m) K(g − n) H[i + m, j + n],  m, n ∈ {−1 … 2}
-// K is C¹ (its derivative is continuous, its second derivative jumps at texel centres), so
+// K is C¹ (its derivative is continuous, its second derivative jumps at texel centers), so
 //   d_u = a w Σ K'(f − m) K(g − n) H,   d_v = a h Σ K(f − m) K'(g − n) H    exactly.
 // Texture coordinates are the surface's domain-normalised parameters, the one convention of
 // every image lookup (albedo textures, normal maps, bakes): (s, t) = ((u − u0)/(u1 − u0),

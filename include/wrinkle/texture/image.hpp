@@ -4,7 +4,7 @@
 // of the image as displayed, so texel (x, y) sits at texture coordinates ((x + ½)/w, (y + ½)/h)
 // with t = 0 at the bottom, as in OpenGL (docs/MATH.md §5); the PNG and EXR readers and writers flip
 // rows accordingly. Values are stored as read: 8- and 16-bit PNG samples map to k/255 and
-// k/65535 (no colour-space conversion: see srgb_to_linear), EXR half/float to float.
+// k/65535 (no color-space conversion: see srgb_to_linear), EXR half/float to float.
 //
 // Reading refuses, with an ImageError naming the file: unknown formats, truncated or corrupt
 // files, images over 16384 texels a side, over 1 GiB decoded or over the memory budget

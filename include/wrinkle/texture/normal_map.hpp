@@ -12,7 +12,7 @@
 // Decoding as a bump: a normal map has no height, but it defines the surface gradient: a
 // tangent-space normal (a, b, c) equals normalize(n − g) for g = −(a T + b B)/c, so the map acts
 // as a displacement with d = 0, d_u = g·p_u, d_v = g·p_v — exact and first-order normals then
-// both reproduce the map's normal exactly. Lookups are bilinear at texel centres (OpenGL), the
+// both reproduce the map's normal exactly. Lookups are bilinear at texel centers (OpenGL), the
 // decoded vector renormalised. It depends on the surface's frame: bound per face, as solid bumps.
 #pragma once
 

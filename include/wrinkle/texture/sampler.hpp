@@ -1,6 +1,6 @@
 // wrinkle/texture/sampler.hpp — texture lookups as in OpenGL (4.6 core, §8.14).
 //
-// Texel (i, j) of a w × h level has its centre at ((i + ½)/w, (j + ½)/h). Wrap modes map an
+// Texel (i, j) of a w × h level has its center at ((i + ½)/w, (j + ½)/h). Wrap modes map an
 // integer texel index i into [0, n): repeat i mod n; clamp-to-edge clamp(i, 0, n − 1);
 // mirrored-repeat (n − 1) − |(i mod 2n) − n| … written as in the spec, mirror(a) = a ≥ 0 ? a : −1 − a.
 // Filters: nearest (texel ⌊s w⌋), bilinear (the four texels around s w − ½ with weights

@@ -1,7 +1,7 @@
 // wrinkle/texture/solid.hpp — solid (3-D) textures T(s, t, r) with analytic gradients.
 //
 // A solid texture is a scalar field over object space; the object is "sculpted from a block"
-// whose volume it colours, and a displacement a·T(p(u, v)) differentiates by the chain rule:
+// whose volume it colors, and a displacement a·T(p(u, v)) differentiates by the chain rule:
 //   d_u = a ∇T·p_u,   d_v = a ∇T·p_v          (SolidDisplacement, exact — no finite differences)
 // Fields (Perlin 2002 gradient noise N with quintic fade, C², analytic gradient):
 //   noise       N(f p)
@@ -58,8 +58,8 @@ struct SolidParams {
 /// A field of the kinds above; throws SpecError naming a bad parameter.
 SolidFieldPtr make_solid_field(const SolidParams& params);
 
-/// Lerp between two colours by a field value clamped to [0, 1] (solid textures as colour).
-Vec3 solid_colour(const SolidField& field, const Vec3& p, const Vec3& c0, const Vec3& c1);
+/// Lerp between two colors by a field value clamped to [0, 1] (solid textures as color).
+Vec3 solid_color(const SolidField& field, const Vec3& p, const Vec3& c0, const Vec3& c1);
 
 /// a·T(p(u, v)) on one surface, by the chain rule.
 class SolidDisplacement final : public Displacement {

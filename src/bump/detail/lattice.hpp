@@ -25,7 +25,7 @@ inline long long lattice_cell(double f) {
 /// libm: std::mt19937's sequence is fixed by the standard, while the distributions
 /// (std::normal_distribution, std::uniform_real_distribution) and std::cos/std::sin are not.
 /// Rejection sampling in the cube [−1, 1]^D: each coordinate is 2k/2³² − 1 for a 32-bit draw k
-/// (exact in a double), points outside the unit ball or within 0.1 of its centre are drawn
+/// (exact in a double), points outside the unit ball or within 0.1 of its center are drawn
 /// again, and the kept point is divided by its length — only +, ×, ÷ and √, which IEEE 754
 /// rounds the same everywhere (the library builds with -ffp-contract=off). Isotropic.
 template <int D>

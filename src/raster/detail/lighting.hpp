@@ -10,7 +10,7 @@
 
 namespace wrinkle::lighting {
 
-/// n pixels in SoA: eye-space point P, unit normal N, unit view vector V, albedo K, colour C.
+/// n pixels in SoA: eye-space point P, unit normal N, unit view vector V, albedo K, color C.
 struct Batch {
   std::vector<double> px, py, pz, nx, ny, nz, vx, vy, vz, kr, kg, kb, cr, cg, cb, t0, t1;
   std::size_t n = 0;
@@ -30,6 +30,6 @@ enum class Model { lambert, phong, blinn_phong };
 /// C += c (max(N·L, 0) K + [N·L > 0] max(x, 0)^s Ks), x = R·V (phong) or N·H (blinn-phong);
 /// `position` is the eye-space light position, or for a directional light the unit
 /// direction towards it.
-void add_light(const Vec3& position, bool directional, const Vec3& colour, Model model, double ks, double shininess, Batch& b);
+void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks, double shininess, Batch& b);
 
 }  // namespace wrinkle::lighting

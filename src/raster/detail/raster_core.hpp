@@ -95,7 +95,7 @@ inline WinVertex to_window(const Vec4& p, int W, int H) {
 /// A set-up triangle: counter-clockwise, snapped, with its bounding box and depth plane.
 struct Setup {
   std::int32_t sx[3], sy[3];  // snapped window coordinates (1/256 pixel), counter-clockwise
-  std::int8_t bias[3];        // 0 for a top or left edge (centres on it are covered), 1 otherwise
+  std::int8_t bias[3];        // 0 for a top or left edge (centers on it are covered), 1 otherwise
   std::int8_t slot[3];        // slot[i]: which input vertex is at position i
   bool front;                 // counter-clockwise as given
   int x0, y0, x1, y1;         // pixel bounding box, clamped to the viewport
@@ -169,7 +169,7 @@ inline void screen_weights(const Setup& s, double x, double y, double (&l)[3]) {
   }
 }
 
-/// Perspective-correct weights of the set-up vertices at the centre of pixel (x, y), in the
+/// Perspective-correct weights of the set-up vertices at the center of pixel (x, y), in the
 /// *input* vertex order.
 inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   double l[3];
@@ -181,13 +181,13 @@ inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   return b;
 }
 
-/// z_w at (x, y), clamped to [0, 1] as GL clamps depth (a centre covered on the snapped grid
+/// z_w at (x, y), clamped to [0, 1] as GL clamps depth (a center covered on the snapped grid
 /// may lie a hair outside the exact triangle, where the plane extrapolates; found by fuzzing).
 inline double depth_at(const Setup& s, double x, double y) {
   return std::clamp(s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]), 0.0, 1.0);
 }
 
-/// Calls f(x, y) for every covered pixel centre inside [rx0, rx1] × [ry0, ry1] (inclusive).
+/// Calls f(x, y) for every covered pixel center inside [rx0, rx1] × [ry0, ry1] (inclusive).
 /// Edge functions are stepped incrementally in exact 64-bit integer arithmetic.
 template <class F>
 inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
