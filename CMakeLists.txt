@@ -45,7 +45,7 @@ target_compile_options(wrinkle_flags INTERFACE
   # One rounding per operation everywhere: the runtime-dispatched SIMD clones and the
   # portable code then compute identical arithmetic (no silent FMA contraction).
   -ffp-contract=off
-  # sqrt never sets errno, so GCC needs no branch around it and the chunk loops vectorise.
+  # sqrt never sets errno, so GCC needs no branch around it and the chunk loops vectorize.
   # Results are unchanged (IEEE sqrt is exact-rounded either way).
   -fno-math-errno
   $<$<BOOL:${WRINKLE_WERROR}>:-Werror>

@@ -560,7 +560,7 @@ PYBIND11_MODULE(wrinkle, m) {
         py::arg("convention") = "opengl",
         "bake(surface, bump, size=256, method='first-order', convention='opengl') -> (size, size, 3) float32\n\n"
         "The tangent-space normal map (rgb = 0.5 n' + 0.5 in the frame T = normalize(p_u), B = n x T), row 0 at "
-        "the top; the same values `wrinkle bake` quantises.");
+        "the top; the same values `wrinkle bake` quantizes.");
   m.def("sample_texture", &sample_texture, py::arg("image"), py::arg("s"), py::arg("t"), py::arg("wrap") = "repeat",
         py::arg("filter") = "bilinear", py::arg("lod") = 0.0,
         "sample_texture(image, s, t, wrap='repeat', filter='bilinear', lod=0.0) -> (n, 4) float64\n\n"

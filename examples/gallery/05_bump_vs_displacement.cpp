@@ -32,7 +32,7 @@ int main(int argc, char** argv) try {
   w.objects[0].displace = true;
   w.objects[0].resolution = 384, w.objects[0].resolution_v = 192;
   const double ms_disp = time_ms([&] { disp = render(w, view, proj, s, &sd); });
-  // Where both cover a pixel (and its neighbours), compare shading; elsewhere count silhouette pixels.
+  // Where both cover a pixel (and its neighbors), compare shading; elsewhere count silhouette pixels.
   int both = 0, only_one = 0;
   double interior = 0, interior_smooth = 0;
   const auto covered = [](const Image& img, int x, int y) { return img.at(x, y, 3) > 0.5f; };

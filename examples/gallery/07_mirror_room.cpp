@@ -43,7 +43,7 @@ int main(int argc, char** argv) try {
   const Image img = render(w, view, proj, s, &st);
   const CubeMap cube = capture_cube_map(w, view, Vec3(0, 0.25, 0), ball.material.capture_size, s, 6);
   Image cross = cube.unfolded();
-  // The cross at the panel's height: nearest-neighbour scaling.
+  // The cross at the panel's height: nearest-neighbor scaling.
   Image cross_scaled(a.size * 4 / 3, a.size, 4);
   for (int y = 0; y < cross_scaled.height(); ++y)
     for (int x = 0; x < cross_scaled.width(); ++x)

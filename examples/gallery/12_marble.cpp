@@ -1,6 +1,6 @@
 // 12 — An object "sculpted from a block" of marble. The color is a solid texture — a function
 // of the point p in space, marble(p) = a sine of x perturbed by turbulence — so the object looks
-// carved from one block: no seams, no stretching at the poles, whatever its parametrisation.
+// carved from one block: no seams, no stretching at the poles, whatever its parametrization.
 // The same field, as a solid bump d = a·T(p), roughens the surface. Left: sphere; right: torus.
 #include "../gallery.hpp"
 

@@ -230,7 +230,7 @@ class Render(unittest.TestCase):
         f = wrinkle.render(scene)
         self.assertEqual(f.dtype, np.float32)
         self.assertEqual(f.shape, (54, 96, 4))
-        # Quantised, the float render is the RGBA8 render.
+        # Quantized, the float render is the RGBA8 render.
         self.assertTrue(np.array_equal(np.round(np.clip(f, 0, 1) * 255).astype(np.uint8), wrinkle.render(self.SCENE)))
 
     def test_errors(self):

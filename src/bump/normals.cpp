@@ -174,7 +174,7 @@ double first_order_error_bound(const Surface& surface, const Displacement& bump,
 namespace {
 
 // Per-chunk outputs in structure-of-arrays layout, so that the loops below store
-// contiguously and vectorise; displace_batch interleaves them into Vec3 afterwards.
+// contiguously and vectorize; displace_batch interleaves them into Vec3 afterwards.
 struct ChunkOut {
   alignas(64) double n[3][kChunk];
   alignas(64) double p[3][kChunk];
@@ -185,7 +185,7 @@ struct ChunkOut {
 inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], x[2][i]}; }
 
 // Branch-free body shared by the clones: always inlined, so each clone compiles it for
-// its own instruction set; __restrict tells the vectoriser the chunks do not overlap.
+// its own instruction set; __restrict tells the vectorizer the chunks do not overlap.
 template <NormalMethod M>
 [[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {

@@ -69,7 +69,7 @@ Eigen::Vector4d CubeMap::texel(int face, int i, int j) const {
     const int ci = std::clamp(i, 0, n - 1), cj = std::clamp(j, 0, n - 1);
     return (texel(face, ci, cj) + texel(face, i, cj) + texel(face, ci, j)) / 3.0;
   }
-  // One step beyond an edge: the texel of the neighbouring face holding this texel center's direction.
+  // One step beyond an edge: the texel of the neighboring face holding this texel center's direction.
   const CubeCoord c = cube_face(cube_direction(face, (i + 0.5) / n, (j + 0.5) / n));
   const int ni = std::clamp(static_cast<int>(std::floor(c.s * n)), 0, n - 1);
   const int nj = std::clamp(static_cast<int>(std::floor(c.t * n)), 0, n - 1);

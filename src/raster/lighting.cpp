@@ -115,7 +115,7 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
   const bool specular = ks > 0 && model != Model::lambert;
   if (specular) {
     if (shininess >= 0 && shininess <= 1024 && shininess == std::floor(shininess)) {
-      // A few ulp from std::pow, and vectorised: the integer exponents of every usual material.
+      // A few ulp from std::pow, and vectorized: the integer exponents of every usual material.
       thread_local std::vector<double> r;
       r.resize(b.n);
       power_kernel(static_cast<unsigned>(shininess), b.n, b.t1.data(), r.data());

@@ -459,7 +459,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags, std::vector
   // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
   // displaced cube's edge), so the weights are clamped to the triangle and the result to the
   // face's domain, which every vertex of the triangle lies in. `clamp` is false for the
-  // footprint's neighbour points, which are differences, not evaluation points.
+  // footprint's neighbor points, which are differences, not evaluation points.
   const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp) {
     Vec3 b = raster::perspective_weights(t.s, x, y);
     if (t.clip >= 0) {

@@ -109,7 +109,7 @@ struct ObjParser {
     std::string kind, counts;
     if (!(s >> kind >> counts)) fail("malformed tag");
     // "ni/nf/ns", each a whole number no larger than the words left on the line (a fuzzed
-    // "2/5555…51/0" asked for 4 GB of arguments; sscanf's %d on it was undefined behaviour).
+    // "2/5555…51/0" asked for 4 GB of arguments; sscanf's %d on it was undefined behavior).
     std::vector<std::string> rest;
     for (std::string w; s >> w;) rest.push_back(w);
     s.clear();

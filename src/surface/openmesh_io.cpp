@@ -105,7 +105,7 @@ Declared check_off(Source& src) {
   // each vertex line skipped, faces read token by token ("3 0 1 2 -1" leaves "-1" as the next
   // face's count: a fuzzed file that made it push 4·10⁹ indices).
   const bool normals = keyword.find('N') < k, colors = keyword.find('C') < k;
-  // A failed extraction leaves OpenMesh's variable untouched (uninitialised for the counts: a
+  // A failed extraction leaves OpenMesh's variable untouched (uninitialized for the counts: a
   // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything the
   // header declares.
   const auto truncated = [&](const std::string& what) { src.fail("truncated or malformed OFF (" + what + ")"); };
@@ -445,7 +445,7 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
     // OpenMesh reports problems on its own streams (omerr, omlog, omout); wrinkle reports them as
     // errors instead, so they are switched off while it reads — OpenMesh's streams, not the
     // process's std::cerr, which other threads may be using. Both the switch and OpenMesh's
-    // IOManager are process-wide, so reads are serialised, and the guard restores the streams
+    // IOManager are process-wide, so reads are serialized, and the guard restores the streams
     // however the read ends (a throw included).
     static std::mutex openmesh_mutex;
     const std::lock_guard<std::mutex> lock(openmesh_mutex);

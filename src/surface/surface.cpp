@@ -5,7 +5,7 @@
 // (u, v + s η) and (u, v + 2 s η), η = 1e-6 × (v extent), s pointing into the domain, and
 // combined by Richardson extrapolation 2 f(η) − f(2η), which cancels the O(η) term: the
 // result is the one-sided limit up to O(η²) ≈ 1e-12. If v gives no non-degenerate
-// neighbour (a collapsed u edge), the same is done along u.
+// neighbor (a collapsed u edge), the same is done along u.
 #include "wrinkle/surface/surface.hpp"
 
 #include <stdexcept>

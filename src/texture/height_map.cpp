@@ -42,7 +42,7 @@ DisplacementPtr HeightMap::bound_to(const SurfacePtr& surface) const {
 BumpSample HeightMap::eval(double u, double v) const {
   const Image& image = *image_;
   const int W = image.width(), H = image.height();
-  // Domain-normalised texture coordinates (see the header).
+  // Domain-normalized texture coordinates (see the header).
   const double su = 1 / domain_.u_extent(), sv = 1 / domain_.v_extent();
   const double x = (u - domain_.u0) * su * W - 0.5, y = (v - domain_.v0) * sv * H - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);

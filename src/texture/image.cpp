@@ -168,7 +168,7 @@ const char* const kRGBA[4] = {"R", "G", "B", "A"};
 // OpenEXR allocates what a header declares before reading it: a 300-byte file declaring a
 // 1.6 GB attribute made it allocate 1.6 GB (the size is an int32), found as a fuzzing slowdown.
 // Its typed attribute readers also consume what their type needs, not the declared size, so a
-// size that disagrees with the type desynchronises the header and garbage becomes the next
+// size that disagrees with the type desynchronizes the header and garbage becomes the next
 // size. So the header is walked first (OpenEXR file layout: magic, version, then attributes
 // "name\0type\0<int32 size><value>" up to an empty name; multi-part files repeat headers up to
 // an empty one): every size must fit in the file and agree with its type, and the first part's

@@ -59,7 +59,7 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
   const TangentFrame t = tangent_frame(s, n);
   SamplerOptions o;
   o.wrap_s = o.wrap_t = wrap_;
-  // Domain-normalised texture coordinates, as bake_normal_map writes them (texel (i, j) at
+  // Domain-normalized texture coordinates, as bake_normal_map writes them (texel (i, j) at
   // u0 + (i + ½)/W · (u1 − u0)).
   const Domain d = surface_->domain();
   const Vec3 m = decode_normal(map_->sample((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent(), o), convention_);

@@ -132,7 +132,7 @@ TEST_CASE("Batch normals equal the scalar path, degenerate points give finite un
         } else if (m == NormalMethod::finite_difference) {
           CHECK(angle_between(displaced_normal(*s, *b, u[i], v[i], NormalMethod::exact), nrm[i]) <= 1e-7);
         } else {
-          // Analytic lanes: the batch's vectorised kernels (SLEEF sin/cos, SoA loops) against
+          // Analytic lanes: the batch's vectorized kernels (SLEEF sin/cos, SoA loops) against
           // the scalar path (libm, one point at a time).
           const Vec3 scalar = displaced_normal(*s, *b, u[i], v[i], m);
           CHECK(angle_between(scalar, nrm[i]) <= 1e-13);

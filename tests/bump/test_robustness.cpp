@@ -1,5 +1,5 @@
 // Randomized robustness: a million evaluations of every surface under every kind of bump, at
-// random points and at the places where parametrisations break (poles, the cone's apex, a
+// random points and at the places where parametrizations break (poles, the cone's apex, a
 // Bézier patch's collapsed edge, domain edges and corners, subnormal and nearly-one
 // coordinates), through the scalar and the batch paths. Nothing may come out NaN or inf, and
 // every normal must be unit to 1e-12.
@@ -69,7 +69,7 @@ DisplacementPtr height_map_bump() {
   return std::make_shared<HeightMap>(std::move(img), 0.05, Wrap::clamp_to_edge);
 }
 
-// Coordinates where parametrisations and interpolants have their edge cases.
+// Coordinates where parametrizations and interpolants have their edge cases.
 constexpr double kSpecial[] = {0.0,
                                1.0,
                                0.5,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CLI behaviour: output format, agreement with the library's methods, and errors that name
+# CLI behavior: output format, agreement with the library's methods, and errors that name
 # what was wrong with a non-zero exit status.
 set -u
 W=$1

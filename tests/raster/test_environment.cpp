@@ -93,7 +93,7 @@ TEST_CASE("Seamless cube-map filtering is continuous across every edge and corne
   // sampled color must change by at most (largest texel-to-texel difference) · (step / texel).
   const int n = 16;
   const CubeMap cube = labelled_cube(n);
-  double texel_jump = 0;  // the largest difference of neighbouring texel centers' colors: ~0.4 · (2/n) · √2
+  double texel_jump = 0;  // the largest difference of neighboring texel centers' colors: ~0.4 · (2/n) · √2
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j + 1 < n; ++j)
       for (int i = 0; i + 1 < n; ++i)
@@ -174,7 +174,7 @@ TEST_CASE("Sphere-map and lat-long lookups equal their formulas", "[environment]
 }
 
 TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the color seen in the direction n(u, v)", "[environment]") {
-  // docs/MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrisation.
+  // docs/MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrization.
   const SurfacePtr sphere = make_surface(R"({"type":"sphere","radius":1})");
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> U(0.001, 0.999);
@@ -242,14 +242,14 @@ TEST_CASE("Box projection sends the reflection to where the ray leaves the box",
   CHECK_THROWS_WITH(CubeMap(faces), Catch::Contains("face 3 must be square"));
 }
 
-TEST_CASE("The unfolded cross puts neighbouring faces edge to edge", "[environment]") {
+TEST_CASE("The unfolded cross puts neighboring faces edge to edge", "[environment]") {
   const int n = 8;
   const CubeMap cube = labelled_cube(n);
   const Image u = cube.unfolded();
   CHECK(u.width() == 4 * n);
   CHECK(u.height() == 3 * n);
-  // Across the middle row, adjacent texels of neighbouring faces look in nearby directions:
-  // the color difference is that of neighbouring texels, never of opposite sides.
+  // Across the middle row, adjacent texels of neighboring faces look in nearby directions:
+  // the color difference is that of neighboring texels, never of opposite sides.
   const int y = 3 * n / 2;
   double worst = 0;
   for (int x = 0; x + 1 < 4 * n; ++x) {

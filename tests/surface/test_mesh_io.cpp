@@ -104,7 +104,7 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       // the next face's vertex count, 4294967295 (it pushed indices for minutes).
       {"bad/token_valence.off", "OFF face 2 (counting from 1) declares 4294967295 vertices, more than the rest of the file"},
       {"bad/binary.off", "binary OFF is not supported"},
-      // "NOFF" and nothing else: OpenMesh's counts stayed uninitialised (it reserved gigabytes).
+      // "NOFF" and nothing else: OpenMesh's counts stayed uninitialized (it reserved gigabytes).
       {"bad/no_counts.off", "truncated or malformed OFF (missing vertex and face counts)"},
       {"bad/token_valence.ply", "PLY face 2 (counting from 1): a list of 4294967295 values"},
       {"bad/binary_list.ply", "PLY face 1 (counting from 1): a list of -1 values"},

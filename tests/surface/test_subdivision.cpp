@@ -122,7 +122,7 @@ TEST_CASE("Loop second derivatives are corrected on rotated triangles", "[subdiv
 TEST_CASE("Cube vertices land on the Catmull-Clark limit points", "[subdivision]") {
   const ControlMesh mesh = read_control_mesh(data("cube.obj"));
   const SubdivisionPtr s = make_subdivision_surface(mesh, {}, "cube");
-  // v∞ = (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), n = 3: edge neighbours e_j, face-diagonal f_j.
+  // v∞ = (n² v + 4 Σ e_j + Σ f_j) / (n (n + 5)), n = 3: edge neighbors e_j, face-diagonal f_j.
   for (int f = 0; f < mesh.face_count(); ++f) {
     const int v = mesh.face_vertices[static_cast<std::size_t>(4 * f)];
     const Vec3 P = mesh.positions[static_cast<std::size_t>(v)];
@@ -149,7 +149,7 @@ TEST_CASE("Octahedron vertices land on the Loop limit points", "[subdivision]") 
     const Vec3 P = mesh.positions[static_cast<std::size_t>(v)];
     Vec3 ring = Vec3::Zero();
     for (const Vec3& Q : mesh.positions)
-      if ((Q - P).norm() > 0.1 && (Q + P).norm() > 0.1) ring += Q;  // the four neighbours
+      if ((Q - P).norm() > 0.1 && (Q + P).norm() > 0.1) ring += Q;  // the four neighbors
     const Vec3 limit = (1 - n * omega) * P + omega * ring;
     CHECK((s->eval(f, 0, 0).p - limit).norm() < 1e-12);
   }

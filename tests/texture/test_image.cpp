@@ -23,7 +23,7 @@ std::string temp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("wrinkle_img_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
-// An image of random k/(2^bits − 1) values, so that quantisation is exact.
+// An image of random k/(2^bits − 1) values, so that quantization is exact.
 Image random_image(int w, int h, int c, int bits, unsigned seed) {
   std::mt19937 rng(seed);
   const double maxv = bits == 16 ? 65535 : 255;
@@ -163,7 +163,7 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
     CHECK_THROWS_WITH(read_image(lie_exr), Catch::Contains(lie_exr) && Catch::Contains("attribute 'compression' declares 2147483647 bytes"));
     std::remove(lie_exr.c_str());
   }
-  // Found by fuzzing: a channel list shorter than its declared size desynchronised OpenEXR's
+  // Found by fuzzing: a channel list shorter than its declared size desynchronized OpenEXR's
   // header reader, which then allocated 1.6 GB for a garbage attribute size.
   CHECK_THROWS_WITH(read_image(std::string(WRINKLE_TEST_DATA) + "/bad/chlist_desync.exr"),
                     Catch::Contains("the channel list does not fill its size"));

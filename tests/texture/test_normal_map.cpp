@@ -15,7 +15,7 @@ std::string temp(const std::string& name) {
 }
 }  // namespace
 
-TEST_CASE("Bake then decode reproduces the first-order normal within quantisation", "[normal_map]") {
+TEST_CASE("Bake then decode reproduces the first-order normal within quantization", "[normal_map]") {
   const SurfacePtr sphere = std::make_shared<Sphere>(1.0);
   const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":4,"fv":3})");
   BakeOptions o;
@@ -38,7 +38,7 @@ TEST_CASE("Bake then decode reproduces the first-order normal within quantisatio
       }
     INFO(bits << " bits: worst component error " << worst);
     CHECK(worst <= (bits == 8 ? 1 / 127.5 : 1e-4));
-    CHECK(worst > 0);  // quantisation is real
+    CHECK(worst > 0);  // quantization is real
   }
 }
 
@@ -95,7 +95,7 @@ TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps", "[
 }
 
 TEST_CASE("Bake, decode and height maps share one texture convention on any domain", "[normal_map][height_map][issue15]") {
-  // Issue 15.12: bake (and the renderer) used domain-normalised (u, v), the height-map and
+  // Issue 15.12: bake (and the renderer) used domain-normalized (u, v), the height-map and
   // normal-map lookups raw (u, v), so bake → decode broke on a domain other than [0, 1]².
   // A formula surface over [0, 2π] × [−1, 1] (an elliptic cylinder).
   const SurfacePtr s = make_formula_surface(
@@ -119,7 +119,7 @@ TEST_CASE("Bake, decode and height maps share one texture convention on any doma
       worst = std::max(worst, angle_between(want, displaced_normal(*s, *decoded, u, v, NormalMethod::first_order)));
     }
   INFO("worst angle " << worst);
-  CHECK(worst < 2e-4);  // 16-bit quantisation: ≤ 1/65535 per component
+  CHECK(worst < 2e-4);  // 16-bit quantization: ≤ 1/65535 per component
   // A height map bound to the surface covers its whole domain: d at (u0 + s Δu, v0 + t Δv)
   // is the unbound map's d at (s, t), its derivatives divided by Δu and Δv.
   Image h(8, 4, 1);

@@ -25,7 +25,7 @@ TEST_CASE("MikkTSpace tangents are continuous across shared vertices of a UV sph
       const Vec3 T = x.head<3>(), n = t.mesh.normals[static_cast<std::size_t>(vi)];
       CHECK(std::abs(T.dot(n)) < 1e-12);
       CHECK(T.norm() == Approx(1).epsilon(1e-12));
-      CHECK(x.w() == 1.0);  // the (u, v) parametrisation has one orientation
+      CHECK(x.w() == 1.0);  // the (u, v) parametrization has one orientation
     }
   CHECK(shared > 5000);
 }

@@ -26,7 +26,7 @@
 // |m1 × m2|² = |δ|² + |g × δ|² and m1·m2 = 1 + |g|² + g·δ, both exact, so
 //     tan ∠ = sqrt(|δ|² + |g × δ|²) / (1 + |g|² + g·δ),
 // and since ∠ ≤ tan ∠ that value is returned as the bound: no atan in the batch loop (it
-// vectorises), bound/error = tan θ/θ ≈ 1 + θ²/3. Its leading term is |d| |W ∇_S d|: zero where
+// vectorizes), bound/error = tan θ/θ ≈ 1 + θ²/3. Its leading term is |d| |W ∇_S d|: zero where
 // ∇d = 0 or the surface is flat, and anisotropic (a bump sloping along a cylinder's axis has
 // W g = 0 and no error at all). The direction matters: an earlier bound took |δ| ≤ |d| |W g| /
 // (1 − |d| max|κ|) and the worst case of g·δ and g × δ, and was π near creases (|d| max|κ| ≥ 1
@@ -93,7 +93,7 @@ double first_order_error_bound(const Surface& surface, const Displacement& bump,
 enum class PointMode { displaced, surface };
 
 /// Displaced points and unit normals at every (u[i], v[i]): points[i] = p + d n (p itself for
-/// `none` or PointMode::surface), normals[i] by `method`. Vectorised in chunks of kChunk;
+/// `none` or PointMode::surface), normals[i] by `method`. Vectorized in chunks of kChunk;
 /// either output may be empty to skip it. Sizes must match, and every u[i], v[i] must be finite
 /// (std::invalid_argument naming the first that is not, otherwise).
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,

@@ -1,4 +1,4 @@
-// wrinkle/core/simd_math.hpp — vectorised elementary functions over arrays.
+// wrinkle/core/simd_math.hpp — vectorized elementary functions over arrays.
 //
 // sincos over arrays, dispatched at run time to SLEEF's AVX-512, AVX2 or SSE2 kernels
 // (Sleef_sincosd*_u10: at most 1 ulp of error, the same bound as a good libm), so that a

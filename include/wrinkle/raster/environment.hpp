@@ -8,7 +8,7 @@
 //   s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2. Faces are ordered +X, −X, +Y, −Y, +Z, −Z; each is
 //   a square Image with t = 0 in row 0 (as every wrinkle image). Filtering is *seamless*
 //   bilinear (GL_TEXTURE_CUBE_MAP_SEAMLESS): a texel beyond a face's edge is the texel of the
-//   neighbouring face that contains its center's direction; beyond a corner (two of the four
+//   neighboring face that contains its center's direction; beyond a corner (two of the four
 //   texels off the face in both s and t) it is the mean of the three texels that meet there,
 //   as the specification recommends.
 // - Sphere maps are GL_SPHERE_MAP: m = 2 sqrt(rx² + ry² + (rz + 1)²), (s, t) = (rx/m + ½, ry/m + ½)
@@ -54,7 +54,7 @@ struct CubeCoord {
   double s, t;
 };
 CubeCoord cube_face(const Vec3& r);
-/// The (unnormalised) direction of (s, t) on `face`: the inverse of cube_face on the unit cube.
+/// The (unnormalized) direction of (s, t) on `face`: the inverse of cube_face on the unit cube.
 Vec3 cube_direction(int face, double s, double t);
 
 struct BoxProjection {
@@ -76,7 +76,7 @@ class CubeMap final : public Environment {
   const std::optional<BoxProjection>& box() const { return box_; }
   /// The faces unfolded into the conventional 4N × 3N cross of GL cube maps: −X, +Z, +X, −Z
   /// across the middle, +Y above +Z, −Y below it, each face with s to the right and t
-  /// downward, so that neighbouring faces meet edge to edge (for display; the rest is clear).
+  /// downward, so that neighboring faces meet edge to edge (for display; the rest is clear).
   Image unfolded() const;
 
  private:

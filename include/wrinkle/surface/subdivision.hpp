@@ -1,7 +1,7 @@
 // wrinkle/surface/subdivision.hpp — limit surfaces of control meshes (OpenSubdiv Far).
 //
 // Catmull-Clark (quads and n-gons) and Loop (triangles only) limit surfaces, evaluated with
-// exact first and second derivatives in OpenSubdiv's ptex parametrisation (docs/MATH.md §1): a
+// exact first and second derivatives in OpenSubdiv's ptex parametrization (docs/MATH.md §1): a
 // quad is one face [0,1]², (0,0) at its first vertex, u towards the second, v towards the
 // last; an n-gon is n sub-faces, sub-face k with (0,0) at corner k and (1,1) at the center;
 // a Loop face is the triangle u, v ≥ 0, u + v ≤ 1.

@@ -5,7 +5,7 @@
 // displaced normals — is derived from these six vectors, never from finite differences.
 //
 // Batch evaluation works on chunks of at most kChunk points in structure-of-arrays
-// layout, so that one virtual call serves kChunk points and the arithmetic vectorises.
+// layout, so that one virtual call serves kChunk points and the arithmetic vectorizes.
 #pragma once
 
 #include <memory>
@@ -51,7 +51,7 @@ class Surface {
   virtual SurfaceSample eval(double u, double v) const = 0;
 
   /// Samples at n ≤ kChunk points into `out`. The default calls eval() per point;
-  /// built-in surfaces override it with vectorised code (same formulas, SIMD sin/cos,
+  /// built-in surfaces override it with vectorized code (same formulas, SIMD sin/cos,
   /// results within a few ulp of eval()).
   virtual void eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const;
 

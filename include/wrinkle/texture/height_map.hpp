@@ -5,7 +5,7 @@
 //   x = u w − ½, i = ⌊x⌋, f = x − i,  h = Σ_m Σ_n K(f − m) K(g − n) H[i + m, j + n],  m, n ∈ {−1 … 2}
 // K is C¹ (its derivative is continuous, its second derivative jumps at texel centers), so
 //   d_u = a w Σ K'(f − m) K(g − n) H,   d_v = a h Σ K(f − m) K'(g − n) H    exactly.
-// Texture coordinates are the surface's domain-normalised parameters, the one convention of
+// Texture coordinates are the surface's domain-normalized parameters, the one convention of
 // every image lookup (albedo textures, normal maps, bakes): (s, t) = ((u − u0)/(u1 − u0),
 // (v − v0)/(v1 − v0)), so the image covers the whole domain; d_u and d_v carry the factors
 // 1/(u1 − u0), 1/(v1 − v0). Bound to a surface (bound_to) it takes that surface's domain;

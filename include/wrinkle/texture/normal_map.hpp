@@ -2,18 +2,18 @@
 //
 // Frame at (u, v): T = normalize(p_u), B = n × T, n (right-handed; OpenGL/glTF convention,
 // +X right, +Y up; DirectX flips green). A normal n' is stored as (n'·T, n'·B, n'·n) encoded
-// rgb = ½ m + ½, quantised to 8 or 16 bits; a flat map is (0.5, 0.5, 1) — (128, 128, 255).
+// rgb = ½ m + ½, quantized to 8 or 16 bits; a flat map is (0.5, 0.5, 1) — (128, 128, 255).
 //
 // Baking: texel (i, j) of a W × H map is the point (u, v) = (u0 + (i + ½)/W · (u1 − u0),
 // v0 + (j + ½)/H · (v1 − v0)) of a one-face surface over [u0, u1] × [v0, v1]; its normal is the
-// displaced normal by `method`. Decoding looks the map up at the same domain-normalised
+// displaced normal by `method`. Decoding looks the map up at the same domain-normalized
 // coordinates, as height maps and albedo textures do: one texture convention everywhere.
 //
 // Decoding as a bump: a normal map has no height, but it defines the surface gradient: a
 // tangent-space normal (a, b, c) equals normalize(n − g) for g = −(a T + b B)/c, so the map acts
 // as a displacement with d = 0, d_u = g·p_u, d_v = g·p_v — exact and first-order normals then
 // both reproduce the map's normal exactly. Lookups are bilinear at texel centers (OpenGL), the
-// decoded vector renormalised. It depends on the surface's frame: bound per face, as solid bumps.
+// decoded vector renormalized. It depends on the surface's frame: bound per face, as solid bumps.
 #pragma once
 
 #include <string>
@@ -39,7 +39,7 @@ struct TangentFrame {
 };
 TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n);
 
-/// Bakes the tangent-space normal map (3 channels, values in [0, 1], not yet quantised).
+/// Bakes the tangent-space normal map (3 channels, values in [0, 1], not yet quantized).
 Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const BakeOptions& options);
 
 /// Decodes texel-space rgb into a unit tangent-space normal (flipping green for DirectX).

@@ -5,7 +5,7 @@
 //   1. per triangle, its orientation σ = sign(Δu1 Δv2 − Δu2 Δv1) and the UV-gradient tangent
 //      T_f = σ (dp1·Δv2 − dp2·Δv1) ∥ ∂p/∂u and bitangent B_f = σ (dp2·Δu1 − dp1·Δu2) ∥ ∂p/∂v;
 //   2. per corner, T_f and B_f projected into the vertex normal's tangent plane and
-//      normalised, weighted by the corner's angle;
+//      normalized, weighted by the corner's angle;
 //   3. corners of one vertex with the same orientation are welded: their weighted sums give
 //      one tangent (Gram-Schmidt against n); a mirrored UV island (the other orientation) keeps
 //      its own tangent, and the bitangent sign w is +1 or −1 with the orientation, so that

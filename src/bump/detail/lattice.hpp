@@ -1,4 +1,4 @@
-// bump/detail: lattice indices from doubles without undefined behaviour, and portable random
+// bump/detail: lattice indices from doubles without undefined behavior, and portable random
 // unit vectors, for the gradient-noise tables (bump/procedural.cpp; texture/solid.cpp above).
 // A cast of a double outside the integer range is UB (UBSan: a marble field of frequency
 // 7.8e119), and the plane is defined on all of R², so coordinates far outside [0, 1] are legal.

@@ -4,7 +4,7 @@
 //   first_order      Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J)
 //   surface_gradient Mikkelsen: normalize(n − ∇_S d)
 //   bound            tan θ = sqrt(|δ|² + |g × δ|²) / (1 + |g|² + g·δ), δ = d A⁻¹ W g
-// Branch-free and shared by the scalar and the vectorised paths, so both round alike.
+// Branch-free and shared by the scalar and the vectorized paths, so both round alike.
 #pragma once
 
 #include <cmath>
@@ -29,8 +29,8 @@ inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
   return normalize(exact_cross(f, pu, pv, d, du, dv));
 }
 
-/// Whether a normalised result is usable (finite; NaN where the vector was 0 or overflowed).
-/// (x − x is 0 exactly for finite x and NaN otherwise; branch-free, so the chunk loops vectorise.)
+/// Whether a normalized result is usable (finite; NaN where the vector was 0 or overflowed).
+/// (x − x is 0 exactly for finite x and NaN otherwise; branch-free, so the chunk loops vectorize.)
 inline bool usable(D3 m) { return ((m.x - m.x) + (m.y - m.y)) + (m.z - m.z) == 0; }
 
 /// Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J).
@@ -89,7 +89,7 @@ inline double first_order_error_bound(const Frame& f, D3 pu, D3 pv, double d, do
   const double num = std::sqrt(dot(delta, delta) + dot(c, c));
   const double den = (1 + dot(g, g)) + dot(g, delta);
   const double t = num / den;
-  // θ ≤ atan(t) ≤ t: using t itself keeps the loop free of libm calls (it vectorises) and
+  // θ ≤ atan(t) ≤ t: using t itself keeps the loop free of libm calls (it vectorizes) and
   // costs tightness only where t is large (tan θ / θ = 1.0033 at θ = 0.1).
   const double bound = t * (1 + kBoundRelative) + kBoundRoundoff;
   // det A ≤ 0: the offset surface folds (the exact normal turns over); den ≤ 0: the angle is

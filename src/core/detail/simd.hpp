@@ -1,4 +1,4 @@
-// Internal: function multiversioning for the vectorised loops.
+// Internal: function multiversioning for the vectorized loops.
 //
 // A function marked WRINKLE_CLONES is compiled three times — AVX-512 (x86-64-v4), AVX2+FMA
 // (x86-64-v3) and baseline x86-64 — and the dynamic loader picks the widest one the CPU

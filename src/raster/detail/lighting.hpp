@@ -1,5 +1,5 @@
 // Internal: the renderer's per-pixel lighting on structure-of-arrays batches, so that the
-// loops vectorise (src/raster/lighting.cpp, compiled for AVX-512, AVX2 and baseline x86-64).
+// loops vectorize (src/raster/lighting.cpp, compiled for AVX-512, AVX2 and baseline x86-64).
 // Formulas: include/wrinkle/raster/renderer.hpp.
 #pragma once
 

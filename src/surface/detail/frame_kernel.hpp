@@ -1,9 +1,9 @@
 // surface/detail: the per-point arithmetic of the frame (n, J, E F G, L M N, n_u, n_v) on plain
-// doubles, shared by compute_frame and the vectorised chunk loops of bump/normals.cpp.
+// doubles, shared by compute_frame and the vectorized chunk loops of bump/normals.cpp.
 //
 // Every path calls these inline functions, so they round identically (with -ffp-contract=off
 // the SIMD clones perform the same operations in the same order). They are branch-free so that
-// GCC vectorises the chunk loops across points; degenerate points are flagged, not handled
+// GCC vectorizes the chunk loops across points; degenerate points are flagged, not handled
 // here. Formulas: docs/MATH.md §1 and include/wrinkle/surface/frame.hpp.
 #pragma once
 
@@ -14,7 +14,7 @@
 
 namespace wrinkle::kernel {
 
-// A bare 3-vector for the kernels only: trivially scalarised by the vectoriser, and its
+// A bare 3-vector for the kernels only: trivially scalarized by the vectorizer, and its
 // rounding order is written out here (the API uses Eigen::Vector3d).
 struct D3 {
   double x, y, z;

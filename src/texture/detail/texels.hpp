@@ -1,4 +1,4 @@
-// texture/detail: texel indices from doubles without undefined behaviour (a cast of a double
+// texture/detail: texel indices from doubles without undefined behavior (a cast of a double
 // outside the int range is UB; far texture coordinates are legal input).
 #pragma once
 
