@@ -48,11 +48,13 @@ inline InputPoints read_points(std::istream& in, const std::string& name, bool w
     const char* end = p + line.size();
     double u, v;
     int face = 0;
-    const bool ok = (!with_face || parse_face(p, end, face)) && parse_double(p, end, u) && parse_double(p, end, v);
+    const bool ok = (!with_face || parse_face(p, end, face)) && parse_double(p, end, u) &&
+                    parse_double(p, end, v);
     while (ok && p < end && (*p == ' ' || *p == '\t')) ++p;
     if (!ok || p != end)
       throw Error(name + ":" + std::to_string(line_no) + ": expected " +
-                  (with_face ? "a face index and two finite numbers \"face u v\"" : "two finite numbers \"u v\"") +
+                  (with_face ? "a face index and two finite numbers \"face u v\""
+                             : "two finite numbers \"u v\"") +
                   ", got \"" + line.substr(0, 80) + "\"");
     if (with_face) pts.face.push_back(face);
     pts.u.push_back(u);

@@ -36,7 +36,8 @@ Fixture& fixture() {
 }
 
 void rate(benchmark::State& state) {
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kPoints));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kPoints));
 }
 
 // pbrt-v4 BumpMap: p'_u = p_u + (d(u+du) − d(u))/du n + d n_u, likewise v; n' = p'_u × p'_v.
@@ -53,7 +54,8 @@ Vec3 pbrt_bump(const Surface& s, const Displacement& b, double u, double v) {
 void scalar(benchmark::State& state, NormalMethod m) {
   Fixture& f = fixture();
   for (auto _ : state) {
-    for (std::size_t i = 0; i < kPoints; ++i) f.out[i] = displaced_normal(f.torus, f.waves, f.u[i], f.v[i], m);
+    for (std::size_t i = 0; i < kPoints; ++i)
+      f.out[i] = displaced_normal(f.torus, f.waves, f.u[i], f.v[i], m);
     benchmark::DoNotOptimize(f.out.data());
   }
   rate(state);
@@ -72,7 +74,8 @@ void batch(benchmark::State& state, NormalMethod m) {
 void pbrt_scalar(benchmark::State& state) {
   Fixture& f = fixture();
   for (auto _ : state) {
-    for (std::size_t i = 0; i < kPoints; ++i) f.out[i] = pbrt_bump(f.torus, f.waves, f.u[i], f.v[i]);
+    for (std::size_t i = 0; i < kPoints; ++i)
+      f.out[i] = pbrt_bump(f.torus, f.waves, f.u[i], f.v[i]);
     benchmark::DoNotOptimize(f.out.data());
   }
   rate(state);

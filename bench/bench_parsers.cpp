@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 
 const fs::path& folder() {
   static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("wrinkle-bench-parsers-" + std::to_string(::getpid()));
+    fs::path p =
+        fs::temp_directory_path() / ("wrinkle-bench-parsers-" + std::to_string(::getpid()));
     fs::create_directories(p);
     return p;
   }();
@@ -46,15 +47,18 @@ const std::string& mesh_file(const std::string& ext) {
   const auto z = [](int i, int j) { return 0.1 * std::sin(0.3 * i) * std::cos(0.2 * j); };
   if (ext == "off") out << "OFF\n" << nv << ' ' << nf << " 0\n";
   if (ext == "ply")
-    out << "ply\nformat ascii 1.0\nelement vertex " << nv << "\nproperty double x\nproperty double y\nproperty double z\n"
+    out << "ply\nformat ascii 1.0\nelement vertex " << nv
+        << "\nproperty double x\nproperty double y\nproperty double z\n"
         << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) out << (ext == "obj" ? "v " : "") << i * 0.01 << ' ' << j * 0.01 << ' ' << z(i, j) << '\n';
+    for (int i = 0; i <= n; ++i)
+      out << (ext == "obj" ? "v " : "") << i * 0.01 << ' ' << j * 0.01 << ' ' << z(i, j) << '\n';
   const int base = ext == "obj" ? 1 : 0;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int a = j * (n + 1) + i + base;
-      out << (ext == "obj" ? "f " : "4 ") << a << ' ' << a + 1 << ' ' << a + n + 2 << ' ' << a + n + 1 << '\n';
+      out << (ext == "obj" ? "f " : "4 ") << a << ' ' << a + 1 << ' ' << a + n + 2 << ' '
+          << a + n + 1 << '\n';
     }
   return f;
 }
@@ -76,18 +80,21 @@ const std::string& image_file(const std::string& ext) {
 
 void run_file(benchmark::State& state, const std::string& path, void (*read)(const std::string&)) {
   for (auto _ : state) read(path);
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(fs::file_size(path)));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(fs::file_size(path)));
 }
 
 void BM_Mesh(benchmark::State& state, const char* ext) {
-  run_file(state, mesh_file(ext), [](const std::string& p) { benchmark::DoNotOptimize(read_control_mesh(p)); });
+  run_file(state, mesh_file(ext),
+           [](const std::string& p) { benchmark::DoNotOptimize(read_control_mesh(p)); });
 }
 BENCHMARK_CAPTURE(BM_Mesh, obj, "obj")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mesh, off, "off")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mesh, ply, "ply")->Unit(benchmark::kMillisecond);
 
 void BM_Image(benchmark::State& state, const char* ext) {
-  run_file(state, image_file(ext), [](const std::string& p) { benchmark::DoNotOptimize(read_image(p)); });
+  run_file(state, image_file(ext),
+           [](const std::string& p) { benchmark::DoNotOptimize(read_image(p)); });
 }
 BENCHMARK_CAPTURE(BM_Image, png, "png")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Image, exr, "exr")->Unit(benchmark::kMillisecond);
@@ -97,11 +104,13 @@ void BM_BumpSpec(benchmark::State& state) {
   std::ostringstream j;
   j << R"({"type":"sum","terms":[)";
   for (int k = 0; k < 5000; ++k)
-    j << (k ? "," : "") << R"({"type":"waves","amplitude":)" << 0.001 * (k % 7) << R"(,"fu":)" << k % 13 << R"(,"fv":3})";
+    j << (k ? "," : "") << R"({"type":"waves","amplitude":)" << 0.001 * (k % 7) << R"(,"fu":)"
+      << k % 13 << R"(,"fv":3})";
   j << "]}";
   const std::string text = j.str();
   for (auto _ : state) benchmark::DoNotOptimize(make_displacement(text));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_BumpSpec)->Unit(benchmark::kMillisecond);
 
@@ -110,13 +119,16 @@ void BM_SceneSpec(benchmark::State& state) {
   std::ostringstream j;
   j << R"({"camera":{"look_at":{"eye":[0,-8,3],"center":[0,0,0]}},"lights":[{"position":[2,2,5]}],"objects":[)";
   for (int k = 0; k < 2000; ++k)
-    j << (k ? "," : "") << R"({"surface":{"type":"sphere","radius":0.1},"bump":{"type":"noise","amplitude":0.01,"frequency":4},)"
-      << R"("model":[{"translate":[)" << k % 40 * 0.2 - 4 << ',' << k / 40 * 0.2 - 5 << R"(,0]}],"resolution":8,)"
+    j << (k ? "," : "")
+      << R"({"surface":{"type":"sphere","radius":0.1},"bump":{"type":"noise","amplitude":0.01,"frequency":4},)"
+      << R"("model":[{"translate":[)" << k % 40 * 0.2 - 4 << ',' << k / 40 * 0.2 - 5
+      << R"(,0]}],"resolution":8,)"
       << R"("material":{"shading":"phong","albedo":[0.8,0.4,0.2],"specular":0.5,"shininess":40}})";
   j << R"(],"settings":{"width":64,"height":64}})";
   const std::string text = j.str();
   for (auto _ : state) benchmark::DoNotOptimize(make_scene(text));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_SceneSpec)->Unit(benchmark::kMillisecond);
 
@@ -132,7 +144,8 @@ void BM_EvalLines(benchmark::State& state) {
     std::istringstream in(text);
     benchmark::DoNotOptimize(cli::read_points(in, "bench", true));
   }
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(text.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_EvalLines)->Unit(benchmark::kMillisecond);
 

@@ -52,7 +52,8 @@ void BM_render(benchmark::State& state) {
   state.counters["vertices_ms"] = total.tessellate_ms / n;
   state.counters["setup_bin_ms"] = total.geometry_ms / n;
   state.counters["raster_shade_ms"] = total.raster_shade_ms / n;
-  state.counters["triangles"] = static_cast<double>(2 * s.objects[0].resolution * s.objects[0].resolution_v);
+  state.counters["triangles"] =
+      static_cast<double>(2 * s.objects[0].resolution * s.objects[0].resolution_v);
   state.counters["front_tris"] = static_cast<double>(total.triangles);
   state.counters["fragments"] = static_cast<double>(total.fragments_shaded);
 }
@@ -60,11 +61,26 @@ void BM_render(benchmark::State& state) {
 }  // namespace
 
 // The benchmark scene itself, at 1 and 2 threads, as repeated frames (cache) and as one-off renders.
-BENCHMARK(BM_render)->Args({1, 1920, 500, 1})->Args({2, 1920, 500, 1})->Args({1, 1920, 500, 0})->Args({2, 1920, 500, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_render)
+    ->Args({1, 1920, 500, 1})
+    ->Args({2, 1920, 500, 1})
+    ->Args({1, 1920, 500, 0})
+    ->Args({2, 1920, 500, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // Resolution scaling (2 threads, 200,000 triangles).
-BENCHMARK(BM_render)->Args({2, 480, 500, 1})->Args({2, 960, 500, 1})->Args({2, 3840, 500, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_render)
+    ->Args({2, 480, 500, 1})
+    ->Args({2, 960, 500, 1})
+    ->Args({2, 3840, 500, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // Triangle-count scaling (2 threads, 1920 × 1080): 8,000 … 800,000 triangles.
-BENCHMARK(BM_render)->Args({2, 1920, 100, 1})->Args({2, 1920, 250, 1})->Args({2, 1920, 1000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_render)
+    ->Args({2, 1920, 100, 1})
+    ->Args({2, 1920, 250, 1})
+    ->Args({2, 1920, 1000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -25,8 +25,10 @@ using namespace OpenSubdiv;
 
 ControlMesh cube() {
   ControlMesh m;
-  for (int k = 0; k < 8; ++k) m.positions.emplace_back(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-  const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {1, 3, 7, 5}, {3, 2, 6, 7}, {2, 0, 4, 6}};
+  for (int k = 0; k < 8; ++k)
+    m.positions.emplace_back(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+  const int f[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                       {1, 3, 7, 5}, {3, 2, 6, 7}, {2, 0, 4, 6}};
   for (const auto& q : f) {
     m.face_sizes.push_back(4);
     for (int k : q) m.face_vertices.push_back(k);
@@ -39,14 +41,15 @@ ControlMesh torus(int nu, int nv) {
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const double a = kTwoPi * i / nu, b = kTwoPi * j / nv;
-      m.positions.emplace_back((1 + 0.4 * std::cos(b)) * std::cos(a), (1 + 0.4 * std::cos(b)) * std::sin(a),
-                               0.4 * std::sin(b));
+      m.positions.emplace_back((1 + 0.4 * std::cos(b)) * std::cos(a),
+                               (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b));
     }
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       m.face_sizes.push_back(4);
       const int i1 = (i + 1) % nu, j1 = (j + 1) % nv;
-      for (int k : {j * nu + i, j * nu + i1, j1 * nu + i1, j1 * nu + i}) m.face_vertices.push_back(k);
+      for (int k : {j * nu + i, j * nu + i1, j1 * nu + i1, j1 * nu + i})
+        m.face_vertices.push_back(k);
     }
   return m;
 }
@@ -85,8 +88,8 @@ struct BareFar {
     points.resize(static_cast<std::size_t>(n + patches->GetNumLocalPoints()));
     for (int i = 0; i < mesh.vertex_count(); ++i)
       points[static_cast<std::size_t>(i)] = {mesh.positions[static_cast<std::size_t>(i)].x(),
-                                              mesh.positions[static_cast<std::size_t>(i)].y(),
-                                              mesh.positions[static_cast<std::size_t>(i)].z()};
+                                             mesh.positions[static_cast<std::size_t>(i)].y(),
+                                             mesh.positions[static_cast<std::size_t>(i)].z()};
     Far::PrimvarRefinerReal<double> primvar(*refiner);
     Point3* src = points.data();
     for (int l = 1; l <= refiner->GetMaxLevel(); ++l) {
@@ -94,7 +97,8 @@ struct BareFar {
       primvar.Interpolate(l, src, dst);
       src = dst;
     }
-    if (const auto* st = patches->GetLocalPointStencilTable<double>()) st->UpdateValues(points.data(), points.data() + n);
+    if (const auto* st = patches->GetLocalPointStencilTable<double>())
+      st->UpdateValues(points.data(), points.data() + n);
     map = std::make_unique<Far::PatchMap>(*patches);
     faces = Far::PtexIndices(*refiner).GetNumFaces();
   }
@@ -122,7 +126,8 @@ struct Queries {
     std::mt19937_64 rng(7);
     std::uniform_int_distribution<int> F(0, faces - 1);
     std::uniform_real_distribution<double> U(0, 1);
-    for (std::size_t i = 0; i < n; ++i) face.push_back(F(rng)), u.push_back(U(rng)), v.push_back(U(rng));
+    for (std::size_t i = 0; i < n; ++i)
+      face.push_back(F(rng)), u.push_back(U(rng)), v.push_back(U(rng));
   }
 };
 
@@ -137,7 +142,8 @@ void run(benchmark::State& state, const Queries& q, Eval eval) {
       benchmark::DoNotOptimize(s);
     }
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kQueries));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kQueries));
 }
 
 void bench(benchmark::State& state, const ControlMesh& mesh, bool bare) {

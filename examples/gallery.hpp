@@ -42,7 +42,8 @@ inline Args parse(int argc, char** argv, int default_size = 384) {
     } else if (s == "--check") {
       a.check = true;
     } else {
-      throw std::invalid_argument("unknown argument '" + s + "' (use --size N, --out DIR, --check)");
+      throw std::invalid_argument("unknown argument '" + s +
+                                  "' (use --size N, --out DIR, --check)");
     }
   }
   std::filesystem::create_directories(a.out);
@@ -83,15 +84,19 @@ inline std::string json_escape(const std::string& s) {
 
 /// Writes DIR/name.png and DIR/name.json {"title", "caption", "numbers": {k: v}}.
 inline void save(const Args& a, const std::string& name, const Image& img, const std::string& title,
-                 const std::string& caption, const std::vector<std::pair<std::string, std::string>>& numbers) {
+                 const std::string& caption,
+                 const std::vector<std::pair<std::string, std::string>>& numbers) {
   write_png(a.out + "/" + name + ".png", img, 8);
   std::ostringstream j;
-  j << "{\"title\": \"" << json_escape(title) << "\", \"caption\": \"" << json_escape(caption) << "\", \"numbers\": {";
+  j << "{\"title\": \"" << json_escape(title) << "\", \"caption\": \"" << json_escape(caption)
+    << "\", \"numbers\": {";
   for (std::size_t k = 0; k < numbers.size(); ++k)
-    j << (k ? ", " : "") << "\"" << json_escape(numbers[k].first) << "\": \"" << json_escape(numbers[k].second) << "\"";
+    j << (k ? ", " : "") << "\"" << json_escape(numbers[k].first) << "\": \""
+      << json_escape(numbers[k].second) << "\"";
   j << "}}\n";
   write_file(a.out + "/" + name + ".json", j.str());  // atomically, as every wrinkle output
-  std::printf("wrote %s/%s.png (%d x %d)\n", a.out.c_str(), name.c_str(), img.width(), img.height());
+  std::printf("wrote %s/%s.png (%d x %d)\n", a.out.c_str(), name.c_str(), img.width(),
+              img.height());
 }
 
 /// Panels side by side on a dark background with a gap (all converted to RGBA).
@@ -111,7 +116,8 @@ inline Image hstack(const std::vector<Image>& panels, int gap = 4) {
     for (int y = 0; y < p.height(); ++y)
       for (int x = 0; x < p.width(); ++x) {
         const Eigen::Vector4d c = p.texel(x, y);
-        for (int k = 0; k < 4; ++k) out.at(x0 + x, y0 + y, k) = static_cast<float>(k == 3 ? 1.0 : c[k]);
+        for (int k = 0; k < 4; ++k)
+          out.at(x0 + x, y0 + y, k) = static_cast<float>(k == 3 ? 1.0 : c[k]);
       }
     x0 += p.width() + gap;
   }
@@ -121,7 +127,8 @@ inline Image hstack(const std::vector<Image>& panels, int gap = 4) {
 /// A perceptual-ish color ramp (dark blue → cyan → yellow → red) for t in [0, 1].
 inline Vec3 heat(double t) {
   t = std::clamp(t, 0.0, 1.0);
-  const Vec3 stops[5] = {{0.05, 0.05, 0.3}, {0.1, 0.4, 0.9}, {0.2, 0.85, 0.8}, {0.95, 0.9, 0.2}, {0.85, 0.1, 0.1}};
+  const Vec3 stops[5] = {
+      {0.05, 0.05, 0.3}, {0.1, 0.4, 0.9}, {0.2, 0.85, 0.8}, {0.95, 0.9, 0.2}, {0.85, 0.1, 0.1}};
   const double s = t * 4;
   const int i = std::min(3, static_cast<int>(s));
   return stops[i] + (s - i) * (stops[i + 1] - stops[i]);
@@ -140,7 +147,8 @@ inline Image color_bar(int w, int h) {
 }
 
 /// Mean of channels 0–2 over the pixels where `mask(x, y)` holds.
-inline double mean_brightness(const Image& img, const std::function<bool(int, int)>& mask = nullptr) {
+inline double mean_brightness(const Image& img,
+                              const std::function<bool(int, int)>& mask = nullptr) {
   double s = 0;
   long n = 0;
   for (int y = 0; y < img.height(); ++y)
@@ -158,7 +166,8 @@ inline Image difference(const Image& a, const Image& b, double gain = 1) {
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
       for (int k = 0; k < 3; ++k)
-        d.at(x, y, k) = static_cast<float>(std::min(1.0, gain * std::abs(a.at(x, y, k) - b.at(x, y, k))));
+        d.at(x, y, k) =
+            static_cast<float>(std::min(1.0, gain * std::abs(a.at(x, y, k) - b.at(x, y, k))));
       d.at(x, y, 3) = 1;
     }
   return d;
@@ -168,7 +177,8 @@ inline double max_abs_difference(const Image& a, const Image& b) {
   double m = 0;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x)
-      for (int k = 0; k < 3; ++k) m = std::max(m, static_cast<double>(std::abs(a.at(x, y, k) - b.at(x, y, k))));
+      for (int k = 0; k < 3; ++k)
+        m = std::max(m, static_cast<double>(std::abs(a.at(x, y, k) - b.at(x, y, k))));
   return m;
 }
 
@@ -194,7 +204,8 @@ inline Image sky_lat_long(int w, int h, const Vec3& sun = Vec3(0.5, -0.3, 0.6)) 
         c += 2.0 * std::pow(std::max(0.0, d.dot(s)), 400) * Vec3(1, 0.85, 0.6);
       } else {
         const double u = std::atan2(d.y(), d.x()) / kTwoPi * 16, v = std::acos(-d.z()) / kPi * 16;
-        const bool odd = (static_cast<int>(std::floor(u)) + static_cast<int>(std::floor(v))) % 2 != 0;
+        const bool odd =
+            (static_cast<int>(std::floor(u)) + static_cast<int>(std::floor(v))) % 2 != 0;
         c = odd ? Vec3(0.55, 0.45, 0.3) : Vec3(0.25, 0.2, 0.15);
       }
       for (int k = 0; k < 3; ++k) img.at(i, j, k) = static_cast<float>(std::min(1.0, c[k]));

@@ -28,7 +28,8 @@ inline const std::string& scratch_folder() {
 /// Writes the input to <scratch>/wrinkle-fuzz-<pid><suffix> and returns the path (reused per
 /// process).
 inline std::string as_file(const std::uint8_t* data, std::size_t size, const char* suffix) {
-  const std::string path = scratch_folder() + "/wrinkle-fuzz-" + std::to_string(::getpid()) + suffix;
+  const std::string path =
+      scratch_folder() + "/wrinkle-fuzz-" + std::to_string(::getpid()) + suffix;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) std::abort();
   if (size && std::fwrite(data, 1, size, f) != size) std::abort();

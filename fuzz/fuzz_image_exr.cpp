@@ -11,9 +11,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = wrinkle::fuzz::as_file(data, size, ".exr");
   wrinkle::fuzz::guard([&] {
     const wrinkle::Image img = wrinkle::read_image(path);
-    wrinkle::fuzz::require(img.width() >= 1 && img.height() >= 1 && img.channels() >= 1 && img.channels() <= 4, "image shape");
+    wrinkle::fuzz::require(
+        img.width() >= 1 && img.height() >= 1 && img.channels() >= 1 && img.channels() <= 4,
+        "image shape");
     const wrinkle::Texture t(img);
-    (void)t.sample(0.3, 0.7, wrinkle::SamplerOptions{});  // EXR may hold inf/NaN texels: no finiteness promise
+    (void)t.sample(
+        0.3, 0.7, wrinkle::SamplerOptions{});  // EXR may hold inf/NaN texels: no finiteness promise
   });
   return 0;
 }

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& o : s.objects) {
       const long long nv = o.resolution_v ? o.resolution_v : o.resolution;
       work += static_cast<long long>(o.resolution) * nv * o.surface.face_count();
-      if (o.material.reflection == wrinkle::Reflection::capture) work += 6LL * o.material.capture_size * o.material.capture_size * 64;
+      if (o.material.reflection == wrinkle::Reflection::capture)
+        work += 6LL * o.material.capture_size * o.material.capture_size * 64;
       if (o.material.reflection == wrinkle::Reflection::planar_mirror) work *= 2;
     }
     if (work > 20000 || s.objects.size() > 8) return;
@@ -22,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const wrinkle::Image img = wrinkle::render(s);
     for (int y = 0; y < 16; ++y)
       for (int x = 0; x < 16; ++x)
-        for (int c = 0; c < 4; ++c) wrinkle::fuzz::require(!std::isnan(img.at(x, y, c)), "no NaN in a render");
+        for (int c = 0; c < 4; ++c)
+          wrinkle::fuzz::require(!std::isnan(img.at(x, y, c)), "no NaN in a render");
   });
   return 0;
 }

@@ -22,7 +22,8 @@ int main(int argc, char** argv) try {
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 1);
   const Image smooth = render(w, view, proj, s);
-  w.objects[0].bump = make_displacement(R"({"type":"solid","amplitude":0.006,"field":{"type":"fbm","frequency":14,"octaves":3,"seed":3}})");
+  w.objects[0].bump = make_displacement(
+      R"({"type":"solid","amplitude":0.006,"field":{"type":"fbm","frequency":14,"octaves":3,"seed":3}})");
   RenderStats st;
   const Image peel = render(w, view, proj, s, &st);
   // Checks: the bump changes the shading inside the disc, not the silhouette.
@@ -38,12 +39,17 @@ int main(int argc, char** argv) try {
       sq += std::pow(peel.at(x, y, 0) - smooth.at(x, y, 0), 2);
     }
   const double rms = std::sqrt(sq / std::max(inside, 1));
-  check(rms > 0.02, "the bump changes the shading inside the disc: rms " + fmt("%.3f", rms) + " of full scale");
-  check(silhouette_changes <= a.size / 16, "the silhouette is the same circle (" + std::to_string(silhouette_changes) + " pixels differ)");
+  check(rms > 0.02,
+        "the bump changes the shading inside the disc: rms " + fmt("%.3f", rms) + " of full scale");
+  check(silhouette_changes <= a.size / 16, "the silhouette is the same circle (" +
+                                               std::to_string(silhouette_changes) +
+                                               " pixels differ)");
   save(a, "01_orange_peel", hstack({smooth, peel}), "Orange peel",
-       "A sphere bumped by 3-octave solid fractal noise (a = 0.006, 14 cycles per unit), shaded per pixel with the exact "
+       "A sphere bumped by 3-octave solid fractal noise (a = 0.006, 14 cycles per unit), shaded "
+       "per pixel with the exact "
        "normal of p + d n. Left without, right with the bump: the silhouette does not change.",
-       {{"rms shading change", fmt("%.3f", rms)}, {"fragments shaded", std::to_string(st.fragments_shaded)},
+       {{"rms shading change", fmt("%.3f", rms)},
+        {"fragments shaded", std::to_string(st.fragments_shaded)},
         {"render ms", fmt("%.1f", st.tessellate_ms + st.geometry_ms + st.raster_shade_ms)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {

@@ -11,7 +11,8 @@ int main(int argc, char** argv) try {
   RenderObject wall;
   wall.surface = make_surface_set(R"({"type":"plane"})");
   wall.model = translate(Vec3(-1, -1, 0)) * scale(2.0);
-  wall.bump = make_displacement(R"({"type":"noise","amplitude":0.006,"frequency":24,"octaves":4,"seed":11})");
+  wall.bump = make_displacement(
+      R"({"type":"noise","amplitude":0.006,"frequency":24,"octaves":4,"seed":11})");
   wall.material.albedo = Vec3(0.85, 0.8, 0.7);
   wall.resolution = 4;  // a coarse mesh: the shading is per pixel, exact
   w.objects.push_back(wall);
@@ -31,9 +32,11 @@ int main(int argc, char** argv) try {
   };
   const double cg = contrast(grazing), ch = contrast(head_on);
   Checks check;
-  check(cg > 3 * ch, "grazing light shows the relief: relative contrast " + fmt("%.3f", cg) + " vs " + fmt("%.3f", ch) + " head-on");
+  check(cg > 3 * ch, "grazing light shows the relief: relative contrast " + fmt("%.3f", cg) +
+                         " vs " + fmt("%.3f", ch) + " head-on");
   save(a, "02_stucco_wall", hstack({grazing, head_on}), "Stucco wall",
-       "A plane bumped by 4-octave noise (a = 0.006), a 4 x 4 mesh shaded per pixel. Left: a directional light 15 degrees "
+       "A plane bumped by 4-octave noise (a = 0.006), a 4 x 4 mesh shaded per pixel. Left: a "
+       "directional light 15 degrees "
        "above the wall; right: head-on. Relative contrast (std/mean) is the figure.",
        {{"contrast grazing", fmt("%.3f", cg)}, {"contrast head-on", fmt("%.3f", ch)}});
   return check.exit_code(a);

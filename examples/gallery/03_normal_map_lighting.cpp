@@ -20,7 +20,8 @@ int main(int argc, char** argv) try {
   World w;
   RenderObject sq;
   sq.surface = single_face(plane);
-  sq.bump = std::make_shared<NormalMapDisplacement>(map, NormalMapConvention::opengl, Wrap::clamp_to_edge, plane);
+  sq.bump = std::make_shared<NormalMapDisplacement>(map, NormalMapConvention::opengl,
+                                                    Wrap::clamp_to_edge, plane);
   sq.model = translate(Vec3(-1, -1, 0)) * scale(2.0);
   sq.material.albedo = Vec3(0.75, 0.75, 0.78);
   sq.resolution = 1;
@@ -40,7 +41,8 @@ int main(int argc, char** argv) try {
   double left_lit = 0, right_lit = 0;
   for (double u0 : {0.3, 0.7})
     for (double v0 : {0.3, 0.7}) {
-      const double cx = a.size / 2.0 + (2 * u0 - 1) * k, cy = a.size / 2.0 + (2 * v0 - 1) * k, r = 0.16 * k;
+      const double cx = a.size / 2.0 + (2 * u0 - 1) * k, cy = a.size / 2.0 + (2 * v0 - 1) * k,
+                   r = 0.16 * k;
       const auto half = [&](const Image& img, int sign) {
         return mean_brightness(img, [&](int x, int y) {
           const double dx = x + 0.5 - cx, dy = y + 0.5 - cy;
@@ -52,12 +54,17 @@ int main(int argc, char** argv) try {
     }
   Checks check;
   check(max_abs_difference(from_left, from_right) > 0.1, "the two lightings differ");
-  check(left_lit > 0.05, "lit from the left, the domes' left flanks are brighter (" + fmt("%+.3f", left_lit / 4) + ")");
-  check(right_lit < -0.05, "lit from the right, the right flanks are (" + fmt("%+.3f", right_lit / 4) + ")");
-  save(a, "03_normal_map_lighting", hstack({from_left, from_right}), "A normal map, lit from the left and from the right",
-       "A flat square whose only relief is a 256 x 256 tangent-space normal map of four Gaussian domes (OpenGL "
+  check(left_lit > 0.05, "lit from the left, the domes' left flanks are brighter (" +
+                             fmt("%+.3f", left_lit / 4) + ")");
+  check(right_lit < -0.05,
+        "lit from the right, the right flanks are (" + fmt("%+.3f", right_lit / 4) + ")");
+  save(a, "03_normal_map_lighting", hstack({from_left, from_right}),
+       "A normal map, lit from the left and from the right",
+       "A flat square whose only relief is a 256 x 256 tangent-space normal map of four Gaussian "
+       "domes (OpenGL "
        "convention). Mean brightness, left flank minus right flank, per dome.",
-       {{"left light: left - right", fmt("%+.3f", left_lit / 4)}, {"right light: left - right", fmt("%+.3f", right_lit / 4)}});
+       {{"left light: left - right", fmt("%+.3f", left_lit / 4)},
+        {"right light: left - right", fmt("%+.3f", right_lit / 4)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "03_normal_map_lighting: error: %s\n", e.what());

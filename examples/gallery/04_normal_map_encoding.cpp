@@ -28,14 +28,19 @@ int main(int argc, char** argv) try {
   Checks check;
   check(worst_r == 0 && worst_b == 0, "red and blue are the same in both conventions");
   check(worst_g < 1e-6, "DirectX green is 1 - OpenGL green (" + fmt("%.1e", worst_g) + ")");
-  check(mean_b > 0.9 && std::abs(mean_r - 0.5) < 0.05, "mostly purple-blue: mean b " + fmt("%.3f", mean_b) + ", mean r " + fmt("%.3f", mean_r));
+  check(mean_b > 0.9 && std::abs(mean_r - 0.5) < 0.05,
+        "mostly purple-blue: mean b " + fmt("%.3f", mean_b) + ", mean r " + fmt("%.3f", mean_r));
   // North of the dome (+v) the height falls with v: the normal n − ∇d leans to +v, green > 0.5.
   const double g_north = gl.at(a.size / 2, a.size / 2 + a.size / 8, 1);
-  check(g_north > 0.55, "OpenGL: on the dome's north flank the normal leans to +v, green > 0.5 (" + fmt("%.3f", g_north) + ")");
+  check(g_north > 0.55, "OpenGL: on the dome's north flank the normal leans to +v, green > 0.5 (" +
+                            fmt("%.3f", g_north) + ")");
   save(a, "04_normal_map_encoding", hstack({gl, dx}), "The normal map itself: OpenGL and DirectX",
-       "Tangent-space normals as color, rgb = (n + 1)/2, of a Gaussian dome on gentle waves. Left OpenGL (+Y), right "
+       "Tangent-space normals as color, rgb = (n + 1)/2, of a Gaussian dome on gentle waves. Left "
+       "OpenGL (+Y), right "
        "DirectX (green flipped).",
-       {{"max |dR|", fmt("%.1e", worst_r)}, {"max |G_gl - (1 - G_dx)|", fmt("%.1e", worst_g)}, {"mean B", fmt("%.3f", mean_b)}});
+       {{"max |dR|", fmt("%.1e", worst_r)},
+        {"max |G_gl - (1 - G_dx)|", fmt("%.1e", worst_g)},
+        {"mean B", fmt("%.3f", mean_b)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "04_normal_map_encoding: error: %s\n", e.what());

@@ -18,7 +18,8 @@ int main(int argc, char** argv) try {
   ball.resolution = 24, ball.resolution_v = 12;
   w.objects.push_back(ball);
   w.lights = {{Vec3(3, 3, 4), Vec3(1, 1, 1), false}};
-  const Mat4 view = translate(Vec3(0, 0, -3.6)) * rotate(0, -70), proj = perspective(40, 1, 0.5, 10);
+  const Mat4 view = translate(Vec3(0, 0, -3.6)) * rotate(0, -70),
+             proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 0);  // alpha 0 marks the background
@@ -42,7 +43,8 @@ int main(int argc, char** argv) try {
       only_one += cb != cd;
       bool deep = cb && cd;
       for (int dy = -1; dy <= 1 && deep; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) deep = deep && covered(bump, x + dx, y + dy) && covered(disp, x + dx, y + dy);
+        for (int dx = -1; dx <= 1; ++dx)
+          deep = deep && covered(bump, x + dx, y + dy) && covered(disp, x + dx, y + dy);
       if (!deep) continue;
       ++both;
       for (int k = 0; k < 3; ++k) {
@@ -53,18 +55,23 @@ int main(int argc, char** argv) try {
   interior /= 3.0 * std::max(both, 1);
   interior_smooth /= 3.0 * std::max(both, 1);
   Checks check;
-  check(only_one > a.size / 4, "the displaced silhouette differs: " + std::to_string(only_one) + " pixels covered by one only");
-  check(interior < 0.6 * interior_smooth, "inside, bump mapping is much closer to displacement than no bump: mean |difference| " +
-                                              fmt("%.4f", interior) + " vs " + fmt("%.4f", interior_smooth));
+  check(only_one > a.size / 4, "the displaced silhouette differs: " + std::to_string(only_one) +
+                                   " pixels covered by one only");
+  check(interior < 0.6 * interior_smooth,
+        "inside, bump mapping is much closer to displacement than no bump: mean |difference| " +
+            fmt("%.4f", interior) + " vs " + fmt("%.4f", interior_smooth));
   const long long tb = 2LL * 24 * 12, td = 2LL * 384 * 192;
-  save(a, "05_bump_vs_displacement", hstack({bump, disp, difference(bump, disp, 4)}), "Bump mapping vs true displacement",
-       "Left: " + std::to_string(tb) + " triangles, bump-mapped with exact per-pixel normals (" + fmt("%.0f", ms_bump) +
-           " ms). Middle: " + std::to_string(td) + " triangles, vertices moved to p + d n (" + fmt("%.0f", ms_disp) +
+  save(a, "05_bump_vs_displacement", hstack({bump, disp, difference(bump, disp, 4)}),
+       "Bump mapping vs true displacement",
+       "Left: " + std::to_string(tb) + " triangles, bump-mapped with exact per-pixel normals (" +
+           fmt("%.0f", ms_bump) + " ms). Middle: " + std::to_string(td) +
+           " triangles, vertices moved to p + d n (" + fmt("%.0f", ms_disp) +
            " ms). Right: |difference| x 4 - the silhouette.",
        {{"triangles bump / displaced", std::to_string(tb) + " / " + std::to_string(td)},
         {"ms bump / displaced", fmt("%.0f", ms_bump) + " / " + fmt("%.0f", ms_disp)},
         {"silhouette pixels", std::to_string(only_one)},
-        {"interior mean |diff| bump / none", fmt("%.4f", interior) + " / " + fmt("%.4f", interior_smooth)}});
+        {"interior mean |diff| bump / none",
+         fmt("%.4f", interior) + " / " + fmt("%.4f", interior_smooth)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "05_bump_vs_displacement: error: %s\n", e.what());

@@ -7,8 +7,10 @@ using namespace gallery;
 
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
-  const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
-  const DisplacementPtr bump = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":12,"fv":6})");
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const DisplacementPtr bump =
+      make_displacement(R"({"type":"waves","amplitude":0.02,"fu":12,"fv":6})");
   // The error on a texel grid of (u, v).
   const int TW = 512, TH = 256;
   std::vector<double> u, v;
@@ -19,7 +21,9 @@ int main(int argc, char** argv) try {
   displace_batch(torus, bump, {}, u, v, NormalMethod::first_order, {}, first);
   double emax = 0, emin = 1e9;
   std::vector<double> err(u.size());
-  for (std::size_t k = 0; k < u.size(); ++k) err[k] = angle_between(exact[k], first[k]), emax = std::max(emax, err[k]), emin = std::min(emin, err[k]);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    err[k] = angle_between(exact[k], first[k]), emax = std::max(emax, err[k]),
+    emin = std::min(emin, err[k]);
   Image heat_tex(TW, TH, 3);
   for (int j = 0; j < TH; ++j)
     for (int i = 0; i < TW; ++i) {
@@ -43,8 +47,10 @@ int main(int argc, char** argv) try {
   const AccuracyReport rep = accuracy_study(torus, bump, 128);
   Checks check;
   check(std::abs(emax - rep.first_order_error.max) <= 0.05 * rep.first_order_error.max,
-        "the map's maximum " + fmt("%.3e", emax) + " rad matches the accuracy study's " + fmt("%.3e", rep.first_order_error.max));
-  check(emax > 10 * std::max(emin, 1e-300), "the error varies over the torus: min " + fmt("%.2e", emin) + ", max " + fmt("%.2e", emax));
+        "the map's maximum " + fmt("%.3e", emax) + " rad matches the accuracy study's " +
+            fmt("%.3e", rep.first_order_error.max));
+  check(emax > 10 * std::max(emin, 1e-300),
+        "the error varies over the torus: min " + fmt("%.2e", emin) + ", max " + fmt("%.2e", emax));
   // The bound of bump/normals.hpp holds at every texel of the map.
   std::vector<double> bound(u.size());
   first_order_error_bound_batch(torus, bump, {}, u, v, bound);
@@ -53,10 +59,14 @@ int main(int argc, char** argv) try {
   check(violations == 0, "the error bound holds at all " + std::to_string(u.size()) + " texels");
   save(a, "06_first_order_error_map", hstack({img, color_bar(std::max(8, a.size / 16), a.size)}),
        "Exact vs first-order: the angular error",
-       "Torus R = 1, r = 0.4 with waves a = 0.02 (12 x 6). Color: angle(first-order, exact) from 0 (bottom of the bar) "
-       "to " + fmt("%.2e", emax) + " rad (top).",
-       {{"max error (rad)", fmt("%.3e", emax)}, {"study max (rad)", fmt("%.3e", rep.first_order_error.max)},
-        {"max bound (rad)", fmt("%.3e", rep.error_bound.max)}, {"slope first-order", fmt("%.3f", rep.slope)}});
+       "Torus R = 1, r = 0.4 with waves a = 0.02 (12 x 6). Color: angle(first-order, exact) from 0 "
+       "(bottom of the bar) "
+       "to " +
+           fmt("%.2e", emax) + " rad (top).",
+       {{"max error (rad)", fmt("%.3e", emax)},
+        {"study max (rad)", fmt("%.3e", rep.first_order_error.max)},
+        {"max bound (rad)", fmt("%.3e", rep.error_bound.max)},
+        {"slope first-order", fmt("%.3f", rep.slope)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "06_first_order_error_map: error: %s\n", e.what());

@@ -18,7 +18,8 @@ int main(int argc, char** argv) try {
   sky_only.environment = lat_long;
   RenderSettings cs;
   cs.threads = 0;
-  const auto cube = std::make_shared<CubeMap>(capture_cube_map(sky_only, view, Vec3::Zero(), 128, cs));
+  const auto cube =
+      std::make_shared<CubeMap>(capture_cube_map(sky_only, view, Vec3::Zero(), 128, cs));
   // The sphere map for this view: texel (s, t) ↦ the eye-space normal n of the mirror ball in the
   // map, r = 2 n_z n − (0, 0, 1), looked up in the sky in world space.
   const int SM = 256;
@@ -68,7 +69,8 @@ int main(int argc, char** argv) try {
       EnvironmentQuery q;
       q.world_direction = d;
       const Eigen::Vector4d bg = lat_long->lookup(q);
-      for (int k = 0; k < 3; ++k) differs_from_sky |= std::abs(renders[2].at(x, y, k) - bg[k]) > 1e-3;
+      for (int k = 0; k < 3; ++k)
+        differs_from_sky |= std::abs(renders[2].at(x, y, k) - bg[k]) > 1e-3;
       if (!differs_from_sky) continue;
       ++n;
       for (int k = 0; k < 3; ++k) {
@@ -79,8 +81,10 @@ int main(int argc, char** argv) try {
   cube_ll /= 3.0 * std::max(n, 1), sphere_ll /= 3.0 * std::max(n, 1);
   Checks check;
   check(n > a.size * a.size / 10, "the object covers " + std::to_string(n) + " pixels");
-  check(cube_ll < 0.02, "cube map = lat-long up to filtering: mean |difference| " + fmt("%.4f", cube_ll));
-  check(sphere_ll < 0.05, "sphere map = lat-long up to its rim's squeeze: mean |difference| " + fmt("%.4f", sphere_ll));
+  check(cube_ll < 0.02,
+        "cube map = lat-long up to filtering: mean |difference| " + fmt("%.4f", cube_ll));
+  check(sphere_ll < 0.05, "sphere map = lat-long up to its rim's squeeze: mean |difference| " +
+                              fmt("%.4f", sphere_ll));
   // The maps as stored, at panel width.
   const auto fit = [&](const Image& m) {
     Image out(a.size, a.size / 2, 4);
@@ -91,21 +95,26 @@ int main(int argc, char** argv) try {
       }
     return out;
   };
-  Image sm_panel = fit(sphere_img);  // a square squeezed to 2:1 would mislead: show it square, centerd
+  Image sm_panel =
+      fit(sphere_img);  // a square squeezed to 2:1 would mislead: show it square, centerd
   sm_panel = Image(a.size, a.size / 2, 4);
   for (int y = 0; y < a.size / 2; ++y)
     for (int x = 0; x < a.size / 2; ++x)
-      for (int k = 0; k < 4; ++k) sm_panel.at(x + a.size / 4, y, k) = sphere_img.at(x * SM / (a.size / 2), y * SM / (a.size / 2), k);
+      for (int k = 0; k < 4; ++k)
+        sm_panel.at(x + a.size / 4, y, k) =
+            sphere_img.at(x * SM / (a.size / 2), y * SM / (a.size / 2), k);
   const Image cross = cube->unfolded();
   Image cube_panel(a.size, a.size / 2, 4);
   for (int y = 0; y < a.size / 2; ++y)
     for (int x = 0; x < a.size * 2 / 3; ++x)
       for (int k = 0; k < 4; ++k)
-        cube_panel.at(x + a.size / 6, y, k) = cross.at(x * cross.width() / (a.size * 2 / 3), y * cross.height() / (a.size / 2), k);
+        cube_panel.at(x + a.size / 6, y, k) =
+            cross.at(x * cross.width() / (a.size * 2 / 3), y * cross.height() / (a.size / 2), k);
   const auto column = [](const Image& top, const Image& bottom) {
     Image c(top.width(), top.height() + bottom.height() + 4, 4);
     for (int y = 0; y < c.height(); ++y)
-      for (int x = 0; x < c.width(); ++x) c.at(x, y, 0) = c.at(x, y, 1) = 0.05f, c.at(x, y, 2) = 0.06f, c.at(x, y, 3) = 1;
+      for (int x = 0; x < c.width(); ++x)
+        c.at(x, y, 0) = c.at(x, y, 1) = 0.05f, c.at(x, y, 2) = 0.06f, c.at(x, y, 3) = 1;
     for (int y = 0; y < bottom.height(); ++y)
       for (int x = 0; x < bottom.width(); ++x)
         for (int k = 0; k < 4; ++k) c.at(x, y, k) = bottom.at(x, y, k);
@@ -114,13 +123,17 @@ int main(int argc, char** argv) try {
         for (int k = 0; k < 4; ++k) c.at(x, y + bottom.height() + 4, k) = top.at(x, y, k);
     return c;
   };
-  save(a, "08_three_environment_maps",
-       hstack({column(renders[0], sm_panel), column(renders[1], cube_panel), column(renders[2], fit(sky))}),
-       "Sphere map, cube map, lat-long map",
-       "The same reflective torus with the same sky stored three ways (below each render, the map). Mean |difference| "
-       "to the lat-long render over the object: cube map " + fmt("%.4f", cube_ll) + ", sphere map " + fmt("%.4f", sphere_ll) +
-           " (the sphere map is valid for this view only).",
-       {{"cube vs lat-long", fmt("%.4f", cube_ll)}, {"sphere vs lat-long", fmt("%.4f", sphere_ll)}});
+  save(
+      a, "08_three_environment_maps",
+      hstack({column(renders[0], sm_panel), column(renders[1], cube_panel),
+              column(renders[2], fit(sky))}),
+      "Sphere map, cube map, lat-long map",
+      "The same reflective torus with the same sky stored three ways (below each render, the map). "
+      "Mean |difference| "
+      "to the lat-long render over the object: cube map " +
+          fmt("%.4f", cube_ll) + ", sphere map " + fmt("%.4f", sphere_ll) +
+          " (the sphere map is valid for this view only).",
+      {{"cube vs lat-long", fmt("%.4f", cube_ll)}, {"sphere vs lat-long", fmt("%.4f", sphere_ll)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "08_three_environment_maps: error: %s\n", e.what());

@@ -8,13 +8,15 @@
 using namespace gallery;
 
 namespace {
-const Vec3 kColors[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85}, {0.9, 0.8, 0.2}, {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
+const Vec3 kColors[6] = {{0.85, 0.2, 0.2}, {0.2, 0.7, 0.25}, {0.2, 0.35, 0.85},
+                         {0.9, 0.8, 0.2},  {0.85, 0.3, 0.8}, {0.2, 0.75, 0.8}};
 
 int closest_wall(const Vec3& c) {
   int best = 0;
   double bd = 1e9;
   for (int q = 0; q < 6; ++q) {
-    const double d = (c.normalized() - kColors[q].normalized()).norm();  // hue: the checker only scales brightness
+    const double d = (c.normalized() - kColors[q].normalized())
+                         .norm();  // hue: the checker only scales brightness
     if (d < bd) bd = d, best = q;
   }
   return best;
@@ -35,12 +37,16 @@ int main(int argc, char** argv) try {
     o.material.solid_colors[0] = Vec3(1, 1, 1), o.material.solid_colors[1] = Vec3(0.72, 0.72, 0.72);
     room.objects.push_back(o);
   };
-  wall(translate(Vec3(hi.x(), lo.y(), hi.z())) * rotate(1, 90) * scale(Vec3(ext.z(), ext.y(), 1)), 0);  // +x
-  wall(translate(Vec3(lo.x(), lo.y(), hi.z())) * rotate(1, 90) * scale(Vec3(ext.z(), ext.y(), 1)), 1);  // −x
-  wall(translate(Vec3(lo.x(), hi.y(), lo.z())) * rotate(0, 90) * scale(Vec3(ext.x(), ext.z(), 1)), 2);  // +y
-  wall(translate(Vec3(lo.x(), lo.y(), lo.z())) * rotate(0, 90) * scale(Vec3(ext.x(), ext.z(), 1)), 3);  // −y
-  wall(translate(Vec3(lo.x(), lo.y(), hi.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 4);                  // +z
-  wall(translate(Vec3(lo.x(), lo.y(), lo.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 5);                  // −z
+  wall(translate(Vec3(hi.x(), lo.y(), hi.z())) * rotate(1, 90) * scale(Vec3(ext.z(), ext.y(), 1)),
+       0);  // +x
+  wall(translate(Vec3(lo.x(), lo.y(), hi.z())) * rotate(1, 90) * scale(Vec3(ext.z(), ext.y(), 1)),
+       1);  // −x
+  wall(translate(Vec3(lo.x(), hi.y(), lo.z())) * rotate(0, 90) * scale(Vec3(ext.x(), ext.z(), 1)),
+       2);  // +y
+  wall(translate(Vec3(lo.x(), lo.y(), lo.z())) * rotate(0, 90) * scale(Vec3(ext.x(), ext.z(), 1)),
+       3);                                                                              // −y
+  wall(translate(Vec3(lo.x(), lo.y(), hi.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 4);  // +z
+  wall(translate(Vec3(lo.x(), lo.y(), lo.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 5);  // −z
   RenderSettings s;
   s.width = s.height = a.size;
   s.ambient = 1;
@@ -89,19 +95,28 @@ int main(int argc, char** argv) try {
       for (int k = 0; k < 3; ++k) near_edge += std::min(h[k] - lo[k], hi[k] - h[k]) < 0.04 * ext[k];
       if (near_edge >= 2) continue;
       ++n;
-      right_plain += closest_wall(Vec3(renders[0].at(x, y, 0), renders[0].at(x, y, 1), renders[0].at(x, y, 2))) == wall_hit;
-      right_projected += closest_wall(Vec3(renders[1].at(x, y, 0), renders[1].at(x, y, 1), renders[1].at(x, y, 2))) == wall_hit;
+      right_plain += closest_wall(Vec3(renders[0].at(x, y, 0), renders[0].at(x, y, 1),
+                                       renders[0].at(x, y, 2))) == wall_hit;
+      right_projected += closest_wall(Vec3(renders[1].at(x, y, 0), renders[1].at(x, y, 1),
+                                           renders[1].at(x, y, 2))) == wall_hit;
     }
-  const double fp = 100.0 * right_plain / std::max(n, 1), fq = 100.0 * right_projected / std::max(n, 1);
+  const double fp = 100.0 * right_plain / std::max(n, 1),
+               fq = 100.0 * right_projected / std::max(n, 1);
   Checks check;
   check(n > a.size * a.size / 30, "the ball covers " + std::to_string(n) + " ray-traced pixels");
-  check(fq > 99, "box-projected: the reflected wall is the ray-traced one at " + fmt("%.1f", fq) + " % of pixels");
+  check(fq > 99, "box-projected: the reflected wall is the ray-traced one at " + fmt("%.1f", fq) +
+                     " % of pixels");
   check(fp < fq - 10, "plain cube map: only " + fmt("%.1f", fp) + " %");
-  save(a, "09_parallax_corrected", hstack({renders[0], renders[1]}), "An off-center mirror ball: plain vs parallax-corrected cube map",
-       "The cube map is captured at the room's center; the ball is near a corner. Left: lookup by r alone. Right: box "
-       "projection (the reflected ray is intersected with the room's box). Pixels reflecting the wall that ray tracing "
-       "hits: plain " + fmt("%.1f", fp) + " %, corrected " + fmt("%.1f", fq) + " %.",
-       {{"plain: right wall", fmt("%.1f", fp) + " %"}, {"corrected: right wall", fmt("%.1f", fq) + " %"}});
+  save(a, "09_parallax_corrected", hstack({renders[0], renders[1]}),
+       "An off-center mirror ball: plain vs parallax-corrected cube map",
+       "The cube map is captured at the room's center; the ball is near a corner. Left: lookup by "
+       "r alone. Right: box "
+       "projection (the reflected ray is intersected with the room's box). Pixels reflecting the "
+       "wall that ray tracing "
+       "hits: plain " +
+           fmt("%.1f", fp) + " %, corrected " + fmt("%.1f", fq) + " %.",
+       {{"plain: right wall", fmt("%.1f", fp) + " %"},
+        {"corrected: right wall", fmt("%.1f", fq) + " %"}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "09_parallax_corrected: error: %s\n", e.what());

@@ -11,7 +11,8 @@ int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
   World w;
   const Vec3 colors[3] = {{0.9, 0.15, 0.1}, {0.1, 0.8, 0.2}, {0.15, 0.3, 0.95}};
-  const Vec3 offsets[3] = {{-0.75, -0.55, 0.4}, {-0.35, -0.2, 0.0}, {-0.05, -0.65, -0.4}};  // nearest first
+  const Vec3 offsets[3] = {
+      {-0.75, -0.55, 0.4}, {-0.35, -0.2, 0.0}, {-0.05, -0.65, -0.4}};  // nearest first
   for (int k = 0; k < 3; ++k) {
     RenderObject q = quad(translate(offsets[k]) * scale(0.9), colors[k]);
     q.material.opacity = 0.55;
@@ -46,7 +47,8 @@ int main(int argc, char** argv) try {
     so.clear = Vec4(0, 0, 0, 0);
     const Image m = render(one, view, proj, so);
     for (int y = 0; y < a.size; ++y)
-      for (int x = 0; x < a.size; ++x) cover[static_cast<std::size_t>(y * a.size + x)] += m.at(x, y, 3) > 0.5f;
+      for (int x = 0; x < a.size; ++x)
+        cover[static_cast<std::size_t>(y * a.size + x)] += m.at(x, y, 3) > 0.5f;
   }
   int overlap = 0, differ_in = 0, differ_out = 0;
   for (int y = 0; y < a.size; ++y)
@@ -58,14 +60,22 @@ int main(int argc, char** argv) try {
       (ov ? differ_in : differ_out) += differ;
     }
   Checks check;
-  check(overlap > a.size * a.size / 50, std::to_string(overlap) + " pixels lie under two or more squares");
-  check(differ_out == 0, "sorted and unsorted differ nowhere else (" + std::to_string(differ_out) + " pixels)");
-  check(differ_in > overlap / 2, "and they differ where squares overlap (" + std::to_string(differ_in) + " pixels)");
-  check(max_abs_difference(additive, additive_sorted) <= 1.0 / 255 + 1e-6, "additive blending does not depend on the order (to one 8-bit step)");
-  save(a, "10_translucency", hstack({sorted, unsorted, additive}), "Translucent polygons: sorted, unsorted, additive",
-       "Three squares of opacity 0.55 given nearest first. Left: sorted back to front, SRC_ALPHA / ONE_MINUS_SRC_ALPHA. "
-       "Middle: unsorted - wrong only where they overlap. Right: SRC_ALPHA / ONE, order-independent. RGBA8, GL 8-bit arithmetic.",
-       {{"overlap pixels", std::to_string(overlap)}, {"sorted != unsorted there", std::to_string(differ_in)},
+  check(overlap > a.size * a.size / 50,
+        std::to_string(overlap) + " pixels lie under two or more squares");
+  check(differ_out == 0,
+        "sorted and unsorted differ nowhere else (" + std::to_string(differ_out) + " pixels)");
+  check(differ_in > overlap / 2,
+        "and they differ where squares overlap (" + std::to_string(differ_in) + " pixels)");
+  check(max_abs_difference(additive, additive_sorted) <= 1.0 / 255 + 1e-6,
+        "additive blending does not depend on the order (to one 8-bit step)");
+  save(a, "10_translucency", hstack({sorted, unsorted, additive}),
+       "Translucent polygons: sorted, unsorted, additive",
+       "Three squares of opacity 0.55 given nearest first. Left: sorted back to front, SRC_ALPHA / "
+       "ONE_MINUS_SRC_ALPHA. "
+       "Middle: unsorted - wrong only where they overlap. Right: SRC_ALPHA / ONE, "
+       "order-independent. RGBA8, GL 8-bit arithmetic.",
+       {{"overlap pixels", std::to_string(overlap)},
+        {"sorted != unsorted there", std::to_string(differ_in)},
         {"sorted != unsorted elsewhere", std::to_string(differ_out)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {

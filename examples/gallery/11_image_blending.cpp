@@ -36,21 +36,27 @@ int main(int argc, char** argv) try {
       for (int k = 0; k < n; ++k) {
         px[static_cast<std::size_t>(k)] = frames[static_cast<std::size_t>(k)].texel(x, y);
         for (int c = 0; c < 4; ++c)
-          px8[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(px[static_cast<std::size_t>(k)][c] * 255));
+          px8[static_cast<std::size_t>(k)][static_cast<std::size_t>(c)] =
+              static_cast<std::uint8_t>(std::lround(px[static_cast<std::size_t>(k)][c] * 255));
       }
       const Rgba8 b = blend_average8(px8);
       const Eigen::Vector4d m = blend_average(px);
       for (int c = 0; c < 4; ++c) {
         gl8.at(x, y, c) = static_cast<float>(b[static_cast<std::size_t>(c)] / 255.0);
         exact.at(x, y, c) = static_cast<float>(m[c]);
-        worst_steps = std::max(worst_steps, static_cast<int>(std::lround(std::abs(b[static_cast<std::size_t>(c)] - m[c] * 255))));
+        worst_steps = std::max(
+            worst_steps,
+            static_cast<int>(std::lround(std::abs(b[static_cast<std::size_t>(c)] - m[c] * 255))));
       }
     }
   Checks check;
-  check(worst_steps <= (n + 1) / 2, "the 8-bit average is within " + std::to_string(worst_steps) + " steps of the exact mean (bound: n/2 rounded up)");
+  check(worst_steps <= (n + 1) / 2, "the 8-bit average is within " + std::to_string(worst_steps) +
+                                        " steps of the exact mean (bound: n/2 rounded up)");
   check(max_abs_difference(gl8, frames[0]) > 0.1, "the blur differs from a single frame");
-  save(a, "11_image_blending", hstack({frames[0], gl8, difference(gl8, exact, 32)}), "Image blending: n images, each 1/n",
-       "Five frames of a spinning torus (6 degrees apart) blended with CONSTANT_ALPHA, ONE and constant alpha 1/5 = 51/255, "
+  save(a, "11_image_blending", hstack({frames[0], gl8, difference(gl8, exact, 32)}),
+       "Image blending: n images, each 1/n",
+       "Five frames of a spinning torus (6 degrees apart) blended with CONSTANT_ALPHA, ONE and "
+       "constant alpha 1/5 = 51/255, "
        "in GL's 8-bit arithmetic. Right: |GL 8-bit - exact mean| x 32.",
        {{"n", std::to_string(n)}, {"worst 8-bit error (steps)", std::to_string(worst_steps)}});
   return check.exit_code(a);

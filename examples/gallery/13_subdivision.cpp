@@ -7,7 +7,8 @@ using namespace gallery;
 
 int main(int argc, char** argv) try {
   const Args a = parse(argc, argv);
-  const std::string mesh = "../tests/data/cube.obj";  // run from examples/ (the suite and scripts/demo do)
+  const std::string mesh =
+      "../tests/data/cube.obj";  // run from examples/ (the suite and scripts/demo do)
   const SurfaceSet limit = make_surface_set(R"({"type":"subdivision","mesh":")" + mesh + R"("})");
   const Mat4 model = rotate(0, -30) * rotate(2, 35);
   const Mat4 view = translate(Vec3(0, 0, -5.2)), proj = perspective(40, 1, 0.5, 20);
@@ -22,11 +23,15 @@ int main(int argc, char** argv) try {
   std::size_t corner = 0;
   for (int fi = 0; fi < cage.face_count(); ++fi) {
     const std::size_t n = static_cast<std::size_t>(cage.face_sizes[static_cast<std::size_t>(fi)]);
-    const auto P = [&](std::size_t k) { return cage.positions[static_cast<std::size_t>(cage.face_vertices[corner + k])]; };
+    const auto P = [&](std::size_t k) {
+      return cage.positions[static_cast<std::size_t>(cage.face_vertices[corner + k])];
+    };
     const Vec3 p0 = P(0), p1 = P(1), p3 = P(n - 1);
     corner += n;
-    Mat4 m = Mat4::Identity();  // (u, v, 0) ↦ p0 + u (p1 − p0) + v (p3 − p0): exact for the cube's planar quads
-    m.block<3, 1>(0, 0) = p1 - p0, m.block<3, 1>(0, 1) = p3 - p0, m.block<3, 1>(0, 2) = (p1 - p0).cross(p3 - p0).normalized();
+    Mat4 m = Mat4::
+        Identity();  // (u, v, 0) ↦ p0 + u (p1 − p0) + v (p3 − p0): exact for the cube's planar quads
+    m.block<3, 1>(0, 0) = p1 - p0, m.block<3, 1>(0, 1) = p3 - p0,
+                     m.block<3, 1>(0, 2) = (p1 - p0).cross(p3 - p0).normalized();
     m.block<3, 1>(0, 3) = p0;
     RenderObject q = quad(model * m, Vec3(0.6, 0.62, 0.7));
     wc.objects.push_back(q);
@@ -56,13 +61,19 @@ int main(int argc, char** argv) try {
       outside += cage_img.at(x, y, 3) < 0.5f;
     }
   Checks check;
-  check(limit_px > a.size * a.size / 10, "the limit surface covers " + std::to_string(limit_px) + " pixels");
+  check(limit_px > a.size * a.size / 10,
+        "the limit surface covers " + std::to_string(limit_px) + " pixels");
   check(outside == 0, "and none outside the cage's image (" + std::to_string(outside) + ")");
   check(max_abs_difference(limit_img, bumped) > 0.05, "the bump changes the shading");
-  save(a, "13_subdivision", hstack({cage_img, limit_img, bumped}), "A subdivision surface: cage, limit, bumped limit",
-       "The cube's control cage, its Catmull-Clark limit surface (OpenSubdiv Far, double precision, 6 faces x 12 x 12 "
-       "cells, shaded exactly per pixel), and the limit bumped by waves a = 0.012 in each face's (u, v).",
-       {{"faces", std::to_string(limit.face_count())}, {"limit pixels", std::to_string(limit_px)}, {"outside the cage", std::to_string(outside)}});
+  save(a, "13_subdivision", hstack({cage_img, limit_img, bumped}),
+       "A subdivision surface: cage, limit, bumped limit",
+       "The cube's control cage, its Catmull-Clark limit surface (OpenSubdiv Far, double "
+       "precision, 6 faces x 12 x 12 "
+       "cells, shaded exactly per pixel), and the limit bumped by waves a = 0.012 in each face's "
+       "(u, v).",
+       {{"faces", std::to_string(limit.face_count())},
+        {"limit pixels", std::to_string(limit_px)},
+        {"outside the cage", std::to_string(outside)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "13_subdivision: error: %s\n", e.what());

@@ -20,7 +20,8 @@ int main(int argc, char** argv) try {
   torus.material.reflectivity = 0.92;
   w.objects.push_back(torus);
   w.lights = {{Vec3(2, 3, 2), Vec3(0.5, 0.5, 0.5), false}};
-  const Mat4 view = look_at(Vec3(0, -3.3, 1.1), Vec3(0, 0, 0), Vec3(0, 0, 1)), proj = perspective(40, 1, 0.5, 20);
+  const Mat4 view = look_at(Vec3(0, -3.3, 1.1), Vec3(0, 0, 0), Vec3(0, 0, 1)),
+             proj = perspective(40, 1, 0.5, 20);
   RenderSettings s;
   s.width = s.height = a.size;
   s.background_environment = true;
@@ -39,14 +40,20 @@ int main(int argc, char** argv) try {
       }
   const double px = 3.0 * a.size * a.size;
   Checks check;
-  check(bump_effect / px > 0.005, "the bump ripples the reflection: mean |bumped - smooth| " + fmt("%.4f", bump_effect / px));
-  check(method_gap < 0.1 * bump_effect, "exact vs first-order differ " + fmt("%.1f", bump_effect / std::max(method_gap, 1e-30)) +
+  check(bump_effect / px > 0.005,
+        "the bump ripples the reflection: mean |bumped - smooth| " + fmt("%.4f", bump_effect / px));
+  check(method_gap < 0.1 * bump_effect, "exact vs first-order differ " +
+                                            fmt("%.1f", bump_effect / std::max(method_gap, 1e-30)) +
                                             "x less than bumped vs smooth");
   save(a, "15_env_mapped_bump", hstack(panels), "Environment-mapped bump mapping",
-       "A reflective torus in a generated lat-long sky; r = 2 (n'.v) n' - v with the bumped normal. Left: smooth; middle: "
-       "exact bump normals; right: first-order. Mean |difference| over the image: bumped vs smooth " + fmt("%.4f", bump_effect / px) +
-           ", exact vs first-order " + fmt("%.5f", method_gap / px) + ".",
-       {{"bumped vs smooth", fmt("%.4f", bump_effect / px)}, {"exact vs first-order", fmt("%.5f", method_gap / px)}});
+       "A reflective torus in a generated lat-long sky; r = 2 (n'.v) n' - v with the bumped "
+       "normal. Left: smooth; middle: "
+       "exact bump normals; right: first-order. Mean |difference| over the image: bumped vs "
+       "smooth " +
+           fmt("%.4f", bump_effect / px) + ", exact vs first-order " +
+           fmt("%.5f", method_gap / px) + ".",
+       {{"bumped vs smooth", fmt("%.4f", bump_effect / px)},
+        {"exact vs first-order", fmt("%.5f", method_gap / px)}});
   return check.exit_code(a);
 } catch (const std::exception& e) {
   std::fprintf(stderr, "15_env_mapped_bump: error: %s\n", e.what());

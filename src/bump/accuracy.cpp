@@ -48,8 +48,8 @@ std::vector<double> angles(std::span<const Vec3> a, std::span<const Vec3> b) {
 
 }  // namespace
 
-AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,
-                              const StudyBound& bound_of) {
+AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump,
+                              const StudyNormals& normals, const StudyBound& bound_of) {
   std::vector<Vec3> exact(n), first(n), course(n), base(n);
   std::vector<double> bound(n);
   const auto run = [&](const DisplacementPtr& b) {
@@ -98,25 +98,32 @@ AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bum
     }
   AccuracyReport r = accuracy_study(
       n, bump,
-      [&](const DisplacementPtr& b, NormalMethod m, std::span<Vec3> out) { displace_batch(surface, *b, u, v, m, {}, out); },
-      [&](const DisplacementPtr& b, std::span<double> out) { first_order_error_bound_batch(surface, *b, u, v, out); });
+      [&](const DisplacementPtr& b, NormalMethod m, std::span<Vec3> out) {
+        displace_batch(surface, *b, u, v, m, {}, out);
+      },
+      [&](const DisplacementPtr& b, std::span<double> out) {
+        first_order_error_bound_batch(surface, *b, u, v, out);
+      });
   r.grid = grid;
   return r;
 }
 
 std::string accuracy_report_json(const AccuracyReport& r) {
-  const auto stats = [](const AngleStats& a) { return nlohmann::json{{"max", a.max}, {"median", a.median}}; };
-  const nlohmann::json j = {{"grid", r.grid},
-                            {"points", r.points},
-                            {"first_order_error", stats(r.first_order_error)},
-                            {"error_bound", stats(r.error_bound)},
-                            {"perturbation", stats(r.perturbation)},
-                            {"course_error", stats(r.course_error)},
-                            {"bound_violations", r.bound_violations},
-                            {"max_bound_ratio", r.max_bound_ratio},
-                            {"convergence", {{"eps", r.eps}, {"first_order", r.eps_error}, {"course", r.eps_course}}},
-                            {"slope", r.slope},
-                            {"course_slope", r.course_slope}};
+  const auto stats = [](const AngleStats& a) {
+    return nlohmann::json{{"max", a.max}, {"median", a.median}};
+  };
+  const nlohmann::json j = {
+      {"grid", r.grid},
+      {"points", r.points},
+      {"first_order_error", stats(r.first_order_error)},
+      {"error_bound", stats(r.error_bound)},
+      {"perturbation", stats(r.perturbation)},
+      {"course_error", stats(r.course_error)},
+      {"bound_violations", r.bound_violations},
+      {"max_bound_ratio", r.max_bound_ratio},
+      {"convergence", {{"eps", r.eps}, {"first_order", r.eps_error}, {"course", r.eps_course}}},
+      {"slope", r.slope},
+      {"course_slope", r.course_slope}};
   return j.dump(2) + "\n";
 }
 

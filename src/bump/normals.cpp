@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "detail/normal_kernels.hpp"
 #include "../core/detail/simd.hpp"
+#include "detail/normal_kernels.hpp"
 #include "wrinkle/core/error.hpp"
-
 
 namespace wrinkle {
 
@@ -16,23 +15,31 @@ using kernel::D3;
 
 std::string_view to_string(NormalMethod m) {
   switch (m) {
-    case NormalMethod::exact: return "exact";
-    case NormalMethod::first_order: return "first-order";
-    case NormalMethod::surface_gradient: return "surface-gradient";
-    case NormalMethod::finite_difference: return "finite-difference";
-    case NormalMethod::none: return "none";
-    case NormalMethod::course_printed: return "course-printed";
+    case NormalMethod::exact:
+      return "exact";
+    case NormalMethod::first_order:
+      return "first-order";
+    case NormalMethod::surface_gradient:
+      return "surface-gradient";
+    case NormalMethod::finite_difference:
+      return "finite-difference";
+    case NormalMethod::none:
+      return "none";
+    case NormalMethod::course_printed:
+      return "course-printed";
   }
   return "?";
 }
 
 NormalMethod parse_normal_method(std::string_view name) {
-  for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
-                         NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
+  for (NormalMethod m :
+       {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+        NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
     if (name == to_string(m)) return m;
-  throw SpecError("method", "unknown normal method '" + std::string(name) +
-                                "' (expected exact, first-order, surface-gradient, finite-difference, "
-                                "none or course-printed)");
+  throw SpecError("method",
+                  "unknown normal method '" + std::string(name) +
+                      "' (expected exact, first-order, surface-gradient, finite-difference, "
+                      "none or course-printed)");
 }
 
 namespace {
@@ -52,12 +59,18 @@ D3 exact_or_first_order(const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& 
 // The analytic methods on one non-degenerate point.
 D3 analytic_normal(NormalMethod m, const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& b) {
   switch (m) {
-    case NormalMethod::exact: return exact_or_first_order(f, pu, pv, b);
-    case NormalMethod::first_order: return kernel::first_order(f, pu, pv, b.d_u, b.d_v);
-    case NormalMethod::surface_gradient: return kernel::surface_gradient_normal(f, pu, pv, b.d_u, b.d_v);
-    case NormalMethod::course_printed: return kernel::course_printed(f, pu, pv, b.d_u, b.d_v);
-    case NormalMethod::none: return f.n;
-    case NormalMethod::finite_difference: break;
+    case NormalMethod::exact:
+      return exact_or_first_order(f, pu, pv, b);
+    case NormalMethod::first_order:
+      return kernel::first_order(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::surface_gradient:
+      return kernel::surface_gradient_normal(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::course_printed:
+      return kernel::course_printed(f, pu, pv, b.d_u, b.d_v);
+    case NormalMethod::none:
+      return f.n;
+    case NormalMethod::finite_difference:
+      break;
   }
   throw std::logic_error("analytic_normal: finite differences are not analytic");
 }
@@ -71,7 +84,8 @@ T limit_inward(const Surface& s, double u, double v, double step, Fn value, T fa
   for (const bool along_u : {false, true}) {
     const Vec2 a = s.nudge_inward(u, v, step, along_u);
     const Vec2 b = s.nudge_inward(u, v, 2 * step, along_u);
-    if (compute_frame(s.eval(a.x(), a.y())).degenerate || compute_frame(s.eval(b.x(), b.y())).degenerate)
+    if (compute_frame(s.eval(a.x(), a.y())).degenerate ||
+        compute_frame(s.eval(b.x(), b.y())).degenerate)
       continue;
     const T ga = value(a.x(), a.y()), gb = value(b.x(), b.y());
     if constexpr (std::is_same_v<T, double>) {
@@ -90,23 +104,25 @@ Vec3 exact_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSampl
   return kernel::vec(exact_or_first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b));
 }
 Vec3 first_order_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  return kernel::vec(kernel::first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+  return kernel::vec(
+      kernel::first_order(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
 }
 Vec3 surface_gradient_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  return kernel::vec(
-      kernel::surface_gradient_normal(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+  return kernel::vec(kernel::surface_gradient_normal(to_kernel(f), kernel::d3(s.p_u),
+                                                     kernel::d3(s.p_v), b.d_u, b.d_v));
 }
 Vec3 course_printed_normal(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  return kernel::vec(kernel::course_printed(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
+  return kernel::vec(
+      kernel::course_printed(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v));
 }
 Vec3 surface_gradient(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
   double a, c;
-  return kernel::vec(
-      kernel::surface_gradient(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d_u, b.d_v, a, c));
+  return kernel::vec(kernel::surface_gradient(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v),
+                                              b.d_u, b.d_v, a, c));
 }
 double first_order_error_bound(const SurfaceSample& s, const SurfaceFrame& f, const BumpSample& b) {
-  return kernel::first_order_error_bound(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u,
-                                         b.d_v);
+  return kernel::first_order_error_bound(to_kernel(f), kernel::d3(s.p_u), kernel::d3(s.p_v), b.d,
+                                         b.d_u, b.d_v);
 }
 
 // --- whole-surface functions --------------------------------------------------------------
@@ -120,10 +136,11 @@ Vec3 displaced_point(const Surface& surface, const Displacement& bump, double u,
 
 Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u, double v,
                       NormalMethod method) {
-  if (method == NormalMethod::finite_difference) return finite_difference_normal(surface, bump, u, v);
+  if (method == NormalMethod::finite_difference)
+    return finite_difference_normal(surface, bump, u, v);
   const SurfaceSample s = surface.eval(u, v);
-  const kernel::Frame f =
-      kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu), kernel::d3(s.p_uv), kernel::d3(s.p_vv));
+  const kernel::Frame f = kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu),
+                                        kernel::d3(s.p_uv), kernel::d3(s.p_vv));
   if (f.degenerate) {
     if (method == NormalMethod::none) return surface.frame(u, v).n;
     return limit_inward<Vec3>(
@@ -158,16 +175,18 @@ Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, 
   return du.cross(dv).normalized();
 }
 
-double first_order_error_bound(const Surface& surface, const Displacement& bump, double u, double v) {
+double first_order_error_bound(const Surface& surface, const Displacement& bump, double u,
+                               double v) {
   const SurfaceSample s = surface.eval(u, v);
-  const kernel::Frame f =
-      kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu), kernel::d3(s.p_uv), kernel::d3(s.p_vv));
+  const kernel::Frame f = kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu),
+                                        kernel::d3(s.p_uv), kernel::d3(s.p_vv));
   if (f.degenerate)
     return limit_inward<double>(
         surface, u, v, kLimitStep,
         [&](double uu, double vv) { return first_order_error_bound(surface, bump, uu, vv); }, kPi);
   const BumpSample b = bump.eval(u, v);
-  return kernel::first_order_error_bound(f, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u, b.d_v);
+  return kernel::first_order_error_bound(f, kernel::d3(s.p_u), kernel::d3(s.p_v), b.d, b.d_u,
+                                         b.d_v);
 }
 
 // --- batch --------------------------------------------------------------------------------
@@ -187,15 +206,19 @@ inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], 
 // Branch-free body shared by the clones: always inlined, so each clone compiles it for
 // its own instruction set; __restrict tells the vectorizer the chunks do not overlap.
 template <NormalMethod M>
-[[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+[[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S,
+                                              const BumpChunk& __restrict B, int n,
+                                              ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
     const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
-    const kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
+    const kernel::Frame f =
+        kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
     const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
     D3 m;
     if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
     if constexpr (M == NormalMethod::first_order) m = kernel::first_order(f, pu, pv, du, dv);
-    if constexpr (M == NormalMethod::surface_gradient) m = kernel::surface_gradient_normal(f, pu, pv, du, dv);
+    if constexpr (M == NormalMethod::surface_gradient)
+      m = kernel::surface_gradient_normal(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::course_printed) m = kernel::course_printed(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::none) m = f.n;
     o.n[0][i] = m.x, o.n[1][i] = m.y, o.n[2][i] = m.z;
@@ -208,26 +231,35 @@ template <NormalMethod M>
   }
 }
 
-WRINKLE_CLONES void chunk_exact(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_exact(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
+                                int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::exact>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_first_order(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_first_order(const SampleChunk& __restrict S,
+                                      const BumpChunk& __restrict B, int n,
+                                      ChunkOut& __restrict o) {
   chunk_body<NormalMethod::first_order>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& __restrict S,
+                                           const BumpChunk& __restrict B, int n,
+                                           ChunkOut& __restrict o) {
   chunk_body<NormalMethod::surface_gradient>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_course(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_course(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
+                                 int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::course_printed>(S, B, n, o);
 }
-WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
+                               int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::none>(S, B, n, o);
 }
 
-WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk& __restrict B, int n, ChunkOut& __restrict o) {
+WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
+                                int n, ChunkOut& __restrict o) {
   for (int i = 0; i < n; ++i) {
     const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
-    const kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
+    const kernel::Frame f =
+        kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
     o.bound[i] = kernel::first_order_error_bound(f, pu, pv, B.d[i], B.d_u[i], B.d_v[i]);
     o.degenerate[i] = f.degenerate;
   }
@@ -254,8 +286,9 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
-      throw std::invalid_argument(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" + std::to_string(u[i]) +
-                                  ", " + std::to_string(v[i]) + ") is not finite");
+      throw std::invalid_argument(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +
+                                  std::to_string(u[i]) + ", " + std::to_string(v[i]) +
+                                  ") is not finite");
 }
 
 }  // namespace
@@ -282,13 +315,25 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
       std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
     }
     switch (method) {
-      case NormalMethod::exact: chunk_exact(S, B, n, o); break;
-      case NormalMethod::first_order: chunk_first_order(S, B, n, o); break;
-      case NormalMethod::surface_gradient: chunk_surface_gradient(S, B, n, o); break;
-      case NormalMethod::course_printed: chunk_course(S, B, n, o); break;
-      case NormalMethod::none: chunk_none(S, B, n, o); break;
+      case NormalMethod::exact:
+        chunk_exact(S, B, n, o);
+        break;
+      case NormalMethod::first_order:
+        chunk_first_order(S, B, n, o);
+        break;
+      case NormalMethod::surface_gradient:
+        chunk_surface_gradient(S, B, n, o);
+        break;
+      case NormalMethod::course_printed:
+        chunk_course(S, B, n, o);
+        break;
+      case NormalMethod::none:
+        chunk_none(S, B, n, o);
+        break;
       // Points as for any displaced method; the normals are replaced below.
-      case NormalMethod::finite_difference: chunk_first_order(S, B, n, o); break;
+      case NormalMethod::finite_difference:
+        chunk_first_order(S, B, n, o);
+        break;
     }
     interleave(o, n, want_normals ? normals[start].data() : nullptr,
                want_points && !surface_points ? points[start].data() : nullptr);
@@ -302,7 +347,8 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
       // Degenerate points (and the finite-difference oracle) take the scalar path.
       if (want_normals) normals[k] = displaced_normal(surface, bump, u[k], v[k], method);
       if (want_points && o.degenerate[i])
-        points[k] = surface_points ? surface.eval(u[k], v[k]).p : displaced_point(surface, bump, u[k], v[k]);
+        points[k] = surface_points ? surface.eval(u[k], v[k]).p
+                                   : displaced_point(surface, bump, u[k], v[k]);
     }
   }
 }

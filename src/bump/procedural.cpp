@@ -10,12 +10,12 @@
 #include <numeric>
 #include <random>
 
+#include "../core/detail/simd.hpp"
+#include "../core/detail/validate.hpp"
+#include "detail/lattice.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
-#include "detail/lattice.hpp"
-#include "../core/detail/simd.hpp"
-#include "../core/detail/validate.hpp"
 
 namespace wrinkle {
 
@@ -49,7 +49,8 @@ WRINKLE_CLONES void waves_chunk(double a, double au, double av, const double* __
 }  // namespace
 
 void Waves::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk],
+                             c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
   const double wu = kTwoPi * fu_, wv = kTwoPi * fv_;
   for (int i = 0; i < n; ++i) {
     ang[i] = wu * u[i];
@@ -125,8 +126,9 @@ BumpSample Noise::eval(double u, double v) const {
   double f = params_.frequency, a = params_.amplitude;
   for (int k = 0; k < params_.octaves; ++k) {
     const double rounded = std::round(f);
-    const int period =
-        (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256) ? static_cast<int>(rounded) : 0;
+    const int period = (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256)
+                           ? static_cast<int>(rounded)
+                           : 0;
     // Per-octave offsets decorrelate the octaves (lattice points never coincide).
     const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
     const BumpSample n = lattice_noise(f * u + ox, f * v + oy, period);

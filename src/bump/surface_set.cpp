@@ -10,7 +10,8 @@ namespace wrinkle {
 const Surface& SurfaceSet::face(int f) const {
   if (f < 0 || f >= face_count())
     throw std::out_of_range("face " + std::to_string(f) + " out of range (the surface has " +
-                            std::to_string(face_count()) + (face_count() == 1 ? " face)" : " faces)"));
+                            std::to_string(face_count()) +
+                            (face_count() == 1 ? " face)" : " faces)"));
   return *faces[static_cast<std::size_t>(f)];
 }
 
@@ -81,15 +82,18 @@ void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<
                     std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
   if (u.size() != v.size()) throw std::invalid_argument("u and v must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
-    displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count), v.subspan(first, count), method,
+    displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
+                   v.subspan(first, count), method,
                    points.empty() ? points : points.subspan(first, count),
                    normals.empty() ? normals : normals.subspan(first, count), mode);
   });
 }
 
-void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
-                                   std::span<const double> u, std::span<const double> v, std::span<double> out) {
-  if (u.size() != v.size() || u.size() != out.size()) throw std::invalid_argument("u, v and out must have one size");
+void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& bump,
+                                   std::span<const int> faces, std::span<const double> u,
+                                   std::span<const double> v, std::span<double> out) {
+  if (u.size() != v.size() || u.size() != out.size())
+    throw std::invalid_argument("u, v and out must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     first_order_error_bound_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                                   v.subspan(first, count), out.subspan(first, count));
@@ -104,7 +108,8 @@ AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, 
     const Domain d = s.face(f).domain();
     for (int j = 0; j < grid; ++j)
       for (int i = 0; i < grid; ++i) {
-        const double uu = d.u0 + (i + 0.5) / grid * d.u_extent(), vv = d.v0 + (j + 0.5) / grid * d.v_extent();
+        const double uu = d.u0 + (i + 0.5) / grid * d.u_extent(),
+                     vv = d.v0 + (j + 0.5) / grid * d.v_extent();
         if (!inside(s, uu, vv)) continue;
         faces.push_back(f), u.push_back(uu), v.push_back(vv);
       }
@@ -114,7 +119,9 @@ AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, 
       [&](const DisplacementPtr& b, NormalMethod m, std::span<Vec3> out) {
         displace_batch(s, b, faces, u, v, m, {}, out);
       },
-      [&](const DisplacementPtr& b, std::span<double> out) { first_order_error_bound_batch(s, b, faces, u, v, out); });
+      [&](const DisplacementPtr& b, std::span<double> out) {
+        first_order_error_bound_batch(s, b, faces, u, v, out);
+      });
   r.grid = grid;
   return r;
 }

@@ -10,12 +10,15 @@ namespace wrinkle {
 
 void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tessellation& t) {
   if (o.resolution < 1 || o.resolution > 4096)
-    throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " + std::to_string(o.resolution));
+    throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " +
+                                std::to_string(o.resolution));
   if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
   if (o.resolution_v < 0 || o.resolution_v > 4096)
-    throw std::invalid_argument("tessellate: resolution_v must be from 0 to 4096, got " + std::to_string(o.resolution_v));
+    throw std::invalid_argument("tessellate: resolution_v must be from 0 to 4096, got " +
+                                std::to_string(o.resolution_v));
   const int N = o.resolution;
-  const bool triangles = surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
+  const bool triangles =
+      surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
   const int M = triangles || o.resolution_v == 0 ? N : o.resolution_v;  // cells along v
   // Cleared, not replaced: a reused Tessellation keeps its capacity.
   t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
@@ -28,23 +31,30 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
     for (int j = 0; j <= M; ++j)
       for (int i = 0; i <= N; ++i) {
         if (triangles && i + j > N) continue;
-        index[static_cast<std::size_t>(j * (N + 1) + i)] = static_cast<int>(t.parameter.size()) - base;
+        index[static_cast<std::size_t>(j * (N + 1) + i)] =
+            static_cast<int>(t.parameter.size()) - base;
         // The last row and column are the domain's ends exactly (u0 + extent can round past u1).
-        t.parameter.emplace_back(i == N ? d.u1 : d.u0 + d.u_extent() * i / N, j == M ? d.v1 : d.v0 + d.v_extent() * j / M);
+        t.parameter.emplace_back(i == N ? d.u1 : d.u0 + d.u_extent() * i / N,
+                                 j == M ? d.v1 : d.v0 + d.v_extent() * j / M);
         t.face.push_back(f);
       }
-    const auto at = [&](int i, int j) { return base + index[static_cast<std::size_t>(j * (N + 1) + i)]; };
+    const auto at = [&](int i, int j) {
+      return base + index[static_cast<std::size_t>(j * (N + 1) + i)];
+    };
     for (int j = 0; j < M; ++j)
       for (int i = 0; i < N; ++i) {
         if (triangles && i + j >= N) continue;
-        t.mesh.triangles.push_back({at(i, j), at(i + 1, j), triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});
-        if (!triangles || i + j + 1 < N) t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        t.mesh.triangles.push_back({at(i, j), at(i + 1, j),
+                                    triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});
+        if (!triangles || i + j + 1 < N)
+          t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
       }
   }
 }
 
 TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOptions& o) {
-  if (o.resolution < 1 || o.resolution > 4096 || o.resolution_v < 0 || o.resolution_v > 4096) return {};
+  if (o.resolution < 1 || o.resolution > 4096 || o.resolution_v < 0 || o.resolution_v > 4096)
+    return {};
   const std::size_t N = static_cast<std::size_t>(o.resolution);
   const std::size_t faces = static_cast<std::size_t>(surface.face_count());
   if (surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop)
@@ -66,7 +76,8 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
     // normal and uv (64 B) and the batch's u, v, points (40 B); per triangle 12 B.
     const TessellationSize n = tessellation_size(surface, o);
     check_memory(n.vertices * 124 + n.triangles * 12,
-                 "tessellate: " + std::to_string(n.vertices) + " vertices and " + std::to_string(n.triangles) + " triangles");
+                 "tessellate: " + std::to_string(n.vertices) + " vertices and " +
+                     std::to_string(n.triangles) + " triangles");
   }
   Tessellation t = tessellate_grid(surface, o);
   const std::size_t n = t.parameter.size();

@@ -4,7 +4,8 @@
 
 namespace wrinkle {
 
-TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface, int face)
+TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface,
+                                                   int face)
     : bump_(std::move(bump)), surface_(std::move(surface)), face_(face) {
   if (!surface_->has_uvs())
     throw std::invalid_argument("texture-space displacement: the mesh has no texture coordinates");

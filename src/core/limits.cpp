@@ -18,11 +18,17 @@ std::size_t from_environment() {
   char* end = nullptr;
   const double x = std::strtod(e, &end);
   double scale = 1;
-  if (end && (*end == 'K' || *end == 'k')) scale = 1024.0, ++end;
-  else if (end && (*end == 'M' || *end == 'm')) scale = 1024.0 * 1024, ++end;
-  else if (end && (*end == 'G' || *end == 'g')) scale = 1024.0 * 1024 * 1024, ++end;
+  if (end && (*end == 'K' || *end == 'k'))
+    scale = 1024.0, ++end;
+  else if (end && (*end == 'M' || *end == 'm'))
+    scale = 1024.0 * 1024, ++end;
+  else if (end && (*end == 'G' || *end == 'g'))
+    scale = 1024.0 * 1024 * 1024, ++end;
   if (end == e || *end || !(x > 0) || !std::isfinite(x * scale)) {
-    std::fprintf(stderr, "wrinkle: ignoring WRINKLE_MEMORY_BUDGET='%s' (expected bytes, or a number with K, M or G)\n", e);
+    std::fprintf(stderr,
+                 "wrinkle: ignoring WRINKLE_MEMORY_BUDGET='%s' (expected bytes, or a number with "
+                 "K, M or G)\n",
+                 e);
     return kDefaultMemoryBudget;
   }
   return static_cast<std::size_t>(x * scale);
@@ -42,7 +48,8 @@ void check_memory(std::size_t bytes, const std::string& what) {
   const std::size_t b = memory_budget();
   if (bytes <= b) return;
   char buf[200];
-  std::snprintf(buf, sizeof buf, " needs %.0f MiB, over the memory budget of %.0f MiB (WRINKLE_MEMORY_BUDGET)",
+  std::snprintf(buf, sizeof buf,
+                " needs %.0f MiB, over the memory budget of %.0f MiB (WRINKLE_MEMORY_BUDGET)",
                 static_cast<double>(bytes) / (1 << 20), static_cast<double>(b) / (1 << 20));
   throw Error(what + buf);
 }

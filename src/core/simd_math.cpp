@@ -12,9 +12,15 @@
 
 extern "C" {
 // SLEEF 3.5 ABI (libsleef.so): structs of two vectors returned by value.
-struct WrinkleSleefM128d2 { __m128d x, y; };
-struct WrinkleSleefM256d2 { __m256d x, y; };
-struct WrinkleSleefM512d2 { __m512d x, y; };
+struct WrinkleSleefM128d2 {
+  __m128d x, y;
+};
+struct WrinkleSleefM256d2 {
+  __m256d x, y;
+};
+struct WrinkleSleefM512d2 {
+  __m512d x, y;
+};
 WrinkleSleefM128d2 Sleef_sincosd2_u10sse2(__m128d);
 // The target attributes make the vector ABI explicit (clang refuses AVX arguments otherwise).
 __attribute__((target("avx2,fma"))) WrinkleSleefM256d2 Sleef_sincosd4_u10avx2(__m256d);

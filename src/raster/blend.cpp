@@ -1,8 +1,8 @@
 #include "wrinkle/raster/blend.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,10 +13,21 @@ namespace wrinkle {
 
 namespace {
 
-const char* const kFactorNames[] = {"ZERO", "ONE", "SRC_COLOR", "ONE_MINUS_SRC_COLOR", "DST_COLOR",
-                                    "ONE_MINUS_DST_COLOR", "SRC_ALPHA", "ONE_MINUS_SRC_ALPHA", "DST_ALPHA",
-                                    "ONE_MINUS_DST_ALPHA", "CONSTANT_COLOR", "ONE_MINUS_CONSTANT_COLOR",
-                                    "CONSTANT_ALPHA", "ONE_MINUS_CONSTANT_ALPHA", "SRC_ALPHA_SATURATE"};
+const char* const kFactorNames[] = {"ZERO",
+                                    "ONE",
+                                    "SRC_COLOR",
+                                    "ONE_MINUS_SRC_COLOR",
+                                    "DST_COLOR",
+                                    "ONE_MINUS_DST_COLOR",
+                                    "SRC_ALPHA",
+                                    "ONE_MINUS_SRC_ALPHA",
+                                    "DST_ALPHA",
+                                    "ONE_MINUS_DST_ALPHA",
+                                    "CONSTANT_COLOR",
+                                    "ONE_MINUS_CONSTANT_COLOR",
+                                    "CONSTANT_ALPHA",
+                                    "ONE_MINUS_CONSTANT_ALPHA",
+                                    "SRC_ALPHA_SATURATE"};
 const char* const kEquationNames[] = {"ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX"};
 
 std::string upper(std::string_view s) {
@@ -30,21 +41,36 @@ std::string upper(std::string_view s) {
 template <class T>
 T factor(BlendFactor f, int c, const T* s, const T* d, const T* k, T one) {
   switch (f) {
-    case BlendFactor::zero: return T(0);
-    case BlendFactor::one: return one;
-    case BlendFactor::src_color: return s[c];
-    case BlendFactor::one_minus_src_color: return one - s[c];
-    case BlendFactor::dst_color: return d[c];
-    case BlendFactor::one_minus_dst_color: return one - d[c];
-    case BlendFactor::src_alpha: return s[3];
-    case BlendFactor::one_minus_src_alpha: return one - s[3];
-    case BlendFactor::dst_alpha: return d[3];
-    case BlendFactor::one_minus_dst_alpha: return one - d[3];
-    case BlendFactor::constant_color: return k[c];
-    case BlendFactor::one_minus_constant_color: return one - k[c];
-    case BlendFactor::constant_alpha: return k[3];
-    case BlendFactor::one_minus_constant_alpha: return one - k[3];
-    case BlendFactor::src_alpha_saturate: return c == 3 ? one : std::min(s[3], one - d[3]);
+    case BlendFactor::zero:
+      return T(0);
+    case BlendFactor::one:
+      return one;
+    case BlendFactor::src_color:
+      return s[c];
+    case BlendFactor::one_minus_src_color:
+      return one - s[c];
+    case BlendFactor::dst_color:
+      return d[c];
+    case BlendFactor::one_minus_dst_color:
+      return one - d[c];
+    case BlendFactor::src_alpha:
+      return s[3];
+    case BlendFactor::one_minus_src_alpha:
+      return one - s[3];
+    case BlendFactor::dst_alpha:
+      return d[3];
+    case BlendFactor::one_minus_dst_alpha:
+      return one - d[3];
+    case BlendFactor::constant_color:
+      return k[c];
+    case BlendFactor::one_minus_constant_color:
+      return one - k[c];
+    case BlendFactor::constant_alpha:
+      return k[3];
+    case BlendFactor::one_minus_constant_alpha:
+      return one - k[3];
+    case BlendFactor::src_alpha_saturate:
+      return c == 3 ? one : std::min(s[3], one - d[3]);
   }
   return T(0);
 }
@@ -56,15 +82,24 @@ inline int mul8(int a, int b) {
 
 }  // namespace
 
-Eigen::Vector4d blend(const BlendState& st, const Eigen::Vector4d& src, const Eigen::Vector4d& dst) {
+Eigen::Vector4d blend(const BlendState& st, const Eigen::Vector4d& src,
+                      const Eigen::Vector4d& dst) {
   Eigen::Vector4d r;
   for (int c = 0; c < 4; ++c) {
     const bool a = c == 3;
     const BlendEquation eq = a ? st.equation_alpha : st.equation_rgb;
-    if (eq == BlendEquation::min) { r[c] = std::min(src[c], dst[c]); continue; }
-    if (eq == BlendEquation::max) { r[c] = std::max(src[c], dst[c]); continue; }
-    const double fs = factor(a ? st.src_alpha : st.src_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
-    const double fd = factor(a ? st.dst_alpha : st.dst_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
+    if (eq == BlendEquation::min) {
+      r[c] = std::min(src[c], dst[c]);
+      continue;
+    }
+    if (eq == BlendEquation::max) {
+      r[c] = std::max(src[c], dst[c]);
+      continue;
+    }
+    const double fs =
+        factor(a ? st.src_alpha : st.src_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
+    const double fd =
+        factor(a ? st.dst_alpha : st.dst_rgb, c, src.data(), dst.data(), st.constant.data(), 1.0);
     const double x = fs * src[c], y = fd * dst[c];
     r[c] = eq == BlendEquation::add ? x + y : eq == BlendEquation::subtract ? x - y : y - x;
   }
@@ -89,8 +124,9 @@ Rgba8 blend8(const BlendState& st, const Rgba8& src, const Rgba8& dst) {
     } else {
       const int x = mul8(s[c], factor(a ? st.src_alpha : st.src_rgb, c, s, d, k, 255));
       const int y = mul8(d[c], factor(a ? st.dst_alpha : st.dst_rgb, c, s, d, k, 255));
-      v = eq == BlendEquation::add ? std::min(255, x + y) : eq == BlendEquation::subtract ? std::max(0, x - y)
-                                                                                          : std::max(0, y - x);
+      v = eq == BlendEquation::add        ? std::min(255, x + y)
+          : eq == BlendEquation::subtract ? std::max(0, x - y)
+                                          : std::max(0, y - x);
     }
     r[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(v);
   }
@@ -103,7 +139,8 @@ BlendFactor parse_blend_factor(std::string_view name) {
     if (n == kFactorNames[i]) return static_cast<BlendFactor>(i);
   std::string all;
   for (const char* f : kFactorNames) all += (all.empty() ? "" : ", ") + std::string(f);
-  throw std::invalid_argument("unknown blend factor '" + std::string(name) + "' (one of " + all + ")");
+  throw std::invalid_argument("unknown blend factor '" + std::string(name) + "' (one of " + all +
+                              ")");
 }
 
 BlendEquation parse_blend_equation(std::string_view name) {
@@ -119,7 +156,8 @@ std::vector<std::string_view> split_commas(std::string_view s) {
   std::vector<std::string_view> parts;
   for (std::size_t start = 0;;) {
     const std::size_t c = s.find(',', start);
-    parts.push_back(s.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
+    parts.push_back(
+        s.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
     if (c == std::string_view::npos) return parts;
     start = c + 1;
   }
@@ -129,7 +167,8 @@ std::vector<std::string_view> split_commas(std::string_view s) {
 void parse_blend_func(std::string_view func, BlendState& st) {
   const auto f = split_commas(func);
   if (f.size() != 2 && f.size() != 4)
-    throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" + std::string(func) + "'");
+    throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" +
+                                std::string(func) + "'");
   st.src_rgb = parse_blend_factor(f[0]), st.dst_rgb = parse_blend_factor(f[1]);
   st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
   st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
@@ -145,7 +184,8 @@ void parse_blend_equations(std::string_view equation, BlendState& st) {
 
 void parse_blend_constant(std::string_view constant, BlendState& st) {
   const auto k = split_commas(constant);
-  if (k.size() != 4) throw std::invalid_argument("expected r,g,b,a, got '" + std::string(constant) + "'");
+  if (k.size() != 4)
+    throw std::invalid_argument("expected r,g,b,a, got '" + std::string(constant) + "'");
   for (std::size_t c = 0; c < 4; ++c) {
     double x;
     const auto r = std::from_chars(k[c].data(), k[c].data() + k[c].size(), x);

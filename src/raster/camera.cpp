@@ -8,7 +8,8 @@
 namespace wrinkle {
 
 Mat4 perspective(double fovy, double aspect, double n, double f) {
-  if (!(fovy > 0 && fovy < 180) || !(aspect > 0) || !(n > 0) || !(f > n) || !std::isfinite(f) || !std::isfinite(aspect))
+  if (!(fovy > 0 && fovy < 180) || !(aspect > 0) || !(n > 0) || !(f > n) || !std::isfinite(f) ||
+      !std::isfinite(aspect))
     throw std::invalid_argument("perspective: need 0 < fovy < 180, aspect > 0 and 0 < near < far");
   const double c = 1 / std::tan(fovy * kPi / 360);
   Mat4 P = Mat4::Zero();
@@ -27,13 +28,15 @@ Mat4 look_at(const Vec3& eye, const Vec3& center, const Vec3& up) {
   if (!center.allFinite()) throw SpecError("center", "must be finite");
   if (!up.allFinite()) throw SpecError("up", "must be finite");
   const Vec3 d = center - eye;
-  if (!(d.norm() > 0) || !d.allFinite()) throw SpecError("center", "must differ from eye (the view direction is center - eye)");
+  if (!(d.norm() > 0) || !d.allFinite())
+    throw SpecError("center", "must differ from eye (the view direction is center - eye)");
   if (!(up.norm() > 0)) throw SpecError("up", "must not be the zero vector");
   const Vec3 fwd = d.normalized();
   // sin of the angle between up and the view direction; below 1e-9 rad the side vector fwd × up
   // is lost to rounding.
   if (!(fwd.cross(up.normalized()).norm() > 1e-9))
-    throw SpecError("up", "is parallel to the view direction center - eye; choose an up vector across it");
+    throw SpecError(
+        "up", "is parallel to the view direction center - eye; choose an up vector across it");
   const Vec3 s = fwd.cross(up).normalized();
   const Vec3 u = s.cross(fwd);
   Mat4 M = Mat4::Identity();

@@ -33,31 +33,43 @@ CubeCoord cube_face(const Vec3& r) {
 Vec3 cube_direction(int face, double s, double t) {
   const double sc = 2 * s - 1, tc = 2 * t - 1;
   switch (face) {
-    case 0: return {1, -tc, -sc};
-    case 1: return {-1, -tc, sc};
-    case 2: return {sc, 1, tc};
-    case 3: return {sc, -1, -tc};
-    case 4: return {sc, -tc, 1};
-    case 5: return {-sc, -tc, -1};
-    default: throw std::invalid_argument("cube_direction: face must be 0 … 5, got " + std::to_string(face));
+    case 0:
+      return {1, -tc, -sc};
+    case 1:
+      return {-1, -tc, sc};
+    case 2:
+      return {sc, 1, tc};
+    case 3:
+      return {sc, -1, -tc};
+    case 4:
+      return {sc, -tc, 1};
+    case 5:
+      return {-sc, -tc, -1};
+    default:
+      throw std::invalid_argument("cube_direction: face must be 0 … 5, got " +
+                                  std::to_string(face));
   }
 }
 
-CubeMap::CubeMap(std::array<Image, 6> faces, std::optional<BoxProjection> box) : faces_(std::move(faces)), box_(box) {
+CubeMap::CubeMap(std::array<Image, 6> faces, std::optional<BoxProjection> box)
+    : faces_(std::move(faces)), box_(box) {
   const int n = faces_[0].width();
   for (int f = 0; f < 6; ++f) {
     const Image& im = faces_[static_cast<std::size_t>(f)];
     if (im.empty() || im.width() != n || im.height() != n)
-      throw ImageError("cube map: face " + std::to_string(f) + " must be square and of the size of face 0 (" +
-                       std::to_string(n) + " x " + std::to_string(n) + "), got " + std::to_string(im.width()) + " x " +
+      throw ImageError("cube map: face " + std::to_string(f) +
+                       " must be square and of the size of face 0 (" + std::to_string(n) + " x " +
+                       std::to_string(n) + "), got " + std::to_string(im.width()) + " x " +
                        std::to_string(im.height()));
   }
   if (box_) {
     const BoxProjection& b = *box_;
-    if (!b.lo.allFinite() || !b.hi.allFinite() || !b.center.allFinite() || !(b.lo.array() < b.hi.array()).all())
+    if (!b.lo.allFinite() || !b.hi.allFinite() || !b.center.allFinite() ||
+        !(b.lo.array() < b.hi.array()).all())
       throw std::invalid_argument("cube map: the projection box needs finite lo < hi");
     if (!(b.center.array() > b.lo.array()).all() || !(b.center.array() < b.hi.array()).all())
-      throw std::invalid_argument("cube map: the capture center must lie inside the projection box");
+      throw std::invalid_argument(
+          "cube map: the capture center must lie inside the projection box");
   }
 }
 
@@ -121,7 +133,8 @@ Image CubeMap::unfolded() const {
 
 Vec2 sphere_map_st(const Vec3& r) {
   const double m = 2 * std::sqrt(r.x() * r.x() + r.y() * r.y() + (r.z() + 1) * (r.z() + 1));
-  if (!(m > 0)) return {0.5, 0.5};  // r = (0, 0, −1): the map's rim, any point of it; take the center's ray
+  if (!(m > 0))
+    return {0.5, 0.5};  // r = (0, 0, −1): the map's rim, any point of it; take the center's ray
   return {r.x() / m + 0.5, r.y() / m + 0.5};
 }
 
@@ -129,7 +142,8 @@ SphereMap::SphereMap(Image image) : texture_(image) {}
 
 Eigen::Vector4d SphereMap::lookup(const EnvironmentQuery& q) const {
   const Vec2 st = sphere_map_st(q.eye_direction.normalized());
-  return texture_.sample(st.x(), st.y(), {Wrap::clamp_to_edge, Wrap::clamp_to_edge, Filter::bilinear});
+  return texture_.sample(st.x(), st.y(),
+                         {Wrap::clamp_to_edge, Wrap::clamp_to_edge, Filter::bilinear});
 }
 
 Vec2 lat_long_st(const Vec3& r) {
@@ -152,7 +166,8 @@ Eigen::Vector4d LatLongMap::lookup(const EnvironmentQuery& q) const {
   return texture_.sample(st.x(), st.y(), {Wrap::repeat, Wrap::clamp_to_edge, Filter::bilinear});
 }
 
-Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q, double gloss, int samples) {
+Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q, double gloss,
+                              int samples) {
   if (!(gloss > 0) || samples < 2) return env.lookup(q);
   const Vec3 r = q.world_direction.normalized();
   // An orthonormal frame around r (Duff et al.'s branchless construction).

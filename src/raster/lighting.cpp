@@ -9,16 +9,19 @@ namespace wrinkle::lighting {
 
 void Batch::resize(std::size_t count) {
   n = count;
-  for (std::vector<double>* v : {&px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &kr, &kg, &kb, &cr, &cg, &cb, &t0, &t1})
+  for (std::vector<double>* v :
+       {&px, &py, &pz, &nx, &ny, &nz, &vx, &vy, &vz, &kr, &kg, &kb, &cr, &cg, &cb, &t0, &t1})
     v->resize(count);
 }
 
 namespace {
 
-WRINKLE_CLONES void transform_kernel(const double* __restrict A, const double* __restrict M, const double* __restrict p,
-                                     const double* __restrict q, bool two_sided, std::size_t n, double* __restrict px,
-                                     double* __restrict py, double* __restrict pz, double* __restrict nx,
-                                     double* __restrict ny, double* __restrict nz, double* __restrict vx,
+WRINKLE_CLONES void transform_kernel(const double* __restrict A, const double* __restrict M,
+                                     const double* __restrict p, const double* __restrict q,
+                                     bool two_sided, std::size_t n, double* __restrict px,
+                                     double* __restrict py, double* __restrict pz,
+                                     double* __restrict nx, double* __restrict ny,
+                                     double* __restrict nz, double* __restrict vx,
                                      double* __restrict vy, double* __restrict vz) {
   for (std::size_t k = 0; k < n; ++k) {
     const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
@@ -40,10 +43,12 @@ WRINKLE_CLONES void transform_kernel(const double* __restrict A, const double* _
   }
 }
 
-WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool directional, bool blinn, std::size_t n,
-                                 const double* __restrict px, const double* __restrict py, const double* __restrict pz,
-                                 const double* __restrict nx, const double* __restrict ny, const double* __restrict nz,
-                                 const double* __restrict vx, const double* __restrict vy, const double* __restrict vz,
+WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool directional, bool blinn,
+                                 std::size_t n, const double* __restrict px,
+                                 const double* __restrict py, const double* __restrict pz,
+                                 const double* __restrict nx, const double* __restrict ny,
+                                 const double* __restrict nz, const double* __restrict vx,
+                                 const double* __restrict vy, const double* __restrict vz,
                                  double* __restrict t0, double* __restrict t1) {
   for (std::size_t k = 0; k < n; ++k) {
     double Lx = lx, Ly = ly, Lz = lz;
@@ -68,7 +73,8 @@ WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool direction
 }
 
 // t1 ← t1^e for a non-negative integer e, by repeated squaring (uniform over the batch).
-WRINKLE_CLONES void power_kernel(unsigned e, std::size_t n, double* __restrict t1, double* __restrict r) {
+WRINKLE_CLONES void power_kernel(unsigned e, std::size_t n, double* __restrict t1,
+                                 double* __restrict r) {
   for (std::size_t k = 0; k < n; ++k) r[k] = 1.0;
   while (e) {
     if (e & 1u)
@@ -80,10 +86,11 @@ WRINKLE_CLONES void power_kernel(unsigned e, std::size_t n, double* __restrict t
   for (std::size_t k = 0; k < n; ++k) t1[k] = r[k];
 }
 
-WRINKLE_CLONES void accumulate_kernel(double cr_l, double cg_l, double cb_l, double ks, std::size_t n,
-                                      const double* __restrict t0, const double* __restrict t1,
-                                      const double* __restrict kr, const double* __restrict kg,
-                                      const double* __restrict kb, double* __restrict cr, double* __restrict cg,
+WRINKLE_CLONES void accumulate_kernel(double cr_l, double cg_l, double cb_l, double ks,
+                                      std::size_t n, const double* __restrict t0,
+                                      const double* __restrict t1, const double* __restrict kr,
+                                      const double* __restrict kg, const double* __restrict kb,
+                                      double* __restrict cr, double* __restrict cg,
                                       double* __restrict cb) {
   for (std::size_t k = 0; k < n; ++k) {
     const bool lit = t0[k] > 0;
@@ -97,21 +104,23 @@ WRINKLE_CLONES void accumulate_kernel(double cr_l, double cg_l, double cb_l, dou
 
 }  // namespace
 
-void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points, const Vec3* normals,
-               bool two_sided, Batch& b) {
-  transform_kernel(affine, normal_matrix, points->data(), normals->data(), two_sided, b.n, b.px.data(), b.py.data(),
-                   b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(), b.vx.data(), b.vy.data(), b.vz.data());
+void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,
+               const Vec3* normals, bool two_sided, Batch& b) {
+  transform_kernel(affine, normal_matrix, points->data(), normals->data(), two_sided, b.n,
+                   b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
+                   b.vx.data(), b.vy.data(), b.vz.data());
 }
 
 void ambient(double a, Batch& b) {
-  for (std::size_t k = 0; k < b.n; ++k) b.cr[k] = a * b.kr[k], b.cg[k] = a * b.kg[k], b.cb[k] = a * b.kb[k];
+  for (std::size_t k = 0; k < b.n; ++k)
+    b.cr[k] = a * b.kr[k], b.cg[k] = a * b.kg[k], b.cb[k] = a * b.kb[k];
 }
 
-void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks, double shininess,
-               Batch& b) {
-  light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong, b.n, b.px.data(),
-               b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(), b.vx.data(), b.vy.data(), b.vz.data(),
-               b.t0.data(), b.t1.data());
+void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks,
+               double shininess, Batch& b) {
+  light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong,
+               b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
+               b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
   const bool specular = ks > 0 && model != Model::lambert;
   if (specular) {
     if (shininess >= 0 && shininess <= 1024 && shininess == std::floor(shininess)) {
@@ -123,8 +132,9 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
       for (std::size_t k = 0; k < b.n; ++k) b.t1[k] = std::pow(b.t1[k], shininess);
     }
   }
-  accumulate_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n, b.t0.data(), b.t1.data(), b.kr.data(),
-                    b.kg.data(), b.kb.data(), b.cr.data(), b.cg.data(), b.cb.data());
+  accumulate_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n, b.t0.data(),
+                    b.t1.data(), b.kr.data(), b.kg.data(), b.kb.data(), b.cr.data(), b.cg.data(),
+                    b.cb.data());
 }
 
 }  // namespace wrinkle::lighting

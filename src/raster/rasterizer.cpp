@@ -8,7 +8,8 @@
 
 namespace wrinkle {
 
-void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o, const std::function<void(const Fragment&)>& emit) {
+void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
+                        const std::function<void(const Fragment&)>& emit) {
   if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
     throw std::invalid_argument("rasterize: viewport must be 1 … 16384 pixels a side");
   raster::ClipVertex poly[raster::kMaxClipped];

@@ -24,9 +24,9 @@ using detail::solid_from;
 using detail::surface_set_from;
 using detail::wrap_of;
 
-
 Vec3 vec3_of(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 3) throw SpecError(path, "expected an array of 3 numbers, got " + describe(j));
+  if (!j.is_array() || j.size() != 3)
+    throw SpecError(path, "expected an array of 3 numbers, got " + describe(j));
   return Vec3(Reader::as_number(j[0], path + "[0]"), Reader::as_number(j[1], path + "[1]"),
               Reader::as_number(j[2], path + "[2]"));
 }
@@ -37,8 +37,10 @@ Mat4 transform_of(const json& j, const std::string& path) {
   for (std::size_t k = 0; k < j.size(); ++k) {
     const std::string p = path + "[" + std::to_string(k) + "]";
     const json& t = j[k];
-    if (!t.is_object() || t.size() != 1) throw SpecError(p, "expected one of {\"translate\": …}, {\"rotate_x\": …}, "
-                                                            "{\"rotate_y\": …}, {\"rotate_z\": …}, {\"scale\": …}");
+    if (!t.is_object() || t.size() != 1)
+      throw SpecError(p,
+                      "expected one of {\"translate\": …}, {\"rotate_x\": …}, "
+                      "{\"rotate_y\": …}, {\"rotate_z\": …}, {\"scale\": …}");
     const std::string op = t.begin().key();
     const json& a = t.begin().value();
     if (op == "translate") {
@@ -46,13 +48,15 @@ Mat4 transform_of(const json& j, const std::string& path) {
     } else if (op == "rotate_x" || op == "rotate_y" || op == "rotate_z") {
       m = m * rotate(op.back() - 'x', Reader::as_number(a, p + "." + op));
     } else if (op == "scale") {
-      const Vec3 s = a.is_array() ? vec3_of(a, p + ".scale") : Vec3::Constant(Reader::as_number(a, p + ".scale"));
+      const Vec3 s = a.is_array() ? vec3_of(a, p + ".scale")
+                                  : Vec3::Constant(Reader::as_number(a, p + ".scale"));
       if (!(s.array() != 0).all()) throw SpecError(p + ".scale", "must not be zero");
       Mat4 sm = Mat4::Identity();
       sm.diagonal().head<3>() = s;
       m = m * sm;
     } else {
-      throw SpecError(p + "." + op, "unknown transform (translate, rotate_x, rotate_y, rotate_z or scale)");
+      throw SpecError(p + "." + op,
+                      "unknown transform (translate, rotate_x, rotate_y, rotate_z or scale)");
     }
   }
   return m;
@@ -79,7 +83,8 @@ std::pair<Vec3, Vec3> box_of(const json& j, const std::string& path) {
   Reader b(j, path);
   b.type_optional();
   const Vec3 lo = vec3_of(b.field("min"), b.at("min")), hi = vec3_of(b.field("max"), b.at("max"));
-  if (!(lo.array() < hi.array()).all()) throw SpecError(path, "needs min < max in every coordinate");
+  if (!(lo.array() < hi.array()).all())
+    throw SpecError(path, "needs min < max in every coordinate");
   b.finish();
   return {lo, hi};
 }
@@ -93,11 +98,16 @@ EnvironmentPtr environment_from(const json& j, const std::string& path, const Co
   if (t == "cube-map") {
     const json& f = r.field("faces");
     if (!f.is_array() || f.size() != 6)
-      throw SpecError(r.at("faces"), "expected an array of 6 image paths (+X, -X, +Y, -Y, +Z, -Z), got " + describe(f));
+      throw SpecError(
+          r.at("faces"),
+          "expected an array of 6 image paths (+X, -X, +Y, -Y, +Z, -Z), got " + describe(f));
     std::array<Image, 6> faces;
     for (std::size_t k = 0; k < 6; ++k) {
-      if (!f[k].is_string()) throw SpecError(r.at("faces") + "[" + std::to_string(k) + "]", "expected a path, got " + describe(f[k]));
-      faces[k] = read_named_file(cx, r.at("faces") + "[" + std::to_string(k) + "]", f[k].get<std::string>(),
+      if (!f[k].is_string())
+        throw SpecError(r.at("faces") + "[" + std::to_string(k) + "]",
+                        "expected a path, got " + describe(f[k]));
+      faces[k] = read_named_file(cx, r.at("faces") + "[" + std::to_string(k) + "]",
+                                 f[k].get<std::string>(),
                                  [](const std::string& file) { return read_image(file); });
     }
     std::optional<BoxProjection> box;
@@ -113,9 +123,12 @@ EnvironmentPtr environment_from(const json& j, const std::string& path, const Co
       throw SpecError(r.at("faces"), e.what());
     }
   } else {
-    Image image = read_named_file(cx, r.at("path"), r.string("path"), [](const std::string& f) { return read_image(f); });
-    if (t == "lat-long") env = std::make_shared<LatLongMap>(std::move(image));
-    else env = std::make_shared<SphereMap>(std::move(image));
+    Image image = read_named_file(cx, r.at("path"), r.string("path"),
+                                  [](const std::string& f) { return read_image(f); });
+    if (t == "lat-long")
+      env = std::make_shared<LatLongMap>(std::move(image));
+    else
+      env = std::make_shared<SphereMap>(std::move(image));
   }
   r.finish();
   return env;
@@ -147,23 +160,32 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   m.type_optional();
   Material mat;
   const std::string sh = m.choice_or("shading", {"blinn-phong", "phong", "lambert"});
-  mat.shading = sh == "phong" ? ShadingModel::phong : sh == "lambert" ? ShadingModel::lambert : ShadingModel::blinn_phong;
+  mat.shading = sh == "phong"     ? ShadingModel::phong
+                : sh == "lambert" ? ShadingModel::lambert
+                                  : ShadingModel::blinn_phong;
   if (m.has("albedo")) mat.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
   mat.specular = in_range(m, "specular", 0.0, 0.0, 1e6);
   mat.shininess = in_range(m, "shininess", 32.0, 0.0, 1e6);
   const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
   mat.bump_method = parse_normal_method(b);
-  if (m.has("texture")) {  // {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear", "srgb": false}
+  if (m.has(
+          "texture")) {  // {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear", "srgb": false}
     Reader t(m.field("texture"), m.at("texture"));
     t.type_optional();
     const std::string file = t.string("path");
     const Wrap w = wrap_of(t);
     const std::string f = t.choice_or("filter", {"trilinear", "bilinear", "nearest"});
-    const bool srgb = t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
+    const bool srgb =
+        t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
     t.finish();
     mat.texture = std::make_shared<Texture>(
-        read_named_file(cx, t.at("path"), file, [](const std::string& name) { return read_image(name); }), srgb);
-    mat.sampler = {w, w, f == "trilinear" ? Filter::trilinear : f == "bilinear" ? Filter::bilinear : Filter::nearest};
+        read_named_file(cx, t.at("path"), file,
+                        [](const std::string& name) { return read_image(name); }),
+        srgb);
+    mat.sampler = {w, w,
+                   f == "trilinear"  ? Filter::trilinear
+                   : f == "bilinear" ? Filter::bilinear
+                                     : Filter::nearest};
   }
   if (m.has("solid")) {  // {"field": SOLID, "colors": [[r,g,b], [r,g,b]]}
     Reader t(m.field("solid"), m.at("solid"));
@@ -180,10 +202,13 @@ Material material_from(const json& j, const std::string& path, const Context& cx
     //  "environment": ENV (type environment), "size": 128, "box": {"min", "max"} (type capture)}
     Reader t(m.field("reflection"), m.at("reflection"));
     const std::string rt = t.type({"environment", "capture", "planar-mirror"});
-    mat.reflection = rt == "environment" ? Reflection::environment : rt == "capture" ? Reflection::capture : Reflection::planar_mirror;
+    mat.reflection = rt == "environment" ? Reflection::environment
+                     : rt == "capture"   ? Reflection::capture
+                                         : Reflection::planar_mirror;
     mat.reflectivity = in_range(t, "amount", 1.0, 0.0, 1.0);
     mat.gloss = in_range(t, "gloss", 0.0, 0.0, 1e6);
-    if (rt == "environment" && t.has("environment")) mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);
+    if (rt == "environment" && t.has("environment"))
+      mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);
     if (rt == "capture") {
       mat.capture_size = static_cast<int>(t.integer_or("size", 128, 1, 4096));
       // Clip planes of the six views; by default from the scene's bounds.
@@ -218,8 +243,11 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.settings.ambient = s.number_or("ambient", 0.1);
     sc.settings.cull_back = s.bool_or("cull_back", true);
     sc.settings.sort_translucent = s.bool_or("sort_translucent", true);
-    sc.settings.background_environment = s.choice_or("background", {"clear", "environment"}) == "environment";
-    sc.settings.target = s.choice_or("target", {"rgba8", "float"}) == "float" ? RenderTarget::float32 : RenderTarget::rgba8;
+    sc.settings.background_environment =
+        s.choice_or("background", {"clear", "environment"}) == "environment";
+    sc.settings.target = s.choice_or("target", {"rgba8", "float"}) == "float"
+                             ? RenderTarget::float32
+                             : RenderTarget::rgba8;
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }
@@ -229,20 +257,24 @@ Scene scene_from(const json& j, const Context& cx) {
     if (c.has("look_at")) {
       Reader l(c.field("look_at"), c.at("look_at"));
       l.type_optional();
-      const Vec3 eye = vec3_of(l.field("eye"), l.at("eye")), center = vec3_of(l.field("center"), l.at("center"));
+      const Vec3 eye = vec3_of(l.field("eye"), l.at("eye")),
+                 center = vec3_of(l.field("center"), l.at("center"));
       const Vec3 up = l.has("up") ? vec3_of(l.field("up"), l.at("up")) : Vec3(0, 0, 1);
       l.finish();
-      sc.view = construct(l, [&] { return look_at(eye, center, up); });  // a degenerate camera names its field
+      sc.view = construct(
+          l, [&] { return look_at(eye, center, up); });  // a degenerate camera names its field
     } else {
       sc.view = transform_of(c.field("view"), c.at("view"));
     }
     sc.fovy = c.number_or("fovy", 40);
     sc.near = c.number_or("near", 0.5);
     sc.far = c.number_or("far", 100);
-    if (!(sc.fovy > 0 && sc.fovy < 180)) throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + num(sc.fovy));
+    if (!(sc.fovy > 0 && sc.fovy < 180))
+      throw SpecError(c.at("fovy"), "must be between 0 and 180 degrees, got " + num(sc.fovy));
     if (!(sc.near > 0)) throw SpecError(c.at("near"), "must be positive, got " + num(sc.near));
     if (!(sc.far > sc.near))
-      throw SpecError(c.at("far"), "must be greater than near (" + num(sc.near) + "), got " + num(sc.far));
+      throw SpecError(c.at("far"),
+                      "must be greater than near (" + num(sc.near) + "), got " + num(sc.far));
     c.finish();
   }
   if (r.has("lights")) {
@@ -259,7 +291,8 @@ Scene scene_from(const json& j, const Context& cx) {
       sc.lights.push_back(light);
     }
   }
-  if (r.has("environment")) sc.environment = environment_from(r.field("environment"), r.at("environment"), cx);
+  if (r.has("environment"))
+    sc.environment = environment_from(r.field("environment"), r.at("environment"), cx);
   const json& obs = r.field("objects");
   if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
   for (std::size_t k = 0; k < obs.size(); ++k) {
@@ -273,17 +306,23 @@ Scene scene_from(const json& j, const Context& cx) {
     if (o.has("resolution") && o.field("resolution").is_array()) {
       const json& rr = o.field("resolution");
       if (rr.size() != 2)
-        throw SpecError(o.at("resolution"), "expected N or [N_u, N_v], whole numbers from 1 to 4096, got " + describe(rr));
-      ob.resolution = static_cast<int>(Reader::as_integer(rr[0], o.at("resolution") + "[0]", 1, 4096));
-      ob.resolution_v = static_cast<int>(Reader::as_integer(rr[1], o.at("resolution") + "[1]", 1, 4096));
+        throw SpecError(
+            o.at("resolution"),
+            "expected N or [N_u, N_v], whole numbers from 1 to 4096, got " + describe(rr));
+      ob.resolution =
+          static_cast<int>(Reader::as_integer(rr[0], o.at("resolution") + "[0]", 1, 4096));
+      ob.resolution_v =
+          static_cast<int>(Reader::as_integer(rr[1], o.at("resolution") + "[1]", 1, 4096));
     } else {
       ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
     }
     if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"), cx);
     ob.displace = o.bool_or("displace", false);
-    if (ob.displace && !ob.bump) throw SpecError(o.at("displace"), "true displacement needs a bump");
+    if (ob.displace && !ob.bump)
+      throw SpecError(o.at("displace"), "true displacement needs a bump");
     if (ob.material.reflection == Reflection::planar_mirror && ob.surface.face_count() != 1)
-      throw SpecError(o.at("material.reflection"), "a planar mirror must be a one-face (flat) surface");
+      throw SpecError(o.at("material.reflection"),
+                      "a planar mirror must be a one-face (flat) surface");
     o.finish();
     sc.objects.push_back(std::move(ob));
   }
@@ -304,7 +343,8 @@ Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
 Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
 
 Image render(const Scene& s, RenderStats* stats) {
-  return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings, stats);
+  return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings,
+                stats);
 }
 
 }  // namespace wrinkle

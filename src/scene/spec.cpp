@@ -21,18 +21,21 @@ namespace wrinkle {
 namespace detail {
 
 namespace {
-const std::vector<std::string> kSurfaceTypes = {"plane", "sphere",     "torus",  "cylinder",  "cone",
-                                                "paraboloid", "bezier", "revolution", "subdivision"};
-const std::vector<std::string> kBumpTypes = {"waves", "gaussian", "noise", "image", "solid", "normal_map",
-                                             "constant", "none", "sum", "scale"};
-const std::vector<std::string> kSolidTypes = {"noise", "fbm", "turbulence", "marble", "wood", "checker"};
+const std::vector<std::string> kSurfaceTypes = {"plane",    "sphere",     "torus",
+                                                "cylinder", "cone",       "paraboloid",
+                                                "bezier",   "revolution", "subdivision"};
+const std::vector<std::string> kBumpTypes = {"waves",      "gaussian", "noise", "image", "solid",
+                                             "normal_map", "constant", "none",  "sum",   "scale"};
+const std::vector<std::string> kSolidTypes = {"noise",  "fbm",  "turbulence",
+                                              "marble", "wood", "checker"};
 }  // namespace
 
 SolidFieldPtr solid_from(const json& j, const std::string& path) {
   Reader r(j, path);
   const std::string t = r.type(kSolidTypes);
   SolidParams p;
-  p.kind = static_cast<SolidKind>(std::find(kSolidTypes.begin(), kSolidTypes.end(), t) - kSolidTypes.begin());
+  p.kind = static_cast<SolidKind>(std::find(kSolidTypes.begin(), kSolidTypes.end(), t) -
+                                  kSolidTypes.begin());
   if (t != "checker") {
     p.noise.frequency = r.number_or("frequency", 1.0);
     p.noise.octaves = static_cast<int>(r.integer_or("octaves", t == "noise" ? 1 : 4, 1, 16));
@@ -51,9 +54,10 @@ SolidFieldPtr solid_from(const json& j, const std::string& path) {
 
 Wrap wrap_of(Reader& r) {
   const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
-  return w == "repeat" ? Wrap::repeat : w == "clamp-to-edge" ? Wrap::clamp_to_edge : Wrap::mirrored_repeat;
+  return w == "repeat"          ? Wrap::repeat
+         : w == "clamp-to-edge" ? Wrap::clamp_to_edge
+                                : Wrap::mirrored_repeat;
 }
-
 
 namespace {
 SurfacePtr surface_from(const json& j, const std::string& path) {
@@ -88,7 +92,9 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
     std::copy(pts.begin(), pts.end(), pr.begin());
     s = construct(r, [&] { return std::make_shared<Revolution>(pr); });
   } else if (t == "subdivision") {
-    throw SpecError(r.at("type"), "a 'subdivision' surface has one surface per face: build it with make_surface_set");
+    throw SpecError(
+        r.at("type"),
+        "a 'subdivision' surface has one surface per face: build it with make_surface_set");
   }
   r.finish();
   return s;
@@ -97,14 +103,16 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
 }  // namespace
 
 SurfaceSet surface_set_from(const json& j, const std::string& path, const Context& cx) {
-  if (j.is_object() && j.contains("type") && j["type"].is_string() && j["type"].get<std::string>() == "subdivision") {
+  if (j.is_object() && j.contains("type") && j["type"].is_string() &&
+      j["type"].get<std::string>() == "subdivision") {
     Reader r(j, path);
     r.type(kSurfaceTypes);
     const std::string mesh_name = r.string("mesh");
     const std::string mesh_path = cx.resolve(mesh_name);
     SubdivisionOptions o;
-    o.scheme = r.choice_or("scheme", {"catmull-clark", "loop"}) == "loop" ? SubdivisionScheme::loop
-                                                                           : SubdivisionScheme::catmull_clark;
+    o.scheme = r.choice_or("scheme", {"catmull-clark", "loop"}) == "loop"
+                   ? SubdivisionScheme::loop
+                   : SubdivisionScheme::catmull_clark;
     o.level = static_cast<int>(r.integer_or("level", SubdivisionOptions{}.level, 1, 10));
     o.boundary = r.choice_or("boundary", {"edge-only", "edge-and-corner"}) == "edge-only"
                      ? BoundaryInterpolation::edge_only
@@ -113,11 +121,15 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     r.finish();
     SurfaceSet set;
     set.subdivision = make_subdivision_surface(
-        read_named_file(cx, r.at("mesh"), mesh_name, [](const std::string& f) { return read_control_mesh(f); }), o, mesh_path);
+        read_named_file(cx, r.at("mesh"), mesh_name,
+                        [](const std::string& f) { return read_control_mesh(f); }),
+        o, mesh_path);
     if (uv && !set.subdivision->has_uvs())
-      throw SpecError(r.at("bump_coordinates"), "'uv' needs a mesh with texture coordinates; " + mesh_path + " has none");
+      throw SpecError(r.at("bump_coordinates"),
+                      "'uv' needs a mesh with texture coordinates; " + mesh_path + " has none");
     set.bump_in_uv_space = uv;
-    for (int f = 0; f < set.subdivision->face_count(); ++f) set.faces.push_back(set.subdivision->face(f));
+    for (int f = 0; f < set.subdivision->face_count(); ++f)
+      set.faces.push_back(set.subdivision->face(f));
     return set;
   }
   return single_face(surface_from(j, path));
@@ -131,7 +143,8 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
     const double a = r.number("amplitude"), fu = r.number("fu"), fv = r.number("fv");
     b = construct(r, [&] { return std::make_shared<Waves>(a, fu, fv); });
   } else if (t == "gaussian") {
-    const double a = r.number("amplitude"), u0 = r.number("u0"), v0 = r.number("v0"), s = r.number("sigma");
+    const double a = r.number("amplitude"), u0 = r.number("u0"), v0 = r.number("v0"),
+                 s = r.number("sigma");
     b = construct(r, [&] { return std::make_shared<Gaussian>(a, u0, v0, s); });
   } else if (t == "noise") {
     NoiseParams p;
@@ -147,8 +160,10 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
     const double a = r.number("amplitude");
     const Wrap wrap = wrap_of(r);
     const int channel = static_cast<int>(r.integer_or("channel", 0, 0, 3));
-    Image image = read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
-    b = construct(r, [&] { return std::make_shared<HeightMap>(std::move(image), a, wrap, channel); });
+    Image image =
+        read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
+    b = construct(r,
+                  [&] { return std::make_shared<HeightMap>(std::move(image), a, wrap, channel); });
   } else if (t == "solid") {
     const double a = r.number("amplitude");
     const SolidFieldPtr field = solid_from(r.field("field"), r.at("field"));
@@ -158,11 +173,12 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
     const std::string file = r.string("path");
     const bool dx = r.choice_or("convention", {"opengl", "directx"}) == "directx";
     const Wrap wrap = wrap_of(r);
-    Image image = read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
+    Image image =
+        read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
     b = construct(r, [&] {
-      return std::make_shared<NormalMapDisplacement>(std::move(image),
-                                                     dx ? NormalMapConvention::directx : NormalMapConvention::opengl,
-                                                     wrap, nullptr);
+      return std::make_shared<NormalMapDisplacement>(
+          std::move(image), dx ? NormalMapConvention::directx : NormalMapConvention::opengl, wrap,
+          nullptr);
     });
   } else if (t == "constant") {
     const double c = r.number("value");
@@ -172,7 +188,8 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
   } else if (t == "sum") {
     const json& terms = r.field("terms");
     if (!terms.is_array() || terms.empty())
-      throw SpecError(r.at("terms"), "expected a non-empty array of bump specs, got " + describe(terms));
+      throw SpecError(r.at("terms"),
+                      "expected a non-empty array of bump specs, got " + describe(terms));
     std::vector<DisplacementPtr> parts;
     for (std::size_t k = 0; k < terms.size(); ++k)
       parts.push_back(bump_from(terms[k], r.at("terms") + "[" + std::to_string(k) + "]", cx));
@@ -186,7 +203,6 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
   return b;
 }
 
-
 }  // namespace detail
 
 using detail::bump_from;
@@ -197,7 +213,8 @@ using detail::surface_set_from;
 SurfacePtr make_surface(std::string_view text, std::string_view root) {
   return detail::surface_from(parse(text, root), std::string(root));
 }
-SurfaceSet make_surface_set(std::string_view text, std::string_view root, const std::filesystem::path& folder) {
+SurfaceSet make_surface_set(std::string_view text, std::string_view root,
+                            const std::filesystem::path& folder) {
   return surface_set_from(parse(text, root), std::string(root), Context{folder});
 }
 
@@ -205,7 +222,8 @@ SurfaceSet make_surface_set(const SpecSource& spec, std::string_view root) {
   return make_surface_set(spec.json, root, spec.folder);
 }
 
-DisplacementPtr make_displacement(std::string_view text, std::string_view root, const std::filesystem::path& folder) {
+DisplacementPtr make_displacement(std::string_view text, std::string_view root,
+                                  const std::filesystem::path& folder) {
   return bump_from(parse(text, root), std::string(root), Context{folder});
 }
 

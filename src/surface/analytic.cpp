@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "wrinkle/core/error.hpp"
-#include "wrinkle/core/simd_math.hpp"
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
+#include "wrinkle/core/error.hpp"
+#include "wrinkle/core/simd_math.hpp"
 
 namespace wrinkle {
 
@@ -55,8 +55,8 @@ SurfaceSample Sphere::eval(double u, double v) const {
 }
 
 namespace {
-WRINKLE_CLONES void sphere_chunk(double R, const double* __restrict s, const double* __restrict c, int n,
-                                 SampleChunk& __restrict out) {
+WRINKLE_CLONES void sphere_chunk(double R, const double* __restrict s, const double* __restrict c,
+                                 int n, SampleChunk& __restrict out) {
   const double a = kTwoPi * R, b = kPi * R, aa = kTwoPi * a, ab = kPi * a, bb = kPi * b;
   for (int i = 0; i < n; ++i) {
     const double sf = s[i], cf = c[i], st = s[n + i], ct = c[n + i];
@@ -71,7 +71,8 @@ WRINKLE_CLONES void sphere_chunk(double R, const double* __restrict s, const dou
 }  // namespace
 
 void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk],
+                             c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
   for (int i = 0; i < n; ++i) {
     ang[i] = kTwoPi * u[i];
     ang[n + i] = kPi * v[i];
@@ -81,7 +82,8 @@ void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& ou
 }
 
 // --- torus --------------------------------------------------------------------------------
-Torus::Torus(double major_radius, double minor_radius) : major_(major_radius), minor_(minor_radius) {
+Torus::Torus(double major_radius, double minor_radius)
+    : major_(major_radius), minor_(minor_radius) {
   require_positive("major_radius", major_radius);
   require_positive("minor_radius", minor_radius);
   if (!(minor_radius < major_radius))
@@ -104,8 +106,8 @@ SurfaceSample Torus::eval(double u, double v) const {
 }
 
 namespace {
-WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s, const double* __restrict c, int n,
-                                SampleChunk& __restrict out) {
+WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s,
+                                const double* __restrict c, int n, SampleChunk& __restrict out) {
   const double k2 = kTwoPi * kTwoPi;
   for (int i = 0; i < n; ++i) {
     const double sf = s[i], cf = c[i], sp = s[n + i], cp = c[n + i];
@@ -123,7 +125,8 @@ WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s, 
 }  // namespace
 
 void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk],
+                             c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
   for (int i = 0; i < n; ++i) {
     ang[i] = kTwoPi * u[i];
     ang[n + i] = kTwoPi * v[i];
@@ -184,7 +187,8 @@ SurfaceSample Paraboloid::eval(double u, double v) const {
 BezierPatch::BezierPatch(const std::array<Vec3, 16>& control_points) : cp_(control_points) {
   for (std::size_t k = 0; k < 16; ++k)
     if (!detail::in_range(cp_[k]))
-      throw SpecError("control_points[" + std::to_string(k) + "]", "must have finite coordinates of magnitude at most 1e30");
+      throw SpecError("control_points[" + std::to_string(k) + "]",
+                      "must have finite coordinates of magnitude at most 1e30");
 }
 
 SurfaceSample BezierPatch::eval(double u, double v) const {
@@ -208,7 +212,8 @@ SurfaceSample BezierPatch::eval(double u, double v) const {
 Revolution::Revolution(const std::array<Vec2, 4>& profile) : profile_(profile) {
   for (std::size_t k = 0; k < 4; ++k) {
     const std::string f = "profile[" + std::to_string(k) + "]";
-    if (!detail::in_range(profile_[k])) throw SpecError(f, "must have finite coordinates of magnitude at most 1e30");
+    if (!detail::in_range(profile_[k]))
+      throw SpecError(f, "must have finite coordinates of magnitude at most 1e30");
     if (profile_[k].x() < 0)
       throw SpecError(f, "radius r must be non-negative, got " + num(profile_[k].x()));
   }

@@ -6,19 +6,19 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "../core/detail/atomic_write.hpp"
-#include "../core/detail/validate.hpp"
-#include "wrinkle/core/limits.hpp"
 #include "../core/detail/path.hpp"
+#include "../core/detail/validate.hpp"
 #include "detail/openmesh_io.hpp"
+#include "wrinkle/core/limits.hpp"
 
 namespace wrinkle {
 
@@ -51,8 +51,8 @@ struct ObjParser {
     const long n = static_cast<long>(count);
     const long r = idx > 0 ? idx - 1 : n + idx;
     if (idx == 0 || r < 0 || r >= n)
-      fail(std::string(what) + " index " + std::to_string(idx) + " out of range (" + std::to_string(n) +
-           " defined so far)");
+      fail(std::string(what) + " index " + std::to_string(idx) + " out of range (" +
+           std::to_string(n) + " defined so far)");
     return static_cast<int>(r);
   }
 
@@ -119,9 +119,10 @@ struct ObjParser {
       const char* const end = counts.data() + counts.size();
       for (int k = 0; k < 3; ++k) {
         const auto r = std::from_chars(p, end, n[k]);
-        if (r.ec != std::errc() || n[k] < 0 || static_cast<std::size_t>(n[k]) > rest.size() || (k < 2 && (r.ptr == end || *r.ptr != '/')) ||
-            (k == 2 && r.ptr != end))
-          fail("malformed tag counts '" + counts.substr(0, 40) + "' (expected ni/nf/ns, at most the arguments on the line)");
+        if (r.ec != std::errc() || n[k] < 0 || static_cast<std::size_t>(n[k]) > rest.size() ||
+            (k < 2 && (r.ptr == end || *r.ptr != '/')) || (k == 2 && r.ptr != end))
+          fail("malformed tag counts '" + counts.substr(0, 40) +
+               "' (expected ni/nf/ns, at most the arguments on the line)");
         p = r.ptr + (k < 2 ? 1 : 0);
       }
     }
@@ -143,7 +144,8 @@ struct ObjParser {
       return static_cast<int>(i);
     };
     const auto sharp = [&](double x) {
-      if (!(std::isfinite(x) && x >= 0)) fail("tag '" + kind + "': sharpness must be a finite number ≥ 0");
+      if (!(std::isfinite(x) && x >= 0))
+        fail("tag '" + kind + "': sharpness must be a finite number ≥ 0");
       return x;
     };
     if (kind == "crease") {
@@ -155,8 +157,9 @@ struct ObjParser {
     } else if (kind == "corner") {
       if (ni < 1 || nf < 1) fail("tag 'corner' needs a vertex and a sharpness");
       for (int k = 0; k < ni; ++k)
-        mesh.corners.push_back({vertex(ints[static_cast<std::size_t>(k)]),
-                                sharp(floats[std::min<std::size_t>(static_cast<std::size_t>(k), floats.size() - 1)])});
+        mesh.corners.push_back(
+            {vertex(ints[static_cast<std::size_t>(k)]),
+             sharp(floats[std::min<std::size_t>(static_cast<std::size_t>(k), floats.size() - 1)])});
     }
     // Other tags (interpolateboundary, facevaryingpropagatecorners, …) are options, not topology.
   }
@@ -170,8 +173,11 @@ struct ObjParser {
       if (!(s >> key) || key[0] == '#') continue;
       if (key == "v") {
         Vec3 p;
-        if (!(number(s, p.x()) && number(s, p.y()) && number(s, p.z()))) fail("vertex needs three numbers");
-        if (!p.allFinite()) fail("vertex " + std::to_string(mesh.positions.size() + 1) + " (counting from 1) is not finite");
+        if (!(number(s, p.x()) && number(s, p.y()) && number(s, p.z())))
+          fail("vertex needs three numbers");
+        if (!p.allFinite())
+          fail("vertex " + std::to_string(mesh.positions.size() + 1) +
+               " (counting from 1) is not finite");
         mesh.positions.push_back(p);
       } else if (key == "vt") {
         Vec2 t;
@@ -203,20 +209,24 @@ struct MeshNames {
   std::string numbering() const {
     return mesh.file_index_base == 1 ? "counting from 1, as OBJ numbers them" : "counting from 0";
   }
-  std::string vertex(int v) const { return "vertex " + std::to_string(v + mesh.file_index_base) + " (" + numbering() + ")"; }
+  std::string vertex(int v) const {
+    return "vertex " + std::to_string(v + mesh.file_index_base) + " (" + numbering() + ")";
+  }
   std::string edge(int a, int b) const {
-    return "edge " + std::to_string(a + mesh.file_index_base) + "-" + std::to_string(b + mesh.file_index_base) + " (vertices " +
-           numbering() + ")";
+    return "edge " + std::to_string(a + mesh.file_index_base) + "-" +
+           std::to_string(b + mesh.file_index_base) + " (vertices " + numbering() + ")";
   }
   // "<file>:<line>: face 3 (counting from 1)" or "<file>: face 3 (counting from 1)".
   std::string face(int f) const {
     const std::size_t k = static_cast<std::size_t>(f);
-    const std::string where = k < mesh.face_lines.size() ? name + ":" + std::to_string(mesh.face_lines[k]) : name;
+    const std::string where =
+        k < mesh.face_lines.size() ? name + ":" + std::to_string(mesh.face_lines[k]) : name;
     return where + ": face " + std::to_string(f + 1) + " (counting from 1)";
   }
   std::string face_ref(int f) const {
     const std::size_t k = static_cast<std::size_t>(f);
-    return std::to_string(f + 1) + (k < mesh.face_lines.size() ? " (line " + std::to_string(mesh.face_lines[k]) + ")" : "");
+    return std::to_string(f + 1) +
+           (k < mesh.face_lines.size() ? " (line " + std::to_string(mesh.face_lines[k]) + ")" : "");
   }
 };
 }  // namespace
@@ -227,7 +237,8 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
   for (std::size_t i = 0; i < mesh.positions.size(); ++i)
     if (!detail::in_range(mesh.positions[i]))
       throw MeshError(name + ": " + at.vertex(static_cast<int>(i)) +
-                      (mesh.positions[i].allFinite() ? " has a coordinate of magnitude over 1e30" : " is not finite"));
+                      (mesh.positions[i].allFinite() ? " has a coordinate of magnitude over 1e30"
+                                                     : " is not finite"));
   std::map<std::pair<int, int>, int> directed;  // directed edge → face
   std::map<std::pair<int, int>, int> undirected_uses;
   // The last face each vertex was seen in: a repeat inside a face in O(1), not O(n) per corner
@@ -238,38 +249,46 @@ void validate_control_mesh(const ControlMesh& mesh, const std::string& name) {
   for (int f = 0; f < mesh.face_count(); ++f) {
     const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
     const std::string face = at.face(f);
-    if (n < 3) throw MeshError(face + " has " + std::to_string(n) + " vertices (at least 3 needed)");
-    if (offset + static_cast<std::size_t>(n) > mesh.face_vertices.size()) throw MeshError(face + " is truncated");
+    if (n < 3)
+      throw MeshError(face + " has " + std::to_string(n) + " vertices (at least 3 needed)");
+    if (offset + static_cast<std::size_t>(n) > mesh.face_vertices.size())
+      throw MeshError(face + " is truncated");
     for (int k = 0; k < n; ++k) {
       const int a = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
       const int b = mesh.face_vertices[offset + static_cast<std::size_t>((k + 1) % n)];
       if (a < 0 || a >= mesh.vertex_count())
-        throw MeshError(face + ": " + at.vertex(a) + " out of range (the mesh has " + std::to_string(mesh.vertex_count()) +
-                        " vertices)");
+        throw MeshError(face + ": " + at.vertex(a) + " out of range (the mesh has " +
+                        std::to_string(mesh.vertex_count()) + " vertices)");
       int& last = seen_in[static_cast<std::size_t>(a)];
       if (last == f) throw MeshError(face + " repeats " + at.vertex(a));
       last = f;
       if (!directed.emplace(std::make_pair(a, b), f).second)
-        throw MeshError(face + ": " + at.edge(a, b) + " is used twice in the same direction (faces " +
+        throw MeshError(face + ": " + at.edge(a, b) +
+                        " is used twice in the same direction (faces " +
                         at.face_ref(directed[{a, b}]) + " and " + at.face_ref(f) +
                         ", counting from 1): non-manifold or inconsistently oriented");
       if (++undirected_uses[{std::min(a, b), std::max(a, b)}] > 2)
-        throw MeshError(face + ": " + at.edge(a, b) + " is shared by more than two faces (non-manifold)");
+        throw MeshError(face + ": " + at.edge(a, b) +
+                        " is shared by more than two faces (non-manifold)");
     }
     offset += static_cast<std::size_t>(n);
   }
-  if (offset != mesh.face_vertices.size()) throw MeshError(name + ": face index array has extra entries");
+  if (offset != mesh.face_vertices.size())
+    throw MeshError(name + ": face index array has extra entries");
   if (mesh.has_uvs()) {
     if (mesh.face_uvs.size() != mesh.face_vertices.size())
-      throw MeshError(name + ": " + std::to_string(mesh.face_uvs.size()) + " texture-coordinate indices (face_uvs) for " +
-                      std::to_string(mesh.face_vertices.size()) + " face corners (face_vertices): one per corner is needed");
+      throw MeshError(name + ": " + std::to_string(mesh.face_uvs.size()) +
+                      " texture-coordinate indices (face_uvs) for " +
+                      std::to_string(mesh.face_vertices.size()) +
+                      " face corners (face_vertices): one per corner is needed");
     std::size_t corner = 0;
     for (int f = 0; f < mesh.face_count(); ++f)
       for (int k = 0; k < mesh.face_sizes[static_cast<std::size_t>(f)]; ++k, ++corner) {
         const int t = mesh.face_uvs[corner];
         if (t < 0 || t >= static_cast<int>(mesh.uvs.size()))
-          throw MeshError(at.face(f) + ", corner " + std::to_string(k + 1) + ": texture index " + std::to_string(t) +
-                          " out of range (0-based, " + std::to_string(mesh.uvs.size()) + " texture coordinates)");
+          throw MeshError(at.face(f) + ", corner " + std::to_string(k + 1) + ": texture index " +
+                          std::to_string(t) + " out of range (0-based, " +
+                          std::to_string(mesh.uvs.size()) + " texture coordinates)");
       }
   }
   // Creases and corners come from OBJ 't' tags, whose vertex indices count from 0 (OpenSubdiv's
@@ -321,10 +340,12 @@ void put(std::ostream& out, T x) {
 
 void write_ply(std::ostream& out, const TriangleMesh& m) {
   out << "ply\nformat binary_little_endian 1.0\ncomment written by wrinkle\n";
-  out << "element vertex " << m.positions.size() << "\nproperty double x\nproperty double y\nproperty double z\n";
+  out << "element vertex " << m.positions.size()
+      << "\nproperty double x\nproperty double y\nproperty double z\n";
   if (!m.normals.empty()) out << "property double nx\nproperty double ny\nproperty double nz\n";
   if (!m.uvs.empty()) out << "property double s\nproperty double t\n";
-  out << "element face " << m.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  out << "element face " << m.triangles.size()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
     for (int c = 0; c < 3; ++c) put(out, m.positions[i][c]);
     if (!m.normals.empty())
@@ -340,10 +361,12 @@ void write_ply(std::ostream& out, const TriangleMesh& m) {
 
 }  // namespace
 
-std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles, bool normals, bool uvs) {
+std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,
+                            bool normals, bool uvs) {
   const std::string ext = detail::lower_extension(path);
   if (ext != "obj" && ext != "ply")
-    throw MeshError(path + ": unknown mesh format '." + ext + "' for writing (expected .obj or .ply)");
+    throw MeshError(path + ": unknown mesh format '." + ext +
+                    "' for writing (expected .obj or .ply)");
   const std::size_t values = 3 + (normals ? 3 : 0) + (uvs ? 2 : 0);
   // PLY: doubles, and per triangle a count byte and three int32. OBJ: "%.17g" is at most 24
   // characters plus a separator, a line key and newline per attribute, and a corner "a/b/c" of
@@ -352,21 +375,25 @@ std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::
   std::size_t digits = 1;
   for (std::size_t v = vertices; v >= 10; v /= 10) ++digits;
   const std::size_t attributes = 1 + (normals ? 1 : 0) + (uvs ? 1 : 0);
-  return 32 + vertices * (values * 25 + attributes * 4) + triangles * (3 * (attributes * (digits + 1) + 1) + 3);
+  return 32 + vertices * (values * 25 + attributes * 4) +
+         triangles * (3 * (attributes * (digits + 1) + 1) + 3);
 }
 
 void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
   const std::string ext = detail::lower_extension(path);
   if (ext != "obj" && ext != "ply")
-    throw MeshError(path + ": unknown mesh format '." + ext + "' for writing (expected .obj or .ply)");
+    throw MeshError(path + ": unknown mesh format '." + ext +
+                    "' for writing (expected .obj or .ply)");
   if ((!m.normals.empty() && m.normals.size() != m.positions.size()) ||
       (!m.uvs.empty() && m.uvs.size() != m.positions.size()))
     throw MeshError(path + ": normals and texture coordinates must be one per vertex");
   for (const auto& tri : m.triangles)
     for (const int k : tri)
-      if (k < 0 || k >= static_cast<int>(m.positions.size())) throw MeshError(path + ": triangle index out of range");
+      if (k < 0 || k >= static_cast<int>(m.positions.size()))
+        throw MeshError(path + ": triangle index out of range");
   // No multi-gigabyte file appears without a word.
-  check_memory(mesh_file_bytes(path, m.positions.size(), m.triangles.size(), !m.normals.empty(), !m.uvs.empty()),
+  check_memory(mesh_file_bytes(path, m.positions.size(), m.triangles.size(), !m.normals.empty(),
+                               !m.uvs.empty()),
                path + ": a mesh file of " + std::to_string(m.positions.size()) + " vertices and " +
                    std::to_string(m.triangles.size()) + " triangles");
   detail::write_atomically<MeshError>(path, [&](const std::string& tmp) {
@@ -390,7 +417,8 @@ ControlMesh read_control_mesh(const std::string& path) {
     const auto bytes = std::filesystem::file_size(path, ec);
     if (!ec) {
       try {
-        check_memory(static_cast<std::size_t>(bytes) * 64, path + ": a mesh file of " + std::to_string(bytes) + " bytes");
+        check_memory(static_cast<std::size_t>(bytes) * 64,
+                     path + ": a mesh file of " + std::to_string(bytes) + " bytes");
       } catch (const Error& e) {
         throw MeshError(e.what());
       }

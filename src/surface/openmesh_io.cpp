@@ -33,7 +33,9 @@ using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
 // a face of n: a 65,535-gon in a 131 KB file is 2·10⁹ comparisons; at 1024, at most 256 per
 // byte of a binary file.
 constexpr long long kMaxFaceVertices = 1024;
-const std::string kFaceLimit = "; OFF and PLY faces may have at most 1024 (OpenMesh's import compares every pair of a face's vertices)";
+const std::string kFaceLimit =
+    "; OFF and PLY faces may have at most 1024 (OpenMesh's import compares every pair of a face's "
+    "vertices)";
 
 // The element counts a file declares.
 struct Declared {
@@ -43,7 +45,8 @@ struct Declared {
 // The file under check, read as OpenMesh will read it.
 class Source {
  public:
-  explicit Source(const std::string& path) : in(path, std::ios::binary | std::ios::ate), path_(path) {
+  explicit Source(const std::string& path)
+      : in(path, std::ios::binary | std::ios::ate), path_(path) {
     if (!in) throw MeshError(path + ": cannot open");
     bytes_ = static_cast<long long>(in.tellg());
     in.seekg(0);
@@ -60,8 +63,8 @@ class Source {
   // No more elements than the file has bytes (every element takes at least one).
   void at_most_bytes(long long n, const std::string& what) const {
     if (n < 0 || n > bytes_)
-      fail("the header declares " + std::to_string(n) + " " + what + ", more than the file's " + std::to_string(bytes_) +
-           " bytes can hold");
+      fail("the header declares " + std::to_string(n) + " " + what + ", more than the file's " +
+           std::to_string(bytes_) + " bytes can hold");
   }
 
   // One whitespace-separated token read as T with `>>`, refused unless the number is the whole
@@ -96,11 +99,13 @@ Declared check_off(Source& src) {
   std::size_t k = 0;
   for (const char c : std::string("STCN4n"))
     if (k < keyword.size() && keyword[k] == c) ++k;
-  if (keyword.substr(k) != "OFF") src.fail("not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
+  if (keyword.substr(k) != "OFF")
+    src.fail("not an OFF file (keyword '" + keyword.substr(0, 16) + "')");
   std::getline(src.in, line);
   // OpenMesh reads binary OFF in the machine's byte order (the format is big-endian), so a file
   // written elsewhere would be misread: refused rather than guessed.
-  if (line.find("BINARY") != std::string::npos) src.fail("binary OFF is not supported (write it as ASCII OFF, OBJ or PLY)");
+  if (line.find("BINARY") != std::string::npos)
+    src.fail("binary OFF is not supported (write it as ASCII OFF, OBJ or PLY)");
   // Counts and indices as unsigned (a "-1" is 4294967295), coordinates as float, the rest of
   // each vertex line skipped, faces read token by token ("3 0 1 2 -1" leaves "-1" as the next
   // face's count: a fuzzed file that made it push 4·10⁹ indices).
@@ -108,7 +113,9 @@ Declared check_off(Source& src) {
   // A failed extraction leaves OpenMesh's variable untouched (uninitialized for the counts: a
   // 5-byte "NOFF\n" made it reserve gigabytes; fuzzing), so the body must hold everything the
   // header declares.
-  const auto truncated = [&](const std::string& what) { src.fail("truncated or malformed OFF (" + what + ")"); };
+  const auto truncated = [&](const std::string& what) {
+    src.fail("truncated or malformed OFF (" + what + ")");
+  };
   unsigned counts[3] = {0, 0, 0};
   for (unsigned& c : counts)
     if (!src.clean_number(c)) truncated("missing vertex and face counts");
@@ -118,20 +125,25 @@ Declared check_off(Source& src) {
   float x;
   for (unsigned i = 0; i < counts[0] && !src.in.eof(); ++i) {
     for (int c = 0; c < (normals ? 6 : 3); ++c)
-      if (!src.clean_number(x)) truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
+      if (!src.clean_number(x))
+        truncated("vertex " + std::to_string(i) + " of " + std::to_string(counts[0]));
     std::getline(src.in, line);
   }
   for (unsigned f = 0; f < counts[1]; ++f) {
     // Faces count from 1 in messages ("face 2 of 6"), as in validate_control_mesh.
-    const auto face = [&] { return "face " + std::to_string(f + 1) + " of " + std::to_string(counts[1]); };
+    const auto face = [&] {
+      return "face " + std::to_string(f + 1) + " of " + std::to_string(counts[1]);
+    };
     unsigned valence = 0, index = 0;
     if (!src.clean_number(valence)) truncated(face());
     const long long left = src.left();
     if (valence > left / 2 + 1)
-      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) declares " + std::to_string(valence) +
-               " vertices, more than the rest of the file (" + std::to_string(left) + " bytes) holds");
+      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) declares " +
+               std::to_string(valence) + " vertices, more than the rest of the file (" +
+               std::to_string(left) + " bytes) holds");
     if (valence > kMaxFaceVertices)
-      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) has " + std::to_string(valence) + " vertices" + kFaceLimit);
+      src.fail("OFF face " + std::to_string(f + 1) + " (counting from 1) has " +
+               std::to_string(valence) + " vertices" + kFaceLimit);
     for (unsigned j = 0; j < valence; ++j)
       if (!src.clean_number(index)) truncated(face());
     if (colors) std::getline(src.in, line);
@@ -157,31 +169,38 @@ struct PlyHeader {
 enum class PlyRole {
   indices,     // the face element's vertex_indices (or vertex_index) list
   coordinate,  // vertex x y z, nx ny nz, u v / s t: read as float (binary: float or double only)
-  color,      // vertex or face red green blue alpha (and vertex diffuse_*): float or integer
+  color,       // vertex or face red green blue alpha (and vertex diffuse_*): float or integer
   other,       // anything else: one scalar of the declared type, skipped
 };
 PlyRole ply_role(const std::string& element, const PlyProperty& p) {
-  static const std::set<std::string> coordinates = {"x", "y", "z", "nx", "ny", "nz", "u", "v", "s", "t"};
-  static const std::set<std::string> vertex_colors = {"red",         "green",         "blue",        "alpha",
-                                                       "diffuse_red", "diffuse_green", "diffuse_blue"};
+  static const std::set<std::string> coordinates = {"x",  "y", "z", "nx", "ny",
+                                                    "nz", "u", "v", "s",  "t"};
+  static const std::set<std::string> vertex_colors = {
+      "red", "green", "blue", "alpha", "diffuse_red", "diffuse_green", "diffuse_blue"};
   static const std::set<std::string> face_colors = {"red", "green", "blue", "alpha"};
-  if (element == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) return PlyRole::indices;
+  if (element == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index"))
+    return PlyRole::indices;
   if (element == "vertex" && !p.list && coordinates.count(p.name)) return PlyRole::coordinate;
-  if (!p.list && ((element == "vertex" && vertex_colors.count(p.name)) || (element == "face" && face_colors.count(p.name))))
+  if (!p.list && ((element == "vertex" && vertex_colors.count(p.name)) ||
+                  (element == "face" && face_colors.count(p.name))))
     return PlyRole::color;
   return PlyRole::other;
 }
-bool is_float_type(const std::string& t) { return t == "float" || t == "float32" || t == "double" || t == "float64"; }
+bool is_float_type(const std::string& t) {
+  return t == "float" || t == "float32" || t == "double" || t == "float64";
+}
 
 // PLY header: OpenMesh loops on a header without end_header or with a malformed property
 // (fuzzing), so it must be well-formed before OpenMesh sees it, and every property it reads must
 // be one it reads as declared. Leaves `src` at the body.
 PlyHeader check_ply_header(Source& src) {
-  static const std::set<std::string> types = {"char",  "uchar",  "short", "ushort", "int",    "uint",   "float",  "double",
-                                              "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
+  static const std::set<std::string> types = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   const auto bad = [&](const std::string& what) { src.fail("PLY header: " + what); };
   std::string line;
-  if (!std::getline(src.in, line) || (line != "ply" && line != "ply\r")) bad("the first line must be 'ply'");
+  if (!std::getline(src.in, line) || (line != "ply" && line != "ply\r"))
+    bad("the first line must be 'ply'");
   PlyHeader h;
   long long total = 0;
   bool ended = false, has_format = false;
@@ -216,10 +235,12 @@ PlyHeader check_ply_header(Source& src) {
     std::string second;
     for (std::string w; ls >> w; ++words) {
       if (words == 1) second = w;
-      keyword_inside = keyword_inside || w == "element" || w == "property" || w == "comment" || w == "end_header";
+      keyword_inside = keyword_inside || w == "element" || w == "property" || w == "comment" ||
+                       w == "end_header";
     }
     for (const char c : line)
-      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') bad("a control character in line '" + line.substr(0, 40) + "'");
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+        bad("a control character in line '" + line.substr(0, 40) + "'");
     if (a == "obj_info") {
       // OpenMesh reads "obj_info" as an unknown keyword and its words as the next keywords.
       if (keyword_inside) bad("a header keyword inside '" + line.substr(0, 60) + "'");
@@ -227,15 +248,19 @@ PlyHeader check_ply_header(Source& src) {
     }
     // A property is a list when its second word is "list" ("property float z list property"
     // has five words but is no list: OpenMesh read "property" as the next keyword; fuzzing).
-    const std::size_t expected = a == "format" || a == "element" ? 3 : a == "property" ? (second == "list" ? 5 : 3) : 0;
+    const std::size_t expected = a == "format" || a == "element" ? 3
+                                 : a == "property"               ? (second == "list" ? 5 : 3)
+                                                                 : 0;
     if (expected && words != expected)
-      bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " + std::to_string(expected));
+      bad("'" + line.substr(0, 60) + "' has " + std::to_string(words) + " words, not " +
+          std::to_string(expected));
     ls.clear();
     ls.seekg(0);
     ls >> a;
     if (a == "format") {
       std::string f, v;
-      if (!(ls >> f >> v) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
+      if (!(ls >> f >> v) ||
+          (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") || v != "1.0")
         bad("unknown format line '" + line.substr(0, 60) + "'");
       // OpenMesh takes the first format line (a fuzzed header with a second one, binary, made
       // the body walk and OpenMesh disagree, and OpenMesh hung): one only.
@@ -248,7 +273,8 @@ PlyHeader check_ply_header(Source& src) {
       if (!(ls >> name >> count)) bad("element without a name and count");
       char* end = nullptr;
       const long long n = std::strtoll(count.c_str(), &end, 10);
-      if (end == count.c_str() || *end) bad("element '" + name + "': count '" + count.substr(0, 16) + "' is not a number");
+      if (end == count.c_str() || *end)
+        bad("element '" + name + "': count '" + count.substr(0, 16) + "' is not a number");
       src.at_most_bytes(n, "'" + name + "' elements");
       total += n;
       src.at_most_bytes(total, "elements");
@@ -261,10 +287,12 @@ PlyHeader check_ply_header(Source& src) {
       std::string t, t2, t3, name;
       if (!(ls >> t)) bad("empty property");
       if (t == "list") {
-        if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3)) bad("malformed list property '" + line.substr(0, 60) + "'");
+        if (!(ls >> t2 >> t3 >> name) || !types.count(t2) || !types.count(t3))
+          bad("malformed list property '" + line.substr(0, 60) + "'");
         // The only list counts OpenMesh reads.
         if (t2 != "uchar" && t2 != "uint8" && t2 != "uint16" && t2 != "int")
-          bad("list property '" + name.substr(0, 40) + "' has count type " + t2 + " (OpenMesh reads uchar, uint8, uint16 or int)");
+          bad("list property '" + name.substr(0, 40) + "' has count type " + t2 +
+              " (OpenMesh reads uchar, uint8, uint16 or int)");
         h.elements.back().properties.push_back({true, t2, t3, name});
       } else if (!types.count(t) || !(ls >> name)) {
         bad("malformed property '" + line.substr(0, 60) + "'");
@@ -290,17 +318,21 @@ PlyHeader check_ply_header(Source& src) {
       const std::string what = e.name.substr(0, 40) + " property '" + p.name.substr(0, 40) + "'";
       switch (ply_role(e.name, p)) {
         case PlyRole::indices:
-          if (is_float_type(p.type)) bad(what + " lists " + p.type + " values; vertex indices must be integers");
+          if (is_float_type(p.type))
+            bad(what + " lists " + p.type + " values; vertex indices must be integers");
           break;
         case PlyRole::coordinate:
           if (!h.ascii && !is_float_type(p.type))
-            bad(what + " is " + p.type + "; binary coordinates, normals and texture coordinates must be float or double");
+            bad(what + " is " + p.type +
+                "; binary coordinates, normals and texture coordinates must be float or double");
           break;
         case PlyRole::color:
-          if (p.type == "double" || p.type == "float64") bad(what + " is " + p.type + "; colors must be float or integers");
+          if (p.type == "double" || p.type == "float64")
+            bad(what + " is " + p.type + "; colors must be float or integers");
           break;
         case PlyRole::other:
-          if (p.list) bad(what + " is a list; the only list read is the face element's vertex_indices");
+          if (p.list)
+            bad(what + " is a list; the only list read is the face element's vertex_indices");
           break;
       }
     }
@@ -317,8 +349,10 @@ PlyHeader check_ply_header(Source& src) {
     src.in.read(c, 2);
     const long long openmesh_body = last_word_end + (c[0] == '\r' && c[1] == '\n' ? 14 : 12);
     if (openmesh_body != at)
-      bad("OpenMesh would start the binary body at byte " + std::to_string(openmesh_body) + ", not " + std::to_string(at) +
-          " (end_header must follow the last element or property line directly, with one line ending, no comment, blank "
+      bad("OpenMesh would start the binary body at byte " + std::to_string(openmesh_body) +
+          ", not " + std::to_string(at) +
+          " (end_header must follow the last element or property line directly, with one line "
+          "ending, no comment, blank "
           "line or trailing space)");
     src.in.clear();
     src.in.seekg(at);
@@ -345,11 +379,12 @@ void check_ply_body(Source& src, const PlyHeader& h) {
   const auto check_count = [&](long long n, int item_bytes) {
     const long long left = src.left();
     if (n < 0 || n > left / item_bytes + 1)
-      bad_row("a list of " + std::to_string(n) + " values, more than the rest of the file (" + std::to_string(left) +
-              " bytes) holds");
+      bad_row("a list of " + std::to_string(n) + " values, more than the rest of the file (" +
+              std::to_string(left) + " bytes) holds");
     if (n > kMaxFaceVertices) bad_row("a face of " + std::to_string(n) + " vertices" + kFaceLimit);
   };
-  const char* ends = "the body ends or holds a malformed number before the values the header declares";
+  const char* ends =
+      "the body ends or holds a malformed number before the values the header declares";
   for (const PlyElement& e : h.elements) {
     if (element == "face") return;  // OpenMesh stops reading after the faces
     element = e.name;
@@ -368,7 +403,8 @@ void check_ply_body(Source& src, const PlyHeader& h) {
             check_count(n, 2);
             for (unsigned k = 0; k < n; ++k)
               if (!src.clean_number(index)) bad_row(ends);
-          } else if (role == PlyRole::coordinate || (role == PlyRole::color && is_float_type(p.type))) {
+          } else if (role == PlyRole::coordinate ||
+                     (role == PlyRole::color && is_float_type(p.type))) {
             float value = 0;
             if (!src.clean_number(value)) bad_row(ends);
           } else if (role == PlyRole::color) {
@@ -382,9 +418,11 @@ void check_ply_body(Source& src, const PlyHeader& h) {
         } else {
           const int cb = size_of(p.count_type);
           unsigned char b[8] = {};
-          if (!src.in.read(reinterpret_cast<char*>(b), cb)) bad_row("the body ends before the values the header declares");
+          if (!src.in.read(reinterpret_cast<char*>(b), cb))
+            bad_row("the body ends before the values the header declares");
           unsigned long long u = 0;
-          for (int k = 0; k < cb; ++k) u |= static_cast<unsigned long long>(b[h.big_endian ? cb - 1 - k : k]) << (8 * k);
+          for (int k = 0; k < cb; ++k)
+            u |= static_cast<unsigned long long>(b[h.big_endian ? cb - 1 - k : k]) << (8 * k);
           long long n = static_cast<long long>(u);
           const bool is_signed = p.count_type[0] != 'u';
           if (is_signed && cb < 8 && (u >> (8 * cb - 1)) & 1) n -= 1LL << (8 * cb);  // sign-extend
@@ -452,20 +490,25 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
     const QuietOpenMesh quiet;
     ok = OpenMesh::IO::read_mesh(m, path, opt);
   }
-  if (!ok) throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
+  if (!ok)
+    throw MeshError(path + ": cannot read as " + ext + " (unreadable, truncated or malformed)");
   const auto faces = static_cast<long long>(m.n_faces());
   if (faces != declared.faces)
-    throw MeshError(path + ": " + std::to_string(declared.faces - faces) + " of " + std::to_string(declared.faces) +
-                    " faces could not be added (a repeated vertex, fewer than 3 vertices, or a non-manifold edge)");
+    throw MeshError(path + ": " + std::to_string(declared.faces - faces) + " of " +
+                    std::to_string(declared.faces) +
+                    " faces could not be added (a repeated vertex, fewer than 3 vertices, or a "
+                    "non-manifold edge)");
   // A face OpenMesh cannot attach (an edge already used in its direction) is added on copies of
   // its vertices and marked: the mesh would silently fall apart there. Its messages cannot tell
   // (the PLY reader mutes them while it reads), its marks can.
   for (const auto f : m.faces())
     if (m.status(f).fixed_nonmanifold())
       throw MeshError(path + ": face " + std::to_string(f.idx() + 1) + " (counting from 1)" +
-                      " has an edge already used by another face in the same direction (non-manifold or inconsistently oriented)");
+                      " has an edge already used by another face in the same direction "
+                      "(non-manifold or inconsistently oriented)");
   if (static_cast<long long>(m.n_vertices()) != declared.vertices)
-    throw MeshError(path + ": " + std::to_string(m.n_vertices()) + " vertices read, " + std::to_string(declared.vertices) + " declared");
+    throw MeshError(path + ": " + std::to_string(m.n_vertices()) + " vertices read, " +
+                    std::to_string(declared.vertices) + " declared");
   ControlMesh mesh;
   for (const auto v : m.vertices()) {
     const auto p = m.point(v);
@@ -485,6 +528,5 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
   }
   return mesh;
 }
-
 
 }  // namespace wrinkle

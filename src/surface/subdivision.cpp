@@ -44,8 +44,8 @@ struct SubdivisionSurface::Impl {
   std::unique_ptr<Far::TopologyRefiner> refiner;
   std::unique_ptr<Far::PatchTable> patches;
   std::unique_ptr<Far::PatchMap> map;
-  std::vector<Primvar<3>> points;  // refined vertices, then local points
-  std::vector<Primvar<2>> uvs;     // refined face-varying values, then local points
+  std::vector<Primvar<3>> points;           // refined vertices, then local points
+  std::vector<Primvar<2>> uvs;              // refined face-varying values, then local points
   std::vector<unsigned char> ngon_subface;  // per ptex face: part of an n-gon (n ≠ 4)?
   bool has_uvs = false;
   int faces = 0;
@@ -62,7 +62,8 @@ struct SubdivisionSurface::Impl {
   UVSample uv(int face, double u, double v) const;
 };
 
-std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const SubdivisionOptions& options) {
+std::size_t subdivision_memory_estimate(const ControlMesh& mesh,
+                                        const SubdivisionOptions& options) {
   const bool loop = options.scheme == SubdivisionScheme::loop;
   const double level = std::clamp(options.level, 1, 10);
   std::vector<int> incident(mesh.positions.size(), 0);
@@ -70,18 +71,22 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
   // hold stencils of O(v) points each, O(v²) in all: 220-340 MB at v = 1024, measured for a
   // 1024-gon at level 1 and a vertex in 1024 quads at level 10.
   double irregular = 0, squares = 0;
-  for (std::size_t f = 0, offset = 0; f < mesh.face_sizes.size(); offset += static_cast<std::size_t>(mesh.face_sizes[f]), ++f) {
+  for (std::size_t f = 0, offset = 0; f < mesh.face_sizes.size();
+       offset += static_cast<std::size_t>(mesh.face_sizes[f]), ++f) {
     const int n = mesh.face_sizes[f];
     if (!loop && n != 4) irregular += n, squares += static_cast<double>(n) * n;
-    for (int k = 0; k < n && offset + static_cast<std::size_t>(k) < mesh.face_vertices.size(); ++k) {
+    for (int k = 0; k < n && offset + static_cast<std::size_t>(k) < mesh.face_vertices.size();
+         ++k) {
       const int v = mesh.face_vertices[offset + static_cast<std::size_t>(k)];
-      if (v >= 0 && static_cast<std::size_t>(v) < incident.size()) ++incident[static_cast<std::size_t>(v)];
+      if (v >= 0 && static_cast<std::size_t>(v) < incident.size())
+        ++incident[static_cast<std::size_t>(v)];
     }
   }
   // Regular: 4 faces around an interior vertex (6 for Loop), 2 on a boundary (3 for Loop).
   const int interior = loop ? 6 : 4, boundary = loop ? 3 : 2;
   for (const int c : incident)
-    if (c != 0 && c != interior && c != boundary) irregular += 1, squares += static_cast<double>(c) * c;
+    if (c != 0 && c != interior && c != boundary)
+      irregular += 1, squares += static_cast<double>(c) * c;
   irregular += static_cast<double>(mesh.corners.size());
   double creases = 0;
   for (const Crease& c : mesh.creases) {
@@ -91,22 +96,25 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
       creases += std::exp2(std::min(level, std::ceil(c.sharpness)));
     }
   }
-  const double bytes =
-      4e6 + 1.5e3 * static_cast<double>(mesh.face_sizes.size()) + 10e3 * irregular * level + 6e3 * creases + 400 * squares;
+  const double bytes = 4e6 + 1.5e3 * static_cast<double>(mesh.face_sizes.size()) +
+                       10e3 * irregular * level + 6e3 * creases + 400 * squares;
   return static_cast<std::size_t>(std::min(bytes, 1e18));
 }
 
-SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name)
+SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options,
+                                       std::string name)
     : impl_(std::make_shared<Impl>()) {
   Impl& m = *impl_;
   m.options = options;
   m.name = std::move(name);
   if (options.level < 1 || options.level > 10)
-    throw SpecError("level", "must be a whole number from 1 to 10, got " + std::to_string(options.level));
+    throw SpecError("level",
+                    "must be a whole number from 1 to 10, got " + std::to_string(options.level));
   validate_control_mesh(mesh, m.name);
   try {
     char what[200];
-    std::snprintf(what, sizeof what, ": the level-%d limit surface of %d faces", options.level, mesh.face_count());
+    std::snprintf(what, sizeof what, ": the level-%d limit surface of %d faces", options.level,
+                  mesh.face_count());
     check_memory(subdivision_memory_estimate(mesh, options), m.name + what);
   } catch (const MeshError&) {
     throw;
@@ -158,7 +166,8 @@ SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const Subdivisio
                                       : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
   sdc.SetFVarLinearInterpolation(Sdc::Options::FVAR_LINEAR_CORNERS_ONLY);
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  m.refiner.reset(Factory::Create(desc, Factory::Options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdc)));
+  m.refiner.reset(
+      Factory::Create(desc, Factory::Options(loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, sdc)));
   if (!m.refiner) throw MeshError(m.name + ": OpenSubdiv rejected the topology");
 
   Far::PatchTableFactory::Options po(options.level);
@@ -176,7 +185,8 @@ SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const Subdivisio
   const int n_refined = m.refiner->GetNumVerticesTotal();
   m.points.resize(static_cast<std::size_t>(n_refined + m.patches->GetNumLocalPoints()));
   for (int i = 0; i < mesh.vertex_count(); ++i)
-    for (int c = 0; c < 3; ++c) m.points[static_cast<std::size_t>(i)].x[c] = mesh.positions[static_cast<std::size_t>(i)][c];
+    for (int c = 0; c < 3; ++c)
+      m.points[static_cast<std::size_t>(i)].x[c] = mesh.positions[static_cast<std::size_t>(i)][c];
   Far::PrimvarRefinerReal<double> primvar(*m.refiner);
   {
     Primvar<3>* src = m.points.data();
@@ -194,7 +204,8 @@ SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const Subdivisio
   if (m.has_uvs) {
     const int n_fvar = m.refiner->GetNumFVarValuesTotal(0);
     m.uvs.resize(static_cast<std::size_t>(n_fvar + m.patches->GetNumLocalPointsFaceVarying(0)));
-    for (std::size_t i = 0; i < mesh.uvs.size(); ++i) m.uvs[i].x[0] = mesh.uvs[i].x(), m.uvs[i].x[1] = mesh.uvs[i].y();
+    for (std::size_t i = 0; i < mesh.uvs.size(); ++i)
+      m.uvs[i].x[0] = mesh.uvs[i].x(), m.uvs[i].x[1] = mesh.uvs[i].y();
     Primvar<2>* src = m.uvs.data();
     for (int level = 1; level <= m.refiner->GetMaxLevel(); ++level) {
       Primvar<2>* dst = src + m.refiner->GetLevel(level - 1).GetNumFVarValues(0);
@@ -213,7 +224,8 @@ SubdivisionSurface::SubdivisionSurface(const ControlMesh& mesh, const Subdivisio
     for (int f = 0; f < mesh.face_count(); ++f) {
       const int n = mesh.face_sizes[static_cast<std::size_t>(f)];
       if (n == 4) continue;
-      for (int k = 0; k < n; ++k) m.ngon_subface[static_cast<std::size_t>(ptex.GetFaceId(f) + k)] = 1;
+      for (int k = 0; k < n; ++k)
+        m.ngon_subface[static_cast<std::size_t>(ptex.GetFaceId(f) + k)] = 1;
     }
 }
 
@@ -228,10 +240,11 @@ namespace {
 // extrapolate into points that are not on the surface (found by fuzzing `wrinkle eval`).
 void check_domain(const std::string& name, int face, double u, double v, bool triangles) {
   constexpr double tol = 1e-9;
-  if (u >= -tol && v >= -tol && u <= 1 + tol && v <= 1 + tol && (!triangles || u + v <= 1 + tol)) return;
+  if (u >= -tol && v >= -tol && u <= 1 + tol && v <= 1 + tol && (!triangles || u + v <= 1 + tol))
+    return;
   char buf[160];
-  std::snprintf(buf, sizeof buf, ": (u, v) = (%.17g, %.17g) is outside face %d's domain %s", u, v, face,
-                triangles ? "(u, v >= 0, u + v <= 1)" : "[0, 1] x [0, 1]");
+  std::snprintf(buf, sizeof buf, ": (u, v) = (%.17g, %.17g) is outside face %d's domain %s", u, v,
+                face, triangles ? "(u, v >= 0, u + v <= 1)" : "[0, 1] x [0, 1]");
   throw std::invalid_argument(name + buf);
 }
 
@@ -241,7 +254,9 @@ void check_domain(const std::string& name, int face, double u, double v, bool tr
 double flush_tiny(double x) { return std::abs(x) < 0x1p-1000 ? 0.0 : x; }
 }  // namespace
 
-SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const { return impl_->eval(face, u, v); }
+SurfaceSample SubdivisionSurface::eval(int face, double u, double v) const {
+  return impl_->eval(face, u, v);
+}
 
 SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const {
   const Impl& m = *this;
@@ -262,20 +277,24 @@ SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const
     s.p_u *= 0.5, s.p_v *= 0.5;
     s.p_uu *= 0.25, s.p_uv *= 0.25, s.p_vv *= 0.25;
   }
-  if (m.options.scheme == SubdivisionScheme::loop && m.patches->GetPatchParam(h).IsTriangleRotated()) {
+  if (m.options.scheme == SubdivisionScheme::loop &&
+      m.patches->GetPatchParam(h).IsTriangleRotated()) {
     s.p_uu = -s.p_uu, s.p_uv = -s.p_uv, s.p_vv = -s.p_vv;  // quirk: negated on rotated triangles
   }
   return s;
 }
 
-void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const double> u, std::span<const double> v,
-                                    std::span<SurfaceSample> out) const {
+void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const double> u,
+                                    std::span<const double> v, std::span<SurfaceSample> out) const {
   if (face.size() != u.size() || u.size() != v.size() || u.size() != out.size())
-    throw std::invalid_argument("SubdivisionSurface::eval_batch: face, u, v and out must have one size");
+    throw std::invalid_argument(
+        "SubdivisionSurface::eval_batch: face, u, v and out must have one size");
   for (std::size_t i = 0; i < u.size(); ++i) out[i] = eval(face[i], u[i], v[i]);
 }
 
-UVSample SubdivisionSurface::uv(int face, double u, double v) const { return impl_->uv(face, u, v); }
+UVSample SubdivisionSurface::uv(int face, double u, double v) const {
+  return impl_->uv(face, u, v);
+}
 
 UVSample SubdivisionSurface::Impl::uv(int face, double u, double v) const {
   const Impl& m = *this;
@@ -310,11 +329,13 @@ class SubdivisionSurface::Face final : public Surface {
 };
 
 SurfacePtr SubdivisionSurface::face(int f) const {
-  if (f < 0 || f >= impl_->faces) throw std::out_of_range(impl_->name + ": face " + std::to_string(f) + " out of range");
+  if (f < 0 || f >= impl_->faces)
+    throw std::out_of_range(impl_->name + ": face " + std::to_string(f) + " out of range");
   return std::make_shared<Face>(impl_, f);
 }
 
-SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name) {
+SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options,
+                                        std::string name) {
   return std::make_shared<const SubdivisionSurface>(mesh, options, std::move(name));
 }
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "detail/texels.hpp"
 #include "../core/detail/validate.hpp"
+#include "detail/texels.hpp"
 
 namespace wrinkle {
 
@@ -23,12 +23,15 @@ void catmull_rom(double f, double w[4], double dw[4]) {
 }  // namespace
 
 HeightMap::HeightMap(Image image, double amplitude, Wrap wrap, int channel)
-    : image_(std::make_shared<const Image>(std::move(image))), amplitude_(amplitude), wrap_(wrap), channel_(channel) {
+    : image_(std::make_shared<const Image>(std::move(image))),
+      amplitude_(amplitude),
+      wrap_(wrap),
+      channel_(channel) {
   detail::require_finite("amplitude", amplitude);
   if (image_->empty()) throw SpecError("path", "the height image is empty");
   if (channel < 0 || channel >= image_->channels())
-    throw SpecError("channel", "must be from 0 to " + std::to_string(image_->channels() - 1) + ", got " +
-                                   std::to_string(channel));
+    throw SpecError("channel", "must be from 0 to " + std::to_string(image_->channels() - 1) +
+                                   ", got " + std::to_string(channel));
 }
 
 DisplacementPtr HeightMap::bound_to(const SurfacePtr& surface) const {

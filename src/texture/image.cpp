@@ -10,28 +10,33 @@
 #include <ImfOutputFile.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <memory>
 
 #include "../core/detail/atomic_write.hpp"
-#include "wrinkle/core/limits.hpp"
 #include "../core/detail/path.hpp"
+#include "wrinkle/core/limits.hpp"
 
 namespace wrinkle {
 
-Image::Image(int width, int height, int channels) : width_(width), height_(height), channels_(channels) {
+Image::Image(int width, int height, int channels)
+    : width_(width), height_(height), channels_(channels) {
   if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide)
     throw ImageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
                      " outside 1 … " + std::to_string(kMaxImageSide) + " a side");
-  if (channels < 1 || channels > 4) throw ImageError("image channels must be 1 … 4, got " + std::to_string(channels));
+  if (channels < 1 || channels > 4)
+    throw ImageError("image channels must be 1 … 4, got " + std::to_string(channels));
   // Every image, read, baked or rendered, goes through the memory budget before it is allocated.
-  const std::size_t bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels) * sizeof(float);
+  const std::size_t bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                            static_cast<std::size_t>(channels) * sizeof(float);
   if (bytes > memory_budget())
-    check_memory(bytes, "an image of " + std::to_string(width) + " x " + std::to_string(height) + " x " + std::to_string(channels) + " floats");
-  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels),
+    check_memory(bytes, "an image of " + std::to_string(width) + " x " + std::to_string(height) +
+                            " x " + std::to_string(channels) + " floats");
+  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                   static_cast<std::size_t>(channels),
                0.0f);
 }
 
@@ -43,15 +48,19 @@ Eigen::Vector4d Image::texel(int x, int y) const {
 
 namespace {
 
-void check_budget(const std::string& path, std::size_t width, std::size_t height, std::size_t bytes_per_texel) {
-  if (width > static_cast<std::size_t>(kMaxImageSide) || height > static_cast<std::size_t>(kMaxImageSide))
-    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels exceeds " +
-                     std::to_string(kMaxImageSide) + " a side");
+void check_budget(const std::string& path, std::size_t width, std::size_t height,
+                  std::size_t bytes_per_texel) {
+  if (width > static_cast<std::size_t>(kMaxImageSide) ||
+      height > static_cast<std::size_t>(kMaxImageSide))
+    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                     " texels exceeds " + std::to_string(kMaxImageSide) + " a side");
   if (width * height * bytes_per_texel > kMaxImageBytes)
-    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) + " decodes to more than 1 GiB");
+    throw ImageError(path + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                     " decodes to more than 1 GiB");
   // Decoded texels plus the decoder's own buffer of the same order: twice the image.
   try {
-    check_memory(2 * width * height * bytes_per_texel, path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels");
+    check_memory(2 * width * height * bytes_per_texel,
+                 path + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels");
   } catch (const Error& e) {
     throw ImageError(e.what());
   }
@@ -67,16 +76,21 @@ using Spng = std::unique_ptr<spng_ctx, SpngDeleter>;
 Image read_png(const std::string& path, ImageInfo* info) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ImageError(path + ": cannot open");
-  const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<char> file((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
   Spng ctx(spng_ctx_new(0));
-  const auto fail = [&](int err) { return ImageError(path + ": not a valid PNG (" + spng_strerror(err) + ")"); };
+  const auto fail = [&](int err) {
+    return ImageError(path + ": not a valid PNG (" + spng_strerror(err) + ")");
+  };
   spng_set_image_limits(ctx.get(), kMaxImageSide, kMaxImageSide);
   spng_set_chunk_limits(ctx.get(), 64u << 20, 64u << 20);
   int err = spng_set_png_buffer(ctx.get(), file.data(), file.size());
   spng_ihdr ihdr{};
   if (!err) err = spng_get_ihdr(ctx.get(), &ihdr);
-  if (err == SPNG_EWIDTH || err == SPNG_EHEIGHT || err == SPNG_EUSER_WIDTH || err == SPNG_EUSER_HEIGHT)
-    throw ImageError(path + ": image too large (over " + std::to_string(kMaxImageSide) + " texels a side)");
+  if (err == SPNG_EWIDTH || err == SPNG_EHEIGHT || err == SPNG_EUSER_WIDTH ||
+      err == SPNG_EUSER_HEIGHT)
+    throw ImageError(path + ": image too large (over " + std::to_string(kMaxImageSide) +
+                     " texels a side)");
   if (err) throw fail(err);
   const bool wide = ihdr.bit_depth == 16;
   const int fmt = wide ? SPNG_FMT_RGBA16 : SPNG_FMT_RGBA8;
@@ -84,13 +98,22 @@ Image read_png(const std::string& path, ImageInfo* info) {
   std::size_t size = 0;
   if ((err = spng_decoded_image_size(ctx.get(), fmt, &size))) throw fail(err);
   std::vector<unsigned char> raw(size);
-  if ((err = spng_decode_image(ctx.get(), raw.data(), raw.size(), fmt, SPNG_DECODE_TRNS))) throw fail(err);
+  if ((err = spng_decode_image(ctx.get(), raw.data(), raw.size(), fmt, SPNG_DECODE_TRNS)))
+    throw fail(err);
   int channels = 4;
   switch (ihdr.color_type) {
-    case SPNG_COLOR_TYPE_GRAYSCALE: channels = 1; break;
-    case SPNG_COLOR_TYPE_GRAYSCALE_ALPHA: channels = 2; break;
-    case SPNG_COLOR_TYPE_TRUECOLOR: channels = 3; break;
-    default: channels = 4; break;
+    case SPNG_COLOR_TYPE_GRAYSCALE:
+      channels = 1;
+      break;
+    case SPNG_COLOR_TYPE_GRAYSCALE_ALPHA:
+      channels = 2;
+      break;
+    case SPNG_COLOR_TYPE_TRUECOLOR:
+      channels = 3;
+      break;
+    default:
+      channels = 4;
+      break;
   }
   // Gray+alpha keeps (gray, alpha) as channels 0 and 1.
   const int source[4][4] = {{0}, {0, 3}, {0, 1, 2}, {0, 1, 2, 3}};
@@ -100,7 +123,9 @@ Image read_png(const std::string& path, ImageInfo* info) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < channels; ++c) {
-        const std::size_t k = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4 +
+        const std::size_t k = (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(x)) *
+                                  4 +
                               static_cast<std::size_t>(source[channels - 1][c]);
         double v;
         if (wide) {
@@ -117,13 +142,15 @@ Image read_png(const std::string& path, ImageInfo* info) {
 }
 
 void write_png_file(const std::string& path, const Image& img, int bits) {
-  if (bits != 8 && bits != 16) throw ImageError(path + ": PNG bit depth must be 8 or 16, got " + std::to_string(bits));
+  if (bits != 8 && bits != 16)
+    throw ImageError(path + ": PNG bit depth must be 8 or 16, got " + std::to_string(bits));
   const int w = img.width(), h = img.height(), ch = img.channels();
-  const int color[4] = {SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA, SPNG_COLOR_TYPE_TRUECOLOR,
-                        SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
+  const int color[4] = {SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA,
+                        SPNG_COLOR_TYPE_TRUECOLOR, SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
   const double maxv = bits == 16 ? 65535.0 : 255.0;
   const std::size_t bytes = static_cast<std::size_t>(bits / 8);
-  std::vector<unsigned char> raw(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * static_cast<std::size_t>(ch) * bytes);
+  std::vector<unsigned char> raw(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
+                                 static_cast<std::size_t>(ch) * bytes);
   std::size_t k = 0;
   for (int y = h - 1; y >= 0; --y)
     for (int x = 0; x < w; ++x)
@@ -146,7 +173,8 @@ void write_png_file(const std::string& path, const Image& img, int bits) {
   ihdr.bit_depth = static_cast<std::uint8_t>(bits);
   ihdr.color_type = static_cast<std::uint8_t>(color[ch - 1]);
   int err = spng_set_ihdr(ctx.get(), &ihdr);
-  if (!err) err = spng_encode_image(ctx.get(), raw.data(), raw.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+  if (!err)
+    err = spng_encode_image(ctx.get(), raw.data(), raw.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
   if (err) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
   std::size_t size = 0;
   void* png = spng_get_png_buffer(ctx.get(), &size, &err);
@@ -175,11 +203,14 @@ const char* const kRGBA[4] = {"R", "G", "B", "A"};
 // data window and channels must fit the budget, before OpenEXR sees the file.
 std::size_t exr_fixed_size(const std::string& type) {
   static const std::pair<const char*, std::size_t> sizes[] = {
-      {"box2i", 16},         {"box2f", 16},        {"compression", 1}, {"lineOrder", 1}, {"envmap", 1},
-      {"deepImageState", 1}, {"float", 4},         {"double", 8},      {"int", 4},       {"v2i", 8},
-      {"v2f", 8},            {"v2d", 16},          {"v3i", 12},        {"v3f", 12},      {"v3d", 24},
-      {"m33f", 36},          {"m33d", 72},         {"m44f", 64},       {"m44d", 128},    {"tiledesc", 9},
-      {"timecode", 8},       {"keycode", 28},      {"rational", 8},    {"chromaticities", 32}};
+      {"box2i", 16},    {"box2f", 16},   {"compression", 1},
+      {"lineOrder", 1}, {"envmap", 1},   {"deepImageState", 1},
+      {"float", 4},     {"double", 8},   {"int", 4},
+      {"v2i", 8},       {"v2f", 8},      {"v2d", 16},
+      {"v3i", 12},      {"v3f", 12},     {"v3d", 24},
+      {"m33f", 36},     {"m33d", 72},    {"m44f", 64},
+      {"m44d", 128},    {"tiledesc", 9}, {"timecode", 8},
+      {"keycode", 28},  {"rational", 8}, {"chromaticities", 32}};
   for (const auto& [name, size] : sizes)
     if (type == name) return size;
   return 0;  // variable: string, stringvector, floatvector, chlist, preview, opaque types
@@ -189,17 +220,20 @@ void prescan_exr(const std::string& path, std::ifstream& in) {
   in.seekg(0, std::ios::end);
   const auto file_bytes = static_cast<long long>(in.tellg());
   in.seekg(0);
-  const auto bad = [&](const std::string& why) { return ImageError(path + ": not a valid EXR (" + why + ")"); };
+  const auto bad = [&](const std::string& why) {
+    return ImageError(path + ": not a valid EXR (" + why + ")");
+  };
   unsigned char head[8];
-  if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 ||
-      head[3] != 0x01)
+  if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f ||
+      head[2] != 0x31 || head[3] != 0x01)
     throw bad("no EXR magic number");
   const bool long_names = head[5] & 0x04, multipart = head[5] & 0x10;
   const std::size_t max_name = long_names ? 255 : 31;
   const auto read_string = [&](const char* what) {
     std::string r;
     for (char c; in.get(c) && c != 0;) {
-      if (r.size() == max_name) throw bad(std::string(what) + " longer than " + std::to_string(max_name) + " bytes");
+      if (r.size() == max_name)
+        throw bad(std::string(what) + " longer than " + std::to_string(max_name) + " bytes");
       r += c;
     }
     if (!in) throw bad("truncated header");
@@ -208,8 +242,9 @@ void prescan_exr(const std::string& path, std::ifstream& in) {
   const auto read_i32 = [&] {
     unsigned char b[4];
     if (!in.read(reinterpret_cast<char*>(b), 4)) throw bad("truncated header");
-    return static_cast<std::int32_t>(static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
-                                     static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24);
+    return static_cast<std::int32_t>(
+        static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+        static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24);
   };
   const auto pos = [&] { return static_cast<long long>(in.tellg()); };
   for (int part = 0;; ++part) {
@@ -234,17 +269,23 @@ void prescan_exr(const std::string& path, std::ifstream& in) {
           if (pos() >= end) throw bad(what + ": the channel list overruns its size");
           const std::string c = read_string("a channel name");
           if (c.empty()) break;
-          for (int k = 0; k < 4; ++k) read_i32();  // pixel type, pLinear + reserved, x and y sampling
-          if (part == 0 && (c == "R" || c == "G" || c == "B" || c == "A" || c == "Y")) ++texel_channels;
+          for (int k = 0; k < 4; ++k)
+            read_i32();  // pixel type, pLinear + reserved, x and y sampling
+          if (part == 0 && (c == "R" || c == "G" || c == "B" || c == "A" || c == "Y"))
+            ++texel_channels;
         }
         if (pos() != end) throw bad(what + ": the channel list does not fill its size");
       } else if (type == "preview") {  // width, height, then 4 bytes per texel
-        const auto pw = static_cast<std::uint32_t>(read_i32()), ph = static_cast<std::uint32_t>(read_i32());
-        if (size != 8 + 4.0 * pw * ph) throw bad(what + ": a " + std::to_string(pw) + " x " + std::to_string(ph) + " preview in " + std::to_string(size) + " bytes");
+        const auto pw = static_cast<std::uint32_t>(read_i32()),
+                   ph = static_cast<std::uint32_t>(read_i32());
+        if (size != 8 + 4.0 * pw * ph)
+          throw bad(what + ": a " + std::to_string(pw) + " x " + std::to_string(ph) +
+                    " preview in " + std::to_string(size) + " bytes");
       } else if (type == "stringvector") {  // (int32 length, bytes)… filling the size
         while (pos() < end) {
           const std::int32_t n = read_i32();
-          if (n < 0 || n > end - pos()) throw bad(what + ": a string of " + std::to_string(n) + " bytes overruns it");
+          if (n < 0 || n > end - pos())
+            throw bad(what + ": a string of " + std::to_string(n) + " bytes overruns it");
           in.seekg(n, std::ios::cur);
         }
         if (pos() != end) throw bad(what + ": the strings overrun its size");
@@ -259,7 +300,8 @@ void prescan_exr(const std::string& path, std::ifstream& in) {
       throw bad("empty header");
     }
     if (part == 0 && w > 0 && h > 0 && texel_channels > 0)
-      check_budget(path, static_cast<std::size_t>(w), static_cast<std::size_t>(h), 4 * std::min<std::size_t>(texel_channels, 4));
+      check_budget(path, static_cast<std::size_t>(w), static_cast<std::size_t>(h),
+                   4 * std::min<std::size_t>(texel_channels, 4));
     if (!multipart) return;
   }
 }
@@ -273,7 +315,8 @@ Image read_exr(const std::string& path, ImageInfo* info) {
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow();
-    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1, h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1,
+                    h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
     if (w < 1 || h < 1) throw ImageError(path + ": empty data window");
     const Imf::ChannelList& cl = file.header().channels();
     std::vector<std::string> names;
@@ -290,19 +333,24 @@ Image read_exr(const std::string& path, ImageInfo* info) {
     for (const std::string& n : names)
       if (cl.findChannel(n)->type == Imf::FLOAT) bits = 32;
     const int W = static_cast<int>(w), H = static_cast<int>(h), C = static_cast<int>(names.size());
-    std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * static_cast<std::size_t>(C));
+    std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) *
+                           static_cast<std::size_t>(C));
     Imf::FrameBuffer fb;
-    const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C), ys = xs * static_cast<std::size_t>(W);
-    char* base = reinterpret_cast<char*>(buf.data()) - static_cast<std::ptrdiff_t>(dw.min.x) * static_cast<std::ptrdiff_t>(xs) -
+    const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C),
+                      ys = xs * static_cast<std::size_t>(W);
+    char* base = reinterpret_cast<char*>(buf.data()) -
+                 static_cast<std::ptrdiff_t>(dw.min.x) * static_cast<std::ptrdiff_t>(xs) -
                  static_cast<std::ptrdiff_t>(dw.min.y) * static_cast<std::ptrdiff_t>(ys);
     for (int c = 0; c < C; ++c)
-      fb.insert(names[static_cast<std::size_t>(c)], Imf::Slice(Imf::FLOAT, base + sizeof(float) * static_cast<std::size_t>(c), xs, ys, 1, 1,
-                                         names[static_cast<std::size_t>(c)] == "A" ? 1.0 : 0.0));
+      fb.insert(names[static_cast<std::size_t>(c)],
+                Imf::Slice(Imf::FLOAT, base + sizeof(float) * static_cast<std::size_t>(c), xs, ys,
+                           1, 1, names[static_cast<std::size_t>(c)] == "A" ? 1.0 : 0.0));
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
     Image img(W, H, C);
     for (int y = 0; y < H; ++y)  // EXR rows run top to bottom
-      std::memcpy(&img.at(0, H - 1 - y, 0), buf.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
+      std::memcpy(&img.at(0, H - 1 - y, 0),
+                  buf.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
                   sizeof(float) * static_cast<std::size_t>(W * C));
     if (info) *info = {bits, C};
     return img;
@@ -315,10 +363,11 @@ Image read_exr(const std::string& path, ImageInfo* info) {
 
 void write_exr_file(const std::string& path, const Image& img) {
   const int W = img.width(), H = img.height(), C = img.channels();
-  const std::vector<std::string> names =
-      C == 1 ? std::vector<std::string>{"Y"} : C == 2 ? std::vector<std::string>{"Y", "A"}
-                                                      : std::vector<std::string>(kRGBA, kRGBA + C);
-  std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * static_cast<std::size_t>(C));
+  const std::vector<std::string> names = C == 1   ? std::vector<std::string>{"Y"}
+                                         : C == 2 ? std::vector<std::string>{"Y", "A"}
+                                                  : std::vector<std::string>(kRGBA, kRGBA + C);
+  std::vector<float> buf(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) *
+                         static_cast<std::size_t>(C));
   for (int y = 0; y < H; ++y)
     std::memcpy(buf.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(W * C),
                 img.data() + static_cast<std::size_t>(H - 1 - y) * static_cast<std::size_t>(W * C),
@@ -329,10 +378,14 @@ void write_exr_file(const std::string& path, const Image& img) {
       for (const std::string& n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
       Imf::OutputFile file(tmp.c_str(), header);
       Imf::FrameBuffer fb;
-      const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C), ys = xs * static_cast<std::size_t>(W);
+      const std::size_t xs = sizeof(float) * static_cast<std::size_t>(C),
+                        ys = xs * static_cast<std::size_t>(W);
       for (int c = 0; c < C; ++c)
         fb.insert(names[static_cast<std::size_t>(c)],
-                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(buf.data()) + sizeof(float) * static_cast<std::size_t>(c), xs, ys));
+                  Imf::Slice(Imf::FLOAT,
+                             reinterpret_cast<char*>(buf.data()) +
+                                 sizeof(float) * static_cast<std::size_t>(c),
+                             xs, ys));
       file.setFrameBuffer(fb);
       file.writePixels(H);
     } catch (const std::exception& e) {
@@ -367,13 +420,18 @@ void write_image(const std::string& path, const Image& image) {
   throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
 }
 
-double srgb_to_linear(double e) { return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4); }
-double linear_to_srgb(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055; }
+double srgb_to_linear(double e) {
+  return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+}
+double linear_to_srgb(double l) {
+  return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
+}
 
 namespace {
 Image map_color(const Image& in, double (*f)(double)) {
   Image out = in;
-  const int color = std::min(in.channels(), 3) == 2 ? 1 : std::min(in.channels(), 3);  // gray+alpha: gray only
+  const int color =
+      std::min(in.channels(), 3) == 2 ? 1 : std::min(in.channels(), 3);  // gray+alpha: gray only
   for (int y = 0; y < in.height(); ++y)
     for (int x = 0; x < in.width(); ++x)
       for (int c = 0; c < color; ++c) out.at(x, y, c) = static_cast<float>(f(in.at(x, y, c)));

@@ -20,7 +20,8 @@ Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const
   const Domain d = surface.domain();
   for (int j = 0; j < o.height; ++j)
     for (int i = 0; i < o.width; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(i);
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) +
+                            static_cast<std::size_t>(i);
       u[k] = d.u0 + d.u_extent() * (i + 0.5) / o.width;
       v[k] = d.v0 + d.v_extent() * (j + 0.5) / o.height;
     }
@@ -29,7 +30,8 @@ Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const
   const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
   for (int j = 0; j < o.height; ++j)
     for (int i = 0; i < o.width; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(i);
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(o.width) +
+                            static_cast<std::size_t>(i);
       const SurfaceFrame f = surface.frame(u[k], v[k]);
       const TangentFrame t = tangent_frame(surface.eval(u[k], v[k]), f.n);
       const Vec3 m(normals[k].dot(t.T), green * normals[k].dot(t.B), normals[k].dot(t.n));
@@ -45,14 +47,18 @@ Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention) {
   return len > 0 ? Vec3(m / len) : Vec3::UnitZ();
 }
 
-NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap, SurfacePtr surface)
+NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap,
+                                             SurfacePtr surface)
     : convention_(convention), wrap_(wrap), surface_(std::move(surface)) {
-  if (map.channels() < 3) throw SpecError("path", "a normal map needs 3 channels, got " + std::to_string(map.channels()));
+  if (map.channels() < 3)
+    throw SpecError("path", "a normal map needs 3 channels, got " + std::to_string(map.channels()));
   map_ = std::make_shared<Texture>(map);
 }
 
 BumpSample NormalMapDisplacement::eval(double u, double v) const {
-  if (!surface_) throw std::logic_error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
+  if (!surface_)
+    throw std::logic_error(
+        "a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
   const SurfaceSample s = surface_->eval(u, v);
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;
@@ -62,8 +68,10 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
   // Domain-normalized texture coordinates, as bake_normal_map writes them (texel (i, j) at
   // u0 + (i + ½)/W · (u1 − u0)).
   const Domain d = surface_->domain();
-  const Vec3 m = decode_normal(map_->sample((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent(), o), convention_);
-  const double c = std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
+  const Vec3 m = decode_normal(
+      map_->sample((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent(), o), convention_);
+  const double c =
+      std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
   const Vec3 g = -(m.x() * t.T + m.y() * t.B) / c;
   return {0.0, g.dot(s.p_u), g.dot(s.p_v)};
 }

@@ -9,8 +9,10 @@ namespace wrinkle {
 
 int wrap_index(int i, int n, Wrap wrap) {
   switch (wrap) {
-    case Wrap::repeat: return ((i % n) + n) % n;
-    case Wrap::clamp_to_edge: return std::clamp(i, 0, n - 1);
+    case Wrap::repeat:
+      return ((i % n) + n) % n;
+    case Wrap::clamp_to_edge:
+      return std::clamp(i, 0, n - 1);
     case Wrap::mirrored_repeat: {
       const int m = ((i % (2 * n)) + 2 * n) % (2 * n);  // i mod 2n
       const int a = m - n;
@@ -34,7 +36,8 @@ std::vector<Footprint> footprints(int n, int m) {
   const double r = static_cast<double>(n) / m;
   for (int i = 0; i < m; ++i) {
     const double a = i * r, b = (i + 1) * r;
-    const int k0 = static_cast<int>(std::floor(a)), k1 = std::min(n - 1, static_cast<int>(std::ceil(b)) - 1);
+    const int k0 = static_cast<int>(std::floor(a)),
+              k1 = std::min(n - 1, static_cast<int>(std::ceil(b)) - 1);
     Footprint& fp = f[static_cast<std::size_t>(i)];
     fp.first = k0;
     double total = 0;
@@ -58,7 +61,8 @@ Image downsample(const Image& in) {
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < ch; ++c) {
         double sum = 0;
-        const Footprint &px = fx[static_cast<std::size_t>(x)], &py = fy[static_cast<std::size_t>(y)];
+        const Footprint &px = fx[static_cast<std::size_t>(x)],
+                        &py = fy[static_cast<std::size_t>(y)];
         for (std::size_t j = 0; j < py.weights.size(); ++j)
           for (std::size_t i = 0; i < px.weights.size(); ++i)
             sum += px.weights[i] * py.weights[j] *
@@ -71,24 +75,32 @@ Image downsample(const Image& in) {
 Texture::Texture(const Image& image, bool srgb) {
   if (image.empty()) throw ImageError("Texture: empty image");
   levels_.push_back(srgb ? srgb_to_linear(image) : image);
-  while (levels_.back().width() > 1 || levels_.back().height() > 1) levels_.push_back(downsample(levels_.back()));
+  while (levels_.back().width() > 1 || levels_.back().height() > 1)
+    levels_.push_back(downsample(levels_.back()));
 }
 
-Eigen::Vector4d Texture::nearest(const Image& img, double s, double t, const SamplerOptions& o) const {
-  const int i = wrap_index(detail::texel_cell(std::floor(s * img.width()), img.width(), o.wrap_s), img.width(), o.wrap_s);
-  const int j = wrap_index(detail::texel_cell(std::floor(t * img.height()), img.height(), o.wrap_t), img.height(), o.wrap_t);
+Eigen::Vector4d Texture::nearest(const Image& img, double s, double t,
+                                 const SamplerOptions& o) const {
+  const int i = wrap_index(detail::texel_cell(std::floor(s * img.width()), img.width(), o.wrap_s),
+                           img.width(), o.wrap_s);
+  const int j = wrap_index(detail::texel_cell(std::floor(t * img.height()), img.height(), o.wrap_t),
+                           img.height(), o.wrap_t);
   return img.texel(i, j);
 }
 
-Eigen::Vector4d Texture::bilinear(const Image& img, double s, double t, const SamplerOptions& o) const {
+Eigen::Vector4d Texture::bilinear(const Image& img, double s, double t,
+                                  const SamplerOptions& o) const {
   const double x = s * img.width() - 0.5, y = t * img.height() - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const double a = x - fx, b = y - fy;
-  const int i0 = detail::texel_cell(fx, img.width(), o.wrap_s), j0 = detail::texel_cell(fy, img.height(), o.wrap_t);
-  const int i = wrap_index(i0, img.width(), o.wrap_s), i1 = wrap_index(i0 + 1, img.width(), o.wrap_s);
-  const int j = wrap_index(j0, img.height(), o.wrap_t), j1 = wrap_index(j0 + 1, img.height(), o.wrap_t);
-  return (1 - a) * (1 - b) * img.texel(i, j) + a * (1 - b) * img.texel(i1, j) + (1 - a) * b * img.texel(i, j1) +
-         a * b * img.texel(i1, j1);
+  const int i0 = detail::texel_cell(fx, img.width(), o.wrap_s),
+            j0 = detail::texel_cell(fy, img.height(), o.wrap_t);
+  const int i = wrap_index(i0, img.width(), o.wrap_s),
+            i1 = wrap_index(i0 + 1, img.width(), o.wrap_s);
+  const int j = wrap_index(j0, img.height(), o.wrap_t),
+            j1 = wrap_index(j0 + 1, img.height(), o.wrap_t);
+  return (1 - a) * (1 - b) * img.texel(i, j) + a * (1 - b) * img.texel(i1, j) +
+         (1 - a) * b * img.texel(i, j1) + a * b * img.texel(i1, j1);
 }
 
 Eigen::Vector4d Texture::sample(double s, double t, const SamplerOptions& o, double lod) const {
@@ -110,7 +122,8 @@ double Texture::lod(const Vec2& dx, const Vec2& dy) const {
   return std::log2(rho);
 }
 
-Eigen::Vector4d Texture::sample(double s, double t, const Vec2& dx, const Vec2& dy, const SamplerOptions& o) const {
+Eigen::Vector4d Texture::sample(double s, double t, const Vec2& dx, const Vec2& dy,
+                                const SamplerOptions& o) const {
   return sample(s, t, o, lod(dx, dy));
 }
 

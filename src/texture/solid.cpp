@@ -42,7 +42,8 @@ class Noise3 {
       w[a][1] = fade(f[a]), w[a][0] = 1 - w[a][1];
       dw[a][1] = dfade(f[a]), dw[a][0] = -dw[a][1];
       const long long c = detail::lattice_cell(f0[a]);
-      cell[a][0] = static_cast<std::size_t>(c & 255), cell[a][1] = static_cast<std::size_t>((c + 1) & 255);
+      cell[a][0] = static_cast<std::size_t>(c & 255),
+      cell[a][1] = static_cast<std::size_t>((c + 1) & 255);
     }
     SolidSample r;
     for (int k = 0; k < 2; ++k)
@@ -52,8 +53,9 @@ class Noise3 {
           const Vec3 o(f.x() - i, f.y() - j, f.z() - k);
           const double dot = g.dot(o), W = w[0][i] * w[1][j] * w[2][k];
           r.value += W * dot;
-          r.gradient += W * g + dot * Vec3(dw[0][i] * w[1][j] * w[2][k], w[0][i] * dw[1][j] * w[2][k],
-                                           w[0][i] * w[1][j] * dw[2][k]);
+          r.gradient +=
+              W * g + dot * Vec3(dw[0][i] * w[1][j] * w[2][k], w[0][i] * dw[1][j] * w[2][k],
+                                 w[0][i] * w[1][j] * dw[2][k]);
         }
     return r;
   }
@@ -86,13 +88,16 @@ class NoiseField final : public SolidField {
   SolidSample eval(const Vec3& x) const override {
     switch (p_.kind) {
       case SolidKind::noise:
-      case SolidKind::fbm: return sum(x, false);
-      case SolidKind::turbulence: return sum(x, true);
+      case SolidKind::fbm:
+        return sum(x, false);
+      case SolidKind::turbulence:
+        return sum(x, true);
       case SolidKind::marble: {
         const SolidSample t = sum(x, true);
         const double phase = p_.stripes * x.x() + p_.turbulence * t.value;
         const double c = std::cos(phase);
-        return {0.5 + 0.5 * std::sin(phase), 0.5 * c * (p_.stripes * Vec3::UnitX() + p_.turbulence * t.gradient)};
+        return {0.5 + 0.5 * std::sin(phase),
+                0.5 * c * (p_.stripes * Vec3::UnitX() + p_.turbulence * t.gradient)};
       }
       case SolidKind::wood: {
         const SolidSample n = sum(x, false);
@@ -150,10 +155,12 @@ SolidDisplacement::SolidDisplacement(SolidFieldPtr field, double amplitude, Surf
 
 BumpSample SolidDisplacement::eval(double u, double v) const {
   if (!surface_)
-    throw std::logic_error("a solid displacement needs its surface: bind it (wrinkle::bind) before evaluating");
+    throw std::logic_error(
+        "a solid displacement needs its surface: bind it (wrinkle::bind) before evaluating");
   const SurfaceSample s = surface_->eval(u, v);
   const SolidSample t = field_->eval(s.p);
-  return {amplitude_ * t.value, amplitude_ * t.gradient.dot(s.p_u), amplitude_ * t.gradient.dot(s.p_v)};
+  return {amplitude_ * t.value, amplitude_ * t.gradient.dot(s.p_u),
+          amplitude_ * t.gradient.dot(s.p_v)};
 }
 
 DisplacementPtr SolidDisplacement::bound_to(const SurfacePtr& surface) const {

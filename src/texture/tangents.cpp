@@ -10,7 +10,8 @@ namespace wrinkle {
 
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size())
-    throw std::invalid_argument("mikktspace_tangents: the mesh needs one normal and one UV per vertex");
+    throw std::invalid_argument(
+        "mikktspace_tangents: the mesh needs one normal and one UV per vertex");
   const std::size_t nt = m.triangles.size();
   struct CornerFrame {
     Vec3 t, b;
@@ -23,8 +24,10 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     const auto& tri = m.triangles[f];
     const Vec3 p0 = m.positions[static_cast<std::size_t>(tri[0])];
     const Vec2 w0 = m.uvs[static_cast<std::size_t>(tri[0])];
-    const Vec3 dp1 = m.positions[static_cast<std::size_t>(tri[1])] - p0, dp2 = m.positions[static_cast<std::size_t>(tri[2])] - p0;
-    const Vec2 d1 = m.uvs[static_cast<std::size_t>(tri[1])] - w0, d2 = m.uvs[static_cast<std::size_t>(tri[2])] - w0;
+    const Vec3 dp1 = m.positions[static_cast<std::size_t>(tri[1])] - p0,
+               dp2 = m.positions[static_cast<std::size_t>(tri[2])] - p0;
+    const Vec2 d1 = m.uvs[static_cast<std::size_t>(tri[1])] - w0,
+               d2 = m.uvs[static_cast<std::size_t>(tri[2])] - w0;
     const double det = d1.x() * d2.y() - d2.x() * d1.y();
     // ∂p/∂u and ∂p/∂v of the triangle, up to the positive factor 1/|det| (as MikkTSpace scales
     // them by the orientation sign, not by 1/det).
@@ -52,7 +55,9 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
       const CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
-      auto& g = groups.try_emplace({m.triangles[f][static_cast<std::size_t>(c)], k.orient}, Vec3::Zero(), Vec3::Zero())
+      auto& g = groups
+                    .try_emplace({m.triangles[f][static_cast<std::size_t>(c)], k.orient},
+                                 Vec3::Zero(), Vec3::Zero())
                     .first->second;  // Eigen vectors do not zero themselves
       if (k.valid) g.first += k.weight * k.t, g.second += k.weight * k.b;
     }

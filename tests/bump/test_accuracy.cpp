@@ -18,7 +18,8 @@ TEST_CASE("Convergence: first-order slope 2, printed course formula slope 1", "[
       for (const auto& b : test::bump_specs())
         if (b.name == bump) bj = b.json;
       const AccuracyReport r = accuracy_study(*make_surface(sj), make_displacement(bj), 24);
-      INFO(surface << " + " << bump << ": slope " << r.slope << ", course slope " << r.course_slope);
+      INFO(surface << " + " << bump << ": slope " << r.slope << ", course slope "
+                   << r.course_slope);
       CHECK(r.slope == Approx(2).margin(0.05));
       CHECK(r.course_slope == Approx(1).margin(0.05));
       CHECK(r.first_order_error.max > 0);
@@ -33,7 +34,8 @@ TEST_CASE("Error bound is at least the true error and within 1 % of it", "[accur
   for (const auto& s : test::surface_specs()) {
     for (const auto& b : test::bump_specs()) {
       const AccuracyReport r = accuracy_study(*make_surface(s.json), make_displacement(b.json), 48);
-      INFO(s.name << " + " << b.name << ": max bound/error " << r.max_bound_ratio << ", max error " << r.first_order_error.max);
+      INFO(s.name << " + " << b.name << ": max bound/error " << r.max_bound_ratio << ", max error "
+                  << r.first_order_error.max);
       CHECK(r.bound_violations == 0);
       if (s.name != "plane") CHECK(r.max_bound_ratio >= 1.0);
       // tan θ/θ at the largest error, and the 2e-15 rad rounding allowance relative to the
@@ -47,14 +49,16 @@ TEST_CASE("Error bound is at least the true error and within 1 % of it", "[accur
 namespace {
 // Over (face, u, v): the bound is ≥ the error everywhere, and ≤ tan θ (1 + 1e-6) + 3e-15 (the
 // rounding allowances) for the error θ. Returns the largest bound/error where θ > 1e-12 rad.
-double check_bound(const SurfaceSet& set, const DisplacementPtr& bump, const std::vector<std::array<double, 3>>& points) {
+double check_bound(const SurfaceSet& set, const DisplacementPtr& bump,
+                   const std::vector<std::array<double, 3>>& points) {
   double worst = 0;
   int checked = 0;
   for (const auto& [fd, u, v] : points) {
     const int f = static_cast<int>(fd);
     const DisplacementPtr b = set.bump_for_face(bump, f);
-    const double err = angle_between(displaced_normal(set.face(f), *b, u, v, NormalMethod::first_order),
-                                     displaced_normal(set.face(f), *b, u, v, NormalMethod::exact));
+    const double err =
+        angle_between(displaced_normal(set.face(f), *b, u, v, NormalMethod::first_order),
+                      displaced_normal(set.face(f), *b, u, v, NormalMethod::exact));
     const double bound = first_order_error_bound(set.face(f), *b, u, v);
     INFO("face " << f << " (" << u << ", " << v << "): error " << err << ", bound " << bound);
     REQUIRE(bound >= err);
@@ -75,7 +79,8 @@ TEST_CASE("The bound is tight near the sphere's poles", "[accuracy][bound][issue
   // measured here before). There |∇_S d| grows like 1/sin θ and W∇d is parallel to ∇d, which
   // the worst-case margin ignored; the bound now follows the direction and stays ≤ tan θ/θ.
   const SurfaceSet sphere = make_surface_set(R"({"type":"sphere","radius":1})");
-  const DisplacementPtr noise = make_displacement(R"({"type":"noise","amplitude":0.02,"frequency":4,"octaves":4,"seed":3})");
+  const DisplacementPtr noise =
+      make_displacement(R"({"type":"noise","amplitude":0.02,"frequency":4,"octaves":4,"seed":3})");
   std::mt19937_64 rng(15);
   std::uniform_real_distribution<double> U(0, 1);
   std::vector<std::array<double, 3>> points;
@@ -88,12 +93,15 @@ TEST_CASE("The bound is tight near the sphere's poles", "[accuracy][bound][issue
   CHECK(worst < 1.001);
 }
 
-TEST_CASE("The bound is finite and tight near the creases of a subdivision cube", "[accuracy][bound][subdivision][issue15]") {
+TEST_CASE("The bound is finite and tight near the creases of a subdivision cube",
+          "[accuracy][bound][subdivision][issue15]") {
   // Issue 15.14: near creases the curvature is large, |d| max|κ| ≥ 1 made the bound π (75 of
   // 18,000 points here) and elsewhere up to 52x (364x in the issue) the error, though the
   // offset surface did not fold: only the curvature along W∇d, and its sign, matter.
-  const SurfaceSet cube = make_surface_set(R"({"type":"subdivision","mesh":")" + std::string(WRINKLE_TEST_DATA) + R"(/creased.obj"})");
-  const DisplacementPtr noise = make_displacement(R"({"type":"noise","amplitude":0.05,"frequency":2,"octaves":2,"seed":3})");
+  const SurfaceSet cube = make_surface_set(R"({"type":"subdivision","mesh":")" +
+                                           std::string(WRINKLE_TEST_DATA) + R"(/creased.obj"})");
+  const DisplacementPtr noise =
+      make_displacement(R"({"type":"noise","amplitude":0.05,"frequency":2,"octaves":2,"seed":3})");
   std::mt19937_64 rng(16);
   std::uniform_real_distribution<double> U(0, 1);
   std::vector<std::array<double, 3>> points;
@@ -111,6 +119,7 @@ TEST_CASE("The bound is finite and tight near the creases of a subdivision cube"
 
 TEST_CASE("loglog_slope recovers a power law", "[accuracy]") {
   std::vector<double> x, y;
-  for (int k = 0; k < 10; ++k) x.push_back(std::pow(10.0, -k / 3.0)), y.push_back(5 * std::pow(x.back(), 1.7));
+  for (int k = 0; k < 10; ++k)
+    x.push_back(std::pow(10.0, -k / 3.0)), y.push_back(5 * std::pow(x.back(), 1.7));
   CHECK(loglog_slope(x, y) == Approx(1.7).epsilon(1e-12));
 }

@@ -9,8 +9,10 @@ using namespace wrinkle;
 TEST_CASE("Displacement derivatives match central differences", "[bump]") {
   std::vector<DisplacementPtr> bumps;
   for (const auto& b : test::bump_specs()) bumps.push_back(make_displacement(b.json));
-  bumps.push_back(make_displacement(R"({"type":"noise","amplitude":1,"frequency":2.5,"octaves":5,"seed":3})"));
-  bumps.push_back(make_displacement(R"({"type":"sum","terms":[{"type":"waves","amplitude":0.1,"fu":1,"fv":2},
+  bumps.push_back(
+      make_displacement(R"({"type":"noise","amplitude":1,"frequency":2.5,"octaves":5,"seed":3})"));
+  bumps.push_back(
+      make_displacement(R"({"type":"sum","terms":[{"type":"waves","amplitude":0.1,"fu":1,"fv":2},
       {"type":"scale","factor":-3,"bump":{"type":"gaussian","amplitude":1,"u0":0.2,"v0":0.7,"sigma":0.3}}]})"));
   bumps.push_back(make_formula_displacement([](auto u, auto v) {
     using std::exp, std::sin;
@@ -30,10 +32,14 @@ TEST_CASE("Displacement derivatives match central differences", "[bump]") {
   }
 }
 
-TEST_CASE("Noise is seeded, reproducible, tiles at whole frequencies, and is not trivial", "[bump][noise]") {
-  const auto a = make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":1})");
-  const auto a2 = make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":1})");
-  const auto b = make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":2})");
+TEST_CASE("Noise is seeded, reproducible, tiles at whole frequencies, and is not trivial",
+          "[bump][noise]") {
+  const auto a =
+      make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":1})");
+  const auto a2 =
+      make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":1})");
+  const auto b =
+      make_displacement(R"({"type":"noise","amplitude":1,"frequency":4,"octaves":3,"seed":2})");
   double diff = 0, range = 0;
   for (const Vec2& q : test::random_points(100, 3, 0, 1)) {
     CHECK(a->eval(q.x(), q.y()).d == a2->eval(q.x(), q.y()).d);

@@ -50,16 +50,20 @@ TEST_CASE("Hand derivations: constant d on a sphere, d = a v on a plane", "[norm
   const Constant lift(0.2);
   for (const Vec2& q : test::random_points(50, 33)) {
     const Vec3 n = sphere.frame(q.x(), q.y()).n;
-    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::exact), n) < 1e-14);
-    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::first_order), n) < 1e-14);
+    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::exact), n) <
+          1e-14);
+    CHECK(angle_between(displaced_normal(sphere, lift, q.x(), q.y(), NormalMethod::first_order),
+                        n) < 1e-14);
   }
   const Plane plane;
   const double a = 0.3;
   const auto ramp = make_formula_displacement([a](auto, auto v) { return a * v; });
   const Vec3 truth = Vec3(0, -a, 1).normalized();
   for (const Vec2& q : test::random_points(20, 34)) {
-    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::exact), truth) < 1e-15);
-    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::first_order), truth) < 1e-15);
+    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::exact), truth) <
+          1e-15);
+    CHECK(angle_between(displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::first_order),
+                        truth) < 1e-15);
     // The course's printed formula: the second term's sign is wrong, so it tilts the other way.
     const Vec3 printed = displaced_normal(plane, *ramp, q.x(), q.y(), NormalMethod::course_printed);
     CHECK(angle_between(printed, Vec3(0, a, 1).normalized()) < 1e-15);
@@ -95,15 +99,17 @@ TEST_CASE("Blinn's first-order normal equals Mikkelsen's surface-gradient normal
   }
 }
 
-TEST_CASE("Batch normals equal the scalar path, degenerate points give finite unit normals", "[normals][batch]") {
+TEST_CASE("Batch normals equal the scalar path, degenerate points give finite unit normals",
+          "[normals][batch]") {
   for (const auto& ss : test::surface_specs()) {
     const SurfacePtr s = make_surface(ss.json);
     const auto b = make_displacement(test::bump_specs()[2].json);
     std::vector<double> u, v;
     for (const Vec2& q : test::random_points(200, 37, 0, 1)) u.push_back(q.x()), v.push_back(q.y());
     for (double e : {0.0, 0.5, 1.0}) u.push_back(e), v.push_back(0), u.push_back(e), v.push_back(1);
-    for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
-                           NormalMethod::none, NormalMethod::finite_difference}) {
+    for (NormalMethod m :
+         {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+          NormalMethod::none, NormalMethod::finite_difference}) {
       std::vector<Vec3> pts(u.size()), nrm(u.size());
       displace_batch(*s, *b, u, v, m, pts, nrm);
       for (std::size_t i = 0; i < u.size(); ++i) {
@@ -123,21 +129,25 @@ TEST_CASE("Batch normals equal the scalar path, degenerate points give finite un
             const double vin = v[i] < 0.5 ? v[i] + eta : v[i] - eta;
             REQUIRE(!compute_frame(s->eval(u[i], vin)).degenerate);
             if (m == NormalMethod::none) return s->frame(u[i], vin).n;
-            return displaced_normal(*s, *b, u[i], vin, m == NormalMethod::finite_difference ? NormalMethod::exact : m);
+            return displaced_normal(*s, *b, u[i], vin,
+                                    m == NormalMethod::finite_difference ? NormalMethod::exact : m);
           };
           const Vec3 limit = (2.0 * g(1e-7) - g(2e-7)).normalized();
           // The oracle's own limit comes from stencils 1e-5 wide around points 1e-6 from the
           // pole, whose one-sided differences are good to about 5e-6 rad there (measured).
-          CHECK(angle_between(limit, nrm[i]) <= (m == NormalMethod::finite_difference ? 2e-5 : 1e-7));
+          CHECK(angle_between(limit, nrm[i]) <=
+                (m == NormalMethod::finite_difference ? 2e-5 : 1e-7));
         } else if (m == NormalMethod::finite_difference) {
-          CHECK(angle_between(displaced_normal(*s, *b, u[i], v[i], NormalMethod::exact), nrm[i]) <= 1e-7);
+          CHECK(angle_between(displaced_normal(*s, *b, u[i], v[i], NormalMethod::exact), nrm[i]) <=
+                1e-7);
         } else {
           // Analytic lanes: the batch's vectorized kernels (SLEEF sin/cos, SoA loops) against
           // the scalar path (libm, one point at a time).
           const Vec3 scalar = displaced_normal(*s, *b, u[i], v[i], m);
           CHECK(angle_between(scalar, nrm[i]) <= 1e-13);
         }
-        const Vec3 p = m == NormalMethod::none ? s->eval(u[i], v[i]).p : displaced_point(*s, *b, u[i], v[i]);
+        const Vec3 p =
+            m == NormalMethod::none ? s->eval(u[i], v[i]).p : displaced_point(*s, *b, u[i], v[i]);
         CHECK((p - pts[i]).norm() <= 1e-14 * (1 + p.norm()));
       }
     }
@@ -152,11 +162,13 @@ TEST_CASE("Displaced normals at poles and apex are the interior limits", "[norma
     using std::cos;
     return 0.05 * cos(kTwoPi * v);
   });
-  for (const SurfacePtr& s : {SurfacePtr(std::make_shared<Sphere>(1.0)), SurfacePtr(std::make_shared<Cone>(1.0, 1.5))}) {
+  for (const SurfacePtr& s :
+       {SurfacePtr(std::make_shared<Sphere>(1.0)), SurfacePtr(std::make_shared<Cone>(1.0, 1.5))}) {
     for (double u : {0.0, 0.3, 0.9}) {
       for (double v : {0.0, 1.0}) {
         if (s->type() == "cone" && v == 0.0) continue;  // the cone's base rim is regular
-        for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::finite_difference}) {
+        for (NormalMethod m :
+             {NormalMethod::exact, NormalMethod::first_order, NormalMethod::finite_difference}) {
           const Vec3 n = displaced_normal(*s, *b, u, v, m);
           INFO(s->type() << " " << to_string(m) << " at (" << u << ", " << v << ")");
           REQUIRE(n.allFinite());
@@ -166,7 +178,8 @@ TEST_CASE("Displaced normals at poles and apex are the interior limits", "[norma
           if (s->type() == "sphere") CHECK(angle_between(n, Vec3(0, 0, v == 0 ? -1 : 1)) < 1e-9);
         }
         const Vec3 e = displaced_normal(*s, *b, u, v, NormalMethod::exact);
-        CHECK(angle_between(e, displaced_normal(*s, *b, u, v, NormalMethod::finite_difference)) < 1e-8);
+        CHECK(angle_between(e, displaced_normal(*s, *b, u, v, NormalMethod::finite_difference)) <
+              1e-8);
       }
     }
   }
@@ -185,13 +198,15 @@ TEST_CASE("The error bound is anisotropic and vanishes where the math says", "[n
     return 0.05 * sin(6.0 * u);
   });
   for (const Vec2& q : test::random_points(50, 38)) {
-    const double ea = angle_between(displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::first_order),
-                                    displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::exact));
+    const double ea =
+        angle_between(displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::first_order),
+                      displaced_normal(cyl, *along_axis, q.x(), q.y(), NormalMethod::exact));
     CHECK(ea < 1e-15);
     CHECK(first_order_error_bound(cyl, *along_axis, q.x(), q.y()) < 1e-14);
     const double bound = first_order_error_bound(cyl, *around, q.x(), q.y());
-    const double err = angle_between(displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::first_order),
-                                     displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::exact));
+    const double err =
+        angle_between(displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::first_order),
+                      displaced_normal(cyl, *around, q.x(), q.y(), NormalMethod::exact));
     CHECK(bound >= err);
     if (err > 1e-12) CHECK(bound <= 1.01 * err);
   }
@@ -202,23 +217,28 @@ TEST_CASE("The error bound is anisotropic and vanishes where the math says", "[n
 }
 
 TEST_CASE("Method names round-trip and unknown names are refused", "[normals]") {
-  for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
-                         NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
+  for (NormalMethod m :
+       {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
+        NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
     CHECK(parse_normal_method(to_string(m)) == m);
   CHECK_THROWS_WITH(parse_normal_method("blinn"), Catch::Contains("unknown normal method 'blinn'"));
 }
 
-TEST_CASE("Batch functions refuse NaN and infinite parameters, naming the first", "[normals][batch][issue15]") {
+TEST_CASE("Batch functions refuse NaN and infinite parameters, naming the first",
+          "[normals][batch][issue15]") {
   // Issue 15.2, in C++: a NaN gave the normal (0, 0, 1) and the bound π without a word.
   const SurfacePtr s = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
   std::vector<double> u = {0.1, 0.2, NAN, 0.4}, v = {0.1, 0.2, 0.3, INFINITY};
   std::vector<Vec3> n(4);
   std::vector<double> bound(4);
-  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n), Catch::Contains("(u, v)[2] = (nan, 0.3"));
-  CHECK_THROWS_WITH(first_order_error_bound_batch(*s, *b, u, v, bound), Catch::Contains("(u, v)[2]"));
+  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n),
+                    Catch::Contains("(u, v)[2] = (nan, 0.3"));
+  CHECK_THROWS_WITH(first_order_error_bound_batch(*s, *b, u, v, bound),
+                    Catch::Contains("(u, v)[2]"));
   u[2] = 0.3;
-  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n), Catch::Contains("(u, v)[3] = (0.4") && Catch::Contains("inf"));
+  CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n),
+                    Catch::Contains("(u, v)[3] = (0.4") && Catch::Contains("inf"));
   v[3] = 0.4;
   CHECK_NOTHROW(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n));
 }

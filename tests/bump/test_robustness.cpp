@@ -28,8 +28,9 @@ std::vector<NamedSet> all_surfaces() {
   for (const auto& ns : test::surface_specs()) s.push_back({ns.name, make_surface_set(ns.json)});
   // A closed surface of revolution (r = 0 at both ends: two poles) and a Bézier patch whose
   // whole v = 0 edge collapses to one point (J = 0 along it).
-  s.push_back({"revolution-closed",
-               make_surface_set(R"({"type":"revolution","profile":[[0,-1],[1.3,-0.9],[1.3,0.9],[0,1]]})")});
+  s.push_back(
+      {"revolution-closed",
+       make_surface_set(R"({"type":"revolution","profile":[[0,-1],[1.3,-0.9],[1.3,0.9],[0,1]]})")});
   s.push_back({"bezier-collapsed", make_surface_set(R"({"type":"bezier","control_points":[
       [1,1,0],[1,1,0],[1,1,0],[1,1,0],[0,1,0.5],[1,1.2,0.8],[2,1,0.6],[3,1,0.1],
       [0,2,-0.3],[1,2,0.7],[2,2,1.1],[3,2,0.2],[0,3,0],[1,3,0.2],[2,3,-0.1],[3,3,0.3]]})")});
@@ -39,19 +40,23 @@ std::vector<NamedSet> all_surfaces() {
                  return std::array{u, v, 0.3 * sin(3 * u) * cos(2 * v) + 0.2 * u * v};
                }))});
   const std::string data = WRINKLE_TEST_DATA;
-  s.push_back({"catmull-clark", make_surface_set(R"({"type":"subdivision","mesh":")" + data + R"(/cube.obj"})")});
+  s.push_back({"catmull-clark",
+               make_surface_set(R"({"type":"subdivision","mesh":")" + data + R"(/cube.obj"})")});
   s.push_back({"loop", make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" + data +
                                         R"(/octahedron.obj"})")});
   // An open grid (boundary edges and corners) with its bump in texture space, and n-gons.
-  s.push_back({"grid-uv", make_surface_set(R"({"type":"subdivision","bump_coordinates":"uv","mesh":")" + data +
-                                           R"(/grid.obj"})")});
-  s.push_back({"prism", make_surface_set(R"({"type":"subdivision","mesh":")" + data + R"(/prism.obj"})")});
+  s.push_back(
+      {"grid-uv", make_surface_set(R"({"type":"subdivision","bump_coordinates":"uv","mesh":")" +
+                                   data + R"(/grid.obj"})")});
+  s.push_back(
+      {"prism", make_surface_set(R"({"type":"subdivision","mesh":")" + data + R"(/prism.obj"})")});
   return s;
 }
 
 std::vector<test::NamedSpec> all_bumps() {
   std::vector<test::NamedSpec> b = test::bump_specs();
-  b.push_back({"solid-marble", R"({"type":"solid","amplitude":0.04,"field":{"type":"marble","frequency":2}})"});
+  b.push_back({"solid-marble",
+               R"({"type":"solid","amplitude":0.04,"field":{"type":"marble","frequency":2}})"});
   b.push_back({"sum-scale", R"({"type":"sum","terms":[{"type":"scale","factor":3,"bump":
       {"type":"waves","amplitude":0.02,"fu":5,"fv":1}},{"type":"noise","amplitude":0.03,"frequency":7,"octaves":3}]})"});
   // Steep: slopes of ~30 in (u, v) and amplitudes beyond the curvature radius of the sphere
@@ -95,8 +100,8 @@ TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12",
                        using std::sin;
                        return 0.04 * sin(9 * u + 2 * v) * exp(-v);
                      }));
-  const NormalMethod methods[] = {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
-                                  NormalMethod::none};
+  const NormalMethod methods[] = {NormalMethod::exact, NormalMethod::first_order,
+                                  NormalMethod::surface_gradient, NormalMethod::none};
   constexpr int kPoints = 1600;  // per surface × bump; about half the coordinates special
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> U(0, 1);
@@ -124,8 +129,8 @@ TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12",
       for (int i = 0; i < kPoints; ++i)
         if (!(std::isfinite(bound[i]) && bound[i] >= 0)) {
           if (++failures < 20)
-            log << s.name << " / " << bname << " bound " << bound[i] << " at face " << face[i] << " ("
-                               << u[i] << ", " << v[i] << ")\n";
+            log << s.name << " / " << bname << " bound " << bound[i] << " at face " << face[i]
+                << " (" << u[i] << ", " << v[i] << ")\n";
         }
       for (NormalMethod m : methods) {
         std::vector<Vec3> points(kPoints), normals(kPoints);
@@ -140,21 +145,25 @@ TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12",
             scalar = displaced_normal(f, *fb, u[i], v[i], m);
             const Vec3 sp = displaced_point(f, *fb, u[i], v[i]);
             ++evaluations;
-            if (!sp.allFinite() && ++failures < 20) log << s.name << " / " << bname << ": point " << sp.transpose() << "\n";
+            if (!sp.allFinite() && ++failures < 20)
+              log << s.name << " / " << bname << ": point " << sp.transpose() << "\n";
           }
           const bool ok = points[i].allFinite() && normals[i].allFinite() && scalar.allFinite() &&
-                          std::abs(normals[i].norm() - 1) <= 1e-12 && std::abs(scalar.norm() - 1) <= 1e-12;
+                          std::abs(normals[i].norm() - 1) <= 1e-12 &&
+                          std::abs(scalar.norm() - 1) <= 1e-12;
           if (!ok) {
             if (++failures < 20)
-              log << s.name << " / " << bname << " / " << to_string(m) << " at face " << face[i] << " ("
-                                   << u[i] << ", " << v[i] << "): point " << points[i].transpose() << ", normal "
-                                   << normals[i].transpose() << ", scalar " << scalar.transpose() << "\n";
+              log << s.name << " / " << bname << " / " << to_string(m) << " at face " << face[i]
+                  << " (" << u[i] << ", " << v[i] << "): point " << points[i].transpose()
+                  << ", normal " << normals[i].transpose() << ", scalar " << scalar.transpose()
+                  << "\n";
           }
         }
       }
     }
   }
-  INFO(evaluations << " evaluations over " << surfaces.size() << " surfaces x " << bumps.size() << " bumps");
+  INFO(evaluations << " evaluations over " << surfaces.size() << " surfaces x " << bumps.size()
+                   << " bumps");
   CHECK(evaluations >= 1'000'000);
   INFO(log.str());
   CHECK(failures == 0);
@@ -162,8 +171,10 @@ TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12",
 
 TEST_CASE("Parameters at the ends of the accepted range evaluate finitely", "[robustness]") {
   // core/limits.hpp: |x| ≤ 1e30, positive parameters ≥ 1e-30. Just outside, constructors refuse.
-  CHECK_THROWS_WITH(make_surface(R"({"type":"sphere","radius":1e31})"), Catch::Contains("magnitude at most 1e30"));
-  CHECK_THROWS_WITH(make_surface(R"({"type":"cone","radius":1,"height":1e-31})"), Catch::Contains("at least 1e-30"));
+  CHECK_THROWS_WITH(make_surface(R"({"type":"sphere","radius":1e31})"),
+                    Catch::Contains("magnitude at most 1e30"));
+  CHECK_THROWS_WITH(make_surface(R"({"type":"cone","radius":1,"height":1e-31})"),
+                    Catch::Contains("at least 1e-30"));
   CHECK_THROWS_WITH(make_displacement(R"({"type":"waves","amplitude":2e30,"fu":1,"fv":1})"),
                     Catch::Contains("bump.amplitude: must have magnitude at most 1e30"));
   const std::vector<std::string> surfaces = {
@@ -194,13 +205,19 @@ TEST_CASE("Parameters at the ends of the accepted range evaluate finitely", "[ro
     for (const auto& bj : bumps) {
       const DisplacementPtr b = make_displacement(bj);
       std::vector<double> u(400), v(400);
-      for (std::size_t i = 0; i < u.size(); ++i) u[i] = i < 40 ? kSpecial[i % std::size(kSpecial)] : U(rng), v[i] = U(rng);
-      for (NormalMethod m : {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient}) {
+      for (std::size_t i = 0; i < u.size(); ++i)
+        u[i] = i < 40 ? kSpecial[i % std::size(kSpecial)] : U(rng), v[i] = U(rng);
+      for (NormalMethod m :
+           {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient}) {
         std::vector<Vec3> p(u.size()), nn(u.size());
         displace_batch(s, b, {}, u, v, m, p, nn);
         for (std::size_t i = 0; i < u.size(); ++i, ++n) {
-          const bool ok = p[i].allFinite() && nn[i].allFinite() && std::abs(nn[i].norm() - 1) <= 1e-12;
-          if (!ok && ++bad < 5) UNSCOPED_INFO(sj << " / " << bj << " / " << to_string(m) << " at (" << u[i] << ", " << v[i] << "): " << p[i].transpose() << " n " << nn[i].transpose() << " norm-1 " << nn[i].norm() - 1);
+          const bool ok =
+              p[i].allFinite() && nn[i].allFinite() && std::abs(nn[i].norm() - 1) <= 1e-12;
+          if (!ok && ++bad < 5)
+            UNSCOPED_INFO(sj << " / " << bj << " / " << to_string(m) << " at (" << u[i] << ", "
+                             << v[i] << "): " << p[i].transpose() << " n " << nn[i].transpose()
+                             << " norm-1 " << nn[i].norm() - 1);
         }
       }
     }
@@ -225,7 +242,8 @@ TEST_CASE("The plane far from its texture square: bumps and maps stay defined", 
       std::vector<Vec3> p(u.size()), nn(u.size());
       displace_batch(plane, b, {}, u, v, m, p, nn);
       for (std::size_t i = 0; i < u.size(); ++i)
-        if (!(p[i].allFinite() && nn[i].allFinite() && std::abs(nn[i].norm() - 1) <= 1e-12) && ++bad < 5)
+        if (!(p[i].allFinite() && nn[i].allFinite() && std::abs(nn[i].norm() - 1) <= 1e-12) &&
+            ++bad < 5)
           UNSCOPED_INFO(name << " at (" << u[i] << ", " << v[i] << ")");
     }
   CHECK(bad == 0);

@@ -10,7 +10,9 @@ using namespace wrinkle;
 namespace {
 std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
 std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("wrinkle_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("wrinkle_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 }  // namespace
 
@@ -27,11 +29,14 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   }
   int outward = 0;
   for (const auto& tri : t.mesh.triangles) {
-    const Vec3 &a = t.mesh.positions[tri[0]], &b = t.mesh.positions[tri[1]], &c = t.mesh.positions[tri[2]];
+    const Vec3 &a = t.mesh.positions[tri[0]], &b = t.mesh.positions[tri[1]],
+               &c = t.mesh.positions[tri[2]];
     const Vec3 g = (b - a).cross(c - a);
     if (g.norm() < 1e-12) continue;  // the pole rows' collapsed triangles
-    if (g.dot(a + b + c) > 0) ++outward;
-    else FAIL("inward triangle");
+    if (g.dot(a + b + c) > 0)
+      ++outward;
+    else
+      FAIL("inward triangle");
   }
   CHECK(outward >= 12 * 12 * 2 - 2 * 12);
 
@@ -42,10 +47,11 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   CHECK(r.mesh.triangles.size() == 2u * 10u * 4u);
   o.resolution_v = 0;
 
-  const SurfaceSet ico = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" + data("icosahedron.obj") + "\"}");
+  const SurfaceSet ico = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" +
+                                          data("icosahedron.obj") + "\"}");
   o.resolution = 4;
   const Tessellation l = tessellate(ico, o);
-  CHECK(l.mesh.positions.size() == 20u * 15u);   // (N+1)(N+2)/2 per triangle
+  CHECK(l.mesh.positions.size() == 20u * 15u);  // (N+1)(N+2)/2 per triangle
   CHECK(l.mesh.triangles.size() == 20u * 16u);  // N² per triangle
   for (std::size_t k = 0; k < l.parameter.size(); ++k) CHECK(l.parameter[k].sum() <= 1.0);
 
@@ -57,8 +63,10 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   for (const Vec3& p : d.mesh.positions) CHECK(p.norm() == Approx(2.5).epsilon(1e-14));
 }
 
-TEST_CASE("Written OBJ and PLY meshes read back exactly, failed writes leave nothing", "[tessellate][mesh]") {
-  const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+TEST_CASE("Written OBJ and PLY meshes read back exactly, failed writes leave nothing",
+          "[tessellate][mesh]") {
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   TessellateOptions o;
   o.resolution = 5;
   const Tessellation t = tessellate(torus, o);
@@ -84,17 +92,22 @@ TEST_CASE("Written OBJ and PLY meshes read back exactly, failed writes leave not
   const std::string missing = "/nonexistent-folder/mesh.obj";
   CHECK_THROWS_WITH(write_triangle_mesh(missing, t.mesh), Catch::Contains(missing));
   CHECK_FALSE(std::filesystem::exists(missing));
-  CHECK_THROWS_WITH(write_triangle_mesh(temp("mesh.stl"), t.mesh), Catch::Contains("unknown mesh format"));
+  CHECK_THROWS_WITH(write_triangle_mesh(temp("mesh.stl"), t.mesh),
+                    Catch::Contains("unknown mesh format"));
 }
 
-TEST_CASE("Tessellations and mesh files go through the memory budget", "[tessellate][limits][issue15]") {
+TEST_CASE("Tessellations and mesh files go through the memory budget",
+          "[tessellate][limits][issue15]") {
   // Issue 15.6: `tessellate --resolution 4096` wrote 1.5 GB without a word.
   struct Restore {
     ~Restore() { set_memory_budget(0); }
   } restore;
-  const SurfaceSet cube = make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + R"("})");
-  const SurfaceSet loop = make_surface_set(R"({"type":"subdivision","mesh":")" + data("octahedron.obj") + R"(","scheme":"loop"})");
-  const SurfaceSet torus = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const SurfaceSet cube =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + R"("})");
+  const SurfaceSet loop = make_surface_set(R"({"type":"subdivision","mesh":")" +
+                                           data("octahedron.obj") + R"(","scheme":"loop"})");
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   for (const SurfaceSet* s : {&cube, &loop, &torus}) {
     TessellateOptions o;
     o.resolution = 7;
@@ -109,7 +122,8 @@ TEST_CASE("Tessellations and mesh files go through the memory budget", "[tessell
       const std::string path = temp(std::string("budget.") + ext);
       write_triangle_mesh(path, t.mesh);
       const double actual = static_cast<double>(std::filesystem::file_size(path));
-      const double estimate = static_cast<double>(mesh_file_bytes(path, n.vertices, n.triangles, true, true));
+      const double estimate =
+          static_cast<double>(mesh_file_bytes(path, n.vertices, n.triangles, true, true));
       INFO(ext << ": " << actual << " bytes, estimated " << estimate);
       CHECK(estimate >= actual);
       CHECK(estimate <= (ext == std::string("ply") ? actual + 512 : 1.6 * actual));
@@ -119,13 +133,17 @@ TEST_CASE("Tessellations and mesh files go through the memory budget", "[tessell
   // Over the budget: refused before anything is made or written, with the figures.
   TessellateOptions big;
   big.resolution = 4096;
-  CHECK_THROWS_WITH(tessellate(cube, big), Catch::Contains("tessellate: 100712454 vertices and 201326592 triangles") &&
-                                               Catch::Contains("over the memory budget"));
+  CHECK_THROWS_WITH(tessellate(cube, big),
+                    Catch::Contains("tessellate: 100712454 vertices and 201326592 triangles") &&
+                        Catch::Contains("over the memory budget"));
   TessellateOptions o;
   o.resolution = 40;
   const Tessellation t = tessellate(torus, o);
-  set_memory_budget(mesh_file_bytes("x.ply", t.mesh.positions.size(), t.mesh.triangles.size(), true, true) - 1);
+  set_memory_budget(
+      mesh_file_bytes("x.ply", t.mesh.positions.size(), t.mesh.triangles.size(), true, true) - 1);
   const std::string path = temp("over.ply");
-  CHECK_THROWS_WITH(write_triangle_mesh(path, t.mesh), Catch::Contains("a mesh file of 1681 vertices") && Catch::Contains("over the memory budget"));
+  CHECK_THROWS_WITH(
+      write_triangle_mesh(path, t.mesh),
+      Catch::Contains("a mesh file of 1681 vertices") && Catch::Contains("over the memory budget"));
   CHECK(!std::filesystem::exists(path));
 }

@@ -22,8 +22,12 @@ TEST_CASE("Jet derivatives match central differences of the value", "[autodiff]"
   REQUIRE(j.v == Approx(f(u, v)).epsilon(1e-15));
   CHECK(j.du == Approx((f(u + h, v) - f(u - h, v)) / (2 * h)).epsilon(1e-9));
   CHECK(j.dv == Approx((f(u, v + h) - f(u, v - h)) / (2 * h)).epsilon(1e-9));
-  const auto fu = [&](double a, double b) { return f(Jet::variable(a, 0), Jet::variable(b, 1)).du; };
-  const auto fv = [&](double a, double b) { return f(Jet::variable(a, 0), Jet::variable(b, 1)).dv; };
+  const auto fu = [&](double a, double b) {
+    return f(Jet::variable(a, 0), Jet::variable(b, 1)).du;
+  };
+  const auto fv = [&](double a, double b) {
+    return f(Jet::variable(a, 0), Jet::variable(b, 1)).dv;
+  };
   CHECK(j.duu == Approx((fu(u + h, v) - fu(u - h, v)) / (2 * h)).epsilon(1e-8));
   CHECK(j.duv == Approx((fu(u, v + h) - fu(u, v - h)) / (2 * h)).epsilon(1e-8));
   CHECK(j.duv == Approx((fv(u + h, v) - fv(u - h, v)) / (2 * h)).epsilon(1e-8));

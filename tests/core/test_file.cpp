@@ -87,8 +87,10 @@ struct Writer {
 
 }  // namespace
 
-TEST_CASE("Every writer keeps the previous file when a write fails or is killed part-way", "[file]") {
-  const fs::path dir = fs::temp_directory_path() / ("wrinkle-test-file-" + std::to_string(::getpid()));
+TEST_CASE("Every writer keeps the previous file when a write fails or is killed part-way",
+          "[file]") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("wrinkle-test-file-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const Image small = noise_image(8, 8, 3, 1), large = noise_image(256, 256, 3, 2);
   const TriangleMesh small_mesh = sphere_mesh(4), large_mesh = sphere_mesh(96);
@@ -96,10 +98,12 @@ TEST_CASE("Every writer keeps the previous file when a write fails or is killed 
   for (int k = 0; k < 20000; ++k) big_json += (k ? ", " : "") + std::to_string(k * 0.37);
   big_json += "]}\n";
   const std::vector<Writer> writers = {
-      {"out.png", [&](const std::string& p) { write_png(p, small); }, [&](const std::string& p) { write_png(p, large); }},
+      {"out.png", [&](const std::string& p) { write_png(p, small); },
+       [&](const std::string& p) { write_png(p, large); }},
       {"out16.png", [&](const std::string& p) { write_png(p, small, 16); },
        [&](const std::string& p) { write_png(p, large, 16); }},
-      {"out.exr", [&](const std::string& p) { write_exr(p, small); }, [&](const std::string& p) { write_exr(p, large); }},
+      {"out.exr", [&](const std::string& p) { write_exr(p, small); },
+       [&](const std::string& p) { write_exr(p, large); }},
       {"out.obj", [&](const std::string& p) { write_triangle_mesh(p, small_mesh); },
        [&](const std::string& p) { write_triangle_mesh(p, large_mesh); }},
       {"out.ply", [&](const std::string& p) { write_triangle_mesh(p, small_mesh); },

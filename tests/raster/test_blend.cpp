@@ -22,37 +22,64 @@ Rgba8 reference(const BlendState& st, const Rgba8& s8, const Rgba8& d8) {
   }
   const auto F = [&](BlendFactor f, int c) -> double {
     switch (f) {
-      case BlendFactor::zero: return 0;
-      case BlendFactor::one: return 255;
-      case BlendFactor::src_color: return s[c];
-      case BlendFactor::one_minus_src_color: return 255 - s[c];
-      case BlendFactor::dst_color: return d[c];
-      case BlendFactor::one_minus_dst_color: return 255 - d[c];
-      case BlendFactor::src_alpha: return s[3];
-      case BlendFactor::one_minus_src_alpha: return 255 - s[3];
-      case BlendFactor::dst_alpha: return d[3];
-      case BlendFactor::one_minus_dst_alpha: return 255 - d[3];
-      case BlendFactor::constant_color: return k[c];
-      case BlendFactor::one_minus_constant_color: return 255 - k[c];
-      case BlendFactor::constant_alpha: return k[3];
-      case BlendFactor::one_minus_constant_alpha: return 255 - k[3];
-      case BlendFactor::src_alpha_saturate: return c == 3 ? 255 : std::min(s[3], 255 - d[3]);
+      case BlendFactor::zero:
+        return 0;
+      case BlendFactor::one:
+        return 255;
+      case BlendFactor::src_color:
+        return s[c];
+      case BlendFactor::one_minus_src_color:
+        return 255 - s[c];
+      case BlendFactor::dst_color:
+        return d[c];
+      case BlendFactor::one_minus_dst_color:
+        return 255 - d[c];
+      case BlendFactor::src_alpha:
+        return s[3];
+      case BlendFactor::one_minus_src_alpha:
+        return 255 - s[3];
+      case BlendFactor::dst_alpha:
+        return d[3];
+      case BlendFactor::one_minus_dst_alpha:
+        return 255 - d[3];
+      case BlendFactor::constant_color:
+        return k[c];
+      case BlendFactor::one_minus_constant_color:
+        return 255 - k[c];
+      case BlendFactor::constant_alpha:
+        return k[3];
+      case BlendFactor::one_minus_constant_alpha:
+        return 255 - k[3];
+      case BlendFactor::src_alpha_saturate:
+        return c == 3 ? 255 : std::min(s[3], 255 - d[3]);
     }
     return 0;
   };
   Rgba8 r;
   for (int c = 0; c < 4; ++c) {
     const BlendEquation eq = c == 3 ? st.equation_alpha : st.equation_rgb;
-    const auto gl_round = [](double t) { return std::floor((t + std::floor(t / 256) + 128) / 256); };
+    const auto gl_round = [](double t) {
+      return std::floor((t + std::floor(t / 256) + 128) / 256);
+    };
     const double x = gl_round(s[c] * F(c == 3 ? st.src_alpha : st.src_rgb, c));
     const double y = gl_round(d[c] * F(c == 3 ? st.dst_alpha : st.dst_rgb, c));
     double v = 0;
     switch (eq) {
-      case BlendEquation::add: v = std::min(255.0, x + y); break;
-      case BlendEquation::subtract: v = std::max(0.0, x - y); break;
-      case BlendEquation::reverse_subtract: v = std::max(0.0, y - x); break;
-      case BlendEquation::min: v = std::min(s[c], d[c]); break;
-      case BlendEquation::max: v = std::max(s[c], d[c]); break;
+      case BlendEquation::add:
+        v = std::min(255.0, x + y);
+        break;
+      case BlendEquation::subtract:
+        v = std::max(0.0, x - y);
+        break;
+      case BlendEquation::reverse_subtract:
+        v = std::max(0.0, y - x);
+        break;
+      case BlendEquation::min:
+        v = std::min(s[c], d[c]);
+        break;
+      case BlendEquation::max:
+        v = std::max(s[c], d[c]);
+        break;
     }
     r[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(v);
   }
@@ -77,25 +104,28 @@ TEST_CASE("8-bit blending equals the GL model for every factor and equation", "[
         st.constant = Eigen::Vector4d(0.2, 0.5, 0.9, 0.35);
         for (int a : values)
           for (int b : values) {
-            const Rgba8 s = {static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b), static_cast<std::uint8_t>(255 - a),
-                             static_cast<std::uint8_t>(b)};
-            const Rgba8 d = {static_cast<std::uint8_t>(b), static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(a / 2),
-                             static_cast<std::uint8_t>(255 - a)};
-            if (blend8(st, s, d) != reference(st, s, d)) FAIL(to_string(st.src_rgb) << "," << to_string(st.dst_rgb) << " "
-                                                              << to_string(st.equation_rgb) << " at " << a << "," << b);
+            const Rgba8 s = {static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b),
+                             static_cast<std::uint8_t>(255 - a), static_cast<std::uint8_t>(b)};
+            const Rgba8 d = {static_cast<std::uint8_t>(b), static_cast<std::uint8_t>(a),
+                             static_cast<std::uint8_t>(a / 2), static_cast<std::uint8_t>(255 - a)};
+            if (blend8(st, s, d) != reference(st, s, d))
+              FAIL(to_string(st.src_rgb) << "," << to_string(st.dst_rgb) << " "
+                                         << to_string(st.equation_rgb) << " at " << a << "," << b);
             ++checked;
           }
       }
   CHECK(checked == 15LL * 15 * 5 * 121);
 }
 
-TEST_CASE("GL's 8-bit product is round(a·b/255) but for 24 pairs, where it is one lower", "[blend]") {
+TEST_CASE("GL's 8-bit product is round(a·b/255) but for 24 pairs, where it is one lower",
+          "[blend]") {
   BlendState st;
   st.src_rgb = st.src_alpha = BlendFactor::dst_color;
   int lower = 0;
   for (int a = 0; a < 256; ++a)
     for (int b = 0; b < 256; ++b) {
-      const Rgba8 r = blend8(st, {static_cast<std::uint8_t>(a), 0, 0, 0}, {static_cast<std::uint8_t>(b), 0, 0, 0});
+      const Rgba8 r = blend8(st, {static_cast<std::uint8_t>(a), 0, 0, 0},
+                             {static_cast<std::uint8_t>(b), 0, 0, 0});
       const long exact = std::lround(a * b / 255.0);
       REQUIRE((r[0] == exact || r[0] == exact - 1));
       lower += r[0] != exact;
@@ -113,7 +143,8 @@ TEST_CASE("Float blending is the formula, unclamped", "[blend]") {
   CHECK(r[2] == 0.125 + 0.75);
   CHECK(r[3] == 0.25);  // alpha: ONE, ZERO
   st.src_rgb = st.dst_rgb = BlendFactor::one;
-  CHECK(blend(st, Eigen::Vector4d(0.8, 0, 0, 0), Eigen::Vector4d(0.7, 0, 0, 0))[0] == Approx(1.5));  // no clamp
+  CHECK(blend(st, Eigen::Vector4d(0.8, 0, 0, 0), Eigen::Vector4d(0.7, 0, 0, 0))[0] ==
+        Approx(1.5));  // no clamp
   st.equation_rgb = BlendEquation::reverse_subtract;
   CHECK(blend(st, Eigen::Vector4d(0.8, 0, 0, 0), Eigen::Vector4d(0.5, 0, 0, 0))[0] == Approx(-0.3));
   st.equation_rgb = BlendEquation::min;
@@ -144,7 +175,8 @@ TEST_CASE("Image blending: n images, each weighted 1/n", "[blend]") {
     st.src_rgb = st.src_alpha = BlendFactor::constant_alpha;
     st.dst_rgb = st.dst_alpha = BlendFactor::one;
     st.constant = Eigen::Vector4d(0, 0, 0, 1.0 / static_cast<double>(n));
-    const int k = static_cast<int>(std::lround(255.0 / static_cast<double>(n)));  // the 8-bit constant
+    const int k =
+        static_cast<int>(std::lround(255.0 / static_cast<double>(n)));  // the 8-bit constant
     for (int trial = 0; trial < 200; ++trial) {
       std::vector<Rgba8> s(n);
       for (auto& x : s)
@@ -190,5 +222,6 @@ TEST_CASE("Blend-state strings: two or four factors, one or two equations", "[bl
   CHECK(st.equation_alpha == BlendEquation::min);
   CHECK_THROWS_WITH(parse_blend_func("ONE,ZERO,ONE", st), Catch::Contains("got 'ONE,ZERO,ONE'"));
   CHECK_THROWS_WITH(parse_blend_func("ONE,HALF", st), Catch::Contains("'HALF'"));
-  CHECK_THROWS_WITH(parse_blend_equations("ADD,ADD,ADD", st), Catch::Contains("expected EQ or EQ,EQ_ALPHA"));
+  CHECK_THROWS_WITH(parse_blend_equations("ADD,ADD,ADD", st),
+                    Catch::Contains("expected EQ or EQ,EQ_ALPHA"));
 }

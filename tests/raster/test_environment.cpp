@@ -35,7 +35,8 @@ CubeMap labelled_cube(int n) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const Eigen::Vector4d c = sky(cube_direction(f, (i + 0.5) / n, (j + 0.5) / n));
-        for (int k = 0; k < 4; ++k) faces[static_cast<std::size_t>(f)].at(i, j, k) = static_cast<float>(c[k]);
+        for (int k = 0; k < 4; ++k)
+          faces[static_cast<std::size_t>(f)].at(i, j, k) = static_cast<float>(c[k]);
       }
   }
   return CubeMap(std::move(faces));
@@ -60,9 +61,12 @@ TEST_CASE("Cube-map axis and edge directions follow the GL table", "[environment
   };
   const double a = 0.3, b = -0.6;
   const Row rows[] = {
-      {{1, b, a}, 0, 0.5 * (-a + 1), 0.5 * (-b + 1)},   {{-1, b, a}, 1, 0.5 * (a + 1), 0.5 * (-b + 1)},
-      {{a, 1, b}, 2, 0.5 * (a + 1), 0.5 * (b + 1)},     {{a, -1, b}, 3, 0.5 * (a + 1), 0.5 * (-b + 1)},
-      {{a, b, 1}, 4, 0.5 * (a + 1), 0.5 * (-b + 1)},    {{a, b, -1}, 5, 0.5 * (-a + 1), 0.5 * (-b + 1)},
+      {{1, b, a}, 0, 0.5 * (-a + 1), 0.5 * (-b + 1)},
+      {{-1, b, a}, 1, 0.5 * (a + 1), 0.5 * (-b + 1)},
+      {{a, 1, b}, 2, 0.5 * (a + 1), 0.5 * (b + 1)},
+      {{a, -1, b}, 3, 0.5 * (a + 1), 0.5 * (-b + 1)},
+      {{a, b, 1}, 4, 0.5 * (a + 1), 0.5 * (-b + 1)},
+      {{a, b, -1}, 5, 0.5 * (-a + 1), 0.5 * (-b + 1)},
   };
   for (const Row& w : rows) {
     for (double scale : {1.0, 2.5}) {
@@ -84,21 +88,25 @@ TEST_CASE("Cube-map axis and edge directions follow the GL table", "[environment
     r[i] = r[i] < 0 ? -1 : 1, r[j] = r[j] < 0 ? -1 : 1;  // on an edge (or corner) of the cube
     const CubeCoord c = cube_face(r);
     CHECK((cube_direction(c.face, c.s, c.t) - r).norm() < 1e-14);
-    CHECK(std::max(std::abs(c.s - 0.5), std::abs(c.t - 0.5)) == Approx(0.5).margin(1e-15));  // on the face's border
+    CHECK(std::max(std::abs(c.s - 0.5), std::abs(c.t - 0.5)) ==
+          Approx(0.5).margin(1e-15));  // on the face's border
   }
 }
 
-TEST_CASE("Seamless cube-map filtering is continuous across every edge and corner", "[environment]") {
+TEST_CASE("Seamless cube-map filtering is continuous across every edge and corner",
+          "[environment]") {
   // Walk great circles that cross every edge (and pass next to the corners) in small steps; the
   // sampled color must change by at most (largest texel-to-texel difference) · (step / texel).
   const int n = 16;
   const CubeMap cube = labelled_cube(n);
-  double texel_jump = 0;  // the largest difference of neighboring texel centers' colors: ~0.4 · (2/n) · √2
+  double texel_jump =
+      0;  // the largest difference of neighboring texel centers' colors: ~0.4 · (2/n) · √2
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j + 1 < n; ++j)
       for (int i = 0; i + 1 < n; ++i)
-        texel_jump = std::max({texel_jump, (cube.face(f).texel(i + 1, j) - cube.face(f).texel(i, j)).norm(),
-                               (cube.face(f).texel(i, j + 1) - cube.face(f).texel(i, j)).norm()});
+        texel_jump =
+            std::max({texel_jump, (cube.face(f).texel(i + 1, j) - cube.face(f).texel(i, j)).norm(),
+                      (cube.face(f).texel(i, j + 1) - cube.face(f).texel(i, j)).norm()});
   std::mt19937 rng(11);
   std::normal_distribution<double> N(0, 1);
   const int steps = 20000;  // about 50 steps per texel around a great circle of 4 · 16 texels
@@ -133,7 +141,8 @@ TEST_CASE("Seamless cube-map filtering is continuous across every edge and corne
       CHECK((cube.sample(inside) - cube.sample(beyond)).norm() < 1e-6);
     }
   const Vec3 corner(1, 1, 1);
-  const Eigen::Vector4d c0 = cube.sample(corner + Vec3(1e-9, 0, 0)), c1 = cube.sample(corner + Vec3(0, 1e-9, 0)),
+  const Eigen::Vector4d c0 = cube.sample(corner + Vec3(1e-9, 0, 0)),
+                        c1 = cube.sample(corner + Vec3(0, 1e-9, 0)),
                         c2 = cube.sample(corner + Vec3(0, 0, 1e-9));
   CHECK((c0 - c1).norm() < 1e-6);
   CHECK((c0 - c2).norm() < 1e-6);
@@ -170,10 +179,13 @@ TEST_CASE("Sphere-map and lat-long lookups equal their formulas", "[environment]
   EnvironmentQuery q;
   q.world_direction = Vec3(0.3, -0.4, 0.5);
   const Vec2 st = lat_long_st(q.world_direction);
-  CHECK((ll.lookup(q) - ll.texture().sample(st.x(), st.y(), {Wrap::repeat, Wrap::clamp_to_edge, Filter::bilinear})).norm() == 0);
+  CHECK((ll.lookup(q) -
+         ll.texture().sample(st.x(), st.y(), {Wrap::repeat, Wrap::clamp_to_edge, Filter::bilinear}))
+            .norm() == 0);
 }
 
-TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the color seen in the direction n(u, v)", "[environment]") {
+TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the color seen in the direction n(u, v)",
+          "[environment]") {
   // docs/MATH.md §5: lat_long_st(n(u, v)) = (u, v) on the sphere's own parametrization.
   const SurfacePtr sphere = make_surface(R"({"type":"sphere","radius":1})");
   std::mt19937 rng(8);
@@ -186,7 +198,8 @@ TEST_CASE("A lat-long-mapped unit sphere shows at (u, v) the color seen in the d
   }
 }
 
-TEST_CASE("A cube map captured at the center of a lat-long environment reproduces it", "[environment]") {
+TEST_CASE("A cube map captured at the center of a lat-long environment reproduces it",
+          "[environment]") {
   World w;
   w.environment = std::make_shared<LatLongMap>(lat_long_image(256, 128));
   RenderSettings s;
@@ -264,7 +277,9 @@ TEST_CASE("Glossy lookups average the Phong lobe around r", "[environment]") {
   // For an environment linear in the direction, the lobe mean is linear in the lobe's mean
   // direction E[d] = E[cos θ] r, E[cos θ] = (g + 1)/(g + 2) for a cos^g lobe.
   struct Linear final : Environment {
-    Eigen::Vector4d lookup(const EnvironmentQuery& q) const override { return sky(q.world_direction); }
+    Eigen::Vector4d lookup(const EnvironmentQuery& q) const override {
+      return sky(q.world_direction);
+    }
   } env;
   std::mt19937 rng(12);
   std::normal_distribution<double> N(0, 1);

@@ -12,7 +12,9 @@ using namespace wrinkle;
 namespace {
 
 // A clip-space vertex for window position (x, y) in a W × H viewport (w = 1).
-Vec4 at_window(double x, double y, int W, int H, double z = 0) { return Vec4(2 * x / W - 1, 2 * y / H - 1, z, 1); }
+Vec4 at_window(double x, double y, int W, int H, double z = 0) {
+  return Vec4(2 * x / W - 1, 2 * y / H - 1, z, 1);
+}
 
 std::vector<int> coverage(const std::vector<std::array<Vec4, 3>>& tris, const RasterOptions& o) {
   std::vector<int> count(static_cast<std::size_t>(o.width * o.height), 0);
@@ -38,7 +40,8 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
   const int n = 37;
   for (int k = 0; k < n; ++k) {
     const double a0 = kTwoPi * k / n, a1 = kTwoPi * (k + 1) / n;
-    fan.push_back({at_window(30.3, 21.7, 64, 48), at_window(30.3 + 90 * std::cos(a0), 21.7 + 90 * std::sin(a0), 64, 48),
+    fan.push_back({at_window(30.3, 21.7, 64, 48),
+                   at_window(30.3 + 90 * std::cos(a0), 21.7 + 90 * std::sin(a0), 64, 48),
                    at_window(30.3 + 90 * std::cos(a1), 21.7 + 90 * std::sin(a1), 64, 48)});
   }
   for (int c : coverage(fan, o)) REQUIRE(c == 1);
@@ -50,11 +53,15 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
   for (int j = 0; j <= G; ++j)
     for (int i = 0; i <= G; ++i) {
       const bool edge = i == 0 || j == 0 || i == G || j == G;
-      const double x = i * 64.0 / G + (edge ? 0 : J(rng) * 3), y = j * 48.0 / G + (edge ? 0 : J(rng) * 3);
+      const double x = i * 64.0 / G + (edge ? 0 : J(rng) * 3),
+                   y = j * 48.0 / G + (edge ? 0 : J(rng) * 3);
       p.emplace_back(i % 3 == 0 ? std::round(x) + 0.5 : x, y);  // some vertices exactly on centers
     }
   std::vector<std::array<Vec4, 3>> grid;
-  const auto V = [&](int i, int j) { const Vec2 q = p[static_cast<std::size_t>(j * (G + 1) + i)]; return at_window(q.x(), q.y(), 64, 48); };
+  const auto V = [&](int i, int j) {
+    const Vec2 q = p[static_cast<std::size_t>(j * (G + 1) + i)];
+    return at_window(q.x(), q.y(), 64, 48);
+  };
   for (int j = 0; j < G; ++j)
     for (int i = 0; i < G; ++i) {
       grid.push_back({V(i, j), V(i + 1, j), V(i + 1, j + 1)});
@@ -66,8 +73,8 @@ TEST_CASE("A fan and a grid cover every pixel exactly once", "[raster]") {
 TEST_CASE("Top-left rule on axis-aligned edges", "[raster]") {
   // A rectangle whose edges pass exactly through pixel centers: x = 2.5 … 6.5, y = 1.5 … 4.5.
   const RasterOptions o{10, 8, false, {}};
-  const Vec4 a = at_window(2.5, 1.5, 10, 8), b = at_window(6.5, 1.5, 10, 8), c = at_window(6.5, 4.5, 10, 8),
-             d = at_window(2.5, 4.5, 10, 8);
+  const Vec4 a = at_window(2.5, 1.5, 10, 8), b = at_window(6.5, 1.5, 10, 8),
+             c = at_window(6.5, 4.5, 10, 8), d = at_window(2.5, 4.5, 10, 8);
   const std::vector<int> cov = coverage({{a, b, c}, {a, c, d}}, o);
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 10; ++x) {
@@ -85,7 +92,8 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
   // viewing ray through its pixel center, and its (u, v) be the plane's own.
   const int W = 80, H = 60;
   const Mat4 P = perspective(60, double(W) / H, 0.5, 20);
-  const Vec3 q[3] = {Vec3(-3, -3, -0.2), Vec3(3, -3, -0.2), Vec3(0, 4, -6)};  // q[0], q[1] in front of near
+  const Vec3 q[3] = {Vec3(-3, -3, -0.2), Vec3(3, -3, -0.2),
+                     Vec3(0, 4, -6)};  // q[0], q[1] in front of near
   const Vec2 uv[3] = {Vec2(0, 0), Vec2(1, 0), Vec2(0.5, 1)};
   Vec4 clip[3];
   for (int i = 0; i < 3; ++i) clip[i] = P * q[i].homogeneous();
@@ -112,7 +120,8 @@ TEST_CASE("Perspective-correct barycentrics and near-plane clipping", "[raster]"
     const Vec3 nrm = (q[1] - q[0]).cross(q[2] - q[0]);
     const Vec3 X = (nrm.dot(q[0]) / nrm.dot(ray)) * ray;
     const double area = nrm.squaredNorm();
-    const double b1 = (X - q[0]).cross(q[2] - q[0]).dot(nrm) / area, b2 = (q[1] - q[0]).cross(X - q[0]).dot(nrm) / area;
+    const double b1 = (X - q[0]).cross(q[2] - q[0]).dot(nrm) / area,
+                 b2 = (q[1] - q[0]).cross(X - q[0]).dot(nrm) / area;
     const Vec2 exact = (1 - b1 - b2) * uv[0] + b1 * uv[1] + b2 * uv[2];
     worst_uv = std::max(worst_uv, (t - exact).norm());
   });
@@ -125,17 +134,19 @@ TEST_CASE("Degenerate, NaN, infinite, huge and behind-the-eye triangles are safe
   const RasterOptions o{16, 16, false, {}};
   const double inf = INFINITY, nan = NAN;
   const std::vector<std::array<Vec4, 3>> bad = {
-      {Vec4(0, 0, 0, 1), Vec4(0, 0, 0, 1), Vec4(0.5, 0.5, 0, 1)},           // degenerate
-      {Vec4(0, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(1.0, 0, 0, 1)},           // collinear
-      {Vec4(nan, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(0, 0.5, 0, 1)},         // NaN
-      {Vec4(inf, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(0, 0.5, 0, 1)},         // inf
-      {Vec4(0, 0, 0, -1), Vec4(0.5, 0, 0, -1), Vec4(0, 0.5, 0, -1)},        // behind the eye
-      {Vec4(-1e30, -1e30, 0, 1), Vec4(1e30, -1e30, 0, 1), Vec4(0, 1e30, 0, 1)},  // beyond 1e12: skipped
-      {Vec4(0, 0, 0, 0), Vec4(0, 0, 0, 0), Vec4(0, 0, 0, 0)},               // w = 0
+      {Vec4(0, 0, 0, 1), Vec4(0, 0, 0, 1), Vec4(0.5, 0.5, 0, 1)},     // degenerate
+      {Vec4(0, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(1.0, 0, 0, 1)},     // collinear
+      {Vec4(nan, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(0, 0.5, 0, 1)},   // NaN
+      {Vec4(inf, 0, 0, 1), Vec4(0.5, 0, 0, 1), Vec4(0, 0.5, 0, 1)},   // inf
+      {Vec4(0, 0, 0, -1), Vec4(0.5, 0, 0, -1), Vec4(0, 0.5, 0, -1)},  // behind the eye
+      {Vec4(-1e30, -1e30, 0, 1), Vec4(1e30, -1e30, 0, 1),
+       Vec4(0, 1e30, 0, 1)},                                   // beyond 1e12: skipped
+      {Vec4(0, 0, 0, 0), Vec4(0, 0, 0, 0), Vec4(0, 0, 0, 0)},  // w = 0
   };
   for (int c : coverage(bad, o)) CHECK(c == 0);
   // Large but clippable (1e9 viewports): clipped, and it covers the viewport exactly once.
-  for (int c : coverage({{Vec4(-1e9, -1e9, 0, 1), Vec4(1e9, -1e9, 0, 1), Vec4(0, 1e9, 0, 1)}}, o)) CHECK(c == 1);
+  for (int c : coverage({{Vec4(-1e9, -1e9, 0, 1), Vec4(1e9, -1e9, 0, 1), Vec4(0, 1e9, 0, 1)}}, o))
+    CHECK(c == 1);
 }
 
 TEST_CASE("Back faces are culled on request", "[raster]") {
@@ -162,7 +173,8 @@ TEST_CASE("Overflowing clips and subnormal w are skipped (fuzzing regressions)",
   const Vec4 a[3] = {Vec4(-1.7e308, 0, 0, 1), Vec4(1.7e308, 0.5, 0, 1), Vec4(0, -1.7e308, 0, 1)};
   rasterize_triangle(a, o, count);
   // A vertex 3e-322 from the eye: 1/w overflows.
-  const Vec4 b[3] = {Vec4(-3.1e231, -3.1e231, -3.1e231, 3.1e-322), Vec4(0, 0, 1.8e-307, 1.8e-307), Vec4(3.5e-310, 0, 3.5e-310, 0)};
+  const Vec4 b[3] = {Vec4(-3.1e231, -3.1e231, -3.1e231, 3.1e-322), Vec4(0, 0, 1.8e-307, 1.8e-307),
+                     Vec4(3.5e-310, 0, 3.5e-310, 0)};
   rasterize_triangle(b, o, count);
   CHECK(n == 0);
 }

@@ -2,13 +2,13 @@
 
 #include <cmath>
 
-#include "test_common.hpp"
-#include "wrinkle/raster/renderer.hpp"
-#include "wrinkle/bump/procedural.hpp"
-#include "wrinkle/scene/scene.hpp"
 #include <algorithm>
 #include <chrono>
 #include <thread>
+#include "test_common.hpp"
+#include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/raster/renderer.hpp"
+#include "wrinkle/scene/scene.hpp"
 
 using namespace wrinkle;
 
@@ -48,7 +48,8 @@ TEST_CASE("A plane lit head-on gives Kd (n·L) exactly", "[render]") {
   // The square spans 1 / (2 tan 20° · 2) of the view: about 43 % of the width.
   CHECK(covered == Approx(64 * 64 * std::pow(1 / (4 * std::tan(20 * kPi / 180)), 2)).epsilon(0.05));
   // Tilting the light by 60° halves the brightness.
-  const Light tilted{Vec3(0, std::sin(60 * kPi / 180), std::cos(60 * kPi / 180)), Vec3(1, 1, 1), true};
+  const Light tilted{Vec3(0, std::sin(60 * kPi / 180), std::cos(60 * kPi / 180)), Vec3(1, 1, 1),
+                     true};
   const Image half = render({plane_object(nullptr, NormalMethod::none)}, view, proj, {tilted}, s);
   CHECK(half.at(32, 32, 0) == Approx(0.4).epsilon(1e-6));
 }
@@ -77,7 +78,8 @@ TEST_CASE("Exact and first-order bump renders converge as O(eps^2)", "[render]")
     double sum = 0;
     for (int y = 0; y < 96; ++y)
       for (int x = 0; x < 96; ++x)
-        for (int c = 0; c < 3; ++c) sum += std::abs(static_cast<double>(a.at(x, y, c)) - b.at(x, y, c));
+        for (int c = 0; c < 3; ++c)
+          sum += std::abs(static_cast<double>(a.at(x, y, c)) - b.at(x, y, c));
     eps.push_back(e);
     diff.push_back(sum);
   }
@@ -98,7 +100,8 @@ TEST_CASE("The nearer object hides the farther one", "[render]") {
   Mat4 scale = Mat4::Identity();
   scale(0, 0) = scale(1, 1) = 2;
   far_plane.model = translate(Vec3(-1, -1, -1)) * scale;  // twice as large, and behind
-  for (const auto& order : {std::vector<RenderObject>{near_plane, far_plane}, std::vector<RenderObject>{far_plane, near_plane}}) {
+  for (const auto& order : {std::vector<RenderObject>{near_plane, far_plane},
+                            std::vector<RenderObject>{far_plane, near_plane}}) {
     const Image img = render(order, view, proj, {}, s);
     CHECK(img.at(16, 16, 0) == 1.0f);  // center: the near plane, whatever the drawing order
     CHECK(img.at(16, 16, 2) == 0.0f);
@@ -114,7 +117,8 @@ World mixed_world() {
   Image env(32, 16, 4);
   for (int j = 0; j < 16; ++j)
     for (int i = 0; i < 32; ++i)
-      for (int c = 0; c < 4; ++c) env.at(i, j, c) = static_cast<float>(c == 3 ? 1.0 : 0.2 + 0.6 * ((i / 4 + j / 4 + c) % 2));
+      for (int c = 0; c < 4; ++c)
+        env.at(i, j, c) = static_cast<float>(c == 3 ? 1.0 : 0.2 + 0.6 * ((i / 4 + j / 4 + c) % 2));
   w.environment = std::make_shared<LatLongMap>(env);
   RenderObject torus;
   torus.surface = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
@@ -185,7 +189,7 @@ TEST_CASE("Translucent objects blend with GL's 8-bit arithmetic, back to front",
   red.material.opacity = 0.5;
   green.material.albedo = Vec3(0, 1, 0);
   green.material.opacity = 0.25;
-  red.model = translate(Vec3(-0.6, -0.5, 0.1));    // nearer, shifted left
+  red.model = translate(Vec3(-0.6, -0.5, 0.1));     // nearer, shifted left
   green.model = translate(Vec3(-0.4, -0.5, -0.1));  // farther, shifted right
   BlendState over;
   over.src_rgb = over.src_alpha = BlendFactor::src_alpha;
@@ -195,7 +199,9 @@ TEST_CASE("Translucent objects blend with GL's 8-bit arithmetic, back to front",
   const Rgba8 sorted = blend8(over, red8, over_green), unsorted = blend8(over, green8, over_red);
   const auto px = [](const Image& img, int x, int y) {
     Rgba8 c;
-    for (int k = 0; k < 4; ++k) c[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(img.at(x, y, k) * 255));
+    for (int k = 0; k < 4; ++k)
+      c[static_cast<std::size_t>(k)] =
+          static_cast<std::uint8_t>(std::lround(img.at(x, y, k) * 255));
     return c;
   };
   // Drawn in the "wrong" order (near first): sorting puts the far one first.
@@ -257,7 +263,7 @@ TEST_CASE("Lambert and Phong shading follow their formulas", "[render]") {
   o.material.specular = 0.3;
   o.material.shininess = 10;
   o.material.albedo = Vec3(0.5, 0.3, 0.2);  // small enough that nothing clamps
-  const Vec3 light(0.5, 0.8, 1.0);  // eye space, a point light
+  const Vec3 light(0.5, 0.8, 1.0);          // eye space, a point light
   const int x = 40, y = 28;
   // The point of the plane z = −2 (eye space) seen through pixel (x, y).
   const double t = std::tan(20 * kPi / 180);
@@ -298,7 +304,8 @@ TEST_CASE("An albedo texture lands on the face's (u, v)", "[render]") {
   // The square spans ±0.5 at distance 2: pixels 32 ± 21.9. Quadrant centers at 32 ± 11.
   const int at[4][2] = {{21, 21}, {43, 21}, {21, 43}, {43, 43}};
   for (int k = 0; k < 4; ++k)
-    for (int c = 0; c < 3; ++c) CHECK(img.at(at[k][0], at[k][1], c) == static_cast<float>(colors[k][c]));
+    for (int c = 0; c < 3; ++c)
+      CHECK(img.at(at[k][0], at[k][1], c) == static_cast<float>(colors[k][c]));
 }
 
 TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[render]") {
@@ -320,7 +327,8 @@ TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[
   ball.material.reflectivity = 1;
   w.objects.push_back(ball);
   const double D = 4;
-  const Mat4 view = rotate(0, -90) * translate(Vec3(0, D, 0));  // at (0, −4, 0) looking along +y, z up
+  const Mat4 view =
+      rotate(0, -90) * translate(Vec3(0, D, 0));  // at (0, −4, 0) looking along +y, z up
   RenderSettings s;
   s.target = RenderTarget::float32;
   s.width = s.height = 96;
@@ -339,10 +347,13 @@ TEST_CASE("A mirror sphere shows the environment in the reflected direction", "[
       const Vec3 p = eye + (-b - std::sqrt(disc)) * d, n = p;
       const Vec3 r = d - 2 * d.dot(n) * n;
       ++checked;
-      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(img.at(x, y, k) - (0.5 + 0.4 * r[k])));
+      for (int k = 0; k < 3; ++k)
+        worst = std::max(worst, std::abs(img.at(x, y, k) - (0.5 + 0.4 * r[k])));
     }
   CHECK(checked > 1500);
-  CHECK(worst < 0.01);  // bilinear lookup of a 256 × 128 map (the exact per-pixel normal: no tessellation error)
+  CHECK(
+      worst <
+      0.01);  // bilinear lookup of a 256 × 128 map (the exact per-pixel normal: no tessellation error)
 }
 
 TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[render]") {
@@ -372,7 +383,9 @@ TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[rend
   int red = 0, blue = 0;
   for (int y = 0; y < 96; ++y)
     for (int x = 0; x < 96; ++x) {
-      const Vec3 d = (inv.block<3, 3>(0, 0) * Vec3((2 * (x + 0.5) / 96 - 1) * t, (2 * (y + 0.5) / 96 - 1) * t, -1)).normalized();
+      const Vec3 d = (inv.block<3, 3>(0, 0) *
+                      Vec3((2 * (x + 0.5) / 96 - 1) * t, (2 * (y + 0.5) / 96 - 1) * t, -1))
+                         .normalized();
       if (d.z() >= 0) continue;
       const Vec3 p = eye + (-eye.z() / d.z()) * d;  // on the mirror plane
       if (std::abs(p.x()) > 1.9 || std::abs(p.y()) > 1.9) continue;
@@ -399,7 +412,8 @@ TEST_CASE("The two-pass planar mirror reflects what lies in front of it", "[rend
   CHECK(blue > 1000);
   // A curved object cannot be a planar mirror.
   w.objects[1].material.reflection = Reflection::planar_mirror;
-  CHECK_THROWS_WITH(render(w, view, perspective(50, 1, 0.1, 20), s), Catch::Contains("must be flat"));
+  CHECK_THROWS_WITH(render(w, view, perspective(50, 1, 0.1, 20), s),
+                    Catch::Contains("must be flat"));
 }
 
 TEST_CASE("Progress reaches 1 once, at the end, in order", "[render][issue15]") {
@@ -416,7 +430,8 @@ TEST_CASE("Progress reaches 1 once, at the end, in order", "[render][issue15]") 
   s.threads = 3;
   for (int run = 0; run < 5; ++run) {
     seen.clear();
-    render({plane_object(nullptr, NormalMethod::none)}, translate(Vec3(0, 0, -2)), perspective(40, 1, 0.5, 10), {}, s);
+    render({plane_object(nullptr, NormalMethod::none)}, translate(Vec3(0, 0, -2)),
+           perspective(40, 1, 0.5, 10), {}, s);
     REQUIRE(seen.size() == 12);  // 4 × 3 tiles of 64
     for (std::size_t k = 0; k < seen.size(); ++k) CHECK(seen[k] == static_cast<double>(k + 1) / 12);
     CHECK(seen.back() == 1.0);
@@ -432,10 +447,14 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     INFO("room scale " << k);
     World w;
     const Mat4 S = Eigen::Affine3d(Eigen::Scaling(2.0 * k)).matrix();
-    const Vec3 colors[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
-    const Mat4 models[6] = {translate(k * Vec3(1, -1, 1)) * rotate(1, 90) * S,  translate(k * Vec3(-1, -1, 1)) * rotate(1, 90) * S,
-                            translate(k * Vec3(-1, 1, -1)) * rotate(0, 90) * S, translate(k * Vec3(-1, -1, -1)) * rotate(0, 90) * S,
-                            translate(k * Vec3(-1, -1, 1)) * S,                 translate(k * Vec3(-1, -1, -1)) * S};
+    const Vec3 colors[6] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},
+                            {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};  // +x −x +y −y +z −z
+    const Mat4 models[6] = {translate(k * Vec3(1, -1, 1)) * rotate(1, 90) * S,
+                            translate(k * Vec3(-1, -1, 1)) * rotate(1, 90) * S,
+                            translate(k * Vec3(-1, 1, -1)) * rotate(0, 90) * S,
+                            translate(k * Vec3(-1, -1, -1)) * rotate(0, 90) * S,
+                            translate(k * Vec3(-1, -1, 1)) * S,
+                            translate(k * Vec3(-1, -1, -1)) * S};
     for (int c = 0; c < 6; ++c) {
       RenderObject wall = plane_object(nullptr, NormalMethod::none);
       wall.model = models[c];
@@ -450,7 +469,8 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     ball.material.capture_size = 32;
     w.objects.push_back(ball);
     const Vec3 center(0, 0.3 * k, 0), eye(0, -0.8 * k, 0);
-    const Mat4 view = look_at(eye, center, Vec3(0, 0, 1)), proj = perspective(40, 1, 0.05 * k, 10 * k);
+    const Mat4 view = look_at(eye, center, Vec3(0, 0, 1)),
+               proj = perspective(40, 1, 0.05 * k, 10 * k);
     RenderSettings s;
     s.target = RenderTarget::float32;
     s.width = s.height = 128;
@@ -461,7 +481,8 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
     CHECK(st.passes_ms > 0);
     const auto pixel_of = [&](const Vec3& p) {
       const Vec4 c = proj * view * p.homogeneous();
-      return std::pair<int, int>(static_cast<int>((c.x() / c.w() + 1) * 64), static_cast<int>((c.y() / c.w() + 1) * 64));
+      return std::pair<int, int>(static_cast<int>((c.x() / c.w() + 1) * 64),
+                                 static_cast<int>((c.y() / c.w() + 1) * 64));
     };
     // Normals halfway between the view direction (to the eye) and an axis reflect along that axis.
     const struct {
@@ -488,12 +509,15 @@ TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[
   // face 2). Subdivision faces refuse points outside their domain, so a render that makes one
   // throws. Many cameras around a Catmull-Clark and a Loop mesh, displaced and bump-mapped.
   const std::string data = WRINKLE_TEST_DATA;
-  const DisplacementPtr bump = make_displacement(R"({"type":"solid","amplitude":0.05,"field":{"type":"fbm","frequency":2}})");
+  const DisplacementPtr bump = make_displacement(
+      R"({"type":"solid","amplitude":0.05,"field":{"type":"fbm","frequency":2}})");
   int renders = 0;
-  for (const auto& [mesh, scheme] : {std::pair{"cube.obj", "catmull-clark"}, std::pair{"octahedron.obj", "loop"}})
+  for (const auto& [mesh, scheme] :
+       {std::pair{"cube.obj", "catmull-clark"}, std::pair{"octahedron.obj", "loop"}})
     for (const bool displace : {true, false}) {
       RenderObject o;
-      o.surface = make_surface_set(R"({"type":"subdivision","mesh":")" + data + "/" + mesh + R"(","scheme":")" + scheme + R"("})");
+      o.surface = make_surface_set(R"({"type":"subdivision","mesh":")" + data + "/" + mesh +
+                                   R"(","scheme":")" + scheme + R"("})");
       o.bump = bump;
       o.displace = displace;
       o.resolution = displace ? 64 : 8;
@@ -504,7 +528,8 @@ TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[
         const double phi = 3.7850937623830774 + 2.399963229728653 * k, z = 2.5 - 0.45 * k;
         const Vec3 eye(5 * std::cos(phi), 5 * std::sin(phi), z);
         INFO(mesh << (displace ? " displaced" : " bumped") << ", eye " << eye.transpose());
-        CHECK_NOTHROW(render({o}, look_at(eye, Vec3::Zero(), Vec3(0, 0, 1)), perspective(30, 800.0 / 600, 0.5, 100), {}, s));
+        CHECK_NOTHROW(render({o}, look_at(eye, Vec3::Zero(), Vec3(0, 0, 1)),
+                             perspective(30, 800.0 / 600, 0.5, 100), {}, s));
         ++renders;
       }
     }

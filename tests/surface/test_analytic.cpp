@@ -67,13 +67,16 @@ std::array<T, 3> bezier_formula(const std::array<Vec3, 16>& P, T u, T v) {
 
 }  // namespace
 
-TEST_CASE("Autodiff versions of the built-in formulas agree with the closed forms", "[surface][autodiff]") {
+TEST_CASE("Autodiff versions of the built-in formulas agree with the closed forms",
+          "[surface][autodiff]") {
   using std::cos, std::sin;
   const double R = 1.5, r = 0.4, H = 2.0, c = 0.8, Rc = 0.7;
   std::vector<std::pair<SurfacePtr, SurfacePtr>> pairs;
-  pairs.emplace_back(make_surface(R"({"type":"plane"})"),
-                     make_formula_surface([](auto u, auto v) { return std::array{u, v, 0.0 * u}; }));
-  pairs.emplace_back(make_surface(R"({"type":"sphere","radius":1.5})"), make_formula_surface([=](auto u, auto v) {
+  pairs.emplace_back(make_surface(R"({"type":"plane"})"), make_formula_surface([](auto u, auto v) {
+                       return std::array{u, v, 0.0 * u};
+                     }));
+  pairs.emplace_back(make_surface(R"({"type":"sphere","radius":1.5})"),
+                     make_formula_surface([=](auto u, auto v) {
                        const auto f = kTwoPi * u, t = kPi * v;
                        return std::array{R * (cos(f) * sin(t)), R * (sin(f) * sin(t)), R * -cos(t)};
                      }));
@@ -106,18 +109,20 @@ TEST_CASE("Autodiff versions of the built-in formulas agree with the closed form
   pairs.emplace_back(std::make_shared<BezierPatch>(P),
                      make_formula_surface([P](auto u, auto v) { return bezier_formula(P, u, v); }));
   const std::array<Vec2, 4> prof = {Vec2(0.5, 0), Vec2(1.2, 0.3), Vec2(0.8, 0.8), Vec2(0.4, 1.2)};
-  pairs.emplace_back(std::make_shared<Revolution>(prof), make_formula_surface([prof](auto u, auto v) {
-                       const auto s = 1.0 - v;
-                       const std::array<decltype(s), 4> b{s * s * s, 3.0 * v * s * s, 3.0 * v * v * s, v * v * v};
-                       auto rr = b[0] * prof[0].x(), zz = b[0] * prof[0].y();
-                       for (int k = 1; k < 4; ++k) rr = rr + b[k] * prof[k].x(), zz = zz + b[k] * prof[k].y();
-                       const auto f = kTwoPi * u;
-                       return std::array{rr * cos(f), rr * sin(f), zz};
-                     }));
+  pairs.emplace_back(
+      std::make_shared<Revolution>(prof), make_formula_surface([prof](auto u, auto v) {
+        const auto s = 1.0 - v;
+        const std::array<decltype(s), 4> b{s * s * s, 3.0 * v * s * s, 3.0 * v * v * s, v * v * v};
+        auto rr = b[0] * prof[0].x(), zz = b[0] * prof[0].y();
+        for (int k = 1; k < 4; ++k) rr = rr + b[k] * prof[k].x(), zz = zz + b[k] * prof[k].y();
+        const auto f = kTwoPi * u;
+        return std::array{rr * cos(f), rr * sin(f), zz};
+      }));
   for (const auto& [closed, ad] : pairs) {
     for (const Vec2& q : test::random_points(50, 99)) {
       const SurfaceSample a = closed->eval(q.x(), q.y()), b = ad->eval(q.x(), q.y());
-      const double s = a.p.norm() + a.p_u.norm() + a.p_v.norm() + a.p_uu.norm() + a.p_uv.norm() + a.p_vv.norm();
+      const double s =
+          a.p.norm() + a.p_u.norm() + a.p_v.norm() + a.p_uu.norm() + a.p_uv.norm() + a.p_vv.norm();
       INFO(closed->type() << " at (" << q.x() << ", " << q.y() << ")");
       CHECK((a.p - b.p).norm() <= 1e-13 * s);
       CHECK((a.p_u - b.p_u).norm() <= 1e-13 * s);

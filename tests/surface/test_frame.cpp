@@ -60,8 +60,10 @@ TEST_CASE("Weingarten n_u, n_v match central differences of n", "[frame]") {
     for (const Vec2& q : test::random_points(50, 14, 0.05, 0.95)) {
       const double u = q.x(), v = q.y();
       const SurfaceFrame f = compute_frame(s->eval(u, v));
-      const Vec3 nu = (compute_frame(s->eval(u + h, v)).n - compute_frame(s->eval(u - h, v)).n) / (2 * h);
-      const Vec3 nv = (compute_frame(s->eval(u, v + h)).n - compute_frame(s->eval(u, v - h)).n) / (2 * h);
+      const Vec3 nu =
+          (compute_frame(s->eval(u + h, v)).n - compute_frame(s->eval(u - h, v)).n) / (2 * h);
+      const Vec3 nv =
+          (compute_frame(s->eval(u, v + h)).n - compute_frame(s->eval(u, v - h)).n) / (2 * h);
       const double scale = f.n_u.norm() + f.n_v.norm() + 1e-3;
       INFO(spec.name << " at (" << u << ", " << v << ")");
       CHECK((nu - f.n_u).norm() <= 1e-6 * scale);
@@ -71,7 +73,8 @@ TEST_CASE("Weingarten n_u, n_v match central differences of n", "[frame]") {
   }
 }
 
-TEST_CASE("Degenerate points have finite unit limit normals and are flagged", "[frame][degenerate]") {
+TEST_CASE("Degenerate points have finite unit limit normals and are flagged",
+          "[frame][degenerate]") {
   const Sphere sphere(2);
   const Cone cone(1, 1.5);
   for (double u : {0.0, 0.13, 0.5, 0.77, 1.0}) {

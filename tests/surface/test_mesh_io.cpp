@@ -41,14 +41,17 @@ TEST_CASE("A binary PLY with a CRLF header reads as the ASCII one", "[mesh]") {
   CHECK(binary.positions == ascii.positions);
 }
 
-TEST_CASE("OFF and PLY faces of more than 1024 vertices are refused before OpenMesh", "[mesh][limits]") {
+TEST_CASE("OFF and PLY faces of more than 1024 vertices are refused before OpenMesh",
+          "[mesh][limits]") {
   // OpenMesh's importer compares every pair of a face's vertices: a 65,535-gon took seconds.
-  const std::string dir = std::filesystem::temp_directory_path().string() + "/wrinkle_face_" + std::to_string(::getpid());
+  const std::string dir = std::filesystem::temp_directory_path().string() + "/wrinkle_face_" +
+                          std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   for (const int n : {1024, 1025}) {
     std::ofstream off(dir + "/f.off"), ply(dir + "/f.ply");
     off << "OFF\n" << n << " 1 0\n";
-    ply << "ply\nformat ascii 1.0\nelement vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n"
+    ply << "ply\nformat ascii 1.0\nelement vertex " << n
+        << "\nproperty float x\nproperty float y\nproperty float z\n"
         << "element face 1\nproperty list uint16 int vertex_indices\nend_header\n";
     for (int i = 0; i < n; ++i) {
       const double a = 2 * M_PI * i / n;
@@ -64,20 +67,25 @@ TEST_CASE("OFF and PLY faces of more than 1024 vertices are refused before OpenM
       CHECK(read_control_mesh(dir + "/f.off").face_sizes == std::vector<int>{1024});
       CHECK(read_control_mesh(dir + "/f.ply").face_sizes == std::vector<int>{1024});
     } else {
-      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.off"), Catch::Contains("OFF face 1 (counting from 1) has 1025 vertices; OFF and PLY faces may have at most 1024"));
-      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.ply"), Catch::Contains("PLY face 1 (counting from 1): a face of 1025 vertices"));
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.off"),
+                        Catch::Contains("OFF face 1 (counting from 1) has 1025 vertices; OFF and "
+                                        "PLY faces may have at most 1024"));
+      CHECK_THROWS_WITH(read_control_mesh(dir + "/f.ply"),
+                        Catch::Contains("PLY face 1 (counting from 1): a face of 1025 vertices"));
     }
   }
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("OBJ texture coordinates are welded per corner, tags become creases and corners", "[mesh]") {
+TEST_CASE("OBJ texture coordinates are welded per corner, tags become creases and corners",
+          "[mesh]") {
   const ControlMesh grid = read_control_mesh(data("grid.obj"));
   CHECK(grid.face_count() == 25);
   REQUIRE(grid.has_uvs());
   CHECK(grid.uvs.size() == 36);  // 100 corners share 36 distinct values
   CHECK(grid.face_uvs.size() == 100);
-  CHECK(grid.uvs[static_cast<std::size_t>(grid.face_uvs[2])].isApprox(Vec2(0.2, 0.2)));  // face 0, corner (1, 1)
+  CHECK(grid.uvs[static_cast<std::size_t>(grid.face_uvs[2])].isApprox(
+      Vec2(0.2, 0.2)));  // face 0, corner (1, 1)
   const ControlMesh c = read_control_mesh(data("creased.obj"));
   REQUIRE(c.creases.size() == 3);
   CHECK(c.creases[2].v0 == 6);
@@ -91,18 +99,24 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"bad/nan.obj", "not finite"},
       {"bad/two_vertices.obj", "has 2 vertices"},
-      {"bad/repeated_vertex.obj", "repeated_vertex.obj:5: face 1 (counting from 1) repeats vertex 2 (counting from 1, as OBJ numbers them)"},
-      {"bad/nonmanifold_edge.obj", "nonmanifold_edge.obj:8: face 3 (counting from 1): edge 1-2 (vertices counting from 1, as OBJ numbers them) is used twice in the same direction (faces 1 (line 6) and 3 (line 8)"},
+      {"bad/repeated_vertex.obj",
+       "repeated_vertex.obj:5: face 1 (counting from 1) repeats vertex 2 (counting from 1, as OBJ "
+       "numbers them)"},
+      {"bad/nonmanifold_edge.obj",
+       "nonmanifold_edge.obj:8: face 3 (counting from 1): edge 1-2 (vertices counting from 1, as "
+       "OBJ numbers them) is used twice in the same direction (faces 1 (line 6) and 3 (line 8)"},
       {"bad/index_out_of_range.obj", "index 7 out of range"},
       {"bad/truncated.obj", "vertex needs three numbers"},
-      {"bad/truncated.ply", "PLY vertex 5 (counting from 1): the body ends or holds a malformed number"},
+      {"bad/truncated.ply",
+       "PLY vertex 5 (counting from 1): the body ends or holds a malformed number"},
       {"bad/repeated_vertex.off", "could not be added"},
       {"bad/garbage.ply", "the first line must be 'ply'"},
       // Headers OpenMesh would have trusted (found by fuzzing: gigabyte reservations, endless loops).
       {"bad/huge_count.off", "declares 1000000000 vertices, more than the file's"},
       // A face line with one token too many: OpenMesh reads faces token by token, so "-1" became
       // the next face's vertex count, 4294967295 (it pushed indices for minutes).
-      {"bad/token_valence.off", "OFF face 2 (counting from 1) declares 4294967295 vertices, more than the rest of the file"},
+      {"bad/token_valence.off",
+       "OFF face 2 (counting from 1) declares 4294967295 vertices, more than the rest of the file"},
       {"bad/binary.off", "binary OFF is not supported"},
       // "NOFF" and nothing else: OpenMesh's counts stayed uninitialized (it reserved gigabytes).
       {"bad/no_counts.off", "truncated or malformed OFF (missing vertex and face counts)"},
@@ -110,7 +124,8 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/binary_list.ply", "PLY face 1 (counting from 1): a list of -1 values"},
       {"bad/stray_word.ply", "'property float y face' has 4 words, not 3"},
       // "6-1" is one word but two numbers to OpenMesh's `>>`: every later count shifted (fuzzing).
-      {"bad/split_token.ply", "PLY face 4 (counting from 1): the body ends or holds a malformed number"},
+      {"bad/split_token.ply",
+       "PLY face 4 (counting from 1): the body ends or holds a malformed number"},
       {"bad/two_formats.ply", "more than one format line"},
       // OBJ tag counts beyond the line's arguments (asked for 4 GB; found by fuzzing).
       {"bad/huge_tag.obj", "malformed tag counts"},
@@ -125,11 +140,14 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
       {"bad/double_color.ply", "vertex property 'red' is double; colors must be float or integers"},
       {"bad/face_texcoord_list.ply", "face property 'texcoord' is a list"},
       {"bad/type_name.ply", "property name 'float' is a type name"},
-      {"bad/list_count_type.ply", "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
+      {"bad/list_count_type.ply",
+       "has count type uint (OpenMesh reads uchar, uint8, uint16 or int)"},
       // A third face on edge 0-1: OpenMesh attaches it to copies of its vertices, and its PLY
       // reader mutes the message that said so (this file was accepted, 5 vertices read as 8).
-      {"bad/nonmanifold.ply", "face 3 (counting from 1) has an edge already used by another face in the same direction"},
-      {"bad/nonmanifold.off", "face 3 (counting from 1) has an edge already used by another face in the same direction"},
+      {"bad/nonmanifold.ply",
+       "face 3 (counting from 1) has an edge already used by another face in the same direction"},
+      {"bad/nonmanifold.off",
+       "face 3 (counting from 1) has an edge already used by another face in the same direction"},
       // Five words but no list: OpenMesh read "property" as the next keyword (fuzzing).
       {"bad/list_word.ply", "'property float z list property' has 5 words, not 3"},
       // OpenMesh takes the three words after "ply" as the format: this ASCII file became binary.
@@ -141,7 +159,8 @@ TEST_CASE("Bad meshes are refused with the file and the problem named", "[mesh]"
   };
   for (const auto& [file, message] : cases) {
     INFO(file);
-    CHECK_THROWS_WITH(read_control_mesh(data(file)), Catch::Contains(file) && Catch::Contains(message));
+    CHECK_THROWS_WITH(read_control_mesh(data(file)),
+                      Catch::Contains(file) && Catch::Contains(message));
   }
 }
 
@@ -152,8 +171,10 @@ TEST_CASE("Control-mesh coordinates beyond the parameter range are refused", "[m
   m.face_vertices = {0, 1, 2};
   CHECK_NOTHROW(validate_control_mesh(m, "tri.obj"));  // 1e30 itself is in range
   m.positions[2].y() = 2e30;
-  CHECK_THROWS_WITH(validate_control_mesh(m, "tri.obj"),
-                    Catch::Contains("tri.obj: vertex 2 (counting from 0) has a coordinate of magnitude over 1e30"));
+  CHECK_THROWS_WITH(
+      validate_control_mesh(m, "tri.obj"),
+      Catch::Contains(
+          "tri.obj: vertex 2 (counting from 0) has a coordinate of magnitude over 1e30"));
 }
 
 TEST_CASE("Mesh messages give the file's line and say how they count", "[mesh][issue15]") {
@@ -166,17 +187,21 @@ TEST_CASE("Mesh messages give the file's line and say how they count", "[mesh][i
   m.uvs = {Vec2(0, 0), Vec2(1, 0)};
   m.face_uvs = {0, 1, 0, 1, 1};
   CHECK_THROWS_WITH(validate_control_mesh(m, "quad"),
-                    Catch::Equals("quad: 5 texture-coordinate indices (face_uvs) for 6 face corners (face_vertices): one per corner is needed"));
+                    Catch::Equals("quad: 5 texture-coordinate indices (face_uvs) for 6 face "
+                                  "corners (face_vertices): one per corner is needed"));
   m.face_uvs = {0, 1, 0, 1, 1, 2};
   CHECK_THROWS_WITH(validate_control_mesh(m, "quad"),
-                    Catch::Equals("quad: face 2 (counting from 1), corner 3: texture index 2 out of range (0-based, 2 texture coordinates)"));
+                    Catch::Equals("quad: face 2 (counting from 1), corner 3: texture index 2 out "
+                                  "of range (0-based, 2 texture coordinates)"));
   // The same mesh as an OBJ: the face's line, vertices as OBJ numbers them.
   m.face_lines = {7, 9};
   m.file_index_base = 1;
   m.face_uvs.clear(), m.uvs.clear();
   m.face_vertices = {0, 1, 2, 1, 3, 4};
-  CHECK_THROWS_WITH(validate_control_mesh(m, "quad.obj"),
-                    Catch::Equals("quad.obj:9: face 2 (counting from 1): vertex 5 (counting from 1, as OBJ numbers them) out of range (the mesh has 4 vertices)"));
+  CHECK_THROWS_WITH(
+      validate_control_mesh(m, "quad.obj"),
+      Catch::Equals("quad.obj:9: face 2 (counting from 1): vertex 5 (counting from 1, as OBJ "
+                    "numbers them) out of range (the mesh has 4 vertices)"));
   // Read from a file, the line is the file's.
   const ControlMesh obj = read_control_mesh(data("cube.obj"));
   REQUIRE(obj.face_lines.size() == 6);

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <string>
 #include <limits>
+#include <string>
 
 #include <malloc.h>
 #include <sys/wait.h>
@@ -19,7 +19,8 @@ namespace {
 
 std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
 
-SubdivisionPtr load(const std::string& file, SubdivisionScheme scheme = SubdivisionScheme::catmull_clark,
+SubdivisionPtr load(const std::string& file,
+                    SubdivisionScheme scheme = SubdivisionScheme::catmull_clark,
                     int level = SubdivisionOptions{}.level) {
   SubdivisionOptions o;
   o.scheme = scheme;
@@ -34,7 +35,8 @@ struct BSpline {
     const double s = 1 - t;
     b[0] = s * s * s / 6, b[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
     b[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6, b[3] = t * t * t / 6;
-    db[0] = -s * s / 2, db[1] = (3 * t * t - 4 * t) / 2, db[2] = (-3 * t * t + 2 * t + 1) / 2, db[3] = t * t / 2;
+    db[0] = -s * s / 2, db[1] = (3 * t * t - 4 * t) / 2, db[2] = (-3 * t * t + 2 * t + 1) / 2,
+    db[3] = t * t / 2;
     ddb[0] = s, ddb[1] = 3 * t - 2, ddb[2] = -3 * t + 1, ddb[3] = t;
   }
 };
@@ -48,10 +50,14 @@ FdError fd_error(const SubdivisionSurface& s, int face, double u, double v, doub
   const SurfaceSample c = s.eval(face, u, v);
   const SurfaceSample up = s.eval(face, u + h, v), um = s.eval(face, u - h, v);
   const SurfaceSample vp = s.eval(face, u, v + h), vm = s.eval(face, u, v - h);
-  const double s1 = c.p_u.norm() + c.p_v.norm(), s2 = c.p_uu.norm() + c.p_uv.norm() + c.p_vv.norm() + s1;
+  const double s1 = c.p_u.norm() + c.p_v.norm(),
+               s2 = c.p_uu.norm() + c.p_uv.norm() + c.p_vv.norm() + s1;
   FdError e;
-  e.first = std::max(((up.p - um.p) / (2 * h) - c.p_u).norm(), ((vp.p - vm.p) / (2 * h) - c.p_v).norm()) / s1;
-  e.second = std::max({((up.p_u - um.p_u) / (2 * h) - c.p_uu).norm(), ((vp.p_u - vm.p_u) / (2 * h) - c.p_uv).norm(),
+  e.first =
+      std::max(((up.p - um.p) / (2 * h) - c.p_u).norm(), ((vp.p - vm.p) / (2 * h) - c.p_v).norm()) /
+      s1;
+  e.second = std::max({((up.p_u - um.p_u) / (2 * h) - c.p_uu).norm(),
+                       ((vp.p_u - vm.p_u) / (2 * h) - c.p_uv).norm(),
                        ((vp.p_v - vm.p_v) / (2 * h) - c.p_vv).norm()}) /
              s2;
   return e;
@@ -59,7 +65,8 @@ FdError fd_error(const SubdivisionSurface& s, int face, double u, double v, doub
 
 }  // namespace
 
-TEST_CASE("A regular quad face is the bicubic B-spline patch of its 4x4 control points", "[subdivision]") {
+TEST_CASE("A regular quad face is the bicubic B-spline patch of its 4x4 control points",
+          "[subdivision]") {
   const ControlMesh mesh = read_control_mesh(data("grid.obj"));
   const SubdivisionPtr s = make_subdivision_surface(mesh, {}, "grid");
   const int face = 2 * 5 + 2;  // the center face of the 5 × 5 grid; its 1-ring is regular
@@ -69,8 +76,10 @@ TEST_CASE("A regular quad face is the bicubic B-spline patch of its 4x4 control 
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 4; ++i) {
         const Vec3& P = mesh.positions[static_cast<std::size_t>((1 + j) * 6 + (1 + i))];
-        ref.p += bu.b[i] * bv.b[j] * P, ref.p_u += bu.db[i] * bv.b[j] * P, ref.p_v += bu.b[i] * bv.db[j] * P;
-        ref.p_uu += bu.ddb[i] * bv.b[j] * P, ref.p_uv += bu.db[i] * bv.db[j] * P, ref.p_vv += bu.b[i] * bv.ddb[j] * P;
+        ref.p += bu.b[i] * bv.b[j] * P, ref.p_u += bu.db[i] * bv.b[j] * P,
+            ref.p_v += bu.b[i] * bv.db[j] * P;
+        ref.p_uu += bu.ddb[i] * bv.b[j] * P, ref.p_uv += bu.db[i] * bv.db[j] * P,
+            ref.p_vv += bu.b[i] * bv.ddb[j] * P;
       }
     const SurfaceSample x = s->eval(face, q.x(), q.y());
     CHECK((x.p - ref.p).norm() < 1e-12);
@@ -93,9 +102,10 @@ TEST_CASE("Derivatives on regular patches match central differences", "[subdivis
     }
 }
 
-TEST_CASE("n-gon sub-face derivatives are corrected (Far returns 2x and 4x)", "[subdivision][quirk]") {
+TEST_CASE("n-gon sub-face derivatives are corrected (Far returns 2x and 4x)",
+          "[subdivision][quirk]") {
   const SubdivisionPtr s = load("prism.obj");
-  CHECK(s->face_count() == 5 + 5 + 5);  // two pentagons of five sub-faces each, five quads
+  CHECK(s->face_count() == 5 + 5 + 5);   // two pentagons of five sub-faces each, five quads
   for (int face = 0; face < 10; ++face)  // the sub-faces of the two pentagons
     for (const Vec2& q : test::random_points(5, 43, 0.3, 0.7)) {
       const FdError e = fd_error(*s, face, q.x(), q.y());
@@ -109,7 +119,8 @@ TEST_CASE("Loop second derivatives are corrected on rotated triangles", "[subdiv
   const SubdivisionPtr s = load("icosahedron.obj", SubdivisionScheme::loop);
   int checked = 0;
   for (int face = 0; face < s->face_count(); ++face)
-    for (const Vec2& q : test::random_points(8, 44, 0.2, 0.4)) {  // u + v ≤ 0.8 < 1: inside the triangle
+    for (const Vec2& q :
+         test::random_points(8, 44, 0.2, 0.4)) {  // u + v ≤ 0.8 < 1: inside the triangle
       const FdError e = fd_error(*s, face, q.x(), q.y());
       INFO("face " << face << " at (" << q.x() << ", " << q.y() << ")");
       CHECK(e.first <= 1e-6);
@@ -128,7 +139,11 @@ TEST_CASE("Cube vertices land on the Catmull-Clark limit points", "[subdivision]
     const Vec3 P = mesh.positions[static_cast<std::size_t>(v)];
     Vec3 e = Vec3::Zero(), d = Vec3::Zero();
     for (const Vec3& Q : mesh.positions) {
-      const int differ = (Q - P).cwiseAbs().unaryExpr([](double x) { return x > 1 ? 1.0 : 0.0; }).cast<int>().sum();
+      const int differ = (Q - P)
+                             .cwiseAbs()
+                             .unaryExpr([](double x) { return x > 1 ? 1.0 : 0.0; })
+                             .cast<int>()
+                             .sum();
       if (differ == 1) e += Q;
       if (differ == 2) d += Q;
     }
@@ -139,7 +154,8 @@ TEST_CASE("Cube vertices land on the Catmull-Clark limit points", "[subdivision]
 
 TEST_CASE("Octahedron vertices land on the Loop limit points", "[subdivision]") {
   const ControlMesh mesh = read_control_mesh(data("octahedron.obj"));
-  const SubdivisionPtr s = make_subdivision_surface(mesh, {SubdivisionScheme::loop, SubdivisionOptions{}.level, {}}, "octahedron");
+  const SubdivisionPtr s = make_subdivision_surface(
+      mesh, {SubdivisionScheme::loop, SubdivisionOptions{}.level, {}}, "octahedron");
   // v∞ = (1 − n ω) v + ω Σ v_j, ω = 1 / (n + 3/(8β)), β = (5/8 − (3/8 + cos(2π/n)/4)²) / n.
   const int n = 4;
   const double c = 3.0 / 8 + std::cos(kTwoPi / n) / 4, beta = (5.0 / 8 - c * c) / n;
@@ -155,7 +171,8 @@ TEST_CASE("Octahedron vertices land on the Loop limit points", "[subdivision]") 
   }
 }
 
-TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the isolation level", "[subdivision]") {
+TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the isolation level",
+          "[subdivision]") {
   // 160 points log-spaced from 1e-3 to 0.3 from a valence-3 corner of the cube. A point
   // closer than about 2^-level lies in a Gregory end cap, whose derivatives only approximate
   // the limit's; raising the level moves the cap's region towards the corner, so the mean
@@ -173,7 +190,8 @@ TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the is
         const double t = 1e-3 * std::pow(300.0, k / 39.0);
         const double u = t * (1 + 0.3 * j) / 1.9, v = t * (1.9 - 0.3 * j) / 1.9, h = 1e-7;
         const SurfaceSample c = s->eval(0, u, v);
-        sum += ((s->eval(0, u + h, v).p - s->eval(0, u - h, v).p) / (2 * h) - c.p_u).norm() / c.p_u.norm();
+        sum += ((s->eval(0, u + h, v).p - s->eval(0, u - h, v).p) / (2 * h) - c.p_u).norm() /
+               c.p_u.norm();
         ++n;
       }
     mean.push_back(sum / n);
@@ -183,7 +201,8 @@ TEST_CASE("Near an extraordinary vertex the derivative error shrinks with the is
   CHECK(mean.back() < 0.5 * mean.front());
 }
 
-TEST_CASE("Exact displaced normals on subdivision faces match the oracle, slope 2", "[subdivision][normals]") {
+TEST_CASE("Exact displaced normals on subdivision faces match the oracle, slope 2",
+          "[subdivision][normals]") {
   const SubdivisionPtr s = load("grid.obj");
   const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":1,"fv":1})");
   const SurfacePtr face = s->face(12);
@@ -202,8 +221,10 @@ TEST_CASE("Face-varying UVs and their derivatives", "[subdivision][uv]") {
   const double h = 1e-6;
   for (const Vec2& q : test::random_points(20, 46, 0.05, 0.95)) {
     const UVSample t = s->uv(12, q.x(), q.y());
-    CHECK(((s->uv(12, q.x() + h, q.y()).st - s->uv(12, q.x() - h, q.y()).st) / (2 * h) - t.st_u).norm() < 1e-8);
-    CHECK(((s->uv(12, q.x(), q.y() + h).st - s->uv(12, q.x(), q.y() - h).st) / (2 * h) - t.st_v).norm() < 1e-8);
+    CHECK(((s->uv(12, q.x() + h, q.y()).st - s->uv(12, q.x() - h, q.y()).st) / (2 * h) - t.st_u)
+              .norm() < 1e-8);
+    CHECK(((s->uv(12, q.x(), q.y() + h).st - s->uv(12, q.x(), q.y() - h).st) / (2 * h) - t.st_v)
+              .norm() < 1e-8);
     // The grid's UVs are (x, y) / 5 of a uniform grid: the limit UVs are linear there.
     CHECK(t.st.x() == Approx((2 + q.x()) / 5).margin(1e-12));
     CHECK(t.st.y() == Approx((2 + q.y()) / 5).margin(1e-12));
@@ -211,7 +232,8 @@ TEST_CASE("Face-varying UVs and their derivatives", "[subdivision][uv]") {
 }
 
 TEST_CASE("Subdivision options and faces are validated", "[subdivision]") {
-  CHECK_THROWS_WITH(load("cube.obj", SubdivisionScheme::loop), Catch::Contains("Loop scheme takes triangles only"));
+  CHECK_THROWS_WITH(load("cube.obj", SubdivisionScheme::loop),
+                    Catch::Contains("Loop scheme takes triangles only"));
   CHECK_THROWS_AS(load("cube.obj", SubdivisionScheme::catmull_clark, 0), SpecError);
   const SubdivisionPtr s = load("cube.obj");
   CHECK(s->face_count() == 6);
@@ -219,7 +241,8 @@ TEST_CASE("Subdivision options and faces are validated", "[subdivision]") {
   CHECK_THROWS_AS(s->eval(-1, 0.5, 0.5), std::out_of_range);
 }
 
-TEST_CASE("Boundary corners: smooth with edge-only, interpolated with edge-and-corner", "[subdivision][quirk]") {
+TEST_CASE("Boundary corners: smooth with edge-only, interpolated with edge-and-corner",
+          "[subdivision][quirk]") {
   // Pins generateLegacySharpCornerPatches = false: the legacy default makes the smooth
   // valence-2 corner sharp even under edge-only interpolation.
   const ControlMesh mesh = read_control_mesh(data("grid.obj"));
@@ -273,7 +296,8 @@ TEST_CASE("Parameters outside a face's domain are refused, not extrapolated", "[
   CHECK_THROWS_WITH(loop->eval(0, 0.7, 0.7), Catch::Contains("u + v <= 1"));
 }
 
-TEST_CASE("Subnormal coordinates at an extraordinary corner evaluate as the corner", "[subdivision]") {
+TEST_CASE("Subnormal coordinates at an extraordinary corner evaluate as the corner",
+          "[subdivision]") {
   // Found by the robustness test: OpenSubdiv's bases gave NaN for (1, 5e-324) on the cube.
   const SubdivisionPtr cc = load("cube.obj", SubdivisionScheme::catmull_clark);
   const double tiny = std::numeric_limits<double>::denorm_min();
@@ -309,10 +333,12 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
     for (int i = 0; i < n; ++i) {
       if (triangles) {
         m.face_sizes.insert(m.face_sizes.end(), {3, 3});
-        m.face_vertices.insert(m.face_vertices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.face_vertices.insert(m.face_vertices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1),
+                                                       id(i, j), id(i + 1, j + 1), id(i, j + 1)});
       } else {
         m.face_sizes.push_back(4);
-        m.face_vertices.insert(m.face_vertices.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.face_vertices.insert(m.face_vertices.end(),
+                               {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
       }
       if (creases) m.creases.push_back({id(i, j), id(i + 1, j), 9.5});
     }
@@ -346,9 +372,11 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
 }
 }  // namespace
 
-TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget", "[subdivision][limits]") {
+TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget",
+          "[subdivision][limits]") {
 #if defined(__SANITIZE_ADDRESS__)
-  WARN("peak memory not measured: under AddressSanitizer it includes the shadow and the quarantine");
+  WARN(
+      "peak memory not measured: under AddressSanitizer it includes the shadow and the quarantine");
 #else
   struct Case {
     int n;  // grid cells per side; 0: high_valence(valence)
@@ -356,9 +384,11 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
     int level, valence = 0;
   };
   // The peak of the high-valence cases grows as the valence squared (a 1024-gon: 340 MB).
-  for (const Case c : {Case{8, true, false, 10}, Case{8, false, true, 7}, Case{4, true, true, 10}, Case{16, false, false, 10},
-                       Case{8, true, false, 1}, Case{0, false, false, 1, 384}, Case{0, false, false, 10, -384}}) {
-    const ControlMesh m = c.n ? refinement_grid(c.n, c.triangles, c.creases) : high_valence(c.valence);
+  for (const Case c : {Case{8, true, false, 10}, Case{8, false, true, 7}, Case{4, true, true, 10},
+                       Case{16, false, false, 10}, Case{8, true, false, 1},
+                       Case{0, false, false, 1, 384}, Case{0, false, false, 10, -384}}) {
+    const ControlMesh m =
+        c.n ? refinement_grid(c.n, c.triangles, c.creases) : high_valence(c.valence);
     SubdivisionOptions o;
     o.level = c.level;
     const double estimate = static_cast<double>(subdivision_memory_estimate(m, o));
@@ -371,7 +401,8 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
       // Free memory back to the system and reset the high-water mark (Linux ≥ 4.0), so that
       // the peak counts what the construction itself makes resident.
       ::malloc_trim(0);
-      if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) std::fputs("5", f), std::fclose(f);
+      if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w"))
+        std::fputs("5", f), std::fclose(f);
       const double before = status_kib("VmRSS:");
       const SubdivisionPtr s = make_subdivision_surface(m, o);
       const double grown = 1024.0 * (status_kib("VmHWM:") - before);
@@ -383,8 +414,9 @@ TEST_CASE("The refinement memory estimate bounds the peak and refuses over the b
     int status = 0;
     ::waitpid(pid, &status, 0);
     ::close(fds[0]), ::close(fds[1]);
-    INFO("n " << c.n << (c.triangles ? " triangles" : " quads") << (c.creases ? " creased" : "") << " valence " << c.valence << " level " << c.level
-              << ": peak " << peak / 1e6 << " MB, estimate " << estimate / 1e6 << " MB");
+    INFO("n " << c.n << (c.triangles ? " triangles" : " quads") << (c.creases ? " creased" : "")
+              << " valence " << c.valence << " level " << c.level << ": peak " << peak / 1e6
+              << " MB, estimate " << estimate / 1e6 << " MB");
     CHECK(WIFEXITED(status));
     CHECK(peak <= estimate);
     CHECK(estimate <= 12 * peak + 12e6);  // an estimate, not a refusal of everything
@@ -415,6 +447,7 @@ TEST_CASE("A directly constructed SubdivisionSurface has working faces", "[subdi
   const SurfaceSample via_face = face->eval(0.3, 0.6);
   CHECK(via_face.p == direct.p);
   CHECK(via_face.p_uv == direct.p_uv);
-  const auto shared = make_subdivision_surface(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), {});
+  const auto shared =
+      make_subdivision_surface(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), {});
   CHECK(shared->face(2)->eval(0.3, 0.6).p == direct.p);
 }

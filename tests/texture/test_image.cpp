@@ -20,7 +20,9 @@ using namespace wrinkle;
 namespace {
 
 std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("wrinkle_img_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("wrinkle_img_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 // An image of random k/(2^bits − 1) values, so that quantization is exact.
@@ -31,12 +33,14 @@ Image random_image(int w, int h, int c, int bits, unsigned seed) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int k = 0; k < c; ++k)
-        img.at(x, y, k) = static_cast<float>(static_cast<double>(rng() % static_cast<unsigned>(maxv + 1)) / maxv);
+        img.at(x, y, k) =
+            static_cast<float>(static_cast<double>(rng() % static_cast<unsigned>(maxv + 1)) / maxv);
   return img;
 }
 
 bool same(const Image& a, const Image& b) {
-  if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels()) return false;
+  if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels())
+    return false;
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x)
       for (int c = 0; c < a.channels(); ++c)
@@ -49,7 +53,8 @@ std::vector<unsigned char> bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 void put(const std::string& path, const std::vector<unsigned char>& b) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
 
 std::uint32_t crc32(const unsigned char* p, std::size_t n) {
@@ -107,14 +112,16 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   const std::vector<unsigned char> png = bytes(good);
 
   const std::string truncated = temp("truncated.png");
-  put(truncated, std::vector<unsigned char>(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(png.size() / 2)));
+  put(truncated, std::vector<unsigned char>(
+                     png.begin(), png.begin() + static_cast<std::ptrdiff_t>(png.size() / 2)));
   CHECK_THROWS_WITH(read_image(truncated), Catch::Contains(truncated));
 
   std::vector<unsigned char> corrupt = png;
   corrupt[png.size() / 2] ^= 0x5a;  // inside the image data: the chunk CRC no longer matches
   const std::string corrupt_path = temp("corrupt.png");
   put(corrupt_path, corrupt);
-  CHECK_THROWS_WITH(read_image(corrupt_path), Catch::Contains(corrupt_path) && Catch::Contains("not a valid PNG"));
+  CHECK_THROWS_WITH(read_image(corrupt_path),
+                    Catch::Contains(corrupt_path) && Catch::Contains("not a valid PNG"));
 
   // A valid IHDR claiming 20000 × 20000: refused before any allocation.
   std::vector<unsigned char> big = png;
@@ -122,10 +129,12 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   std::copy(side, side + 4, big.begin() + 16);
   std::copy(side, side + 4, big.begin() + 20);
   const std::uint32_t crc = crc32(big.data() + 12, 17);
-  for (int k = 0; k < 4; ++k) big[29 + static_cast<std::size_t>(k)] = static_cast<unsigned char>(crc >> (24 - 8 * k));
+  for (int k = 0; k < 4; ++k)
+    big[29 + static_cast<std::size_t>(k)] = static_cast<unsigned char>(crc >> (24 - 8 * k));
   const std::string big_path = temp("big.png");
   put(big_path, big);
-  CHECK_THROWS_WITH(read_image(big_path), Catch::Contains(big_path) && Catch::Contains("too large"));
+  CHECK_THROWS_WITH(read_image(big_path),
+                    Catch::Contains(big_path) && Catch::Contains("too large"));
 
   const std::string exr = temp("bad.exr");
   put(exr, std::vector<unsigned char>(png.begin(), png.end()));
@@ -135,7 +144,8 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   write_exr(good_exr, e);
   const std::vector<unsigned char> eb = bytes(good_exr);
   const std::string short_exr = temp("short.exr");
-  put(short_exr, std::vector<unsigned char>(eb.begin(), eb.begin() + static_cast<std::ptrdiff_t>(eb.size() * 2 / 3)));
+  put(short_exr, std::vector<unsigned char>(
+                     eb.begin(), eb.begin() + static_cast<std::ptrdiff_t>(eb.size() * 2 / 3)));
   CHECK_THROWS_WITH(read_image(short_exr), Catch::Contains(short_exr));
 
   // An EXR whose header claims 20000 × 20000 (no pixels written): refused from the header.
@@ -145,7 +155,8 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
     header.channels().insert("R", Imf::Channel(Imf::HALF));
     Imf::OutputFile file(big_exr.c_str(), header);
   }
-  CHECK_THROWS_WITH(read_image(big_exr), Catch::Contains(big_exr) && Catch::Contains("exceeds 16384"));
+  CHECK_THROWS_WITH(read_image(big_exr),
+                    Catch::Contains(big_exr) && Catch::Contains("exceeds 16384"));
   std::remove(big_exr.c_str());
 
   // Found by fuzzing: OpenEXR allocates an attribute's declared size before reading it (a
@@ -155,12 +166,15 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
     const std::string key = "compression";
     const auto at = std::search(lie.begin(), lie.end(), key.begin(), key.end());
     REQUIRE(at != lie.end());
-    const auto size = at + 2 * static_cast<std::ptrdiff_t>(key.size() + 1);  // "compression\0compression\0"
+    const auto size =
+        at + 2 * static_cast<std::ptrdiff_t>(key.size() + 1);  // "compression\0compression\0"
     REQUIRE(*size == 1);
     size[0] = 0xff, size[1] = 0xff, size[2] = 0xff, size[3] = 0x7f;  // 2^31 − 1 bytes
     const std::string lie_exr = temp("lie.exr");
     put(lie_exr, lie);
-    CHECK_THROWS_WITH(read_image(lie_exr), Catch::Contains(lie_exr) && Catch::Contains("attribute 'compression' declares 2147483647 bytes"));
+    CHECK_THROWS_WITH(read_image(lie_exr),
+                      Catch::Contains(lie_exr) &&
+                          Catch::Contains("attribute 'compression' declares 2147483647 bytes"));
     std::remove(lie_exr.c_str());
   }
   // Found by fuzzing: a channel list shorter than its declared size desynchronized OpenEXR's
@@ -176,7 +190,8 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
       Imf::OutputFile file(wide.c_str(), header);
     }
     set_memory_budget(std::size_t{64} << 20);
-    CHECK_THROWS_WITH(read_image(wide), Catch::Contains(wide) && Catch::Contains("over the memory budget"));
+    CHECK_THROWS_WITH(read_image(wide),
+                      Catch::Contains(wide) && Catch::Contains("over the memory budget"));
     set_memory_budget(0);
     std::remove(wide.c_str());
   }
@@ -184,7 +199,8 @@ TEST_CASE("Corrupt, truncated, oversized and unknown images are refused by name"
   CHECK_THROWS_WITH(read_image(temp("x.tga")), Catch::Contains("unknown image format"));
   CHECK_THROWS_WITH(read_image(temp("missing.png")), Catch::Contains("cannot open"));
   CHECK_THROWS_AS(Image(16385, 1, 1), ImageError);
-  for (const std::string& p : {good, truncated, corrupt_path, big_path, exr, good_exr, short_exr}) std::remove(p.c_str());
+  for (const std::string& p : {good, truncated, corrupt_path, big_path, exr, good_exr, short_exr})
+    std::remove(p.c_str());
 }
 
 TEST_CASE("A failed write keeps the previous file intact", "[image]") {
@@ -200,6 +216,7 @@ TEST_CASE("A failed write keeps the previous file intact", "[image]") {
 }
 
 TEST_CASE("sRGB transfer functions invert each other", "[image]") {
-  for (double x = 0; x <= 1.0; x += 1.0 / 64) CHECK(linear_to_srgb(srgb_to_linear(x)) == Approx(x).margin(1e-12));
+  for (double x = 0; x <= 1.0; x += 1.0 / 64)
+    CHECK(linear_to_srgb(srgb_to_linear(x)) == Approx(x).margin(1e-12));
   CHECK(srgb_to_linear(0.5) == Approx(0.21404114).epsilon(1e-7));
 }

@@ -11,11 +11,14 @@ using namespace wrinkle;
 
 namespace {
 std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("wrinkle_nm_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("wrinkle_nm_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 }  // namespace
 
-TEST_CASE("Bake then decode reproduces the first-order normal within quantization", "[normal_map]") {
+TEST_CASE("Bake then decode reproduces the first-order normal within quantization",
+          "[normal_map]") {
   const SurfacePtr sphere = std::make_shared<Sphere>(1.0);
   const auto bump = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":4,"fv":3})");
   BakeOptions o;
@@ -24,7 +27,8 @@ TEST_CASE("Bake then decode reproduces the first-order normal within quantizatio
   for (int bits : {8, 16}) {
     const std::string path = temp("bake.png");
     write_png(path, map, bits);
-    const NormalMapDisplacement decoded(read_image(path), NormalMapConvention::opengl, Wrap::repeat, sphere);
+    const NormalMapDisplacement decoded(read_image(path), NormalMapConvention::opengl, Wrap::repeat,
+                                        sphere);
     std::remove(path.c_str());
     double worst = 0;
     for (int j = 4; j < 44; ++j)  // away from the poles, where T = normalize(p_u) is undefined
@@ -34,7 +38,8 @@ TEST_CASE("Bake then decode reproduces the first-order normal within quantizatio
         const Vec3 got = displaced_normal(*sphere, decoded, u, v, NormalMethod::first_order);
         worst = std::max(worst, (want - got).cwiseAbs().maxCoeff());
         // With d = 0 the exact and first-order normals of a decoded map coincide.
-        CHECK(angle_between(got, displaced_normal(*sphere, decoded, u, v, NormalMethod::exact)) < 1e-14);
+        CHECK(angle_between(got, displaced_normal(*sphere, decoded, u, v, NormalMethod::exact)) <
+              1e-14);
       }
     INFO(bits << " bits: worst component error " << worst);
     CHECK(worst <= (bits == 8 ? 1 / 127.5 : 1e-4));
@@ -42,9 +47,11 @@ TEST_CASE("Bake then decode reproduces the first-order normal within quantizatio
   }
 }
 
-TEST_CASE("OpenGL and DirectX maps differ exactly in green, a flat bump bakes to (128, 128, 255)", "[normal_map]") {
+TEST_CASE("OpenGL and DirectX maps differ exactly in green, a flat bump bakes to (128, 128, 255)",
+          "[normal_map]") {
   const Torus torus(1, 0.4);
-  const auto bump = make_displacement(R"({"type":"gaussian","amplitude":0.05,"u0":0.5,"v0":0.5,"sigma":0.2})");
+  const auto bump =
+      make_displacement(R"({"type":"gaussian","amplitude":0.05,"u0":0.5,"v0":0.5,"sigma":0.2})");
   BakeOptions o;
   o.width = o.height = 32;
   const std::string gl_path = temp("gl.png"), dx_path = temp("dx.png");
@@ -75,17 +82,21 @@ TEST_CASE("OpenGL and DirectX maps differ exactly in green, a flat bump bakes to
   for (const std::string& p : {gl_path, dx_path, flat_path}) std::remove(p.c_str());
 }
 
-TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps", "[normal_map][spec]") {
+TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps",
+          "[normal_map][spec]") {
   Image gray(4, 4, 1);
   const std::string path = temp("gray.png");
   write_png(path, gray);
-  CHECK_THROWS_WITH(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"), Catch::Contains("3 channels"));
+  CHECK_THROWS_WITH(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"),
+                    Catch::Contains("3 channels"));
   Image flat(4, 4, 3);
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) flat.at(x, y, 0) = flat.at(x, y, 1) = 0.5f, flat.at(x, y, 2) = 1.0f;
   write_png(path, flat, 16);
-  const auto b = make_displacement(R"({"type":"normal_map","path":")" + path + R"(","convention":"directx"})");
-  const SurfaceSet set = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const auto b =
+      make_displacement(R"({"type":"normal_map","path":")" + path + R"(","convention":"directx"})");
+  const SurfaceSet set =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   std::vector<Vec3> n(1), base(1);
   const std::vector<double> u = {0.3}, v = {0.6};
   displace_batch(set, b, {}, u, v, NormalMethod::exact, {}, n);
@@ -94,7 +105,8 @@ TEST_CASE("The normal_map bump spec binds to each face and refuses bad maps", "[
   std::remove(path.c_str());
 }
 
-TEST_CASE("Bake, decode and height maps share one texture convention on any domain", "[normal_map][height_map][issue15]") {
+TEST_CASE("Bake, decode and height maps share one texture convention on any domain",
+          "[normal_map][height_map][issue15]") {
   // Issue 15.12: bake (and the renderer) used domain-normalized (u, v), the height-map and
   // normal-map lookups raw (u, v), so bake → decode broke on a domain other than [0, 1]².
   // A formula surface over [0, 2π] × [−1, 1] (an elliptic cylinder).
@@ -109,14 +121,16 @@ TEST_CASE("Bake, decode and height maps share one texture convention on any doma
   o.width = 64, o.height = 32;
   const std::string path = temp("domain.png");
   write_png(path, bake_normal_map(*s, bump, o), 16);
-  const DisplacementPtr decoded = wrinkle::bind(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"), s);
+  const DisplacementPtr decoded =
+      wrinkle::bind(make_displacement(R"({"type":"normal_map","path":")" + path + R"("})"), s);
   std::remove(path.c_str());
   double worst = 0;
   for (int j = 0; j < 32; ++j)
     for (int i = 0; i < 64; ++i) {  // texel centers: bilinear lookups return the texel itself
       const double u = 2 * kPi * (i + 0.5) / 64, v = -1 + 2 * (j + 0.5) / 32;
       const Vec3 want = displaced_normal(*s, *bump, u, v, NormalMethod::first_order);
-      worst = std::max(worst, angle_between(want, displaced_normal(*s, *decoded, u, v, NormalMethod::first_order)));
+      worst = std::max(worst, angle_between(want, displaced_normal(*s, *decoded, u, v,
+                                                                   NormalMethod::first_order)));
     }
   INFO("worst angle " << worst);
   CHECK(worst < 2e-4);  // 16-bit quantization: ≤ 1/65535 per component

@@ -71,7 +71,8 @@ TEST_CASE("Wrap modes at and beyond the edges match their definitions", "[sample
 TEST_CASE("Trilinear blends adjacent levels", "[sampler]") {
   Image img(8, 8, 1);
   for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 8; ++x) img.at(x, y, 0) = static_cast<float>((x + y) % 2);  // checker: level 1 is 0.5
+    for (int x = 0; x < 8; ++x)
+      img.at(x, y, 0) = static_cast<float>((x + y) % 2);  // checker: level 1 is 0.5
   const Texture tex(img);
   SamplerOptions o;
   o.filter = Filter::trilinear;

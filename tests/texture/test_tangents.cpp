@@ -6,7 +6,8 @@
 
 using namespace wrinkle;
 
-TEST_CASE("MikkTSpace tangents are continuous across shared vertices of a UV sphere", "[tangents]") {
+TEST_CASE("MikkTSpace tangents are continuous across shared vertices of a UV sphere",
+          "[tangents]") {
   TessellateOptions o;
   o.resolution = 32;
   const Tessellation t = tessellate(make_surface_set(R"({"type":"sphere","radius":1})"), o);
@@ -30,7 +31,8 @@ TEST_CASE("MikkTSpace tangents are continuous across shared vertices of a UV sph
   CHECK(shared > 5000);
 }
 
-TEST_CASE("MikkTSpace tangents converge to the surface's p_u as the mesh is refined", "[tangents]") {
+TEST_CASE("MikkTSpace tangents converge to the surface's p_u as the mesh is refined",
+          "[tangents]") {
   // Triangle tangents are chords of the u lines: their angle to p_u is O(h), so doubling the
   // resolution must (about) halve the worst deviation away from the poles.
   std::vector<double> worst;
@@ -42,7 +44,8 @@ TEST_CASE("MikkTSpace tangents converge to the surface's p_u as the mesh is refi
     double w = 0;
     for (std::size_t f = 0; f < t.mesh.triangles.size(); ++f)
       for (int c = 0; c < 3; ++c) {
-        const Vec2 q = t.parameter[static_cast<std::size_t>(t.mesh.triangles[f][static_cast<std::size_t>(c)])];
+        const Vec2 q =
+            t.parameter[static_cast<std::size_t>(t.mesh.triangles[f][static_cast<std::size_t>(c)])];
         if (q.y() < 0.1 || q.y() > 0.9) continue;
         w = std::max(w, angle_between(Vec3(tan[3 * f + static_cast<std::size_t>(c)].head<3>()),
                                       Sphere(1).eval(q.x(), q.y()).p_u));
@@ -68,14 +71,16 @@ TEST_CASE("A mirrored UV island flips the bitangent sign and is not welded", "[t
   m.triangles = {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
   const std::vector<Eigen::Vector4d> t = mikktspace_tangents(m);
   for (int c = 0; c < 6; ++c) {
-    CHECK(t[static_cast<std::size_t>(c)].w() == 1.0);                              // left island
-    CHECK(t[static_cast<std::size_t>(c)].head<3>().isApprox(Vec3(1, 0, 0)));     // T along +u = +x
-    CHECK(t[static_cast<std::size_t>(6 + c)].w() == -1.0);                         // mirrored island
-    CHECK(t[static_cast<std::size_t>(6 + c)].head<3>().isApprox(Vec3(-1, 0, 0)));  // +u runs along −x
+    CHECK(t[static_cast<std::size_t>(c)].w() == 1.0);                         // left island
+    CHECK(t[static_cast<std::size_t>(c)].head<3>().isApprox(Vec3(1, 0, 0)));  // T along +u = +x
+    CHECK(t[static_cast<std::size_t>(6 + c)].w() == -1.0);                    // mirrored island
+    CHECK(
+        t[static_cast<std::size_t>(6 + c)].head<3>().isApprox(Vec3(-1, 0, 0)));  // +u runs along −x
   }
   // Vertex 1 (seam) has corners on both islands: two frames, not one average.
   CHECK(t[1].head<3>().isApprox(Vec3(1, 0, 0)));
   CHECK(t[6].head<3>().isApprox(Vec3(-1, 0, 0)));
   // The bitangent w (n × T) is +v on both islands.
-  for (const Eigen::Vector4d& x : t) CHECK((x.w() * Vec3(0, 0, 1).cross(Vec3(x.head<3>()))).isApprox(Vec3(0, 1, 0)));
+  for (const Eigen::Vector4d& x : t)
+    CHECK((x.w() * Vec3(0, 0, 1).cross(Vec3(x.head<3>()))).isApprox(Vec3(0, 1, 0)));
 }

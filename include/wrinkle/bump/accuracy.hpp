@@ -50,8 +50,8 @@ AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bum
 /// multi-face surfaces (bump/surface_set.hpp).
 using StudyNormals = std::function<void(const DisplacementPtr&, NormalMethod, std::span<Vec3>)>;
 using StudyBound = std::function<void(const DisplacementPtr&, std::span<double>)>;
-AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump, const StudyNormals& normals,
-                              const StudyBound& bound);
+AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump,
+                              const StudyNormals& normals, const StudyBound& bound);
 
 /// The report as JSON: {"grid", "points", "first_order_error": {"max", "median"} (radians),
 /// "error_bound", "perturbation", "course_error", "bound_violations", "max_bound_ratio",

@@ -50,7 +50,14 @@
 
 namespace wrinkle {
 
-enum class NormalMethod { exact, first_order, surface_gradient, finite_difference, none, course_printed };
+enum class NormalMethod {
+  exact,
+  first_order,
+  surface_gradient,
+  finite_difference,
+  none,
+  course_printed
+};
 
 /// "exact", "first-order", "surface-gradient", "finite-difference", "none", "course-printed".
 std::string_view to_string(NormalMethod m);
@@ -84,7 +91,8 @@ Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u
 Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,
                               double step = 1e-5);
 /// first_order_error_bound at (u, v), limit at degenerate points.
-double first_order_error_bound(const Surface& surface, const Displacement& bump, double u, double v);
+double first_order_error_bound(const Surface& surface, const Displacement& bump, double u,
+                               double v);
 
 // --- batch -------------------------------------------------------------------------------
 

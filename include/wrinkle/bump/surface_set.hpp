@@ -39,9 +39,10 @@ SurfaceSet single_face(SurfacePtr surface);
 
 /// displace_batch over (faces[i], u[i], v[i]); `faces` may be empty for a one-face set.
 /// Consecutive points on the same face go through one batch call.
-void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump, std::span<const int> faces,
-                    std::span<const double> u, std::span<const double> v, NormalMethod method,
-                    std::span<Vec3> points, std::span<Vec3> normals, PointMode mode = PointMode::displaced);
+void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
+                    std::span<const int> faces, std::span<const double> u,
+                    std::span<const double> v, NormalMethod method, std::span<Vec3> points,
+                    std::span<Vec3> normals, PointMode mode = PointMode::displaced);
 
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,

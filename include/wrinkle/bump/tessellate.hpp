@@ -17,16 +17,16 @@
 namespace wrinkle {
 
 struct Tessellation {
-  TriangleMesh mesh;                 ///< positions, normals (unit), triangles; uvs = (u, v)
-  std::vector<int> face;             ///< per vertex: the face it lies on
-  std::vector<Vec2> parameter;       ///< per vertex: its (u, v) on that face
+  TriangleMesh mesh;            ///< positions, normals (unit), triangles; uvs = (u, v)
+  std::vector<int> face;        ///< per vertex: the face it lies on
+  std::vector<Vec2> parameter;  ///< per vertex: its (u, v) on that face
 };
 
 struct TessellateOptions {
-  int resolution = 16;          ///< grid cells per face along u, 1 … 4096
-  int resolution_v = 0;         ///< grid cells along v; 0: the same as along u (Loop faces: ignored)
-  DisplacementPtr bump;         ///< optional; normals then follow `method`
-  bool displace = false;        ///< move vertices to p + d n (needs bump)
+  int resolution = 16;    ///< grid cells per face along u, 1 … 4096
+  int resolution_v = 0;   ///< grid cells along v; 0: the same as along u (Loop faces: ignored)
+  DisplacementPtr bump;   ///< optional; normals then follow `method`
+  bool displace = false;  ///< move vertices to p + d n (needs bump)
   NormalMethod method = NormalMethod::exact;
 };
 
@@ -45,6 +45,7 @@ TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOp
 /// (for callers that evaluate the vertices themselves, e.g. in parallel).
 Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options);
 /// The same into an existing Tessellation, reusing its memory (its other fields are cleared).
-void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options, Tessellation& out);
+void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options,
+                     Tessellation& out);
 
 }  // namespace wrinkle

@@ -32,7 +32,11 @@ struct Jet {
   }
   /// g(a) from g(a.v), g'(a.v), g''(a.v).
   constexpr Jet chain(double g, double g1, double g2) const {
-    return {g, g1 * du, g1 * dv, g2 * du * du + g1 * duu, g2 * du * dv + g1 * duv,
+    return {g,
+            g1 * du,
+            g1 * dv,
+            g2 * du * du + g1 * duu,
+            g2 * du * dv + g1 * duv,
             g2 * dv * dv + g1 * dvv};
   }
 };
@@ -57,7 +61,9 @@ constexpr Jet operator*(const Jet& a, double s) {
   return {a.v * s, a.du * s, a.dv * s, a.duu * s, a.duv * s, a.dvv * s};
 }
 constexpr Jet operator*(double s, const Jet& a) { return a * s; }
-constexpr Jet operator+(const Jet& a, double s) { return {a.v + s, a.du, a.dv, a.duu, a.duv, a.dvv}; }
+constexpr Jet operator+(const Jet& a, double s) {
+  return {a.v + s, a.du, a.dv, a.duu, a.duv, a.dvv};
+}
 constexpr Jet operator+(double s, const Jet& a) { return a + s; }
 constexpr Jet operator-(const Jet& a, double s) { return a + (-s); }
 constexpr Jet operator-(double s, const Jet& a) { return (-a) + s; }

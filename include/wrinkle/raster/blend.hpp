@@ -15,8 +15,8 @@
 #pragma once
 
 #include <array>
-#include <span>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -25,9 +25,21 @@
 namespace wrinkle {
 
 enum class BlendFactor {
-  zero, one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha, one_minus_src_alpha,
-  dst_alpha, one_minus_dst_alpha, constant_color, one_minus_constant_color, constant_alpha,
-  one_minus_constant_alpha, src_alpha_saturate
+  zero,
+  one,
+  src_color,
+  one_minus_src_color,
+  dst_color,
+  one_minus_dst_color,
+  src_alpha,
+  one_minus_src_alpha,
+  dst_alpha,
+  one_minus_dst_alpha,
+  constant_color,
+  one_minus_constant_color,
+  constant_alpha,
+  one_minus_constant_alpha,
+  src_alpha_saturate
 };
 enum class BlendEquation { add, subtract, reverse_subtract, min, max };
 
@@ -41,7 +53,8 @@ struct BlendState {
 using Rgba8 = std::array<std::uint8_t, 4>;
 
 /// Float blending: the formula, unclamped.
-Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src, const Eigen::Vector4d& dst);
+Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src,
+                      const Eigen::Vector4d& dst);
 /// RGBA8 blending with GL's 8-bit arithmetic.
 Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 

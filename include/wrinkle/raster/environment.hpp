@@ -112,7 +112,8 @@ class LatLongMap final : public Environment {
 /// Mean of the environment over a Phong lobe cos^g around r (g = gloss exponent > 0), by a
 /// fixed set of `samples` directions (a Fibonacci spiral in the lobe's cumulative distribution):
 /// deterministic, so renders are reproducible. g = 0 is the mirror direction alone.
-Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q, double gloss, int samples = 32);
+Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q, double gloss,
+                              int samples = 32);
 
 /// The direction of (s, t) on a lat-long map (the inverse of lat_long_st).
 Vec3 lat_long_direction(double s, double t);

@@ -38,7 +38,8 @@ struct Fragment {
 struct RasterOptions {
   int width = 0, height = 0;
   bool cull_back = false;
-  std::optional<Vec4> clip_plane;  ///< in clip coordinates; points with dot(plane, p) < 0 are cut away
+  std::optional<Vec4>
+      clip_plane;  ///< in clip coordinates; points with dot(plane, p) < 0 are cut away
 };
 
 /// Rasterizes one triangle; `emit` is called once per covered pixel, only for pixels inside the

@@ -37,10 +37,10 @@
 #include <vector>
 
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
 #include "wrinkle/raster/environment.hpp"
-#include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/texture/image.hpp"
 #include "wrinkle/texture/sampler.hpp"
 #include "wrinkle/texture/solid.hpp"
@@ -63,27 +63,28 @@ struct Material {
   double specular = 0.0;              ///< Ks
   double shininess = 32.0;
   NormalMethod bump_method = NormalMethod::exact;  ///< exact, first_order, surface_gradient or none
-  std::shared_ptr<const Texture> texture;           ///< albedo image at the face's (u, v)
+  std::shared_ptr<const Texture> texture;          ///< albedo image at the face's (u, v)
   SamplerOptions sampler{Wrap::repeat, Wrap::repeat, Filter::trilinear};
   std::shared_ptr<const SolidField> solid;  ///< albedo: mix(solid_colors) by a solid texture
   Vec3 solid_colors[2] = {Vec3(0.9, 0.9, 0.85), Vec3(0.3, 0.3, 0.35)};
   Reflection reflection = Reflection::none;
-  double reflectivity = 1.0;      ///< k, the weight of the reflection (when reflecting)
-  double gloss = 0.0;             ///< Phong lobe exponent of glossy reflections; 0: a mirror
-  EnvironmentPtr environment;     ///< for Reflection::environment; null: the scene's
-  int capture_size = 128;         ///< face size of a captured cube map
+  double reflectivity = 1.0;   ///< k, the weight of the reflection (when reflecting)
+  double gloss = 0.0;          ///< Phong lobe exponent of glossy reflections; 0: a mirror
+  EnvironmentPtr environment;  ///< for Reflection::environment; null: the scene's
+  int capture_size = 128;      ///< face size of a captured cube map
   std::optional<BoxProjection> capture_box;  ///< box-project the captured cube map in this room
   /// Clip planes of the capture's six views; 0: derived from the scene (far just beyond the
   /// farthest corner of the other objects' bounding boxes, near = far · 1e-5).
   double capture_near = 0, capture_far = 0;
-  double opacity = 1.0;               ///< alpha of the shaded color
-  std::optional<BlendState> blend;    ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
-  bool depth_write = false;           ///< translucent objects: write depth (opaque ones always do)
+  double opacity = 1.0;             ///< alpha of the shaded color
+  std::optional<BlendState> blend;  ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
+  bool depth_write = false;         ///< translucent objects: write depth (opaque ones always do)
   bool translucent() const { return opacity < 1 || blend.has_value(); }
 };
 
 struct Light {
-  Vec3 position = Vec3(0, 0, 1);  ///< eye space; for a directional light, the direction *towards* it
+  Vec3 position =
+      Vec3(0, 0, 1);  ///< eye space; for a directional light, the direction *towards* it
   Vec3 color = Vec3(1, 1, 1);
   bool directional = false;
 };
@@ -110,13 +111,13 @@ enum class RenderTarget { rgba8, float32 };
 
 struct RenderSettings {
   int width = 256, height = 256;
-  Vec4 clear = Vec4(0, 0, 0, 1);  ///< glClearColor (RGBA)
+  Vec4 clear = Vec4(0, 0, 0, 1);        ///< glClearColor (RGBA)
   bool background_environment = false;  ///< fill uncovered pixels with the environment instead
   double ambient = 0.1;
   bool cull_back = true;
-  bool sort_translucent = true;   ///< back to front; false: in the order given
+  bool sort_translucent = true;  ///< back to front; false: in the order given
   RenderTarget target = RenderTarget::rgba8;
-  int threads = 0;                ///< 0: all hardware threads
+  int threads = 0;  ///< 0: all hardware threads
   /// Called once per tile with the fraction of tiles done, one call at a time: the fractions
   /// increase strictly and the last is exactly 1.0. A slow callback holds up the other threads.
   std::function<void(double)> progress;
@@ -150,8 +151,9 @@ class RenderCache {
 /// Renders RGBA into a new image (row 0 at the bottom): the clear color where no object is.
 /// On an RGBA8 target every value is k/255 exactly. Throws std::invalid_argument for a bad
 /// size, a displacement object without a bump, or a planar mirror that is not flat.
-Image render(const World& world, const Mat4& view, const Mat4& projection, const RenderSettings& settings,
-             RenderStats* stats = nullptr, RenderCache* cache = nullptr);
+Image render(const World& world, const Mat4& view, const Mat4& projection,
+             const RenderSettings& settings, RenderStats* stats = nullptr,
+             RenderCache* cache = nullptr);
 
 /// The bytes of an RGBA8 render: 4 per pixel, row 0 at the bottom.
 struct Rgba8Image {
@@ -160,12 +162,14 @@ struct Rgba8Image {
 };
 /// render() onto an RGBA8 target (settings.target is ignored), without the conversion to an
 /// Image of floats: what a GL framebuffer read back would hold.
-Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings,
-                        RenderStats* stats = nullptr, RenderCache* cache = nullptr);
+Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection,
+                        RenderSettings settings, RenderStats* stats = nullptr,
+                        RenderCache* cache = nullptr);
 /// The same into `out`, reusing its memory and the cache's: the steady state of an animation
 /// allocates nothing.
-void render_rgba8(const World& world, const Mat4& view, const Mat4& projection, RenderSettings settings, Rgba8Image& out,
-                  RenderCache& cache, RenderStats* stats = nullptr);
+void render_rgba8(const World& world, const Mat4& view, const Mat4& projection,
+                  RenderSettings settings, Rgba8Image& out, RenderCache& cache,
+                  RenderStats* stats = nullptr);
 
 /// The same with the objects and lights given separately (no environment).
 Image render(const std::vector<RenderObject>& objects, const Mat4& view, const Mat4& projection,
@@ -177,11 +181,13 @@ Image render(const std::vector<RenderObject>& objects, const Mat4& view, const M
 /// `exclude` (an index, or −1) is left out — the object that will reflect it. The world's lights are in the eye space of `view`, the main camera; where no
 /// object is, the faces show the world's environment (if any), else the clear color.
 CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& center, int size,
-                         const RenderSettings& settings, int exclude = -1, double near = 0, double far = 0);
+                         const RenderSettings& settings, int exclude = -1, double near = 0,
+                         double far = 0);
 
 /// Clip planes that see every world-space box in `boxes` (min, max corners) from `center`: far
 /// 1 % beyond the farthest box corner, near = far · 1e-5 (depth is kept in double precision, so
 /// the ratio costs no visible precision). With no boxes, (1e-5, 1).
-std::pair<double, double> capture_clip_range(const Vec3& center, const std::vector<std::pair<Vec3, Vec3>>& boxes);
+std::pair<double, double> capture_clip_range(const Vec3& center,
+                                             const std::vector<std::pair<Vec3, Vec3>>& boxes);
 
 }  // namespace wrinkle

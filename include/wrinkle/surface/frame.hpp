@@ -25,16 +25,16 @@ namespace wrinkle {
 
 /// The local differential geometry of a surface at one point.
 struct SurfaceFrame {
-  Vec3 n = Vec3::UnitZ();        ///< unit normal p_u × p_v / J
-  double J = 0.0;                ///< |p_u × p_v|, area element
+  Vec3 n = Vec3::UnitZ();            ///< unit normal p_u × p_v / J
+  double J = 0.0;                    ///< |p_u × p_v|, area element
   double E = 0.0, F = 0.0, G = 0.0;  ///< first fundamental form
   double L = 0.0, M = 0.0, N = 0.0;  ///< second fundamental form (p_uu·n, p_uv·n, p_vv·n)
   Vec3 n_u = Vec3::Zero(), n_v = Vec3::Zero();  ///< ∂n/∂u, ∂n/∂v (Weingarten)
-  double K = 0.0;                ///< Gaussian curvature
-  double H = 0.0;                ///< mean curvature (negative for outward convex)
-  double k1 = 0.0, k2 = 0.0;     ///< principal curvatures, k1 ≥ k2
+  double K = 0.0;                               ///< Gaussian curvature
+  double H = 0.0;                               ///< mean curvature (negative for outward convex)
+  double k1 = 0.0, k2 = 0.0;                    ///< principal curvatures, k1 ≥ k2
   Vec3 dir1 = Vec3::UnitX(), dir2 = Vec3::UnitY();  ///< unit principal directions
-  bool degenerate = false;       ///< J ≈ 0 here: fields are limits (see Surface::frame)
+  bool degenerate = false;  ///< J ≈ 0 here: fields are limits (see Surface::frame)
 };
 
 /// Relative threshold on J / (E + G) below which a sample is degenerate.

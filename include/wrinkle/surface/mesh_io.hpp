@@ -87,6 +87,7 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& mesh);
 
 /// An upper estimate of the file write_triangle_mesh makes (PLY: exact but for the header;
 /// OBJ: 25 characters a number). Throws MeshError for an extension other than .obj or .ply.
-std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles, bool normals, bool uvs);
+std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,
+                            bool normals, bool uvs);
 
 }  // namespace wrinkle

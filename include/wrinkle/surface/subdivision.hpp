@@ -59,7 +59,8 @@ class SubdivisionSurface {
  public:
   /// Builds the limit surface; throws MeshError (e.g. a non-triangle for Loop) or SpecError
   /// (a level outside 1 … 10).
-  SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options, std::string name = "mesh");
+  SubdivisionSurface(const ControlMesh& mesh, const SubdivisionOptions& options,
+                     std::string name = "mesh");
   ~SubdivisionSurface();
   SubdivisionSurface(const SubdivisionSurface&) = delete;
   SubdivisionSurface& operator=(const SubdivisionSurface&) = delete;

@@ -50,7 +50,8 @@ class Image {
 
  private:
   std::size_t index(int x, int y, int c) const {
-    return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x)) *
+    return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+            static_cast<std::size_t>(x)) *
                static_cast<std::size_t>(channels_) +
            static_cast<std::size_t>(c);
   }

@@ -40,7 +40,8 @@ struct TangentFrame {
 TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n);
 
 /// Bakes the tangent-space normal map (3 channels, values in [0, 1], not yet quantized).
-Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const BakeOptions& options);
+Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump,
+                      const BakeOptions& options);
 
 /// Decodes texel-space rgb into a unit tangent-space normal (flipping green for DirectX).
 Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention);

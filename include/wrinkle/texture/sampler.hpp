@@ -43,7 +43,8 @@ class Texture {
   /// the nearest level ⌊lod + ½⌋ ... as GL's NEAREST_MIPMAP modes would; lod 0 by default).
   Eigen::Vector4d sample(double s, double t, const SamplerOptions& options, double lod = 0) const;
   /// Sample with the level of detail of the footprint ∂(s,t)/∂x, ∂(s,t)/∂y.
-  Eigen::Vector4d sample(double s, double t, const Vec2& dst_dx, const Vec2& dst_dy, const SamplerOptions& options) const;
+  Eigen::Vector4d sample(double s, double t, const Vec2& dst_dx, const Vec2& dst_dy,
+                         const SamplerOptions& options) const;
   /// λ for a footprint, unclamped (log2 of the footprint in level-0 texels).
   double lod(const Vec2& dst_dx, const Vec2& dst_dy) const;
 

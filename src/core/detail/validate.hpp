@@ -37,16 +37,22 @@ inline void require_positive(const char* field, double x) {
 
 /// Octave sums (noise, fbm, turbulence): the last octave's frequency f·lacunarity^(octaves−1)
 /// and weight |amplitude|·|gain|^(octaves−1) must stay in range too.
-inline void require_octaves(int octaves, double amplitude, double frequency, double lacunarity, double gain) {
+inline void require_octaves(int octaves, double amplitude, double frequency, double lacunarity,
+                            double gain) {
   if (octaves < 1 || octaves > 16)
-    throw SpecError("octaves", "must be a whole number from 1 to 16, got " + std::to_string(octaves));
+    throw SpecError("octaves",
+                    "must be a whole number from 1 to 16, got " + std::to_string(octaves));
   const double k = octaves - 1;
   if (!(std::log10(frequency) + k * std::log10(lacunarity) <= 30))
-    throw SpecError("lacunarity", "frequency × lacunarity^(octaves − 1) must be at most 1e30, got " + num(frequency) +
-                                      " × " + num(lacunarity) + "^" + std::to_string(octaves - 1));
-  if (amplitude != 0 && gain != 0 && !(std::log10(std::abs(amplitude)) + k * std::log10(std::abs(gain)) <= 30))
-    throw SpecError("gain", "|amplitude| × |gain|^(octaves − 1) must be at most 1e30, got " + num(amplitude) + " × " +
-                                num(gain) + "^" + std::to_string(octaves - 1));
+    throw SpecError("lacunarity",
+                    "frequency × lacunarity^(octaves − 1) must be at most 1e30, got " +
+                        num(frequency) + " × " + num(lacunarity) + "^" +
+                        std::to_string(octaves - 1));
+  if (amplitude != 0 && gain != 0 &&
+      !(std::log10(std::abs(amplitude)) + k * std::log10(std::abs(gain)) <= 30))
+    throw SpecError("gain", "|amplitude| × |gain|^(octaves − 1) must be at most 1e30, got " +
+                                num(amplitude) + " × " + num(gain) + "^" +
+                                std::to_string(octaves - 1));
 }
 
 /// Every coordinate finite and within kMaxMagnitude.

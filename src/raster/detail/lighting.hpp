@@ -19,8 +19,8 @@ struct Batch {
 
 /// P = A p + t, N = normalize(M n), V = normalize(−P); with two_sided, N is flipped where it faces away.
 /// `affine` is the 3 × 4 row-major [A | t], `normal_matrix` the 3 × 3 row-major M.
-void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points, const Vec3* normals,
-               bool two_sided, Batch& b);
+void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,
+               const Vec3* normals, bool two_sided, Batch& b);
 
 /// C = ambient · K.
 void ambient(double ambient, Batch& b);
@@ -30,6 +30,7 @@ enum class Model { lambert, phong, blinn_phong };
 /// C += c (max(N·L, 0) K + [N·L > 0] max(x, 0)^s Ks), x = R·V (phong) or N·H (blinn-phong);
 /// `position` is the eye-space light position, or for a directional light the unit
 /// direction towards it.
-void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks, double shininess, Batch& b);
+void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks,
+               double shininess, Batch& b);
 
 }  // namespace wrinkle::lighting

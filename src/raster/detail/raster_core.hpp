@@ -39,13 +39,15 @@ inline int clip_against(const ClipVertex* in, int n, ClipVertex* out, const Vec4
 
 /// True when the vertex needs no clipping: finite, w > 0 and inside all six planes.
 inline bool inside_frustum(const Vec4& p) {
-  return p.w() > 0 && std::abs(p.x()) <= p.w() && std::abs(p.y()) <= p.w() && std::abs(p.z()) <= p.w();
+  return p.w() > 0 && std::abs(p.x()) <= p.w() && std::abs(p.y()) <= p.w() &&
+         std::abs(p.z()) <= p.w();
 }
 
 /// Clips a triangle to the view volume (and optionally a user plane in clip coordinates,
 /// as glClipPlane). Returns the vertex count of the clipped polygon in `out` (0 if nothing
 /// is left or the triangle is skipped: non-finite, beyond kMaxSpan, or reaching w ≤ 0).
-inline int clip_triangle(const Vec4 (&clip)[3], ClipVertex (&out)[kMaxClipped], const Vec4* user_plane) {
+inline int clip_triangle(const Vec4 (&clip)[3], ClipVertex (&out)[kMaxClipped],
+                         const Vec4* user_plane) {
   for (const Vec4& p : clip)
     if (!p.allFinite()) return 0;
   ClipVertex buf[kMaxClipped];
@@ -65,7 +67,9 @@ inline int clip_triangle(const Vec4 (&clip)[3], ClipVertex (&out)[kMaxClipped], 
   // A vertex more than 1e12 viewport widths outside cannot be clipped to sub-pixel accuracy in
   // double precision (the intersection's error is ~|x| · 1e-16): such triangles are skipped.
   for (int i = 0; i < n; ++i)
-    if (!(std::abs(in[i].p.x()) <= kMaxSpan * in[i].p.w() && std::abs(in[i].p.y()) <= kMaxSpan * in[i].p.w())) return 0;
+    if (!(std::abs(in[i].p.x()) <= kMaxSpan * in[i].p.w() &&
+          std::abs(in[i].p.y()) <= kMaxSpan * in[i].p.w()))
+      return 0;
   apply(Vec4(1, 0, 0, 1));
   if (n >= 3) apply(Vec4(-1, 0, 0, 1));
   if (n >= 3) apply(Vec4(0, 1, 0, 1));
@@ -100,18 +104,19 @@ struct Setup {
   bool front;                 // counter-clockwise as given
   int x0, y0, x1, y1;         // pixel bounding box, clamped to the viewport
   double wx[3], wy[3], inv_w[3];  // unsnapped window coordinates, in the counter-clockwise order
-  double z0, dzdx, dzdy;      // z_w = z0 + dzdx (x − wx[0]) + dzdy (y − wy[0])
-  double inv_area;            // 1 / twice the unsnapped signed area
+  double z0, dzdx, dzdy;          // z_w = z0 + dzdx (x − wx[0]) + dzdy (y − wy[0])
+  double inv_area;                // 1 / twice the unsnapped signed area
 };
 
 /// Rounds half away from zero, as std::llround, without the library call (|y| < 2^52).
 inline std::int64_t round_half_away(double y) {
   const std::int64_t i = static_cast<std::int64_t>(y);  // truncates towards zero
-  const double frac = y - static_cast<double>(i);         // exact
+  const double frac = y - static_cast<double>(i);       // exact
   return i + (frac >= 0.5) - (frac <= -0.5);
 }
 
-inline std::int64_t edge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by, std::int64_t px, std::int64_t py) {
+inline std::int64_t edge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by,
+                         std::int64_t px, std::int64_t py) {
   return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
 }
 
@@ -149,9 +154,11 @@ inline bool setup(const WinVertex (&v)[3], bool cull_back, int W, int H, Setup& 
   s.x1 = std::min(W - 1, hi(std::max({s.sx[0], s.sx[1], s.sx[2]})));
   s.y1 = std::min(H - 1, hi(std::max({s.sy[0], s.sy[1], s.sy[2]})));
   if (s.x0 > s.x1 || s.y0 > s.y1) return false;
-  const double e1x = s.wx[1] - s.wx[0], e1y = s.wy[1] - s.wy[0], e2x = s.wx[2] - s.wx[0], e2y = s.wy[2] - s.wy[0];
+  const double e1x = s.wx[1] - s.wx[0], e1y = s.wy[1] - s.wy[0], e2x = s.wx[2] - s.wx[0],
+               e2y = s.wy[2] - s.wy[0];
   const double a2 = e1x * e2y - e1y * e2x;
-  if (!(a2 != 0)) return false;  // the snapped triangle has area, the exact one none: nothing to weight
+  if (!(a2 != 0))
+    return false;  // the snapped triangle has area, the exact one none: nothing to weight
   s.inv_area = 1.0 / a2;
   const double z[3] = {v[order[0]].z, v[order[1]].z, v[order[2]].z};
   const double dz1 = z[1] - z[0], dz2 = z[2] - z[0];
@@ -195,7 +202,8 @@ inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
   const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
   if (x0 > x1 || y0 > y1) return;
   std::int64_t dx[3], dy[3], row[3];
-  const std::int64_t px = static_cast<std::int64_t>(x0) * kSub + kSub / 2, py = static_cast<std::int64_t>(y0) * kSub + kSub / 2;
+  const std::int64_t px = static_cast<std::int64_t>(x0) * kSub + kSub / 2,
+                     py = static_cast<std::int64_t>(y0) * kSub + kSub / 2;
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     dx[i] = -(static_cast<std::int64_t>(s.sy[b]) - s.sy[a]) * kSub;  // step in x

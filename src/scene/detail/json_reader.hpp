@@ -33,8 +33,10 @@ inline std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -74,7 +76,8 @@ class Reader {
     const std::string t = it->get<std::string>();
     if (std::find(known.begin(), known.end(), t) == known.end()) {
       const std::string near = nearest(t, known);
-      throw SpecError(at("type"), "unknown type '" + t + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+      throw SpecError(at("type"), "unknown type '" + t + "'" +
+                                      (near.empty() ? "" : "; did you mean '" + near + "'?") +
                                       " (one of " + join(known) + ")");
     }
     type_ = t;
@@ -101,7 +104,9 @@ class Reader {
         if (!seen_.count(k)) unread.push_back(k);
       const std::string near = nearest(key, unread);
       throw SpecError(at(key), "missing (required for type '" + type_ + "')" +
-                                   (near.empty() ? "" : "; the spec has an unknown field '" + near + "': did you mean '" + key + "'?"));
+                                   (near.empty() ? ""
+                                                 : "; the spec has an unknown field '" + near +
+                                                       "': did you mean '" + key + "'?"));
     }
     return *it;
   }
@@ -137,14 +142,17 @@ class Reader {
   /// conversion (an unsigned 4294967297 must not become 1 as an int, nor 2^64 − 1 become −1).
   static long long as_integer(const json& v, const std::string& path, long long lo, long long hi) {
     const auto out_of_range = [&](const std::string& got) {
-      return SpecError(path, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + got);
+      return SpecError(path, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                                 ", got " + got);
     };
     if (v.is_number_unsigned()) {
       const auto x = v.get<json::number_unsigned_t>();
-      if (hi < 0 || x > static_cast<json::number_unsigned_t>(hi) || static_cast<long long>(x) < lo) throw out_of_range(v.dump());
+      if (hi < 0 || x > static_cast<json::number_unsigned_t>(hi) || static_cast<long long>(x) < lo)
+        throw out_of_range(v.dump());
       return static_cast<long long>(x);
     }
-    if (!v.is_number_integer()) throw SpecError(path, "expected a whole number, got " + describe(v));
+    if (!v.is_number_integer())
+      throw SpecError(path, "expected a whole number, got " + describe(v));
     const auto x = v.get<json::number_integer_t>();
     if (x < lo || x > hi) throw out_of_range(v.dump());
     return x;
@@ -162,12 +170,14 @@ class Reader {
     const json& a = field(key);
     const std::string p = at(key);
     if (!a.is_array() || a.size() != count)
-      throw SpecError(p, "expected an array of " + std::to_string(count) + " points, got " + describe(a));
+      throw SpecError(
+          p, "expected an array of " + std::to_string(count) + " points, got " + describe(a));
     std::vector<Eigen::Matrix<double, D, 1>> out;
     for (std::size_t k = 0; k < count; ++k) {
       const std::string pk = p + "[" + std::to_string(k) + "]";
       if (!a[k].is_array() || a[k].size() != D)
-        throw SpecError(pk, "expected an array of " + std::to_string(D) + " numbers, got " + describe(a[k]));
+        throw SpecError(
+            pk, "expected an array of " + std::to_string(D) + " numbers, got " + describe(a[k]));
       Eigen::Matrix<double, D, 1> x;
       for (std::size_t c = 0; c < D; ++c)
         x[static_cast<Eigen::Index>(c)] = as_number(a[k][c], pk + "[" + std::to_string(c) + "]");
@@ -182,7 +192,8 @@ class Reader {
       if (!seen_.count(key)) {
         std::vector<std::string> allowed(seen_.begin(), seen_.end());
         const std::string near = nearest(key, allowed);
-        throw SpecError(at(key), "unknown field in '" + type_ + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+        throw SpecError(at(key), "unknown field in '" + type_ + "'" +
+                                     (near.empty() ? "" : "; did you mean '" + near + "'?") +
                                      " (fields: " + join(allowed) + ")");
       }
   }
@@ -225,13 +236,16 @@ struct Context {
 // type and gets the JSON path in front, and for a relative name the folder it was resolved
 // against: "scene.objects[0].bump.path: /data/h.png: cannot open ('h.png' relative to /data)".
 template <class Read>
-auto read_named_file(const Context& cx, const std::string& path, const std::string& file, Read read) {
+auto read_named_file(const Context& cx, const std::string& path, const std::string& file,
+                     Read read) {
   const std::string resolved = cx.resolve(file);
   const auto where = [&] {
     if (std::filesystem::path(file).is_absolute()) return std::string();
     std::error_code ec;
-    const std::filesystem::path base = cx.folder.empty() ? std::filesystem::current_path(ec) : cx.folder;
-    return " ('" + file + "' relative to " + (cx.folder.empty() ? "the working directory " : "the spec file's folder ") +
+    const std::filesystem::path base =
+        cx.folder.empty() ? std::filesystem::current_path(ec) : cx.folder;
+    return " ('" + file + "' relative to " +
+           (cx.folder.empty() ? "the working directory " : "the spec file's folder ") +
            base.string() + ")";
   };
   try {
@@ -246,11 +260,13 @@ auto read_named_file(const Context& cx, const std::string& path, const std::stri
 inline json parse(std::string_view text, std::string_view root) {
   // Oversized or deeply nested JSON is refused before it is built (the readers recurse per level).
   if (text.size() > kMaxJsonBytes)
-    throw SpecError(std::string(root), "JSON of " + std::to_string(text.size()) + " bytes is over the limit of " +
+    throw SpecError(std::string(root), "JSON of " + std::to_string(text.size()) +
+                                           " bytes is over the limit of " +
                                            std::to_string(kMaxJsonBytes) + " bytes");
   const json::parser_callback_t depth_limit = [root](int depth, json::parse_event_t, json&) {
     if (depth > kMaxJsonDepth)
-      throw SpecError(std::string(root), "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+      throw SpecError(std::string(root),
+                      "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     return true;
   };
   try {
