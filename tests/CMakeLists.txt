@@ -47,6 +47,7 @@ endif()
 add_test(NAME layers_include_downward COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME layers_check_catches_upward_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_planted.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME clang_format_clean COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME docs_self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR})
 
 option(WRINKLE_TEST_INSTALL "Test install + find_package(wrinkle) from a consumer project" ON)
