@@ -37,8 +37,12 @@ struct BumpHandle {
 // Python numbers, numpy arrays lists, tuples lists. JSON cannot carry NaN or infinity, so they
 // are refused here naming the field, as the C++ parser would; so is anything JSON has no form for.
 py::object json_ready(py::handle x, const std::string& path) {
-  static const py::object numpy_generic = py::module_::import("numpy").attr("generic");
-  static const py::object numpy_ndarray = py::module_::import("numpy").attr("ndarray");
+  // Held for the life of the process and never destroyed: a static py::object's destructor
+  // would run after the interpreter has finalized.
+  static const py::object& numpy_generic =
+      *new py::object(py::module_::import("numpy").attr("generic"));
+  static const py::object& numpy_ndarray =
+      *new py::object(py::module_::import("numpy").attr("ndarray"));
   if (x.is_none() || py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x) ||
       py::isinstance<py::int_>(x))
     return py::reinterpret_borrow<py::object>(x);
