@@ -6,8 +6,10 @@ set -euo pipefail
 cd "$1"
 fail=0
 files=$(git ls-files 2>/dev/null || find . -type f -not -path './build/*' -not -path './.git/*')
+# A document one folder up (the workplace's notes: DESIGN.md, MATH.md, …) or an absolute path
+# of this machine is not in a clone. ([k] keeps this line from matching itself.)
 # shellcheck disable=SC2086
-if grep -nE '\.\./shared|/work/(shared|main)' $files; then
+if grep -nE '\.\./[A-Za-z_-]+/[A-Z][A-Z_]*\.md|/wor[k]/' $files; then
   echo "FAIL: the lines above refer to files outside the repository"; fail=1
 fi
 [[ -f docs/MATH.md ]] || { echo "FAIL: docs/MATH.md is missing"; exit 1; }

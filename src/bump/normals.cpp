@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "../core/detail/simd.hpp"
+#include "../core/detail/validate.hpp"
 #include "detail/normal_kernels.hpp"
 #include "wrinkle/core/error.hpp"
 
@@ -287,8 +288,7 @@ void check_finite(std::span<const double> u, std::span<const double> v, const ch
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
       throw std::invalid_argument(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +
-                                  std::to_string(u[i]) + ", " + std::to_string(v[i]) +
-                                  ") is not finite");
+                                  detail::num(u[i]) + ", " + detail::num(v[i]) + ") is not finite");
 }
 
 }  // namespace
