@@ -109,7 +109,8 @@ endif()
 # --- install: find_package(wrinkle) for users ------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/wrinkle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS wrinkle EXPORT wrinkleTargets
+install(TARGETS wrinkle wrinkle_core wrinkle_surface wrinkle_bump wrinkle_texture wrinkle_raster
+                wrinkle_scene EXPORT wrinkleTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

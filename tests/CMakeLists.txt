@@ -47,6 +47,19 @@ endif()
 add_test(NAME layers_include_downward COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME layers_check_catches_upward_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_planted.sh ${PROJECT_SOURCE_DIR})
+# The same for links: every layer library uses only symbols of its own layer or below.
+set(layer_libraries)
+foreach(layer IN LISTS wrinkle_layers)
+  list(APPEND layer_libraries ${layer}=$<TARGET_FILE:wrinkle_${layer}>)
+endforeach()
+add_test(NAME layers_link_downward COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_links.sh ${layer_libraries})
+if(NOT BUILD_SHARED_LIBS)
+  add_library(planted_upward_use OBJECT planted_upward_use.cpp)
+  target_link_libraries(planted_upward_use PRIVATE wrinkle::texture wrinkle_flags)
+  add_test(NAME layers_check_catches_upward_link
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_links_planted.sh
+                   $<TARGET_OBJECTS:planted_upward_use> ${layer_libraries})
+endif()
 add_test(NAME clang_format_clean COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME docs_self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR})
 

@@ -10,7 +10,7 @@
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/math.hpp"
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -127,4 +127,4 @@ std::string accuracy_report_json(const AccuracyReport& r) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 void Displacement::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
   for (int i = 0; i < n; ++i) out.set(i, eval(u[i], v[i]));
@@ -28,4 +28,4 @@ void Displacement::eval_batch(std::span<const double> u, std::span<const double>
   }
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

@@ -10,7 +10,7 @@
 #include "detail/normal_kernels.hpp"
 #include "wrinkle/core/error.hpp"
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 using kernel::D3;
 
@@ -373,4 +373,4 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
   }
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

@@ -17,7 +17,7 @@
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 using detail::num;
 using detail::require_finite;
@@ -198,4 +198,4 @@ void Scaled::eval_chunk(const double* u, const double* v, int n, BumpChunk& out)
   for (int i = 0; i < n; ++i) out.d[i] *= factor_, out.d_u[i] *= factor_, out.d_v[i] *= factor_;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

@@ -5,7 +5,7 @@
 
 #include "wrinkle/bump/texture_space.hpp"
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 const Surface& SurfaceSet::face(int f) const {
   if (f < 0 || f >= face_count())
@@ -126,4 +126,4 @@ AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, 
   return r;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

@@ -6,7 +6,7 @@
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/limits.hpp"
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tessellation& t) {
   if (o.resolution < 1 || o.resolution > 4096)
@@ -98,4 +98,4 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
   return t;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

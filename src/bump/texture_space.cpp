@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace wrinkle {
+namespace wrinkle::bump {
 
 TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface,
                                                    int face)
@@ -17,4 +17,4 @@ BumpSample TextureSpaceDisplacement::eval(double u, double v) const {
   return {h.d, h.d_u * t.st_u.x() + h.d_v * t.st_u.y(), h.d_u * t.st_v.x() + h.d_v * t.st_v.y()};
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::bump

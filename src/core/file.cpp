@@ -5,7 +5,7 @@
 #include "detail/atomic_write.hpp"
 #include "wrinkle/core/error.hpp"
 
-namespace wrinkle {
+namespace wrinkle::core {
 
 void write_file(const std::string& path, std::string_view bytes) {
   detail::write_atomically<Error>(path, [&](const std::string& tmp) {
@@ -17,4 +17,4 @@ void write_file(const std::string& path, std::string_view bytes) {
   });
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::core

@@ -7,7 +7,7 @@
 
 #include "wrinkle/core/error.hpp"
 
-namespace wrinkle {
+namespace wrinkle::core {
 
 namespace {
 std::atomic<std::size_t> g_budget{0};
@@ -54,4 +54,4 @@ void check_memory(std::size_t bytes, const std::string& what) {
   throw Error(what + buf);
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::core

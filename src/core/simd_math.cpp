@@ -27,7 +27,7 @@ __attribute__((target("avx2,fma"))) WrinkleSleefM256d2 Sleef_sincosd4_u10avx2(__
 __attribute__((target("avx512f"))) WrinkleSleefM512d2 Sleef_sincosd8_u10avx512f(__m512d);
 }
 
-namespace wrinkle::simd {
+namespace wrinkle::core::simd {
 namespace {
 
 void sincos_scalar_tail(const double* x, double* s, double* c, std::size_t n) {
@@ -118,4 +118,4 @@ void sincos(const double* x, double* s, double* c, std::size_t n) { chosen().fn(
 
 const char* sincos_isa() { return chosen().isa; }
 
-}  // namespace wrinkle::simd
+}  // namespace wrinkle::core::simd

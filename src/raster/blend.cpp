@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace wrinkle {
+namespace wrinkle::raster {
 
 namespace {
 
@@ -223,4 +223,4 @@ Rgba8 blend_average8(std::span<const Rgba8> sources) {
   return d;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::raster

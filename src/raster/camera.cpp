@@ -5,7 +5,7 @@
 
 #include "wrinkle/core/error.hpp"
 
-namespace wrinkle {
+namespace wrinkle::raster {
 
 Mat4 perspective(double fovy, double aspect, double n, double f) {
   if (!(fovy > 0 && fovy < 180) || !(aspect > 0) || !(n > 0) || !(f > n) || !std::isfinite(f) ||
@@ -61,4 +61,4 @@ Mat4 rotate(int axis, double degrees) {
   return M;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::raster

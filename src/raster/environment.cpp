@@ -7,7 +7,7 @@
 
 #include "wrinkle/core/math.hpp"
 
-namespace wrinkle {
+namespace wrinkle::raster {
 
 CubeCoord cube_face(const Vec3& r) {
   const double ax = std::abs(r.x()), ay = std::abs(r.y()), az = std::abs(r.z());
@@ -190,4 +190,4 @@ Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q,
   return sum / samples;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::raster

@@ -6,7 +6,7 @@
 
 #include "detail/raster_core.hpp"
 
-namespace wrinkle {
+namespace wrinkle::raster {
 
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
                         const std::function<void(const Fragment&)>& emit) {
@@ -35,4 +35,4 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
   }
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::raster

@@ -19,7 +19,7 @@
 #include "wrinkle/bump/tessellate.hpp"
 #include "wrinkle/core/limits.hpp"
 
-namespace wrinkle {
+namespace wrinkle::raster {
 
 namespace {
 
@@ -895,4 +895,4 @@ CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& cente
                                near, far));
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::raster

@@ -7,7 +7,7 @@
 #include "detail/json_reader.hpp"
 #include "detail/spec_readers.hpp"
 
-namespace wrinkle {
+namespace wrinkle::scene {
 
 namespace {
 
@@ -347,4 +347,4 @@ Image render(const Scene& s, RenderStats* stats) {
                 stats);
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::scene

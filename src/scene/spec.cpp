@@ -16,9 +16,7 @@
 #include "wrinkle/texture/height_map.hpp"
 #include "wrinkle/texture/normal_map.hpp"
 
-namespace wrinkle {
-
-namespace detail {
+namespace wrinkle::detail {
 
 namespace {
 const std::vector<std::string> kSurfaceTypes = {"plane",    "sphere",     "torus",
@@ -203,7 +201,9 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
   return b;
 }
 
-}  // namespace detail
+}  // namespace wrinkle::detail
+
+namespace wrinkle::scene {
 
 using detail::bump_from;
 using detail::Context;
@@ -252,4 +252,4 @@ SpecSource read_spec_file(const std::filesystem::path& file) {
 std::vector<std::string> surface_types() { return detail::kSurfaceTypes; }
 std::vector<std::string> displacement_types() { return detail::kBumpTypes; }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::scene

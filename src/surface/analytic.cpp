@@ -9,7 +9,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 using detail::num;
 using detail::require_finite;
@@ -239,4 +239,4 @@ SurfaceSample Revolution::eval(double u, double v) const {
   return s;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

@@ -8,7 +8,7 @@
 #include "detail/frame_kernel.hpp"
 #include "wrinkle/core/math.hpp"
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 namespace {
 // Limit of n along +v, then +u, from N(t) = N + t N' + …, used when N itself vanishes.
@@ -62,4 +62,4 @@ SurfaceFrame compute_frame(const SurfaceSample& s) {
   return f;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

@@ -20,7 +20,7 @@
 #include "detail/openmesh_io.hpp"
 #include "wrinkle/core/limits.hpp"
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 namespace {
 
@@ -443,4 +443,4 @@ ControlMesh read_control_mesh(const std::string& path) {
   return mesh;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

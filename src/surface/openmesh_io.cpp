@@ -16,7 +16,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 namespace {
 
@@ -529,4 +529,4 @@ ControlMesh read_with_openmesh(const std::string& path, const std::string& ext) 
   return mesh;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

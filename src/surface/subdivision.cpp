@@ -18,7 +18,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 using namespace OpenSubdiv;
 
@@ -339,4 +339,4 @@ SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const Subdivisi
   return std::make_shared<const SubdivisionSurface>(mesh, options, std::move(name));
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

@@ -12,7 +12,7 @@
 
 #include "wrinkle/surface/frame.hpp"
 
-namespace wrinkle {
+namespace wrinkle::surface {
 
 void SampleChunk::set(int i, const SurfaceSample& s) {
   for (int c = 0; c < 3; ++c) {
@@ -102,4 +102,4 @@ SurfaceFrame Surface::frame(double u, double v) const {
   return f;  // degenerate in every direction: keep the Taylor-limit normal
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::surface

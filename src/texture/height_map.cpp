@@ -5,7 +5,7 @@
 #include "../core/detail/validate.hpp"
 #include "detail/texels.hpp"
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 namespace {
 // Catmull-Rom kernel weights for offsets m = −1 … 2 at fraction f, and their derivatives in f.
@@ -69,4 +69,4 @@ BumpSample HeightMap::eval(double u, double v) const {
   return {amplitude_ * h, amplitude_ * W * su * hu, amplitude_ * H * sv * hv};
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

@@ -20,7 +20,7 @@
 #include "../core/detail/path.hpp"
 #include "wrinkle/core/limits.hpp"
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 Image::Image(int width, int height, int channels)
     : width_(width), height_(height), channels_(channels) {
@@ -446,4 +446,4 @@ Image linear_to_srgb(const Image& linear) {
   return map_color(linear, static_cast<double (*)(double)>(&linear_to_srgb));
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

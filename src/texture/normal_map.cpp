@@ -4,7 +4,7 @@
 
 #include "wrinkle/surface/frame.hpp"
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n) {
   Vec3 t = s.p_u - n * n.dot(s.p_u);
@@ -82,4 +82,4 @@ DisplacementPtr NormalMapDisplacement::bound_to(const SurfacePtr& surface) const
   return b;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

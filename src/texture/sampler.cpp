@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 int wrap_index(int i, int n, Wrap wrap) {
   switch (wrap) {
@@ -127,4 +127,4 @@ Eigen::Vector4d Texture::sample(double s, double t, const Vec2& dx, const Vec2& 
   return sample(s, t, o, lod(dx, dy));
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

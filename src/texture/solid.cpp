@@ -10,7 +10,7 @@
 #include "../core/detail/validate.hpp"
 #include "wrinkle/surface/surface.hpp"
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 namespace {
 
@@ -167,4 +167,4 @@ DisplacementPtr SolidDisplacement::bound_to(const SurfacePtr& surface) const {
   return std::make_shared<SolidDisplacement>(field_, amplitude_, surface);
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

@@ -6,7 +6,7 @@
 
 #include "wrinkle/core/math.hpp"
 
-namespace wrinkle {
+namespace wrinkle::texture {
 
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size())
@@ -76,4 +76,4 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   return out;
 }
 
-}  // namespace wrinkle
+}  // namespace wrinkle::texture

@@ -21,6 +21,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 struct AngleStats {
   double max = 0, median = 0;
@@ -61,4 +62,5 @@ std::string accuracy_report_json(const AccuracyReport& report);
 /// Least-squares slope of log(y) against log(x), over entries with x, y > 0.
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y);
 
+}  // namespace bump
 }  // namespace wrinkle

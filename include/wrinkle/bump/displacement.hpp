@@ -12,6 +12,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 /// d(u,v) and its first partial derivatives.
 struct BumpSample {
@@ -57,4 +58,5 @@ class Displacement {
 /// `bump` bound to `surface` (bump itself when it needs no binding).
 DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface);
 
+}  // namespace bump
 }  // namespace wrinkle

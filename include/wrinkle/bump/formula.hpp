@@ -14,6 +14,7 @@
 #include "wrinkle/core/autodiff.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 template <class F>
 class FormulaDisplacement final : public Displacement {
@@ -34,4 +35,5 @@ DisplacementPtr make_formula_displacement(F f) {
   return std::make_shared<FormulaDisplacement<F>>(std::move(f));
 }
 
+}  // namespace bump
 }  // namespace wrinkle

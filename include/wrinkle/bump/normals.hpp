@@ -49,6 +49,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 enum class NormalMethod {
   exact,
@@ -113,4 +114,5 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
                                    std::span<const double> u, std::span<const double> v,
                                    std::span<double> out);
 
+}  // namespace bump
 }  // namespace wrinkle

@@ -17,6 +17,7 @@
 #include "wrinkle/bump/displacement.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 class Waves final : public Displacement {
  public:
@@ -100,4 +101,5 @@ class Scaled final : public Displacement {
   DisplacementPtr bump_;
 };
 
+}  // namespace bump
 }  // namespace wrinkle

@@ -15,6 +15,7 @@
 #include "wrinkle/surface/subdivision.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 struct SurfaceSet {
   std::vector<SurfacePtr> faces;
@@ -52,4 +53,5 @@ void first_order_error_bound_batch(const SurfaceSet& surface, const Displacement
 /// The accuracy study (bump/accuracy.hpp) over a grid × grid of cell centers on every face.
 AccuracyReport accuracy_study(const SurfaceSet& surface, const DisplacementPtr& bump, int grid);
 
+}  // namespace bump
 }  // namespace wrinkle

@@ -15,6 +15,7 @@
 #include "wrinkle/surface/mesh_io.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 struct Tessellation {
   TriangleMesh mesh;            ///< positions, normals (unit), triangles; uvs = (u, v)
@@ -48,4 +49,5 @@ Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions&
 void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& options,
                      Tessellation& out);
 
+}  // namespace bump
 }  // namespace wrinkle

@@ -8,6 +8,7 @@
 #include "wrinkle/surface/subdivision.hpp"
 
 namespace wrinkle {
+inline namespace bump {
 
 class TextureSpaceDisplacement final : public Displacement {
  public:
@@ -22,4 +23,5 @@ class TextureSpaceDisplacement final : public Displacement {
   int face_;
 };
 
+}  // namespace bump
 }  // namespace wrinkle

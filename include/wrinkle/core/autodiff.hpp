@@ -16,7 +16,9 @@
 
 #include <cmath>
 
-namespace wrinkle::autodiff {
+namespace wrinkle {
+inline namespace core {
+namespace autodiff {
 
 struct Jet {
   double v = 0, du = 0, dv = 0, duu = 0, duv = 0, dvv = 0;
@@ -162,4 +164,6 @@ struct Derivatives2 {
 };
 constexpr Derivatives2 unpack(const Jet& j) { return {j.v, j.du, j.dv, j.duu, j.duv, j.dvv}; }
 
-}  // namespace wrinkle::autodiff
+}  // namespace autodiff
+}  // namespace core
+}  // namespace wrinkle

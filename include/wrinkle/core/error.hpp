@@ -9,6 +9,7 @@
 #include <string>
 
 namespace wrinkle {
+inline namespace core {
 
 /// Base class of every exception wrinkle throws on bad input.
 class Error : public std::runtime_error {
@@ -31,4 +32,5 @@ class SpecError : public Error {
   std::string field_, detail_;
 };
 
+}  // namespace core
 }  // namespace wrinkle

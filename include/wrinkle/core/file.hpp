@@ -11,9 +11,11 @@
 #include <string_view>
 
 namespace wrinkle {
+inline namespace core {
 
 /// Writes `bytes` to `path` as above; throws Error naming the path (cannot create, write failed,
 /// cannot replace).
 void write_file(const std::string& path, std::string_view bytes);
 
+}  // namespace core
 }  // namespace wrinkle

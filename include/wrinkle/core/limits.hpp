@@ -8,6 +8,7 @@
 #include <string>
 
 namespace wrinkle {
+inline namespace core {
 
 inline constexpr std::size_t kDefaultMemoryBudget = std::size_t{2} << 30;  // 2 GiB
 
@@ -32,4 +33,5 @@ inline constexpr int kMaxJsonDepth = 64;
 inline constexpr double kMaxMagnitude = 1e30;
 inline constexpr double kMinPositive = 1e-30;
 
+}  // namespace core
 }  // namespace wrinkle

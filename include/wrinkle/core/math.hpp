@@ -9,6 +9,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace core {
 
 /// a·b − c·d with one rounding of error (Kahan's algorithm, FMA).
 inline double difference_of_products(double a, double b, double c, double d) {
@@ -29,4 +30,5 @@ inline double angle_between(const Vec3& a, const Vec3& b) {
 /// Radians to degrees.
 inline constexpr double degrees(double radians) { return radians * (180.0 / kPi); }
 
+}  // namespace core
 }  // namespace wrinkle

@@ -7,7 +7,9 @@
 
 #include <cstddef>
 
-namespace wrinkle::simd {
+namespace wrinkle {
+inline namespace core {
+namespace simd {
 
 /// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n (≤ 1 ulp).
 void sincos(const double* x, double* s, double* c, std::size_t n);
@@ -15,4 +17,6 @@ void sincos(const double* x, double* s, double* c, std::size_t n);
 /// The instruction set the dispatcher chose: "avx512f", "avx2" or "sse2".
 const char* sincos_isa();
 
-}  // namespace wrinkle::simd
+}  // namespace simd
+}  // namespace core
+}  // namespace wrinkle

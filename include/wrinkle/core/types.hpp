@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>  // cross products
 
 namespace wrinkle {
+inline namespace core {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
@@ -24,4 +25,5 @@ struct Domain {
   double v_extent() const { return v1 - v0; }
 };
 
+}  // namespace core
 }  // namespace wrinkle

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 namespace wrinkle {
+inline namespace raster {
 
 enum class BlendFactor {
   zero,
@@ -80,4 +81,5 @@ Eigen::Vector4d blend_average(std::span<const Eigen::Vector4d> sources);
 Rgba8 blend_average8(std::span<const Rgba8> sources);
 std::string to_string(BlendEquation e);
 
+}  // namespace raster
 }  // namespace wrinkle

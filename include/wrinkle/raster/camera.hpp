@@ -11,6 +11,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace raster {
 
 using Mat4 = Eigen::Matrix4d;
 using Vec4 = Eigen::Vector4d;
@@ -24,4 +25,5 @@ Mat4 translate(const Vec3& t);
 /// Rotation about a coordinate axis (0 = x, 1 = y, 2 = z) by degrees, right-handed.
 Mat4 rotate(int axis, double degrees);
 
+}  // namespace raster
 }  // namespace wrinkle

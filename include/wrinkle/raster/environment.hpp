@@ -30,6 +30,7 @@
 #include "wrinkle/texture/sampler.hpp"
 
 namespace wrinkle {
+inline namespace raster {
 
 /// What an environment lookup needs: the direction in world and in eye space, and the
 /// world-space point that reflects (for box projection).
@@ -118,4 +119,5 @@ Eigen::Vector4d glossy_lookup(const Environment& env, const EnvironmentQuery& q,
 /// The direction of (s, t) on a lat-long map (the inverse of lat_long_st).
 Vec3 lat_long_direction(double s, double t);
 
+}  // namespace raster
 }  // namespace wrinkle

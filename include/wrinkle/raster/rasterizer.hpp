@@ -27,6 +27,7 @@
 #include "wrinkle/raster/camera.hpp"
 
 namespace wrinkle {
+inline namespace raster {
 
 struct Fragment {
   int x, y;      ///< pixel
@@ -47,4 +48,5 @@ struct RasterOptions {
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& options,
                         const std::function<void(const Fragment&)>& emit);
 
+}  // namespace raster
 }  // namespace wrinkle

@@ -46,6 +46,7 @@
 #include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle {
+inline namespace raster {
 
 enum class ShadingModel { lambert, phong, blinn_phong };
 
@@ -190,4 +191,5 @@ CubeMap capture_cube_map(const World& world, const Mat4& view, const Vec3& cente
 std::pair<double, double> capture_clip_range(const Vec3& center,
                                              const std::vector<std::pair<Vec3, Vec3>>& boxes);
 
+}  // namespace raster
 }  // namespace wrinkle

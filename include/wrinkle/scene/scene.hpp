@@ -10,6 +10,7 @@
 #include "wrinkle/scene/spec.hpp"
 
 namespace wrinkle {
+inline namespace scene {
 
 /// A scene to render (raster/renderer.hpp), from JSON:
 ///   {"camera": {"view": [TRANSFORM…] | "look_at": {"eye": [x,y,z], "center": […], "up": […] (0,0,1)},
@@ -58,4 +59,5 @@ Scene make_scene(const SpecSource& spec);
 /// Renders a scene (render() with its camera).
 Image render(const Scene& scene, RenderStats* stats = nullptr);
 
+}  // namespace scene
 }  // namespace wrinkle

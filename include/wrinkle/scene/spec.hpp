@@ -28,6 +28,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace scene {
 
 /// A one-face surface from JSON text; `root` names it in error messages. Subdivision
 /// specs have one surface per face: use make_surface_set for them.
@@ -68,4 +69,5 @@ DisplacementPtr make_displacement(const SpecSource& spec, std::string_view root 
 std::vector<std::string> surface_types();
 std::vector<std::string> displacement_types();
 
+}  // namespace scene
 }  // namespace wrinkle

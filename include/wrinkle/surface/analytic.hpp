@@ -18,6 +18,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 class Plane final : public Surface {
  public:
@@ -108,4 +109,5 @@ struct Bernstein3 {
   explicit Bernstein3(double t);
 };
 
+}  // namespace surface
 }  // namespace wrinkle

@@ -17,6 +17,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 template <class F>
 class FormulaSurface final : public Surface {
@@ -57,4 +58,5 @@ SurfacePtr make_formula_surface(F f, Domain domain = {}) {
   return std::make_shared<FormulaSurface<F>>(std::move(f), domain);
 }
 
+}  // namespace surface
 }  // namespace wrinkle

@@ -22,6 +22,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 /// The local differential geometry of a surface at one point.
 struct SurfaceFrame {
@@ -43,4 +44,5 @@ inline constexpr double kDegenerateJ = 1e-10;
 /// The frame computed from one sample (pure function, see the header comment).
 SurfaceFrame compute_frame(const SurfaceSample& s);
 
+}  // namespace surface
 }  // namespace wrinkle

@@ -19,6 +19,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 /// A malformed or unreadable mesh file; the message starts with the file name.
 class MeshError : public Error {
@@ -90,4 +91,5 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& mesh);
 std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,
                             bool normals, bool uvs);
 
+}  // namespace surface
 }  // namespace wrinkle

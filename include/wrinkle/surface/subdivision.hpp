@@ -31,6 +31,7 @@
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 enum class SubdivisionScheme { catmull_clark, loop };
 enum class BoundaryInterpolation {
@@ -109,4 +110,5 @@ std::size_t subdivision_memory_estimate(const ControlMesh& mesh, const Subdivisi
 SubdivisionPtr make_subdivision_surface(const ControlMesh& mesh, const SubdivisionOptions& options,
                                         std::string name = "mesh");
 
+}  // namespace surface
 }  // namespace wrinkle

@@ -15,6 +15,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace surface {
 
 /// p(u,v) and its first and second partial derivatives, in model space.
 struct SurfaceSample {
@@ -78,4 +79,5 @@ class Surface {
 
 using SurfacePtr = std::shared_ptr<const Surface>;
 
+}  // namespace surface
 }  // namespace wrinkle

@@ -19,6 +19,7 @@
 #include "wrinkle/texture/sampler.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 class HeightMap final : public Displacement {
  public:
@@ -36,4 +37,5 @@ class HeightMap final : public Displacement {
   Domain domain_;
 };
 
+}  // namespace texture
 }  // namespace wrinkle

@@ -21,6 +21,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 class ImageError : public Error {
  public:
@@ -82,4 +83,5 @@ double linear_to_srgb(double linear);
 Image srgb_to_linear(const Image& encoded);
 Image linear_to_srgb(const Image& linear);
 
+}  // namespace texture
 }  // namespace wrinkle

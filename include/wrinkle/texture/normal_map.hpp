@@ -24,6 +24,7 @@
 #include "wrinkle/texture/sampler.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 enum class NormalMapConvention { opengl, directx };
 
@@ -60,4 +61,5 @@ class NormalMapDisplacement final : public Displacement {
   SurfacePtr surface_;
 };
 
+}  // namespace texture
 }  // namespace wrinkle

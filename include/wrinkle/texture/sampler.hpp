@@ -19,6 +19,7 @@
 #include "wrinkle/texture/image.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 enum class Wrap { repeat, clamp_to_edge, mirrored_repeat };
 enum class Filter { nearest, bilinear, trilinear };
@@ -57,4 +58,5 @@ class Texture {
 /// One level of the box-filtered mip chain: ⌊w/2⌋ × ⌊h/2⌋ (at least 1 × 1).
 Image downsample(const Image& image);
 
+}  // namespace texture
 }  // namespace wrinkle

@@ -21,6 +21,7 @@
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 struct SolidSample {
   double value = 0;
@@ -75,4 +76,5 @@ class SolidDisplacement final : public Displacement {
   SurfacePtr surface_;
 };
 
+}  // namespace texture
 }  // namespace wrinkle

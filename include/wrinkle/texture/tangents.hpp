@@ -20,9 +20,11 @@
 #include "wrinkle/surface/mesh_io.hpp"
 
 namespace wrinkle {
+inline namespace texture {
 
 /// Per corner (3 per triangle, in triangle order): (T.x, T.y, T.z, w). The mesh needs
 /// per-vertex normals and UVs (std::invalid_argument otherwise).
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& mesh);
 
+}  // namespace texture
 }  // namespace wrinkle
