@@ -1,0 +1,185 @@
+// The renderer's pipeline: the types its stages share and the Renderer that runs them
+// (design in include/wrinkle/raster/renderer.hpp). One file per stage:
+//   render_geometry.cpp      tessellation, vertex positions, clip and window coordinates, boxes
+//   render_reflection.cpp    environments of reflective objects: cube-map capture, planar mirror
+//   render_setup.cpp         triangle clipping, set-up and binning to tiles
+//   render_tile.cpp          per tile: visibility of the opaque objects, their shading, background
+//   render_shade.cpp         shading a batch of fragments: (face, u, v), exact normals, lighting
+//   render_translucency.cpp  translucent objects, back to front, blended
+//   renderer.cpp             the pass loop, RenderCache and the public API
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "raster_core.hpp"
+#include "wrinkle/bump/tessellate.hpp"
+#include "wrinkle/raster/renderer.hpp"
+
+namespace wrinkle::detail::pipeline {
+
+// d = 0: what objects without a bump (or with bump mapping off) are evaluated with.
+const DisplacementPtr& flat_displacement();
+
+constexpr int kTile = 64;  // tile side in pixels
+constexpr int kChunkTriangles =
+    8192;  // triangles set up per task (fixed: results do not depend on threads)
+constexpr std::size_t kVertexBlock = 4096;
+
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct WorldLight {  // lights in world space: every pass sees them where they are
+  Vec3 position;     // or the direction towards a directional light
+  Vec3 color;
+  bool directional;
+};
+
+std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& view);
+
+// One render pass: a camera plus what the pass leaves out or changes.
+struct Pass {
+  std::vector<WorldLight> lights;
+  Mat4 view, projection;
+  bool flip_winding = false;       // a mirrored view: front faces are clockwise
+  std::optional<Vec4> clip_plane;  // clip coordinates
+  int exclude = -1;                // object left out
+  bool reflections = true;         // false inside capture/mirror passes: no recursion
+};
+
+// An object ready to rasterize and shade.
+struct Prepared {
+  const RenderObject* ob = nullptr;
+  Tessellation t;
+  std::vector<Vec4> clip;  // per vertex
+  std::vector<raster::WinVertex> win;
+  std::vector<unsigned char> inside;  // per vertex: inside the view volume (no clipping needed)
+  Mat4 mv;
+  Eigen::Matrix3d normal_matrix;
+  Vec3 world_lo, world_hi;  // world-space bounding box of the vertices (empty object: lo > hi)
+  bool translucent = false;
+  double sort_key = 0;  // eye-space z of the bounding-box center (more negative: farther)
+  EnvironmentPtr env;   // what a reflective material sees
+  std::shared_ptr<const Image> mirror;  // planar mirror: the reflected render, pixel for pixel
+};
+
+struct Tri {
+  raster::Setup s;
+  int object, triangle, clip;  // clip: index into Chunk::clip_bary, or −1 (the triangle itself)
+};
+
+struct Chunk {
+  int object = 0, first = 0, count = 0;
+  std::vector<Tri> tris;
+  std::vector<std::array<Vec3, 3>>
+      clip_bary;                          // barycentrics of the original triangle per sub-vertex
+  std::vector<std::uint32_t> bin_offset;  // per tile: start in bin_items (size tiles + 1)
+  std::vector<std::uint32_t> bin_items;   // indices into tris, grouped by tile, in order
+};
+
+struct Framebuffer {
+  int W = 0, H = 0;
+  RenderTarget target = RenderTarget::rgba8;
+  std::vector<std::uint8_t> rgba8;
+  std::vector<float> rgbaf;
+};
+
+// round(clamp(x, 0, 1) · 255), ties away from zero (as std::lround), without the library call.
+inline std::uint8_t to_unorm8(double x) {
+  const double y =
+      std::clamp(x, 0.0, 1.0) * 255.0;  // NaN → 0 (clamp keeps it; the test below drops it)
+  if (!(y > 0)) return 0;
+  const int i = static_cast<int>(y);
+  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
+}
+
+inline void store(Framebuffer& fb, std::size_t p, const Eigen::Vector4d& c) {
+  if (fb.target == RenderTarget::rgba8)
+    for (int k = 0; k < 4; ++k) fb.rgba8[4 * p + static_cast<std::size_t>(k)] = to_unorm8(c[k]);
+  else
+    for (int k = 0; k < 4; ++k)
+      fb.rgbaf[4 * p + static_cast<std::size_t>(k)] = static_cast<float>(c[k]);
+}
+
+// A fragment waiting for its shading: pixel and triangle.
+struct Frag {
+  int x, y;
+  const Tri* tri;
+  double z;
+};
+
+// The big buffers of a render, kept by a RenderCache for the next one.
+struct Workspace {
+  std::vector<Prepared> objects;
+  std::vector<Chunk> chunks;
+  Framebuffer fb;
+};
+
+class Renderer {
+ public:
+  Renderer(const World& world, const RenderSettings& st, const Pass& pass, int threads,
+           RenderStats* stats, Workspace& ws)
+      : world_(world),
+        st_(st),
+        pass_(pass),
+        threads_(threads),
+        stats_(stats),
+        objects_(ws.objects),
+        chunks_(ws.chunks),
+        fb_(ws.fb) {}
+
+  /// Renders into the workspace's framebuffer.
+  void run();
+
+ private:
+  void prepare();  // render_geometry.cpp
+  // render_reflection.cpp
+  void prepare_environment(std::size_t oi, const Vec3& lo, const Vec3& hi);
+  void setup_chunks();                // render_setup.cpp
+  void tile(int t, Framebuffer& fb);  // render_tile.cpp
+  // render_translucency.cpp
+  long long draw_translucent(int t, int x0, int y0, int x1, int y1, std::vector<double>& depth,
+                             Framebuffer& fb);
+  // render_shade.cpp
+  void shade(const Prepared& P, std::span<const Frag> frags,
+             std::vector<Eigen::Vector4d>& out) const;
+  Eigen::Vector4d background(int x, int y) const;
+
+  const World& world_;
+  const RenderSettings& st_;
+  Pass pass_;
+  int threads_;
+  RenderStats* stats_;
+  struct EyeLight {
+    Vec3 position, color;  // eye space (a direction for directional lights)
+    bool directional;
+  };
+  std::vector<EyeLight> lights_;
+  std::vector<Prepared>& objects_;
+  std::vector<Chunk>& chunks_;
+  Framebuffer& fb_;
+  std::vector<int> translucent_order_;  // object indices, in drawing order
+  std::vector<std::vector<int>> object_chunks_;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  Mat4 inv_view_proj_;
+  Vec3 eye_world_;
+  Eigen::Matrix3d world_to_eye_, eye_to_world_;
+};
+
+// One pass into a new framebuffer, as an image.
+Image render_pass(const World& world, const RenderSettings& st, const Pass& pass,
+                  RenderStats* stats);
+
+// The six faces of a cube map seen from `center` (cube_direction orientation, 90° views).
+std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLight>& lights,
+                                   const Vec3& center, int size, const RenderSettings& settings,
+                                   int exclude, double near, double far);
+
+}  // namespace wrinkle::detail::pipeline

@@ -1,0 +1,115 @@
+// Geometry of a pass: the memory estimate, tessellation, vertex positions (displaced or not) in
+// fixed blocks in parallel, clip and window coordinates, bounding boxes.
+#include "detail/pipeline.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "../core/detail/parallel.hpp"
+#include "wrinkle/core/limits.hpp"
+
+namespace wrinkle::detail::pipeline {
+
+void Renderer::prepare() {
+  const auto t0 = Clock::now();
+  const Mat4 view_inv = pass_.view.inverse();
+  eye_world_ = view_inv.block<3, 1>(0, 3);
+  world_to_eye_ = pass_.view.block<3, 3>(0, 0);
+  eye_to_world_ = world_to_eye_.inverse();
+  inv_view_proj_ = (pass_.projection * pass_.view).inverse();
+  // What the render will allocate, estimated before anything is: per vertex its parameter,
+  // position, clip and window coordinates; per triangle its indices and set-up record; the
+  // framebuffer. Over the memory budget the scene is refused (core/limits.hpp).
+  {
+    double bytes =
+        static_cast<double>(st_.width) * st_.height * (st_.target == RenderTarget::rgba8 ? 4 : 16);
+    for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {
+      const RenderObject& ob = world_.objects[oi];
+      const double n = std::max(1, ob.resolution), m = ob.resolution_v > 0 ? ob.resolution_v : n;
+      const double faces = std::max(1, ob.surface.face_count());
+      bytes += faces * ((n + 1) * (m + 1) * 120.0 + 2 * n * m * 210.0);
+    }
+    check_memory(static_cast<std::size_t>(std::min(bytes, 1e18)),
+                 "render: the scene (tessellations and framebuffer)");
+  }
+  objects_.resize(world_.objects.size());
+  for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {
+    const RenderObject& ob = world_.objects[oi];
+    Prepared& P = objects_[oi];
+    P.ob = &ob;
+    P.env.reset(), P.mirror.reset();
+    P.translucent = false;
+    if (static_cast<int>(oi) == pass_.exclude) {
+      P.t.parameter.clear(), P.t.face.clear(), P.t.mesh.triangles.clear();
+      continue;
+    }
+    if (ob.displace && !ob.bump)
+      throw std::invalid_argument("render: object " + std::to_string(oi) +
+                                  " is displaced but has no bump");
+    TessellateOptions to;
+    to.resolution = ob.resolution;
+    to.resolution_v = ob.resolution_v;
+    tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
+    P.mv = pass_.view * ob.model;
+    P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
+    P.translucent = ob.material.translucent();
+  }
+  // Vertex positions (undisplaced or displaced) in fixed blocks, in parallel.
+  struct Block {
+    int object;
+    std::size_t first, count;
+  };
+  std::vector<Block> blocks;
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    const std::size_t n = objects_[oi].t.parameter.size();
+    objects_[oi].t.mesh.positions.resize(n);
+    objects_[oi].clip.resize(n);
+    objects_[oi].win.resize(n);
+    objects_[oi].inside.resize(n);
+    for (std::size_t s = 0; s < n; s += kVertexBlock)
+      blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
+  }
+  const DisplacementPtr& flat = flat_displacement();
+  detail::parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
+    const Block& B = blocks[static_cast<std::size_t>(b)];
+    Prepared& P = objects_[static_cast<std::size_t>(B.object)];
+    std::vector<double> u(B.count), v(B.count);
+    for (std::size_t k = 0; k < B.count; ++k)
+      u[k] = P.t.parameter[B.first + k].x(), v[k] = P.t.parameter[B.first + k].y();
+    const std::span<Vec3> pos(P.t.mesh.positions.data() + B.first, B.count);
+    const std::span<const int> faces(P.t.face.data() + B.first, B.count);
+    if (P.ob->displace)
+      displace_batch(P.ob->surface, P.ob->bump, faces, u, v, NormalMethod::exact, pos, {});
+    else
+      displace_batch(P.ob->surface, flat, faces, u, v, NormalMethod::none, pos, {});
+    const Mat4 mvp = pass_.projection * P.mv;
+    for (std::size_t k = 0; k < B.count; ++k) {
+      const Vec4 c = mvp * pos[k].homogeneous();
+      P.clip[B.first + k] = c;
+      const bool in = c.allFinite() && raster::inside_frustum(c) &&
+                      (!pass_.clip_plane || pass_.clip_plane->dot(c) >= 0);
+      P.inside[B.first + k] = in;
+      if (in) P.win[B.first + k] = raster::to_window(c, st_.width, st_.height);
+    }
+  });
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    Prepared& P = objects_[oi];
+    if (P.t.parameter.empty()) continue;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Vec3& p : P.t.mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    P.sort_key = (P.mv * (0.5 * (lo + hi)).homogeneous()).z();
+    P.world_lo = Vec3::Constant(std::numeric_limits<double>::infinity()), P.world_hi = -P.world_lo;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                        (c & 4) ? hi.z() : lo.z());
+      const Vec3 w = (P.ob->model * corner.homogeneous()).head<3>();
+      P.world_lo = P.world_lo.cwiseMin(w), P.world_hi = P.world_hi.cwiseMax(w);
+    }
+    prepare_environment(oi, lo, hi);
+  }
+  if (stats_) stats_->tessellate_ms += ms_since(t0) - stats_->passes_ms;
+}
+
+}  // namespace wrinkle::detail::pipeline

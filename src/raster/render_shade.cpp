@@ -1,0 +1,138 @@
+// Shading a batch of one object's fragments: perspective-correct weights → (face, u, v) clamped
+// to the face, the exact surface and bump by displace_batch, the SoA lighting loops, textures
+// and reflections; and the background of uncovered pixels.
+#include "detail/pipeline.hpp"
+
+#include <algorithm>
+
+#include "detail/lighting.hpp"
+#include "wrinkle/texture/solid.hpp"
+
+namespace wrinkle::detail::pipeline {
+
+Eigen::Vector4d Renderer::background(int x, int y) const {
+  if (!st_.background_environment || !world_.environment) return st_.clear;
+  const Vec4 ndc(2 * (x + 0.5) / st_.width - 1, 2 * (y + 0.5) / st_.height - 1, 1, 1);
+  const Vec4 far = inv_view_proj_ * ndc;
+  EnvironmentQuery q;
+  q.world_direction = (far.head<3>() / far.w() - eye_world_).normalized();
+  q.eye_direction = world_to_eye_ * q.world_direction;
+  q.world_point = eye_world_;
+  q.world_to_eye = world_to_eye_;
+  Eigen::Vector4d c = world_.environment->lookup(q);
+  c[3] = 1;
+  return c;
+}
+
+void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
+                     std::vector<Eigen::Vector4d>& out) const {
+  const RenderObject& ob = *P.ob;
+  const Material& m = ob.material;
+  const std::size_t n = frags.size();
+  // Scratch reused across tiles by each thread (no allocation in the steady state).
+  thread_local std::vector<int> face;
+  thread_local std::vector<double> u, v;
+  thread_local std::vector<Vec2> dst_dx, dst_dy;
+  thread_local std::vector<Vec3> points, normals;
+  face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
+  const bool textured = m.texture != nullptr;
+  if (textured) dst_dx.resize(n), dst_dy.resize(n);
+  // (face, u, v) at window point (x, y). A pixel center covered on the snapped grid may lie a
+  // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
+  // displaced cube's edge), so the weights are clamped to the triangle and the result to the
+  // face's domain, which every vertex of the triangle lies in. `clamp` is false for the
+  // footprint's neighbor points, which are differences, not evaluation points.
+  const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp) {
+    Vec3 b = raster::perspective_weights(t.s, x, y);
+    if (t.clip >= 0) {
+      const auto& cb =
+          chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(
+                      t.object)][static_cast<std::size_t>((t.triangle) / kChunkTriangles)])]
+              .clip_bary[static_cast<std::size_t>(t.clip)];
+      b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
+    }
+    if (clamp && (b.array() < 0).any()) {
+      b = b.cwiseMax(0.0);
+      b /= b.sum();  // > 0: the weights summed to 1 before clamping
+    }
+    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+    f = P.t.face[static_cast<std::size_t>(tri[0])];
+    Vec2 q = Vec2::Zero();
+    for (int k = 0; k < 3; ++k)
+      q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+    return clamp ? ob.surface.clamp_to_face(f, q) : q;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Frag& fr = frags[k];
+    const double cx = fr.x + 0.5, cy = fr.y + 0.5;
+    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true);
+    u[k] = q.x(), v[k] = q.y();
+    if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
+      const Domain d = ob.surface.face(face[k]).domain();
+      const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
+      int f2;
+      dst_dx[k] = (param_at(*fr.tri, cx + 1, cy, f2, false) - q).cwiseProduct(scale);
+      dst_dy[k] = (param_at(*fr.tri, cx, cy + 1, f2, false) - q).cwiseProduct(scale);
+    }
+  }
+  const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
+  displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(),
+                 std::span<const int>(face.data(), n), std::span<const double>(u.data(), n),
+                 std::span<const double>(v.data(), n),
+                 bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none),
+                 std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
+                 ob.displace ? PointMode::displaced : PointMode::surface);
+  out.resize(n);
+  const double alpha = std::clamp(m.opacity, 0.0, 1.0);
+  thread_local lighting::Batch B;
+  B.resize(n);
+  double affine[12], nm[9];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) affine[4 * r + c] = P.mv(r, c);
+    for (int c = 0; c < 3; ++c) nm[3 * r + c] = P.normal_matrix(r, c);
+  }
+  lighting::transform(affine, nm, points.data(), normals.data(), !st_.cull_back || P.translucent,
+                      B);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 kd = m.albedo;
+    if (textured) {
+      const Domain d = ob.surface.face(face[k]).domain();
+      const Eigen::Vector4d c =
+          m.texture->sample((u[k] - d.u0) / d.u_extent(), (v[k] - d.v0) / d.v_extent(), dst_dx[k],
+                            dst_dy[k], m.sampler);
+      kd = kd.cwiseProduct(c.head<3>());
+    }
+    if (m.solid)
+      kd = kd.cwiseProduct(solid_color(*m.solid, points[k], m.solid_colors[0], m.solid_colors[1]));
+    B.kr[k] = kd.x(), B.kg[k] = kd.y(), B.kb[k] = kd.z();
+  }
+  lighting::ambient(st_.ambient, B);
+  const lighting::Model model = m.shading == ShadingModel::lambert ? lighting::Model::lambert
+                                : m.shading == ShadingModel::phong ? lighting::Model::phong
+                                                                   : lighting::Model::blinn_phong;
+  for (const EyeLight& l : lights_)
+    lighting::add_light(l.position, l.directional, l.color, model, m.specular, m.shininess, B);
+  const double r = std::clamp(m.reflectivity, 0.0, 1.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 color(B.cr[k], B.cg[k], B.cb[k]);
+    if (m.reflection != Reflection::none) {
+      Eigen::Vector4d e = Eigen::Vector4d::Zero();
+      const Vec3 nn(B.nx[k], B.ny[k], B.nz[k]), V(B.vx[k], B.vy[k], B.vz[k]);
+      if (P.mirror) {
+        e = P.mirror->texel(frags[k].x, frags[k].y);
+      } else if (P.env) {
+        EnvironmentQuery q;
+        q.eye_direction = 2 * nn.dot(V) * nn - V;
+        q.world_direction = eye_to_world_ * q.eye_direction;
+        q.world_point = (ob.model * points[k].homogeneous()).head<3>();
+        q.world_to_eye = world_to_eye_;
+        e = glossy_lookup(*P.env, q, m.gloss);
+      }
+      color = (1 - r) * color + r * e.head<3>();
+    }
+    out[k] = Eigen::Vector4d(std::clamp(color.x(), 0.0, 1.0), std::clamp(color.y(), 0.0, 1.0),
+                             std::clamp(color.z(), 0.0, 1.0), alpha);
+  }
+}
+
+}  // namespace wrinkle::detail::pipeline
