@@ -142,17 +142,17 @@ int run_composite(const std::string& src_path, const std::string& dst_path, cons
   BlendState st;
   try {
     parse_blend_func(func, st);
-  } catch (const std::invalid_argument& e) {
+  } catch (const ArgumentError& e) {
     throw Error(std::string("--func: ") + e.what());
   }
   try {
     parse_blend_equations(equation, st);
-  } catch (const std::invalid_argument& e) {
+  } catch (const ArgumentError& e) {
     throw Error(std::string("--equation: ") + e.what());
   }
   try {
     if (!constant.empty()) parse_blend_constant(constant, st);
-  } catch (const std::invalid_argument& e) {
+  } catch (const ArgumentError& e) {
     throw Error(std::string("--constant: ") + e.what());
   }
   ImageInfo si, di;

@@ -10,15 +10,14 @@
 
 namespace wrinkle::fuzz {
 
-/// Runs f; wrinkle::Error and std::invalid_argument / out_of_range / length_error are the
-/// documented refusals of bad input. Anything else escapes and the fuzzer reports it.
+/// Runs f; wrinkle::Error (and its family: ArgumentError, IndexError, SpecError, MeshError,
+/// ImageError) is the documented refusal of bad input. Anything else escapes and the fuzzer
+/// reports it.
 template <class F>
 void guard(F&& f) {
   try {
     f();
   } catch (const wrinkle::Error&) {
-  } catch (const std::invalid_argument&) {
-  } catch (const std::out_of_range&) {
   }
 }
 

@@ -516,6 +516,10 @@ PYBIND11_MODULE(wrinkle, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const MeshError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const IndexError& e) {
+      PyErr_SetString(PyExc_IndexError, e.what());
+    } catch (const ArgumentError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const wrinkle::Error& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
     }

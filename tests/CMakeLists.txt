@@ -73,3 +73,7 @@ if(WRINKLE_TEST_INSTALL)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
                    ${PROJECT_SOURCE_DIR} - ${CMAKE_CURRENT_SOURCE_DIR}/consumer partial)
 endif()
+# Every error wrinkle throws is of the wrinkle::Error family (core/error.hpp): no std:: exception
+# is thrown by src/ or include/.
+add_test(NAME errors_in_wrinkle_family
+         COMMAND bash -c "! grep -rnE 'throw std::[a-z_]+' ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include")

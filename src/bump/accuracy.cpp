@@ -8,6 +8,7 @@
 
 #include "wrinkle/bump/normals.hpp"
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
 
 namespace wrinkle::bump {
@@ -86,7 +87,7 @@ AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump,
 }
 
 AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid) {
-  if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
+  if (grid < 2) throw ArgumentError("accuracy_study: grid must be at least 2");
   const Domain d = surface.domain();
   const std::size_t n = static_cast<std::size_t>(grid) * static_cast<std::size_t>(grid);
   std::vector<double> u(n), v(n);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "wrinkle/core/error.hpp"
+
 namespace wrinkle::bump {
 
 void Displacement::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
@@ -19,7 +21,7 @@ DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {
 void Displacement::eval_batch(std::span<const double> u, std::span<const double> v,
                               std::span<BumpSample> out) const {
   if (u.size() != v.size() || u.size() != out.size())
-    throw std::invalid_argument("Displacement::eval_batch: u, v and out must have one size");
+    throw ArgumentError("Displacement::eval_batch: u, v and out must have one size");
   BumpChunk chunk;
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));

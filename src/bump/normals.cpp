@@ -73,7 +73,7 @@ D3 analytic_normal(NormalMethod m, const kernel::Frame& f, D3 pu, D3 pv, const B
     case NormalMethod::finite_difference:
       break;
   }
-  throw std::logic_error("analytic_normal: finite differences are not analytic");
+  throw ArgumentError("analytic_normal: finite differences are not analytic");
 }
 
 inline constexpr double kLimitStep = 1e-6;
@@ -279,7 +279,7 @@ WRINKLE_CLONES void interleave(const ChunkOut& __restrict o, int n, double* __re
 
 void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, const char* what) {
   if (v != n || (a != 0 && a != n) || (b != 0 && b != n))
-    throw std::invalid_argument(std::string(what) + ": u, v and outputs must have one size");
+    throw ArgumentError(std::string(what) + ": u, v and outputs must have one size");
 }
 
 // NaN and infinity are no parameters: refused, naming the first, instead of a silent (0, 0, 1)
@@ -287,8 +287,8 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
-      throw std::invalid_argument(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +
-                                  detail::num(u[i]) + ", " + detail::num(v[i]) + ") is not finite");
+      throw ArgumentError(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +
+                          detail::num(u[i]) + ", " + detail::num(v[i]) + ") is not finite");
 }
 
 }  // namespace

@@ -4,14 +4,14 @@
 #include <stdexcept>
 
 #include "wrinkle/bump/texture_space.hpp"
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle::bump {
 
 const Surface& SurfaceSet::face(int f) const {
   if (f < 0 || f >= face_count())
-    throw std::out_of_range("face " + std::to_string(f) + " out of range (the surface has " +
-                            std::to_string(face_count()) +
-                            (face_count() == 1 ? " face)" : " faces)"));
+    throw IndexError("face " + std::to_string(f) + " out of range (the surface has " +
+                     std::to_string(face_count()) + (face_count() == 1 ? " face)" : " faces)"));
   return *faces[static_cast<std::size_t>(f)];
 }
 
@@ -54,12 +54,12 @@ template <class Fn>
 void for_each_run(const SurfaceSet& s, std::span<const int> faces, std::size_t n, Fn fn) {
   if (faces.empty()) {
     if (s.face_count() != 1)
-      throw std::invalid_argument("this surface has " + std::to_string(s.face_count()) +
-                                  " faces: every point needs a face index");
+      throw ArgumentError("this surface has " + std::to_string(s.face_count()) +
+                          " faces: every point needs a face index");
     fn(0, std::size_t{0}, n);
     return;
   }
-  if (faces.size() != n) throw std::invalid_argument("faces, u and v must have one size");
+  if (faces.size() != n) throw ArgumentError("faces, u and v must have one size");
   std::size_t start = 0;
   while (start < n) {
     std::size_t end = start + 1;
@@ -80,7 +80,7 @@ bool inside(const SurfaceSet& s, double u, double v) {
 void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
                     std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
-  if (u.size() != v.size()) throw std::invalid_argument("u and v must have one size");
+  if (u.size() != v.size()) throw ArgumentError("u and v must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                    v.subspan(first, count), method,
@@ -93,7 +93,7 @@ void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& b
                                    std::span<const int> faces, std::span<const double> u,
                                    std::span<const double> v, std::span<double> out) {
   if (u.size() != v.size() || u.size() != out.size())
-    throw std::invalid_argument("u, v and out must have one size");
+    throw ArgumentError("u, v and out must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     first_order_error_bound_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                                   v.subspan(first, count), out.subspan(first, count));
@@ -101,7 +101,7 @@ void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& b
 }
 
 AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, int grid) {
-  if (grid < 2) throw std::invalid_argument("accuracy_study: grid must be at least 2");
+  if (grid < 2) throw ArgumentError("accuracy_study: grid must be at least 2");
   std::vector<int> faces;
   std::vector<double> u, v;
   for (int f = 0; f < s.face_count(); ++f) {

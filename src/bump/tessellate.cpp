@@ -4,18 +4,19 @@
 #include <stdexcept>
 
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 
 namespace wrinkle::bump {
 
 void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tessellation& t) {
   if (o.resolution < 1 || o.resolution > 4096)
-    throw std::invalid_argument("tessellate: resolution must be from 1 to 4096, got " +
-                                std::to_string(o.resolution));
-  if (o.displace && !o.bump) throw std::invalid_argument("tessellate: displacing needs a bump");
+    throw ArgumentError("tessellate: resolution must be from 1 to 4096, got " +
+                        std::to_string(o.resolution));
+  if (o.displace && !o.bump) throw ArgumentError("tessellate: displacing needs a bump");
   if (o.resolution_v < 0 || o.resolution_v > 4096)
-    throw std::invalid_argument("tessellate: resolution_v must be from 0 to 4096, got " +
-                                std::to_string(o.resolution_v));
+    throw ArgumentError("tessellate: resolution_v must be from 0 to 4096, got " +
+                        std::to_string(o.resolution_v));
   const int N = o.resolution;
   const bool triangles =
       surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;

@@ -2,13 +2,15 @@
 
 #include <stdexcept>
 
+#include "wrinkle/core/error.hpp"
+
 namespace wrinkle::bump {
 
 TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface,
                                                    int face)
     : bump_(std::move(bump)), surface_(std::move(surface)), face_(face) {
   if (!surface_->has_uvs())
-    throw std::invalid_argument("texture-space displacement: the mesh has no texture coordinates");
+    throw ArgumentError("texture-space displacement: the mesh has no texture coordinates");
 }
 
 BumpSample TextureSpaceDisplacement::eval(double u, double v) const {

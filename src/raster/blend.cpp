@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "wrinkle/core/error.hpp"
+
 namespace wrinkle::raster {
 
 namespace {
@@ -139,16 +141,15 @@ BlendFactor parse_blend_factor(std::string_view name) {
     if (n == kFactorNames[i]) return static_cast<BlendFactor>(i);
   std::string all;
   for (const char* f : kFactorNames) all += (all.empty() ? "" : ", ") + std::string(f);
-  throw std::invalid_argument("unknown blend factor '" + std::string(name) + "' (one of " + all +
-                              ")");
+  throw ArgumentError("unknown blend factor '" + std::string(name) + "' (one of " + all + ")");
 }
 
 BlendEquation parse_blend_equation(std::string_view name) {
   const std::string n = upper(name);
   for (int i = 0; i < 5; ++i)
     if (n == kEquationNames[i]) return static_cast<BlendEquation>(i);
-  throw std::invalid_argument("unknown blend equation '" + std::string(name) +
-                              "' (one of ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX)");
+  throw ArgumentError("unknown blend equation '" + std::string(name) +
+                      "' (one of ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX)");
 }
 
 namespace {
@@ -167,8 +168,8 @@ std::vector<std::string_view> split_commas(std::string_view s) {
 void parse_blend_func(std::string_view func, BlendState& st) {
   const auto f = split_commas(func);
   if (f.size() != 2 && f.size() != 4)
-    throw std::invalid_argument("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" +
-                                std::string(func) + "'");
+    throw ArgumentError("expected SRC,DST or SRC,DST,SRC_ALPHA,DST_ALPHA, got '" +
+                        std::string(func) + "'");
   st.src_rgb = parse_blend_factor(f[0]), st.dst_rgb = parse_blend_factor(f[1]);
   st.src_alpha = f.size() == 4 ? parse_blend_factor(f[2]) : st.src_rgb;
   st.dst_alpha = f.size() == 4 ? parse_blend_factor(f[3]) : st.dst_rgb;
@@ -177,20 +178,19 @@ void parse_blend_func(std::string_view func, BlendState& st) {
 void parse_blend_equations(std::string_view equation, BlendState& st) {
   const auto e = split_commas(equation);
   if (e.size() != 1 && e.size() != 2)
-    throw std::invalid_argument("expected EQ or EQ,EQ_ALPHA, got '" + std::string(equation) + "'");
+    throw ArgumentError("expected EQ or EQ,EQ_ALPHA, got '" + std::string(equation) + "'");
   st.equation_rgb = parse_blend_equation(e[0]);
   st.equation_alpha = e.size() == 2 ? parse_blend_equation(e[1]) : st.equation_rgb;
 }
 
 void parse_blend_constant(std::string_view constant, BlendState& st) {
   const auto k = split_commas(constant);
-  if (k.size() != 4)
-    throw std::invalid_argument("expected r,g,b,a, got '" + std::string(constant) + "'");
+  if (k.size() != 4) throw ArgumentError("expected r,g,b,a, got '" + std::string(constant) + "'");
   for (std::size_t c = 0; c < 4; ++c) {
     double x;
     const auto r = std::from_chars(k[c].data(), k[c].data() + k[c].size(), x);
     if (r.ec != std::errc() || r.ptr != k[c].data() + k[c].size() || !std::isfinite(x))
-      throw std::invalid_argument("'" + std::string(k[c]) + "' is not a finite number");
+      throw ArgumentError("'" + std::string(k[c]) + "' is not a finite number");
     st.constant[static_cast<Eigen::Index>(c)] = x;
   }
 }
@@ -209,14 +209,14 @@ BlendState average_state(std::size_t n) {
 }  // namespace
 
 Eigen::Vector4d blend_average(std::span<const Eigen::Vector4d> sources) {
-  if (sources.empty()) throw std::invalid_argument("blend_average: no images");
+  if (sources.empty()) throw ArgumentError("blend_average: no images");
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   for (const Eigen::Vector4d& s : sources) sum += s;
   return sum / static_cast<double>(sources.size());
 }
 
 Rgba8 blend_average8(std::span<const Rgba8> sources) {
-  if (sources.empty()) throw std::invalid_argument("blend_average8: no images");
+  if (sources.empty()) throw ArgumentError("blend_average8: no images");
   const BlendState st = average_state(sources.size());
   Rgba8 d = {0, 0, 0, 0};
   for (const Rgba8& s : sources) d = blend8(st, s, d);

@@ -10,7 +10,7 @@ namespace wrinkle::raster {
 Mat4 perspective(double fovy, double aspect, double n, double f) {
   if (!(fovy > 0 && fovy < 180) || !(aspect > 0) || !(n > 0) || !(f > n) || !std::isfinite(f) ||
       !std::isfinite(aspect))
-    throw std::invalid_argument("perspective: need 0 < fovy < 180, aspect > 0 and 0 < near < far");
+    throw ArgumentError("perspective: need 0 < fovy < 180, aspect > 0 and 0 < near < far");
   const double c = 1 / std::tan(fovy * kPi / 360);
   Mat4 P = Mat4::Zero();
   P(0, 0) = c / aspect;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
 
 namespace wrinkle::raster {
@@ -46,8 +47,7 @@ Vec3 cube_direction(int face, double s, double t) {
     case 5:
       return {-sc, -tc, -1};
     default:
-      throw std::invalid_argument("cube_direction: face must be 0 … 5, got " +
-                                  std::to_string(face));
+      throw ArgumentError("cube_direction: face must be 0 … 5, got " + std::to_string(face));
   }
 }
 
@@ -66,10 +66,9 @@ CubeMap::CubeMap(std::array<Image, 6> faces, std::optional<BoxProjection> box)
     const BoxProjection& b = *box_;
     if (!b.lo.allFinite() || !b.hi.allFinite() || !b.center.allFinite() ||
         !(b.lo.array() < b.hi.array()).all())
-      throw std::invalid_argument("cube map: the projection box needs finite lo < hi");
+      throw ArgumentError("cube map: the projection box needs finite lo < hi");
     if (!(b.center.array() > b.lo.array()).all() || !(b.center.array() < b.hi.array()).all())
-      throw std::invalid_argument(
-          "cube map: the capture center must lie inside the projection box");
+      throw ArgumentError("cube map: the capture center must lie inside the projection box");
   }
 }
 

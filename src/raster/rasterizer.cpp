@@ -5,13 +5,14 @@
 #include <stdexcept>
 
 #include "detail/raster_core.hpp"
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle::raster {
 
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
                         const std::function<void(const Fragment&)>& emit) {
   if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
-    throw std::invalid_argument("rasterize: viewport must be 1 … 16384 pixels a side");
+    throw ArgumentError("rasterize: viewport must be 1 … 16384 pixels a side");
   raster::ClipVertex poly[raster::kMaxClipped];
   const int n = raster::clip_triangle(clip, poly, o.clip_plane ? &*o.clip_plane : nullptr);
   raster::WinVertex win[raster::kMaxClipped];

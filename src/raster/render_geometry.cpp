@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../core/detail/parallel.hpp"
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 
 namespace wrinkle::detail::pipeline {
@@ -46,8 +47,7 @@ void Renderer::prepare() {
       continue;
     }
     if (ob.displace && !ob.bump)
-      throw std::invalid_argument("render: object " + std::to_string(oi) +
-                                  " is displaced but has no bump");
+      throw ArgumentError("render: object " + std::to_string(oi) + " is displaced but has no bump");
     TessellateOptions to;
     to.resolution = ob.resolution;
     to.resolution_v = ob.resolution_v;

@@ -9,16 +9,16 @@
 #include <string>
 #include <utility>
 
+#include "wrinkle/core/error.hpp"
+
 namespace wrinkle::detail::pipeline {
 
 std::array<Image, 6> capture_faces(const World& world, const std::vector<WorldLight>& lights,
                                    const Vec3& center, int size, const RenderSettings& settings,
                                    int exclude, double near, double far) {
   if (size < 1 || size > 4096)
-    throw std::invalid_argument("cube-map capture: size must be 1 … 4096, got " +
-                                std::to_string(size));
-  if (!center.allFinite())
-    throw std::invalid_argument("cube-map capture: the center must be finite");
+    throw ArgumentError("cube-map capture: size must be 1 … 4096, got " + std::to_string(size));
+  if (!center.allFinite()) throw ArgumentError("cube-map capture: the center must be finite");
   RenderSettings sub = settings;
   sub.width = sub.height = size;
   sub.target = RenderTarget::float32;
@@ -63,8 +63,7 @@ Vec4 mirror_plane(const RenderObject& ob, const Vec3& eye) {
         const Vec3 p = (ob.model * ob.surface.face(f).eval(u, v).p.homogeneous()).head<3>();
         const Vec3 m = (Nm * ob.surface.face(f).frame(u, v).n).normalized();
         if (std::abs(n.dot(p - p0)) > 1e-9 * (1 + (p - p0).norm()) || (m.cross(n)).norm() > 1e-9)
-          throw std::invalid_argument(
-              "render: a planar mirror must be flat; this object's surface is not");
+          throw ArgumentError("render: a planar mirror must be flat; this object's surface is not");
       }
   }
   if (n.dot(eye - p0) < 0) n = -n;

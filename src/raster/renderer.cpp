@@ -11,6 +11,7 @@
 
 #include "../core/detail/parallel.hpp"
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle::detail::pipeline {
 
@@ -33,10 +34,10 @@ std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& v
 void Renderer::run() {
   const int W = st_.width, H = st_.height;
   if (W < 1 || H < 1 || W > 16384 || H > 16384)
-    throw std::invalid_argument("render: width and height must be 1 … 16384, got " +
-                                std::to_string(W) + " x " + std::to_string(H));
+    throw ArgumentError("render: width and height must be 1 … 16384, got " + std::to_string(W) +
+                        " x " + std::to_string(H));
   if (!pass_.view.allFinite() || !pass_.projection.allFinite())
-    throw std::invalid_argument("render: the camera has a non-finite matrix");
+    throw ArgumentError("render: the camera has a non-finite matrix");
   for (const WorldLight& l : pass_.lights)
     lights_.push_back({l.directional
                            ? Vec3((pass_.view.block<3, 3>(0, 0) * l.position).normalized())

@@ -6,6 +6,7 @@
 
 #include "detail/json_reader.hpp"
 #include "detail/spec_readers.hpp"
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle::scene {
 
@@ -117,7 +118,7 @@ EnvironmentPtr environment_from(const json& j, const std::string& path, const Co
     }
     try {
       env = std::make_shared<CubeMap>(std::move(faces), box);
-    } catch (const std::invalid_argument& e) {
+    } catch (const ArgumentError& e) {
       throw SpecError(r.at("box"), e.what());
     } catch (const ImageError& e) {
       throw SpecError(r.at("faces"), e.what());
@@ -142,12 +143,12 @@ BlendState blend_of(const json& j, const std::string& path) {
   st.dst_rgb = st.dst_alpha = BlendFactor::one_minus_src_alpha;
   try {
     if (b.has("func")) parse_blend_func(b.string("func"), st);
-  } catch (const std::invalid_argument& e) {
+  } catch (const ArgumentError& e) {
     throw SpecError(b.at("func"), e.what());
   }
   try {
     if (b.has("equation")) parse_blend_equations(b.string("equation"), st);
-  } catch (const std::invalid_argument& e) {
+  } catch (const ArgumentError& e) {
     throw SpecError(b.at("equation"), e.what());
   }
   if (b.has("constant")) st.constant = vec4_of(b.field("constant"), b.at("constant"));

@@ -52,10 +52,10 @@ struct SubdivisionSurface::Impl {
 
   const Far::PatchTable::PatchHandle& find(int face, double u, double v) const {
     if (face < 0 || face >= faces)
-      throw std::out_of_range(name + ": face " + std::to_string(face) + " out of range (0 … " +
-                              std::to_string(faces - 1) + ")");
+      throw IndexError(name + ": face " + std::to_string(face) + " out of range (0 … " +
+                       std::to_string(faces - 1) + ")");
     const Far::PatchTable::PatchHandle* h = map->FindPatch(face, u, v);
-    if (!h) throw std::logic_error(name + ": no patch at face " + std::to_string(face));
+    if (!h) throw IndexError(name + ": no patch at face " + std::to_string(face));
     return *h;
   }
   SurfaceSample eval(int face, double u, double v) const;
@@ -245,7 +245,7 @@ void check_domain(const std::string& name, int face, double u, double v, bool tr
   char buf[160];
   std::snprintf(buf, sizeof buf, ": (u, v) = (%.17g, %.17g) is outside face %d's domain %s", u, v,
                 face, triangles ? "(u, v >= 0, u + v <= 1)" : "[0, 1] x [0, 1]");
-  throw std::invalid_argument(name + buf);
+  throw ArgumentError(name + buf);
 }
 
 // OpenSubdiv's patch bases return NaN for subnormal coordinates (below about 1e-310, at
@@ -287,8 +287,7 @@ SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const
 void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const double> u,
                                     std::span<const double> v, std::span<SurfaceSample> out) const {
   if (face.size() != u.size() || u.size() != v.size() || u.size() != out.size())
-    throw std::invalid_argument(
-        "SubdivisionSurface::eval_batch: face, u, v and out must have one size");
+    throw ArgumentError("SubdivisionSurface::eval_batch: face, u, v and out must have one size");
   for (std::size_t i = 0; i < u.size(); ++i) out[i] = eval(face[i], u[i], v[i]);
 }
 
@@ -330,7 +329,7 @@ class SubdivisionSurface::Face final : public Surface {
 
 SurfacePtr SubdivisionSurface::face(int f) const {
   if (f < 0 || f >= impl_->faces)
-    throw std::out_of_range(impl_->name + ": face " + std::to_string(f) + " out of range");
+    throw IndexError(impl_->name + ": face " + std::to_string(f) + " out of range");
   return std::make_shared<Face>(impl_, f);
 }
 

@@ -10,6 +10,7 @@
 
 #include <stdexcept>
 
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/surface/frame.hpp"
 
 namespace wrinkle::surface {
@@ -45,7 +46,7 @@ void Surface::eval_chunk(const double* u, const double* v, int n, SampleChunk& o
 void Surface::eval_batch(std::span<const double> u, std::span<const double> v,
                          std::span<SurfaceSample> out) const {
   if (u.size() != v.size() || u.size() != out.size())
-    throw std::invalid_argument("Surface::eval_batch: u, v and out must have one size");
+    throw ArgumentError("Surface::eval_batch: u, v and out must have one size");
   SampleChunk chunk;
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));

@@ -57,8 +57,7 @@ NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention conv
 
 BumpSample NormalMapDisplacement::eval(double u, double v) const {
   if (!surface_)
-    throw std::logic_error(
-        "a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
+    throw Error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
   const SurfaceSample s = surface_->eval(u, v);
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;

@@ -155,7 +155,7 @@ SolidDisplacement::SolidDisplacement(SolidFieldPtr field, double amplitude, Surf
 
 BumpSample SolidDisplacement::eval(double u, double v) const {
   if (!surface_)
-    throw std::logic_error(
+    throw Error(
         "a solid displacement needs its surface: bind it (wrinkle::bind) before evaluating");
   const SurfaceSample s = surface_->eval(u, v);
   const SolidSample t = field_->eval(s.p);

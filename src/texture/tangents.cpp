@@ -4,14 +4,14 @@
 #include <map>
 #include <stdexcept>
 
+#include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
 
 namespace wrinkle::texture {
 
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size())
-    throw std::invalid_argument(
-        "mikktspace_tangents: the mesh needs one normal and one UV per vertex");
+    throw ArgumentError("mikktspace_tangents: the mesh needs one normal and one UV per vertex");
   const std::size_t nt = m.triangles.size();
   struct CornerFrame {
     Vec3 t, b;

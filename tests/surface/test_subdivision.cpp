@@ -237,8 +237,8 @@ TEST_CASE("Subdivision options and faces are validated", "[subdivision]") {
   CHECK_THROWS_AS(load("cube.obj", SubdivisionScheme::catmull_clark, 0), SpecError);
   const SubdivisionPtr s = load("cube.obj");
   CHECK(s->face_count() == 6);
-  CHECK_THROWS_AS(s->eval(6, 0.5, 0.5), std::out_of_range);
-  CHECK_THROWS_AS(s->eval(-1, 0.5, 0.5), std::out_of_range);
+  CHECK_THROWS_AS(s->eval(6, 0.5, 0.5), wrinkle::IndexError);
+  CHECK_THROWS_AS(s->eval(-1, 0.5, 0.5), wrinkle::IndexError);
 }
 
 TEST_CASE("Boundary corners: smooth with edge-only, interpolated with edge-and-corner",

@@ -43,7 +43,7 @@ struct AccuracyReport {
   double course_slope = 0;           ///< fitted log-log slope of eps_course
 };
 
-/// Runs the study above; `grid` ≥ 2 (std::invalid_argument otherwise).
+/// Runs the study above; `grid` ≥ 2 (ArgumentError otherwise).
 AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid);
 
 /// The study over any n points: `normals(bump, method, out)` fills out (size n) with the

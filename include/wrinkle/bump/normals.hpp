@@ -104,7 +104,7 @@ enum class PointMode { displaced, surface };
 /// Displaced points and unit normals at every (u[i], v[i]): points[i] = p + d n (p itself for
 /// `none` or PointMode::surface), normals[i] by `method`. Vectorized in chunks of kChunk;
 /// either output may be empty to skip it. Sizes must match, and every u[i], v[i] must be finite
-/// (std::invalid_argument naming the first that is not, otherwise).
+/// (ArgumentError naming the first that is not, otherwise).
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
                     std::span<Vec3> normals, PointMode mode = PointMode::displaced);

@@ -23,7 +23,7 @@ struct SurfaceSet {
   bool bump_in_uv_space = false;  ///< displacements take (s, t) instead of (u, v)
 
   int face_count() const { return static_cast<int>(faces.size()); }
-  /// Face f; throws std::out_of_range naming it.
+  /// Face f; throws IndexError naming it.
   const Surface& face(int f) const;
   /// The displacement as seen by face f (a texture-space wrapper when bump_in_uv_space).
   DisplacementPtr bump_for_face(const DisplacementPtr& bump, int f) const;

@@ -31,7 +31,7 @@ struct TessellateOptions {
   NormalMethod method = NormalMethod::exact;
 };
 
-/// The tessellation described above; throws std::invalid_argument for a bad resolution, and
+/// The tessellation described above; throws ArgumentError for a bad resolution, and
 /// Error when the mesh would need more memory than the budget (core/limits.hpp), before
 /// allocating it.
 Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& options);

@@ -12,7 +12,7 @@ inline namespace bump {
 
 class TextureSpaceDisplacement final : public Displacement {
  public:
-  /// Throws std::invalid_argument if `surface` has no UVs.
+  /// Throws ArgumentError if `surface` has no UVs.
   TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface, int face);
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "texture-space"; }

@@ -60,13 +60,13 @@ Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src,
 Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 
 /// GL names without the GL_ prefix ("ONE_MINUS_SRC_ALPHA", "REVERSE_SUBTRACT"), case-insensitive;
-/// std::invalid_argument naming the accepted values otherwise.
+/// ArgumentError naming the accepted values otherwise.
 BlendFactor parse_blend_factor(std::string_view name);
 BlendEquation parse_blend_equation(std::string_view name);
 std::string to_string(BlendFactor f);
 /// Blend-state strings as the CLI and scenes write them, into `state`: "SRC,DST" or
 /// "SRC,DST,SRC_ALPHA,DST_ALPHA" (glBlendFunc / glBlendFuncSeparate) and "EQ" or "EQ,EQ_ALPHA"
-/// (glBlendEquation / glBlendEquationSeparate); std::invalid_argument naming what was wrong.
+/// (glBlendEquation / glBlendEquationSeparate); ArgumentError naming what was wrong.
 void parse_blend_func(std::string_view func, BlendState& state);
 void parse_blend_equations(std::string_view equation, BlendState& state);
 /// "r,g,b,a" (glBlendColor) into state.constant: four finite numbers.

@@ -16,7 +16,7 @@ inline namespace raster {
 using Mat4 = Eigen::Matrix4d;
 using Vec4 = Eigen::Vector4d;
 
-/// gluPerspective; fovy in degrees; throws std::invalid_argument for a bad frustum.
+/// gluPerspective; fovy in degrees; throws ArgumentError for a bad frustum.
 Mat4 perspective(double fovy_degrees, double aspect, double near, double far);
 /// gluLookAt. Throws SpecError whose field() is "eye", "center" or "up" for a degenerate
 /// camera: a non-finite argument, eye = center, a zero up, or up parallel to center − eye.

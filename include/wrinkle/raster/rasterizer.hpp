@@ -44,7 +44,7 @@ struct RasterOptions {
 };
 
 /// Rasterizes one triangle; `emit` is called once per covered pixel, only for pixels inside the
-/// viewport. Throws std::invalid_argument for a viewport outside 1 … 16384.
+/// viewport. Throws ArgumentError for a viewport outside 1 … 16384.
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& options,
                         const std::function<void(const Fragment&)>& emit);
 

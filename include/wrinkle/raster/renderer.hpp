@@ -150,7 +150,7 @@ class RenderCache {
 };
 
 /// Renders RGBA into a new image (row 0 at the bottom): the clear color where no object is.
-/// On an RGBA8 target every value is k/255 exactly. Throws std::invalid_argument for a bad
+/// On an RGBA8 target every value is k/255 exactly. Throws ArgumentError for a bad
 /// size, a displacement object without a bump, or a planar mirror that is not flat.
 Image render(const World& world, const Mat4& view, const Mat4& projection,
              const RenderSettings& settings, RenderStats* stats = nullptr,

@@ -68,7 +68,7 @@ class SubdivisionSurface {
 
   /// Number of ptex faces (quads: one each; n-gons: n each; Loop triangles: one each).
   int face_count() const;
-  /// p and its derivatives on ptex face `face` at (u, v). Throws std::out_of_range for a bad face.
+  /// p and its derivatives on ptex face `face` at (u, v). Throws IndexError for a bad face.
   SurfaceSample eval(int face, double u, double v) const;
   /// eval at every (face[i], u[i], v[i]); the spans have one size.
   void eval_batch(std::span<const int> face, std::span<const double> u, std::span<const double> v,

@@ -23,7 +23,7 @@ namespace wrinkle {
 inline namespace texture {
 
 /// Per corner (3 per triangle, in triangle order): (T.x, T.y, T.z, w). The mesh needs
-/// per-vertex normals and UVs (std::invalid_argument otherwise).
+/// per-vertex normals and UVs (ArgumentError otherwise).
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& mesh);
 
 }  // namespace texture
