@@ -16,7 +16,7 @@
 #include <sstream>
 #include <string>
 
-#include "../apps/point_input.hpp"
+#include "../apps/commands/point_input.hpp"
 #include "wrinkle/wrinkle.hpp"
 
 namespace {

@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "../apps/point_input.hpp"
+#include "../apps/commands/point_input.hpp"
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

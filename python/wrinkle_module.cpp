@@ -641,5 +641,5 @@ PYBIND11_MODULE(wrinkle, m) {
       "'nearest' | "
       "'bilinear' | 'trilinear' over the box-filtered mip chain at level `lod`. Missing channels "
       "read (0, 0, 0, 1).");
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = wrinkle::version();
 }

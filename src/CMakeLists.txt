@@ -18,13 +18,15 @@ function(wrinkle_layer name)
 endfunction()
 
 wrinkle_layer(core
-  SOURCES core/simd_math.cpp core/limits.cpp core/file.cpp
+  SOURCES core/simd_math.cpp core/limits.cpp core/file.cpp core/version.cpp
   LINK PkgConfig::SLEEF)
 target_include_directories(wrinkle_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(wrinkle_core PUBLIC cxx_std_20)
 target_link_libraries(wrinkle_core PUBLIC Eigen3::Eigen)
+set_source_files_properties(core/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS WRINKLE_VERSION="${PROJECT_VERSION}")
 
 wrinkle_layer(surface
   SOURCES surface/surface.cpp surface/frame.cpp surface/analytic.cpp surface/mesh_io.cpp

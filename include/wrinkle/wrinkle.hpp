@@ -14,6 +14,7 @@
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/math.hpp"
 #include "wrinkle/core/types.hpp"
+#include "wrinkle/core/version.hpp"
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
 #include "wrinkle/raster/environment.hpp"

@@ -223,4 +223,75 @@ Rgba8 blend_average8(std::span<const Rgba8> sources) {
   return d;
 }
 
+namespace {
+
+Rgba8 quantize8(const Eigen::Vector4d& x) {
+  Rgba8 q;
+  for (int c = 0; c < 4; ++c)
+    q[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(x[c] * 255));
+  return q;
+}
+
+std::string size_text(const Image& img) {
+  return std::to_string(img.width()) + " x " + std::to_string(img.height());
+}
+
+void store(Image& out, int x, int y, const Eigen::Vector4d& r) {
+  for (int c = 0; c < 4; ++c) out.at(x, y, c) = static_cast<float>(r[c]);
+}
+
+void store8(Image& out, int x, int y, const Rgba8& r) {
+  for (int c = 0; c < 4; ++c)
+    out.at(x, y, c) = static_cast<float>(r[static_cast<std::size_t>(c)] / 255.0);
+}
+
+}  // namespace
+
+Image composite(const Image& src, const Image& dst, const BlendState& state, bool eight_bit,
+                std::string_view src_name, std::string_view dst_name) {
+  if (src.width() != dst.width() || src.height() != dst.height())
+    throw ArgumentError("composite: " + std::string(src_name) + " is " + size_text(src) + " but " +
+                        std::string(dst_name) + " is " + size_text(dst));
+  Image out(src.width(), src.height(), 4);
+  for (int y = 0; y < src.height(); ++y)
+    for (int x = 0; x < src.width(); ++x) {
+      const Eigen::Vector4d s = src.texel(x, y), d = dst.texel(x, y);
+      if (eight_bit)
+        store8(out, x, y, blend8(state, quantize8(s), quantize8(d)));
+      else
+        store(out, x, y, blend(state, s, d));
+    }
+  return out;
+}
+
+Image average(std::span<const Image> images, bool eight_bit, std::span<const std::string> names) {
+  if (images.size() < 2) throw ArgumentError("average: give at least two images");
+  if (!names.empty() && names.size() != images.size())
+    throw ArgumentError("average: " + std::to_string(names.size()) + " names for " +
+                        std::to_string(images.size()) + " images");
+  const auto name = [&](std::size_t i) {
+    return names.empty() ? "image " + std::to_string(i + 1) : names[i];
+  };
+  for (std::size_t i = 1; i < images.size(); ++i)
+    if (images[i].width() != images[0].width() || images[i].height() != images[0].height())
+      throw ArgumentError("average: " + name(i) + " is " + size_text(images[i]) + " but " +
+                          name(0) + " is " + size_text(images[0]));
+  const int W = images[0].width(), H = images[0].height();
+  Image out(W, H, 4);
+  std::vector<Rgba8> px8(images.size());
+  std::vector<Eigen::Vector4d> px(images.size());
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      for (std::size_t i = 0; i < images.size(); ++i) {
+        px[i] = images[i].texel(x, y);
+        px8[i] = quantize8(px[i]);
+      }
+      if (eight_bit)
+        store8(out, x, y, blend_average8(px8));
+      else
+        store(out, x, y, blend_average(px));
+    }
+  return out;
+}
+
 }  // namespace wrinkle::raster

@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include "wrinkle/texture/image.hpp"
+
 namespace wrinkle {
 inline namespace raster {
 
@@ -80,6 +82,19 @@ void parse_blend_constant(std::string_view constant, BlendState& state);
 Eigen::Vector4d blend_average(std::span<const Eigen::Vector4d> sources);
 Rgba8 blend_average8(std::span<const Rgba8> sources);
 std::string to_string(BlendEquation e);
+
+/// Image-wide compositing (what `wrinkle composite` does): blend(state, src, dst) at every pixel
+/// of two equal-sized images, into a 4-channel image (fewer channels read as texel() does).
+/// `eight_bit`: both are quantized to 8 bits (round(255 x)) and blended with GL's 8-bit
+/// arithmetic (blend8), as into an RGBA8 framebuffer; otherwise the float formula. The names
+/// are used in the ArgumentError for a size mismatch.
+Image composite(const Image& src, const Image& dst, const BlendState& state, bool eight_bit,
+                std::string_view src_name = "src", std::string_view dst_name = "dst");
+/// The mean of two or more equal-sized images, each weighted 1/n (what `wrinkle average`
+/// does): blend_average8 of the 8-bit quantized images when `eight_bit`, else blend_average.
+/// `names` (one per image, or empty) are used in the ArgumentError for a size mismatch.
+Image average(std::span<const Image> images, bool eight_bit,
+              std::span<const std::string> names = {});
 
 }  // namespace raster
 }  // namespace wrinkle

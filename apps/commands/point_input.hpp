@@ -1,4 +1,4 @@
-// apps/point_input.hpp — the `wrinkle eval` input format, shared with its fuzz target.
+// apps/commands/point_input.hpp — the `wrinkle eval` input format, shared with its fuzz target.
 #pragma once
 
 #include <charconv>

@@ -1,0 +1,41 @@
+// The `wrinkle` subcommands: each registers itself and its own options on the app, in a file
+// of its own (apps/commands/<name>.cpp), and returns what runs it after a successful parse.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "wrinkle/texture/image.hpp"
+
+namespace wrinkle::cli {
+
+struct Command {
+  CLI::App* app;             ///< the subcommand, for "was it given?"
+  std::function<int()> run;  ///< runs it with the parsed options; the exit status
+};
+
+Command add_eval(CLI::App& app);        // eval.cpp
+Command add_accuracy(CLI::App& app);    // accuracy.cpp
+Command add_tessellate(CLI::App& app);  // tessellate.cpp
+Command add_bake(CLI::App& app);        // bake.cpp
+Command add_composite(CLI::App& app);   // composite.cpp
+Command add_average(CLI::App& app);     // average.cpp
+Command add_render(CLI::App& app);      // render.cpp
+
+/// Help for the options that take a spec.
+inline constexpr const char* kSurfaceHelp =
+    "surface spec: JSON text, or @file.json (its relative paths read beside the file)";
+inline constexpr const char* kBumpHelp =
+    "displacement spec: JSON text, or @file.json (its relative paths read beside the file)";
+
+/// Writes `img` as PNG of `png_bits` when `path` ends in .png, else by write_image (EXR).
+inline void write_output_image(const std::string& path, const Image& img, int png_bits) {
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0)
+    write_png(path, img, png_bits);
+  else
+    write_image(path, img);
+}
+
+}  // namespace wrinkle::cli

@@ -1,0 +1,106 @@
+// wrinkle render SCENE.json -o out.png [--width W] [--height H] [--threads T]
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "command.hpp"
+#include "wrinkle/wrinkle.hpp"
+
+namespace wrinkle::cli {
+
+namespace {
+
+struct Options {
+  std::string scene, output;
+  int width = 0, height = 0, threads = 0;
+};
+
+// A progress bar on stderr, shown once a render has taken more than a second
+// (WRINKLE_PROGRESS_AFTER=seconds changes the delay; 0 shows it always). When stderr is not a
+// terminal (a log file, a pipe, CI) the bar would be a flood of carriage returns: it prints
+// one line at the end instead.
+class ProgressBar {
+ public:
+  ProgressBar() : terminal_(isatty(fileno(stderr)) == 1) {
+    if (const char* e = std::getenv("WRINKLE_PROGRESS_AFTER")) {
+      char* end = nullptr;
+      const double d = std::strtod(e, &end);
+      if (end != e && d >= 0) delay_ = d;
+    }
+  }
+  void operator()(double fraction) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const int percent = static_cast<int>(fraction * 100);
+    if (s < delay_ || percent == last_) return;
+    last_ = percent;
+    if (!terminal_) return;
+    draw(percent);
+    if (percent == 100) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (last_ < 0) return;  // never shown: a quick render
+    if (!terminal_) {
+      draw(last_);
+      std::fputc('\n', stderr);
+    } else if (last_ != 100) {
+      std::fputc('\n', stderr);
+    }
+  }
+
+ private:
+  void draw(int percent) const {
+    const int filled = percent * 40 / 100;
+    std::fprintf(stderr, "%swrinkle: rendering [%.*s%*s] %3d%%", terminal_ ? "\r" : "", filled,
+                 "########################################", 40 - filled, "", percent);
+  }
+
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  bool terminal_;
+  double delay_ = 1.0;
+  int last_ = -1;
+};
+
+int run(const Options& o) {
+  Scene scene = make_scene(
+      read_spec_argument(o.scene.empty() || o.scene[0] == '{' ? o.scene : "@" + o.scene));
+  if (o.width > 0) scene.settings.width = o.width;
+  if (o.height > 0) scene.settings.height = o.height;
+  if (o.threads > 0) scene.settings.threads = o.threads;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto bar = std::make_shared<ProgressBar>();
+  scene.settings.progress = [bar](double f) { (*bar)(f); };
+  const Image img = render(scene);
+  bar->finish();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  write_image(o.output, img);
+  std::fprintf(stderr, "wrinkle: rendered %s: %d x %d in %.0f ms\n", o.output.c_str(), img.width(),
+               img.height(), ms);
+  return 0;
+}
+
+}  // namespace
+
+Command add_render(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* sub =
+      app.add_subcommand("render", "Render a JSON scene (camera, lights, objects) to PNG or EXR");
+  sub->add_option("scene", o->scene,
+                  "scene file (JSON; its relative paths are read beside it), or JSON text "
+                  "starting with '{' (paths from the working directory)")
+      ->required();
+  sub->add_option("--width", o->width, "override the scene's width")->check(CLI::Range(1, 16384));
+  sub->add_option("--height", o->height, "override the scene's height")
+      ->check(CLI::Range(1, 16384));
+  sub->add_option("-o,--output", o->output, "output image (.png or .exr)")->required();
+  sub->add_option("--threads", o->threads,
+                  "worker threads (default: the scene's setting, else all cores)")
+      ->check(CLI::Range(1, 1024));
+  return {sub, [o] { return run(*o); }};
+}
+
+}  // namespace wrinkle::cli

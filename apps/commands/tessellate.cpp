@@ -1,0 +1,64 @@
+// wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "wrinkle/wrinkle.hpp"
+
+namespace wrinkle::cli {
+
+namespace {
+
+struct Options {
+  std::string surface, bump, method = "exact", output;
+  bool displace = false;
+  int resolution = 16;
+};
+
+int run(const Options& opt) {
+  const SurfaceSet surface = make_surface_set(read_spec_argument(opt.surface));
+  TessellateOptions o;
+  o.resolution = opt.resolution;
+  o.displace = opt.displace;
+  o.method = parse_normal_method(opt.method);
+  if (!opt.bump.empty()) o.bump = make_displacement(read_spec_argument(opt.bump));
+  if (opt.displace && !o.bump) throw Error("--displace needs --bump");
+  // The file is checked against the memory budget before the mesh is computed, not after.
+  const TessellationSize n = tessellation_size(surface, o);
+  check_memory(mesh_file_bytes(opt.output, n.vertices, n.triangles, true, true),
+               opt.output + ": a mesh file of " + std::to_string(n.vertices) + " vertices and " +
+                   std::to_string(n.triangles) + " triangles (--resolution " +
+                   std::to_string(opt.resolution) + ")");
+  const Tessellation t = tessellate(surface, o);
+  write_triangle_mesh(opt.output, t.mesh);
+  std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles\n", opt.output.c_str(),
+               t.mesh.positions.size(), t.mesh.triangles.size());
+  return 0;
+}
+
+}  // namespace
+
+Command add_tessellate(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "tessellate",
+      "Triangle mesh of a surface (optionally displaced), uniform per face, written as OBJ or PLY");
+  sub->add_option("--surface", o->surface, kSurfaceHelp)->required();
+  sub->add_option("--bump", o->bump,
+                  "displacement spec: JSON text or @file.json (normals follow --method)");
+  sub->add_flag("--displace", o->displace, "move the vertices to p + d n");
+  sub->add_option("--method", o->method,
+                  "normals: exact | first-order | surface-gradient | finite-difference | none")
+      ->check(
+          CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none"}))
+      ->capture_default_str();
+  sub->add_option("--resolution", o->resolution,
+                  "grid cells per face side (the file is checked against WRINKLE_MEMORY_BUDGET "
+                  "before it is computed)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  sub->add_option("-o,--output", o->output, "output file: .obj or .ply")->required();
+  return {sub, [o] { return run(*o); }};
+}
+
+}  // namespace wrinkle::cli
