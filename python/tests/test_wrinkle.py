@@ -259,9 +259,6 @@ class ZeroCopy(unittest.TestCase):
         self.assertTrue(np.array_equal(wrinkle.normals(s, b, u[:2000:2], v[:2000:2]), out[:2000:2]))
 
 
-if __name__ == "__main__":
-    unittest.main()
-
 
 class RefusesNonFinite(unittest.TestCase):
     """Issue 15.2: NaN and inf were accepted (normals (0, 0, 1), bound pi); numpy scalars in specs
@@ -316,3 +313,62 @@ class RefusesNonFinite(unittest.TestCase):
         with self.assertRaises(ValueError) as e:
             wrinkle.surface({"type": "sphere", "radius": object()})
         self.assertIn("surface.radius: expected a number, string, bool, list or dict", str(e.exception))
+
+
+class Compositing(unittest.TestCase):
+    """wrinkle.composite and wrinkle.average: the image-wide blending of raster/blend, as the CLI's
+    `composite` and `average` do it."""
+
+    def images(self):
+        rng = np.random.default_rng(5)
+        a = rng.integers(0, 256, (3, 5, 4)).astype(np.float32) / 255
+        b = rng.integers(0, 256, (3, 5, 4)).astype(np.float32) / 255
+        return a, b
+
+    def test_float_formula(self):
+        a, b = self.images()
+        self.assertTrue(np.array_equal(wrinkle.composite(a, b, "ONE,ZERO"), a))
+        self.assertTrue(np.array_equal(wrinkle.composite(a, b, "ZERO,ONE"), b))
+        out = wrinkle.composite(a, b, "SRC_ALPHA,ONE_MINUS_SRC_ALPHA")
+        alpha = a[:, :, 3:].astype(np.float64)
+        want = a * alpha + b * (1 - alpha)  # the formula, in double, then stored as float32
+        self.assertLess(np.abs(out - want).max(), 1e-6)
+        self.assertGreater(np.abs(out - a).max(), 0.01)  # it is not a copy of either input
+        mean = wrinkle.average([a, b, a])
+        self.assertLess(np.abs(mean - (2 * a.astype(np.float64) + b) / 3).max(), 1e-6)
+
+    def test_eight_bit_arithmetic(self):
+        a, b = self.images()
+        out = wrinkle.composite(a, b, "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", eight_bit=True)
+        s, d = np.rint(a * 255).astype(np.int64), np.rint(b * 255).astype(np.int64)
+
+        def mul(x, y):  # GL's 8-bit product: round(x y / 255) as (t + (t >> 8) + 0x80) >> 8
+            t = x * y
+            return (t + (t >> 8) + 0x80) >> 8
+
+        A = s[:, :, 3:]
+        want = np.minimum(mul(s, A) + mul(d, 255 - A), 255)
+        self.assertTrue(np.array_equal(np.rint(out * 255).astype(np.int64), want))
+        self.assertTrue(np.array_equal(out * 255, np.rint(out * 255)))  # every value k/255
+
+    def test_errors_name_the_argument(self):
+        a, b = self.images()
+        with self.assertRaises(ValueError) as e:
+            wrinkle.composite(a, b, "HALF,ONE")
+        self.assertIn("func: unknown blend factor", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.composite(a, b, "ONE,ONE", equation="PLUS")
+        self.assertIn("equation:", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.composite(a, b, "ONE,ONE", constant=[0, 0, 0])
+        self.assertIn("constant", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.composite(a, b[:2], "ONE,ONE")
+        self.assertIn("src is 5 x 3 but dst is 5 x 2", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            wrinkle.average([a])
+        self.assertIn("at least two", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()

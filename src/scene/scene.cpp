@@ -199,14 +199,16 @@ Material material_from(const json& j, const std::string& path, const Context& cx
     t.finish();
   }
   if (m.has("reflection")) {
-    // {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
+    // {"type": "environment" | "capture" | "planar-mirror", "reflectivity": 1, "gloss": 0,
     //  "environment": ENV (type environment), "size": 128, "box": {"min", "max"} (type capture)}
     Reader t(m.field("reflection"), m.at("reflection"));
     const std::string rt = t.type({"environment", "capture", "planar-mirror"});
     mat.reflection = rt == "environment" ? Reflection::environment
                      : rt == "capture"   ? Reflection::capture
                                          : Reflection::planar_mirror;
-    mat.reflectivity = in_range(t, "amount", 1.0, 0.0, 1.0);
+    if (t.has("amount"))  // the key before issue 16 (keys are the C++ field names)
+      throw SpecError(t.at("amount"), "is now called 'reflectivity' (Material::reflectivity)");
+    mat.reflectivity = in_range(t, "reflectivity", 1.0, 0.0, 1.0);
     mat.gloss = in_range(t, "gloss", 0.0, 0.0, 1e6);
     if (rt == "environment" && t.has("environment"))
       mat.environment = environment_from(t.field("environment"), t.at("environment"), cx);

@@ -214,7 +214,7 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
       std::string(
           R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},"bump":{"type":"none"},
     "displace":true,"material":{"shading":"phong","opacity":0.5,"blend":{"func":"ONE,ONE","equation":"MAX"},
-    "depth_write":true,"reflection":{"type":"capture","size":16,"gloss":8,"amount":0.3,
+    "depth_write":true,"reflection":{"type":"capture","size":16,"gloss":8,"reflectivity":0.3,
     "box":{"min":[-1,-1,-1],"max":[1,1,1]}},"solid":{"field":{"type":"checker"}}}}],
     "environment":{"type":"lat-long","path":")") +
       WRINKLE_TEST_DATA + R"(/top_left_white.png"},
@@ -451,4 +451,19 @@ TEST_CASE("Files in a scene resolve against the scene file's folder", "[spec][is
                  R"(","amplitude":1})");
   const std::string at_bump = std::string("@").append((dir.path / "scenes" / "bump.json").string());
   CHECK(make_displacement(read_spec_argument(at_bump)) != nullptr);
+}
+
+TEST_CASE("Scene keys are the C++ field names: reflectivity, not amount", "[spec][issue16]") {
+  const auto scene = [](const std::string& reflection) {
+    return make_scene(R"({"camera":{"view":[]},"objects":[{"surface":{"type":"plane"},
+      "material":{"reflection":{"type":"environment",)" +
+                      reflection + "}}}]}");
+  };
+  CHECK(scene(R"("reflectivity":0.25)").objects[0].material.reflectivity == 0.25);
+  CHECK(scene(R"("gloss":2)").objects[0].material.reflectivity == 1.0);  // the default
+  CHECK_THROWS_MATCHES(scene(R"("amount":0.25)"), SpecError,
+                       Catch::Matchers::Predicate<SpecError>([](const SpecError& e) {
+                         return e.field() == "scene.objects[0].material.reflection.amount" &&
+                                e.detail().find("'reflectivity'") != std::string::npos;
+                       }));
 }

@@ -28,7 +28,7 @@ inline namespace scene {
 ///            "texture": {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear" | "bilinear" | "nearest",
 ///                        "srgb": false},
 ///            "solid": {"field": SOLID (as in the solid bump), "colors": [[r,g,b], [r,g,b]]},
-///            "reflection": {"type": "environment" | "capture" | "planar-mirror", "amount": 1, "gloss": 0,
+///            "reflection": {"type": "environment" | "capture" | "planar-mirror", "reflectivity": 1, "gloss": 0,
 ///                           "environment": ENV (environment; else the scene's),
 ///                           "size": 128, "box": {"min": […], "max": […]} (capture: box-projected),
 ///                           "near": 0, "far": 0 (capture: clip planes; 0 derives them from the

@@ -1,0 +1,65 @@
+// What the areas of the Python module share: spec handles, array conversion (numpy ↔ spans,
+// images in display order), and each area's bind function. The module's conventions are in
+// module.cpp.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wrinkle/wrinkle.hpp"
+
+namespace wrinkle::python {
+
+namespace py = pybind11;
+
+// --- specs (convert.cpp) ------------------------------------------------------------------
+
+struct SurfaceHandle {
+  SurfaceSet set;
+  std::string spec;
+};
+struct BumpHandle {
+  DisplacementPtr ptr;
+  std::string spec;
+};
+
+/// A spec (dict, JSON text, or Surface / Bump) as JSON text; `root` names it in errors.
+std::string spec_text(py::handle spec, const std::string& root);
+SurfaceHandle make_surface_handle(py::handle spec);
+BumpHandle make_bump_handle(py::handle spec);
+
+// --- arrays (convert.cpp) -----------------------------------------------------------------
+
+using DArray = py::array_t<double, py::array::c_style>;
+struct UV {
+  DArray u, v;
+  std::span<const double> su, sv;
+  std::size_t n;
+};
+
+py::array converted(py::handle obj, const char* name);
+DArray as_1d(py::handle obj, const char* name);
+void check_finite(std::span<const double> x, const char* name);
+UV as_uv(py::handle u, py::handle v, const char* u_name = "u", const char* v_name = "v");
+std::vector<int> as_faces(const SurfaceSet& s, py::handle face, std::size_t n);
+py::array_t<double> vec3_array(std::size_t n);
+std::span<Vec3> as_vec3(py::array_t<double>& a);
+NormalMethod method_from(const std::string& name);
+
+// --- images (convert.cpp; numpy arrays in display order: row 0 is the top row) -------------
+
+py::array_t<float> image_to_array(const Image& img);
+Image array_to_image(py::handle obj);
+
+// --- the areas: each defines its functions on the module ------------------------------------
+
+void bind_geometry(py::module_& m);  // geometry.cpp: surfaces, bumps, normals, frames, accuracy
+void bind_images(py::module_& m);    // images.cpp: image files, textures, baking, compositing
+void bind_render(py::module_& m);    // render.cpp: scenes
+
+}  // namespace wrinkle::python
