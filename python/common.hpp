@@ -51,6 +51,14 @@ py::array_t<double> vec3_array(std::size_t n);
 std::span<Vec3> as_vec3(py::array_t<double>& a);
 NormalMethod method_from(const std::string& name);
 
+/// The enum value named `value` in `table`; ValueError "wrap: unknown value 'x' (a, b or c)".
+template <class E, std::size_t N>
+E enum_argument(const char* argument, const NameTable<E, N>& table, const std::string& value) {
+  if (const std::optional<E> e = table.find(value)) return *e;
+  throw py::value_error(std::string(argument) + ": unknown value '" + value + "' (" + table.list() +
+                        ")");
+}
+
 // --- images (convert.cpp; numpy arrays in display order: row 0 is the top row) -------------
 
 py::array_t<float> image_to_array(const Image& img);

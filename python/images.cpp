@@ -8,14 +8,6 @@ namespace wrinkle::python {
 
 namespace {
 
-Wrap wrap_from(const std::string& w) {
-  if (w == "repeat") return Wrap::repeat;
-  if (w == "clamp-to-edge") return Wrap::clamp_to_edge;
-  if (w == "mirrored-repeat") return Wrap::mirrored_repeat;
-  throw py::value_error("wrap: unknown value '" + w +
-                        "' (repeat, clamp-to-edge or mirrored-repeat)");
-}
-
 py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std::string& method,
                         const std::string& convention) {
   const SurfaceHandle s = make_surface_handle(surface);
@@ -23,13 +15,11 @@ py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std
   if (s.set.face_count() != 1)
     throw py::value_error("bake: normal maps are baked over a one-face surface");
   if (size < 1 || size > kMaxImageSide) throw py::value_error("size: must be from 1 to 16384");
-  if (convention != "opengl" && convention != "directx")
-    throw py::value_error("convention: unknown value '" + convention + "' (opengl or directx)");
+  const NormalMapConvention c = enum_argument("convention", kNormalMapConventionNames, convention);
   BakeOptions o;
   o.width = o.height = size;
   o.method = method_from(method);
-  o.convention =
-      convention == "directx" ? NormalMapConvention::directx : NormalMapConvention::opengl;
+  o.convention = c;
   Image img;
   {
     py::gil_scoped_release release;
@@ -44,16 +34,8 @@ py::array_t<double> sample_texture(py::handle image, py::handle s, py::handle t,
   const UV st = as_uv(s, t, "s", "t");
   if (!std::isfinite(lod)) throw py::value_error("lod: must be a finite number");
   SamplerOptions o;
-  o.wrap_s = o.wrap_t = wrap_from(wrap);
-  if (filter == "nearest")
-    o.filter = Filter::nearest;
-  else if (filter == "bilinear")
-    o.filter = Filter::bilinear;
-  else if (filter == "trilinear")
-    o.filter = Filter::trilinear;
-  else
-    throw py::value_error("filter: unknown value '" + filter +
-                          "' (nearest, bilinear or trilinear)");
+  o.wrap_s = o.wrap_t = enum_argument("wrap", kWrapNames, wrap);
+  o.filter = enum_argument("filter", kFilterNames, filter);
   py::array_t<double> out({static_cast<py::ssize_t>(st.n), py::ssize_t{4}});
   double* p = out.mutable_data();
   for (std::size_t i = 0; i < st.n; ++i) {

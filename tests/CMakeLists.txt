@@ -5,6 +5,7 @@ add_executable(wrinkle_tests
   test_common.hpp
   core/test_autodiff.cpp
   core/test_file.cpp
+  core/test_names.cpp
   surface/test_analytic.cpp
   surface/test_frame.cpp
   surface/test_mesh_io.cpp

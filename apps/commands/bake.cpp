@@ -25,8 +25,7 @@ int run(const Options& opt) {
   BakeOptions o;
   o.width = o.height = opt.size;
   o.method = parse_normal_method(opt.method);
-  o.convention =
-      opt.convention == "directx" ? NormalMapConvention::directx : NormalMapConvention::opengl;
+  o.convention = kNormalMapConventionNames.parse(opt.convention);
   write_png(opt.output, bake_normal_map(surface.face(0), bump, o), opt.bits);
   std::fprintf(stderr, "wrinkle: wrote %s: %d x %d, %d-bit, %s convention\n", opt.output.c_str(),
                opt.size, opt.size, opt.bits, opt.convention.c_str());
@@ -49,10 +48,11 @@ Command add_bake(CLI::App& app) {
       ->check(CLI::IsMember({8, 16}))
       ->capture_default_str();
   sub->add_option("--convention", o->convention, "opengl (+Y up) or directx (green flipped)")
-      ->check(CLI::IsMember({"opengl", "directx"}))
+      ->check(CLI::IsMember(kNormalMapConventionNames.names()))
       ->capture_default_str();
   sub->add_option("--method", o->method, "exact | first-order")
-      ->check(CLI::IsMember({"exact", "first-order"}))
+      ->check(CLI::IsMember({std::string(to_string(NormalMethod::exact)),
+                             std::string(to_string(NormalMethod::first_order))}))
       ->capture_default_str();
   sub->add_option("-o,--output", o->output, "output PNG")->required();
   return {sub, [o] { return run(*o); }};

@@ -58,8 +58,7 @@ Command add_eval(CLI::App& app) {
   sub->add_option("--bump", o->bump, kBumpHelp)->required();
   sub->add_option("--method", o->method,
                   "exact | first-order | surface-gradient | finite-difference | none")
-      ->check(CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference",
-                             "none", "course-printed"}))
+      ->check(CLI::IsMember(kNormalMethodNames.names()))
       ->capture_default_str();
   sub->add_option("--input", o->input, "file of \"u v\" lines (default: standard input)");
   return {sub, [o] { return run(*o); }};

@@ -9,6 +9,13 @@ namespace wrinkle::cli {
 
 namespace {
 
+// Every normal method but the course's misprint.
+std::vector<std::string> method_names() {
+  std::vector<std::string> names = kNormalMethodNames.names();
+  std::erase(names, std::string(to_string(NormalMethod::course_printed)));
+  return names;
+}
+
 struct Options {
   std::string surface, bump, method = "exact", output;
   bool displace = false;
@@ -49,8 +56,7 @@ Command add_tessellate(CLI::App& app) {
   sub->add_flag("--displace", o->displace, "move the vertices to p + d n");
   sub->add_option("--method", o->method,
                   "normals: exact | first-order | surface-gradient | finite-difference | none")
-      ->check(
-          CLI::IsMember({"exact", "first-order", "surface-gradient", "finite-difference", "none"}))
+      ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
   sub->add_option("--resolution", o->resolution,
                   "grid cells per face side (the file is checked against WRINKLE_MEMORY_BUDGET "

@@ -14,33 +14,10 @@ namespace wrinkle::bump {
 
 using kernel::D3;
 
-std::string_view to_string(NormalMethod m) {
-  switch (m) {
-    case NormalMethod::exact:
-      return "exact";
-    case NormalMethod::first_order:
-      return "first-order";
-    case NormalMethod::surface_gradient:
-      return "surface-gradient";
-    case NormalMethod::finite_difference:
-      return "finite-difference";
-    case NormalMethod::none:
-      return "none";
-    case NormalMethod::course_printed:
-      return "course-printed";
-  }
-  return "?";
-}
-
 NormalMethod parse_normal_method(std::string_view name) {
-  for (NormalMethod m :
-       {NormalMethod::exact, NormalMethod::first_order, NormalMethod::surface_gradient,
-        NormalMethod::finite_difference, NormalMethod::none, NormalMethod::course_printed})
-    if (name == to_string(m)) return m;
-  throw SpecError("method",
-                  "unknown normal method '" + std::string(name) +
-                      "' (expected exact, first-order, surface-gradient, finite-difference, "
-                      "none or course-printed)");
+  if (const std::optional<NormalMethod> m = kNormalMethodNames.find(name)) return *m;
+  throw SpecError("method", "unknown normal method '" + std::string(name) + "' (expected " +
+                                kNormalMethodNames.list() + ")");
 }
 
 namespace {

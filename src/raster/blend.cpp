@@ -15,23 +15,6 @@ namespace wrinkle::raster {
 
 namespace {
 
-const char* const kFactorNames[] = {"ZERO",
-                                    "ONE",
-                                    "SRC_COLOR",
-                                    "ONE_MINUS_SRC_COLOR",
-                                    "DST_COLOR",
-                                    "ONE_MINUS_DST_COLOR",
-                                    "SRC_ALPHA",
-                                    "ONE_MINUS_SRC_ALPHA",
-                                    "DST_ALPHA",
-                                    "ONE_MINUS_DST_ALPHA",
-                                    "CONSTANT_COLOR",
-                                    "ONE_MINUS_CONSTANT_COLOR",
-                                    "CONSTANT_ALPHA",
-                                    "ONE_MINUS_CONSTANT_ALPHA",
-                                    "SRC_ALPHA_SATURATE"};
-const char* const kEquationNames[] = {"ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX"};
-
 std::string upper(std::string_view s) {
   std::string r(s);
   for (char& c : r) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -136,20 +119,19 @@ Rgba8 blend8(const BlendState& st, const Rgba8& src, const Rgba8& dst) {
 }
 
 BlendFactor parse_blend_factor(std::string_view name) {
-  const std::string n = upper(name);
-  for (int i = 0; i < 15; ++i)
-    if (n == kFactorNames[i]) return static_cast<BlendFactor>(i);
+  if (const std::optional<BlendFactor> f = kBlendFactorNames.find(upper(name))) return *f;
   std::string all;
-  for (const char* f : kFactorNames) all += (all.empty() ? "" : ", ") + std::string(f);
+  for (const auto& f : kBlendFactorNames.entries)
+    all += (all.empty() ? "" : ", ") + std::string(f.name);
   throw ArgumentError("unknown blend factor '" + std::string(name) + "' (one of " + all + ")");
 }
 
 BlendEquation parse_blend_equation(std::string_view name) {
-  const std::string n = upper(name);
-  for (int i = 0; i < 5; ++i)
-    if (n == kEquationNames[i]) return static_cast<BlendEquation>(i);
-  throw ArgumentError("unknown blend equation '" + std::string(name) +
-                      "' (one of ADD, SUBTRACT, REVERSE_SUBTRACT, MIN, MAX)");
+  if (const std::optional<BlendEquation> e = kBlendEquationNames.find(upper(name))) return *e;
+  std::string all;
+  for (const auto& e : kBlendEquationNames.entries)
+    all += (all.empty() ? "" : ", ") + std::string(e.name);
+  throw ArgumentError("unknown blend equation '" + std::string(name) + "' (one of " + all + ")");
 }
 
 namespace {
@@ -195,8 +177,8 @@ void parse_blend_constant(std::string_view constant, BlendState& st) {
   }
 }
 
-std::string to_string(BlendFactor f) { return kFactorNames[static_cast<int>(f)]; }
-std::string to_string(BlendEquation e) { return kEquationNames[static_cast<int>(e)]; }
+std::string to_string(BlendFactor f) { return std::string(kBlendFactorNames.name(f)); }
+std::string to_string(BlendEquation e) { return std::string(kBlendEquationNames.name(e)); }
 
 namespace {
 BlendState average_state(std::size_t n) {

@@ -12,6 +12,14 @@ namespace wrinkle::scene {
 
 namespace {
 
+// The normal methods a material's "bump" may name (the others are not for shading).
+constexpr NameTable<NormalMethod, 4> kMaterialBumpMethods{
+    "bump method",
+    {{{NormalMethod::exact, kNormalMethodNames.name(NormalMethod::exact)},
+      {NormalMethod::first_order, kNormalMethodNames.name(NormalMethod::first_order)},
+      {NormalMethod::surface_gradient, kNormalMethodNames.name(NormalMethod::surface_gradient)},
+      {NormalMethod::none, kNormalMethodNames.name(NormalMethod::none)}}}};
+
 using detail::bump_from;
 using detail::construct;
 using detail::Context;
@@ -160,22 +168,18 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   Reader m(j, path);
   m.type_optional();
   Material mat;
-  const std::string sh = m.choice_or("shading", {"blinn-phong", "phong", "lambert"});
-  mat.shading = sh == "phong"     ? ShadingModel::phong
-                : sh == "lambert" ? ShadingModel::lambert
-                                  : ShadingModel::blinn_phong;
+  mat.shading = m.choice_or("shading", kShadingModelNames, ShadingModel::blinn_phong);
   if (m.has("albedo")) mat.albedo = vec3_of(m.field("albedo"), m.at("albedo"));
   mat.specular = in_range(m, "specular", 0.0, 0.0, 1e6);
   mat.shininess = in_range(m, "shininess", 32.0, 0.0, 1e6);
-  const std::string b = m.choice_or("bump", {"exact", "first-order", "surface-gradient", "none"});
-  mat.bump_method = parse_normal_method(b);
+  mat.bump_method = m.choice_or("bump", kMaterialBumpMethods, NormalMethod::exact);
   if (m.has(
           "texture")) {  // {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear", "srgb": false}
     Reader t(m.field("texture"), m.at("texture"));
     t.type_optional();
     const std::string file = t.string("path");
     const Wrap w = wrap_of(t);
-    const std::string f = t.choice_or("filter", {"trilinear", "bilinear", "nearest"});
+    const Filter f = t.choice_or("filter", kFilterNames, Filter::trilinear);
     const bool srgb =
         t.bool_or("srgb", false);  // the pipeline has no gamma: values as stored by default
     t.finish();
@@ -183,10 +187,7 @@ Material material_from(const json& j, const std::string& path, const Context& cx
         read_named_file(cx, t.at("path"), file,
                         [](const std::string& name) { return read_image(name); }),
         srgb);
-    mat.sampler = {w, w,
-                   f == "trilinear"  ? Filter::trilinear
-                   : f == "bilinear" ? Filter::bilinear
-                                     : Filter::nearest};
+    mat.sampler = {w, w, f};
   }
   if (m.has("solid")) {  // {"field": SOLID, "colors": [[r,g,b], [r,g,b]]}
     Reader t(m.field("solid"), m.at("solid"));
@@ -202,10 +203,8 @@ Material material_from(const json& j, const std::string& path, const Context& cx
     // {"type": "environment" | "capture" | "planar-mirror", "reflectivity": 1, "gloss": 0,
     //  "environment": ENV (type environment), "size": 128, "box": {"min", "max"} (type capture)}
     Reader t(m.field("reflection"), m.at("reflection"));
-    const std::string rt = t.type({"environment", "capture", "planar-mirror"});
-    mat.reflection = rt == "environment" ? Reflection::environment
-                     : rt == "capture"   ? Reflection::capture
-                                         : Reflection::planar_mirror;
+    mat.reflection = t.type(kReflectionNames);
+    const std::string rt(kReflectionNames.name(mat.reflection));
     if (t.has("amount"))  // the key before issue 16 (keys are the C++ field names)
       throw SpecError(t.at("amount"), "is now called 'reflectivity' (Material::reflectivity)");
     mat.reflectivity = in_range(t, "reflectivity", 1.0, 0.0, 1.0);
@@ -248,9 +247,7 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.settings.sort_translucent = s.bool_or("sort_translucent", true);
     sc.settings.background_environment =
         s.choice_or("background", {"clear", "environment"}) == "environment";
-    sc.settings.target = s.choice_or("target", {"rgba8", "float"}) == "float"
-                             ? RenderTarget::float32
-                             : RenderTarget::rgba8;
+    sc.settings.target = s.choice_or("target", kRenderTargetNames, RenderTarget::rgba8);
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }

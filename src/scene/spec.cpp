@@ -24,16 +24,13 @@ const std::vector<std::string> kSurfaceTypes = {"plane",    "sphere",     "torus
                                                 "bezier",   "revolution", "subdivision"};
 const std::vector<std::string> kBumpTypes = {"waves",      "gaussian", "noise", "image", "solid",
                                              "normal_map", "constant", "none",  "sum",   "scale"};
-const std::vector<std::string> kSolidTypes = {"noise",  "fbm",  "turbulence",
-                                              "marble", "wood", "checker"};
 }  // namespace
 
 SolidFieldPtr solid_from(const json& j, const std::string& path) {
   Reader r(j, path);
-  const std::string t = r.type(kSolidTypes);
   SolidParams p;
-  p.kind = static_cast<SolidKind>(std::find(kSolidTypes.begin(), kSolidTypes.end(), t) -
-                                  kSolidTypes.begin());
+  p.kind = r.type(kSolidKindNames);
+  const std::string t(kSolidKindNames.name(p.kind));
   if (t != "checker") {
     p.noise.frequency = r.number_or("frequency", 1.0);
     p.noise.octaves = static_cast<int>(r.integer_or("octaves", t == "noise" ? 1 : 4, 1, 16));
@@ -50,12 +47,7 @@ SolidFieldPtr solid_from(const json& j, const std::string& path) {
   return f;
 }
 
-Wrap wrap_of(Reader& r) {
-  const std::string w = r.choice_or("wrap", {"repeat", "clamp-to-edge", "mirrored-repeat"});
-  return w == "repeat"          ? Wrap::repeat
-         : w == "clamp-to-edge" ? Wrap::clamp_to_edge
-                                : Wrap::mirrored_repeat;
-}
+Wrap wrap_of(Reader& r) { return r.choice_or("wrap", kWrapNames, Wrap::repeat); }
 
 namespace {
 SurfacePtr surface_from(const json& j, const std::string& path) {
@@ -108,13 +100,10 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     const std::string mesh_name = r.string("mesh");
     const std::string mesh_path = cx.resolve(mesh_name);
     SubdivisionOptions o;
-    o.scheme = r.choice_or("scheme", {"catmull-clark", "loop"}) == "loop"
-                   ? SubdivisionScheme::loop
-                   : SubdivisionScheme::catmull_clark;
+    o.scheme = r.choice_or("scheme", kSubdivisionSchemeNames, SubdivisionOptions{}.scheme);
     o.level = static_cast<int>(r.integer_or("level", SubdivisionOptions{}.level, 1, 10));
-    o.boundary = r.choice_or("boundary", {"edge-only", "edge-and-corner"}) == "edge-only"
-                     ? BoundaryInterpolation::edge_only
-                     : BoundaryInterpolation::edge_and_corner;
+    o.boundary =
+        r.choice_or("boundary", kBoundaryInterpolationNames, BoundaryInterpolation::edge_only);
     const bool uv = r.choice_or("bump_coordinates", {"ptex", "uv"}) == "uv";
     r.finish();
     SurfaceSet set;
@@ -169,14 +158,13 @@ DisplacementPtr bump_from(const json& j, const std::string& path, const Context&
     b = construct(r, [&] { return std::make_shared<SolidDisplacement>(field, a, nullptr); });
   } else if (t == "normal_map") {
     const std::string file = r.string("path");
-    const bool dx = r.choice_or("convention", {"opengl", "directx"}) == "directx";
+    const NormalMapConvention convention =
+        r.choice_or("convention", kNormalMapConventionNames, NormalMapConvention::opengl);
     const Wrap wrap = wrap_of(r);
     Image image =
         read_named_file(cx, r.at("path"), file, [](const std::string& f) { return read_image(f); });
     b = construct(r, [&] {
-      return std::make_shared<NormalMapDisplacement>(
-          std::move(image), dx ? NormalMapConvention::directx : NormalMapConvention::opengl, wrap,
-          nullptr);
+      return std::make_shared<NormalMapDisplacement>(std::move(image), convention, wrap, nullptr);
     });
   } else if (t == "constant") {
     const double c = r.number("value");

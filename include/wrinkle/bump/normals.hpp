@@ -45,6 +45,7 @@
 #include <string_view>
 
 #include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/surface/frame.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -60,8 +61,17 @@ enum class NormalMethod {
   course_printed
 };
 
+/// The methods' names in specs, the CLI and Python.
+inline constexpr NameTable<NormalMethod, 6> kNormalMethodNames{
+    "normal method",
+    {{{NormalMethod::exact, "exact"},
+      {NormalMethod::first_order, "first-order"},
+      {NormalMethod::surface_gradient, "surface-gradient"},
+      {NormalMethod::finite_difference, "finite-difference"},
+      {NormalMethod::none, "none"},
+      {NormalMethod::course_printed, "course-printed"}}}};
 /// "exact", "first-order", "surface-gradient", "finite-difference", "none", "course-printed".
-std::string_view to_string(NormalMethod m);
+constexpr std::string_view to_string(NormalMethod m) { return kNormalMethodNames.name(m); }
 /// Inverse of to_string; throws SpecError("method", …) naming the accepted values.
 NormalMethod parse_normal_method(std::string_view name);
 

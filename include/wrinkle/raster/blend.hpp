@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/texture/image.hpp"
 
 namespace wrinkle {
@@ -45,6 +46,32 @@ enum class BlendFactor {
   src_alpha_saturate
 };
 enum class BlendEquation { add, subtract, reverse_subtract, min, max };
+
+/// GL's names without GL_ (parsing is case-insensitive).
+inline constexpr NameTable<BlendFactor, 15> kBlendFactorNames{
+    "blend factor",
+    {{{BlendFactor::zero, "ZERO"},
+      {BlendFactor::one, "ONE"},
+      {BlendFactor::src_color, "SRC_COLOR"},
+      {BlendFactor::one_minus_src_color, "ONE_MINUS_SRC_COLOR"},
+      {BlendFactor::dst_color, "DST_COLOR"},
+      {BlendFactor::one_minus_dst_color, "ONE_MINUS_DST_COLOR"},
+      {BlendFactor::src_alpha, "SRC_ALPHA"},
+      {BlendFactor::one_minus_src_alpha, "ONE_MINUS_SRC_ALPHA"},
+      {BlendFactor::dst_alpha, "DST_ALPHA"},
+      {BlendFactor::one_minus_dst_alpha, "ONE_MINUS_DST_ALPHA"},
+      {BlendFactor::constant_color, "CONSTANT_COLOR"},
+      {BlendFactor::one_minus_constant_color, "ONE_MINUS_CONSTANT_COLOR"},
+      {BlendFactor::constant_alpha, "CONSTANT_ALPHA"},
+      {BlendFactor::one_minus_constant_alpha, "ONE_MINUS_CONSTANT_ALPHA"},
+      {BlendFactor::src_alpha_saturate, "SRC_ALPHA_SATURATE"}}}};
+inline constexpr NameTable<BlendEquation, 5> kBlendEquationNames{
+    "blend equation",
+    {{{BlendEquation::add, "ADD"},
+      {BlendEquation::subtract, "SUBTRACT"},
+      {BlendEquation::reverse_subtract, "REVERSE_SUBTRACT"},
+      {BlendEquation::min, "MIN"},
+      {BlendEquation::max, "MAX"}}}};
 
 struct BlendState {
   BlendFactor src_rgb = BlendFactor::one, dst_rgb = BlendFactor::zero;

@@ -38,6 +38,7 @@
 
 #include "wrinkle/bump/normals.hpp"
 #include "wrinkle/bump/surface_set.hpp"
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/raster/blend.hpp"
 #include "wrinkle/raster/camera.hpp"
 #include "wrinkle/raster/environment.hpp"
@@ -49,6 +50,11 @@ namespace wrinkle {
 inline namespace raster {
 
 enum class ShadingModel { lambert, phong, blinn_phong };
+inline constexpr NameTable<ShadingModel, 3> kShadingModelNames{
+    "shading model",
+    {{{ShadingModel::blinn_phong, "blinn-phong"},
+      {ShadingModel::phong, "phong"},
+      {ShadingModel::lambert, "lambert"}}}};
 
 /// How a material reflects its surroundings.
 enum class Reflection {
@@ -57,6 +63,12 @@ enum class Reflection {
   capture,       ///< a cube map rendered from the object's center (the object itself left out)
   planar_mirror  ///< the two-pass planar mirror (the object must be flat)
 };
+/// The reflection types of a material (none is the absence of "reflection").
+inline constexpr NameTable<Reflection, 3> kReflectionNames{
+    "reflection",
+    {{{Reflection::environment, "environment"},
+      {Reflection::capture, "capture"},
+      {Reflection::planar_mirror, "planar-mirror"}}}};
 
 struct Material {
   ShadingModel shading = ShadingModel::blinn_phong;
@@ -109,6 +121,8 @@ struct World {
 };
 
 enum class RenderTarget { rgba8, float32 };
+inline constexpr NameTable<RenderTarget, 2> kRenderTargetNames{
+    "render target", {{{RenderTarget::rgba8, "rgba8"}, {RenderTarget::float32, "float"}}}};
 
 struct RenderSettings {
   int width = 256, height = 256;

@@ -27,6 +27,7 @@
 #include <span>
 #include <string>
 
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/surface/mesh_io.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -38,6 +39,13 @@ enum class BoundaryInterpolation {
   edge_only,        ///< boundary edges are B-spline creases, corners smooth (OpenSubdiv EDGE_ONLY)
   edge_and_corner,  ///< boundary edges creased and valence-2 corners sharp
 };
+inline constexpr NameTable<SubdivisionScheme, 2> kSubdivisionSchemeNames{
+    "subdivision scheme",
+    {{{SubdivisionScheme::catmull_clark, "catmull-clark"}, {SubdivisionScheme::loop, "loop"}}}};
+inline constexpr NameTable<BoundaryInterpolation, 2> kBoundaryInterpolationNames{
+    "boundary interpolation",
+    {{{BoundaryInterpolation::edge_only, "edge-only"},
+      {BoundaryInterpolation::edge_and_corner, "edge-and-corner"}}}};
 
 struct SubdivisionOptions {
   SubdivisionScheme scheme = SubdivisionScheme::catmull_clark;

@@ -20,6 +20,7 @@
 
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/texture/image.hpp"
 #include "wrinkle/texture/sampler.hpp"
 
@@ -27,6 +28,9 @@ namespace wrinkle {
 inline namespace texture {
 
 enum class NormalMapConvention { opengl, directx };
+inline constexpr NameTable<NormalMapConvention, 2> kNormalMapConventionNames{
+    "normal-map convention",
+    {{{NormalMapConvention::opengl, "opengl"}, {NormalMapConvention::directx, "directx"}}}};
 
 struct BakeOptions {
   int width = 256, height = 256;

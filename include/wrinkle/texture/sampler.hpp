@@ -16,6 +16,7 @@
 
 #include <vector>
 
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/texture/image.hpp"
 
 namespace wrinkle {
@@ -23,6 +24,14 @@ inline namespace texture {
 
 enum class Wrap { repeat, clamp_to_edge, mirrored_repeat };
 enum class Filter { nearest, bilinear, trilinear };
+inline constexpr NameTable<Wrap, 3> kWrapNames{"wrap mode",
+                                               {{{Wrap::repeat, "repeat"},
+                                                 {Wrap::clamp_to_edge, "clamp-to-edge"},
+                                                 {Wrap::mirrored_repeat, "mirrored-repeat"}}}};
+inline constexpr NameTable<Filter, 3> kFilterNames{"filter",
+                                                   {{{Filter::trilinear, "trilinear"},
+                                                     {Filter::bilinear, "bilinear"},
+                                                     {Filter::nearest, "nearest"}}}};
 
 struct SamplerOptions {
   Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;

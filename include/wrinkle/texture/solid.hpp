@@ -18,6 +18,7 @@
 #include <string>
 
 #include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
@@ -46,6 +47,13 @@ struct SolidNoiseParams {
 };
 
 enum class SolidKind { noise, fbm, turbulence, marble, wood, checker };
+inline constexpr NameTable<SolidKind, 6> kSolidKindNames{"solid texture",
+                                                         {{{SolidKind::noise, "noise"},
+                                                           {SolidKind::fbm, "fbm"},
+                                                           {SolidKind::turbulence, "turbulence"},
+                                                           {SolidKind::marble, "marble"},
+                                                           {SolidKind::wood, "wood"},
+                                                           {SolidKind::checker, "checker"}}}};
 
 struct SolidParams {
   SolidKind kind = SolidKind::noise;

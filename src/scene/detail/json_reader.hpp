@@ -18,6 +18,7 @@
 #include "../../core/detail/validate.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
+#include "wrinkle/core/names.hpp"
 #include "wrinkle/surface/mesh_io.hpp"
 #include "wrinkle/texture/image.hpp"
 
@@ -129,6 +130,19 @@ class Reader {
     if (std::find(allowed.begin(), allowed.end(), x) == allowed.end())
       throw SpecError(at(key), "unknown value '" + x + "' (one of " + join(allowed) + ")");
     return x;
+  }
+  /// The enum value named by `key`'s string (the table's names), or `fallback` without it.
+  template <class E, std::size_t N>
+  E choice_or(const std::string& key, const NameTable<E, N>& table, E fallback) {
+    if (!has(key)) return seen_.insert(key), fallback;
+    const std::string x = string(key);
+    if (const std::optional<E> e = table.find(x)) return *e;
+    throw SpecError(at(key), "unknown value '" + x + "' (one of " + join(table.names()) + ")");
+  }
+  /// The enum value named by "type" (required).
+  template <class E, std::size_t N>
+  E type(const NameTable<E, N>& table) {
+    return *table.find(type(table.names()));
   }
   double number_or(const std::string& key, double fallback) {
     return has(key) ? number(key) : (seen_.insert(key), fallback);
