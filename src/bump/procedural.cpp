@@ -12,7 +12,7 @@
 
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
-#include "detail/lattice.hpp"
+#include "detail/gradient_noise.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/types.hpp"
@@ -82,43 +82,12 @@ Noise::Noise(const NoiseParams& p) : params_(p) {
   require_positive("lacunarity", p.lacunarity);
   require_finite("gain", p.gain);
   detail::require_octaves(p.octaves, p.amplitude, p.frequency, p.lacunarity, p.gain);
-  std::mt19937 rng(p.seed);
-  std::array<std::uint8_t, 256> perm{};
-  std::iota(perm.begin(), perm.end(), std::uint8_t{0});
-  // Fisher–Yates with our own index draw: std::shuffle's sequence is not portable.
-  for (std::size_t i = 255; i > 0; --i) std::swap(perm[i], perm[rng() % (i + 1)]);
-  for (std::size_t i = 0; i < 512; ++i) perm_[i] = perm[i & 255];
-  // Gradients uniform on the circle without cos/sin, whose last bits differ between libms.
-  for (std::size_t i = 0; i < 256; ++i) grad_[i] = detail::portable_unit_vector<2>(rng);
+  detail::make_noise_tables<2>(p.seed, perm_, grad_);
 }
 
 BumpSample Noise::lattice_noise(double x, double y, int period) const {
-  const double fx0 = std::floor(x), fy0 = std::floor(y);
-  const double fx = x - fx0, fy = y - fy0;
-  auto wrap = [period](double cell) {
-    long long c = detail::lattice_cell(cell);
-    if (period > 0) c = ((c % period) + period) % period;
-    return static_cast<std::size_t>(c & 255);
-  };
-  const std::size_t X0 = wrap(fx0), X1 = wrap(fx0 + 1), Y0 = wrap(fy0), Y1 = wrap(fy0 + 1);
-  auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
-  auto dfade = [](double t) { return 30 * t * t * (t - 1) * (t - 1); };
-  const double wx1 = fade(fx), wy1 = fade(fy), wx0 = 1 - wx1, wy0 = 1 - wy1;
-  const double dwx1 = dfade(fx), dwy1 = dfade(fy), dwx0 = -dwx1, dwy0 = -dwy1;
-  BumpSample r;
-  const std::size_t X[2] = {X0, X1}, Y[2] = {Y0, Y1};
-  const double wx[2] = {wx0, wx1}, wy[2] = {wy0, wy1}, dwx[2] = {dwx0, dwx1}, dwy[2] = {dwy0, dwy1};
-  for (int j = 0; j < 2; ++j) {
-    for (int i = 0; i < 2; ++i) {
-      const auto& g = grad_[perm_[perm_[X[i]] + Y[j]]];
-      const double ox = fx - i, oy = fy - j;
-      const double dot = g[0] * ox + g[1] * oy;
-      r.d += wx[i] * wy[j] * dot;
-      r.d_u += dwx[i] * wy[j] * dot + wx[i] * wy[j] * g[0];
-      r.d_v += wx[i] * dwy[j] * dot + wx[i] * wy[j] * g[1];
-    }
-  }
-  return r;
+  const detail::NoiseSample<2> n = detail::gradient_noise<2>(perm_, grad_, {x, y}, period);
+  return {n.value, n.gradient[0], n.gradient[1]};
 }
 
 BumpSample Noise::eval(double u, double v) const {

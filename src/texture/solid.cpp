@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "../bump/detail/lattice.hpp"
+#include "../bump/detail/gradient_noise.hpp"
 #include "../core/detail/validate.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -14,55 +14,22 @@ namespace wrinkle::texture {
 
 namespace {
 
-// 3-D gradient noise with the quintic fade and its exact gradient.
+// 3-D gradient noise (src/bump/detail/gradient_noise.hpp) in Eigen's vectors.
 class Noise3 {
  public:
-  explicit Noise3(std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::array<std::uint8_t, 256> p{};
-    std::iota(p.begin(), p.end(), std::uint8_t{0});
-    for (std::size_t i = 255; i > 0; --i) std::swap(p[i], p[rng() % (i + 1)]);
-    for (std::size_t i = 0; i < 512; ++i) perm_[i] = p[i & 255];
-    // Gradients uniform on the sphere, the same with every standard library (the normal
-    // distribution used before is implementation-defined: another library, another texture).
-    for (auto& g : grad_) {
-      const std::array<double, 3> v = detail::portable_unit_vector<3>(rng);
-      g = Vec3(v[0], v[1], v[2]);
-    }
-  }
+  explicit Noise3(std::uint32_t seed) { detail::make_noise_tables<3>(seed, perm_, grad_); }
 
   SolidSample eval(const Vec3& x) const {
-    const Vec3 f0 = x.array().floor();
-    const Vec3 f = x - f0;
-    const auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
-    const auto dfade = [](double t) { return 30 * t * t * (t - 1) * (t - 1); };
-    double w[3][2], dw[3][2];
-    std::size_t cell[3][2];
-    for (int a = 0; a < 3; ++a) {
-      w[a][1] = fade(f[a]), w[a][0] = 1 - w[a][1];
-      dw[a][1] = dfade(f[a]), dw[a][0] = -dw[a][1];
-      const long long c = detail::lattice_cell(f0[a]);
-      cell[a][0] = static_cast<std::size_t>(c & 255),
-      cell[a][1] = static_cast<std::size_t>((c + 1) & 255);
-    }
+    const detail::NoiseSample<3> n = detail::gradient_noise<3>(perm_, grad_, {x.x(), x.y(), x.z()});
     SolidSample r;
-    for (int k = 0; k < 2; ++k)
-      for (int j = 0; j < 2; ++j)
-        for (int i = 0; i < 2; ++i) {
-          const Vec3& g = grad_[perm_[perm_[perm_[cell[0][i]] + cell[1][j]] + cell[2][k]]];
-          const Vec3 o(f.x() - i, f.y() - j, f.z() - k);
-          const double dot = g.dot(o), W = w[0][i] * w[1][j] * w[2][k];
-          r.value += W * dot;
-          r.gradient +=
-              W * g + dot * Vec3(dw[0][i] * w[1][j] * w[2][k], w[0][i] * dw[1][j] * w[2][k],
-                                 w[0][i] * w[1][j] * dw[2][k]);
-        }
+    r.value = n.value;
+    r.gradient = Vec3(n.gradient[0], n.gradient[1], n.gradient[2]);
     return r;
   }
 
  private:
   std::array<std::uint8_t, 512> perm_{};
-  std::array<Vec3, 256> grad_{};
+  std::array<std::array<double, 3>, 256> grad_{};
 };
 
 class NoiseField final : public SolidField {

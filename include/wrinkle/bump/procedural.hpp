@@ -61,6 +61,7 @@ class Noise final : public Displacement {
   BumpSample lattice_noise(double x, double y, int period) const;
 
   NoiseParams params_;
+  // The tables of src/bump/detail/gradient_noise.hpp: lattice hashes and unit gradients.
   std::array<std::uint8_t, 512> perm_{};
   std::array<std::array<double, 2>, 256> grad_{};
 };
