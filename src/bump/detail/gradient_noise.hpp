@@ -50,37 +50,48 @@ inline double noise_dfade(double t) { return 30 * t * t * (t - 1) * (t - 1); }
 /// n(x) and its gradient. `period` > 0 wraps the lattice cells modulo it on every axis (a noise
 /// that tiles with that period).
 template <int D>
-NoiseSample<D> gradient_noise(const std::array<std::uint8_t, 512>& perm,
-                              const std::array<std::array<double, D>, 256>& grad,
-                              const std::array<double, D>& x, int period = 0) {
+[[gnu::always_inline]] inline NoiseSample<D> gradient_noise(
+    const std::array<std::uint8_t, 512>& perm, const std::array<std::array<double, D>, 256>& grad,
+    const std::array<double, D>& x, int period = 0) {
   double f[D], w[D][2], dw[D][2];
   std::size_t cell[D][2];
+#pragma GCC unroll 8
   for (int a = 0; a < D; ++a) {
     const double f0 = std::floor(x[a]);
     f[a] = x[a] - f0;
     w[a][1] = noise_fade(f[a]), w[a][0] = 1 - w[a][1];
     dw[a][1] = noise_dfade(f[a]), dw[a][0] = -dw[a][1];
     long long c0 = lattice_cell(f0), c1 = c0 + 1;
-    if (period > 0) c0 = ((c0 % period) + period) % period, c1 = ((c1 % period) + period) % period;
+    if (period > 0) {  // c mod period in [0, period), and c + 1 mod period from it
+      c0 = ((c0 % period) + period) % period;
+      c1 = c0 + 1 == period ? 0 : c0 + 1;
+    }
     cell[a][0] = static_cast<std::size_t>(c0 & 255),
     cell[a][1] = static_cast<std::size_t>(c1 & 255);
   }
   NoiseSample<D> r;
-  for (int corner = 0; corner < (1 << D); ++corner) {
-    int b[D];
-    for (int a = 0; a < D; ++a) b[a] = (corner >> a) & 1;
-    std::size_t h = perm[cell[0][b[0]]];
-    for (int a = 1; a < D; ++a) h = perm[h + cell[a][b[a]]];
+  // One corner; `corner` is a compile-time constant, so every index below is one too.
+  const auto add_corner = [&]<int corner>() {
+    constexpr auto bit = [](int a) { return (corner >> a) & 1; };
+    std::size_t h = perm[cell[0][bit(0)]];
+#pragma GCC unroll 8
+    for (int a = 1; a < D; ++a) h = perm[h + cell[a][bit(a)]];
     const std::array<double, D>& g = grad[h];
-    double dot = g[0] * (f[0] - b[0]), W = w[0][b[0]];
-    for (int a = 1; a < D; ++a) dot += g[a] * (f[a] - b[a]), W *= w[a][b[a]];
+    double dot = g[0] * (f[0] - bit(0)), W = w[0][bit(0)];
+#pragma GCC unroll 8
+    for (int a = 1; a < D; ++a) dot += g[a] * (f[a] - bit(a)), W *= w[a][bit(a)];
     r.value += W * dot;
+#pragma GCC unroll 8
     for (int a = 0; a < D; ++a) {
-      double dW = a == 0 ? dw[0][b[0]] : w[0][b[0]];
-      for (int e = 1; e < D; ++e) dW *= e == a ? dw[e][b[e]] : w[e][b[e]];
+      double dW = a == 0 ? dw[0][bit(0)] : w[0][bit(0)];
+#pragma GCC unroll 8
+      for (int e = 1; e < D; ++e) dW *= e == a ? dw[e][bit(e)] : w[e][bit(e)];
       r.gradient[a] += W * g[a] + dot * dW;
     }
-  }
+  };
+  // Corners in order, axis 0 fastest.
+  [&]<int... C>(std::integer_sequence<int, C...>) { (add_corner.template operator()<C>(), ...); }
+  (std::make_integer_sequence<int, (1 << D)>{});
   return r;
 }
 
