@@ -31,10 +31,10 @@ void BM_render(benchmark::State& state) {
     s.settings.width = static_cast<int>(state.range(1));
     s.settings.height = static_cast<int>(state.range(1) * 9 / 16);
   }
-  s.objects[0].resolution = static_cast<int>(state.range(2));
-  s.objects[0].resolution_v = static_cast<int>(state.range(2) * 2 / 5);
+  s.world.objects[0].resolution = static_cast<int>(state.range(2));
+  s.world.objects[0].resolution_v = static_cast<int>(state.range(2) * 2 / 5);
   RenderStats total, st;
-  World w{s.objects, s.lights, s.environment};
+  const World& w = s.world;
   RenderCache cache;  // an animation's steady state: buffers reused from frame to frame
   Rgba8Image img;
   const bool reuse = state.range(3) != 0;
@@ -53,7 +53,7 @@ void BM_render(benchmark::State& state) {
   state.counters["setup_bin_ms"] = total.geometry_ms / n;
   state.counters["raster_shade_ms"] = total.raster_shade_ms / n;
   state.counters["triangles"] =
-      static_cast<double>(2 * s.objects[0].resolution * s.objects[0].resolution_v);
+      static_cast<double>(2 * s.world.objects[0].resolution * s.world.objects[0].resolution_v);
   state.counters["front_tris"] = static_cast<double>(total.triangles);
   state.counters["fragments"] = static_cast<double>(total.fragments_shaded);
 }

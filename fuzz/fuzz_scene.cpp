@@ -10,14 +10,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     wrinkle::Scene s = wrinkle::make_scene(text);
     // Rendering cost grows with tessellation, captures and mirrors: render only what is cheap.
     long long work = 0;
-    for (const auto& o : s.objects) {
+    for (const auto& o : s.world.objects) {
       const long long nv = o.resolution_v ? o.resolution_v : o.resolution;
       work += static_cast<long long>(o.resolution) * nv * o.surface.face_count();
       if (o.material.reflection == wrinkle::Reflection::capture)
         work += 6LL * o.material.capture_size * o.material.capture_size * 64;
       if (o.material.reflection == wrinkle::Reflection::planar_mirror) work *= 2;
     }
-    if (work > 20000 || s.objects.size() > 8) return;
+    if (work > 20000 || s.world.objects.size() > 8) return;
     s.settings.width = s.settings.height = 16;
     s.settings.threads = 1;
     const wrinkle::Image img = wrinkle::render(s);

@@ -14,7 +14,7 @@ py::array render_scene(py::handle spec, int width, int height, int threads) {
   if (width > 0) scene.settings.width = width;
   if (height > 0) scene.settings.height = height;
   if (threads > 0) scene.settings.threads = threads;
-  const World world{scene.objects, scene.lights, scene.environment};
+  const World& world = scene.world;
   if (scene.settings.target == RenderTarget::float32) {
     Image img;
     {

@@ -288,11 +288,11 @@ Scene scene_from(const json& j, const Context& cx) {
       if (l.has("color")) light.color = vec3_of(l.field("color"), l.at("color"));
       light.directional = l.bool_or("directional", false);
       l.finish();
-      sc.lights.push_back(light);
+      sc.world.lights.push_back(light);
     }
   }
   if (r.has("environment"))
-    sc.environment = environment_from(r.field("environment"), r.at("environment"), cx);
+    sc.world.environment = environment_from(r.field("environment"), r.at("environment"), cx);
   const json& obs = r.field("objects");
   if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
   for (std::size_t k = 0; k < obs.size(); ++k) {
@@ -324,7 +324,7 @@ Scene scene_from(const json& j, const Context& cx) {
       throw SpecError(o.at("material.reflection"),
                       "a planar mirror must be a one-face (flat) surface");
     o.finish();
-    sc.objects.push_back(std::move(ob));
+    sc.world.objects.push_back(std::move(ob));
   }
   r.finish();
   return sc;
@@ -343,8 +343,7 @@ Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
 Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
 
 Image render(const Scene& s, RenderStats* stats) {
-  return render(World{s.objects, s.lights, s.environment}, s.view, s.projection(), s.settings,
-                stats);
+  return render(s.world, s.view, s.projection(), s.settings, stats);
 }
 
 }  // namespace wrinkle::scene

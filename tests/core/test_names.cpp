@@ -65,8 +65,8 @@ TEST_CASE("The names are those specs, the CLI and to_string use", "[names][issue
       R"({"camera":{"view":[]},"settings":{"target":"float"},"objects":[{"surface":{"type":"plane"},
       "material":{"shading":"lambert","bump":"first-order"}}]})"));
   CHECK(s.settings.target == RenderTarget::float32);
-  CHECK(s.objects[0].material.shading == ShadingModel::lambert);
-  CHECK(s.objects[0].material.bump_method == NormalMethod::first_order);
+  CHECK(s.world.objects[0].material.shading == ShadingModel::lambert);
+  CHECK(s.world.objects[0].material.bump_method == NormalMethod::first_order);
   CHECK_THROWS_WITH(make_scene(std::string(R"({"camera":{"view":[]},"objects":[{"surface":
       {"type":"plane"},"material":{"bump":"finite-difference"}}]})")),
                     Catch::Contains("scene.objects[0].material.bump: unknown value "

@@ -147,7 +147,7 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
                 "material":{"albedo":[0.2,0.6,0.3],"bump":"exact"},"model":[{"rotate_x":-90},{"scale":1.0}]}],
     "settings":{"width":32,"height":24,"clear":[0,0,0,1]}})";
   const Scene s = make_scene(good);
-  CHECK(s.objects.size() == 1);
+  CHECK(s.world.objects.size() == 1);
   CHECK(s.settings.width == 32);
   const Image img = render(s);
   CHECK(img.width() == 32);
@@ -219,8 +219,8 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
     "environment":{"type":"lat-long","path":")") +
       WRINKLE_TEST_DATA + R"(/top_left_white.png"},
     "settings":{"background":"environment","target":"float","threads":3,"sort_translucent":false}})");
-  const Material& m = full.objects[0].material;
-  CHECK(full.objects[0].displace);
+  const Material& m = full.world.objects[0].material;
+  CHECK(full.world.objects[0].displace);
   CHECK(m.shading == ShadingModel::phong);
   CHECK(m.translucent());
   CHECK(m.blend->src_rgb == BlendFactor::one);
@@ -232,7 +232,7 @@ TEST_CASE("Scenes parse, render, and name the path of a bad field", "[spec][scen
   CHECK(m.reflectivity == 0.3);
   CHECK(m.capture_box.has_value());
   CHECK(m.solid != nullptr);
-  CHECK(full.environment != nullptr);
+  CHECK(full.world.environment != nullptr);
   CHECK(full.settings.background_environment);
   CHECK(full.settings.target == RenderTarget::float32);
   CHECK(full.settings.threads == 3);
@@ -407,8 +407,8 @@ TEST_CASE("Files in a scene resolve against the scene file's folder", "[spec][is
     "environment":{"type":"lat-long","path":"assets/h.png"}})";
   write_text(dir.path / "scenes" / "a.json", scene);
   const Scene s = make_scene(read_spec_file(dir.path / "scenes" / "a.json"));
-  CHECK(s.objects[0].surface.face_count() == 6);
-  CHECK(s.objects[0].material.texture != nullptr);
+  CHECK(s.world.objects[0].surface.face_count() == 6);
+  CHECK(s.world.objects[0].material.texture != nullptr);
   // Inline, the same JSON looks in the working directory, and the error names the JSON path,
   // the resolved file and what it was relative to.
   try {
@@ -459,8 +459,8 @@ TEST_CASE("Scene keys are the C++ field names: reflectivity, not amount", "[spec
       "material":{"reflection":{"type":"environment",)" +
                       reflection + "}}}]}");
   };
-  CHECK(scene(R"("reflectivity":0.25)").objects[0].material.reflectivity == 0.25);
-  CHECK(scene(R"("gloss":2)").objects[0].material.reflectivity == 1.0);  // the default
+  CHECK(scene(R"("reflectivity":0.25)").world.objects[0].material.reflectivity == 0.25);
+  CHECK(scene(R"("gloss":2)").world.objects[0].material.reflectivity == 1.0);  // the default
   CHECK_THROWS_MATCHES(scene(R"("amount":0.25)"), SpecError,
                        Catch::Matchers::Predicate<SpecError>([](const SpecError& e) {
                          return e.field() == "scene.objects[0].material.reflection.amount" &&

@@ -45,9 +45,7 @@ inline namespace scene {
 /// JSON path ("scene.objects[1].material.albedo[2]"); a degenerate camera (eye = center, up
 /// parallel to the view direction) is a SpecError at "scene.camera.look_at.center" or ".up".
 struct Scene {
-  std::vector<RenderObject> objects;
-  std::vector<Light> lights;
-  EnvironmentPtr environment;
+  World world;  ///< objects, lights, environment: what render() draws
   Mat4 view = Mat4::Identity();
   double fovy = 40, near = 0.5, far = 100;
   RenderSettings settings;
