@@ -12,12 +12,12 @@
 //
 // SPEC is JSON text or @file.json. Errors go to stderr with a non-zero exit status. Each
 // subcommand, with its options, is a file of apps/commands/.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "commands/command.hpp"
 #include "wrinkle/core/version.hpp"

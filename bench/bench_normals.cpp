@@ -4,10 +4,10 @@
 // each through the scalar path and the batch path.
 //
 //   build/release/bench/bench_normals --benchmark_counters_tabular=true
-#include <benchmark/benchmark.h>
-
 #include <random>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/wrinkle.hpp"

@@ -4,9 +4,6 @@
 // Inputs are generated at start-up into a temporary folder (nothing shipped).
 //
 //   build/release/bench/bench_parsers
-#include <benchmark/benchmark.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +12,9 @@
 #include <random>
 #include <sstream>
 #include <string>
+
+#include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include "../apps/commands/point_input.hpp"
 #include "wrinkle/wrinkle.hpp"

@@ -4,9 +4,9 @@
 // stages the renderer times (RenderStats), and scaled in resolution and triangle count.
 //
 //   build/release/bench/bench_render --benchmark_counters_tabular=true
-#include <benchmark/benchmark.h>
-
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "wrinkle/wrinkle.hpp"
 

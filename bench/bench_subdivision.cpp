@@ -4,17 +4,16 @@
 // second derivatives; one thread; double precision.
 //
 //   build/release/bench/bench_subdivision
-#include <benchmark/benchmark.h>
+#include <cmath>
+#include <memory>
+#include <random>
 
+#include <benchmark/benchmark.h>
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
-
-#include <cmath>
-#include <memory>
-#include <random>
 
 #include "wrinkle/wrinkle.hpp"
 

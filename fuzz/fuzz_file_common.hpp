@@ -1,13 +1,13 @@
 // File-based parsers read paths: each input is written to a per-process temporary file first.
 #pragma once
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+
+#include <unistd.h>
 
 #include "fuzz_common.hpp"
 

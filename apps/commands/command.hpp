@@ -2,10 +2,10 @@
 // of its own (apps/commands/<name>.cpp), and returns what runs it after a successful parse.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "wrinkle/texture/image.hpp"
 

@@ -1,10 +1,10 @@
 // wrinkle render SCENE.json -o out.png [--width W] [--height H] [--threads T]
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+
+#include <unistd.h>
 
 #include "command.hpp"
 #include "wrinkle/wrinkle.hpp"

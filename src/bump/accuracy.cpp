@@ -1,10 +1,10 @@
 #include "wrinkle/bump/accuracy.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "wrinkle/bump/normals.hpp"
 #include "wrinkle/bump/procedural.hpp"

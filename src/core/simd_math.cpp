@@ -6,9 +6,9 @@
 // choice is made once from __builtin_cpu_supports.
 #include "wrinkle/core/simd_math.hpp"
 
-#include <immintrin.h>
-
 #include <cmath>
+
+#include <immintrin.h>
 
 extern "C" {
 // SLEEF 3.5 ABI (libsleef.so): structs of two vectors returned by value.

@@ -1,13 +1,12 @@
 // Geometry of a pass: the memory estimate, tessellation, vertex positions (displaced or not) in
 // fixed blocks in parallel, clip and window coordinates, bounding boxes.
-#include "detail/pipeline.hpp"
-
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "../core/detail/parallel.hpp"
+#include "detail/pipeline.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 

@@ -1,14 +1,13 @@
 // Reflection passes: the environment of each reflective object — for `capture`, six 90°
 // sub-renders with clip planes from the other objects' boxes; for `planar-mirror`, the world
 // reflected in the object's plane, cut at the plane — and the public capture_cube_map.
-#include "detail/pipeline.hpp"
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "detail/pipeline.hpp"
 #include "wrinkle/core/error.hpp"
 
 namespace wrinkle::detail::pipeline {

@@ -1,11 +1,10 @@
 // Set-up and binning: chunks of kChunkTriangles triangles clipped (raster::clip_triangle), set
 // up (snapped edges, top-left biases, depth plane) and binned to kTile × kTile tiles by a
 // counting sort, in parallel.
-#include "detail/pipeline.hpp"
-
 #include <algorithm>
 
 #include "../core/detail/parallel.hpp"
+#include "detail/pipeline.hpp"
 
 namespace wrinkle::detail::pipeline {
 

@@ -1,11 +1,10 @@
 // Shading a batch of one object's fragments: perspective-correct weights → (face, u, v) clamped
 // to the face, the exact surface and bump by displace_batch, the SoA lighting loops, textures
 // and reflections; and the background of uncovered pixels.
-#include "detail/pipeline.hpp"
-
 #include <algorithm>
 
 #include "detail/lighting.hpp"
+#include "detail/pipeline.hpp"
 #include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle::detail::pipeline {

@@ -1,9 +1,9 @@
 // One tile: visibility of the opaque objects by exact edge functions and the depth test, their
 // shading batched per object, the background, then the translucent objects.
-#include "detail/pipeline.hpp"
-
 #include <algorithm>
 #include <limits>
+
+#include "detail/pipeline.hpp"
 
 namespace wrinkle::detail::pipeline {
 

@@ -1,7 +1,6 @@
 // Translucency and blending: translucent objects drawn after the opaque ones, blended by
 // raster/blend.hpp (blend8 for RGBA8 targets, bit-exact with Mesa; blend for float targets).
 #include "detail/pipeline.hpp"
-
 #include "wrinkle/raster/blend.hpp"
 
 namespace wrinkle::detail::pipeline {

@@ -1,15 +1,14 @@
 // The tiled visibility-buffer renderer (design in include/wrinkle/raster/renderer.hpp; its
 // stages in detail/pipeline.hpp): a pass's loop, RenderCache and the public API.
-#include "detail/pipeline.hpp"
-
-#include <omp.h>
-
 #include <algorithm>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 
+#include <omp.h>
+
 #include "../core/detail/parallel.hpp"
+#include "detail/pipeline.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
 

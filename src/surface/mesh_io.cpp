@@ -3,8 +3,6 @@
 // tags, and drops bad faces silently where we must refuse them.
 #include "wrinkle/surface/mesh_io.hpp"
 
-#include <unistd.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +11,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "../core/detail/atomic_write.hpp"
 #include "../core/detail/path.hpp"

@@ -4,16 +4,16 @@
 // Quirk corrections: include/wrinkle/surface/subdivision.hpp.
 #include "wrinkle/surface/subdivision.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
 #include <opensubdiv/far/patchMap.h>
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <stdexcept>
 
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"

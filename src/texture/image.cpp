@@ -1,20 +1,19 @@
 // Images: PNG through libspng, EXR through OpenEXR (both stay inside src/).
 #include "wrinkle/texture/image.hpp"
 
-#include <spng.h>
-
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
-#include <ImfOutputFile.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <memory>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <spng.h>
 
 #include "../core/detail/atomic_write.hpp"
 #include "../core/detail/path.hpp"

@@ -1,9 +1,9 @@
 #include "wrinkle/texture/sampler.hpp"
 
-#include "detail/texels.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "detail/texels.hpp"
 
 namespace wrinkle::texture {
 

@@ -1,7 +1,7 @@
-#include <catch2/catch.hpp>
-
 #include <array>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "test_common.hpp"
 

@@ -3,12 +3,12 @@
 // Bézier patch's collapsed edge, domain edges and corners, subnormal and nearly-one
 // coordinates), through the scalar and the batch paths. Nothing may come out NaN or inf, and
 // every normal must be unit to 1e-12.
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <random>
 #include <sstream>
+
+#include <catch2/catch.hpp>
 
 #include "test_common.hpp"
 #include "wrinkle/bump/formula.hpp"

@@ -1,6 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
+
+#include <catch2/catch.hpp>
 
 #include "wrinkle/core/autodiff.hpp"
 #include "wrinkle/core/math.hpp"

@@ -2,13 +2,6 @@
 // and is killed part-way, in a child process whose file-size limit (RLIMIT_FSIZE) lies in the
 // middle of the new file. A write past the limit fails with EFBIG when SIGXFSZ is ignored, and
 // kills the process when it is not. Either way the previous file must be intact.
-#include <catch2/catch.hpp>
-
-#include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,6 +9,12 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "wrinkle/wrinkle.hpp"
 

@@ -1,8 +1,8 @@
 // The enum ↔ name tables (core/names.hpp): every table names each of its values once, parsing
 // inverts naming, and an unknown name is refused listing the accepted ones.
-#include <catch2/catch.hpp>
-
 #include <set>
+
+#include <catch2/catch.hpp>
 
 #include "wrinkle/wrinkle.hpp"
 

@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
-
-#include <cmath>
-
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
+
+#include <catch2/catch.hpp>
+
 #include "test_common.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/raster/renderer.hpp"

@@ -1,10 +1,9 @@
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include "test_common.hpp"
 

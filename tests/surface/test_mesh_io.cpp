@@ -1,15 +1,13 @@
-#include <catch2/catch.hpp>
-
 #include <atomic>
-#include <iostream>
-#include <thread>
-
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include "test_common.hpp"
 

@@ -1,5 +1,3 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -7,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include <catch2/catch.hpp>
 #include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,8 +1,8 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "test_common.hpp"
 

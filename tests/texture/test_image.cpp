@@ -1,9 +1,4 @@
-#include <catch2/catch.hpp>
-
 #include <algorithm>
-
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +7,8 @@
 #include <ImfChannelList.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include "test_common.hpp"
 

@@ -1,9 +1,8 @@
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include "test_common.hpp"
 

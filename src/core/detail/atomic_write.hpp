@@ -2,12 +2,12 @@
 // failed or interrupted write never leaves a partial file at `path` (core/file.hpp).
 #pragma once
 
-#include <unistd.h>
-
 #include <atomic>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include <unistd.h>
 
 namespace wrinkle::detail {
 
