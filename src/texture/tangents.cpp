@@ -1,8 +1,12 @@
 #include "wrinkle/texture/tangents.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
@@ -12,6 +16,15 @@ namespace wrinkle::texture {
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   if (m.normals.size() != m.positions.size() || m.uvs.size() != m.positions.size())
     throw ArgumentError("mikktspace_tangents: the mesh needs one normal and one UV per vertex");
+  for (std::size_t v = 0; v < m.positions.size(); ++v)
+    if (!m.positions[v].allFinite() || !m.normals[v].allFinite() || !m.uvs[v].allFinite())
+      throw ArgumentError("mikktspace_tangents: vertex " + std::to_string(v) +
+                          " has a non-finite position, normal or UV");
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    for (const int v : m.triangles[f])
+      if (v < 0 || static_cast<std::size_t>(v) >= m.positions.size())
+        throw IndexError("mikktspace_tangents: triangle " + std::to_string(f) + " names vertex " +
+                         std::to_string(v) + " of " + std::to_string(m.positions.size()));
   const std::size_t nt = m.triangles.size();
   struct CornerFrame {
     Vec3 t, b;
@@ -50,24 +63,83 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       k.weight = angle_between(a, b);
     }
   }
-  // Weld: corners of one vertex with one orientation share a frame.
-  std::map<std::pair<int, bool>, std::pair<Vec3, Vec3>> groups;
+  // Weld by value, as the reference does: vertices whose position, normal and UV are equal
+  // are one vertex (a mesh given corner by corner still has its shared vertices).
+  const std::size_t nv = m.positions.size();
+  const auto key = [&](std::size_t v) {
+    const Vec3& p = m.positions[v];
+    const Vec3& n = m.normals[v];
+    const Vec2& w = m.uvs[v];
+    return std::array<double, 8>{p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), w.x(), w.y()};
+  };
+  std::vector<int> order(nv), weld(nv);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return key(static_cast<std::size_t>(a)) < key(static_cast<std::size_t>(b));
+  });
+  for (std::size_t i = 0; i < nv; ++i) {
+    const std::size_t v = static_cast<std::size_t>(order[i]);
+    weld[v] = i > 0 && key(static_cast<std::size_t>(order[i - 1])) == key(v)
+                  ? weld[static_cast<std::size_t>(order[i - 1])]
+                  : static_cast<int>(v);
+  }
+  const auto W = [&](std::size_t f, int c) {
+    return weld[static_cast<std::size_t>(m.triangles[f][static_cast<std::size_t>(c)])];
+  };
+  // Neighbors across edges: edge c of triangle f runs from corner c to corner c + 1; the
+  // triangle with the same edge the other way round is its neighbor (the first such).
+  std::map<std::pair<int, int>, std::size_t> edge_owner;
+  for (std::size_t f = 0; f < nt; ++f)
+    for (int c = 0; c < 3; ++c) edge_owner.try_emplace({W(f, c), W(f, (c + 1) % 3)}, f);
+  std::vector<long long> neighbor(3 * nt, -1);
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
-      const CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
-      auto& g = groups
-                    .try_emplace({m.triangles[f][static_cast<std::size_t>(c)], k.orient},
-                                 Vec3::Zero(), Vec3::Zero())
-                    .first->second;  // Eigen vectors do not zero themselves
-      if (k.valid) g.first += k.weight * k.t, g.second += k.weight * k.b;
+      const auto it = edge_owner.find({W(f, (c + 1) % 3), W(f, c)});
+      if (it != edge_owner.end() && it->second != f)
+        neighbor[3 * f + static_cast<std::size_t>(c)] = static_cast<long long>(it->second);
     }
+  // Groups: the corners of one vertex reachable from each other across shared edges through
+  // triangles of one orientation share a frame. Corners of a vertex that no edge connects (a
+  // bow tie, 4-way mirrored islands meeting at a point) and mirrored islands keep their own.
+  std::vector<int> group(3 * nt, -1);
+  std::vector<std::pair<Vec3, Vec3>> sums;
+  for (std::size_t f0 = 0; f0 < nt; ++f0)
+    for (int c0 = 0; c0 < 3; ++c0) {
+      if (group[3 * f0 + static_cast<std::size_t>(c0)] >= 0) continue;
+      const int id = static_cast<int>(sums.size());
+      sums.emplace_back(Vec3::Zero(), Vec3::Zero());
+      const int v = W(f0, c0);
+      const bool orient = corners[3 * f0 + static_cast<std::size_t>(c0)].orient;
+      group[3 * f0 + static_cast<std::size_t>(c0)] = id;
+      std::vector<std::pair<std::size_t, int>> stack = {{f0, c0}};
+      while (!stack.empty()) {
+        const auto [f, c] = stack.back();
+        stack.pop_back();
+        for (const int e : {c, (c + 2) % 3}) {  // the two edges of f at v
+          const long long g = neighbor[3 * f + static_cast<std::size_t>(e)];
+          if (g < 0) continue;
+          const std::size_t h = static_cast<std::size_t>(g);
+          int k = 0;
+          while (k < 3 && W(h, k) != v) ++k;
+          if (k == 3 || group[3 * h + static_cast<std::size_t>(k)] >= 0 ||
+              corners[3 * h + static_cast<std::size_t>(k)].orient != orient)
+            continue;
+          group[3 * h + static_cast<std::size_t>(k)] = id;
+          stack.emplace_back(h, k);
+        }
+      }
+    }
+  for (std::size_t i = 0; i < 3 * nt; ++i)
+    if (corners[i].valid)
+      sums[static_cast<std::size_t>(group[i])].first += corners[i].weight * corners[i].t,
+          sums[static_cast<std::size_t>(group[i])].second += corners[i].weight * corners[i].b;
   std::vector<Eigen::Vector4d> out(3 * nt);
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
       const int vi = m.triangles[f][static_cast<std::size_t>(c)];
       const CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
       const Vec3 n = m.normals[static_cast<std::size_t>(vi)].normalized();
-      Vec3 t = groups.at({vi, k.orient}).first;
+      Vec3 t = sums[static_cast<std::size_t>(group[3 * f + static_cast<std::size_t>(c)])].first;
       t -= n * n.dot(t);
       const double sign = k.orient ? 1.0 : -1.0;
       t = t.squaredNorm() > 0 ? Vec3(t.normalized()) : n.unitOrthogonal();

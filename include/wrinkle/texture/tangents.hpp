@@ -6,13 +6,17 @@
 //      T_f = σ (dp1·Δv2 − dp2·Δv1) ∥ ∂p/∂u and bitangent B_f = σ (dp2·Δu1 − dp1·Δu2) ∥ ∂p/∂v;
 //   2. per corner, T_f and B_f projected into the vertex normal's tangent plane and
 //      normalized, weighted by the corner's angle;
-//   3. corners of one vertex with the same orientation are welded: their weighted sums give
-//      one tangent (Gram-Schmidt against n); a mirrored UV island (the other orientation) keeps
-//      its own tangent, and the bitangent sign w is +1 or −1 with the orientation, so that
-//      B = w (n × T).
+//   3. vertices equal in position, normal and UV are one vertex (welded by value, as the
+//      reference does), and the corners of a vertex form groups grown across shared edges
+//      (an edge is shared by two triangles that run it in opposite directions) through
+//      triangles of one orientation; each group's weighted sum gives one tangent (Gram-Schmidt
+//      against n). A mirrored UV island, and corners of a vertex that no edge connects (a
+//      bow tie, 4-way mirrored islands meeting at a point), keep their own; the bitangent sign
+//      w is +1 or −1 with the orientation, so that B = w (n × T).
 // Degenerate UV triangles contribute nothing; a vertex with no usable contribution gets any
-// tangent orthogonal to n. Differences from the reference implementation: vertices are welded
-// by index (the mesh's own sharing), not by comparing position, normal and UV values.
+// tangent orthogonal to n. Still different from the reference (issue 17): a triangle of zero
+// UV area counts as mirrored instead of joining a neighbor's group, and triangles with
+// collapsed positions are not given a neighbor's frame.
 #pragma once
 
 #include <vector>
@@ -23,7 +27,8 @@ namespace wrinkle {
 inline namespace texture {
 
 /// Per corner (3 per triangle, in triangle order): (T.x, T.y, T.z, w). The mesh needs
-/// per-vertex normals and UVs (ArgumentError otherwise).
+/// per-vertex normals and UVs, finite, and triangles naming its vertices (ArgumentError,
+/// IndexError otherwise, naming the vertex or triangle).
 std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& mesh);
 
 }  // namespace texture
