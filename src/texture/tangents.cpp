@@ -30,6 +30,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     Vec3 t, b;
     double weight;
     bool orient;
+    bool zero_area;
     bool valid;
   };
   std::vector<CornerFrame> corners(3 * nt);
@@ -55,6 +56,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       const Vec3 a = e1 - n * n.dot(e1), b = e2 - n * n.dot(e2);
       CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
       k.orient = orient;
+      k.zero_area = det == 0;
       Vec3 t = T - n * n.dot(T), bt = B - n * n.dot(B);
       k.valid = det != 0 && t.squaredNorm() > 0 && a.squaredNorm() > 0 && b.squaredNorm() > 0;
       if (!k.valid) continue;
@@ -101,7 +103,16 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   // Groups: the corners of one vertex reachable from each other across shared edges through
   // triangles of one orientation share a frame. Corners of a vertex that no edge connects (a
   // bow tie, 4-way mirrored islands meeting at a point) and mirrored islands keep their own.
+  // A triangle of zero UV area has no orientation of its own: the first group that reaches it
+  // takes it in, with that group's orientation (and sign) for all its corners; it contributes
+  // nothing to the sums. Groups start from corners in triangle order, as the reference's do.
   std::vector<int> group(3 * nt, -1);
+  std::vector<char> tri_orient(nt), zero_area(nt);
+  for (std::size_t f = 0; f < nt; ++f)
+    tri_orient[f] = corners[3 * f].orient, zero_area[f] = corners[3 * f].zero_area;
+  const auto untouched = [&](std::size_t h) {
+    return group[3 * h] < 0 && group[3 * h + 1] < 0 && group[3 * h + 2] < 0;
+  };
   std::vector<std::pair<Vec3, Vec3>> sums;
   for (std::size_t f0 = 0; f0 < nt; ++f0)
     for (int c0 = 0; c0 < 3; ++c0) {
@@ -109,7 +120,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       const int id = static_cast<int>(sums.size());
       sums.emplace_back(Vec3::Zero(), Vec3::Zero());
       const int v = W(f0, c0);
-      const bool orient = corners[3 * f0 + static_cast<std::size_t>(c0)].orient;
+      const bool orient = tri_orient[f0] != 0;
       group[3 * f0 + static_cast<std::size_t>(c0)] = id;
       std::vector<std::pair<std::size_t, int>> stack = {{f0, c0}};
       while (!stack.empty()) {
@@ -121,8 +132,10 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
           const std::size_t h = static_cast<std::size_t>(g);
           int k = 0;
           while (k < 3 && W(h, k) != v) ++k;
-          if (k == 3 || group[3 * h + static_cast<std::size_t>(k)] >= 0 ||
-              corners[3 * h + static_cast<std::size_t>(k)].orient != orient)
+          if (k == 3 || group[3 * h + static_cast<std::size_t>(k)] >= 0) continue;
+          if (zero_area[h] && untouched(h))
+            tri_orient[h] = orient;  // adopted
+          else if ((tri_orient[h] != 0) != orient)
             continue;
           group[3 * h + static_cast<std::size_t>(k)] = id;
           stack.emplace_back(h, k);
@@ -137,11 +150,10 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
       const int vi = m.triangles[f][static_cast<std::size_t>(c)];
-      const CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
       const Vec3 n = m.normals[static_cast<std::size_t>(vi)].normalized();
       Vec3 t = sums[static_cast<std::size_t>(group[3 * f + static_cast<std::size_t>(c)])].first;
       t -= n * n.dot(t);
-      const double sign = k.orient ? 1.0 : -1.0;
+      const double sign = tri_orient[f] ? 1.0 : -1.0;
       t = t.squaredNorm() > 0 ? Vec3(t.normalized()) : n.unitOrthogonal();
       out[3 * f + static_cast<std::size_t>(c)] = Eigen::Vector4d(t.x(), t.y(), t.z(), sign);
     }

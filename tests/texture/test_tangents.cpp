@@ -176,3 +176,25 @@ TEST_CASE("MikkTSpace refuses non-finite vertices and out-of-range indices, nami
       Catch::Matchers::Message(
           "mikktspace_tangents: vertex 2 has a non-finite position, normal or UV"));
 }
+
+TEST_CASE("A triangle of zero UV area joins the group of the neighbor it shares an edge with",
+          "[tangents][issue17]") {
+  // A quad in z = 0 as two triangles. Triangle 0 (0, 1, 2) has uv = (x, y): tangent +x, w = +1.
+  // Triangle 1 (0, 2, 3) has its UVs on one line (vertex 3's uv collapsed onto the diagonal):
+  // zero UV area, no tangent of its own. The reference lets it join the group that reaches it
+  // over the shared edge 0–2, with that group's orientation: its corners at 0 and 2 take +x and
+  // w = +1, and its corner at 3 has w = +1 too. Treated as mirrored, it had w = −1 at all three
+  // corners and a tangent 90° off at 0 and 2.
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.normals.assign(4, Vec3(0, 0, 1));
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0.5, 0.5}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const std::vector<Eigen::Vector4d> t = mikktspace_tangents(m);
+  for (int c = 0; c < 3; ++c)
+    CHECK(t[static_cast<std::size_t>(c)].head<3>().isApprox(Vec3(1, 0, 0)));
+  CHECK(t[3].head<3>().isApprox(Vec3(1, 0, 0)));  // triangle 1 at vertex 0
+  CHECK(t[4].head<3>().isApprox(Vec3(1, 0, 0)));  // triangle 1 at vertex 2
+  for (const Eigen::Vector4d& x : t) CHECK(x.w() == 1.0);
+  for (const Eigen::Vector4d& x : t) CHECK(std::abs(Vec3(x.head<3>()).dot(Vec3(0, 0, 1))) < 1e-15);
+}

@@ -13,10 +13,11 @@
 //      against n). A mirrored UV island, and corners of a vertex that no edge connects (a
 //      bow tie, 4-way mirrored islands meeting at a point), keep their own; the bitangent sign
 //      w is +1 or −1 with the orientation, so that B = w (n × T).
-// Degenerate UV triangles contribute nothing; a vertex with no usable contribution gets any
-// tangent orthogonal to n. Still different from the reference (issue 17): a triangle of zero
-// UV area counts as mirrored instead of joining a neighbor's group, and triangles with
-// collapsed positions are not given a neighbor's frame.
+// A triangle of zero UV area has no orientation: the first group (in triangle order) that
+// reaches it over an edge takes it in, with that group's tangent and sign; it contributes
+// nothing. A vertex with no usable contribution gets any tangent orthogonal to n. Still
+// different from the reference (issue 17): triangles with collapsed positions are not given a
+// neighbor's frame, and quads are not split as the reference splits them.
 #pragma once
 
 #include <vector>
