@@ -103,9 +103,11 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   // Groups: the corners of one vertex reachable from each other across shared edges through
   // triangles of one orientation share a frame. Corners of a vertex that no edge connects (a
   // bow tie, 4-way mirrored islands meeting at a point) and mirrored islands keep their own.
-  // A triangle of zero UV area has no orientation of its own: the first group that reaches it
-  // takes it in, with that group's orientation (and sign) for all its corners; it contributes
-  // nothing to the sums. Groups start from corners in triangle order, as the reference's do.
+  // A triangle of zero UV area has no orientation of its own and starts no group: the first
+  // group that reaches it takes it in (its orientation becomes the group's, which the groups
+  // at its other corners must then match); it contributes nothing to the sums. Its corners no
+  // group reaches keep the reference's default frame, T = (1, 0, 0) and w = −1. Groups start
+  // from corners in triangle order, as the reference's do.
   std::vector<int> group(3 * nt, -1);
   std::vector<char> tri_orient(nt), zero_area(nt);
   for (std::size_t f = 0; f < nt; ++f)
@@ -114,11 +116,13 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     return group[3 * h] < 0 && group[3 * h + 1] < 0 && group[3 * h + 2] < 0;
   };
   std::vector<std::pair<Vec3, Vec3>> sums;
+  std::vector<char> group_orient;
   for (std::size_t f0 = 0; f0 < nt; ++f0)
     for (int c0 = 0; c0 < 3; ++c0) {
-      if (group[3 * f0 + static_cast<std::size_t>(c0)] >= 0) continue;
+      if (group[3 * f0 + static_cast<std::size_t>(c0)] >= 0 || zero_area[f0]) continue;
       const int id = static_cast<int>(sums.size());
       sums.emplace_back(Vec3::Zero(), Vec3::Zero());
+      group_orient.push_back(tri_orient[f0]);
       const int v = W(f0, c0);
       const bool orient = tri_orient[f0] != 0;
       group[3 * f0 + static_cast<std::size_t>(c0)] = id;
@@ -143,19 +147,25 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       }
     }
   for (std::size_t i = 0; i < 3 * nt; ++i)
-    if (corners[i].valid)
+    if (corners[i].valid && group[i] >= 0)
       sums[static_cast<std::size_t>(group[i])].first += corners[i].weight * corners[i].t,
           sums[static_cast<std::size_t>(group[i])].second += corners[i].weight * corners[i].b;
   std::vector<Eigen::Vector4d> out(3 * nt);
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
-      const int vi = m.triangles[f][static_cast<std::size_t>(c)];
-      const Vec3 n = m.normals[static_cast<std::size_t>(vi)].normalized();
-      Vec3 t = sums[static_cast<std::size_t>(group[3 * f + static_cast<std::size_t>(c)])].first;
+      const std::size_t i = 3 * f + static_cast<std::size_t>(c);
+      if (group[i] < 0) {  // a corner of a zero-UV-area triangle that no group reached
+        out[i] = Eigen::Vector4d(1, 0, 0, -1);
+        continue;
+      }
+      const std::size_t g = static_cast<std::size_t>(group[i]);
+      const Vec3 n =
+          m.normals[static_cast<std::size_t>(m.triangles[f][static_cast<std::size_t>(c)])]
+              .normalized();
+      Vec3 t = sums[g].first;
       t -= n * n.dot(t);
-      const double sign = tri_orient[f] ? 1.0 : -1.0;
       t = t.squaredNorm() > 0 ? Vec3(t.normalized()) : n.unitOrthogonal();
-      out[3 * f + static_cast<std::size_t>(c)] = Eigen::Vector4d(t.x(), t.y(), t.z(), sign);
+      out[i] = Eigen::Vector4d(t.x(), t.y(), t.z(), group_orient[g] ? 1.0 : -1.0);
     }
   return out;
 }

@@ -182,19 +182,19 @@ TEST_CASE("A triangle of zero UV area joins the group of the neighbor it shares 
   // A quad in z = 0 as two triangles. Triangle 0 (0, 1, 2) has uv = (x, y): tangent +x, w = +1.
   // Triangle 1 (0, 2, 3) has its UVs on one line (vertex 3's uv collapsed onto the diagonal):
   // zero UV area, no tangent of its own. The reference lets it join the group that reaches it
-  // over the shared edge 0–2, with that group's orientation: its corners at 0 and 2 take +x and
-  // w = +1, and its corner at 3 has w = +1 too. Treated as mirrored, it had w = −1 at all three
-  // corners and a tangent 90° off at 0 and 2.
+  // over the shared edge 0–2: its corners at 0 and 2 take +x and w = +1. It starts no group of
+  // its own, so its corner at 3, which no group reaches, keeps the reference's default frame
+  // T = (1, 0, 0), w = −1. (Blender 3.4's MikkTSpace, by hand: exactly these six frames.)
+  // Treated as mirrored, it had w = −1 at all three corners and a tangent 90° off at 0 and 2.
   TriangleMesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   m.normals.assign(4, Vec3(0, 0, 1));
   m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0.5, 0.5}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   const std::vector<Eigen::Vector4d> t = mikktspace_tangents(m);
-  for (int c = 0; c < 3; ++c)
-    CHECK(t[static_cast<std::size_t>(c)].head<3>().isApprox(Vec3(1, 0, 0)));
-  CHECK(t[3].head<3>().isApprox(Vec3(1, 0, 0)));  // triangle 1 at vertex 0
-  CHECK(t[4].head<3>().isApprox(Vec3(1, 0, 0)));  // triangle 1 at vertex 2
-  for (const Eigen::Vector4d& x : t) CHECK(x.w() == 1.0);
-  for (const Eigen::Vector4d& x : t) CHECK(std::abs(Vec3(x.head<3>()).dot(Vec3(0, 0, 1))) < 1e-15);
+  for (std::size_t c = 0; c < 6; ++c) {
+    INFO("corner " << c);
+    CHECK(t[c].head<3>().isApprox(Vec3(1, 0, 0)));
+    CHECK(t[c].w() == (c == 5 ? -1.0 : 1.0));
+  }
 }
