@@ -120,18 +120,14 @@ Rgba8 blend8(const BlendState& st, const Rgba8& src, const Rgba8& dst) {
 
 BlendFactor parse_blend_factor(std::string_view name) {
   if (const std::optional<BlendFactor> f = kBlendFactorNames.find(upper(name))) return *f;
-  std::string all;
-  for (const auto& f : kBlendFactorNames.entries)
-    all += (all.empty() ? "" : ", ") + std::string(f.name);
-  throw ArgumentError("unknown blend factor '" + std::string(name) + "' (one of " + all + ")");
+  throw ArgumentError("unknown blend factor '" + std::string(name) + "' (one of " +
+                      kBlendFactorNames.list() + ")");
 }
 
 BlendEquation parse_blend_equation(std::string_view name) {
   if (const std::optional<BlendEquation> e = kBlendEquationNames.find(upper(name))) return *e;
-  std::string all;
-  for (const auto& e : kBlendEquationNames.entries)
-    all += (all.empty() ? "" : ", ") + std::string(e.name);
-  throw ArgumentError("unknown blend equation '" + std::string(name) + "' (one of " + all + ")");
+  throw ArgumentError("unknown blend equation '" + std::string(name) + "' (one of " +
+                      kBlendEquationNames.list() + ")");
 }
 
 namespace {

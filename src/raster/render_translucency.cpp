@@ -8,19 +8,11 @@ namespace wrinkle::detail::pipeline {
 // The translucent objects over the tile's opaque image, in translucent_order_ (back to front
 // when sorted), each fragment in front of the opaque depth blended by the object's BlendState
 // (default: src_alpha, one_minus_src_alpha). Returns the fragments shaded.
-long long Renderer::draw_translucent(int t, int x0, int y0, int x1, int y1,
-                                     std::vector<double>& depth, Framebuffer& fb) {
-  const int tw = x1 - x0 + 1;
-  const auto local = [&](int x, int y) {
-    return static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(tw) +
-           static_cast<std::size_t>(x - x0);
-  };
-  const auto global = [&](int x, int y) {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(st_.width) +
-           static_cast<std::size_t>(x);
-  };
-  thread_local std::vector<Frag> frags;
-  thread_local std::vector<Eigen::Vector4d> colors;
+long long Renderer::draw_translucent(int t, const TileView& v, Framebuffer& fb) {
+  const int x0 = v.x0, y0 = v.y0, x1 = v.x1, y1 = v.y1;
+  std::vector<double>& depth = v.depth;
+  std::vector<Frag>& frags = v.frags;
+  std::vector<Eigen::Vector4d>& colors = v.colors;
   long long shaded = 0;
   // Translucent objects, back to front, blended.
   for (int oi : translucent_order_) {
@@ -34,7 +26,7 @@ long long Renderer::draw_translucent(int t, int x0, int y0, int x1, int y1,
         const Tri& tr = c.tris[c.bin_items[k]];
         raster::scan(tr.s, x0, y0, x1, y1, [&](int x, int y) {
           const double z = raster::depth_at(tr.s, x + 0.5, y + 0.5);
-          const std::size_t p = local(x, y);
+          const std::size_t p = v.local(x, y);
           if (!(z < depth[p])) return;
           if (m.depth_write) depth[p] = z;
           frags.push_back({x, y, &tr, z});
@@ -51,7 +43,7 @@ long long Renderer::draw_translucent(int t, int x0, int y0, int x1, int y1,
       bs.dst_rgb = bs.dst_alpha = BlendFactor::one_minus_src_alpha;
     }
     for (std::size_t k = 0; k < frags.size(); ++k) {
-      const std::size_t p = global(frags[k].x, frags[k].y);
+      const std::size_t p = pixel(frags[k].x, frags[k].y);
       if (fb.target == RenderTarget::rgba8) {
         const Rgba8 src = {to_unorm8(colors[k][0]), to_unorm8(colors[k][1]),
                            to_unorm8(colors[k][2]), to_unorm8(colors[k][3])};

@@ -27,13 +27,12 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
                          std::to_string(v) + " of " + std::to_string(m.positions.size()));
   const std::size_t nt = m.triangles.size();
   struct CornerFrame {
-    Vec3 t, b;
+    Vec3 t;
     double weight;
-    bool orient;
-    bool zero_area;
     bool valid;
   };
   std::vector<CornerFrame> corners(3 * nt);
+  std::vector<char> tri_orient(nt), zero_area(nt);  // per triangle: det > 0, det = 0
   for (std::size_t f = 0; f < nt; ++f) {
     const auto& tri = m.triangles[f];
     const Vec3 p0 = m.positions[static_cast<std::size_t>(tri[0])];
@@ -43,11 +42,11 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     const Vec2 d1 = m.uvs[static_cast<std::size_t>(tri[1])] - w0,
                d2 = m.uvs[static_cast<std::size_t>(tri[2])] - w0;
     const double det = d1.x() * d2.y() - d2.x() * d1.y();
-    // ∂p/∂u and ∂p/∂v of the triangle, up to the positive factor 1/|det| (as MikkTSpace scales
-    // them by the orientation sign, not by 1/det).
+    // ∂p/∂u of the triangle, up to the positive factor 1/|det| (as MikkTSpace scales it by
+    // the orientation sign, not by 1/det). Its bitangent is not needed: B = w (n × T).
     const double sign = det > 0 ? 1.0 : -1.0;
-    const Vec3 T = sign * (dp1 * d2.y() - dp2 * d1.y()), B = sign * (dp2 * d1.x() - dp1 * d2.x());
-    const bool orient = det > 0;
+    const Vec3 T = sign * (dp1 * d2.y() - dp2 * d1.y());
+    tri_orient[f] = det > 0, zero_area[f] = det == 0;
     for (int c = 0; c < 3; ++c) {
       const std::size_t vi = static_cast<std::size_t>(tri[c]);
       const Vec3 n = m.normals[vi].normalized();
@@ -55,13 +54,10 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       const Vec3 e2 = m.positions[static_cast<std::size_t>(tri[(c + 2) % 3])] - m.positions[vi];
       const Vec3 a = e1 - n * n.dot(e1), b = e2 - n * n.dot(e2);
       CornerFrame& k = corners[3 * f + static_cast<std::size_t>(c)];
-      k.orient = orient;
-      k.zero_area = det == 0;
-      Vec3 t = T - n * n.dot(T), bt = B - n * n.dot(B);
+      const Vec3 t = T - n * n.dot(T);
       k.valid = det != 0 && t.squaredNorm() > 0 && a.squaredNorm() > 0 && b.squaredNorm() > 0;
       if (!k.valid) continue;
       k.t = t.normalized();
-      k.b = bt.squaredNorm() > 0 ? Vec3(bt.normalized()) : Vec3::Zero();
       k.weight = angle_between(a, b);
     }
   }
@@ -109,19 +105,16 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   // group reaches keep the reference's default frame, T = (1, 0, 0) and w = −1. Groups start
   // from corners in triangle order, as the reference's do.
   std::vector<int> group(3 * nt, -1);
-  std::vector<char> tri_orient(nt), zero_area(nt);
-  for (std::size_t f = 0; f < nt; ++f)
-    tri_orient[f] = corners[3 * f].orient, zero_area[f] = corners[3 * f].zero_area;
   const auto untouched = [&](std::size_t h) {
     return group[3 * h] < 0 && group[3 * h + 1] < 0 && group[3 * h + 2] < 0;
   };
-  std::vector<std::pair<Vec3, Vec3>> sums;
+  std::vector<Vec3> sums;  // per group: the weighted tangents
   std::vector<char> group_orient;
   for (std::size_t f0 = 0; f0 < nt; ++f0)
     for (int c0 = 0; c0 < 3; ++c0) {
       if (group[3 * f0 + static_cast<std::size_t>(c0)] >= 0 || zero_area[f0]) continue;
       const int id = static_cast<int>(sums.size());
-      sums.emplace_back(Vec3::Zero(), Vec3::Zero());
+      sums.push_back(Vec3::Zero());
       group_orient.push_back(tri_orient[f0]);
       const int v = W(f0, c0);
       const bool orient = tri_orient[f0] != 0;
@@ -148,8 +141,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     }
   for (std::size_t i = 0; i < 3 * nt; ++i)
     if (corners[i].valid && group[i] >= 0)
-      sums[static_cast<std::size_t>(group[i])].first += corners[i].weight * corners[i].t,
-          sums[static_cast<std::size_t>(group[i])].second += corners[i].weight * corners[i].b;
+      sums[static_cast<std::size_t>(group[i])] += corners[i].weight * corners[i].t;
   std::vector<Eigen::Vector4d> out(3 * nt);
   for (std::size_t f = 0; f < nt; ++f)
     for (int c = 0; c < 3; ++c) {
@@ -162,7 +154,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       const Vec3 n =
           m.normals[static_cast<std::size_t>(m.triangles[f][static_cast<std::size_t>(c)])]
               .normalized();
-      Vec3 t = sums[g].first;
+      Vec3 t = sums[g];
       t -= n * n.dot(t);
       t = t.squaredNorm() > 0 ? Vec3(t.normalized()) : n.unitOrthogonal();
       out[i] = Eigen::Vector4d(t.x(), t.y(), t.z(), group_orient[g] ? 1.0 : -1.0);

@@ -3,8 +3,8 @@
 // After Mikkelsen (2008, "Simulation of wrinkled surfaces revisited"), the scheme glTF and
 // the common bakers share, so that maps baked elsewhere decode here:
 //   1. per triangle, its orientation σ = sign(Δu1 Δv2 − Δu2 Δv1) and the UV-gradient tangent
-//      T_f = σ (dp1·Δv2 − dp2·Δv1) ∥ ∂p/∂u and bitangent B_f = σ (dp2·Δu1 − dp1·Δu2) ∥ ∂p/∂v;
-//   2. per corner, T_f and B_f projected into the vertex normal's tangent plane and
+//      T_f = σ (dp1·Δv2 − dp2·Δv1) ∥ ∂p/∂u;
+//   2. per corner, T_f projected into the vertex normal's tangent plane and
 //      normalized, weighted by the corner's angle;
 //   3. vertices equal in position, normal and UV are one vertex (welded by value, as the
 //      reference does), and the corners of a vertex form groups grown across shared edges

@@ -6,7 +6,9 @@
 //   ∂n/∂x_a = Σ_c W_c g_{c,a} + (g_c · (f − c)) ∂W_c/∂f_a,   s'(t) = 30 t² (t − 1)²,
 // with f = x − ⌊x⌋, unit gradients g_c chosen by a seeded permutation of 256 lattice hashes.
 // The arithmetic is in one fixed order (corners with axis 0 fastest, products left to right),
-// so the 2-D and 3-D results are those of the two implementations this one replaced, bit for bit.
+// so the 2-D and 3-D results are those of the two implementations this one replaced, bit for bit
+// (but for |x| ≥ 2^53, where the old 2-D noise took the cell after ⌊x⌋ as ⌊x⌋ + 1 in doubles,
+// which rounds back to ⌊x⌋; the integer c + 1 is taken here, as the 3-D noise did).
 #pragma once
 
 #include <array>

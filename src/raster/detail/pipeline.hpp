@@ -115,6 +115,20 @@ struct Frag {
   double z;
 };
 
+// One tile's pixel rectangle [x0, x1] × [y0, y1] and its per-tile scratch (depth, fragments,
+// colors: thread-local buffers of the tile pass).
+struct TileView {
+  int x0, y0, x1, y1;
+  std::vector<double>& depth;
+  std::vector<Frag>& frags;
+  std::vector<Eigen::Vector4d>& colors;
+  /// The pixel's index in the tile's buffers.
+  std::size_t local(int x, int y) const {
+    return static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(x1 - x0 + 1) +
+           static_cast<std::size_t>(x - x0);
+  }
+};
+
 // The big buffers of a render, kept by a RenderCache for the next one.
 struct Workspace {
   std::vector<Prepared> objects;
@@ -145,8 +159,12 @@ class Renderer {
   void setup_chunks();                // render_setup.cpp
   void tile(int t, Framebuffer& fb);  // render_tile.cpp
   // render_translucency.cpp
-  long long draw_translucent(int t, int x0, int y0, int x1, int y1, std::vector<double>& depth,
-                             Framebuffer& fb);
+  long long draw_translucent(int t, const TileView& v, Framebuffer& fb);
+  /// The pixel's index in the framebuffer.
+  std::size_t pixel(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(st_.width) +
+           static_cast<std::size_t>(x);
+  }
   // render_shade.cpp
   void shade(const Prepared& P, std::span<const Frag> frags,
              std::vector<Eigen::Vector4d>& out) const;
