@@ -443,4 +443,18 @@ ControlMesh read_control_mesh(const std::string& path) {
   return mesh;
 }
 
+bool quad_split_02(const std::array<Vec3, 4>& p, const std::array<Vec2, 4>& uv) {
+  const auto dist2 = [](const auto& a, const auto& b) {
+    float s = 0;
+    for (int i = 0; i < static_cast<int>(a.size()); ++i) {
+      const float d = static_cast<float>(b[i]) - static_cast<float>(a[i]);
+      s += d * d;
+    }
+    return s;
+  };
+  const float uv02 = dist2(uv[0], uv[2]), uv13 = dist2(uv[1], uv[3]);
+  if (uv02 != uv13) return uv02 < uv13;
+  return !(dist2(p[1], p[3]) < dist2(p[0], p[2]));
+}
+
 }  // namespace wrinkle::surface

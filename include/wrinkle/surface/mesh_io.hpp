@@ -70,14 +70,23 @@ ControlMesh read_control_mesh(const std::string& path);
 /// them (from 1 in OBJ, from 0 in OFF and PLY).
 void validate_control_mesh(const ControlMesh& mesh, const std::string& name);
 
-/// A triangle mesh to write: positions, optional per-vertex normals and texture
-/// coordinates (empty or one per position), counter-clockwise triangles.
+/// A triangle mesh: positions, optional per-vertex normals and texture coordinates (empty or
+/// one per position), counter-clockwise triangles.
 struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
   std::vector<std::array<int, 3>> triangles;
+  /// Empty, or per triangle the polygon of the source it came from. Two consecutive triangles
+  /// of one polygon (and no third) are a quad to MikkTSpace, split as quad_split_02 says.
+  std::vector<int> faces;
 };
+
+/// How MikkTSpace splits the quad 0 1 2 3: along the diagonal 0–2, into (0, 1, 2) and
+/// (0, 2, 3), if that diagonal is shorter in UV than 1–3; else into (0, 1, 3) and (1, 2, 3).
+/// A tie goes by the positions the same way, and a second tie to 0–2. The lengths are compared
+/// in float, as the reference compares them.
+bool quad_split_02(const std::array<Vec3, 4>& positions, const std::array<Vec2, 4>& uvs);
 
 /// Writes an OBJ (ASCII, %.17g: exact round trip) or PLY (binary little-endian doubles),
 /// chosen by the extension. The file is written to a temporary file in the same folder and
