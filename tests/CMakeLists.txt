@@ -8,6 +8,7 @@ add_executable(wrinkle_tests
   core/test_names.cpp
   surface/test_analytic.cpp
   surface/test_frame.cpp
+  surface/test_mesh.cpp
   surface/test_mesh_io.cpp
   surface/test_subdivision.cpp
   bump/test_displacement.cpp

@@ -21,7 +21,9 @@ int run(const Options& o) {
   if (!o.json.empty())
     write_file(o.json, accuracy_report_json(r));  // first: a failure prints nothing
   std::printf("surface %s (%d face%s), bump %s, %d x %d grid per face (%zu points)\n",
-              surface.subdivision ? "subdivision" : surface.faces[0]->type().c_str(),
+              surface.subdivision ? "subdivision"
+              : surface.mesh      ? "mesh"
+                                  : surface.faces[0]->type().c_str(),
               surface.face_count(), surface.face_count() == 1 ? "" : "s", bump->type().c_str(),
               o.grid, o.grid, r.points);
   std::printf("%-34s %14s %14s %12s %12s\n", "angle", "max [rad]", "median [rad]", "max [deg]",
@@ -31,11 +33,16 @@ int run(const Options& o) {
                 degrees(s.median));
   };
   row("first-order vs exact (error)", r.first_order_error);
-  row("error bound", r.error_bound);
+  if (r.has_bound) row("error bound", r.error_bound);
   row("n vs exact (perturbation)", r.perturbation);
   row("course formula vs exact", r.course_error);
-  std::printf("bound >= error at every point: %s (%zu violations); max bound/error %.6f\n",
-              r.bound_violations == 0 ? "yes" : "NO", r.bound_violations, r.max_bound_ratio);
+  if (r.has_bound)
+    std::printf("bound >= error at every point: %s (%zu violations); max bound/error %.6f\n",
+                r.bound_violations == 0 ? "yes" : "NO", r.bound_violations, r.max_bound_ratio);
+  else
+    std::printf(
+        "error bound: none (the normals are shading normals: with d = 0 the exact normal "
+        "is the facet's)\n");
   std::printf(
       "log-log slope of max error vs amplitude scale eps in [1e-4, 1e-1]: first-order %.4f, "
       "course formula %.4f\n",

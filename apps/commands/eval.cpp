@@ -25,7 +25,7 @@ int run(const Options& o) {
   const SurfaceSet surface = make_surface_set(read_spec_argument(o.surface));
   const DisplacementPtr bump = make_displacement(read_spec_argument(o.bump));
   const NormalMethod method = parse_normal_method(o.method);
-  const bool with_face = surface.subdivision != nullptr;
+  const bool with_face = surface.face_count() > 1 || surface.subdivision || surface.mesh;
   InputPoints pts;
   if (o.input.empty() || o.input == "-") {
     pts = read_points(std::cin, "<stdin>", with_face);
@@ -50,10 +50,10 @@ int run(const Options& o) {
 
 Command add_eval(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand(
-      "eval",
-      "Displaced points and normals: reads lines \"u v\" (\"face u v\" on subdivision surfaces), "
-      "prints \"x y z nx ny nz\" (%.17g)");
+  CLI::App* sub = app.add_subcommand("eval",
+                                     "Displaced points and normals: reads lines \"u v\" (\"face u "
+                                     "v\" on subdivision and mesh surfaces), "
+                                     "prints \"x y z nx ny nz\" (%.17g)");
   sub->add_option("--surface", o->surface, kSurfaceHelp)->required();
   sub->add_option("--bump", o->bump, kBumpHelp)->required();
   sub->add_option("--method", o->method,

@@ -11,7 +11,7 @@
 
 namespace wrinkle::cli {
 
-// One "u v" pair per line ("face u v" on subdivision surfaces); blank lines and lines
+// One "u v" pair per line ("face u v" on subdivision and mesh surfaces); blank lines and lines
 // starting with '#' are skipped.
 struct InputPoints {
   std::vector<int> face;

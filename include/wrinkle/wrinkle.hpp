@@ -25,6 +25,7 @@
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/formula.hpp"
 #include "wrinkle/surface/frame.hpp"
+#include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/mesh_io.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/surface/surface.hpp"

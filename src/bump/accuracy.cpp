@@ -70,7 +70,8 @@ AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump,
     if (err[k] > 1e-12) r.max_bound_ratio = std::max(r.max_bound_ratio, bound[k] / err[k]);
   }
   r.first_order_error = stats(err);
-  r.error_bound = stats(bound);
+  r.has_bound = std::none_of(bound.begin(), bound.end(), [](double b) { return std::isnan(b); });
+  if (r.has_bound) r.error_bound = stats(bound);
   r.perturbation = stats(angles(base, exact));
   r.course_error = stats(angles(course, exact));
 
@@ -117,11 +118,13 @@ std::string accuracy_report_json(const AccuracyReport& r) {
       {"grid", r.grid},
       {"points", r.points},
       {"first_order_error", stats(r.first_order_error)},
-      {"error_bound", stats(r.error_bound)},
+      {"error_bound", r.has_bound ? stats(r.error_bound) : nlohmann::json(nullptr)},
       {"perturbation", stats(r.perturbation)},
       {"course_error", stats(r.course_error)},
-      {"bound_violations", r.bound_violations},
-      {"max_bound_ratio", r.max_bound_ratio},
+      {"bound_violations",
+       r.has_bound ? nlohmann::json(r.bound_violations) : nlohmann::json(nullptr)},
+      {"max_bound_ratio",
+       r.has_bound ? nlohmann::json(r.max_bound_ratio) : nlohmann::json(nullptr)},
       {"convergence", {{"eps", r.eps}, {"first_order", r.eps_error}, {"course", r.eps_course}}},
       {"slope", r.slope},
       {"course_slope", r.course_slope}};

@@ -3,6 +3,8 @@
 #include "wrinkle/bump/normals.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "../core/detail/simd.hpp"
@@ -54,6 +56,18 @@ D3 analytic_normal(NormalMethod m, const kernel::Frame& f, D3 pu, D3 pv, const B
 }
 
 inline constexpr double kLimitStep = 1e-6;
+
+// The kernel frame of a sample of `surface` at (u, v): the shading normal's on a shaded
+// surface (Surface::shaded), the geometric one otherwise.
+kernel::Frame frame_at(const Surface& surface, const SurfaceSample& s, double u, double v) {
+  using kernel::d3;
+  kernel::Frame f = kernel::frame(d3(s.p_u), d3(s.p_v), d3(s.p_uu), d3(s.p_uv), d3(s.p_vv));
+  if (surface.shaded()) {
+    const ShadingSample h = surface.shading(u, v);
+    kernel::shade(f, d3(s.p_u), d3(s.p_v), d3(h.n), d3(h.n_u), d3(h.n_v));
+  }
+  return f;
+}
 
 // Richardson limit 2 g(η) − g(2η) of a quantity at a degenerate point, from the interior.
 // `value(u, v)` is evaluated only at non-degenerate points.
@@ -107,6 +121,7 @@ double first_order_error_bound(const SurfaceSample& s, const SurfaceFrame& f, co
 Vec3 displaced_point(const Surface& surface, const Displacement& bump, double u, double v) {
   const SurfaceSample s = surface.eval(u, v);
   const BumpSample b = bump.eval(u, v);
+  if (surface.shaded()) return s.p + b.d * surface.shading(u, v).n;
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface.frame(u, v).n : f.n;
   return s.p + b.d * n;
@@ -117,8 +132,7 @@ Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u
   if (method == NormalMethod::finite_difference)
     return finite_difference_normal(surface, bump, u, v);
   const SurfaceSample s = surface.eval(u, v);
-  const kernel::Frame f = kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu),
-                                        kernel::d3(s.p_uv), kernel::d3(s.p_vv));
+  const kernel::Frame f = frame_at(surface, s, u, v);
   if (f.degenerate) {
     if (method == NormalMethod::none) return surface.frame(u, v).n;
     return limit_inward<Vec3>(
@@ -155,6 +169,7 @@ Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, 
 
 double first_order_error_bound(const Surface& surface, const Displacement& bump, double u,
                                double v) {
+  if (surface.shaded()) return kNoBound;
   const SurfaceSample s = surface.eval(u, v);
   const kernel::Frame f = kernel::frame(kernel::d3(s.p_u), kernel::d3(s.p_v), kernel::d3(s.p_uu),
                                         kernel::d3(s.p_uv), kernel::d3(s.p_vv));
@@ -183,14 +198,15 @@ inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], 
 
 // Branch-free body shared by the clones: always inlined, so each clone compiles it for
 // its own instruction set; __restrict tells the vectorizer the chunks do not overlap.
-template <NormalMethod M>
+template <NormalMethod M, bool Shaded = false>
 [[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S,
                                               const BumpChunk& __restrict B, int n,
-                                              ChunkOut& __restrict o) {
+                                              ChunkOut& __restrict o,
+                                              const ShadingChunk* __restrict H = nullptr) {
   for (int i = 0; i < n; ++i) {
     const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
-    const kernel::Frame f =
-        kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
+    kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
+    if constexpr (Shaded) kernel::shade(f, pu, pv, lane(H->n, i), lane(H->n_u, i), lane(H->n_v, i));
     const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
     D3 m;
     if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
@@ -230,6 +246,26 @@ WRINKLE_CLONES void chunk_course(const SampleChunk& __restrict S, const BumpChun
 WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
                                int n, ChunkOut& __restrict o) {
   chunk_body<NormalMethod::none>(S, B, n, o);
+}
+
+// A shaded surface (triangle meshes) in one clone set for all methods: the method is a
+// run-time switch outside the loop.
+WRINKLE_CLONES void chunk_shaded(NormalMethod m, const SampleChunk& __restrict S,
+                                 const ShadingChunk& __restrict H, const BumpChunk& __restrict B,
+                                 int n, ChunkOut& __restrict o) {
+  switch (m) {
+    case NormalMethod::exact:
+      return chunk_body<NormalMethod::exact, true>(S, B, n, o, &H);
+    case NormalMethod::first_order:
+    case NormalMethod::finite_difference:
+      return chunk_body<NormalMethod::first_order, true>(S, B, n, o, &H);
+    case NormalMethod::surface_gradient:
+      return chunk_body<NormalMethod::surface_gradient, true>(S, B, n, o, &H);
+    case NormalMethod::course_printed:
+      return chunk_body<NormalMethod::course_printed, true>(S, B, n, o, &H);
+    case NormalMethod::none:
+      return chunk_body<NormalMethod::none, true>(S, B, n, o, &H);
+  }
 }
 
 WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
@@ -281,6 +317,8 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
   SampleChunk S;
   BumpChunk B;
   ChunkOut o;
+  const bool shaded = surface.shaded();
+  std::unique_ptr<ShadingChunk> H = shaded ? std::make_unique<ShadingChunk>() : nullptr;
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
     const double* uc = u.data() + start;
@@ -291,27 +329,31 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
     } else {
       std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
     }
-    switch (method) {
-      case NormalMethod::exact:
-        chunk_exact(S, B, n, o);
-        break;
-      case NormalMethod::first_order:
-        chunk_first_order(S, B, n, o);
-        break;
-      case NormalMethod::surface_gradient:
-        chunk_surface_gradient(S, B, n, o);
-        break;
-      case NormalMethod::course_printed:
-        chunk_course(S, B, n, o);
-        break;
-      case NormalMethod::none:
-        chunk_none(S, B, n, o);
-        break;
-      // Points as for any displaced method; the normals are replaced below.
-      case NormalMethod::finite_difference:
-        chunk_first_order(S, B, n, o);
-        break;
-    }
+    if (shaded) {
+      surface.shading_chunk(uc, vc, n, *H);
+      chunk_shaded(method, S, *H, B, n, o);
+    } else
+      switch (method) {
+        case NormalMethod::exact:
+          chunk_exact(S, B, n, o);
+          break;
+        case NormalMethod::first_order:
+          chunk_first_order(S, B, n, o);
+          break;
+        case NormalMethod::surface_gradient:
+          chunk_surface_gradient(S, B, n, o);
+          break;
+        case NormalMethod::course_printed:
+          chunk_course(S, B, n, o);
+          break;
+        case NormalMethod::none:
+          chunk_none(S, B, n, o);
+          break;
+        // Points as for any displaced method; the normals are replaced below.
+        case NormalMethod::finite_difference:
+          chunk_first_order(S, B, n, o);
+          break;
+      }
     interleave(o, n, want_normals ? normals[start].data() : nullptr,
                want_points && !surface_points ? points[start].data() : nullptr);
     if (want_points && surface_points)
@@ -335,6 +377,10 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
                                    std::span<double> out) {
   check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
   check_finite(u, v, "first_order_error_bound_batch");
+  if (surface.shaded()) {
+    std::fill(out.begin(), out.end(), kNoBound);
+    return;
+  }
   SampleChunk S;
   BumpChunk B;
   ChunkOut o;

@@ -21,13 +21,10 @@ DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) co
   const DisplacementPtr bound = bump->bound_to(faces[static_cast<std::size_t>(f)]);
   if (bound) return bound;
   if (!bump_in_uv_space) return bump;
-  return std::make_shared<TextureSpaceDisplacement>(bump, subdivision, f);
+  return std::make_shared<TextureSpaceDisplacement>(bump, faces[static_cast<std::size_t>(f)]);
 }
 
-bool SurfaceSet::triangular(int f) const {
-  face(f);  // range check
-  return subdivision && subdivision->options().scheme == SubdivisionScheme::loop;
-}
+bool SurfaceSet::triangular(int f) const { return face(f).triangular(); }
 
 Vec2 SurfaceSet::clamp_to_face(int f, Vec2 uv) const {
   const Domain d = face(f).domain();
@@ -70,9 +67,8 @@ void for_each_run(const SurfaceSet& s, std::span<const int> faces, std::size_t n
   }
 }
 
-bool inside(const SurfaceSet& s, double u, double v) {
-  if (!s.subdivision || s.subdivision->options().scheme != SubdivisionScheme::loop) return true;
-  return u + v <= 1.0;
+bool inside(const SurfaceSet& s, int f, double u, double v) {
+  return !s.faces[static_cast<std::size_t>(f)]->triangular() || u + v <= 1.0;
 }
 
 }  // namespace
@@ -110,7 +106,7 @@ AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, 
       for (int i = 0; i < grid; ++i) {
         const double uu = d.u0 + (i + 0.5) / grid * d.u_extent(),
                      vv = d.v0 + (j + 0.5) / grid * d.v_extent();
-        if (!inside(s, uu, vv)) continue;
+        if (!inside(s, f, uu, vv)) continue;
         faces.push_back(f), u.push_back(uu), v.push_back(vv);
       }
   }

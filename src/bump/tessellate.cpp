@@ -18,8 +18,7 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
     throw ArgumentError("tessellate: resolution_v must be from 0 to 4096, got " +
                         std::to_string(o.resolution_v));
   const int N = o.resolution;
-  const bool triangles =
-      surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop;
+  const bool triangles = surface.face_count() > 0 && surface.triangular(0);
   const int M = triangles || o.resolution_v == 0 ? N : o.resolution_v;  // cells along v
   // Cleared, not replaced: a reused Tessellation keeps its capacity.
   t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
@@ -58,8 +57,7 @@ TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOp
     return {};
   const std::size_t N = static_cast<std::size_t>(o.resolution);
   const std::size_t faces = static_cast<std::size_t>(surface.face_count());
-  if (surface.subdivision && surface.subdivision->options().scheme == SubdivisionScheme::loop)
-    return {faces * (N + 1) * (N + 2) / 2, faces * N * N};
+  if (faces > 0 && surface.triangular(0)) return {faces * (N + 1) * (N + 2) / 2, faces * N * N};
   const std::size_t M = o.resolution_v > 0 ? static_cast<std::size_t>(o.resolution_v) : N;
   return {faces * (N + 1) * (M + 1), faces * 2 * N * M};
 }

@@ -6,15 +6,14 @@
 
 namespace wrinkle::bump {
 
-TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface,
-                                                   int face)
-    : bump_(std::move(bump)), surface_(std::move(surface)), face_(face) {
-  if (!surface_->has_uvs())
+TextureSpaceDisplacement::TextureSpaceDisplacement(DisplacementPtr bump, SurfacePtr face)
+    : bump_(std::move(bump)), face_(std::move(face)) {
+  if (!face_->texture_coordinates(0.25, 0.25))
     throw ArgumentError("texture-space displacement: the mesh has no texture coordinates");
 }
 
 BumpSample TextureSpaceDisplacement::eval(double u, double v) const {
-  const UVSample t = surface_->uv(face_, u, v);
+  const UVSample t = *face_->texture_coordinates(u, v);
   const BumpSample h = bump_->eval(t.st.x(), t.st.y());
   return {h.d, h.d_u * t.st_u.x() + h.d_v * t.st_u.y(), h.d_u * t.st_v.x() + h.d_v * t.st_v.y()};
 }

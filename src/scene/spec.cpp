@@ -12,6 +12,7 @@
 #include "detail/spec_readers.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/surface/analytic.hpp"
+#include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/texture/height_map.hpp"
 #include "wrinkle/texture/normal_map.hpp"
@@ -19,9 +20,9 @@
 namespace wrinkle::detail {
 
 namespace {
-const std::vector<std::string> kSurfaceTypes = {"plane",    "sphere",     "torus",
-                                                "cylinder", "cone",       "paraboloid",
-                                                "bezier",   "revolution", "subdivision"};
+const std::vector<std::string> kSurfaceTypes = {"plane",       "sphere",     "torus",  "cylinder",
+                                                "cone",        "paraboloid", "bezier", "revolution",
+                                                "subdivision", "mesh"};
 const std::vector<std::string> kBumpTypes = {"waves",      "gaussian", "noise", "image", "solid",
                                              "normal_map", "constant", "none",  "sum",   "scale"};
 }  // namespace
@@ -81,10 +82,10 @@ SurfacePtr surface_from(const json& j, const std::string& path) {
     std::array<Vec2, 4> pr;
     std::copy(pts.begin(), pts.end(), pr.begin());
     s = construct(r, [&] { return std::make_shared<Revolution>(pr); });
-  } else if (t == "subdivision") {
-    throw SpecError(
-        r.at("type"),
-        "a 'subdivision' surface has one surface per face: build it with make_surface_set");
+  } else if (t == "subdivision" || t == "mesh") {
+    throw SpecError(r.at("type"), "a '" + t +
+                                      "' surface has one surface per face: build it with "
+                                      "make_surface_set");
   }
   r.finish();
   return s;
@@ -117,6 +118,22 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     set.bump_in_uv_space = uv;
     for (int f = 0; f < set.subdivision->face_count(); ++f)
       set.faces.push_back(set.subdivision->face(f));
+    return set;
+  }
+  if (j.is_object() && j.contains("type") && j["type"].is_string() &&
+      j["type"].get<std::string>() == "mesh") {
+    Reader r(j, path);
+    r.type(kSurfaceTypes);
+    const std::string file = r.string("path");
+    const std::string resolved = cx.resolve(file);
+    const bool uv = r.choice_or("bump_coordinates", {"uv", "barycentric"}) == "uv";
+    r.finish();
+    auto mesh = std::make_shared<const TriangleMesh>(read_named_file(
+        cx, r.at("path"), file, [](const std::string& f) { return read_triangle_mesh(f); }));
+    SurfaceSet set;
+    set.faces = mesh_faces(mesh, resolved);
+    set.mesh = mesh;
+    set.bump_in_uv_space = uv;
     return set;
   }
   return single_face(surface_from(j, path));

@@ -59,9 +59,9 @@ struct ObjParser {
   void face(std::istringstream& s) {
     std::string corner;
     int count = 0;
-    bool with_uv = false, without_uv = false;
+    bool with_uv = false, without_uv = false, with_n = false, without_n = false;
     while (s >> corner) {
-      long vi = 0, ti = 0;
+      long vi = 0, ti = 0, ni = 0;
       const char* p = corner.data();
       const char* end = p + corner.size();
       auto r = std::from_chars(p, end, vi);
@@ -74,10 +74,10 @@ struct ObjParser {
           if (r.ec != std::errc()) fail("malformed face corner '" + corner + "'");
           p = r.ptr;
         }
-        if (p < end && *p == '/') {  // normal index: ignored (the limit surface has its own)
+        if (p < end && *p == '/') {  // normal index (subdivision ignores it: the limit has its own)
           ++p;
-          long ni;
           r = std::from_chars(p, end, ni);
+          if (r.ec != std::errc()) fail("malformed face corner '" + corner + "'");
           p = r.ptr;
         }
       }
@@ -96,9 +96,18 @@ struct ObjParser {
       } else {
         without_uv = true;
       }
+      if (ni != 0) {
+        mesh.face_normals.push_back(resolve(ni, mesh.normals.size(), "normal"));
+        with_n = true;
+      } else {
+        without_n = true;
+      }
       ++count;
     }
     if (with_uv && without_uv) fail("face mixes corners with and without texture coordinates");
+    if (with_n && without_n) fail("face mixes corners with and without normals");
+    if (with_n != (mesh.face_normals.size() == mesh.face_vertices.size()))
+      fail("some faces have normals and others do not");
     if (with_uv != (mesh.face_uvs.size() == mesh.face_vertices.size()))
       fail("some faces have texture coordinates and others do not");
     mesh.face_sizes.push_back(count);
@@ -184,6 +193,14 @@ struct ObjParser {
         if (!(number(s, t.x()) && number(s, t.y()))) fail("texture coordinate needs two numbers");
         if (!t.allFinite()) fail("texture coordinate is not finite");
         vt.push_back(t);
+      } else if (key == "vn") {
+        Vec3 n;
+        if (!(number(s, n.x()) && number(s, n.y()) && number(s, n.z())))
+          fail("normal needs three numbers");
+        if (!n.allFinite() || n.squaredNorm() == 0)
+          fail("normal " + std::to_string(mesh.normals.size() + 1) +
+               " (counting from 1) is not finite or is zero");
+        mesh.normals.push_back(n);
       } else if (key == "f") {
         face(s);
       } else if (key == "t") {
@@ -192,6 +209,7 @@ struct ObjParser {
     }
     if (in.bad()) throw MeshError(name + ": read error");
     if (!mesh.has_uvs()) mesh.uvs.clear();
+    if (mesh.face_normals.empty()) mesh.normals.clear();
     mesh.file_index_base = 1;
     return std::move(mesh);
   }
@@ -409,6 +427,12 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
 }
 
 ControlMesh read_control_mesh(const std::string& path) {
+  ControlMesh mesh = read_polygon_mesh(path);
+  validate_control_mesh(mesh, path);
+  return mesh;
+}
+
+ControlMesh read_polygon_mesh(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
   {
     // A mesh in memory (ours, OpenMesh's kernel while reading, the refiner later) takes at most
@@ -439,8 +463,66 @@ ControlMesh read_control_mesh(const std::string& path) {
   } else {
     throw MeshError(path + ": unknown mesh format '." + ext + "' (expected .obj, .off or .ply)");
   }
-  validate_control_mesh(mesh, path);
   return mesh;
+}
+
+TriangleMesh triangulate(const ControlMesh& m, const std::string& name) {
+  const auto where = [&](std::size_t f) {
+    return name + (f < m.face_lines.size() ? ":" + std::to_string(m.face_lines[f]) : "") +
+           ": face " + std::to_string(f + 1);
+  };
+  const bool uvs = m.has_uvs(), normals = !m.face_normals.empty();
+  if (normals && m.face_normals.size() != m.face_vertices.size())
+    throw MeshError(name + ": " + std::to_string(m.face_normals.size()) + " corner normals for " +
+                    std::to_string(m.face_vertices.size()) + " corners");
+  TriangleMesh t;
+  // One vertex per distinct (position, uv, normal) index triple, in order of first use.
+  std::map<std::array<int, 3>, int> vertex;
+  std::vector<int> corner(m.face_vertices.size());
+  for (std::size_t c = 0; c < m.face_vertices.size(); ++c) {
+    const int v = m.face_vertices[c];
+    if (v < 0 || v >= m.vertex_count())
+      throw MeshError(name + ": corner " + std::to_string(c) + " names vertex " +
+                      std::to_string(v) + " of " + std::to_string(m.vertex_count()));
+    const std::array<int, 3> key{v, uvs ? m.face_uvs[c] : -1, normals ? m.face_normals[c] : -1};
+    const auto [it, added] = vertex.emplace(key, static_cast<int>(t.positions.size()));
+    if (added) {
+      t.positions.push_back(m.positions[static_cast<std::size_t>(v)]);
+      if (uvs) t.uvs.push_back(m.uvs[static_cast<std::size_t>(key[1])]);
+      if (normals) t.normals.push_back(m.normals[static_cast<std::size_t>(key[2])].normalized());
+    }
+    corner[c] = it->second;
+  }
+  int next_face = 0;
+  for (std::size_t f = 0, o = 0; f < m.face_sizes.size();
+       o += static_cast<std::size_t>(m.face_sizes[f]), ++f) {
+    const int k = m.face_sizes[f];
+    if (k < 3) throw MeshError(where(f) + " has " + std::to_string(k) + " vertices (at least 3)");
+    const int* c = corner.data() + o;
+    if (k == 4) {  // as MikkTSpace splits it, and one face to it
+      std::array<Vec3, 4> p;
+      std::array<Vec2, 4> w{};
+      for (int i = 0; i < 4; ++i) {
+        p[static_cast<std::size_t>(i)] = t.positions[static_cast<std::size_t>(c[i])];
+        if (uvs) w[static_cast<std::size_t>(i)] = t.uvs[static_cast<std::size_t>(c[i])];
+      }
+      if (quad_split_02(p, w))
+        t.triangles.push_back({c[0], c[1], c[2]}), t.triangles.push_back({c[0], c[2], c[3]});
+      else
+        t.triangles.push_back({c[0], c[1], c[3]}), t.triangles.push_back({c[1], c[2], c[3]});
+      t.faces.push_back(next_face), t.faces.push_back(next_face++);
+      continue;
+    }
+    for (int i = 1; i + 1 < k; ++i) {  // a triangle, or an n-gon's fan: separate faces
+      t.triangles.push_back({c[0], c[i], c[i + 1]});
+      t.faces.push_back(next_face++);
+    }
+  }
+  return t;
+}
+
+TriangleMesh read_triangle_mesh(const std::string& path) {
+  return triangulate(read_polygon_mesh(path), path);
 }
 
 bool quad_split_02(const std::array<Vec3, 4>& p, const std::array<Vec2, 4>& uv) {

@@ -321,6 +321,11 @@ class SubdivisionSurface::Face final : public Surface {
   Face(std::shared_ptr<const Impl> impl, int face) : impl_(std::move(impl)), face_(face) {}
   SurfaceSample eval(double u, double v) const override { return impl_->eval(face_, u, v); }
   std::string type() const override { return "subdivision"; }
+  bool triangular() const override { return impl_->options.scheme == SubdivisionScheme::loop; }
+  std::optional<UVSample> texture_coordinates(double u, double v) const override {
+    if (!impl_->has_uvs) return std::nullopt;
+    return impl_->uv(face_, u, v);
+  }
 
  private:
   std::shared_ptr<const Impl> impl_;

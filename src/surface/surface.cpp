@@ -90,7 +90,25 @@ SurfaceFrame richardson(const SurfaceFrame& a, const SurfaceFrame& b, const Surf
 }
 }  // namespace
 
+std::optional<UVSample> Surface::texture_coordinates(double, double) const { return std::nullopt; }
+
+ShadingSample Surface::shading(double u, double v) const {
+  const SurfaceFrame f = frame(u, v);
+  return {f.n, f.n_u, f.n_v};
+}
+
+void Surface::shading_chunk(const double* u, const double* v, int n, ShadingChunk& out) const {
+  for (int i = 0; i < n; ++i) {
+    const ShadingSample s = shading(u[i], v[i]);
+    for (int c = 0; c < 3; ++c)
+      out.n[c][i] = s.n[c], out.n_u[c][i] = s.n_u[c], out.n_v[c][i] = s.n_v[c];
+  }
+}
+
 SurfaceFrame Surface::frame(double u, double v) const {
+  // A shaded surface has a normal wherever it has a shading normal; J ≈ 0 (a triangle of
+  // zero area) is only flagged.
+  if (shaded()) return compute_frame(eval(u, v), shading(u, v));
   SurfaceFrame f = compute_frame(eval(u, v));
   if (!f.degenerate) return f;
   for (const bool along_u : {false, true}) {

@@ -34,6 +34,7 @@ struct AccuracyReport {
   AngleStats error_bound;
   AngleStats perturbation;
   AngleStats course_error;
+  bool has_bound = true;  ///< false on shaded surfaces (meshes with normals): no bound exists
   std::size_t bound_violations = 0;  ///< points where bound < error (should be 0)
   double max_bound_ratio = 0;        ///< max bound/error over points with error > 1e-12
   std::vector<double> eps;           ///< scale factors of the convergence study

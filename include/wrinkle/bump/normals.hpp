@@ -40,6 +40,7 @@
 // inside, accurate to ≈1e-12), never NaN.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -101,7 +102,12 @@ Vec3 displaced_normal(const Surface& surface, const Displacement& bump, double u
 /// Central differences of p' with step `step` × domain extent (the test oracle).
 Vec3 finite_difference_normal(const Surface& surface, const Displacement& bump, double u, double v,
                               double step = 1e-5);
-/// first_order_error_bound at (u, v), limit at degenerate points.
+/// What the bound functions give on a shaded surface (Surface::shaded: triangle meshes with
+/// vertex normals): NaN. The bound assumes n ⟂ p_u, p_v; a shading normal is not, and even
+/// with d = 0 the exact normal is the facet's while the first-order one is the shading normal.
+inline constexpr double kNoBound = std::numeric_limits<double>::quiet_NaN();
+
+/// first_order_error_bound at (u, v), limit at degenerate points (kNoBound on a shaded surface).
 double first_order_error_bound(const Surface& surface, const Displacement& bump, double u,
                                double v);
 

@@ -1,9 +1,10 @@
 // wrinkle/bump/surface_set.hpp — what a surface spec builds: one Surface per face.
 //
 // An analytic surface is one face over its own domain; a subdivision surface is one face per
-// ptex face, each over [0,1]² (triangles u + v ≤ 1 for Loop). Points are addressed as
-// (face, u, v). The displacement is evaluated in each face's (u, v) — or, for a subdivision
-// surface with "bump_coordinates": "uv", in texture space (s, t) by the chain rule.
+// ptex face, each over [0,1]² (triangles u + v ≤ 1 for Loop); a triangle mesh is one face per
+// triangle (surface/mesh.hpp). Points are addressed as (face, u, v). The displacement is
+// evaluated in each face's (u, v) — or, with "bump_coordinates": "uv" (a mesh's default), in
+// texture space (s, t) by the chain rule.
 #pragma once
 
 #include <span>
@@ -12,6 +13,7 @@
 
 #include "wrinkle/bump/accuracy.hpp"
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 
 namespace wrinkle {
@@ -19,7 +21,9 @@ inline namespace bump {
 
 struct SurfaceSet {
   std::vector<SurfacePtr> faces;
-  SubdivisionPtr subdivision;     ///< set for subdivision specs
+  SubdivisionPtr subdivision;  ///< set for subdivision specs
+  std::shared_ptr<const TriangleMesh>
+      mesh;                       ///< set for triangle-mesh specs (one face per triangle)
   bool bump_in_uv_space = false;  ///< displacements take (s, t) instead of (u, v)
 
   int face_count() const { return static_cast<int>(faces.size()); }
@@ -27,8 +31,8 @@ struct SurfaceSet {
   const Surface& face(int f) const;
   /// The displacement as seen by face f (a texture-space wrapper when bump_in_uv_space).
   DisplacementPtr bump_for_face(const DisplacementPtr& bump, int f) const;
-  /// True when face f's domain is the triangle u, v ≥ 0, u + v ≤ 1 (Loop faces), false for a
-  /// rectangle (Surface::domain()).
+  /// True when face f's domain is the triangle u, v ≥ 0, u + v ≤ 1 (Loop faces, mesh
+  /// triangles), false for a rectangle (Surface::domain()).
   bool triangular(int f) const;
   /// (u, v) moved onto face f's domain: clamped to the rectangle, and for a triangular face
   /// pulled back along the ray from the origin onto u + v = 1. Points inside are unchanged.

@@ -1,7 +1,7 @@
 // wrinkle/bump/texture_space.hpp — a displacement given in texture space d(s, t) on one face
-// of a subdivision surface, as a function of that face's (u, v):
+// (of a subdivision surface or a triangle mesh), as a function of that face's (u, v):
 //   d(u, v) = h(s(u, v), t(u, v)),   d_u = h_s s_u + h_t t_u,   d_v = h_s s_v + h_t t_v
-// with (s, t) and their derivatives from the face-varying UVs (exact chain rule).
+// with (s, t) and their derivatives from the face's texture coordinates (exact chain rule).
 #pragma once
 
 #include "wrinkle/bump/displacement.hpp"
@@ -12,15 +12,14 @@ inline namespace bump {
 
 class TextureSpaceDisplacement final : public Displacement {
  public:
-  /// Throws ArgumentError if `surface` has no UVs.
-  TextureSpaceDisplacement(DisplacementPtr bump, SubdivisionPtr surface, int face);
+  /// Throws ArgumentError if `face` has no texture coordinates.
+  TextureSpaceDisplacement(DisplacementPtr bump, SurfacePtr face);
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "texture-space"; }
 
  private:
   DisplacementPtr bump_;
-  SubdivisionPtr surface_;
-  int face_;
+  SurfacePtr face_;
 };
 
 }  // namespace bump

@@ -44,5 +44,12 @@ inline constexpr double kDegenerateJ = 1e-10;
 /// The frame computed from one sample (pure function, see the header comment).
 SurfaceFrame compute_frame(const SurfaceSample& s);
 
+/// The frame of a shaded surface (Surface::shaded): J and E, F, G from p_u and p_v as above,
+/// but n, n_u and n_v are the shading field's, and the second fundamental form is the one that
+/// field implies, L = −p_u·n_u, M = −(p_u·n_v + p_v·n_u)/2, N = −p_v·n_v (Weingarten read
+/// backwards; for a true normal field these are the usual L, M, N), with the curvatures from
+/// them. `degenerate` still flags J ≈ 0, where n stays the shading normal.
+SurfaceFrame compute_frame(const SurfaceSample& s, const ShadingSample& shading);
+
 }  // namespace surface
 }  // namespace wrinkle

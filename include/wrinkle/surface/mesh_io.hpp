@@ -43,6 +43,8 @@ struct ControlMesh {
   std::vector<int> face_vertices;  ///< all faces' vertex indices, concatenated
   std::vector<Vec2> uvs;           ///< face-varying texture coordinates (welded values)
   std::vector<int> face_uvs;       ///< per corner, an index into uvs; empty if no UVs
+  std::vector<Vec3> normals;       ///< OBJ's vn (triangle meshes use them; subdivision does not)
+  std::vector<int> face_normals;   ///< per corner, an index into normals; empty if none
   std::vector<Crease> creases;
   std::vector<Corner> corners;
   /// Where the mesh came from, for messages only: the line of each face in its file (OBJ;
@@ -63,6 +65,10 @@ struct ControlMesh {
 /// lengths, header words) so that a malformed file is refused instead of hanging or exhausting
 /// memory in OpenMesh; binary OFF is refused (OpenMesh reads it in the host's byte order).
 ControlMesh read_control_mesh(const std::string& path);
+
+/// read_control_mesh without validate_control_mesh: any polygon mesh (non-manifold ones too),
+/// as triangle-mesh surfaces take them. The file's own syntax is still checked.
+ControlMesh read_polygon_mesh(const std::string& path);
 
 /// Throws MeshError ("<name>: …") if the mesh breaks any rule in the header comment. The
 /// message gives the file's line where it is known ("cube.obj:12: face 3 …") and says which
@@ -87,6 +93,16 @@ struct TriangleMesh {
 /// A tie goes by the positions the same way, and a second tie to 0–2. The lengths are compared
 /// in float, as the reference compares them.
 bool quad_split_02(const std::array<Vec3, 4>& positions, const std::array<Vec2, 4>& uvs);
+
+/// The triangle mesh of a polygon mesh: one vertex per distinct (position, UV, normal) of its
+/// corners (normals normalized), quads split as MikkTSpace splits them (quad_split_02) and
+/// numbered as one face in TriangleMesh::faces, other polygons fanned from their first corner
+/// (each triangle its own face). MeshError names the face of a polygon with fewer than 3
+/// corners or an index out of range.
+TriangleMesh triangulate(const ControlMesh& mesh, const std::string& name);
+
+/// read_polygon_mesh, then triangulate.
+TriangleMesh read_triangle_mesh(const std::string& path);
 
 /// Writes an OBJ (ASCII, %.17g: exact round trip) or PLY (binary little-endian doubles),
 /// chosen by the extension. The file is written to a temporary file in the same folder and

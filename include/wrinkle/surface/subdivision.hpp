@@ -57,11 +57,6 @@ struct SubdivisionOptions {
   BoundaryInterpolation boundary = BoundaryInterpolation::edge_only;
 };
 
-/// Texture coordinates (s, t) at a point and their derivatives along u and v.
-struct UVSample {
-  Vec2 st = Vec2::Zero(), st_u = Vec2::Zero(), st_v = Vec2::Zero();
-};
-
 /// A limit surface. Build it directly or with make_subdivision_surface (a shared one); its
 /// faces (face()) share its data and stay valid after it is gone.
 class SubdivisionSurface {

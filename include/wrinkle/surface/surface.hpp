@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -40,6 +41,24 @@ struct SampleChunk {
   SurfaceSample get(int i) const;
 };
 
+/// Texture coordinates (s, t) at a point and their derivatives along u and v.
+struct UVSample {
+  Vec2 st = Vec2::Zero(), st_u = Vec2::Zero(), st_v = Vec2::Zero();
+};
+
+/// A shading normal field that stands in for p_u × p_v / J (a triangle mesh's interpolated
+/// vertex normals): the unit normal n and its exact derivatives.
+struct ShadingSample {
+  Vec3 n = Vec3::UnitZ(), n_u = Vec3::Zero(), n_v = Vec3::Zero();
+};
+
+/// Structure-of-arrays storage for up to kChunk shading samples.
+struct ShadingChunk {
+  alignas(64) double n[3][kChunk];
+  alignas(64) double n_u[3][kChunk];
+  alignas(64) double n_v[3][kChunk];
+};
+
 struct SurfaceFrame;
 
 /// A parametric surface with exact derivatives. Implementations are immutable after
@@ -61,6 +80,21 @@ class Surface {
 
   /// The spec `type` of this surface ("sphere", "torus", ..., "formula").
   virtual std::string type() const = 0;
+  /// True when the domain is the triangle u, v ≥ 0, u + v ≤ 1 (Loop faces, mesh triangles)
+  /// inside domain()'s rectangle.
+  virtual bool triangular() const { return false; }
+  /// The face's texture coordinates at (u, v), for surfaces that carry them (subdivision
+  /// faces with UVs, triangle meshes with UVs); nullopt for the others.
+  virtual std::optional<UVSample> texture_coordinates(double u, double v) const;
+  /// True for surfaces whose normal is a shading normal field (shading()) rather than
+  /// p_u × p_v / J: a triangle mesh with vertex normals. The displaced surface is then
+  /// p + d n with that n, and frame() reports it (see compute_frame's shading overload).
+  virtual bool shaded() const { return false; }
+  /// The shading normal at (u, v); for surfaces that are not shaded, the frame's normal with
+  /// the Weingarten derivatives.
+  virtual ShadingSample shading(double u, double v) const;
+  /// shading() at n ≤ kChunk points (the default calls it per point).
+  virtual void shading_chunk(const double* u, const double* v, int n, ShadingChunk& out) const;
 
   /// Samples at every (u[i], v[i]); u, v and out have one size.
   void eval_batch(std::span<const double> u, std::span<const double> v,

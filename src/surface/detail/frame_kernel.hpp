@@ -59,4 +59,13 @@ inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
   return f;
 }
 
+/// A shading normal field in place of the geometric one (Surface::shaded): n, n_u, n_v
+/// given, and the second fundamental form they imply (include/wrinkle/surface/frame.hpp).
+inline void shade(Frame& f, D3 pu, D3 pv, D3 n, D3 n_u, D3 n_v) {
+  f.n = n, f.n_u = n_u, f.n_v = n_v;
+  f.L = -dot(pu, n_u);
+  f.M = -0.5 * (dot(pu, n_v) + dot(pv, n_u));
+  f.N = -dot(pv, n_v);
+}
+
 }  // namespace wrinkle::kernel

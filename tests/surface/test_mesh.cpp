@@ -1,0 +1,215 @@
+// Triangle meshes as surfaces (issue 17, point 2): linear p, shading normals with exact
+// derivatives, texture coordinates, OBJ corners, and the exact displaced normal of p + d n.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+
+// A UV sphere of n × m quads as an OBJ with positions, normals (the sphere's) and UVs, written
+// to a temporary file; removed with the object.
+struct SphereObj {
+  std::string path;
+  SphereObj(int n, int m, bool normals = true, bool uvs = true) {
+    path = (std::filesystem::temp_directory_path() /
+            ("wrinkle_mesh_" + std::to_string(::getpid()) + "_" + std::to_string(n) + "_" +
+             std::to_string(normals) + std::to_string(uvs) + ".obj"))
+               .string();
+    std::ofstream f(path);
+    f.precision(17);
+    for (int j = 0; j <= m; ++j)
+      for (int i = 0; i <= n; ++i) {
+        const double th = kPi * (0.1 + 0.8 * j / m), ph = 2 * kPi * i / n;
+        const Vec3 p(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        f << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << "\n";
+        if (normals) f << "vn " << p.x() << ' ' << p.y() << ' ' << p.z() << "\n";
+        if (uvs)
+          f << "vt " << static_cast<double>(i) / n << ' ' << 1 - static_cast<double>(j) / m << "\n";
+      }
+    const auto corner = [&](int i, int j) {
+      const std::string k = std::to_string(j * (n + 1) + i + 1);
+      return k + "/" + (uvs ? k : "") + (normals ? "/" + k : "");
+    };
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < n; ++i)
+        f << "f " << corner(i, j) << ' ' << corner(i, j + 1) << ' ' << corner(i + 1, j + 1) << ' '
+          << corner(i + 1, j) << "\n";
+  }
+  ~SphereObj() { std::filesystem::remove(path); }
+  std::string spec() const { return R"({"type":"mesh","path":")" + path + "\"}"; }
+};
+
+}  // namespace
+
+TEST_CASE("A mesh face is its triangle: p linear in the barycentric (u, v), UVs alike",
+          "[mesh][issue17]") {
+  const SphereObj obj(6, 4);
+  const TriangleMesh m = read_triangle_mesh(obj.path);
+  // 6 × 4 quads, each two triangles of one face; 7 × 5 distinct (v, vt, vn) corners.
+  REQUIRE(m.triangles.size() == 48);
+  CHECK(m.positions.size() == 35);
+  CHECK(m.faces.size() == 48);
+  for (std::size_t f = 0; f < 48; ++f) CHECK(m.faces[f] == static_cast<int>(f / 2));
+  const SurfaceSet s = make_surface_set(obj.spec());
+  REQUIRE(s.face_count() == 48);
+  CHECK(s.triangular(0));
+  CHECK(s.mesh != nullptr);
+  for (int f : {0, 17, 47}) {
+    const auto& t = m.triangles[static_cast<std::size_t>(f)];
+    const Vec3 a = m.positions[static_cast<std::size_t>(t[0])],
+               b = m.positions[static_cast<std::size_t>(t[1])],
+               c = m.positions[static_cast<std::size_t>(t[2])];
+    const SurfaceSample x = s.face(f).eval(0.2, 0.3);
+    CHECK(x.p.isApprox(0.5 * a + 0.2 * b + 0.3 * c, 1e-15));
+    CHECK(x.p_u == b - a);
+    CHECK(x.p_v == c - a);
+    CHECK(x.p_uu.norm() + x.p_uv.norm() + x.p_vv.norm() == 0);
+    const std::optional<UVSample> st = s.face(f).texture_coordinates(0.2, 0.3);
+    REQUIRE(st);
+    const Vec2 ta = m.uvs[static_cast<std::size_t>(t[0])],
+               tb = m.uvs[static_cast<std::size_t>(t[1])],
+               tc = m.uvs[static_cast<std::size_t>(t[2])];
+    CHECK(st->st.isApprox(0.5 * ta + 0.2 * tb + 0.3 * tc, 1e-15));
+    CHECK(st->st_u == tb - ta);
+    CHECK(st->st_v == tc - ta);
+  }
+}
+
+TEST_CASE("A mesh's shading normal is the interpolated vertex normal with exact derivatives",
+          "[mesh][issue17]") {
+  const SphereObj obj(8, 5);
+  const SurfaceSet s = make_surface_set(obj.spec());
+  const TriangleMesh& m = *s.mesh;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(0.05, 0.45);
+  double worst = 0;
+  for (int f = 0; f < s.face_count(); f += 7) {
+    const Surface& face = s.face(f);
+    REQUIRE(face.shaded());
+    const double u = U(rng), v = U(rng);
+    const ShadingSample h = face.shading(u, v);
+    const auto& t = m.triangles[static_cast<std::size_t>(f)];
+    const Vec3 N = (1 - u - v) * m.normals[static_cast<std::size_t>(t[0])] +
+                   u * m.normals[static_cast<std::size_t>(t[1])] +
+                   v * m.normals[static_cast<std::size_t>(t[2])];
+    CHECK(h.n.isApprox(N.normalized(), 1e-15));
+    // n_u, n_v against central differences of n (step 1e-5: truncation ~1e-10).
+    const double e = 1e-5;
+    const Vec3 fu = (face.shading(u + e, v).n - face.shading(u - e, v).n) / (2 * e);
+    const Vec3 fv = (face.shading(u, v + e).n - face.shading(u, v - e).n) / (2 * e);
+    worst = std::max({worst, (fu - h.n_u).norm(), (fv - h.n_v).norm()});
+    // The frame reports the shading normal, and the second fundamental form it implies.
+    const SurfaceFrame fr = face.frame(u, v);
+    CHECK(fr.n == h.n);
+    CHECK(fr.n_u == h.n_u);
+    const SurfaceSample x = face.eval(u, v);
+    CHECK(fr.L == Approx(-x.p_u.dot(h.n_u)).margin(1e-15));
+    CHECK(fr.N == Approx(-x.p_v.dot(h.n_v)).margin(1e-15));
+  }
+  INFO("worst derivative error " << worst);
+  CHECK(worst < 1e-8);
+}
+
+TEST_CASE("The exact normal of a bumped mesh is the normal of p + d n (finite-difference oracle)",
+          "[mesh][issue17]") {
+  // The bump in texture space by the chain rule (the mesh default): d = h(st(u, v)).
+  const SphereObj obj(10, 6);
+  const SurfaceSet s = make_surface_set(obj.spec());
+  const DisplacementPtr h = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.05, 0.45);
+  double worst = 0, facet = 0;
+  for (int f = 0; f < s.face_count(); f += 5) {
+    const DisplacementPtr b = s.bump_for_face(h, f);
+    const double u = U(rng), v = U(rng);
+    const std::optional<UVSample> st = s.face(f).texture_coordinates(u, v);
+    CHECK(b->eval(u, v).d == h->eval(st->st.x(), st->st.y()).d);
+    const Vec3 exact = displaced_normal(s.face(f), *b, u, v, NormalMethod::exact);
+    const Vec3 oracle = finite_difference_normal(s.face(f), *b, u, v);
+    worst = std::max(worst, angle_between(exact, oracle));
+    // With no bump the exact normal is the facet's; the shading normal is not.
+    const DisplacementPtr flat = make_displacement(R"({"type":"none"})");
+    const SurfaceSample x = s.face(f).eval(u, v);
+    CHECK(angle_between(displaced_normal(s.face(f), *flat, u, v, NormalMethod::exact),
+                        x.p_u.cross(x.p_v)) < 1e-14);
+    facet = std::max(facet, angle_between(s.face(f).shading(u, v).n, x.p_u.cross(x.p_v)));
+  }
+  INFO("worst exact vs oracle " << worst << ", shading vs facet up to " << facet);
+  CHECK(worst < 1e-7);
+  CHECK(facet > 0.05);  // the shading normal is not the facet normal on a coarse sphere
+
+  // The batch path agrees with the scalar one.
+  std::vector<int> faces;
+  std::vector<double> u, v;
+  for (int f = 0; f < s.face_count(); ++f) faces.push_back(f), u.push_back(0.3), v.push_back(0.2);
+  for (const NormalMethod method : {NormalMethod::exact, NormalMethod::first_order,
+                                    NormalMethod::surface_gradient, NormalMethod::none}) {
+    std::vector<Vec3> p(faces.size()), n(faces.size());
+    displace_batch(s, h, faces, u, v, method, p, n);
+    for (std::size_t i = 0; i < faces.size(); i += 9) {
+      const DisplacementPtr b = s.bump_for_face(h, faces[i]);
+      CHECK(angle_between(n[i], displaced_normal(s.face(faces[i]), *b, u[i], v[i], method)) <
+            1e-14);
+      const Vec3 q = method == NormalMethod::none
+                         ? s.face(faces[i]).eval(u[i], v[i]).p
+                         : displaced_point(s.face(faces[i]), *b, u[i], v[i]);
+      CHECK((p[i] - q).norm() < 1e-14);
+    }
+  }
+}
+
+TEST_CASE("A mesh without normals is flat, and the accuracy study of a shaded one has no bound",
+          "[mesh][issue17]") {
+  const SphereObj flat(6, 4, false, true);
+  const SurfaceSet s = make_surface_set(flat.spec());
+  CHECK(!s.face(3).shaded());
+  const SurfaceSample x = s.face(3).eval(0.2, 0.2);
+  CHECK(s.face(3).frame(0.2, 0.2).n.isApprox(x.p_u.cross(x.p_v).normalized()));
+  const DisplacementPtr h = make_displacement(R"({"type":"waves","amplitude":0.01,"fu":2,"fv":2})");
+  const AccuracyReport flat_report = accuracy_study(s, h, 4);
+  CHECK(flat_report.has_bound);
+  CHECK(flat_report.bound_violations == 0);
+
+  const SphereObj smooth(6, 4);
+  const AccuracyReport r = accuracy_study(make_surface_set(smooth.spec()), h, 4);
+  CHECK(!r.has_bound);
+  CHECK(r.points == 48u * 10u);  // 4 × 4 cell centers per face, 10 of them inside u + v ≤ 1
+  CHECK(accuracy_report_json(r).find("\"error_bound\": null") != std::string::npos);
+}
+
+TEST_CASE("Bad meshes and mesh specs are refused, naming the file and the problem",
+          "[mesh][issue17]") {
+  CHECK_THROWS_WITH(make_surface_set(R"({"type":"mesh"})"), Catch::Matchers::Contains("path"));
+  CHECK_THROWS_WITH(make_surface_set(R"({"type":"mesh","path":"/nonexistent/m.obj"})"),
+                    Catch::Matchers::Contains("m.obj"));
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const std::string p = dir + "/wrinkle_bad_" + std::to_string(::getpid()) + name;
+    std::ofstream(p) << text;
+    return p;
+  };
+  const std::string mixed =
+      write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n");
+  CHECK_THROWS_WITH(read_triangle_mesh(mixed),
+                    Catch::Matchers::Contains("mixed.obj:5") &&
+                        Catch::Matchers::Contains("with and without normals"));
+  const std::string zero =
+      write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n");
+  CHECK_THROWS_WITH(read_triangle_mesh(zero), Catch::Matchers::Contains("zero.obj:4"));
+  const std::string opposed =
+      write("opposed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 -1\nf 1//1 2//2 3//1\n");
+  CHECK_THROWS_WITH(make_surface_set(R"({"type":"mesh","path":")" + opposed + "\"}"),
+                    Catch::Matchers::Contains("triangle 0") && Catch::Matchers::Contains("90°"));
+  const std::string range = write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//2 2//2 3//2\n");
+  CHECK_THROWS_WITH(read_triangle_mesh(range), Catch::Matchers::Contains("normal index 2"));
+  for (const char* n : {"mixed.obj", "zero.obj", "opposed.obj", "range.obj"})
+    std::filesystem::remove(dir + "/wrinkle_bad_" + std::to_string(::getpid()) + n);
+}
