@@ -36,6 +36,7 @@ find_package(OpenSubdiv 3.4 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's co
 find_package(OpenMesh REQUIRED)        # no version: Debian ships no version file
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 find_package(OpenEXR 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)       # Debian's shared libtinygltf: glTF 2.0 import and export
 find_package(OpenMP REQUIRED)          # GCC's libgomp: the renderer's tiles
 
 # Flags shared by every target of ours (not exported to users).

@@ -59,8 +59,8 @@ wrinkle_layer(raster
 target_link_libraries(wrinkle_raster PUBLIC wrinkle_texture)
 
 wrinkle_layer(scene
-  SOURCES scene/spec.cpp scene/scene.cpp
-  LINK nlohmann_json::nlohmann_json)
+  SOURCES scene/spec.cpp scene/scene.cpp scene/gltf.cpp
+  LINK nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_link_libraries(wrinkle_scene PUBLIC wrinkle_raster)
 
 # The whole library: what users (and apps/, python/, tests/) link.

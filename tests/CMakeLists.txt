@@ -15,6 +15,7 @@ add_executable(wrinkle_tests
   bump/test_normals.cpp
   bump/test_accuracy.cpp
   bump/test_robustness.cpp
+  scene/test_gltf.cpp
   scene/test_spec.cpp
   bump/test_tessellate.cpp
   texture/test_image.cpp
@@ -30,7 +31,8 @@ add_executable(wrinkle_tests
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.
-target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain OpenEXR::OpenEXR wrinkle_flags)
+target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain OpenEXR::OpenEXR
+                      TinyGLTF::TinyGLTF wrinkle_flags)
 # catch_discover_tests splits names at ';' — a test named "a; b" would be registered as "a",
 # match nothing and pass without running. Refuse such names at configure time.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -20,6 +20,7 @@
 #include "wrinkle/raster/environment.hpp"
 #include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/raster/renderer.hpp"
+#include "wrinkle/scene/gltf.hpp"
 #include "wrinkle/scene/scene.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/surface/analytic.hpp"

@@ -11,6 +11,7 @@
 #include "detail/json_reader.hpp"
 #include "detail/spec_readers.hpp"
 #include "wrinkle/bump/procedural.hpp"
+#include "wrinkle/scene/gltf.hpp"
 #include "wrinkle/surface/analytic.hpp"
 #include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/subdivision.hpp"
@@ -128,8 +129,13 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     const std::string resolved = cx.resolve(file);
     const bool uv = r.choice_or("bump_coordinates", {"uv", "barycentric"}) == "uv";
     r.finish();
-    auto mesh = std::make_shared<const TriangleMesh>(read_named_file(
-        cx, r.at("path"), file, [](const std::string& f) { return read_triangle_mesh(f); }));
+    auto mesh = std::make_shared<const TriangleMesh>(
+        read_named_file(cx, r.at("path"), file, [](const std::string& f) {
+          const std::string ext = std::filesystem::path(f).extension().string();
+          if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB")
+            return merge_primitives(read_gltf(f));
+          return read_triangle_mesh(f);
+        }));
     SurfaceSet set;
     set.faces = mesh_faces(mesh, resolved);
     set.mesh = mesh;

@@ -19,6 +19,7 @@
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/names.hpp"
+#include "wrinkle/scene/gltf.hpp"
 #include "wrinkle/surface/mesh_io.hpp"
 #include "wrinkle/texture/image.hpp"
 
@@ -268,6 +269,8 @@ auto read_named_file(const Context& cx, const std::string& path, const std::stri
     throw MeshError(path + ": " + e.what() + where());
   } catch (const ImageError& e) {
     throw ImageError(path + ": " + e.what() + where());
+  } catch (const GltfError& e) {
+    throw GltfError(path + ": " + e.what() + where());
   }
 }
 

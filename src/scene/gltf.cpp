@@ -1,0 +1,376 @@
+// glTF 2.0 import over tinygltf: the file is parsed by tinygltf, every number we read is
+// checked here first (tinygltf trusts accessor counts, offsets and strides).
+#include "wrinkle/scene/gltf.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <string>
+
+#include <tiny_gltf.h>
+
+#include "wrinkle/core/limits.hpp"
+
+namespace wrinkle::scene {
+namespace {
+
+// Images are decoded by the material code, not while the geometry is read.
+bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                          const unsigned char*, int, void*) {
+  return true;
+}
+
+struct Reader {
+  const tinygltf::Model& model;
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw GltfError(file + ": " + where + ": " + what);
+  }
+
+  static const char* type_name(int t) {
+    switch (t) {
+      case TINYGLTF_TYPE_SCALAR:
+        return "SCALAR";
+      case TINYGLTF_TYPE_VEC2:
+        return "VEC2";
+      case TINYGLTF_TYPE_VEC3:
+        return "VEC3";
+      case TINYGLTF_TYPE_VEC4:
+        return "VEC4";
+      default:
+        return "a matrix";
+    }
+  }
+
+  // Accessor `index` as count × components doubles (normalized integers mapped to [0, 1] or
+  // [−1, 1]), checked against its buffer view and buffer.
+  std::vector<double> read(int index, const std::string& where, int type, bool allow_normalized,
+                           bool allow_integers) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+      fail(where, "accessor " + std::to_string(index) + " does not exist (the file has " +
+                      std::to_string(model.accessors.size()) + ")");
+    const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+    const std::string at = where + " (accessors[" + std::to_string(index) + "])";
+    if (a.type != type)
+      fail(at, std::string("is ") + type_name(a.type) + ", not " + type_name(type));
+    if (a.sparse.isSparse) fail(at, "sparse accessors are not supported");
+    const int comps = type == TINYGLTF_TYPE_SCALAR ? 1 : type;
+    int size = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        size = 4;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        size = 1;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+        size = 2;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        size = 4;
+        break;
+      default:
+        fail(at, "component type " + std::to_string(a.componentType) + " is not allowed");
+    }
+    const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    if (!is_float && !(allow_integers || (allow_normalized && a.normalized)))
+      fail(at, "component type " + std::to_string(a.componentType) +
+                   (allow_normalized ? " must be float or normalized" : " must be float"));
+    const std::size_t count = a.count;
+    std::vector<double> out;
+    if (a.bufferView < 0) {  // no data: zeros, as the spec says
+      check_memory(count * static_cast<std::size_t>(comps) * sizeof(double), file + ": " + at);
+      out.assign(count * static_cast<std::size_t>(comps), 0.0);
+      return out;
+    }
+    if (static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
+      fail(at, "buffer view " + std::to_string(a.bufferView) + " does not exist");
+    const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+      fail(at, "buffer view " + std::to_string(a.bufferView) + " names buffer " +
+                   std::to_string(view.buffer) + ", which does not exist");
+    const std::vector<unsigned char>& data =
+        model.buffers[static_cast<std::size_t>(view.buffer)].data;
+    const std::size_t element = static_cast<std::size_t>(size * comps);
+    const std::size_t stride = view.byteStride ? view.byteStride : element;
+    if (stride < element)
+      fail(at, "byte stride " + std::to_string(stride) + " is shorter than an element (" +
+                   std::to_string(element) + " bytes)");
+    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+      fail(at, "buffer view " + std::to_string(a.bufferView) + " (" +
+                   std::to_string(view.byteLength) + " bytes at " +
+                   std::to_string(view.byteOffset) + ") runs past its buffer of " +
+                   std::to_string(data.size()) + " bytes");
+    // byteOffset + (count − 1) stride + element ≤ byteLength, without overflow.
+    const std::size_t avail = a.byteOffset <= view.byteLength ? view.byteLength - a.byteOffset : 0;
+    if (count > 0 && (a.byteOffset > view.byteLength || avail < element ||
+                      (count - 1) > (avail - element) / stride))
+      fail(at, std::to_string(count) + " elements of " + std::to_string(element) +
+                   " bytes, stride " + std::to_string(stride) + ", from byte " +
+                   std::to_string(a.byteOffset) + " run past buffer view " +
+                   std::to_string(a.bufferView) + " (" + std::to_string(view.byteLength) +
+                   " bytes)");
+    check_memory(count * static_cast<std::size_t>(comps) * sizeof(double), file + ": " + at);
+    out.resize(count * static_cast<std::size_t>(comps));
+    const unsigned char* base = data.data() + view.byteOffset + a.byteOffset;
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < comps; ++c) {
+        const unsigned char* p = base + i * stride + static_cast<std::size_t>(c * size);
+        double x = 0;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p, 4);
+            x = f;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            x = a.normalized ? *p / 255.0 : *p;
+            break;
+          case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            const auto s = static_cast<signed char>(*p);
+            x = a.normalized ? std::max(s / 127.0, -1.0) : s;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t s;
+            std::memcpy(&s, p, 2);
+            x = a.normalized ? s / 65535.0 : s;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t s;
+            std::memcpy(&s, p, 2);
+            x = a.normalized ? std::max(s / 32767.0, -1.0) : s;
+            break;
+          }
+          default: {
+            std::uint32_t s;
+            std::memcpy(&s, p, 4);
+            x = s;
+          }
+        }
+        if (!std::isfinite(x)) fail(at, "element " + std::to_string(i) + " is not finite");
+        out[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] = x;
+      }
+    return out;
+  }
+
+  Eigen::Matrix4d local(const tinygltf::Node& n, const std::string& where) const {
+    Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+    if (!n.matrix.empty()) {
+      if (n.matrix.size() != 16) fail(where + ".matrix", "needs 16 numbers");
+      for (int k = 0; k < 16; ++k) M(k % 4, k / 4) = n.matrix[static_cast<std::size_t>(k)];
+    } else {
+      Eigen::Affine3d T = Eigen::Affine3d::Identity();
+      if (!n.translation.empty()) {
+        if (n.translation.size() != 3) fail(where + ".translation", "needs 3 numbers");
+        T.translate(Vec3(n.translation[0], n.translation[1], n.translation[2]));
+      }
+      if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4) fail(where + ".rotation", "needs 4 numbers (x, y, z, w)");
+        const Eigen::Quaterniond q(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+        if (!(q.norm() > 0)) fail(where + ".rotation", "is not a unit quaternion");
+        T.rotate(q.normalized());
+      }
+      if (!n.scale.empty()) {
+        if (n.scale.size() != 3) fail(where + ".scale", "needs 3 numbers");
+        T.scale(Vec3(n.scale[0], n.scale[1], n.scale[2]));
+      }
+      M = T.matrix();
+    }
+    if (!M.allFinite()) fail(where, "its transform is not finite");
+    return M;
+  }
+
+  void primitive(const tinygltf::Primitive& pr, const Eigen::Matrix4d& M, const std::string& where,
+                 GltfAsset& out) const {
+    if (pr.mode != TINYGLTF_MODE_TRIANGLES && pr.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        pr.mode != TINYGLTF_MODE_TRIANGLE_FAN && pr.mode != -1)
+      return;  // points and lines have no surface
+    const auto attribute = [&](const char* name) {
+      const auto it = pr.attributes.find(name);
+      return it == pr.attributes.end() ? -1 : it->second;
+    };
+    const std::string at = where + ".attributes.";
+    if (attribute("POSITION") < 0) fail(where + ".attributes", "has no POSITION");
+    const std::vector<double> P =
+        read(attribute("POSITION"), at + "POSITION", TINYGLTF_TYPE_VEC3, false, false);
+    const std::size_t nv = P.size() / 3;
+    GltfPrimitive g;
+    g.where = where;
+    g.material = pr.material;
+    const Eigen::Matrix3d A = M.topLeftCorner<3, 3>();
+    const Eigen::Matrix3d Nm = A.inverse().transpose();
+    if (!Nm.allFinite()) fail(where, "the node's transform is singular");
+    for (std::size_t i = 0; i < nv; ++i)
+      g.mesh.positions.push_back(A * Vec3(P[3 * i], P[3 * i + 1], P[3 * i + 2]) +
+                                 M.topRightCorner<3, 1>());
+    if (attribute("NORMAL") >= 0) {
+      const std::vector<double> N =
+          read(attribute("NORMAL"), at + "NORMAL", TINYGLTF_TYPE_VEC3, true, false);
+      if (N.size() != P.size())
+        fail(at + "NORMAL",
+             std::to_string(N.size() / 3) + " normals for " + std::to_string(nv) + " positions");
+      for (std::size_t i = 0; i < nv; ++i) {
+        const Vec3 n = Nm * Vec3(N[3 * i], N[3 * i + 1], N[3 * i + 2]);
+        if (!(n.squaredNorm() > 0)) fail(at + "NORMAL", "normal " + std::to_string(i) + " is zero");
+        g.mesh.normals.push_back(n.normalized());
+      }
+    }
+    if (attribute("TEXCOORD_0") >= 0) {
+      const std::vector<double> T =
+          read(attribute("TEXCOORD_0"), at + "TEXCOORD_0", TINYGLTF_TYPE_VEC2, true, false);
+      if (T.size() / 2 != nv)
+        fail(at + "TEXCOORD_0", std::to_string(T.size() / 2) + " coordinates for " +
+                                    std::to_string(nv) + " positions");
+      for (std::size_t i = 0; i < nv; ++i) g.mesh.uvs.emplace_back(T[2 * i], 1 - T[2 * i + 1]);
+    }
+    if (attribute("TANGENT") >= 0) {
+      const std::vector<double> T =
+          read(attribute("TANGENT"), at + "TANGENT", TINYGLTF_TYPE_VEC4, true, false);
+      if (T.size() / 4 != nv)
+        fail(at + "TANGENT",
+             std::to_string(T.size() / 4) + " tangents for " + std::to_string(nv) + " positions");
+      for (std::size_t i = 0; i < nv; ++i) {
+        const Vec3 t = A * Vec3(T[4 * i], T[4 * i + 1], T[4 * i + 2]);
+        const double w = T[4 * i + 3];
+        if (!(t.squaredNorm() > 0) || (w != 1 && w != -1))
+          fail(at + "TANGENT",
+               "tangent " + std::to_string(i) + " is zero or its w is not ±1 (the bitangent sign)");
+        g.tangents.emplace_back(t.normalized().x(), t.normalized().y(), t.normalized().z(), w);
+      }
+    }
+    std::vector<std::size_t> index;
+    if (pr.indices >= 0) {
+      const std::vector<double> I =
+          read(pr.indices, where + ".indices", TINYGLTF_TYPE_SCALAR, false, true);
+      index.reserve(I.size());
+      for (std::size_t k = 0; k < I.size(); ++k) {
+        if (!(I[k] >= 0 && I[k] < static_cast<double>(nv)) || I[k] != std::floor(I[k]))
+          fail(where + ".indices", "index " + std::to_string(k) + " = " +
+                                       std::to_string(static_cast<long long>(I[k])) +
+                                       " is not a vertex (" + std::to_string(nv) + " of them)");
+        index.push_back(static_cast<std::size_t>(I[k]));
+      }
+    } else {
+      index.resize(nv);
+      for (std::size_t i = 0; i < nv; ++i) index[i] = i;
+    }
+    const bool flip = A.determinant() < 0;
+    const auto add = [&](std::size_t a, std::size_t b, std::size_t c) {
+      if (flip) std::swap(b, c);
+      g.mesh.triangles.push_back({static_cast<int>(a), static_cast<int>(b), static_cast<int>(c)});
+    };
+    if (pr.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      for (std::size_t k = 0; k + 2 < index.size(); ++k)
+        k % 2 ? add(index[k + 1], index[k], index[k + 2])
+              : add(index[k], index[k + 1], index[k + 2]);
+    } else if (pr.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+      for (std::size_t k = 1; k + 1 < index.size(); ++k) add(index[0], index[k], index[k + 1]);
+    } else {
+      if (index.size() % 3)
+        fail(pr.indices >= 0 ? where + ".indices" : at + "POSITION",
+             std::to_string(index.size()) + " corners is not a whole number of triangles");
+      for (std::size_t k = 0; k + 2 < index.size(); k += 3)
+        add(index[k], index[k + 1], index[k + 2]);
+    }
+    out.primitives.push_back(std::move(g));
+  }
+};
+
+}  // namespace
+
+GltfAsset read_gltf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".gltf" && ext != ".glb")
+    throw GltfError(path + ": not a glTF file (expected .gltf or .glb)");
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw GltfError(path + ": cannot open (" + ec.message() + ")");
+  // tinygltf holds the file, its decoded buffers and the parsed JSON at once.
+  try {
+    check_memory(static_cast<std::size_t>(bytes) * 8,
+                 path + ": a glTF file of " + std::to_string(bytes) + " bytes");
+  } catch (const Error& e) {
+    throw GltfError(e.what());
+  }
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(keep_image_undecoded, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw GltfError(path + ": " + (err.empty() ? "cannot read" : err));
+  }
+  const Reader r{model, path};
+  GltfAsset out;
+  std::vector<int> roots;
+  const int scene = model.defaultScene >= 0 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
+  if (scene >= 0) {
+    if (static_cast<std::size_t>(scene) >= model.scenes.size())
+      r.fail("scene", "scene " + std::to_string(scene) + " does not exist");
+    roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
+  } else {  // no scenes: every node that is nobody's child
+    std::vector<char> child(model.nodes.size());
+    for (const tinygltf::Node& n : model.nodes)
+      for (const int c : n.children)
+        if (c >= 0 && static_cast<std::size_t>(c) < child.size())
+          child[static_cast<std::size_t>(c)] = 1;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) roots.push_back(static_cast<int>(i));
+  }
+  std::set<int> on_path;
+  const std::function<void(int, const Eigen::Matrix4d&)> visit =
+      [&](int i, const Eigen::Matrix4d& parent) {
+        const std::string where = "nodes[" + std::to_string(i) + "]";
+        if (i < 0 || static_cast<std::size_t>(i) >= model.nodes.size())
+          r.fail(where,
+                 "does not exist (the file has " + std::to_string(model.nodes.size()) + " nodes)");
+        if (!on_path.insert(i).second)
+          r.fail(where, "is its own ancestor (a cycle in the node tree)");
+        const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(i)];
+        const Eigen::Matrix4d M = parent * r.local(n, where);
+        if (n.mesh >= 0) {
+          if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
+            r.fail(where + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist");
+          const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(n.mesh)];
+          for (std::size_t p = 0; p < mesh.primitives.size(); ++p)
+            r.primitive(
+                mesh.primitives[p], M,
+                "meshes[" + std::to_string(n.mesh) + "].primitives[" + std::to_string(p) + "]",
+                out);
+        }
+        for (const int c : n.children) visit(c, M);
+        on_path.erase(i);
+      };
+  for (const int i : roots) visit(i, Eigen::Matrix4d::Identity());
+  if (out.primitives.empty()) throw GltfError(path + ": the scene has no triangles");
+  return out;
+}
+
+TriangleMesh merge_primitives(const GltfAsset& asset) {
+  TriangleMesh m;
+  bool normals = true, uvs = true;
+  for (const GltfPrimitive& p : asset.primitives)
+    normals &= !p.mesh.normals.empty(), uvs &= !p.mesh.uvs.empty();
+  for (const GltfPrimitive& p : asset.primitives) {
+    const int base = static_cast<int>(m.positions.size());
+    m.positions.insert(m.positions.end(), p.mesh.positions.begin(), p.mesh.positions.end());
+    if (normals) m.normals.insert(m.normals.end(), p.mesh.normals.begin(), p.mesh.normals.end());
+    if (uvs) m.uvs.insert(m.uvs.end(), p.mesh.uvs.begin(), p.mesh.uvs.end());
+    for (const auto& t : p.mesh.triangles)
+      m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  return m;
+}
+
+}  // namespace wrinkle::scene
