@@ -78,6 +78,66 @@ const std::string& image_file(const std::string& ext) {
   return f;
 }
 
+// A 708 × 708 quad grid of a torus as a .glb: 1,002,528 indexed triangles with normals and
+// UVs (float, as glTF stores them), written byte by byte (header, JSON chunk, BIN chunk).
+const std::string& gltf_file() {
+  static std::string f;
+  if (!f.empty()) return f;
+  f = (folder() / "torus.glb").string();
+  constexpr int n = 708;
+  std::vector<float> p, nn, t;
+  std::vector<std::uint32_t> idx;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double a = 2 * kPi * i / n, b = 2 * kPi * j / n;
+      const Vec3 c(std::cos(a), std::sin(a), 0),
+          q = c * (1 + 0.4 * std::cos(b)) + Vec3(0, 0, 0.4 * std::sin(b));
+      const Vec3 m = c * std::cos(b) + Vec3(0, 0, std::sin(b));
+      for (int k = 0; k < 3; ++k)
+        p.push_back(static_cast<float>(q[k])), nn.push_back(static_cast<float>(m[k]));
+      t.push_back(static_cast<float>(i) / n), t.push_back(static_cast<float>(j) / n);
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = static_cast<std::uint32_t>(j * (n + 1) + i), b = a + 1, c = a + n + 2,
+                          d = a + n + 1;
+      for (const std::uint32_t x : {a, b, c, a, c, d}) idx.push_back(x);
+    }
+  std::string bin;
+  const auto append = [&](const void* data, std::size_t bytes) {
+    const std::size_t at = bin.size();
+    bin.append(static_cast<const char*>(data), bytes);
+    return at;
+  };
+  const std::size_t op = append(p.data(), p.size() * 4), on = append(nn.data(), nn.size() * 4),
+                    ot = append(t.data(), t.size() * 4), oi = append(idx.data(), idx.size() * 4);
+  const std::size_t nv = p.size() / 3;
+  std::ostringstream js;
+  js << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+     << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3}]}],)"
+     << R"("buffers":[{"byteLength":)" << bin.size() << "}],"
+     << R"("bufferViews":[{"buffer":0,"byteOffset":)" << op << R"(,"byteLength":)" << p.size() * 4
+     << R"(},{"buffer":0,"byteOffset":)" << on << R"(,"byteLength":)" << nn.size() * 4
+     << R"(},{"buffer":0,"byteOffset":)" << ot << R"(,"byteLength":)" << t.size() * 4
+     << R"(},{"buffer":0,"byteOffset":)" << oi << R"(,"byteLength":)" << idx.size() * 4 << "}],"
+     << R"("accessors":[{"bufferView":0,"componentType":5126,"count":)" << nv
+     << R"(,"type":"VEC3","min":[-1.4,-1.4,-0.4],"max":[1.4,1.4,0.4]},)"
+     << R"({"bufferView":1,"componentType":5126,"count":)" << nv << R"(,"type":"VEC3"},)"
+     << R"({"bufferView":2,"componentType":5126,"count":)" << nv << R"(,"type":"VEC2"},)"
+     << R"({"bufferView":3,"componentType":5125,"count":)" << idx.size()
+     << R"(,"type":"SCALAR"}]})";
+  std::string json = js.str();
+  while (json.size() % 4) json += ' ';
+  while (bin.size() % 4) bin += '\0';
+  std::ofstream out(f, std::ios::binary);
+  const auto u32 = [&](std::uint32_t x) { out.write(reinterpret_cast<const char*>(&x), 4); };
+  out.write("glTF", 4), u32(2),
+      u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+  u32(static_cast<std::uint32_t>(json.size())), out.write("JSON", 4), out << json;
+  u32(static_cast<std::uint32_t>(bin.size())), out.write("BIN\0", 4), out << bin;
+  return f;
+}
+
 void run_file(benchmark::State& state, const std::string& path, void (*read)(const std::string&)) {
   for (auto _ : state) read(path);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
@@ -91,6 +151,21 @@ void BM_Mesh(benchmark::State& state, const char* ext) {
 BENCHMARK_CAPTURE(BM_Mesh, obj, "obj")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mesh, off, "off")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Mesh, ply, "ply")->Unit(benchmark::kMillisecond);
+
+// Issue 17's goal: import plus MikkTSpace of a 1 M-triangle glTF in ≤ 1.5 s on one core.
+void BM_GltfImport(benchmark::State& state) {
+  run_file(state, gltf_file(),
+           [](const std::string& p) { benchmark::DoNotOptimize(read_gltf(p)); });
+}
+BENCHMARK(BM_GltfImport)->Unit(benchmark::kMillisecond);
+
+void BM_GltfImportMikkTSpace(benchmark::State& state) {
+  run_file(state, gltf_file(), [](const std::string& p) {
+    const TriangleMesh m = merge_primitives(read_gltf(p));
+    benchmark::DoNotOptimize(mikktspace_tangents(m));
+  });
+}
+BENCHMARK(BM_GltfImportMikkTSpace)->Unit(benchmark::kMillisecond);
 
 void BM_Image(benchmark::State& state, const char* ext) {
   run_file(state, image_file(ext),

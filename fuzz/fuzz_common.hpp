@@ -37,9 +37,7 @@ inline void exercise(const SurfaceSet& s) {
     for (double a : {0.0, 0.5, 1.0})
       for (double b : {0.0, 0.5, 1.0}) {
         const double u = d.u0 + a * d.u_extent(), v = d.v0 + b * d.v_extent();
-        if (s.subdivision && s.subdivision->options().scheme == SubdivisionScheme::loop &&
-            a + b > 1)
-          continue;
+        if (s.face(f).triangular() && a + b > 1) continue;
         const SurfaceFrame fr = s.face(f).frame(u, v);
         require(fr.n.allFinite(), "frame normal finite");
         require(std::abs(fr.n.norm() - 1) < 1e-9, "frame normal unit");

@@ -45,10 +45,12 @@ struct Reader {
     }
   }
 
-  // Accessor `index` as count × components doubles (normalized integers mapped to [0, 1] or
-  // [−1, 1]), checked against its buffer view and buffer.
-  std::vector<double> read(int index, const std::string& where, int type, bool allow_normalized,
-                           bool allow_integers) const {
+  // Accessor `index`, checked against its buffer view and buffer: its element count, then
+  // fn(i, x) for each element i with its components x[0 … 3] as doubles (normalized integers
+  // mapped to [0, 1] or [−1, 1]).
+  template <class Fn>
+  std::size_t read(int index, const std::string& where, int type, bool allow_normalized,
+                   bool allow_integers, Fn fn) const {
     if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
       fail(where, "accessor " + std::to_string(index) + " does not exist (the file has " +
                       std::to_string(model.accessors.size()) + ")");
@@ -82,11 +84,12 @@ struct Reader {
       fail(at, "component type " + std::to_string(a.componentType) +
                    (allow_normalized ? " must be float or normalized" : " must be float"));
     const std::size_t count = a.count;
-    std::vector<double> out;
+    // What the caller will keep per element (a Vec3 or so, and its share of the triangles).
+    check_memory(count * 64, file + ": " + at);
     if (a.bufferView < 0) {  // no data: zeros, as the spec says
-      check_memory(count * static_cast<std::size_t>(comps) * sizeof(double), file + ": " + at);
-      out.assign(count * static_cast<std::size_t>(comps), 0.0);
-      return out;
+      const double zero[4] = {0, 0, 0, 0};
+      for (std::size_t i = 0; i < count; ++i) fn(i, zero);
+      return count;
     }
     if (static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
       fail(at, "buffer view " + std::to_string(a.bufferView) + " does not exist");
@@ -115,10 +118,9 @@ struct Reader {
                    std::to_string(a.byteOffset) + " run past buffer view " +
                    std::to_string(a.bufferView) + " (" + std::to_string(view.byteLength) +
                    " bytes)");
-    check_memory(count * static_cast<std::size_t>(comps) * sizeof(double), file + ": " + at);
-    out.resize(count * static_cast<std::size_t>(comps));
     const unsigned char* base = data.data() + view.byteOffset + a.byteOffset;
-    for (std::size_t i = 0; i < count; ++i)
+    double x4[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < count; ++i) {
       for (int c = 0; c < comps; ++c) {
         const unsigned char* p = base + i * stride + static_cast<std::size_t>(c * size);
         double x = 0;
@@ -156,9 +158,11 @@ struct Reader {
           }
         }
         if (!std::isfinite(x)) fail(at, "element " + std::to_string(i) + " is not finite");
-        out[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] = x;
+        x4[c] = x;
       }
-    return out;
+      fn(i, static_cast<const double*>(x4));
+    }
+    return count;
   }
 
   Eigen::Matrix4d local(const tinygltf::Node& n, const std::string& where) const {
@@ -199,69 +203,66 @@ struct Reader {
     };
     const std::string at = where + ".attributes.";
     if (attribute("POSITION") < 0) fail(where + ".attributes", "has no POSITION");
-    const std::vector<double> P =
-        read(attribute("POSITION"), at + "POSITION", TINYGLTF_TYPE_VEC3, false, false);
-    const std::size_t nv = P.size() / 3;
     GltfPrimitive g;
     g.where = where;
     g.material = pr.material;
     const Eigen::Matrix3d A = M.topLeftCorner<3, 3>();
+    const Vec3 shift = M.topRightCorner<3, 1>();
     const Eigen::Matrix3d Nm = A.inverse().transpose();
     if (!Nm.allFinite()) fail(where, "the node's transform is singular");
-    for (std::size_t i = 0; i < nv; ++i)
-      g.mesh.positions.push_back(A * Vec3(P[3 * i], P[3 * i + 1], P[3 * i + 2]) +
-                                 M.topRightCorner<3, 1>());
-    if (attribute("NORMAL") >= 0) {
-      const std::vector<double> N =
-          read(attribute("NORMAL"), at + "NORMAL", TINYGLTF_TYPE_VEC3, true, false);
-      if (N.size() != P.size())
-        fail(at + "NORMAL",
-             std::to_string(N.size() / 3) + " normals for " + std::to_string(nv) + " positions");
-      for (std::size_t i = 0; i < nv; ++i) {
-        const Vec3 n = Nm * Vec3(N[3 * i], N[3 * i + 1], N[3 * i + 2]);
-        if (!(n.squaredNorm() > 0)) fail(at + "NORMAL", "normal " + std::to_string(i) + " is zero");
-        g.mesh.normals.push_back(n.normalized());
-      }
-    }
-    if (attribute("TEXCOORD_0") >= 0) {
-      const std::vector<double> T =
-          read(attribute("TEXCOORD_0"), at + "TEXCOORD_0", TINYGLTF_TYPE_VEC2, true, false);
-      if (T.size() / 2 != nv)
-        fail(at + "TEXCOORD_0", std::to_string(T.size() / 2) + " coordinates for " +
-                                    std::to_string(nv) + " positions");
-      for (std::size_t i = 0; i < nv; ++i) g.mesh.uvs.emplace_back(T[2 * i], 1 - T[2 * i + 1]);
-    }
-    if (attribute("TANGENT") >= 0) {
-      const std::vector<double> T =
-          read(attribute("TANGENT"), at + "TANGENT", TINYGLTF_TYPE_VEC4, true, false);
-      if (T.size() / 4 != nv)
+    const int position = attribute("POSITION");
+    if (position >= 0 && static_cast<std::size_t>(position) < model.accessors.size())
+      g.mesh.positions.reserve(model.accessors[static_cast<std::size_t>(position)].count);
+    const std::size_t nv = read(position, at + "POSITION", TINYGLTF_TYPE_VEC3, false, false,
+                                [&](std::size_t, const double* x) {
+                                  g.mesh.positions.push_back(A * Vec3(x[0], x[1], x[2]) + shift);
+                                });
+    // An attribute of one element per vertex, each given to `keep`.
+    const auto per_vertex = [&](const char* name, int type, auto keep) {
+      const int k = attribute(name);
+      if (k < 0) return false;
+      if (static_cast<std::size_t>(k) < model.accessors.size() &&
+          model.accessors[static_cast<std::size_t>(k)].count != nv)
+        fail(at + name, std::to_string(model.accessors[static_cast<std::size_t>(k)].count) +
+                            " elements for " + std::to_string(nv) + " positions");
+      read(k, at + name, type, true, false, keep);
+      return true;
+    };
+    g.mesh.normals.reserve(attribute("NORMAL") >= 0 ? nv : 0);
+    per_vertex("NORMAL", TINYGLTF_TYPE_VEC3, [&](std::size_t i, const double* x) {
+      const Vec3 n = Nm * Vec3(x[0], x[1], x[2]);
+      if (!(n.squaredNorm() > 0)) fail(at + "NORMAL", "normal " + std::to_string(i) + " is zero");
+      g.mesh.normals.push_back(n.normalized());
+    });
+    g.mesh.uvs.reserve(attribute("TEXCOORD_0") >= 0 ? nv : 0);
+    per_vertex("TEXCOORD_0", TINYGLTF_TYPE_VEC2,
+               [&](std::size_t, const double* x) { g.mesh.uvs.emplace_back(x[0], 1 - x[1]); });
+    per_vertex("TANGENT", TINYGLTF_TYPE_VEC4, [&](std::size_t i, const double* x) {
+      const Vec3 t = A * Vec3(x[0], x[1], x[2]);
+      if (!(t.squaredNorm() > 0) || (x[3] != 1 && x[3] != -1))
         fail(at + "TANGENT",
-             std::to_string(T.size() / 4) + " tangents for " + std::to_string(nv) + " positions");
-      for (std::size_t i = 0; i < nv; ++i) {
-        const Vec3 t = A * Vec3(T[4 * i], T[4 * i + 1], T[4 * i + 2]);
-        const double w = T[4 * i + 3];
-        if (!(t.squaredNorm() > 0) || (w != 1 && w != -1))
-          fail(at + "TANGENT",
-               "tangent " + std::to_string(i) + " is zero or its w is not ±1 (the bitangent sign)");
-        g.tangents.emplace_back(t.normalized().x(), t.normalized().y(), t.normalized().z(), w);
-      }
-    }
+             "tangent " + std::to_string(i) + " is zero or its w is not ±1 (the bitangent sign)");
+      const Vec3 u = t.normalized();
+      g.tangents.emplace_back(u.x(), u.y(), u.z(), x[3]);
+    });
     std::vector<std::size_t> index;
     if (pr.indices >= 0) {
-      const std::vector<double> I =
-          read(pr.indices, where + ".indices", TINYGLTF_TYPE_SCALAR, false, true);
-      index.reserve(I.size());
-      for (std::size_t k = 0; k < I.size(); ++k) {
-        if (!(I[k] >= 0 && I[k] < static_cast<double>(nv)) || I[k] != std::floor(I[k]))
-          fail(where + ".indices", "index " + std::to_string(k) + " = " +
-                                       std::to_string(static_cast<long long>(I[k])) +
-                                       " is not a vertex (" + std::to_string(nv) + " of them)");
-        index.push_back(static_cast<std::size_t>(I[k]));
-      }
+      if (static_cast<std::size_t>(pr.indices) < model.accessors.size())
+        index.reserve(model.accessors[static_cast<std::size_t>(pr.indices)].count);
+      read(pr.indices, where + ".indices", TINYGLTF_TYPE_SCALAR, false, true,
+           [&](std::size_t k, const double* x) {
+             if (!(x[0] < static_cast<double>(nv)))
+               fail(where + ".indices", "index " + std::to_string(k) + " = " +
+                                            std::to_string(static_cast<long long>(x[0])) +
+                                            " is not a vertex (" + std::to_string(nv) +
+                                            " of them)");
+             index.push_back(static_cast<std::size_t>(x[0]));
+           });
     } else {
       index.resize(nv);
       for (std::size_t i = 0; i < nv; ++i) index[i] = i;
     }
+    g.mesh.triangles.reserve(index.size() / 3);
     const bool flip = A.determinant() < 0;
     const auto add = [&](std::size_t a, std::size_t b, std::size_t c) {
       if (flip) std::swap(b, c);
@@ -305,8 +306,13 @@ GltfAsset read_gltf(const std::string& path) {
   loader.SetImageLoader(keep_image_undecoded, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  bool ok = false;
+  try {  // tinygltf reports by its return value, but its JSON library may throw
+    ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                       : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  } catch (const std::exception& e) {
+    throw GltfError(path + ": " + e.what());
+  }
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw GltfError(path + ": " + (err.empty() ? "cannot read" : err));
@@ -355,6 +361,11 @@ GltfAsset read_gltf(const std::string& path) {
   for (const int i : roots) visit(i, Eigen::Matrix4d::Identity());
   if (out.primitives.empty()) throw GltfError(path + ": the scene has no triangles");
   return out;
+}
+
+TriangleMesh merge_primitives(GltfAsset&& asset) {
+  if (asset.primitives.size() == 1) return std::move(asset.primitives[0].mesh);
+  return merge_primitives(static_cast<const GltfAsset&>(asset));
 }
 
 TriangleMesh merge_primitives(const GltfAsset& asset) {

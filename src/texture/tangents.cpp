@@ -271,7 +271,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   // Output: each good corner its group's frame; a corner no group reaches keeps the
   // reference's default frame, T = (1, 0, 0), w = −1.
   std::vector<Eigen::Vector4d> out(3 * nt, Eigen::Vector4d(1, 0, 0, -1));
-  std::vector<int> writer(3 * nt, -1);  // the group that wrote each corner
+  const auto writer = [&](std::size_t i) { return info[i / 3].group[i % 3]; };  // −1: none
   for (Vec3& t : sums) t = normalized_or_zero(t);
   for (const std::size_t f : good)
     for (std::size_t c = 0; c < 3; ++c)
@@ -279,7 +279,6 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
         const Vec3& t = sums[static_cast<std::size_t>(g)];
         out[3 * f + c] = Eigen::Vector4d(t.x(), t.y(), t.z(),
                                          group_orient[static_cast<std::size_t>(g)] ? 1 : -1);
-        writer[3 * f + c] = g;
       }
   // The reference keeps one frame per quad corner: a corner in both triangles of a quad that
   // two groups write gets the normalized mean, with the later group's sign; one written once
@@ -295,14 +294,14 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       const long long j = corner_in(f + 1, vertex(f, static_cast<int>(c)));
       if (j < 0) continue;
       const std::size_t i = 3 * f + c, k = static_cast<std::size_t>(j);
-      if (writer[i] >= 0 && writer[k] >= 0 && out[i].head<3>() != out[k].head<3>()) {
+      if (writer(i) >= 0 && writer(k) >= 0 && out[i].head<3>() != out[k].head<3>()) {
         const Vec3 t = normalized_or_zero(Vec3(out[i].head<3>() + out[k].head<3>()));
-        const double w = (writer[i] > writer[k] ? out[i] : out[k]).w();
+        const double w = (writer(i) > writer(k) ? out[i] : out[k]).w();
         out[i] = out[k] = Eigen::Vector4d(t.x(), t.y(), t.z(), w);
-      } else if (writer[i] >= 0 && writer[k] >= 0) {
-        out[i].w() = out[k].w() = (writer[i] > writer[k] ? out[i] : out[k]).w();
-      } else if (writer[i] >= 0 || writer[k] >= 0) {
-        (writer[i] >= 0 ? out[k] : out[i]) = writer[i] >= 0 ? out[i] : out[k];
+      } else if (writer(i) >= 0 && writer(k) >= 0) {
+        out[i].w() = out[k].w() = (writer(i) > writer(k) ? out[i] : out[k]).w();
+      } else if (writer(i) >= 0 || writer(k) >= 0) {
+        (writer(i) >= 0 ? out[k] : out[i]) = writer(i) >= 0 ? out[i] : out[k];
       }
     }
   }

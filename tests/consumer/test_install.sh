@@ -10,9 +10,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if [[ $mode == partial ]]; then
   # Issue 15.15: `cmake --install` after scripts/demo failed on the Python module the demo never
-  # built. Debug (-O0) keeps this build short; the targets are the demo's minus the gallery.
+  # built. -O0 without debug information keeps this build short (148 s with -g on 2 cores);
+  # the targets are the demo's minus the gallery.
   build=$tmp/partial
-  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DWRINKLE_BUILD_TESTS=OFF >/dev/null
+  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 \
+    -DWRINKLE_BUILD_TESTS=OFF >/dev/null
   cmake --build "$build" --target wrinkle_cli >/dev/null
 fi
 cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"

@@ -148,14 +148,22 @@ TEST_CASE("glTF import: node transforms, indexed and loose triangles, .gltf and 
 TEST_CASE("Malformed glTF files are refused, naming the file and the JSON path",
           "[gltf][issue17]") {
   const std::string path = temp("bad.gltf");
-  {  // an accessor that claims more normals than its buffer view holds
+  {  // an accessor that claims more positions than its buffer view holds
     tinygltf::Model m = quad_model();
-    m.accessors[1].count = 1000;
+    m.accessors[0].count = 1000;
     write(m, path);
-    CHECK_THROWS_WITH(read_gltf(path), Catch::Matchers::Contains(
-                                           "bad.gltf: meshes[0].primitives[0].attributes.NORMAL "
-                                           "(accessors[1])") &&
-                                           Catch::Matchers::Contains("run past"));
+    CHECK_THROWS_WITH(read_gltf(path),
+                      Catch::Matchers::Contains("bad.gltf: meshes[0].primitives[0].attributes."
+                                                "POSITION (accessors[0]): 1000 elements of 12 "
+                                                "bytes") &&
+                          Catch::Matchers::Contains("run past buffer view 0 (48 bytes)"));
+  }
+  {  // fewer normals than positions
+    tinygltf::Model m = quad_model();
+    m.accessors[1].count = 3;
+    write(m, path);
+    CHECK_THROWS_WITH(read_gltf(path),
+                      Catch::Matchers::Contains("attributes.NORMAL: 3 elements for 4 positions"));
   }
   {  // wrong accessor type
     tinygltf::Model m = quad_model();
