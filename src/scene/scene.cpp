@@ -314,7 +314,9 @@ Scene scene_from(const json& j, const Context& cx) {
       ob.resolution_v =
           static_cast<int>(Reader::as_integer(rr[1], o.at("resolution") + "[1]", 1, 4096));
     } else {
-      ob.resolution = static_cast<int>(o.integer_or("resolution", 32, 1, 4096));
+      // A mesh's faces are its triangles: one cell each by default (the mesh as it is).
+      ob.resolution =
+          static_cast<int>(o.integer_or("resolution", ob.surface.mesh ? 1 : 32, 1, 4096));
     }
     if (o.has("material")) ob.material = material_from(o.field("material"), o.at("material"), cx);
     ob.displace = o.bool_or("displace", false);

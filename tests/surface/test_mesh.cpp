@@ -213,3 +213,56 @@ TEST_CASE("Bad meshes and mesh specs are refused, naming the file and the proble
   for (const char* n : {"mixed.obj", "zero.obj", "opposed.obj", "range.obj"})
     std::filesystem::remove(dir + "/wrinkle_bad_" + std::to_string(::getpid()) + n);
 }
+
+TEST_CASE(
+    "A fine mesh of a sphere renders like the sphere; a coarse one shows its facets only "
+    "where the exact normal is asked for",
+    "[mesh][render][issue17]") {
+  // The sphere tessellated with its exact normals as vertex normals, written as OBJ and
+  // rendered as a mesh, against the analytic sphere. First-order shading of a flat bump uses
+  // the shading normal: fine meshes match the sphere (mean difference small), and on a coarse
+  // mesh the exact normal (the facets') differs from the shading normal much more.
+  const auto mesh_of_sphere = [](int resolution) {
+    TessellateOptions o;
+    o.resolution = resolution;
+    const Tessellation t = tessellate(make_surface_set(R"({"type":"sphere","radius":1})"), o);
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("wrinkle_render_sphere_" + std::to_string(::getpid()) + "_" +
+                               std::to_string(resolution) + ".obj"))
+                                 .string();
+    write_triangle_mesh(path, t.mesh);
+    return path;
+  };
+  const auto scene = [](const std::string& surface, const char* bump) {
+    return make_scene(std::string(R"({"camera": {"view": [{"translate": [0, 0, -3.4]}], "fovy": 40},
+      "lights": [{"position": [3, 4, 3]}],
+      "objects": [{"surface": )") +
+                      surface +
+                      R"(, "bump": {"type": "constant", "value": 0},
+        "material": {"albedo": [0.9, 0.5, 0.2], "specular": 0.3, "shininess": 30, "bump": ")" +
+                      bump + R"("}}],
+      "settings": {"width": 96, "height": 96}})");
+  };
+  const auto mean_difference = [](const Image& a, const Image& b) {
+    double sum = 0;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x)
+        for (int c = 0; c < 3; ++c) sum += std::abs(a.at(x, y, c) - b.at(x, y, c));
+    return sum / (3.0 * a.width() * a.height());
+  };
+  const Image sphere = render(scene(R"({"type":"sphere","radius":1})", "first-order"));
+  const std::string fine = mesh_of_sphere(96), coarse = mesh_of_sphere(8);
+  const auto spec = [](const std::string& p) { return R"({"type":"mesh","path":")" + p + "\"}"; };
+  const double fine_diff = mean_difference(render(scene(spec(fine), "first-order")), sphere);
+  const double coarse_shading = mean_difference(render(scene(spec(coarse), "first-order")), sphere);
+  const double coarse_exact = mean_difference(render(scene(spec(coarse), "exact")), sphere);
+  INFO("mean |difference| to the sphere: fine " << fine_diff << ", coarse shading normal "
+                                                << coarse_shading << ", coarse exact "
+                                                << coarse_exact);
+  CHECK(fine_diff < 0.004);
+  // Both coarse renders differ from the sphere at the polygonal silhouette (0.019 measured);
+  // the facets add as much again where the exact normal is used (0.036): were the exact normal
+  // the shading normal, the two would be equal.
+  CHECK(coarse_exact > 1.5 * coarse_shading);
+  std::filesystem::remove(fine), std::filesystem::remove(coarse);
+}
