@@ -363,16 +363,32 @@ GltfAsset read_gltf(const std::string& path) {
   return out;
 }
 
+namespace {
+// The file's per-vertex tangents as per-corner ones.
+void add_corner_tangents(const GltfPrimitive& p, TriangleMesh& m) {
+  for (const auto& t : p.mesh.triangles)
+    for (const int v : t) m.corner_tangents.push_back(p.tangents[static_cast<std::size_t>(v)]);
+}
+}  // namespace
+
 TriangleMesh merge_primitives(GltfAsset&& asset) {
-  if (asset.primitives.size() == 1) return std::move(asset.primitives[0].mesh);
+  if (asset.primitives.size() == 1) {
+    GltfPrimitive& p = asset.primitives[0];
+    TriangleMesh m = std::move(p.mesh);
+    if (!p.tangents.empty() && !m.normals.empty()) {
+      p.mesh.triangles = m.triangles;  // add_corner_tangents reads them there
+      add_corner_tangents(p, m);
+    }
+    return m;
+  }
   return merge_primitives(static_cast<const GltfAsset&>(asset));
 }
 
 TriangleMesh merge_primitives(const GltfAsset& asset) {
   TriangleMesh m;
-  bool normals = true, uvs = true;
+  bool normals = true, uvs = true, tangents = true;
   for (const GltfPrimitive& p : asset.primitives)
-    normals &= !p.mesh.normals.empty(), uvs &= !p.mesh.uvs.empty();
+    normals &= !p.mesh.normals.empty(), uvs &= !p.mesh.uvs.empty(), tangents &= !p.tangents.empty();
   for (const GltfPrimitive& p : asset.primitives) {
     const int base = static_cast<int>(m.positions.size());
     m.positions.insert(m.positions.end(), p.mesh.positions.begin(), p.mesh.positions.end());

@@ -17,6 +17,7 @@
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/texture/height_map.hpp"
 #include "wrinkle/texture/normal_map.hpp"
+#include "wrinkle/texture/tangents.hpp"
 
 namespace wrinkle::detail {
 
@@ -129,13 +130,16 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     const std::string resolved = cx.resolve(file);
     const bool uv = r.choice_or("bump_coordinates", {"uv", "barycentric"}) == "uv";
     r.finish();
-    auto mesh = std::make_shared<const TriangleMesh>(
-        read_named_file(cx, r.at("path"), file, [](const std::string& f) {
-          const std::string ext = std::filesystem::path(f).extension().string();
-          if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB")
-            return merge_primitives(read_gltf(f));
-          return read_triangle_mesh(f);
-        }));
+    TriangleMesh loaded = read_named_file(cx, r.at("path"), file, [](const std::string& f) {
+      const std::string ext = std::filesystem::path(f).extension().string();
+      if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB")
+        return merge_primitives(read_gltf(f));
+      return read_triangle_mesh(f);
+    });
+    // Normal maps decode in the per-corner MikkTSpace frame (a file's own tangents stand).
+    if (loaded.corner_tangents.empty() && !loaded.normals.empty() && !loaded.uvs.empty())
+      loaded.corner_tangents = mikktspace_tangents(loaded);
+    auto mesh = std::make_shared<const TriangleMesh>(std::move(loaded));
     SurfaceSet set;
     set.faces = mesh_faces(mesh, resolved);
     set.mesh = mesh;

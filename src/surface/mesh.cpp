@@ -12,7 +12,7 @@ namespace {
 class MeshTriangle final : public Surface {
  public:
   MeshTriangle(std::shared_ptr<const TriangleMesh> mesh, std::size_t face)
-      : mesh_(std::move(mesh)), tri_(mesh_->triangles[face]) {}
+      : mesh_(std::move(mesh)), face_(face), tri_(mesh_->triangles[face]) {}
 
   SurfaceSample eval(double u, double v) const override {
     SurfaceSample s;
@@ -45,6 +45,18 @@ class MeshTriangle final : public Surface {
     return s;
   }
 
+  std::optional<TangentSpace> tangent_space(double u, double v) const override {
+    const auto& t = mesh_->corner_tangents;
+    if (t.empty() || mesh_->normals.empty()) return std::nullopt;
+    const std::size_t c = 3 * face_;
+    const double a = 1 - u - v;
+    TangentSpace s;
+    s.N = a * N(0) + u * N(1) + v * N(2);
+    s.T = a * t[c].head<3>() + u * t[c + 1].head<3>() + v * t[c + 2].head<3>();
+    s.w = a * t[c].w() + u * t[c + 1].w() + v * t[c + 2].w();
+    return s;
+  }
+
   ShadingSample shading(double u, double v) const override {
     if (!shaded()) return Surface::shading(u, v);
     const Vec3 &a = N(0), &b = N(1), &c = N(2);
@@ -67,6 +79,7 @@ class MeshTriangle final : public Surface {
   }
 
   std::shared_ptr<const TriangleMesh> mesh_;
+  std::size_t face_;
   std::array<int, 3> tri_;
 };
 
@@ -89,6 +102,10 @@ std::vector<SurfacePtr> mesh_faces(std::shared_ptr<const TriangleMesh> mesh,
   if (!m.normals.empty() && m.normals.size() != nv)
     throw MeshError(name + ": " + std::to_string(m.normals.size()) + " normals for " +
                     std::to_string(nv) + " vertices (none, or one per vertex)");
+  if (!m.corner_tangents.empty() && m.corner_tangents.size() != 3 * m.triangles.size())
+    throw MeshError(name + ": " + std::to_string(m.corner_tangents.size()) +
+                    " corner tangents for " + std::to_string(m.triangles.size()) +
+                    " triangles (none, or three per triangle)");
   if (!m.uvs.empty() && m.uvs.size() != nv)
     throw MeshError(name + ": " + std::to_string(m.uvs.size()) + " texture coordinates for " +
                     std::to_string(nv) + " vertices (none, or one per vertex)");

@@ -92,6 +92,8 @@ SurfaceFrame richardson(const SurfaceFrame& a, const SurfaceFrame& b, const Surf
 
 std::optional<UVSample> Surface::texture_coordinates(double, double) const { return std::nullopt; }
 
+std::optional<TangentSpace> Surface::tangent_space(double, double) const { return std::nullopt; }
+
 ShadingSample Surface::shading(double u, double v) const {
   const SurfaceFrame f = frame(u, v);
   return {f.n, f.n_u, f.n_v};

@@ -1,5 +1,6 @@
 #include "wrinkle/texture/normal_map.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "wrinkle/surface/frame.hpp"
@@ -59,6 +60,25 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
   if (!surface_)
     throw Error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
   const SurfaceSample s = surface_->eval(u, v);
+  if (const std::optional<TangentSpace> ts = surface_->tangent_space(u, v)) {
+    // A mesh: looked up at its texture coordinates and decoded in the interpolated per-corner
+    // frame as Mikkelsen's pixel shader does, n' = normalize(m.x T + m.y B + m.z N) with N, T
+    // and w interpolated and not renormalized, B = w (N × T). Returned as the (d_u, d_v) whose
+    // first-order normal normalize(n + (d_u n × p_v − d_v n × p_u) / J) is n' exactly.
+    const UVSample st = *surface_->texture_coordinates(u, v);
+    SamplerOptions o;
+    o.wrap_s = o.wrap_t = wrap_;
+    const Vec3 m = decode_normal(map_->sample(st.st.x(), st.st.y(), o), convention_);
+    const Vec3 B = ts->w * ts->N.cross(ts->T);
+    const Vec3 target = (m.x() * ts->T + m.y() * B + m.z() * ts->N).normalized();
+    const Vec3 n = surface_->frame(u, v).n;
+    const Vec3 q = target / std::max(target.dot(n), 1e-6) - n;  // n + q ∥ n'
+    const double J = s.p_u.cross(s.p_v).norm();
+    const Vec3 a = n.cross(s.p_v) / J, b = -n.cross(s.p_u) / J;
+    const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b), det = aa * bb - ab * ab;
+    if (!(det > 0) || !std::isfinite(det)) return {0.0, 0.0, 0.0};
+    return {0.0, (bb * a.dot(q) - ab * b.dot(q)) / det, (aa * b.dot(q) - ab * a.dot(q)) / det};
+  }
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;
   const TangentFrame t = tangent_frame(s, n);

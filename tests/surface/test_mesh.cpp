@@ -266,3 +266,52 @@ TEST_CASE(
   CHECK(coarse_exact > 1.5 * coarse_shading);
   std::filesystem::remove(fine), std::filesystem::remove(coarse);
 }
+
+TEST_CASE(
+    "A normal map on a mesh decodes in the interpolated MikkTSpace frame (Mikkelsen's "
+    "pixel-shader recipe)",
+    "[mesh][normal_map][issue17]") {
+  // A constant map m = normalize(0.3, −0.2, 1) on the sphere mesh. The mesh carries MikkTSpace
+  // corner tangents; at a point inside a triangle the decoded normal must be
+  // normalize(m.x T + m.y B + m.z N) with N, T, w interpolated linearly and not renormalized,
+  // B = w (N × T), and the first-order normal the renderer lights with must be exactly that.
+  const SphereObj obj(12, 6);
+  const SurfaceSet s = make_surface_set(obj.spec());
+  REQUIRE(s.mesh->corner_tangents.size() == 3 * s.mesh->triangles.size());
+  const Vec3 m = Vec3(0.3, -0.2, 1).normalized();
+  Image map(4, 4, 3);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x)
+      for (int c = 0; c < 3; ++c) map.at(x, y, c) = static_cast<float>(0.5 * m[c] + 0.5);
+  const std::string png = obj.path + ".png";
+  write_image(png, map);
+  const DisplacementPtr nm = make_displacement(R"({"type":"normal_map","path":")" + png + "\"}");
+  const Image back = read_image(png);  // the map as stored (8 bits) and decoded
+  const Vec3 md =
+      decode_normal(Eigen::Vector4d(back.at(0, 0, 0), back.at(0, 0, 1), back.at(0, 0, 2), 1),
+                    NormalMapConvention::opengl);
+  double worst = 0, normalized_variant = 0;
+  for (int f = 0; f < s.face_count(); f += 11) {
+    const DisplacementPtr b = s.bump_for_face(nm, f);
+    const double u = 0.3, v = 0.25, a = 1 - u - v;
+    const auto& t = s.mesh->triangles[static_cast<std::size_t>(f)];
+    const auto& T4 = s.mesh->corner_tangents;
+    const std::size_t c = 3 * static_cast<std::size_t>(f);
+    const Vec3 N = a * s.mesh->normals[static_cast<std::size_t>(t[0])] +
+                   u * s.mesh->normals[static_cast<std::size_t>(t[1])] +
+                   v * s.mesh->normals[static_cast<std::size_t>(t[2])];
+    const Vec3 T = a * T4[c].head<3>() + u * T4[c + 1].head<3>() + v * T4[c + 2].head<3>();
+    const double w = a * T4[c].w() + u * T4[c + 1].w() + v * T4[c + 2].w();
+    const Vec3 expected = (md.x() * T + md.y() * w * N.cross(T) + md.z() * N).normalized();
+    const Vec3 got = displaced_normal(s.face(f), *b, u, v, NormalMethod::first_order);
+    worst = std::max(worst, angle_between(got, expected));
+    // The orthonormalized variant (normalized N, T Gram-Schmidt) differs on a curved mesh.
+    const Vec3 n1 = N.normalized(), t1 = (T - n1 * n1.dot(T)).normalized();
+    const Vec3 variant = (md.x() * t1 + md.y() * w * n1.cross(t1) + md.z() * n1).normalized();
+    normalized_variant = std::max(normalized_variant, angle_between(variant, expected));
+  }
+  INFO("recipe vs ours " << worst << " rad; orthonormalized variant up to " << normalized_variant);
+  CHECK(worst < 1e-6);  // float texels: the decoded map normal to ~1e-7
+  CHECK(normalized_variant > 1e-4);
+  std::filesystem::remove(png);
+}

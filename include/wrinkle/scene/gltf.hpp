@@ -44,8 +44,9 @@ struct GltfAsset {
 /// Reads a .gltf or .glb file (by extension). Images are not decoded here.
 GltfAsset read_gltf(const std::string& path);
 
-/// All primitives of an asset as one triangle mesh (their vertices appended in order). Normals
-/// and UVs are kept only if every primitive has them.
+/// All primitives of an asset as one triangle mesh (their vertices appended in order). Normals,
+/// UVs and tangents (as TriangleMesh::corner_tangents) are kept only if every primitive has
+/// them.
 TriangleMesh merge_primitives(const GltfAsset& asset);
 /// As above; a single primitive's mesh is moved, not copied.
 TriangleMesh merge_primitives(GltfAsset&& asset);

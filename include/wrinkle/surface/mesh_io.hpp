@@ -83,6 +83,9 @@ struct TriangleMesh {
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
   std::vector<std::array<int, 3>> triangles;
+  /// Empty, or per corner (3 per triangle, in triangle order) the tangent (T, w) with
+  /// B = w (N × T): MikkTSpace's (texture/tangents.hpp) or a file's.
+  std::vector<Eigen::Vector4d> corner_tangents;
   /// Empty, or per triangle the polygon of the source it came from. Two consecutive triangles
   /// of one polygon (and no third) are a quad to MikkTSpace, split as quad_split_02 says.
   std::vector<int> faces;

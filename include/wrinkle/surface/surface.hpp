@@ -52,6 +52,14 @@ struct ShadingSample {
   Vec3 n = Vec3::UnitZ(), n_u = Vec3::Zero(), n_v = Vec3::Zero();
 };
 
+/// A per-corner tangent frame interpolated as a GL shader interpolates its varyings (a triangle
+/// mesh with tangents): the vertex normal N, the tangent T and the bitangent sign w, each linear
+/// in (u, v) and none renormalized, so that B = w (N × T) (Mikkelsen's pixel-shader recipe).
+struct TangentSpace {
+  Vec3 N = Vec3::UnitZ(), T = Vec3::UnitX();
+  double w = 1;
+};
+
 /// Structure-of-arrays storage for up to kChunk shading samples.
 struct ShadingChunk {
   alignas(64) double n[3][kChunk];
@@ -93,6 +101,9 @@ class Surface {
   /// The shading normal at (u, v); for surfaces that are not shaded, the frame's normal with
   /// the Weingarten derivatives.
   virtual ShadingSample shading(double u, double v) const;
+  /// The interpolated per-corner tangent frame, for surfaces that carry one (triangle meshes
+  /// with normals, UVs and tangents); nullopt for the others.
+  virtual std::optional<TangentSpace> tangent_space(double u, double v) const;
   /// shading() at n ≤ kChunk points (the default calls it per point).
   virtual void shading_chunk(const double* u, const double* v, int n, ShadingChunk& out) const;
 
