@@ -11,6 +11,7 @@
 
 #include <tiny_gltf.h>
 
+#include "../core/detail/path.hpp"
 #include "wrinkle/core/limits.hpp"
 
 namespace wrinkle::scene {
@@ -288,9 +289,8 @@ struct Reader {
 }  // namespace
 
 GltfAsset read_gltf(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".gltf" && ext != ".glb")
+  const std::string ext = detail::lower_extension(path);
+  if (ext != "gltf" && ext != "glb")
     throw GltfError(path + ": not a glTF file (expected .gltf or .glb)");
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
@@ -308,8 +308,8 @@ GltfAsset read_gltf(const std::string& path) {
   std::string err, warn;
   bool ok = false;
   try {  // tinygltf reports by its return value, but its JSON library may throw
-    ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                       : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    ok = ext == "glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                      : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   } catch (const std::exception& e) {
     throw GltfError(path + ": " + e.what());
   }
@@ -364,10 +364,11 @@ GltfAsset read_gltf(const std::string& path) {
 }
 
 namespace {
-// The file's per-vertex tangents as per-corner ones.
-void add_corner_tangents(const GltfPrimitive& p, TriangleMesh& m) {
-  for (const auto& t : p.mesh.triangles)
-    for (const int v : t) m.corner_tangents.push_back(p.tangents[static_cast<std::size_t>(v)]);
+// The file's per-vertex tangents as per-corner ones, for `triangles` (the primitive's own).
+void add_corner_tangents(const std::vector<std::array<int, 3>>& triangles,
+                         const std::vector<Eigen::Vector4d>& tangents, TriangleMesh& m) {
+  for (const auto& t : triangles)
+    for (const int v : t) m.corner_tangents.push_back(tangents[static_cast<std::size_t>(v)]);
 }
 }  // namespace
 
@@ -375,10 +376,7 @@ TriangleMesh merge_primitives(GltfAsset&& asset) {
   if (asset.primitives.size() == 1) {
     GltfPrimitive& p = asset.primitives[0];
     TriangleMesh m = std::move(p.mesh);
-    if (!p.tangents.empty() && !m.normals.empty()) {
-      p.mesh.triangles = m.triangles;  // add_corner_tangents reads them there
-      add_corner_tangents(p, m);
-    }
+    if (!p.tangents.empty() && !m.normals.empty()) add_corner_tangents(m.triangles, p.tangents, m);
     return m;
   }
   return merge_primitives(static_cast<const GltfAsset&>(asset));

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../core/detail/path.hpp"
 #include "detail/json_reader.hpp"
 #include "detail/spec_readers.hpp"
 #include "wrinkle/bump/procedural.hpp"
@@ -131,9 +132,8 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
     const bool uv = r.choice_or("bump_coordinates", {"uv", "barycentric"}) == "uv";
     r.finish();
     TriangleMesh loaded = read_named_file(cx, r.at("path"), file, [](const std::string& f) {
-      const std::string ext = std::filesystem::path(f).extension().string();
-      if (ext == ".gltf" || ext == ".glb" || ext == ".GLTF" || ext == ".GLB")
-        return merge_primitives(read_gltf(f));
+      const std::string ext = detail::lower_extension(f);
+      if (ext == "gltf" || ext == "glb") return merge_primitives(read_gltf(f));
       return read_triangle_mesh(f);
     });
     // Normal maps decode in the per-corner MikkTSpace frame (a file's own tangents stand).

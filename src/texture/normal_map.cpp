@@ -71,7 +71,7 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
     const Vec3 m = decode_normal(map_->sample(st.st.x(), st.st.y(), o), convention_);
     const Vec3 B = ts->w * ts->N.cross(ts->T);
     const Vec3 target = (m.x() * ts->T + m.y() * B + m.z() * ts->N).normalized();
-    const Vec3 n = surface_->frame(u, v).n;
+    const Vec3 n = surface_->shaded() ? surface_->shading(u, v).n : surface_->frame(u, v).n;
     const Vec3 q = target / std::max(target.dot(n), 1e-6) - n;  // n + q ∥ n'
     const double J = s.p_u.cross(s.p_v).norm();
     const Vec3 a = n.cross(s.p_v) / J, b = -n.cross(s.p_u) / J;
