@@ -49,6 +49,9 @@ target_compile_options(wrinkle_flags INTERFACE
   # sqrt never sets errno, so GCC needs no branch around it and the chunk loops vectorize.
   # Results are unchanged (IEEE sqrt is exact-rounded either way).
   -fno-math-errno
+  # Our sources reopen the layers' inline namespaces as `namespace wrinkle::core {`, which is
+  # standard C++; clang warns about it (and `wrinkle::inline core` upsets clang-format 14).
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-inline-namespace-reopened-noninline>
   $<$<BOOL:${WRINKLE_WERROR}>:-Werror>
   $<$<BOOL:${WRINKLE_NATIVE}>:-march=native>)
 if(WRINKLE_SANITIZE OR WRINKLE_FUZZ)

@@ -18,8 +18,12 @@ function(wrinkle_layer name)
 endfunction()
 
 wrinkle_layer(core
-  SOURCES core/simd_math.cpp core/limits.cpp core/file.cpp core/version.cpp
+  SOURCES core/simd_math.cpp core/simd/sincos_sse2.cpp core/simd/sincos_avx2.cpp
+          core/simd/sincos_avx512.cpp core/limits.cpp core/file.cpp core/version.cpp
   LINK PkgConfig::SLEEF)
+# Each sincos kernel is compiled for its own instruction set; simd_math.cpp picks one at run time.
+set_source_files_properties(core/simd/sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(core/simd/sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
 target_include_directories(wrinkle_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

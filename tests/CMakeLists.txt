@@ -6,6 +6,7 @@ add_executable(wrinkle_tests
   core/test_autodiff.cpp
   core/test_file.cpp
   core/test_names.cpp
+  core/test_simd_math.cpp
   surface/test_analytic.cpp
   surface/test_frame.cpp
   surface/test_mesh.cpp

@@ -23,13 +23,21 @@ TEST_CASE("Solid field gradients match central differences", "[solid]") {
       const Vec3 x(U(rng), U(rng), U(rng));
       const SolidSample s = f->eval(x);
       range = std::max(range, std::abs(s.value));
-      const double h = 1e-6;
+      // Turbulence has kinks where an octave crosses zero: plain central differences over
+      // h = 1e-6, skipping points within reach of a kink. The smooth fields use Richardson's
+      // (4 D(h) - D(2h)) / 3 over h = 1e-5, whose error is O(h^4): a plain central difference
+      // errs by h^2/6 f''', up to 1e-8 at h = 1e-6 for wood's 8 rings (f''' ~ (2 pi 8)^3 / 2),
+      // more than the tolerance below allows where the gradient is small.
+      const bool kinks = k == SolidKind::turbulence || k == SolidKind::marble;
+      const double h = kinks ? 1e-6 : 1e-5;
+      const auto central = [&](int a, double step) {
+        return (f->eval(x + step * Vec3::Unit(a)).value - f->eval(x - step * Vec3::Unit(a)).value) /
+               (2 * step);
+      };
       Vec3 fd;
       for (int a = 0; a < 3; ++a)
-        fd[a] =
-            (f->eval(x + h * Vec3::Unit(a)).value - f->eval(x - h * Vec3::Unit(a)).value) / (2 * h);
-      // Turbulence has kinks where an octave crosses zero: skip points within reach of one.
-      if (k == SolidKind::turbulence || k == SolidKind::marble) {
+        fd[a] = kinks ? central(a, h) : (4 * central(a, h) - central(a, 2 * h)) / 3;
+      if (kinks) {
         bool near_kink = false;
         for (int a = 0; a < 3 && !near_kink; ++a) {
           const double fwd = f->eval(x + h * Vec3::Unit(a)).value - s.value,

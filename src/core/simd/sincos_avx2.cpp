@@ -1,0 +1,25 @@
+// AVX2 (with FMA) sincos: 4 lanes per SLEEF call; compiled for AVX2 (with FMA) only (src/CMakeLists.txt).
+#include <sleef.h>
+
+#include "sincos_kernels.hpp"
+
+namespace wrinkle::detail {
+
+void sincos_avx2(const double* x, double* s, double* c, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Sleef___m256d_2 r = Sleef_sincosd4_u10avx2(_mm256_loadu_pd(x + i));
+    _mm256_storeu_pd(s + i, r.x);
+    _mm256_storeu_pd(c + i, r.y);
+  }
+  if (i < n) {  // the tail, padded with zeros into one full vector
+    double in[4] = {}, so[4], co[4];
+    for (std::size_t k = i; k < n; ++k) in[k - i] = x[k];
+    const Sleef___m256d_2 r = Sleef_sincosd4_u10avx2(_mm256_loadu_pd(in));
+    _mm256_storeu_pd(so, r.x);
+    _mm256_storeu_pd(co, r.y);
+    for (std::size_t k = i; k < n; ++k) s[k] = so[k - i], c[k] = co[k - i];
+  }
+}
+
+}  // namespace wrinkle::detail

@@ -1,0 +1,18 @@
+// The per-instruction-set sincos kernels of core/simd_math.cpp. Each lives in its own
+// translation unit compiled for its instruction set (-mavx2 -mfma, -mavx512f), so that SLEEF's
+// header declares its entry points and every compiler passes the vectors in registers as the
+// library expects. (A target attribute on a declaration is not enough: clang 14 then passes
+// an __m512d argument in memory, and SLEEF read garbage.) The files include nothing but
+// <cstddef> and sleef.h, so no inline function of ours is compiled there for an instruction
+// set the machine may lack.
+#pragma once
+
+#include <cstddef>
+
+namespace wrinkle::detail {
+
+void sincos_sse2(const double* x, double* s, double* c, std::size_t n);
+void sincos_avx2(const double* x, double* s, double* c, std::size_t n);
+void sincos_avx512(const double* x, double* s, double* c, std::size_t n);
+
+}  // namespace wrinkle::detail

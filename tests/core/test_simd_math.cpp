@@ -1,0 +1,48 @@
+// The run-time dispatched sincos (core/simd_math.hpp) and every kernel this CPU can run.
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "../../src/core/simd/sincos_kernels.hpp"
+#include "wrinkle/core/simd_math.hpp"
+
+using namespace wrinkle;
+
+namespace {
+
+using Kernel = void (*)(const double*, double*, double*, std::size_t);
+
+// Largest error of `fn` against the C library, in units of 2^-52 · max(1, |value|), over
+// arrays of every length 0 … 40 (full vectors and every tail) with seeded random arguments.
+double worst_error(Kernel fn) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  double worst = 0;
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<double> x(n), s(n, 9.0), c(n, 9.0);
+    for (double& a : x) a = angle(rng);
+    fn(x.data(), s.data(), c.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double es = std::abs(s[i] - std::sin(x[i])) / std::max(1.0, std::abs(std::sin(x[i])));
+      const double ec = std::abs(c[i] - std::cos(x[i])) / std::max(1.0, std::abs(std::cos(x[i])));
+      worst = std::max({worst, es / 0x1p-52, ec / 0x1p-52});
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Dispatched sincos and each kernel the CPU runs agree with the C library",
+          "[core][simd]") {
+  // SLEEF's u10 kernels are within 1 ulp, the C library within 1 ulp: 2 ulp apart at most.
+  INFO("dispatched to " << simd::sincos_isa());
+  CHECK(worst_error(simd::sincos) <= 2.0);
+  CHECK(worst_error(detail::sincos_sse2) <= 2.0);
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    CHECK(worst_error(detail::sincos_avx2) <= 2.0);
+  if (__builtin_cpu_supports("avx512f")) CHECK(worst_error(detail::sincos_avx512) <= 2.0);
+}
