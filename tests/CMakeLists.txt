@@ -17,6 +17,7 @@ add_executable(wrinkle_tests
   bump/test_accuracy.cpp
   bump/test_robustness.cpp
   scene/test_gltf.cpp
+  scene/test_gltf_scene.cpp
   scene/test_spec.cpp
   bump/test_tessellate.cpp
   texture/test_image.cpp

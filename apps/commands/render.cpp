@@ -1,7 +1,11 @@
-// wrinkle render SCENE.json -o out.png [--width W] [--height H] [--threads T]
+// wrinkle render SCENE.json|MODEL.glb -o out.png [--width W] [--height H] [--threads T]
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 #include <unistd.h>
@@ -64,9 +68,24 @@ class ProgressBar {
   int last_ = -1;
 };
 
+bool is_gltf(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".gltf" || ext == ".glb";
+}
+
 int run(const Options& o) {
-  Scene scene = make_scene(
-      read_spec_argument(o.scene.empty() || o.scene[0] == '{' ? o.scene : "@" + o.scene));
+  const bool gltf = is_gltf(o.scene);
+  Scene scene = gltf ? make_gltf_scene(o.scene)
+                     : make_scene(read_spec_argument(
+                           o.scene.empty() || o.scene[0] == '{' ? o.scene : "@" + o.scene));
+  for (const std::string& note : scene.notes)
+    std::fprintf(stderr, "wrinkle: note: %s\n", note.c_str());
+  if (gltf && o.height > 0 && o.width == 0)  // keep the camera's aspect ratio
+    scene.settings.width =
+        std::clamp(static_cast<int>(std::lround(static_cast<double>(o.height) *
+                                                scene.settings.width / scene.settings.height)),
+                   1, 16384);
   if (o.width > 0) scene.settings.width = o.width;
   if (o.height > 0) scene.settings.height = o.height;
   if (o.threads > 0) scene.settings.threads = o.threads;
@@ -87,11 +106,12 @@ int run(const Options& o) {
 
 Command add_render(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  CLI::App* sub =
-      app.add_subcommand("render", "Render a JSON scene (camera, lights, objects) to PNG or EXR");
+  CLI::App* sub = app.add_subcommand(
+      "render", "Render a JSON scene (camera, lights, objects) or a glTF file to PNG or EXR");
   sub->add_option("scene", o->scene,
-                  "scene file (JSON; its relative paths are read beside it), or JSON text "
-                  "starting with '{' (paths from the working directory)")
+                  "scene file (JSON; its relative paths are read beside it), JSON text "
+                  "starting with '{' (paths from the working directory), or a .gltf/.glb file "
+                  "(its own camera, else one framing it; its lights, else a default light)")
       ->required();
   sub->add_option("--width", o->width, "override the scene's width")->check(CLI::Range(1, 16384));
   sub->add_option("--height", o->height, "override the scene's height")

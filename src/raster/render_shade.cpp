@@ -2,6 +2,7 @@
 // to the face, the exact surface and bump by displace_batch, the SoA lighting loops, textures
 // and reflections; and the background of uncovered pixels.
 #include <algorithm>
+#include <optional>
 
 #include "detail/lighting.hpp"
 #include "detail/pipeline.hpp"
@@ -31,11 +32,11 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // Scratch reused across tiles by each thread (no allocation in the steady state).
   thread_local std::vector<int> face;
   thread_local std::vector<double> u, v;
-  thread_local std::vector<Vec2> dst_dx, dst_dy;
+  thread_local std::vector<Vec2> st, dst_dx, dst_dy;
   thread_local std::vector<Vec3> points, normals;
   face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
   const bool textured = m.texture != nullptr;
-  if (textured) dst_dx.resize(n), dst_dy.resize(n);
+  if (textured) st.resize(n), dst_dx.resize(n), dst_dy.resize(n);
   // (face, u, v) at window point (x, y). A pixel center covered on the snapped grid may lie a
   // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
   // displaced cube's edge), so the weights are clamped to the triangle and the result to the
@@ -67,11 +68,28 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true);
     u[k] = q.x(), v[k] = q.y();
     if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
-      const Domain d = ob.surface.face(face[k]).domain();
-      const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
       int f2;
-      dst_dx[k] = (param_at(*fr.tri, cx + 1, cy, f2, false) - q).cwiseProduct(scale);
-      dst_dy[k] = (param_at(*fr.tri, cx, cy + 1, f2, false) - q).cwiseProduct(scale);
+      const Vec2 du = param_at(*fr.tri, cx + 1, cy, f2, false) - q,
+                 dv = param_at(*fr.tri, cx, cy + 1, f2, false) - q;
+      const Surface& sf = ob.surface.face(face[k]);
+      std::optional<UVSample> uv;
+      if (ob.surface.bump_in_uv_space) uv = sf.texture_coordinates(q.x(), q.y());
+      if (uv) {  // the chain rule through the texture coordinates
+        st[k] = uv->st;
+        dst_dx[k] = uv->st_u * du.x() + uv->st_v * du.y();
+        dst_dy[k] = uv->st_u * dv.x() + uv->st_v * dv.y();
+      } else {
+        const Domain d = sf.domain();
+        const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
+        st[k] = Vec2((q.x() - d.u0) / d.u_extent(), (q.y() - d.v0) / d.v_extent());
+        dst_dx[k] = du.cwiseProduct(scale);
+        dst_dy[k] = dv.cwiseProduct(scale);
+      }
+      if (!m.texture_transform.identity()) {
+        st[k] = m.texture_transform.apply(st[k]);
+        dst_dx[k] = m.texture_transform.apply_linear(dst_dx[k]);
+        dst_dy[k] = m.texture_transform.apply_linear(dst_dy[k]);
+      }
     }
   }
   const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
@@ -95,10 +113,8 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 kd = m.albedo;
     if (textured) {
-      const Domain d = ob.surface.face(face[k]).domain();
       const Eigen::Vector4d c =
-          m.texture->sample((u[k] - d.u0) / d.u_extent(), (v[k] - d.v0) / d.v_extent(), dst_dx[k],
-                            dst_dy[k], m.sampler);
+          m.texture->sample(st[k].x(), st[k].y(), dst_dx[k], dst_dy[k], m.sampler);
       kd = kd.cwiseProduct(c.head<3>());
     }
     if (m.solid)

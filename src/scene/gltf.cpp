@@ -6,7 +6,9 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <set>
+#include <span>
 #include <string>
 
 #include <tiny_gltf.h>
@@ -16,12 +18,6 @@
 
 namespace wrinkle::scene {
 namespace {
-
-// Images are decoded by the material code, not while the geometry is read.
-bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                          const unsigned char*, int, void*) {
-  return true;
-}
 
 struct Reader {
   const tinygltf::Model& model;
@@ -238,13 +234,15 @@ struct Reader {
     g.mesh.uvs.reserve(attribute("TEXCOORD_0") >= 0 ? nv : 0);
     per_vertex("TEXCOORD_0", TINYGLTF_TYPE_VEC2,
                [&](std::size_t, const double* x) { g.mesh.uvs.emplace_back(x[0], 1 - x[1]); });
+    const bool mirrored = A.determinant() < 0;
     per_vertex("TANGENT", TINYGLTF_TYPE_VEC4, [&](std::size_t i, const double* x) {
       const Vec3 t = A * Vec3(x[0], x[1], x[2]);
       if (!(t.squaredNorm() > 0) || (x[3] != 1 && x[3] != -1))
         fail(at + "TANGENT",
              "tangent " + std::to_string(i) + " is zero or its w is not ±1 (the bitangent sign)");
       const Vec3 u = t.normalized();
-      g.tangents.emplace_back(u.x(), u.y(), u.z(), x[3]);
+      // A mirroring transform reverses N × T against the transformed bitangent: w flips.
+      g.tangents.emplace_back(u.x(), u.y(), u.z(), mirrored ? -x[3] : x[3]);
     });
     std::vector<std::size_t> index;
     if (pr.indices >= 0) {
@@ -286,9 +284,269 @@ struct Reader {
   }
 };
 
+// --- images, materials, cameras, lights ------------------------------------------------------
+
+// The width and height a JPEG declares (its first start-of-frame marker), or {0, 0}.
+std::pair<std::size_t, std::size_t> jpeg_size(const unsigned char* p, std::size_t n) {
+  std::size_t i = 2;  // after FF D8
+  while (i + 9 < n) {
+    if (p[i] != 0xFF) return {0, 0};
+    const unsigned char m = p[i + 1];
+    const std::size_t len = static_cast<std::size_t>(p[i + 2]) << 8 | p[i + 3];
+    if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC)
+      return {static_cast<std::size_t>(p[i + 7]) << 8 | p[i + 8],
+              static_cast<std::size_t>(p[i + 5]) << 8 | p[i + 6]};
+    i += 2 + len;
+  }
+  return {0, 0};
+}
+
+struct ImageSink {
+  std::string file;
+  bool decode = false;
+  std::vector<std::optional<Image>> images;
+  std::vector<std::string> errors;  // why image k was not decoded
+};
+
+// tinygltf's image callback: decodes PNG with wrinkle's reader and JPEG with tinygltf's
+// stb_image (after checking its declared size against the budget); keeps errors for later
+// (an image no material uses may stay unreadable).
+bool decode_image(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                  const unsigned char* bytes, int size, void* user) {
+  auto& sink = *static_cast<ImageSink*>(user);
+  if (!sink.decode || index < 0) return true;
+  const auto k = static_cast<std::size_t>(index);
+  if (sink.images.size() <= k) sink.images.resize(k + 1), sink.errors.resize(k + 1);
+  const std::string name = sink.file + ": images[" + std::to_string(index) + "]";
+  const auto n = static_cast<std::size_t>(std::max(size, 0));
+  try {
+    if (n >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G') {
+      sink.images[k] = decode_png(std::span<const unsigned char>(bytes, n), name);
+    } else if (n >= 4 && bytes[0] == 0xFF && bytes[1] == 0xD8) {
+      const auto [w, h] = jpeg_size(bytes, n);
+      if (w == 0 || h == 0) throw ImageError(name + ": not a valid JPEG (no frame header)");
+      if (w > static_cast<std::size_t>(kMaxImageSide) ||
+          h > static_cast<std::size_t>(kMaxImageSide))
+        throw ImageError(name + ": " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds " + std::to_string(kMaxImageSide) + " a side");
+      check_memory(w * h * 24, name + ": a JPEG of " + std::to_string(w) + " x " +
+                                   std::to_string(h) + " texels");
+      std::string err, warn;
+      tinygltf::Image raw;
+      if (!tinygltf::LoadImageData(&raw, index, &err, &warn, 0, 0, bytes, size, nullptr) ||
+          raw.width <= 0 || raw.height <= 0 || raw.bits != 8 || raw.component < 1 ||
+          raw.component > 4 ||
+          raw.image.size() != static_cast<std::size_t>(raw.width) *
+                                  static_cast<std::size_t>(raw.height) *
+                                  static_cast<std::size_t>(raw.component))
+        throw ImageError(name + ": not a valid JPEG" + (err.empty() ? "" : " (" + err + ")"));
+      Image img(raw.width, raw.height, raw.component);
+      for (int y = 0; y < raw.height; ++y)
+        for (int x = 0; x < raw.width; ++x)
+          for (int c = 0; c < raw.component; ++c)
+            img.at(x, raw.height - 1 - y, c) =  // rows run top to bottom in the file
+                static_cast<float>(
+                    raw.image[(static_cast<std::size_t>(y) * raw.width + x) * raw.component + c] /
+                    255.0);
+      sink.images[k] = std::move(img);
+    } else {
+      throw ImageError(name + ": neither PNG nor JPEG (the formats glTF allows)");
+    }
+  } catch (const Error& e) {
+    sink.errors[k] = e.what();
+  }
+  (void)image;
+  return true;
+}
+
+struct Extras {
+  const Reader& r;
+
+  static double number(const tinygltf::Value& v, double fallback) {
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+  }
+
+  // {"index", "texCoord", "extensions": {"KHR_texture_transform": …}} at `where`.
+  template <class Info>
+  GltfTexture texture(const Info& info, const std::string& where) const {
+    const tinygltf::Model& m = r.model;
+    if (info.index < 0 || static_cast<std::size_t>(info.index) >= m.textures.size())
+      r.fail(where + ".index", "texture " + std::to_string(info.index) + " does not exist");
+    const tinygltf::Texture& t = m.textures[static_cast<std::size_t>(info.index)];
+    GltfTexture out;
+    out.image = t.source;
+    if (t.source < 0 || static_cast<std::size_t>(t.source) >= m.images.size())
+      r.fail("textures[" + std::to_string(info.index) + "].source",
+             "image " + std::to_string(t.source) + " does not exist");
+    if (t.sampler >= 0) {
+      if (static_cast<std::size_t>(t.sampler) >= m.samplers.size())
+        r.fail("textures[" + std::to_string(info.index) + "].sampler",
+               "sampler " + std::to_string(t.sampler) + " does not exist");
+      const tinygltf::Sampler& s = m.samplers[static_cast<std::size_t>(t.sampler)];
+      const auto wrap = [](int w) {
+        return w == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? Wrap::clamp_to_edge
+               : w == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Wrap::mirrored_repeat
+                                                            : Wrap::repeat;
+      };
+      out.sampler.wrap_s = wrap(s.wrapS), out.sampler.wrap_t = wrap(s.wrapT);
+      out.sampler.filter = s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST  ? Filter::nearest
+                           : s.minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR ? Filter::bilinear
+                                                                           : Filter::trilinear;
+    }
+    int tex_coord = info.texCoord;
+    const auto ext = info.extensions.find("KHR_texture_transform");
+    if (ext != info.extensions.end()) {
+      const tinygltf::Value& x = ext->second;
+      const std::string at = where + ".extensions.KHR_texture_transform";
+      Vec2 offset(0, 0), scale(1, 1);
+      const auto pair = [&](const char* key, Vec2& v) {
+        if (!x.Has(key)) return;
+        const tinygltf::Value& a = x.Get(key);
+        if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+          r.fail(at + "." + key, "expected an array of 2 numbers");
+        v = Vec2(a.Get(0).GetNumberAsDouble(), a.Get(1).GetNumberAsDouble());
+        if (!v.allFinite()) r.fail(at + "." + key, "is not finite");
+      };
+      pair("offset", offset);
+      pair("scale", scale);
+      const double rot = number(x.Get("rotation"), 0);
+      if (!std::isfinite(rot)) r.fail(at + ".rotation", "is not finite");
+      if (x.Has("texCoord")) tex_coord = static_cast<int>(number(x.Get("texCoord"), 0));
+      // glTF: uv' = offset + R S uv, R = [[cos, sin], [−sin, cos]] (the extension's example:
+      // offset [0, 1], rotation π/2, scale ½ picks the lower-left quadrant). In wrinkle's
+      // (s, t) = (u, 1 − v) = D uv + e, D = diag(1, −1), e = (0, 1), the map is
+      // st' = (D M D) st + D (M e + offset) + e with M = R S.
+      const double c = std::cos(rot), s = std::sin(rot);
+      Eigen::Matrix2d M;
+      M << c * scale.x(), s * scale.y(), -s * scale.x(), c * scale.y();
+      const Eigen::Matrix2d D = Vec2(1, -1).asDiagonal();
+      const Vec2 e(0, 1);
+      out.transform.A = D * M * D;
+      out.transform.b = D * (M * e + offset) + e;
+    }
+    if (tex_coord != 0)
+      r.fail(where + ".texCoord", "TEXCOORD_" + std::to_string(tex_coord) +
+                                      " is not supported (wrinkle reads TEXCOORD_0 only)");
+    return out;
+  }
+
+  GltfMaterial material(std::size_t k) const {
+    const tinygltf::Material& m = r.model.materials[k];
+    GltfMaterial out;
+    out.name = m.name;
+    out.where = "materials[" + std::to_string(k) + "]";
+    const std::string pbr = out.where + ".pbrMetallicRoughness";
+    const auto& p = m.pbrMetallicRoughness;
+    if (p.baseColorFactor.size() != 4) r.fail(pbr + ".baseColorFactor", "needs 4 numbers");
+    out.base_color = Vec4(p.baseColorFactor[0], p.baseColorFactor[1], p.baseColorFactor[2],
+                          p.baseColorFactor[3]);
+    if (!out.base_color.allFinite() || (out.base_color.array() < 0).any() ||
+        (out.base_color.array() > 1).any())
+      r.fail(pbr + ".baseColorFactor", "must be 4 numbers from 0 to 1");
+    out.metallic = p.metallicFactor, out.roughness = p.roughnessFactor;
+    if (!(out.metallic >= 0 && out.metallic <= 1))
+      r.fail(pbr + ".metallicFactor", "must be from 0 to 1");
+    if (!(out.roughness >= 0 && out.roughness <= 1))
+      r.fail(pbr + ".roughnessFactor", "must be from 0 to 1");
+    if (p.baseColorTexture.index >= 0)
+      out.base_color_texture = texture(p.baseColorTexture, pbr + ".baseColorTexture");
+    if (m.normalTexture.index >= 0) {
+      out.normal_texture = texture(m.normalTexture, out.where + ".normalTexture");
+      out.normal_scale = m.normalTexture.scale;
+      if (!std::isfinite(out.normal_scale))
+        r.fail(out.where + ".normalTexture.scale", "is not finite");
+    }
+    out.blend = m.alphaMode == "BLEND";
+    if (m.alphaMode == "MASK") out.unsupported.push_back("alphaMode MASK (drawn opaque)");
+    if (p.metallicRoughnessTexture.index >= 0)
+      out.unsupported.push_back(
+          "pbrMetallicRoughness.metallicRoughnessTexture (the factors are used)");
+    if (m.occlusionTexture.index >= 0) out.unsupported.push_back("occlusionTexture");
+    if (m.emissiveTexture.index >= 0) out.unsupported.push_back("emissiveTexture");
+    if (m.emissiveFactor.size() == 3 &&
+        (m.emissiveFactor[0] != 0 || m.emissiveFactor[1] != 0 || m.emissiveFactor[2] != 0))
+      out.unsupported.push_back("emissiveFactor");
+    for (const auto& [name, value] : m.extensions) {
+      (void)value;
+      out.unsupported.push_back("extensions." + name);
+    }
+    return out;
+  }
+
+  // The camera and light instances of node `n` (global transform M).
+  void node(const tinygltf::Node& n, const Eigen::Matrix4d& M, const std::string& where,
+            GltfAsset& out) const {
+    const tinygltf::Model& m = r.model;
+    // Rigid part of the node's frame: cameras and lights ignore scale.
+    const auto rigid = [&](const std::string& at) {
+      Eigen::Matrix4d R = M;
+      for (int c = 0; c < 3; ++c) {
+        const double len = R.block<3, 1>(0, c).norm();
+        if (!(len > 0)) r.fail(at, "the node's transform is singular");
+        R.block<3, 1>(0, c) /= len;
+      }
+      return R;
+    };
+    if (n.camera >= 0) {
+      const std::string at = "cameras[" + std::to_string(n.camera) + "]";
+      if (static_cast<std::size_t>(n.camera) >= m.cameras.size())
+        r.fail(where + ".camera", "camera " + std::to_string(n.camera) + " does not exist");
+      const tinygltf::Camera& c = m.cameras[static_cast<std::size_t>(n.camera)];
+      if (c.type != "perspective")
+        r.fail(at + ".type", "'" + c.type + "' cameras are not supported (only perspective)");
+      GltfCamera cam;
+      cam.where = where + " " + at;
+      cam.camera_to_world = rigid(where);
+      const auto& p = c.perspective;
+      if (!(p.yfov > 0 && p.yfov < kPi))
+        r.fail(at + ".perspective.yfov", "must be between 0 and π radians");
+      if (!(p.znear > 0)) r.fail(at + ".perspective.znear", "must be positive");
+      if (!(p.zfar == 0 || p.zfar > p.znear))
+        r.fail(at + ".perspective.zfar", "must be greater than znear");
+      if (!(p.aspectRatio >= 0 && std::isfinite(p.aspectRatio)))
+        r.fail(at + ".perspective.aspectRatio", "must be positive");
+      cam.yfov_degrees = p.yfov * 180 / kPi;
+      cam.znear = p.znear, cam.zfar = p.zfar, cam.aspect = p.aspectRatio;
+      out.cameras.push_back(cam);
+    }
+    const auto ext = n.extensions.find("KHR_lights_punctual");
+    if (ext != n.extensions.end() && ext->second.Has("light")) {
+      const tinygltf::Value& li = ext->second.Get("light");
+      const std::string at0 = where + ".extensions.KHR_lights_punctual.light";
+      if (!li.IsInt() || li.Get<int>() < 0 ||
+          static_cast<std::size_t>(li.Get<int>()) >= m.lights.size())
+        r.fail(at0, "names no light of extensions.KHR_lights_punctual.lights");
+      const auto k = static_cast<std::size_t>(li.Get<int>());
+      const tinygltf::Light& l = m.lights[k];
+      const std::string at = "extensions.KHR_lights_punctual.lights[" + std::to_string(k) + "]";
+      GltfLight g;
+      g.where = where + " " + at;
+      g.type = l.type == "directional" ? GltfLight::Type::directional
+               : l.type == "spot"      ? GltfLight::Type::spot
+               : l.type == "point"
+                   ? GltfLight::Type::point
+                   : (r.fail(at + ".type", "'" + l.type + "' is not directional, point or spot"),
+                      GltfLight::Type::point);
+      if (!l.color.empty()) {
+        if (l.color.size() != 3) r.fail(at + ".color", "needs 3 numbers");
+        g.color = Vec3(l.color[0], l.color[1], l.color[2]);
+      }
+      g.intensity = l.intensity;
+      if (!g.color.allFinite() || (g.color.array() < 0).any())
+        r.fail(at + ".color", "must be 3 non-negative numbers");
+      if (!(g.intensity >= 0 && std::isfinite(g.intensity)))
+        r.fail(at + ".intensity", "must be a non-negative number");
+      const Eigen::Matrix4d R = rigid(where);
+      g.position = R.block<3, 1>(0, 3);
+      g.direction = -R.block<3, 1>(0, 2);
+      out.lights.push_back(g);
+    }
+  }
+};
+
 }  // namespace
 
-GltfAsset read_gltf(const std::string& path) {
+GltfAsset read_gltf(const std::string& path, const GltfReadOptions& options) {
   const std::string ext = detail::lower_extension(path);
   if (ext != "gltf" && ext != "glb")
     throw GltfError(path + ": not a glTF file (expected .gltf or .glb)");
@@ -303,7 +561,10 @@ GltfAsset read_gltf(const std::string& path) {
     throw GltfError(e.what());
   }
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_image_undecoded, nullptr);
+  ImageSink sink;
+  sink.file = path;
+  sink.decode = options.images;
+  loader.SetImageLoader(decode_image, &sink);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
@@ -318,7 +579,9 @@ GltfAsset read_gltf(const std::string& path) {
     throw GltfError(path + ": " + (err.empty() ? "cannot read" : err));
   }
   const Reader r{model, path};
+  const Extras x{r};
   GltfAsset out;
+  for (std::size_t k = 0; k < model.materials.size(); ++k) out.materials.push_back(x.material(k));
   std::vector<int> roots;
   const int scene = model.defaultScene >= 0 ? model.defaultScene : model.scenes.empty() ? -1 : 0;
   if (scene >= 0) {
@@ -345,6 +608,7 @@ GltfAsset read_gltf(const std::string& path) {
           r.fail(where, "is its own ancestor (a cycle in the node tree)");
         const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(i)];
         const Eigen::Matrix4d M = parent * r.local(n, where);
+        x.node(n, M, where, out);
         if (n.mesh >= 0) {
           if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
             r.fail(where + ".mesh", "mesh " + std::to_string(n.mesh) + " does not exist");
@@ -360,6 +624,25 @@ GltfAsset read_gltf(const std::string& path) {
       };
   for (const int i : roots) visit(i, Eigen::Matrix4d::Identity());
   if (out.primitives.empty()) throw GltfError(path + ": the scene has no triangles");
+  for (const GltfPrimitive& p : out.primitives)
+    if (p.material >= static_cast<int>(out.materials.size()))
+      r.fail(p.where + ".material", "material " + std::to_string(p.material) + " does not exist");
+  if (options.images) {  // every image a material uses must have been read
+    sink.images.resize(model.images.size());
+    sink.errors.resize(model.images.size());
+    for (const GltfMaterial& m : out.materials)
+      for (const auto* t : {&m.base_color_texture, &m.normal_texture}) {
+        if (!*t) continue;
+        const auto k = static_cast<std::size_t>((*t)->image);
+        if (sink.images[k]) continue;
+        const tinygltf::Image& im = model.images[k];
+        if (!sink.errors[k].empty()) throw GltfError(sink.errors[k]);
+        throw GltfError(path + ": images[" + std::to_string(k) + "]" +
+                        (im.uri.empty() ? "" : " ('" + im.uri + "')") +
+                        ": cannot be read (used by " + m.where + ")");
+      }
+    for (auto& im : sink.images) out.images.push_back(im ? std::move(*im) : Image());
+  }
   return out;
 }
 
@@ -394,6 +677,7 @@ TriangleMesh merge_primitives(const GltfAsset& asset) {
     if (uvs) m.uvs.insert(m.uvs.end(), p.mesh.uvs.begin(), p.mesh.uvs.end());
     for (const auto& t : p.mesh.triangles)
       m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    if (tangents && normals) add_corner_tangents(p.mesh.triangles, p.tangents, m);
   }
   return m;
 }

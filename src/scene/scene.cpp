@@ -1,12 +1,17 @@
 // JSON scenes → Scene (camera, lights, environment, objects with materials), above the renderer.
 #include "wrinkle/scene/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <optional>
 
 #include "detail/json_reader.hpp"
 #include "detail/spec_readers.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/scene/gltf.hpp"
+#include "wrinkle/texture/normal_map.hpp"
 
 namespace wrinkle::scene {
 
@@ -232,6 +237,225 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   return mat;
 }
 
+// --- glTF ------------------------------------------------------------------------------------
+
+// A glTF material in the renderer's lobes (README, "glTF materials"): Blinn-Phong with
+// Kd = baseColor (1 − metallic), Ks = F0 (s + 8)/8 (the normalized lobe), F0 = 0.04 for
+// dielectrics and the mean base color for metals, mixed by metallic; s = 2/α² − 2 with
+// α = roughness², from 1 to 10⁴.
+Material material_of(const GltfMaterial& g, const GltfAsset& a,
+                     std::map<std::pair<int, bool>, std::shared_ptr<const Texture>>& textures) {
+  Material m;
+  m.shading = ShadingModel::blinn_phong;
+  const Vec3 base = g.base_color.head<3>();
+  m.albedo = base * (1 - g.metallic);
+  const double f0 = 0.04 * (1 - g.metallic) + g.metallic * base.mean();
+  const double alpha = std::max(g.roughness * g.roughness, 1e-6);
+  m.shininess = std::clamp(2 / (alpha * alpha) - 2, 1.0, 1e4);
+  m.specular = f0 * (m.shininess + 8) / 8;
+  if (g.base_color_texture) {
+    auto& t = textures[{g.base_color_texture->image, true}];
+    if (!t)
+      t = std::make_shared<Texture>(a.images[static_cast<std::size_t>(g.base_color_texture->image)],
+                                    true);
+    m.texture = t;
+    m.sampler = g.base_color_texture->sampler;
+    m.texture_transform = g.base_color_texture->transform;
+  }
+  if (g.blend) m.opacity = g.base_color.w();
+  return m;
+}
+
+struct GltfObjects {
+  std::vector<RenderObject> objects;
+  GltfAsset asset;  // cameras and lights (world space), materials
+};
+
+// The objects of a glTF file: one per primitive, placed by `model`, with its material (and its
+// normal map as the bump).
+GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolution,
+                         std::vector<std::string>& notes) {
+  GltfReadOptions options;
+  options.images = true;
+  GltfObjects out;
+  out.asset = read_gltf(file, options);
+  GltfAsset& a = out.asset;
+  std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> textures;
+  std::vector<char> noted(a.materials.size());
+  for (GltfPrimitive& p : a.primitives) {
+    RenderObject ob;
+    ob.model = model;
+    ob.resolution = resolution;
+    const GltfMaterial* g =
+        p.material >= 0 ? &a.materials[static_cast<std::size_t>(p.material)] : nullptr;
+    if (!p.tangents.empty() && !p.mesh.normals.empty())
+      for (const auto& t : p.mesh.triangles)
+        for (const int v : t)
+          p.mesh.corner_tangents.push_back(p.tangents[static_cast<std::size_t>(v)]);
+    const bool mapped = g && g->normal_texture;
+    if (mapped && (p.mesh.normals.empty() || p.mesh.uvs.empty()))
+      throw GltfError(file + ": " + p.where + ": its material " + g->where +
+                      " has a normalTexture, which needs NORMAL and TEXCOORD_0");
+    if (g && g->base_color_texture && p.mesh.uvs.empty())
+      throw GltfError(file + ": " + p.where + ": its material " + g->where +
+                      " has a baseColorTexture, which needs TEXCOORD_0");
+    ob.surface = detail::mesh_surface_set(std::move(p.mesh), file + " " + p.where, true);
+    if (g) {
+      ob.material = material_of(*g, a, textures);
+      if (mapped) {
+        auto& t = textures[{g->normal_texture->image, false}];
+        if (!t)
+          t = std::make_shared<Texture>(
+              a.images[static_cast<std::size_t>(g->normal_texture->image)]);
+        NormalMapLookup lookup;
+        lookup.sampler = g->normal_texture->sampler;
+        lookup.transform = g->normal_texture->transform;
+        lookup.scale = g->normal_scale;
+        ob.bump = std::make_shared<NormalMapDisplacement>(t, NormalMapConvention::opengl, lookup,
+                                                          nullptr);
+      }
+      auto& n = noted[static_cast<std::size_t>(p.material)];
+      if (!n)
+        for (const std::string& u : g->unsupported)
+          notes.push_back(file + ": " + g->where + (g->name.empty() ? "" : " ('" + g->name + "')") +
+                          ": " + u + " is not drawn");
+      n = 1;
+    } else {  // glTF's default material: white, fully rough, not metallic
+      ob.material = material_of(GltfMaterial{"", "", Vec4(1, 1, 1, 1), {}, 0, 1, {}, 1, false, {}},
+                                a, textures);
+    }
+    out.objects.push_back(std::move(ob));
+  }
+  a.primitives.clear();
+  return out;
+}
+
+// The world-space bounding box of the objects (meshes by their vertices, other surfaces by a
+// 9 × 9 grid of points on each face).
+std::pair<Vec3, Vec3> world_bounds(const std::vector<RenderObject>& objects) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  const auto add = [&](const Mat4& M, const Vec3& p) {
+    const Vec3 w = (M * p.homogeneous()).head<3>();
+    lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
+  };
+  for (const RenderObject& ob : objects) {
+    if (ob.surface.mesh) {
+      for (const Vec3& p : ob.surface.mesh->positions) add(ob.model, p);
+      continue;
+    }
+    for (int f = 0; f < ob.surface.face_count(); ++f) {
+      const Surface& s = ob.surface.face(f);
+      const Domain d = s.domain();
+      for (int i = 0; i <= 8; ++i)
+        for (int j = 0; j <= 8; ++j)
+          add(ob.model, s.eval(d.u0 + d.u_extent() * i / 8, d.v0 + d.v_extent() * j / 8).p);
+    }
+  }
+  return {lo, hi};
+}
+
+// A camera that frames the box: 40° tall, looking at its center along −Z from a little above
+// (glTF's front view, +Y up), far enough that the bounding sphere fits.
+void frame_bounds(Scene& sc, const Vec3& lo, const Vec3& hi) {
+  const Vec3 c = (lo + hi) / 2;
+  const double r = std::max((hi - lo).norm() / 2, 1e-9 * (1 + c.norm()));
+  sc.fovy = 40;
+  const double aspect = static_cast<double>(sc.settings.width) / sc.settings.height;
+  const double half =
+      std::min(sc.fovy / 2, std::atan(aspect * std::tan(sc.fovy / 2 * kPi / 180)) * 180 / kPi);
+  const double dist = r / std::sin(half * kPi / 180) * 1.05;
+  const Vec3 eye = c + dist * Vec3(0, 0.35, 1).normalized();
+  sc.view = look_at(eye, c, Vec3(0, 1, 0));
+  sc.near = std::max(dist - 1.5 * r, dist * 1e-3);
+  sc.far = dist + 1.5 * r;
+}
+
+// The glTF's camera as the scene's: view = its inverse placement; an infinite far plane
+// becomes one just beyond the farthest corner of the bounds.
+void use_camera(Scene& sc, const GltfCamera& cam, const Vec3& lo, const Vec3& hi,
+                bool width_given) {
+  sc.view = cam.camera_to_world.inverse();
+  sc.fovy = cam.yfov_degrees;
+  sc.near = cam.znear;
+  double far = cam.zfar;
+  if (far == 0) {
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+      far = std::max(far, -(sc.view * corner.homogeneous()).z() * 1.01);
+    }
+    far = std::max(far, 2 * sc.near);
+  }
+  sc.far = far;
+  if (cam.aspect > 0 && !width_given)
+    sc.settings.width =
+        std::clamp(static_cast<int>(std::lround(sc.settings.height * cam.aspect)), 1, 16384);
+}
+
+// KHR_lights_punctual lights in the renderer's eye space. Photometric intensities become the
+// renderer's unit-free colors at 683 lm/W, the exporters' factor (Blender writes its 1 W/m² sun
+// as 683 lux, which is then the renderer's white light): a directional light's lux / 683, a
+// point light's candela / 683 over the squared distance to the center of the bounds (the
+// renderer has no falloff). Spot lights shine as point lights (their cones are noted).
+constexpr double kLumensPerWatt = 683;
+void add_lights(Scene& sc, const std::vector<GltfLight>& lights, const Vec3& center,
+                std::vector<std::string>& notes) {
+  for (const GltfLight& g : lights) {
+    Light l;
+    if (g.type == GltfLight::Type::directional) {
+      l.directional = true;
+      l.position = sc.view.topLeftCorner<3, 3>() * -g.direction;
+      l.color = g.color * (g.intensity / kLumensPerWatt);
+    } else {
+      l.position = (sc.view * g.position.homogeneous()).head<3>();
+      const double d2 = std::max((g.position - center).squaredNorm(), 1e-12);
+      l.color = g.color * (g.intensity / kLumensPerWatt / d2);
+      if (g.type == GltfLight::Type::spot)
+        notes.push_back(g.where + ": a spot light, drawn as a point light (no cone)");
+    }
+    sc.world.lights.push_back(l);
+  }
+}
+
+struct GltfPlacements {  // the cameras and lights of a scene's glTF objects, in world space
+  std::vector<GltfCamera> cameras;
+  std::vector<GltfLight> lights;
+};
+
+// The objects of glTF file `file` (resolved), placed by `model`, into the scene.
+void add_gltf(Scene& sc, const std::string& file, const Mat4& model, int resolution,
+              GltfPlacements& out) {
+  GltfObjects g = gltf_objects(file, model, resolution, sc.notes);
+  for (RenderObject& ob : g.objects) sc.world.objects.push_back(std::move(ob));
+  // Cameras and lights are placed by the object's model transform too.
+  for (GltfCamera& c : g.asset.cameras) {
+    c.camera_to_world = model * c.camera_to_world;
+    out.cameras.push_back(c);
+  }
+  for (GltfLight& l : g.asset.lights) {
+    l.position = (model * l.position.homogeneous()).head<3>();
+    l.direction = model.topLeftCorner<3, 3>() * l.direction;
+    out.lights.push_back(l);
+  }
+}
+
+// The camera (unless the scene has its own) and the lights of a scene with glTF objects.
+void finish_gltf(Scene& sc, const GltfPlacements& g, bool own_camera, bool width_given) {
+  const auto [lo, hi] = world_bounds(sc.world.objects);
+  if (!own_camera) {
+    if (!g.cameras.empty())
+      use_camera(sc, g.cameras.front(), lo, hi, width_given);
+    else
+      frame_bounds(sc, lo, hi);
+  }
+  add_lights(sc, g.lights, (lo + hi) / 2, sc.notes);
+  if (sc.world.lights.empty()) {  // a default light: from above the viewer's left shoulder
+    Light l;
+    l.directional = true;
+    l.position = Vec3(-0.4, 0.6, 1).normalized();
+    sc.world.lights.push_back(l);
+  }
+}
+
 Scene scene_from(const json& j, const Context& cx) {
   Reader r(j, "scene");
   Scene sc;
@@ -251,7 +475,14 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }
-  {
+  // Without a camera, a scene with glTF objects takes the first glTF camera, or frames its bounds.
+  bool any_gltf = false;
+  if (r.has("objects") && r.field("objects").is_array())
+    for (const json& o : r.field("objects")) any_gltf |= o.is_object() && o.contains("gltf");
+  const bool own_camera = r.has("camera") || !any_gltf;
+  const bool width_given =
+      r.has("settings") && r.field("settings").is_object() && r.field("settings").contains("width");
+  if (own_camera) {
     Reader c(r.field("camera"), r.at("camera"));
     c.type_optional();
     if (c.has("look_at")) {
@@ -295,10 +526,23 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.world.environment = environment_from(r.field("environment"), r.at("environment"), cx);
   const json& obs = r.field("objects");
   if (!obs.is_array()) throw SpecError(r.at("objects"), "expected an array, got " + describe(obs));
+  GltfPlacements gltf;
   for (std::size_t k = 0; k < obs.size(); ++k) {
     const std::string path = r.at("objects") + "[" + std::to_string(k) + "]";
     Reader o(obs[k], path);
     o.type_optional();
+    if (o.has("gltf")) {  // {"gltf": "model.glb", "model": [TRANSFORM…], "resolution": 1}
+      const std::string file = o.string("gltf");
+      const Mat4 model =
+          o.has("model") ? transform_of(o.field("model"), o.at("model")) : Mat4::Identity();
+      const int res = static_cast<int>(o.integer_or("resolution", 1, 1, 4096));
+      o.finish();
+      read_named_file(cx, o.at("gltf"), file, [&](const std::string& f) {
+        add_gltf(sc, f, model, res, gltf);
+        return 0;
+      });
+      continue;
+    }
     RenderObject ob;
     ob.surface = surface_set_from(o.field("surface"), o.at("surface"), cx);
     if (o.has("bump")) ob.bump = bump_from(o.field("bump"), o.at("bump"), cx);
@@ -329,6 +573,7 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.world.objects.push_back(std::move(ob));
   }
   r.finish();
+  if (any_gltf) finish_gltf(sc, gltf, own_camera, width_given);
   return sc;
 }
 
@@ -343,6 +588,14 @@ Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
 }
 
 Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
+
+Scene make_gltf_scene(const std::filesystem::path& file) {
+  Scene sc;
+  GltfPlacements g;
+  add_gltf(sc, file.string(), Mat4::Identity(), 1, g);
+  finish_gltf(sc, g, false, false);
+  return sc;
+}
 
 Image render(const Scene& s, RenderStats* stats) {
   return render(s.world, s.view, s.projection(), s.settings, stats);

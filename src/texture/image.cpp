@@ -72,18 +72,16 @@ struct SpngDeleter {
 };
 using Spng = std::unique_ptr<spng_ctx, SpngDeleter>;
 
-Image read_png(const std::string& path, ImageInfo* info) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ImageError(path + ": cannot open");
-  const std::vector<char> file((std::istreambuf_iterator<char>(in)),
-                               std::istreambuf_iterator<char>());
+// `path` names the bytes in errors (a file, or "model.glb: images[2]").
+Image decode_png_bytes(const void* bytes, std::size_t length, const std::string& path,
+                       ImageInfo* info) {
   Spng ctx(spng_ctx_new(0));
   const auto fail = [&](int err) {
     return ImageError(path + ": not a valid PNG (" + spng_strerror(err) + ")");
   };
   spng_set_image_limits(ctx.get(), kMaxImageSide, kMaxImageSide);
   spng_set_chunk_limits(ctx.get(), 64u << 20, 64u << 20);
-  int err = spng_set_png_buffer(ctx.get(), file.data(), file.size());
+  int err = spng_set_png_buffer(ctx.get(), bytes, length);
   spng_ihdr ihdr{};
   if (!err) err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err == SPNG_EWIDTH || err == SPNG_EHEIGHT || err == SPNG_EUSER_WIDTH ||
@@ -138,6 +136,14 @@ Image read_png(const std::string& path, ImageInfo* info) {
       }
   if (info) *info = {wide ? 16 : 8, channels};
   return img;
+}
+
+Image read_png(const std::string& path, ImageInfo* info) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ImageError(path + ": cannot open");
+  const std::vector<char> file((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+  return decode_png_bytes(file.data(), file.size(), path, info);
 }
 
 void write_png_file(const std::string& path, const Image& img, int bits) {
@@ -400,6 +406,10 @@ Image read_image(const std::string& path, ImageInfo* info) {
   if (ext == "png") return read_png(path, info);
   if (ext == "exr") return read_exr(path, info);
   throw ImageError(path + ": unknown image format '." + ext + "' (expected .png or .exr)");
+}
+
+Image decode_png(std::span<const unsigned char> bytes, const std::string& name, ImageInfo* info) {
+  return decode_png_bytes(bytes.data(), bytes.size(), name, info);
 }
 
 void write_png(const std::string& path, const Image& image, int bits) {

@@ -50,10 +50,33 @@ Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention) {
 
 NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap,
                                              SurfacePtr surface)
-    : convention_(convention), wrap_(wrap), surface_(std::move(surface)) {
+    : convention_(convention), surface_(std::move(surface)) {
   if (map.channels() < 3)
     throw SpecError("path", "a normal map needs 3 channels, got " + std::to_string(map.channels()));
   map_ = std::make_shared<Texture>(map);
+  lookup_.sampler.wrap_s = lookup_.sampler.wrap_t = wrap;
+}
+
+NormalMapDisplacement::NormalMapDisplacement(std::shared_ptr<const Texture> map,
+                                             NormalMapConvention convention,
+                                             const NormalMapLookup& lookup, SurfacePtr surface)
+    : map_(std::move(map)), convention_(convention), lookup_(lookup), surface_(std::move(surface)) {
+  if (!map_) throw ArgumentError("a normal map needs a texture");
+  if (map_->level(0).channels() < 3)
+    throw ArgumentError("a normal map needs 3 channels, got " +
+                        std::to_string(map_->level(0).channels()));
+  if (!(std::isfinite(lookup_.scale))) throw ArgumentError("the normal map's scale must be finite");
+  if (lookup_.sampler.filter == Filter::trilinear) lookup_.sampler.filter = Filter::bilinear;
+}
+
+Vec3 NormalMapDisplacement::decoded(const Vec2& st) const {
+  const Vec2 q = lookup_.transform.identity() ? st : lookup_.transform.apply(st);
+  Vec3 m = decode_normal(map_->sample(q.x(), q.y(), lookup_.sampler), convention_);
+  if (lookup_.scale != 1) {
+    m.x() *= lookup_.scale, m.y() *= lookup_.scale;
+    m.normalize();
+  }
+  return m;
 }
 
 BumpSample NormalMapDisplacement::eval(double u, double v) const {
@@ -65,10 +88,7 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
     // frame as Mikkelsen's pixel shader does, n' = normalize(m.x T + m.y B + m.z N) with N, T
     // and w interpolated and not renormalized, B = w (N × T). Returned as the (d_u, d_v) whose
     // first-order normal normalize(n + (d_u n × p_v − d_v n × p_u) / J) is n' exactly.
-    const UVSample st = *surface_->texture_coordinates(u, v);
-    SamplerOptions o;
-    o.wrap_s = o.wrap_t = wrap_;
-    const Vec3 m = decode_normal(map_->sample(st.st.x(), st.st.y(), o), convention_);
+    const Vec3 m = decoded(surface_->texture_coordinates(u, v)->st);
     const Vec3 B = ts->w * ts->N.cross(ts->T);
     const Vec3 target = (m.x() * ts->T + m.y() * B + m.z() * ts->N).normalized();
     const Vec3 n = surface_->shaded() ? surface_->shading(u, v).n : surface_->frame(u, v).n;
@@ -82,13 +102,10 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;
   const TangentFrame t = tangent_frame(s, n);
-  SamplerOptions o;
-  o.wrap_s = o.wrap_t = wrap_;
   // Domain-normalized texture coordinates, as bake_normal_map writes them (texel (i, j) at
   // u0 + (i + ½)/W · (u1 − u0)).
   const Domain d = surface_->domain();
-  const Vec3 m = decode_normal(
-      map_->sample((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent(), o), convention_);
+  const Vec3 m = decoded(Vec2((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent()));
   const double c =
       std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
   const Vec3 g = -(m.x() * t.T + m.y() * t.B) / c;

@@ -16,8 +16,10 @@
 //      phong        max(n·L, 0) Kd + [n·L > 0] max(R·V, 0)^s Ks,  R = 2 (n·L) n − L
 //      blinn-phong  max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^s Ks,  H = normalize(L + V)
 //    summed with ambient · Kd, clamped to [0, 1], no gamma. Kd is the albedo times the material's
-//    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², trilinear with the pixel's
-//    footprint; or a solid texture at the model-space point). A reflective material mixes
+//    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², or the surface's texture
+//    coordinates when its bumps take them (meshes and subdivision surfaces with UVs), through
+//    the material's texture transform; trilinear with the pixel's footprint; or a solid texture
+//    at the model-space point). A reflective material mixes
 //    (1 − k) · that + k · E(r), r = 2 (n·v) n − v with the bumped normal, E the environment (the
 //    scene's, the material's own, a cube map captured from the object's center, or — planar
 //    mirrors — the scene rendered reflected in the mirror's plane, the two-pass method).
@@ -78,6 +80,8 @@ struct Material {
   NormalMethod bump_method = NormalMethod::exact;  ///< exact, first_order, surface_gradient or none
   std::shared_ptr<const Texture> texture;          ///< albedo image at the face's (u, v)
   SamplerOptions sampler{Wrap::repeat, Wrap::repeat, Filter::trilinear};
+  /// Applied to the texture's coordinates before the lookup (glTF's KHR_texture_transform).
+  TextureTransform texture_transform;
   std::shared_ptr<const SolidField> solid;  ///< albedo: mix(solid_colors) by a solid texture
   Vec3 solid_colors[2] = {Vec3(0.9, 0.9, 0.85), Vec3(0.3, 0.3, 0.35)};
   Reflection reflection = Reflection::none;

@@ -19,7 +19,8 @@ inline namespace scene {
 ///    "environment": ENV,
 ///    "objects": [{"surface": SPEC, "bump": SPEC, "model": [TRANSFORM…], "resolution": 32 | [N_u, N_v],
 ///                 "displace": false (true displacement: vertices moved to p + d n),
-///                 "material": MATERIAL}],
+///                 "material": MATERIAL}
+///                | {"gltf": "model.glb", "model": [TRANSFORM…], "resolution": 1}],
 ///    "settings": {"width": 256, "height": 256, "clear": [r,g,b(,a)], "ambient": 0.1, "cull_back": true,
 ///                 "background": "clear" | "environment", "sort_translucent": true,
 ///                 "target": "rgba8" | "float", "threads": 0 (all)}}
@@ -44,16 +45,35 @@ inline namespace scene {
 /// inline JSON with an empty folder reads them from the working directory. Errors name the
 /// JSON path ("scene.objects[1].material.albedo[2]"); a degenerate camera (eye = center, up
 /// parallel to the view direction) is a SpecError at "scene.camera.look_at.center" or ".up".
+///
+/// glTF objects (scene/gltf.hpp) bring in every triangle primitive of the file's scene as an
+/// object with its material: Blinn-Phong with Kd = baseColor · (1 − metallic) (times the
+/// base-color texture, sRGB, through KHR_texture_transform), shininess s = 2/α² − 2 for
+/// α = roughness² (1 … 10⁴), Ks = F0 (s + 8)/8 with F0 = 0.04 (1 − metallic) + metallic ·
+/// mean(baseColor); alphaMode BLEND draws with opacity baseColor.a; a normalTexture is the
+/// object's bump (a normal map in the MikkTSpace frame, glTF's scale applied). A scene with glTF
+/// objects may leave out "camera": the first glTF camera is used (its aspect ratio sets the
+/// width unless settings give one; an infinite far plane ends just beyond the bounds), else a
+/// 40° camera framing the bounds from the front (+Z) and a little above, +Y up. glTF lights
+/// join the scene's at 683 lm/W (directional: color · lux / 683; point and spot: color ·
+/// candela / 683 / d², d the distance to the center of the bounds; spot cones are not drawn). With no light at all, one
+/// directional light shines from behind the viewer's left shoulder.
 struct Scene {
   World world;  ///< objects, lights, environment: what render() draws
   Mat4 view = Mat4::Identity();
   double fovy = 40, near = 0.5, far = 100;
   RenderSettings settings;
+  /// What the scene's files hold that is not drawn (a glTF material's occlusion texture, a
+  /// spot light's cone), one line each naming the file and where: for the user to see.
+  std::vector<std::string> notes;
   /// gluPerspective for the settings' aspect ratio.
   Mat4 projection() const;
 };
 Scene make_scene(std::string_view json, const std::filesystem::path& folder = {});
 Scene make_scene(const SpecSource& spec);
+/// A glTF file (.gltf, .glb) as a scene: {"objects": [{"gltf": file}]}, with the file's first
+/// camera or one framing its bounds, and its lights or a default one.
+Scene make_gltf_scene(const std::filesystem::path& file);
 /// Renders a scene (render() with its camera).
 Image render(const Scene& scene, RenderStats* stats = nullptr);
 

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,9 @@ struct ImageInfo {
 
 /// Reads a PNG or EXR image (by extension).
 Image read_image(const std::string& path, ImageInfo* info = nullptr);
+/// Decodes a PNG held in memory (an image embedded in a glTF file); `name` names it in errors.
+Image decode_png(std::span<const unsigned char> bytes, const std::string& name,
+                 ImageInfo* info = nullptr);
 
 /// Writes a PNG with 8 or 16 bits per sample: round(clamp(x, 0, 1) · (2^bits − 1)).
 void write_png(const std::string& path, const Image& image, int bits = 8);

@@ -51,17 +51,31 @@ Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump,
 /// Decodes texel-space rgb into a unit tangent-space normal (flipping green for DirectX).
 Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention);
 
+/// How a normal map is looked up beyond its convention (glTF's normalTexture): the sampler's
+/// wraps and filter (trilinear is bilinear here: a bump has no pixel footprint), a transform of
+/// the texture coordinates, and glTF's scale, which multiplies the decoded x and y before the
+/// normal is renormalized.
+struct NormalMapLookup {
+  SamplerOptions sampler{Wrap::repeat, Wrap::repeat, Filter::bilinear};
+  TextureTransform transform;
+  double scale = 1;
+};
+
 class NormalMapDisplacement final : public Displacement {
  public:
   NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap, SurfacePtr surface);
+  /// A map shared by several objects (a glTF texture used by several primitives).
+  NormalMapDisplacement(std::shared_ptr<const Texture> map, NormalMapConvention convention,
+                        const NormalMapLookup& lookup, SurfacePtr surface);
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "normal_map"; }
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 
  private:
+  Vec3 decoded(const Vec2& st) const;
   std::shared_ptr<const Texture> map_;
   NormalMapConvention convention_;
-  Wrap wrap_;
+  NormalMapLookup lookup_;
   SurfacePtr surface_;
 };
 

@@ -38,6 +38,17 @@ struct SamplerOptions {
   Filter filter = Filter::bilinear;
 };
 
+/// An affine map of texture coordinates, (s, t) ↦ A (s, t) + b, applied before a lookup
+/// (glTF's KHR_texture_transform, turned into wrinkle's convention by scene/gltf.hpp).
+struct TextureTransform {
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+  Vec2 b = Vec2::Zero();
+  Vec2 apply(const Vec2& st) const { return A * st + b; }
+  /// A footprint ∂(s, t)/∂x is mapped by the linear part only.
+  Vec2 apply_linear(const Vec2& d) const { return A * d; }
+  bool identity() const { return A.isIdentity(0) && b.isZero(0); }
+};
+
 /// A texel index wrapped into [0, n) by `wrap`.
 int wrap_index(int i, int n, Wrap wrap);
 
