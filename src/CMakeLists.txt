@@ -63,7 +63,7 @@ wrinkle_layer(raster
 target_link_libraries(wrinkle_raster PUBLIC wrinkle_texture)
 
 wrinkle_layer(scene
-  SOURCES scene/spec.cpp scene/scene.cpp scene/gltf.cpp
+  SOURCES scene/spec.cpp scene/scene.cpp scene/gltf.cpp scene/mtl.cpp
   LINK nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_link_libraries(wrinkle_scene PUBLIC wrinkle_raster)
 

@@ -18,6 +18,7 @@ add_executable(wrinkle_tests
   bump/test_robustness.cpp
   scene/test_gltf.cpp
   scene/test_gltf_scene.cpp
+  scene/test_obj_mtl.cpp
   scene/test_spec.cpp
   bump/test_tessellate.cpp
   texture/test_image.cpp
@@ -29,7 +30,8 @@ add_executable(wrinkle_tests
   raster/test_blend.cpp
   raster/test_rasterizer.cpp
   raster/test_renderer.cpp
-  raster/test_environment.cpp)
+  raster/test_environment.cpp
+  raster/test_conventions.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.

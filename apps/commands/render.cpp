@@ -1,4 +1,4 @@
-// wrinkle render SCENE.json|MODEL.glb -o out.png [--width W] [--height H] [--threads T]
+// wrinkle render SCENE.json|MODEL.glb|MODEL.obj -o out.png [--width W] [--height H] [--threads T]
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -68,17 +68,20 @@ class ProgressBar {
   int last_ = -1;
 };
 
-bool is_gltf(const std::string& file) {
+std::string lower_extension(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".gltf" || ext == ".glb";
+  return ext;
 }
 
 int run(const Options& o) {
-  const bool gltf = is_gltf(o.scene);
+  const std::string ext = o.scene.empty() || o.scene[0] == '{' ? "" : lower_extension(o.scene);
+  const bool gltf = ext == ".gltf" || ext == ".glb";
   Scene scene = gltf ? make_gltf_scene(o.scene)
-                     : make_scene(read_spec_argument(
-                           o.scene.empty() || o.scene[0] == '{' ? o.scene : "@" + o.scene));
+                : ext == ".obj"
+                    ? make_obj_scene(o.scene)
+                    : make_scene(read_spec_argument(
+                          o.scene.empty() || o.scene[0] == '{' ? o.scene : "@" + o.scene));
   for (const std::string& note : scene.notes)
     std::fprintf(stderr, "wrinkle: note: %s\n", note.c_str());
   if (gltf && o.height > 0 && o.width == 0)  // keep the camera's aspect ratio
@@ -110,8 +113,8 @@ Command add_render(CLI::App& app) {
       "render", "Render a JSON scene (camera, lights, objects) or a glTF file to PNG or EXR");
   sub->add_option("scene", o->scene,
                   "scene file (JSON; its relative paths are read beside it), JSON text "
-                  "starting with '{' (paths from the working directory), or a .gltf/.glb file "
-                  "(its own camera, else one framing it; its lights, else a default light)")
+                  "starting with '{' (paths from the working directory), or a .gltf/.glb or .obj "
+                  "file (its own camera, else one framing it; its lights, else a default light)")
       ->required();
   sub->add_option("--width", o->width, "override the scene's width")->check(CLI::Range(1, 16384));
   sub->add_option("--height", o->height, "override the scene's height")

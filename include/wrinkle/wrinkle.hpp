@@ -21,6 +21,7 @@
 #include "wrinkle/raster/rasterizer.hpp"
 #include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/scene/gltf.hpp"
+#include "wrinkle/scene/mtl.hpp"
 #include "wrinkle/scene/scene.hpp"
 #include "wrinkle/scene/spec.hpp"
 #include "wrinkle/surface/analytic.hpp"

@@ -2,7 +2,9 @@
 #include "wrinkle/scene/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
@@ -11,7 +13,10 @@
 #include "detail/spec_readers.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/scene/gltf.hpp"
+#include "wrinkle/scene/mtl.hpp"
+#include "wrinkle/texture/height_map.hpp"
 #include "wrinkle/texture/normal_map.hpp"
+#include "wrinkle/texture/tangents.hpp"
 
 namespace wrinkle::scene {
 
@@ -313,6 +318,9 @@ GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolut
         lookup.scale = g->normal_scale;
         ob.bump = std::make_shared<NormalMapDisplacement>(t, NormalMapConvention::opengl, lookup,
                                                           nullptr);
+        // A normal map has no height: its normal is the first-order one (Mikkelsen's recipe,
+        // what engines draw). The exact normal of p + 0·n is the facet's (docs/MATH.md §1.3).
+        ob.material.bump_method = NormalMethod::first_order;
       }
       auto& n = noted[static_cast<std::size_t>(p.material)];
       if (!n)
@@ -438,6 +446,136 @@ void add_gltf(Scene& sc, const std::string& file, const Mat4& model, int resolut
   }
 }
 
+// The triangles `tris` of `m` as a mesh of their own (vertices renumbered in order of use;
+// corner tangents and polygon numbers kept).
+TriangleMesh submesh(const TriangleMesh& m, const std::vector<int>& tris) {
+  TriangleMesh out;
+  std::vector<int> index(m.positions.size(), -1);
+  for (const int t : tris) {
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(
+          m.triangles[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)]);
+      if (index[v] < 0) {
+        index[v] = static_cast<int>(out.positions.size());
+        out.positions.push_back(m.positions[v]);
+        if (!m.normals.empty()) out.normals.push_back(m.normals[v]);
+        if (!m.uvs.empty()) out.uvs.push_back(m.uvs[v]);
+      }
+      tri[static_cast<std::size_t>(k)] = index[v];
+      if (!m.corner_tangents.empty())
+        out.corner_tangents.push_back(
+            m.corner_tangents[3 * static_cast<std::size_t>(t) + static_cast<std::size_t>(k)]);
+    }
+    out.triangles.push_back(tri);
+    if (!m.faces.empty()) out.faces.push_back(m.faces[static_cast<std::size_t>(t)]);
+  }
+  return out;
+}
+
+// An OBJ's objects: one per usemtl group, with its MTL material (scene/mtl.hpp): Kd the
+// albedo (times map_Kd, sRGB, through -o/-s), Ks's mean the specular weight, Ns the shininess,
+// d the opacity; norm a normal map (OpenGL convention), else bump a height map of amplitude
+// -bm in model units. Relative texture names are read beside the MTL file.
+void add_obj(Scene& sc, const std::string& file, const Mat4& model, int resolution) {
+  TriangleMesh mesh = read_triangle_mesh(file);
+  if (!mesh.normals.empty() && !mesh.uvs.empty()) mesh.corner_tangents = mikktspace_tangents(mesh);
+  const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  std::vector<MtlMaterial> library;
+  std::vector<std::string> library_files;
+  for (const std::string& lib : mesh.material_libraries) {
+    const std::string path = (folder / lib).lexically_normal().string();
+    std::vector<MtlMaterial> mats = read_mtl(path);
+    for (MtlMaterial& m : mats) library.push_back(std::move(m)), library_files.push_back(path);
+  }
+  // Group the triangles by material (−1: none; in order of first use).
+  std::vector<int> group_of(mesh.material_names.size() + 1, -1);
+  std::vector<std::vector<int>> groups;
+  std::vector<int> group_material;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const int m = mesh.triangle_materials.empty() ? -1 : mesh.triangle_materials[t];
+    int& g = group_of[static_cast<std::size_t>(m + 1)];
+    if (g < 0)
+      g = static_cast<int>(groups.size()), groups.emplace_back(), group_material.push_back(m);
+    groups[static_cast<std::size_t>(g)].push_back(static_cast<int>(t));
+  }
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    RenderObject ob;
+    ob.model = model;
+    ob.resolution = resolution;
+    const int mi = group_material[g];
+    const MtlMaterial* mtl = nullptr;
+    std::string mtl_file;
+    if (mi >= 0) {
+      const std::string& name = mesh.material_names[static_cast<std::size_t>(mi)];
+      for (std::size_t k = 0; k < library.size() && !mtl; ++k)
+        if (library[k].name == name) mtl = &library[k], mtl_file = library_files[k];
+      if (!mtl)
+        throw MtlError(file + ": usemtl " + name + ": no such material in " +
+                       (mesh.material_libraries.empty()
+                            ? std::string("its libraries (it has no mtllib)")
+                            : "its mtllib files"));
+    }
+    TriangleMesh part = groups.size() == 1 ? std::move(mesh) : submesh(mesh, groups[g]);
+    const bool has_uvs = !part.uvs.empty();
+    const std::string where = mtl ? file + " (usemtl " + mtl->name + ")" : file;
+    ob.surface = detail::mesh_surface_set(std::move(part), where, true);
+    if (mtl) {
+      const std::string at = mtl_file + ":" + std::to_string(mtl->line) + " (" + mtl->name + ")";
+      const std::filesystem::path mfolder = std::filesystem::path(mtl_file).parent_path();
+      const auto image = [&](const MtlTexture& t, const char* key) {
+        if (!has_uvs)
+          throw MtlError(at + ": " + key + " needs texture coordinates; " + file + " has none");
+        try {
+          return read_image((mfolder / t.file).lexically_normal().string());
+        } catch (const ImageError& e) {
+          throw MtlError(at + ": " + key + ": " + e.what());
+        }
+      };
+      Material& m = ob.material;
+      m.albedo = mtl->Kd;
+      m.specular = mtl->Ks.mean();
+      m.shininess = mtl->Ns;
+      m.opacity = mtl->d;
+      if (mtl->map_Kd) {
+        m.texture = std::make_shared<Texture>(image(*mtl->map_Kd, "map_Kd"), true);
+        const Wrap w = mtl->map_Kd->clamp ? Wrap::clamp_to_edge : Wrap::repeat;
+        m.sampler = {w, w, Filter::trilinear};
+        m.texture_transform = mtl->map_Kd->transform;
+      }
+      if (mtl->norm) {
+        NormalMapLookup lookup;
+        lookup.sampler.wrap_s = lookup.sampler.wrap_t =
+            mtl->norm->clamp ? Wrap::clamp_to_edge : Wrap::repeat;
+        lookup.transform = mtl->norm->transform;
+        ob.bump = std::make_shared<NormalMapDisplacement>(
+            std::make_shared<Texture>(image(*mtl->norm, "norm")), NormalMapConvention::opengl,
+            lookup, nullptr);
+        m.bump_method = NormalMethod::first_order;  // as for glTF normal textures
+        if (mtl->bump) sc.notes.push_back(at + ": bump is not drawn (norm is)");
+      } else if (mtl->bump) {
+        if (!mtl->bump->transform.identity())
+          sc.notes.push_back(at + ": the bump map's -o and -s are not applied");
+        ob.bump =
+            std::make_shared<HeightMap>(image(*mtl->bump, "bump"), mtl->bump->bump_multiplier,
+                                        mtl->bump->clamp ? Wrap::clamp_to_edge : Wrap::repeat);
+        m.bump_method = NormalMethod::first_order;  // Blinn's, as engines bump a mesh
+      }
+      if (!mtl->unsupported.empty()) {  // one line per material
+        std::string list;
+        for (std::size_t k = 0; k < mtl->unsupported.size(); ++k) {
+          const auto& u = mtl->unsupported;
+          if (std::find(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(k), u[k]) ==
+              u.begin() + static_cast<std::ptrdiff_t>(k))
+            list += (list.empty() ? "" : ", ") + u[k];
+        }
+        sc.notes.push_back(at + ": not drawn: " + list);
+      }
+    }
+    sc.world.objects.push_back(std::move(ob));
+  }
+}
+
 // The camera (unless the scene has its own) and the lights of a scene with glTF objects.
 void finish_gltf(Scene& sc, const GltfPlacements& g, bool own_camera, bool width_given) {
   const auto [lo, hi] = world_bounds(sc.world.objects);
@@ -476,10 +614,10 @@ Scene scene_from(const json& j, const Context& cx) {
     s.finish();
   }
   // Without a camera, a scene with glTF objects takes the first glTF camera, or frames its bounds.
-  bool any_gltf = false;
+  bool any_asset = false;
   if (r.has("objects") && r.field("objects").is_array())
-    for (const json& o : r.field("objects")) any_gltf |= o.is_object() && o.contains("gltf");
-  const bool own_camera = r.has("camera") || !any_gltf;
+    for (const json& o : r.field("objects")) any_asset |= o.is_object() && o.contains("gltf");
+  const bool own_camera = r.has("camera") || !any_asset;
   const bool width_given =
       r.has("settings") && r.field("settings").is_object() && r.field("settings").contains("width");
   if (own_camera) {
@@ -531,6 +669,22 @@ Scene scene_from(const json& j, const Context& cx) {
     const std::string path = r.at("objects") + "[" + std::to_string(k) + "]";
     Reader o(obs[k], path);
     o.type_optional();
+    if (o.has("obj")) {  // {"obj": "model.obj", "model": [TRANSFORM…], "resolution": 1}
+      const std::string file = o.string("obj");
+      const Mat4 model =
+          o.has("model") ? transform_of(o.field("model"), o.at("model")) : Mat4::Identity();
+      const int res = static_cast<int>(o.integer_or("resolution", 1, 1, 4096));
+      o.finish();
+      read_named_file(cx, o.at("obj"), file, [&](const std::string& f) {
+        try {
+          add_obj(sc, f, model, res);
+        } catch (const MtlError& e) {
+          throw MeshError(e.what());  // named by the object's JSON path like a mesh error
+        }
+        return 0;
+      });
+      continue;
+    }
     if (o.has("gltf")) {  // {"gltf": "model.glb", "model": [TRANSFORM…], "resolution": 1}
       const std::string file = o.string("gltf");
       const Mat4 model =
@@ -573,7 +727,7 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.world.objects.push_back(std::move(ob));
   }
   r.finish();
-  if (any_gltf) finish_gltf(sc, gltf, own_camera, width_given);
+  if (any_asset) finish_gltf(sc, gltf, own_camera, width_given);
   return sc;
 }
 
@@ -588,6 +742,17 @@ Scene make_scene(std::string_view text, const std::filesystem::path& folder) {
 }
 
 Scene make_scene(const SpecSource& spec) { return make_scene(spec.json, spec.folder); }
+
+Scene make_obj_scene(const std::filesystem::path& file) {
+  Scene sc;
+  try {
+    add_obj(sc, file.string(), Mat4::Identity(), 1);
+  } catch (const MtlError& e) {
+    throw MeshError(e.what());
+  }
+  finish_gltf(sc, {}, false, false);
+  return sc;
+}
 
 Scene make_gltf_scene(const std::filesystem::path& file) {
   Scene sc;

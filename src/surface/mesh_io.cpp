@@ -3,6 +3,7 @@
 // tags, and drops bad faces silently where we must refuse them.
 #include "wrinkle/surface/mesh_io.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -32,6 +33,7 @@ struct ObjParser {
   std::vector<Vec2> vt;
   std::map<std::pair<double, double>, int> weld;  // equal vt values share one index
   long line_no = 0;
+  int material = -1;  // the current usemtl
 
   [[noreturn]] void fail(const std::string& what) const {
     throw MeshError(name + ":" + std::to_string(line_no) + ": " + what);
@@ -112,6 +114,10 @@ struct ObjParser {
       fail("some faces have texture coordinates and others do not");
     mesh.face_sizes.push_back(count);
     mesh.face_lines.push_back(line_no);
+    if (material >= 0 || !mesh.face_materials.empty()) {
+      mesh.face_materials.resize(mesh.face_sizes.size() - 1, -1);
+      mesh.face_materials.push_back(material);
+    }
   }
 
   void tag(std::istringstream& s) {
@@ -205,11 +211,21 @@ struct ObjParser {
         face(s);
       } else if (key == "t") {
         tag(s);
+      } else if (key == "mtllib") {  // file names (a name with spaces is one word here)
+        std::string file;
+        while (s >> file) mesh.material_libraries.push_back(file);
+      } else if (key == "usemtl") {
+        std::string m;
+        if (!(s >> m)) fail("usemtl needs a material name");
+        const auto it = std::find(mesh.material_names.begin(), mesh.material_names.end(), m);
+        material = static_cast<int>(it - mesh.material_names.begin());
+        if (it == mesh.material_names.end()) mesh.material_names.push_back(m);
       }
     }
     if (in.bad()) throw MeshError(name + ": read error");
     if (!mesh.has_uvs()) mesh.uvs.clear();
     if (mesh.face_normals.empty()) mesh.normals.clear();
+    if (!mesh.face_materials.empty()) mesh.face_materials.resize(mesh.face_sizes.size(), -1);
     mesh.file_index_base = 1;
     return std::move(mesh);
   }
@@ -493,6 +509,7 @@ TriangleMesh triangulate(const ControlMesh& m, const std::string& name) {
     }
     corner[c] = it->second;
   }
+  const bool materials = m.face_materials.size() == m.face_sizes.size();
   int next_face = 0;
   for (std::size_t f = 0, o = 0; f < m.face_sizes.size();
        o += static_cast<std::size_t>(m.face_sizes[f]), ++f) {
@@ -511,13 +528,18 @@ TriangleMesh triangulate(const ControlMesh& m, const std::string& name) {
       else
         t.triangles.push_back({c[0], c[1], c[3]}), t.triangles.push_back({c[1], c[2], c[3]});
       t.faces.push_back(next_face), t.faces.push_back(next_face++);
+      if (materials)
+        t.triangle_materials.insert(t.triangle_materials.end(), 2, m.face_materials[f]);
       continue;
     }
     for (int i = 1; i + 1 < k; ++i) {  // a triangle, or an n-gon's fan: separate faces
       t.triangles.push_back({c[0], c[i], c[i + 1]});
       t.faces.push_back(next_face++);
+      if (materials) t.triangle_materials.push_back(m.face_materials[f]);
     }
   }
+  t.material_names = m.material_names;
+  t.material_libraries = m.material_libraries;
   return t;
 }
 

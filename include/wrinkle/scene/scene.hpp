@@ -20,7 +20,8 @@ inline namespace scene {
 ///    "objects": [{"surface": SPEC, "bump": SPEC, "model": [TRANSFORM…], "resolution": 32 | [N_u, N_v],
 ///                 "displace": false (true displacement: vertices moved to p + d n),
 ///                 "material": MATERIAL}
-///                | {"gltf": "model.glb", "model": [TRANSFORM…], "resolution": 1}],
+///                | {"gltf": "model.glb", "model": [TRANSFORM…], "resolution": 1}
+///                | {"obj": "model.obj", "model": [TRANSFORM…], "resolution": 1}],
 ///    "settings": {"width": 256, "height": 256, "clear": [r,g,b(,a)], "ambient": 0.1, "cull_back": true,
 ///                 "background": "clear" | "environment", "sort_translucent": true,
 ///                 "target": "rgba8" | "float", "threads": 0 (all)}}
@@ -51,7 +52,8 @@ inline namespace scene {
 /// base-color texture, sRGB, through KHR_texture_transform), shininess s = 2/α² − 2 for
 /// α = roughness² (1 … 10⁴), Ks = F0 (s + 8)/8 with F0 = 0.04 (1 − metallic) + metallic ·
 /// mean(baseColor); alphaMode BLEND draws with opacity baseColor.a; a normalTexture is the
-/// object's bump (a normal map in the MikkTSpace frame, glTF's scale applied). A scene with glTF
+/// object's bump (a normal map in the MikkTSpace frame, glTF's scale applied), drawn with the
+/// first-order normal (Mikkelsen's recipe; the exact normal of p + 0·n on a mesh is the facet's). A scene with glTF
 /// objects may leave out "camera": the first glTF camera is used (its aspect ratio sets the
 /// width unless settings give one; an infinite far plane ends just beyond the bounds), else a
 /// 40° camera framing the bounds from the front (+Z) and a little above, +Y up. glTF lights
@@ -74,6 +76,9 @@ Scene make_scene(const SpecSource& spec);
 /// A glTF file (.gltf, .glb) as a scene: {"objects": [{"gltf": file}]}, with the file's first
 /// camera or one framing its bounds, and its lights or a default one.
 Scene make_gltf_scene(const std::filesystem::path& file);
+/// An OBJ file as a scene: {"objects": [{"obj": file}]}, one object per usemtl group with its
+/// MTL material (scene/mtl.hpp), a camera framing its bounds and a default light.
+Scene make_obj_scene(const std::filesystem::path& file);
 /// Renders a scene (render() with its camera).
 Image render(const Scene& scene, RenderStats* stats = nullptr);
 

@@ -52,6 +52,11 @@ struct ControlMesh {
   /// meshes built in code). Every index in this struct is 0-based whatever the file's base.
   std::vector<long> face_lines;
   int file_index_base = 0;
+  /// OBJ materials: the `mtllib` files as written (relative to the OBJ's folder), the names of
+  /// `usemtl`, and per face an index into them (−1 before any usemtl). Empty without usemtl.
+  std::vector<std::string> material_libraries;
+  std::vector<std::string> material_names;
+  std::vector<int> face_materials;
 
   int vertex_count() const { return static_cast<int>(positions.size()); }
   int face_count() const { return static_cast<int>(face_sizes.size()); }
@@ -89,6 +94,10 @@ struct TriangleMesh {
   /// Empty, or per triangle the polygon of the source it came from. Two consecutive triangles
   /// of one polygon (and no third) are a quad to MikkTSpace, split as quad_split_02 says.
   std::vector<int> faces;
+  /// Empty, or per triangle an index into material_names (−1: none): an OBJ's usemtl groups,
+  /// with its mtllib files in material_libraries (ControlMesh's).
+  std::vector<int> triangle_materials;
+  std::vector<std::string> material_names, material_libraries;
 };
 
 /// How MikkTSpace splits the quad 0 1 2 3: along the diagonal 0–2, into (0, 1, 2) and
