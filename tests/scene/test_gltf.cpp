@@ -6,50 +6,12 @@
 #include <tiny_gltf.h>
 #include <unistd.h>
 
+#include "gltf_builder.hpp"
 #include "test_common.hpp"
 
 using namespace wrinkle;
 
 namespace {
-
-// Appends floats to buffer 0 and returns an accessor over them.
-int add_floats(tinygltf::Model& m, const std::vector<float>& x, int type) {
-  tinygltf::Buffer& b = m.buffers[0];
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = b.data.size();
-  view.byteLength = x.size() * 4;
-  b.data.resize(b.data.size() + x.size() * 4);
-  std::memcpy(b.data.data() + view.byteOffset, x.data(), x.size() * 4);
-  m.bufferViews.push_back(view);
-  tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.type = type;
-  a.count = x.size() / static_cast<std::size_t>(type == TINYGLTF_TYPE_SCALAR ? 1 : type);
-  if (type == TINYGLTF_TYPE_VEC3) a.minValues = {-9, -9, -9}, a.maxValues = {9, 9, 9};
-  m.accessors.push_back(a);
-  return static_cast<int>(m.accessors.size()) - 1;
-}
-
-int add_indices(tinygltf::Model& m, const std::vector<std::uint16_t>& x) {
-  tinygltf::Buffer& b = m.buffers[0];
-  while (b.data.size() % 4) b.data.push_back(0);
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = b.data.size();
-  view.byteLength = x.size() * 2;
-  b.data.resize(b.data.size() + x.size() * 2);
-  std::memcpy(b.data.data() + view.byteOffset, x.data(), x.size() * 2);
-  m.bufferViews.push_back(view);
-  tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-  a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  a.type = TINYGLTF_TYPE_SCALAR;
-  a.count = x.size();
-  m.accessors.push_back(a);
-  return static_cast<int>(m.accessors.size()) - 1;
-}
 
 // A unit quad in z = 0 (normal +z, uv = (x, y) in glTF's top-left convention), indexed, as
 // mesh 0; the same quad as two non-indexed triangles as mesh 1. Node 0 (translated by (0, 0, 5))
@@ -64,10 +26,10 @@ tinygltf::Model quad_model() {
   const std::vector<float> t = {0, 0, 1, 0, 1, 1, 0, 1};
   tinygltf::Primitive indexed;
   indexed.mode = TINYGLTF_MODE_TRIANGLES;
-  indexed.attributes["POSITION"] = add_floats(m, p, TINYGLTF_TYPE_VEC3);
-  indexed.attributes["NORMAL"] = add_floats(m, n, TINYGLTF_TYPE_VEC3);
-  indexed.attributes["TEXCOORD_0"] = add_floats(m, t, TINYGLTF_TYPE_VEC2);
-  indexed.indices = add_indices(m, {0, 1, 2, 0, 2, 3});
+  indexed.attributes["POSITION"] = test::add_floats(m, p, TINYGLTF_TYPE_VEC3);
+  indexed.attributes["NORMAL"] = test::add_floats(m, n, TINYGLTF_TYPE_VEC3);
+  indexed.attributes["TEXCOORD_0"] = test::add_floats(m, t, TINYGLTF_TYPE_VEC2);
+  indexed.indices = test::add_indices(m, {0, 1, 2, 0, 2, 3});
   std::vector<float> lp, ln, lt;
   for (const int k : {0, 1, 2, 0, 2, 3}) {
     for (int c = 0; c < 3; ++c) lp.push_back(p[3 * k + c]), ln.push_back(n[3 * k + c]);
@@ -75,9 +37,9 @@ tinygltf::Model quad_model() {
   }
   tinygltf::Primitive loose;
   loose.mode = TINYGLTF_MODE_TRIANGLES;
-  loose.attributes["POSITION"] = add_floats(m, lp, TINYGLTF_TYPE_VEC3);
-  loose.attributes["NORMAL"] = add_floats(m, ln, TINYGLTF_TYPE_VEC3);
-  loose.attributes["TEXCOORD_0"] = add_floats(m, lt, TINYGLTF_TYPE_VEC2);
+  loose.attributes["POSITION"] = test::add_floats(m, lp, TINYGLTF_TYPE_VEC3);
+  loose.attributes["NORMAL"] = test::add_floats(m, ln, TINYGLTF_TYPE_VEC3);
+  loose.attributes["TEXCOORD_0"] = test::add_floats(m, lt, TINYGLTF_TYPE_VEC2);
   m.meshes.resize(2);
   m.meshes[0].primitives.push_back(indexed);
   m.meshes[1].primitives.push_back(loose);
@@ -94,25 +56,13 @@ tinygltf::Model quad_model() {
   return m;
 }
 
-std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("wrinkle_gltf_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-
-void write(const tinygltf::Model& m, const std::string& path) {
-  tinygltf::TinyGLTF w;
-  const bool glb = path.ends_with(".glb");
-  REQUIRE(w.WriteGltfSceneToFile(&m, path, true, true, !glb, glb));
-}
-
 }  // namespace
 
 TEST_CASE("glTF import: node transforms, indexed and loose triangles, .gltf and .glb alike",
           "[gltf][issue17]") {
-  const std::string gltf = temp("quad.gltf"), glb = temp("quad.glb");
-  write(quad_model(), gltf);
-  write(quad_model(), glb);
+  const std::string gltf = test::temp_path("quad.gltf"), glb = test::temp_path("quad.glb");
+  test::write_gltf(quad_model(), gltf);
+  test::write_gltf(quad_model(), glb);
   const GltfAsset a = read_gltf(gltf), b = read_gltf(glb);
   REQUIRE(a.primitives.size() == 2);
   REQUIRE(b.primitives.size() == 2);
@@ -147,11 +97,11 @@ TEST_CASE("glTF import: node transforms, indexed and loose triangles, .gltf and 
 
 TEST_CASE("Malformed glTF files are refused, naming the file and the JSON path",
           "[gltf][issue17]") {
-  const std::string path = temp("bad.gltf");
+  const std::string path = test::temp_path("bad.gltf");
   {  // an accessor that claims more positions than its buffer view holds
     tinygltf::Model m = quad_model();
     m.accessors[0].count = 1000;
-    write(m, path);
+    test::write_gltf(m, path);
     CHECK_THROWS_WITH(read_gltf(path),
                       Catch::Matchers::Contains("bad.gltf: meshes[0].primitives[0].attributes."
                                                 "POSITION (accessors[0]): 1000 elements of 12 "
@@ -161,7 +111,7 @@ TEST_CASE("Malformed glTF files are refused, naming the file and the JSON path",
   {  // fewer normals than positions
     tinygltf::Model m = quad_model();
     m.accessors[1].count = 3;
-    write(m, path);
+    test::write_gltf(m, path);
     CHECK_THROWS_WITH(read_gltf(path),
                       Catch::Matchers::Contains("attributes.NORMAL: 3 elements for 4 positions"));
   }
@@ -169,19 +119,19 @@ TEST_CASE("Malformed glTF files are refused, naming the file and the JSON path",
     tinygltf::Model m = quad_model();
     m.meshes[0].primitives[0].attributes["NORMAL"] =
         m.meshes[0].primitives[0].attributes["TEXCOORD_0"];
-    write(m, path);
+    test::write_gltf(m, path);
     CHECK_THROWS_WITH(read_gltf(path), Catch::Matchers::Contains("attributes.NORMAL") &&
                                            Catch::Matchers::Contains("is VEC2, not VEC3"));
   }
   {  // an index past the vertices
     tinygltf::Model m = quad_model();
-    write(m, path);
+    test::write_gltf(m, path);
     tinygltf::Model n = m;
     const int ia = m.meshes[0].primitives[0].indices;
     const tinygltf::BufferView& v = n.bufferViews[static_cast<std::size_t>(
         n.accessors[static_cast<std::size_t>(ia)].bufferView)];
     n.buffers[0].data[v.byteOffset] = 9;
-    write(n, path);
+    test::write_gltf(n, path);
     CHECK_THROWS_WITH(read_gltf(path),
                       Catch::Matchers::Contains("meshes[0].primitives[0].indices") &&
                           Catch::Matchers::Contains("index 0 = 9"));
@@ -189,12 +139,13 @@ TEST_CASE("Malformed glTF files are refused, naming the file and the JSON path",
   {  // a node cycle
     tinygltf::Model m = quad_model();
     m.nodes[1].children = {0};
-    write(m, path);
+    test::write_gltf(m, path);
     CHECK_THROWS_WITH(read_gltf(path),
                       Catch::Matchers::Contains("nodes[0]") && Catch::Matchers::Contains("cycle"));
   }
-  CHECK_THROWS_AS(read_gltf(temp("missing.glb")), GltfError);
-  CHECK_THROWS_WITH(make_surface_set(R"({"type":"mesh","path":")" + temp("missing.glb") + "\"}"),
-                    Catch::Matchers::Contains("missing.glb"));
+  CHECK_THROWS_AS(read_gltf(test::temp_path("missing.glb")), GltfError);
+  CHECK_THROWS_WITH(
+      make_surface_set(R"({"type":"mesh","path":")" + test::temp_path("missing.glb") + "\"}"),
+      Catch::Matchers::Contains("missing.glb"));
   std::filesystem::remove(path);
 }

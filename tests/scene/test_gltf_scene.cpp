@@ -8,35 +8,12 @@
 #include <tiny_gltf.h>
 #include <unistd.h>
 
+#include "gltf_builder.hpp"
 #include "test_common.hpp"
 
 using namespace wrinkle;
 
 namespace {
-
-int add_data(tinygltf::Model& m, const void* data, std::size_t bytes) {
-  tinygltf::Buffer& b = m.buffers[0];
-  while (b.data.size() % 4) b.data.push_back(0);
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = b.data.size();
-  view.byteLength = bytes;
-  b.data.resize(b.data.size() + bytes);
-  std::memcpy(b.data.data() + view.byteOffset, data, bytes);
-  m.bufferViews.push_back(view);
-  return static_cast<int>(m.bufferViews.size()) - 1;
-}
-
-int add_accessor(tinygltf::Model& m, const std::vector<float>& x, int type) {
-  tinygltf::Accessor a;
-  a.bufferView = add_data(m, x.data(), x.size() * 4);
-  a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  a.type = type;
-  a.count = x.size() / static_cast<std::size_t>(type);
-  if (type == TINYGLTF_TYPE_VEC3) a.minValues = {-9, -9, -9}, a.maxValues = {9, 9, 9};
-  m.accessors.push_back(a);
-  return static_cast<int>(m.accessors.size()) - 1;
-}
 
 // A 2 × 2 RGB image, rows top to bottom as in the file.
 tinygltf::Image image(const std::array<std::array<unsigned char, 3>, 4>& texels) {
@@ -59,12 +36,12 @@ tinygltf::Model textured_square() {
   m.buffers.resize(1);
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
-  p.attributes["POSITION"] = add_accessor(
+  p.attributes["POSITION"] = test::add_floats(
       m, {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, -1, 0, 1, 1, 0, -1, 1, 0}, TINYGLTF_TYPE_VEC3);
-  p.attributes["NORMAL"] =
-      add_accessor(m, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, TINYGLTF_TYPE_VEC3);
+  p.attributes["NORMAL"] = test::add_floats(
+      m, {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, TINYGLTF_TYPE_VEC3);
   p.attributes["TEXCOORD_0"] =
-      add_accessor(m, {0, 1, 1, 1, 1, 0, 0, 1, 1, 0, 0, 0}, TINYGLTF_TYPE_VEC2);
+      test::add_floats(m, {0, 1, 1, 1, 1, 0, 0, 1, 1, 0, 0, 0}, TINYGLTF_TYPE_VEC2);
   p.material = 0;
   m.meshes.resize(1);
   m.meshes[0].primitives.push_back(p);
@@ -88,18 +65,6 @@ tinygltf::Model textured_square() {
   return m;
 }
 
-std::string temp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("wrinkle_gltf_scene_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
-
-void write(const tinygltf::Model& m, const std::string& path) {
-  tinygltf::TinyGLTF w;
-  const bool glb = path.ends_with(".glb");
-  REQUIRE(w.WriteGltfSceneToFile(&m, path, true, true, !glb, glb));
-}
-
 tinygltf::Value number_array(std::initializer_list<double> x) {
   tinygltf::Value::Array a;
   for (const double v : x) a.emplace_back(v);
@@ -110,8 +75,8 @@ tinygltf::Value number_array(std::initializer_list<double> x) {
 
 TEST_CASE("glTF base-color textures come out upright: the file's top-left texel at the top left",
           "[gltf][issue17]") {
-  const std::string glb = temp("square.glb");
-  write(textured_square(), glb);
+  const std::string glb = test::temp_path("square.glb");
+  test::write_gltf(textured_square(), glb);
   Scene sc = make_gltf_scene(glb);
   REQUIRE(sc.world.objects.size() == 1);
   REQUIRE(sc.world.lights.size() == 1);  // the default light
@@ -141,8 +106,8 @@ TEST_CASE("KHR_texture_transform: the extension's example picks the lower-left q
   m.materials[0].pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] =
       tinygltf::Value(x);
   m.extensionsUsed.push_back("KHR_texture_transform");
-  const std::string gltf = temp("transform.gltf");
-  write(m, gltf);
+  const std::string gltf = test::temp_path("transform.gltf");
+  test::write_gltf(m, gltf);
   const GltfAsset a = read_gltf(gltf);
   REQUIRE(a.materials.size() == 1);
   REQUIRE(a.materials[0].base_color_texture);
@@ -170,8 +135,8 @@ TEST_CASE("glTF materials map to the renderer's lobes, unsupported features are 
   pbr.metallicFactor = 0.25;
   pbr.roughnessFactor = 0.5;
   m.materials[0].occlusionTexture.index = 0;
-  const std::string glb = temp("material.glb");
-  write(m, glb);
+  const std::string glb = test::temp_path("material.glb");
+  test::write_gltf(m, glb);
   const Scene sc = make_gltf_scene(glb);
   REQUIRE(sc.world.objects.size() == 1);
   const Material& mat = sc.world.objects[0].material;
@@ -189,8 +154,8 @@ TEST_CASE("glTF materials map to the renderer's lobes, unsupported features are 
 
 TEST_CASE("A missing glTF texture is an error naming the image, never a silent default",
           "[gltf][issue17]") {
-  const std::string gltf = temp("missing.gltf");
-  write(textured_square(), gltf);
+  const std::string gltf = test::temp_path("missing.gltf");
+  test::write_gltf(textured_square(), gltf);
   {  // the embedded image becomes a reference to a file that is not there
     std::ifstream in(gltf);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -231,8 +196,8 @@ TEST_CASE("glTF cameras and KHR_lights_punctual lights place the scene's camera 
   m.nodes[2].rotation = {std::sin(kPi / 4), 0, 0, std::cos(kPi / 4)};
   m.extensionsUsed.push_back("KHR_lights_punctual");
   m.scenes[0].nodes = {0, 1, 2};
-  const std::string glb = temp("camera.glb");
-  write(m, glb);
+  const std::string glb = test::temp_path("camera.glb");
+  test::write_gltf(m, glb);
   const Scene sc = make_gltf_scene(glb);
   CHECK(sc.fovy == Approx(0.5 * 180 / kPi).epsilon(1e-12));
   CHECK(sc.near == 0.25);
@@ -262,8 +227,8 @@ TEST_CASE("A glTF normal texture is the object's bump, with glTF's scale", "[glt
     m.textures.push_back(t);
     m.materials[0].normalTexture.index = 1;
     m.materials[0].normalTexture.scale = k;
-    const std::string glb = temp("normal" + std::to_string(k) + ".glb");
-    write(m, glb);
+    const std::string glb = test::temp_path("normal" + std::to_string(k) + ".glb");
+    test::write_gltf(m, glb);
     const Scene sc = make_gltf_scene(glb);
     const RenderObject& ob = sc.world.objects[0];
     REQUIRE(ob.bump);
