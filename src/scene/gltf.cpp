@@ -655,13 +655,14 @@ void add_corner_tangents(const std::vector<std::array<int, 3>>& triangles,
 }
 }  // namespace
 
+TriangleMesh primitive_mesh(GltfPrimitive&& p) {
+  TriangleMesh m = std::move(p.mesh);
+  if (!p.tangents.empty() && !m.normals.empty()) add_corner_tangents(m.triangles, p.tangents, m);
+  return m;
+}
+
 TriangleMesh merge_primitives(GltfAsset&& asset) {
-  if (asset.primitives.size() == 1) {
-    GltfPrimitive& p = asset.primitives[0];
-    TriangleMesh m = std::move(p.mesh);
-    if (!p.tangents.empty() && !m.normals.empty()) add_corner_tangents(m.triangles, p.tangents, m);
-    return m;
-  }
+  if (asset.primitives.size() == 1) return primitive_mesh(std::move(asset.primitives[0]));
   return merge_primitives(static_cast<const GltfAsset&>(asset));
 }
 

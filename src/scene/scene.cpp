@@ -293,10 +293,6 @@ GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolut
     ob.resolution = resolution;
     const GltfMaterial* g =
         p.material >= 0 ? &a.materials[static_cast<std::size_t>(p.material)] : nullptr;
-    if (!p.tangents.empty() && !p.mesh.normals.empty())
-      for (const auto& t : p.mesh.triangles)
-        for (const int v : t)
-          p.mesh.corner_tangents.push_back(p.tangents[static_cast<std::size_t>(v)]);
     const bool mapped = g && g->normal_texture;
     if (mapped && (p.mesh.normals.empty() || p.mesh.uvs.empty()))
       throw GltfError(file + ": " + p.where + ": its material " + g->where +
@@ -304,7 +300,8 @@ GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolut
     if (g && g->base_color_texture && p.mesh.uvs.empty())
       throw GltfError(file + ": " + p.where + ": its material " + g->where +
                       " has a baseColorTexture, which needs TEXCOORD_0");
-    ob.surface = detail::mesh_surface_set(std::move(p.mesh), file + " " + p.where, true);
+    const std::string name = file + " " + p.where;
+    ob.surface = detail::mesh_surface_set(primitive_mesh(std::move(p)), name, true);
     if (g) {
       ob.material = material_of(*g, a, textures);
       if (mapped) {
@@ -328,9 +325,12 @@ GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolut
           notes.push_back(file + ": " + g->where + (g->name.empty() ? "" : " ('" + g->name + "')") +
                           ": " + u + " is not drawn");
       n = 1;
-    } else {  // glTF's default material: white, fully rough, not metallic
-      ob.material = material_of(GltfMaterial{"", "", Vec4(1, 1, 1, 1), {}, 0, 1, {}, 1, false, {}},
-                                a, textures);
+    } else {
+      // No material: white and fully rough, but dielectric. The spec's default material has
+      // metallic 1, which this renderer (no environment by default) would draw black.
+      GltfMaterial plain;
+      plain.metallic = 0;
+      ob.material = material_of(plain, a, textures);
     }
     out.objects.push_back(std::move(ob));
   }

@@ -238,9 +238,8 @@ TEST_CASE("A glTF normal texture is the object's bump, with glTF's scale", "[glt
     tilt[k] = std::atan2(n.x(), n.z());
     std::filesystem::remove(glb);
   }
-  const double a = (204 / 255.0) * 2 - 1, c = (230 / 255.0) * 2 - 1, b = (128 / 255.0) * 2 - 1;
+  const double a = (204 / 255.0) * 2 - 1, c = (230 / 255.0) * 2 - 1;
   CHECK(std::abs(tilt[0]) < 1e-12);
   CHECK(tilt[1] == Approx(std::atan2(a, c)).margin(1e-9));
   CHECK(tilt[2] == Approx(std::atan2(2 * a, c)).margin(1e-9));
-  (void)b;
 }

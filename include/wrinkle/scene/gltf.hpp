@@ -100,6 +100,9 @@ struct GltfReadOptions {
 /// Reads a .gltf or .glb file (by extension).
 GltfAsset read_gltf(const std::string& path, const GltfReadOptions& options = {});
 
+/// A primitive's mesh (moved out), with the file's tangents, if any, as its corner tangents.
+TriangleMesh primitive_mesh(GltfPrimitive&& primitive);
+
 /// All primitives of an asset as one triangle mesh (their vertices appended in order). Normals,
 /// UVs and tangents (as TriangleMesh::corner_tangents) are kept only if every primitive has
 /// them.
