@@ -58,7 +58,62 @@ void BM_render(benchmark::State& state) {
   state.counters["fragments"] = static_cast<double>(total.fragments_shaded);
 }
 
+// The same torus as a triangle mesh (issue 17: a mesh costs no more per fragment than an
+// analytic surface): the scene's surface tessellated at the scene's resolution, with unit
+// vertex normals and UVs = (u, v), so that the waves bump, looked up at the UVs, is the same
+// field. Two more rows draw both with the waves baked into a 1024² normal map instead (an
+// asset's usual bump), decoded on the mesh in its MikkTSpace frame. args: threads; analytic (0),
+// mesh (1), normal-mapped mesh (2), normal-mapped analytic (3). Compare ns_per_fragment of 1
+// with 0, and of 2 with 3.
+void BM_render_mesh(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = static_cast<int>(state.range(0));
+  RenderObject& ob = s.world.objects[0];
+  const bool mesh = state.range(1) == 1 || state.range(1) == 2;
+  DisplacementPtr map;
+  if (state.range(1) >= 2) {
+    BakeOptions bo;
+    bo.width = bo.height = 1024;
+    map = std::make_shared<NormalMapDisplacement>(
+        std::make_shared<const Texture>(bake_normal_map(ob.surface.face(0), ob.bump, bo)),
+        NormalMapConvention::opengl, NormalMapLookup{}, nullptr);
+  }
+  if (mesh) {
+    TessellateOptions to;
+    to.resolution = ob.resolution, to.resolution_v = ob.resolution_v;
+    Tessellation t = tessellate(ob.surface, to);
+    if (map) t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
+    ob.surface = mesh_surface_set(std::move(t.mesh), "torus mesh", true);
+    ob.resolution = 1, ob.resolution_v = 0;
+  }
+  if (map) ob.bump = map;
+  RenderStats st;
+  RenderCache cache;
+  Rgba8Image img;
+  double vertices_ms = 0, setup_ms = 0, shade_ms = 0, frags = 0;
+  for (auto _ : state) {
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
+    benchmark::DoNotOptimize(img.data.data());
+    vertices_ms += st.tessellate_ms, setup_ms += st.geometry_ms, shade_ms += st.raster_shade_ms;
+    frags = static_cast<double>(st.fragments_shaded);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["vertices_ms"] = vertices_ms / n;
+  state.counters["setup_bin_ms"] = setup_ms / n;
+  state.counters["raster_shade_ms"] = shade_ms / n;
+  state.counters["fragments"] = frags;
+  state.counters["ns_per_fragment"] = shade_ms / n * 1e6 / frags;
+}
+
 }  // namespace
+
+BENCHMARK(BM_render_mesh)
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Args({2, 2})
+    ->Args({2, 3})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The benchmark scene itself, at 1 and 2 threads, as repeated frames (cache) and as one-off renders.
 BENCHMARK(BM_render)

@@ -13,6 +13,12 @@ void Displacement::eval_chunk(const double* u, const double* v, int n, BumpChunk
 
 DisplacementPtr Displacement::bound_to(const SurfacePtr&) const { return nullptr; }
 
+bool Displacement::evaluates_on(const PackedMesh&) const { return false; }
+
+void Displacement::eval_mesh_chunk(const MeshChunk&, BumpChunk&) const {
+  throw Error("displacement '" + type() + "': no evaluation on mesh chunks");
+}
+
 DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {
   DisplacementPtr b = bump->bound_to(surface);
   return b ? b : bump;

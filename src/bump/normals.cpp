@@ -9,6 +9,7 @@
 
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
+#include "detail/batch.hpp"
 #include "detail/normal_kernels.hpp"
 #include "wrinkle/core/error.hpp"
 
@@ -185,14 +186,7 @@ double first_order_error_bound(const Surface& surface, const Displacement& bump,
 // --- batch --------------------------------------------------------------------------------
 namespace {
 
-// Per-chunk outputs in structure-of-arrays layout, so that the loops below store
-// contiguously and vectorize; displace_batch interleaves them into Vec3 afterwards.
-struct ChunkOut {
-  alignas(64) double n[3][kChunk];
-  alignas(64) double p[3][kChunk];
-  alignas(64) double bound[kChunk];
-  unsigned char degenerate[kChunk];
-};
+using batch::ChunkOut;
 
 inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], x[2][i]}; }
 
@@ -205,8 +199,15 @@ template <NormalMethod M, bool Shaded = false>
                                               const ShadingChunk* __restrict H = nullptr) {
   for (int i = 0; i < n; ++i) {
     const D3 pu = lane(S.p_u, i), pv = lane(S.p_v, i);
-    kernel::Frame f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
-    if constexpr (Shaded) kernel::shade(f, pu, pv, lane(H->n, i), lane(H->n_u, i), lane(H->n_v, i));
+    // A shaded surface replaces the normal and its derivatives: its second derivatives are
+    // not read.
+    kernel::Frame f;
+    if constexpr (Shaded) {
+      f = kernel::first_fundamental(pu, pv);
+      kernel::shade(f, pu, pv, lane(H->n, i), lane(H->n_u, i), lane(H->n_v, i));
+    } else {
+      f = kernel::frame(pu, pv, lane(S.p_uu, i), lane(S.p_uv, i), lane(S.p_vv, i));
+    }
     const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
     D3 m;
     if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
@@ -280,8 +281,8 @@ WRINKLE_CLONES void chunk_bound(const SampleChunk& __restrict S, const BumpChunk
 }
 
 // Interleaves the chunk's SoA outputs into Vec3 arrays (either may be null).
-WRINKLE_CLONES void interleave(const ChunkOut& __restrict o, int n, double* __restrict normals,
-                               double* __restrict points) {
+WRINKLE_CLONES void interleave_soa(const ChunkOut& __restrict o, int n, double* __restrict normals,
+                                   double* __restrict points) {
   if (normals)
     for (int i = 0; i < n; ++i)
       normals[3 * i] = o.n[0][i], normals[3 * i + 1] = o.n[1][i], normals[3 * i + 2] = o.n[2][i];
@@ -295,6 +296,10 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
     throw ArgumentError(std::string(what) + ": u, v and outputs must have one size");
 }
 
+}  // namespace
+
+namespace batch {
+
 // NaN and infinity are no parameters: refused, naming the first, instead of a silent (0, 0, 1)
 // (issue 15.2). About 0.1 ns a point against the evaluation's 13.
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
@@ -304,79 +309,59 @@ void check_finite(std::span<const double> u, std::span<const double> v, const ch
                           detail::num(u[i]) + ", " + detail::num(v[i]) + ") is not finite");
 }
 
-}  // namespace
+void chunk_normals(NormalMethod method, const SampleChunk& S, const ShadingChunk* H,
+                   const BumpChunk& B, int n, ChunkOut& o) {
+  if (H) return chunk_shaded(method, S, *H, B, n, o);
+  switch (method) {
+    case NormalMethod::exact:
+      return chunk_exact(S, B, n, o);
+    case NormalMethod::first_order:
+      return chunk_first_order(S, B, n, o);
+    case NormalMethod::surface_gradient:
+      return chunk_surface_gradient(S, B, n, o);
+    case NormalMethod::course_printed:
+      return chunk_course(S, B, n, o);
+    case NormalMethod::none:
+      return chunk_none(S, B, n, o);
+    // Points as for any displaced method; the normals are replaced by the scalar path.
+    case NormalMethod::finite_difference:
+      return chunk_first_order(S, B, n, o);
+  }
+}
+
+void interleave(const ChunkOut& o, int n, double* normals, double* points) {
+  interleave_soa(o, n, normals, points);
+}
+
+}  // namespace batch
 
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
                     std::span<Vec3> normals, PointMode mode) {
   check_sizes(u.size(), v.size(), points.size(), normals.size(), "displace_batch");
-  check_finite(u, v, "displace_batch");
-  const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
-  const bool want_points = !points.empty(), want_normals = !normals.empty();
-  if (!want_points && !want_normals) return;
-  SampleChunk S;
-  BumpChunk B;
-  ChunkOut o;
+  batch::check_finite(u, v, "displace_batch");
   const bool shaded = surface.shaded();
-  std::unique_ptr<ShadingChunk> H = shaded ? std::make_unique<ShadingChunk>() : nullptr;
-  for (std::size_t start = 0; start < u.size(); start += kChunk) {
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
-    const double* uc = u.data() + start;
-    const double* vc = v.data() + start;
-    surface.eval_chunk(uc, vc, n, S);
-    if (method != NormalMethod::none) {
-      bump.eval_chunk(uc, vc, n, B);
-    } else {
-      std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
-    }
-    if (shaded) {
-      surface.shading_chunk(uc, vc, n, *H);
-      chunk_shaded(method, S, *H, B, n, o);
-    } else
-      switch (method) {
-        case NormalMethod::exact:
-          chunk_exact(S, B, n, o);
-          break;
-        case NormalMethod::first_order:
-          chunk_first_order(S, B, n, o);
-          break;
-        case NormalMethod::surface_gradient:
-          chunk_surface_gradient(S, B, n, o);
-          break;
-        case NormalMethod::course_printed:
-          chunk_course(S, B, n, o);
-          break;
-        case NormalMethod::none:
-          chunk_none(S, B, n, o);
-          break;
-        // Points as for any displaced method; the normals are replaced below.
-        case NormalMethod::finite_difference:
-          chunk_first_order(S, B, n, o);
-          break;
-      }
-    interleave(o, n, want_normals ? normals[start].data() : nullptr,
-               want_points && !surface_points ? points[start].data() : nullptr);
-    if (want_points && surface_points)
-      for (int i = 0; i < n; ++i)
-        points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
-    const bool fd = method == NormalMethod::finite_difference;
-    for (int i = 0; i < n; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      if (!o.degenerate[i] && !fd) continue;
-      // Degenerate points (and the finite-difference oracle) take the scalar path.
-      if (want_normals) normals[k] = displaced_normal(surface, bump, u[k], v[k], method);
-      if (want_points && o.degenerate[i])
-        points[k] = surface_points ? surface.eval(u[k], v[k]).p
-                                   : displaced_point(surface, bump, u[k], v[k]);
-    }
-  }
+  batch::displace_chunks(
+      u.size(), shaded, method, mode, points, normals,
+      [&](std::size_t start, int n, SampleChunk& S, ShadingChunk& H, BumpChunk& B) {
+        const double* uc = u.data() + start;
+        const double* vc = v.data() + start;
+        surface.eval_chunk(uc, vc, n, S);
+        if (method != NormalMethod::none) bump.eval_chunk(uc, vc, n, B);
+        if (shaded) surface.shading_chunk(uc, vc, n, H);
+      },
+      [&](std::size_t k) { return displaced_normal(surface, bump, u[k], v[k], method); },
+      [&](std::size_t k, bool surface_points) {
+        return surface_points ? surface.eval(u[k], v[k]).p
+                              : displaced_point(surface, bump, u[k], v[k]);
+      });
 }
 
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
                                    std::span<const double> u, std::span<const double> v,
                                    std::span<double> out) {
   check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
-  check_finite(u, v, "first_order_error_bound_batch");
+  batch::check_finite(u, v, "first_order_error_bound_batch");
   if (surface.shaded()) {
     std::fill(out.begin(), out.end(), kNoBound);
     return;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "detail/batch.hpp"
 #include "wrinkle/bump/texture_space.hpp"
 #include "wrinkle/core/error.hpp"
 
@@ -27,15 +28,29 @@ DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) co
 bool SurfaceSet::triangular(int f) const { return face(f).triangular(); }
 
 Vec2 SurfaceSet::clamp_to_face(int f, Vec2 uv) const {
-  const Domain d = face(f).domain();
+  // A mesh's faces are all the unit triangle: no virtual calls per point (the renderer clamps
+  // every fragment).
+  const bool mesh_face = mesh && f >= 0 && f < face_count();
+  const Domain d = mesh_face ? Domain{} : face(f).domain();
   uv.x() = std::clamp(uv.x(), d.u0, d.u1);
   uv.y() = std::clamp(uv.y(), d.v0, d.v1);
-  if (triangular(f) && uv.x() + uv.y() > 1) {
+  if ((mesh_face || triangular(f)) && uv.x() + uv.y() > 1) {
     const double s = uv.x() + uv.y();
     uv.x() = std::min(uv.x() / s, 1.0);
     uv.y() = std::min(uv.y() / s, 1.0 - uv.x());
   }
   return uv;
+}
+
+SurfaceSet mesh_surface_set(TriangleMesh mesh, const std::string& name, bool bump_in_uv_space) {
+  normalize_vertex_normals(mesh);
+  auto shared = std::make_shared<const TriangleMesh>(std::move(mesh));
+  SurfaceSet s;
+  s.faces = mesh_faces(shared, name);  // validates; the normals are unit, so no copy is made
+  s.packed = std::make_shared<const PackedMesh>(shared);
+  s.mesh = std::move(shared);
+  s.bump_in_uv_space = bump_in_uv_space;
+  return s;
 }
 
 SurfaceSet single_face(SurfacePtr surface) {
@@ -71,12 +86,64 @@ bool inside(const SurfaceSet& s, int f, double u, double v) {
   return !s.faces[static_cast<std::size_t>(f)]->triangular() || u + v <= 1.0;
 }
 
+// A mesh's points in chunks of any faces (PackedMesh): one call per 64 points instead of
+// one per run of equal faces, which on a mesh of small triangles (a rendered tile's fragments)
+// is a run of a few points. Taken when the bump needs no per-face binding.
+void displace_mesh(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
+                   std::span<const double> u, std::span<const double> v, NormalMethod method,
+                   std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
+  const PackedMesh& packed = *s.packed;
+  const TriangleMesh& m = packed.mesh();
+  const bool shaded = !m.normals.empty(), uv = s.bump_in_uv_space;
+  batch::check_finite(u, v, "displace_batch");
+  const int count = s.face_count();
+  for (const int f : faces)
+    if (f < 0 || f >= count) s.face(f);  // throws IndexError naming it
+  // A bump that evaluates on the mesh itself (a normal map) does its own texture lookups.
+  const bool on_mesh = bump->evaluates_on(packed);
+  const bool textured = (uv || on_mesh) && !m.uvs.empty();
+  TextureChunk T;
+  batch::displace_chunks(
+      u.size(), shaded, method, mode, points, normals,
+      [&](std::size_t start, int n, SampleChunk& S, ShadingChunk& H, BumpChunk& B) {
+        const double *uc = u.data() + start, *vc = v.data() + start;
+        packed.eval_chunk(faces.data() + start, uc, vc, n, S, &H, textured ? &T : nullptr);
+        if (method == NormalMethod::none) return;
+        if (on_mesh)
+          return bump->eval_mesh_chunk({packed, faces.data() + start, uc, vc, n, S,
+                                        shaded ? &H : nullptr, textured ? &T : nullptr},
+                                       B);
+        if (!uv) return bump->eval_chunk(uc, vc, n, B);
+        // then the chain rule, as TextureSpaceDisplacement does it
+        bump->eval_chunk(T.st[0], T.st[1], n, B);
+        for (int i = 0; i < n; ++i) {
+          const double hs = B.d_u[i], ht = B.d_v[i];
+          B.d_u[i] = hs * T.st_u[0][i] + ht * T.st_u[1][i];
+          B.d_v[i] = hs * T.st_v[0][i] + ht * T.st_v[1][i];
+        }
+      },
+      [&](std::size_t k) {
+        const int f = faces[k];
+        return displaced_normal(s.face(f), *s.bump_for_face(bump, f), u[k], v[k], method);
+      },
+      [&](std::size_t k, bool surface_points) {
+        const int f = faces[k];
+        return surface_points ? s.face(f).eval(u[k], v[k]).p
+                              : displaced_point(s.face(f), *s.bump_for_face(bump, f), u[k], v[k]);
+      });
+}
+
 }  // namespace
 
 void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
                     std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
   if (u.size() != v.size()) throw ArgumentError("u and v must have one size");
+  if (s.packed && s.faces.size() == s.packed->mesh().triangles.size() && faces.size() == u.size() &&
+      !faces.empty() &&
+      (bump->evaluates_on(*s.packed) ||
+       ((!s.bump_in_uv_space || !s.packed->mesh().uvs.empty()) && !bump->bound_to(s.faces[0]))))
+    return displace_mesh(s, bump, faces, u, v, method, points, normals, mode);
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                    v.subspan(first, count), method,

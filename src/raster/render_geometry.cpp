@@ -41,16 +41,35 @@ void Renderer::prepare() {
     P.ob = &ob;
     P.env.reset(), P.mirror.reset();
     P.translucent = false;
+    P.direct = false;
     if (static_cast<int>(oi) == pass_.exclude) {
       P.t.parameter.clear(), P.t.face.clear(), P.t.mesh.triangles.clear();
       continue;
     }
     if (ob.displace && !ob.bump)
       throw ArgumentError("render: object " + std::to_string(oi) + " is displaced but has no bump");
-    TessellateOptions to;
-    to.resolution = ob.resolution;
-    to.resolution_v = ob.resolution_v;
-    tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
+    const TriangleMesh* mesh = ob.surface.mesh.get();
+    if (mesh && ob.resolution == 1 && ob.surface.faces.size() == mesh->triangles.size()) {
+      // A mesh as it is: its vertices once each (a face-by-face tessellation has three per
+      // triangle), each named by the first corner that uses it.
+      P.direct = true;
+      P.t.mesh.triangles = mesh->triangles;  // into the reused buffers
+      P.t.face.assign(mesh->positions.size(), 0);
+      P.t.parameter.assign(mesh->positions.size(), Vec2::Zero());
+      if (ob.displace)  // where each vertex is displaced (undisplaced ones are the mesh's)
+        for (std::size_t f = mesh->triangles.size(); f-- > 0;)  // backwards: the first corner wins
+          for (int k = 2; k >= 0; --k) {
+            const std::size_t v =
+                static_cast<std::size_t>(mesh->triangles[f][static_cast<std::size_t>(k)]);
+            P.t.face[v] = static_cast<int>(f);
+            P.t.parameter[v] = Vec2(k == 1, k == 2);
+          }
+    } else {
+      TessellateOptions to;
+      to.resolution = ob.resolution;
+      to.resolution_v = ob.resolution_v;
+      tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
+    }
     P.mv = pass_.view * ob.model;
     P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
     P.translucent = ob.material.translucent();
@@ -62,7 +81,7 @@ void Renderer::prepare() {
   };
   std::vector<Block> blocks;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
-    const std::size_t n = objects_[oi].t.parameter.size();
+    const std::size_t n = objects_[oi].vertex_count();
     objects_[oi].t.mesh.positions.resize(n);
     objects_[oi].clip.resize(n);
     objects_[oi].win.resize(n);
@@ -74,15 +93,20 @@ void Renderer::prepare() {
   detail::parallel_for(static_cast<int>(blocks.size()), threads_, [&](int b) {
     const Block& B = blocks[static_cast<std::size_t>(b)];
     Prepared& P = objects_[static_cast<std::size_t>(B.object)];
-    std::vector<double> u(B.count), v(B.count);
-    for (std::size_t k = 0; k < B.count; ++k)
-      u[k] = P.t.parameter[B.first + k].x(), v[k] = P.t.parameter[B.first + k].y();
     const std::span<Vec3> pos(P.t.mesh.positions.data() + B.first, B.count);
-    const std::span<const int> faces(P.t.face.data() + B.first, B.count);
-    if (P.ob->displace)
-      displace_batch(P.ob->surface, P.ob->bump, faces, u, v, NormalMethod::exact, pos, {});
-    else
-      displace_batch(P.ob->surface, flat, faces, u, v, NormalMethod::none, pos, {});
+    if (P.direct && !P.ob->displace) {  // the mesh's own positions, not re-interpolated
+      std::copy_n(P.ob->surface.mesh->positions.begin() + static_cast<std::ptrdiff_t>(B.first),
+                  B.count, pos.begin());
+    } else {
+      std::vector<double> u(B.count), v(B.count);
+      for (std::size_t k = 0; k < B.count; ++k)
+        u[k] = P.t.parameter[B.first + k].x(), v[k] = P.t.parameter[B.first + k].y();
+      const std::span<const int> faces(P.t.face.data() + B.first, B.count);
+      if (P.ob->displace)
+        displace_batch(P.ob->surface, P.ob->bump, faces, u, v, NormalMethod::exact, pos, {});
+      else
+        displace_batch(P.ob->surface, flat, faces, u, v, NormalMethod::none, pos, {});
+    }
     const Mat4 mvp = pass_.projection * P.mv;
     for (std::size_t k = 0; k < B.count; ++k) {
       const Vec4 c = mvp * pos[k].homogeneous();
@@ -95,7 +119,7 @@ void Renderer::prepare() {
   });
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     Prepared& P = objects_[oi];
-    if (P.t.parameter.empty()) continue;
+    if (P.vertex_count() == 0) continue;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const Vec3& p : P.t.mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     P.sort_key = (P.mv * (0.5 * (lo + hi)).homogeneous()).z();

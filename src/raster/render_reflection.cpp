@@ -95,7 +95,7 @@ void Renderer::prepare_environment(std::size_t oi, const Vec3& lo, const Vec3& h
     // Their boxes are final: every object's vertices were computed above.
     std::vector<std::pair<Vec3, Vec3>> boxes;
     for (std::size_t k = 0; k < objects_.size(); ++k)
-      if (k != oi && !objects_[k].t.parameter.empty())
+      if (k != oi && objects_[k].vertex_count() > 0)
         boxes.emplace_back(objects_[k].world_lo, objects_[k].world_hi);
     auto [near, far] = capture_clip_range(center, boxes);
     if (m.capture_near > 0) near = m.capture_near;

@@ -55,11 +55,19 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       b = b.cwiseMax(0.0);
       b /= b.sum();  // > 0: the weights summed to 1 before clamping
     }
-    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
-    f = P.t.face[static_cast<std::size_t>(tri[0])];
-    Vec2 q = Vec2::Zero();
-    for (int k = 0; k < 3; ++k)
-      q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+    Vec2 q;
+    if (P.direct) {  // a mesh drawn as it is: triangle i is face i, (u, v) its weights
+      f = t.triangle;
+      q = Vec2(b[1], b[2]);
+      // Clamped weights are ≥ 0 and sum to 1: only u + v can be past 1, by a rounding.
+      return clamp && q.x() + q.y() > 1 ? ob.surface.clamp_to_face(f, q) : q;
+    } else {
+      const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+      f = P.t.face[static_cast<std::size_t>(tri[0])];
+      q = Vec2::Zero();
+      for (int k = 0; k < 3; ++k)
+        q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+    }
     return clamp ? ob.surface.clamp_to_face(f, q) : q;
   };
   for (std::size_t k = 0; k < n; ++k) {

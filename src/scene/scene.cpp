@@ -301,7 +301,7 @@ GltfObjects gltf_objects(const std::string& file, const Mat4& model, int resolut
       throw GltfError(file + ": " + p.where + ": its material " + g->where +
                       " has a baseColorTexture, which needs TEXCOORD_0");
     const std::string name = file + " " + p.where;
-    ob.surface = detail::mesh_surface_set(primitive_mesh(std::move(p)), name, true);
+    ob.surface = detail::asset_surface_set(primitive_mesh(std::move(p)), name, true);
     if (g) {
       ob.material = material_of(*g, a, textures);
       if (mapped) {
@@ -519,7 +519,7 @@ void add_obj(Scene& sc, const std::string& file, const Mat4& model, int resoluti
     TriangleMesh part = groups.size() == 1 ? std::move(mesh) : submesh(mesh, groups[g]);
     const bool has_uvs = !part.uvs.empty();
     const std::string where = mtl ? file + " (usemtl " + mtl->name + ")" : file;
-    ob.surface = detail::mesh_surface_set(std::move(part), where, true);
+    ob.surface = detail::asset_surface_set(std::move(part), where, true);
     if (mtl) {
       const std::string at = mtl_file + ":" + std::to_string(mtl->line) + " (" + mtl->name + ")";
       const std::filesystem::path mfolder = std::filesystem::path(mtl_file).parent_path();

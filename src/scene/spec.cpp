@@ -136,21 +136,16 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
       if (ext == "gltf" || ext == "glb") return merge_primitives(read_gltf(f));
       return read_triangle_mesh(f);
     });
-    return mesh_surface_set(std::move(loaded), resolved, uv);
+    return asset_surface_set(std::move(loaded), resolved, uv);
   }
   return single_face(surface_from(j, path));
 }
 
-SurfaceSet mesh_surface_set(TriangleMesh&& loaded, const std::string& name, bool uv) {
+SurfaceSet asset_surface_set(TriangleMesh&& loaded, const std::string& name, bool uv) {
   // Normal maps decode in the per-corner MikkTSpace frame (a file's own tangents stand).
   if (loaded.corner_tangents.empty() && !loaded.normals.empty() && !loaded.uvs.empty())
     loaded.corner_tangents = mikktspace_tangents(loaded);
-  auto mesh = std::make_shared<const TriangleMesh>(std::move(loaded));
-  SurfaceSet set;
-  set.faces = mesh_faces(mesh, name);
-  set.mesh = mesh;
-  set.bump_in_uv_space = uv;
-  return set;
+  return mesh_surface_set(std::move(loaded), name, uv);
 }
 
 DisplacementPtr bump_from(const json& j, const std::string& path, const Context& cx) {

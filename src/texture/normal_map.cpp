@@ -79,6 +79,34 @@ Vec3 NormalMapDisplacement::decoded(const Vec2& st) const {
   return m;
 }
 
+BumpSample NormalMapDisplacement::in_frame(const Vec3& m, const TangentSpace& ts, const Vec3& n,
+                                           const Vec3& p_u, const Vec3& p_v) {
+  const Vec3 B = ts.w * ts.N.cross(ts.T);
+  const Vec3 target = (m.x() * ts.T + m.y() * B + m.z() * ts.N).normalized();
+  const Vec3 q = target / std::max(target.dot(n), 1e-6) - n;  // n + q ∥ n'
+  const double J = p_u.cross(p_v).norm();
+  const Vec3 a = n.cross(p_v) / J, b = -n.cross(p_u) / J;
+  const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b), det = aa * bb - ab * ab;
+  if (!(det > 0) || !std::isfinite(det)) return {0.0, 0.0, 0.0};
+  return {0.0, (bb * a.dot(q) - ab * b.dot(q)) / det, (aa * b.dot(q) - ab * a.dot(q)) / det};
+}
+
+bool NormalMapDisplacement::evaluates_on(const PackedMesh& mesh) const {
+  // The meshes whose faces all take the tangent-frame branch of eval: normals, UVs, tangents.
+  const TriangleMesh& m = mesh.mesh();
+  return !m.normals.empty() && !m.uvs.empty() && !m.corner_tangents.empty();
+}
+
+void NormalMapDisplacement::eval_mesh_chunk(const MeshChunk& c, BumpChunk& out) const {
+  if (!c.H || !c.T) throw Error("a normal map on a mesh needs its normals and texture coordinates");
+  for (int i = 0; i < c.n; ++i) {
+    const auto lane = [&](const double(&x)[3][kChunk]) { return Vec3(x[0][i], x[1][i], x[2][i]); };
+    const std::optional<TangentSpace> ts = c.mesh.tangent_space(c.face[i], c.u[i], c.v[i]);
+    const Vec3 m = decoded(Vec2(c.T->st[0][i], c.T->st[1][i]));
+    out.set(i, in_frame(m, *ts, lane(c.H->n), lane(c.S.p_u), lane(c.S.p_v)));
+  }
+}
+
 BumpSample NormalMapDisplacement::eval(double u, double v) const {
   if (!surface_)
     throw Error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
@@ -88,16 +116,8 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
     // frame as Mikkelsen's pixel shader does, n' = normalize(m.x T + m.y B + m.z N) with N, T
     // and w interpolated and not renormalized, B = w (N × T). Returned as the (d_u, d_v) whose
     // first-order normal normalize(n + (d_u n × p_v − d_v n × p_u) / J) is n' exactly.
-    const Vec3 m = decoded(surface_->texture_coordinates(u, v)->st);
-    const Vec3 B = ts->w * ts->N.cross(ts->T);
-    const Vec3 target = (m.x() * ts->T + m.y() * B + m.z() * ts->N).normalized();
     const Vec3 n = surface_->shaded() ? surface_->shading(u, v).n : surface_->frame(u, v).n;
-    const Vec3 q = target / std::max(target.dot(n), 1e-6) - n;  // n + q ∥ n'
-    const double J = s.p_u.cross(s.p_v).norm();
-    const Vec3 a = n.cross(s.p_v) / J, b = -n.cross(s.p_u) / J;
-    const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b), det = aa * bb - ab * ab;
-    if (!(det > 0) || !std::isfinite(det)) return {0.0, 0.0, 0.0};
-    return {0.0, (bb * a.dot(q) - ab * b.dot(q)) / det, (aa * b.dot(q) - ab * a.dot(q)) / det};
+    return in_frame(decoded(surface_->texture_coordinates(u, v)->st), *ts, n, s.p_u, s.p_v);
   }
   const SurfaceFrame f = compute_frame(s);
   const Vec3 n = f.degenerate ? surface_->frame(u, v).n : f.n;

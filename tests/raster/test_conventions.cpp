@@ -54,12 +54,7 @@ SurfaceSet quad(bool mirrored, bool wrong_sign) {
   m.corner_tangents = mikktspace_tangents(m);
   if (wrong_sign)
     for (auto& t : m.corner_tangents) t.w() = -t.w();
-  auto mesh = std::make_shared<const TriangleMesh>(std::move(m));
-  SurfaceSet s;
-  s.faces = mesh_faces(mesh, "quad");
-  s.mesh = mesh;
-  s.bump_in_uv_space = true;
-  return s;
+  return mesh_surface_set(std::move(m), "quad", true);
 }
 
 // What is measured in one rendering setup.

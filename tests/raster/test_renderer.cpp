@@ -535,3 +535,53 @@ TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[
     }
   CHECK(renders == 48);
 }
+
+TEST_CASE("A mesh at resolution 1 is drawn as it is, its own vertices displaced",
+          "[render][mesh][issue17]") {
+  // A triangle mesh at resolution 1 goes to the rasterizer with its own vertices and triangles
+  // (triangle i is face i). Displaced by a constant d along its normals (0, 0, 1), it must
+  // render as the same mesh moved up by d; undisplaced, it must not.
+  const auto grid = [](double z) {
+    TriangleMesh m;
+    const int n = 4;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        m.positions.emplace_back(-1 + 2.0 * i / n, -1 + 2.0 * j / n, z);
+        m.normals.emplace_back(0, 0, 1);
+        m.uvs.emplace_back(static_cast<double>(i) / n, static_cast<double>(j) / n);
+      }
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = j * (n + 1) + i;
+        m.triangles.push_back({a, a + 1, a + n + 2});
+        m.triangles.push_back({a, a + n + 2, a + n + 1});
+      }
+    return m;
+  };
+  const auto object = [&](double z, bool displace) {
+    RenderObject o;
+    o.surface = mesh_surface_set(grid(z), "grid", true);
+    o.bump = make_displacement(R"({"type":"constant","value":0.25})");
+    o.displace = displace;
+    o.resolution = 1;
+    o.material.albedo = Vec3(0.8, 0.45, 0.25);
+    return o;
+  };
+  RenderSettings s;
+  s.width = s.height = 64;
+  const Mat4 view = look_at(Vec3(0.7, -2.5, 2), Vec3::Zero(), Vec3(0, 0, 1));
+  const Mat4 proj = perspective(40, 1, 0.5, 20);
+  const std::vector<Light> lights{{Vec3(1, 1, 3), Vec3(1, 1, 1)}};
+  const Image displaced = render({object(0, true)}, view, proj, lights, s);
+  const Image moved = render({object(0.25, false)}, view, proj, lights, s);
+  const Image flat = render({object(0, false)}, view, proj, lights, s);
+  int differ_moved = 0, differ_flat = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int c = 0; c < 3; ++c) {
+        differ_moved += std::abs(displaced.at(x, y, c) - moved.at(x, y, c)) > 1.5 / 255;
+        differ_flat += std::abs(displaced.at(x, y, c) - flat.at(x, y, c)) > 1.5 / 255;
+      }
+  CHECK(differ_moved == 0);
+  CHECK(differ_flat > 300);
+}

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 #include <unistd.h>
@@ -314,4 +315,109 @@ TEST_CASE(
   CHECK(worst < 1e-6);  // float texels: the decoded map normal to ~1e-7
   CHECK(normalized_variant > 1e-4);
   std::filesystem::remove(png);
+}
+
+TEST_CASE("A packed mesh evaluates chunks of mixed faces exactly as its faces do",
+          "[mesh][issue17]") {
+  // The renderer shades a tile's fragments of many small triangles in one call
+  // (PackedMesh::eval_chunk): every sample must be the face's own, to the bit.
+  const SphereObj obj(12, 6);
+  const SurfaceSet s = make_surface_set(obj.spec());
+  REQUIRE(s.packed);
+  REQUIRE(&s.packed->mesh() == s.mesh.get());
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> pick(0, s.face_count() - 1);
+  std::uniform_real_distribution<double> w(0, 1);
+  int face[kChunk];
+  double u[kChunk], v[kChunk];
+  for (int i = 0; i < kChunk; ++i) {
+    face[i] = i % 5 == 4 ? face[i - 1] : pick(rng);  // runs of one face, as in a row of pixels
+    u[i] = w(rng), v[i] = w(rng) * (1 - u[i]);
+  }
+  SampleChunk S;
+  ShadingChunk H;
+  TextureChunk T;
+  s.packed->eval_chunk(face, u, v, kChunk, S, &H, &T);
+  int differing = 0;
+  for (int i = 0; i < kChunk; ++i) {
+    const Surface& f = s.face(face[i]);
+    const SurfaceSample e = f.eval(u[i], v[i]);
+    const ShadingSample h = f.shading(u[i], v[i]);
+    const UVSample t = *f.texture_coordinates(u[i], v[i]);
+    const TangentSpace ts = *f.tangent_space(u[i], v[i]),
+                       tp = *s.packed->tangent_space(face[i], u[i], v[i]);
+    const SurfaceSample g = S.get(i);
+    for (int k = 0; k < 3; ++k) {
+      differing += g.p[k] != e.p[k] || g.p_u[k] != e.p_u[k] || g.p_v[k] != e.p_v[k];
+      differing += g.p_uu[k] != 0 || g.p_uv[k] != 0 || g.p_vv[k] != 0;
+      differing += H.n[k][i] != h.n[k] || H.n_u[k][i] != h.n_u[k] || H.n_v[k][i] != h.n_v[k];
+      differing += ts.N[k] != tp.N[k] || ts.T[k] != tp.T[k];
+    }
+    for (int k = 0; k < 2; ++k)
+      differing += T.st[k][i] != t.st[k] || T.st_u[k][i] != t.st_u[k] || T.st_v[k][i] != t.st_v[k];
+    differing += ts.w != tp.w;
+  }
+  CHECK(differing == 0);
+}
+
+TEST_CASE("Batches on a mesh take any faces per chunk and agree with face-by-face evaluation",
+          "[mesh][issue17]") {
+  // The same points through the packed path and through the per-face path (the set without
+  // its packed mesh): a bump in UV space (the waves' SIMD and scalar sines may differ in the
+  // last bits: 1e-13 rad), a normal map (the same arithmetic: equal to the bit), and a solid
+  // texture, which binds per face and takes the per-face path in both.
+  const SphereObj obj(16, 8);
+  SurfaceSet fast = make_surface_set(obj.spec());
+  REQUIRE(fast.packed);
+  SurfaceSet slow = fast;
+  slow.packed.reset();
+  Image map(8, 8, 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      const Vec3 m = Vec3(0.4 * std::sin(x), 0.3 * std::cos(y), 1).normalized();
+      for (int c = 0; c < 3; ++c) map.at(x, y, c) = static_cast<float>(0.5 * m[c] + 0.5);
+    }
+  const DisplacementPtr normal_map = std::make_shared<NormalMapDisplacement>(
+      std::make_shared<const Texture>(map), NormalMapConvention::opengl, NormalMapLookup{},
+      nullptr);
+  REQUIRE(normal_map->evaluates_on(*fast.packed));
+  const DisplacementPtr waves =
+      make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  const DisplacementPtr solid = make_displacement(
+      R"({"type":"solid","amplitude":0.05,"field":{"type":"fbm","frequency":2}})");
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, fast.face_count() - 1);
+  std::uniform_real_distribution<double> w(0, 1);
+  const std::size_t n = 1000;
+  std::vector<int> faces(n);
+  std::vector<double> u(n), v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    faces[i] = i % 3 ? faces[i - 1] : pick(rng);
+    u[i] = w(rng), v[i] = w(rng) * (1 - u[i]);
+  }
+  for (const auto& [name, bump, tolerance] :
+       {std::tuple{"waves", waves, 1e-13}, std::tuple{"normal map", normal_map, 0.0},
+        std::tuple{"solid", solid, 0.0}})
+    for (const NormalMethod m : {NormalMethod::exact, NormalMethod::first_order}) {
+      std::vector<Vec3> pf(n), nf(n), ps(n), ns(n);
+      displace_batch(fast, bump, faces, u, v, m, pf, nf);
+      displace_batch(slow, bump, faces, u, v, m, ps, ns);
+      double worst = 0, worst_p = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        worst = std::max(worst, std::atan2(nf[i].cross(ns[i]).norm(), nf[i].dot(ns[i])));
+        worst_p = std::max(worst_p, (pf[i] - ps[i]).norm());
+      }
+      INFO(name << ", " << kNormalMethodNames.name(m) << ": " << worst << " rad, " << worst_p);
+      CHECK(worst <= tolerance);
+      CHECK(worst_p <= tolerance);
+    }
+  // Bad points are refused on the packed path as on the other, naming the problem.
+  faces[7] = fast.face_count();
+  std::vector<Vec3> out(n);
+  CHECK_THROWS_AS(displace_batch(fast, waves, faces, u, v, NormalMethod::exact, {}, out),
+                  IndexError);
+  faces[7] = 0, u[9] = std::nan("");
+  CHECK_THROWS_WITH(
+      displace_batch(fast, waves, faces, u, v, NormalMethod::exact, {}, out),
+      Catch::Matchers::Contains("(u, v)[9]") && Catch::Matchers::Contains("not finite"));
 }

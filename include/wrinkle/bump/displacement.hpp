@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 
+#include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
@@ -26,6 +27,19 @@ struct BumpChunk {
   alignas(64) double d_v[kChunk];
   void set(int i, const BumpSample& b) { d[i] = b.d, d_u[i] = b.d_u, d_v[i] = b.d_v; }
   BumpSample get(int i) const { return {d[i], d_u[i], d_v[i]}; }
+};
+
+/// n ≤ kChunk points (face[i], u[i], v[i]) of a triangle mesh's faces, any faces in one chunk,
+/// with the samples PackedMesh::eval_chunk made for them (H: null without vertex normals; T:
+/// null without texture coordinates).
+struct MeshChunk {
+  const PackedMesh& mesh;
+  const int* face;
+  const double *u, *v;
+  int n;
+  const SampleChunk& S;
+  const ShadingChunk* H;
+  const TextureChunk* T;
 };
 
 class Displacement;
@@ -49,6 +63,14 @@ class Displacement {
   /// its version bound to `surface`; the others return nullptr: "use me as I am". Sums and
   /// scales pass the binding on to their terms. SurfaceSet::bump_for_face binds per face.
   virtual DisplacementPtr bound_to(const SurfacePtr& surface) const;
+
+  /// Whether eval_mesh_chunk serves this mesh: bumps that depend on the surface (bound_to ≠
+  /// nullptr) but can evaluate a chunk of any faces of a mesh without being bound face by face
+  /// (a normal map decoding in the mesh's tangent frames). False by default.
+  virtual bool evaluates_on(const PackedMesh& mesh) const;
+  /// Samples at a mesh chunk's points, as the versions bound to each face would give them
+  /// (only called where evaluates_on is true; the default throws).
+  virtual void eval_mesh_chunk(const MeshChunk& chunk, BumpChunk& out) const;
 
   /// Samples at every (u[i], v[i]).
   void eval_batch(std::span<const double> u, std::span<const double> v,

@@ -22,8 +22,12 @@ inline namespace bump {
 struct SurfaceSet {
   std::vector<SurfacePtr> faces;
   SubdivisionPtr subdivision;  ///< set for subdivision specs
-  std::shared_ptr<const TriangleMesh>
-      mesh;                       ///< set for triangle-mesh specs (one face per triangle)
+  /// Set for triangle meshes (mesh_surface_set): faces[i] is triangle i of this mesh, whose
+  /// normals are unit.
+  std::shared_ptr<const TriangleMesh> mesh;
+  /// The same mesh packed (mesh_surface_set): batches then evaluate it directly, many faces
+  /// per chunk, instead of face by face.
+  std::shared_ptr<const PackedMesh> packed;
   bool bump_in_uv_space = false;  ///< displacements take (s, t) instead of (u, v)
 
   int face_count() const { return static_cast<int>(faces.size()); }
@@ -38,6 +42,11 @@ struct SurfaceSet {
   /// pulled back along the ray from the origin onto u + v = 1. Points inside are unchanged.
   Vec2 clamp_to_face(int f, Vec2 uv) const;
 };
+
+/// The set of a triangle mesh: its vertex normals made unit, one face per triangle
+/// (mesh_faces, which validates it and throws MeshError naming `name`), and `mesh` set, so that
+/// batches evaluate chunks of mixed faces in one call. `bump_in_uv_space` as for subdivision.
+SurfaceSet mesh_surface_set(TriangleMesh mesh, const std::string& name, bool bump_in_uv_space);
 
 /// A one-face set around an existing surface.
 SurfaceSet single_face(SurfacePtr surface);

@@ -31,5 +31,43 @@ inline namespace surface {
 std::vector<SurfacePtr> mesh_faces(std::shared_ptr<const TriangleMesh> mesh,
                                    const std::string& name);
 
+/// Normalizes every finite, nonzero vertex normal that is not already unit (within 1e-12 in
+/// its squared length): what mesh_faces does to a copy, done in place.
+void normalize_vertex_normals(TriangleMesh& mesh);
+
+/// Structure-of-arrays texture coordinates for up to kChunk points (UVSample's fields).
+struct TextureChunk {
+  alignas(64) double st[2][kChunk];
+  alignas(64) double st_u[2][kChunk];
+  alignas(64) double st_v[2][kChunk];
+};
+
+/// A triangle mesh packed for evaluation in chunks of mixed faces (a rendered tile's fragments
+/// of many small triangles, in one call instead of one per triangle): each vertex's position,
+/// normal and texture coordinates in one 64-byte record, one cache line, so that a triangle's
+/// corners cost three lines instead of nine. The arithmetic is mesh_faces' (the results are
+/// bit-identical).
+class PackedMesh {
+ public:
+  /// The mesh's normals must be unit (normalize_vertex_normals) and its triangles valid
+  /// (mesh_faces validates them); throws MeshError otherwise.
+  explicit PackedMesh(std::shared_ptr<const TriangleMesh> mesh);
+  const TriangleMesh& mesh() const { return *mesh_; }
+  /// Triangle face[i] at (u[i], v[i]) for i < n ≤ kChunk (faces valid): the samples into S; the
+  /// shading samples into H when the mesh has normals and H is non-null; the texture
+  /// coordinates into T when it has UVs and T is non-null.
+  void eval_chunk(const int* face, const double* u, const double* v, int n, SampleChunk& S,
+                  ShadingChunk* H, TextureChunk* T) const;
+  /// Triangle `face`'s interpolated per-corner frame (its Surface::tangent_space).
+  std::optional<TangentSpace> tangent_space(int face, double u, double v) const;
+
+ private:
+  struct alignas(64) Vertex {
+    double p[3], n[3], st[2];
+  };
+  std::shared_ptr<const TriangleMesh> mesh_;
+  std::vector<Vertex> vertices_;
+};
+
 }  // namespace surface
 }  // namespace wrinkle

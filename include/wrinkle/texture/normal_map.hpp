@@ -70,9 +70,16 @@ class NormalMapDisplacement final : public Displacement {
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "normal_map"; }
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
+  /// Meshes with normals, UVs and corner tangents are evaluated in chunks of any faces, each
+  /// point as the map bound to its face would evaluate it (bit-identical), without binding.
+  bool evaluates_on(const PackedMesh& mesh) const override;
+  void eval_mesh_chunk(const MeshChunk& chunk, BumpChunk& out) const override;
 
  private:
   Vec3 decoded(const Vec2& st) const;
+  // The (d_u, d_v) whose first-order normal is the map normal m decoded in the frame ts.
+  static BumpSample in_frame(const Vec3& m, const TangentSpace& ts, const Vec3& n, const Vec3& p_u,
+                             const Vec3& p_v);
   std::shared_ptr<const Texture> map_;
   NormalMapConvention convention_;
   NormalMapLookup lookup_;

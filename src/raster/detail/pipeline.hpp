@@ -57,7 +57,13 @@ struct Pass {
 // An object ready to rasterize and shade.
 struct Prepared {
   const RenderObject* ob = nullptr;
+  // The triangles drawn. A triangle mesh at resolution 1 is drawn as it is (`direct`): its own
+  // vertices and triangles, triangle i being face i with (u, v) its barycentric weights of
+  // corners 1 and 2; t.face and t.parameter then name one corner per vertex, where displaced
+  // vertices are evaluated. Otherwise t is the grid tessellation of every face.
   Tessellation t;
+  bool direct = false;
+  std::size_t vertex_count() const { return t.parameter.size(); }
   std::vector<Vec4> clip;  // per vertex
   std::vector<raster::WinVertex> win;
   std::vector<unsigned char> inside;  // per vertex: inside the view volume (no clipping needed)

@@ -19,6 +19,6 @@ SurfaceSet surface_set_from(const json& j, const std::string& path, const Contex
 DisplacementPtr bump_from(const json& j, const std::string& path, const Context& cx);
 /// A triangle mesh as a surface set (`name` names its faces): corner tangents from MikkTSpace
 /// unless it has its own; bumps in its texture coordinates when `uv` (if it has them).
-SurfaceSet mesh_surface_set(TriangleMesh&& mesh, const std::string& name, bool uv);
+SurfaceSet asset_surface_set(TriangleMesh&& mesh, const std::string& name, bool uv);
 
 }  // namespace wrinkle::detail

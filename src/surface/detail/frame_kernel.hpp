@@ -40,7 +40,8 @@ struct Frame {
   bool degenerate;
 };
 
-inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
+/// The first fundamental form, J and the geometric normal; n_u, n_v, L, M, N are left unset.
+[[gnu::always_inline]] inline Frame first_fundamental(D3 pu, D3 pv) {
   Frame f;
   f.E = dot(pu, pu);
   f.F = dot(pu, pv);
@@ -50,6 +51,14 @@ inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
   f.degenerate = !(f.J > kDegenerateJ * (f.E + f.G));
   const double J = f.degenerate ? 1.0 : f.J;  // keep degenerate lanes finite
   f.n = {N.x / J, N.y / J, N.z / J};
+  return f;
+}
+
+/// The whole frame: the first fundamental form, then the second and the Weingarten n_u, n_v.
+/// Always inlined, so that each SIMD clone of a chunk loop compiles it for its own ISA.
+[[gnu::always_inline]] inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
+  Frame f = first_fundamental(pu, pv);
+  const double J = f.degenerate ? 1.0 : f.J;
   f.L = dot(puu, f.n);
   f.M = dot(puv, f.n);
   f.N = dot(pvv, f.n);
@@ -61,7 +70,7 @@ inline Frame frame(D3 pu, D3 pv, D3 puu, D3 puv, D3 pvv) {
 
 /// A shading normal field in place of the geometric one (Surface::shaded): n, n_u, n_v
 /// given, and the second fundamental form they imply (include/wrinkle/surface/frame.hpp).
-inline void shade(Frame& f, D3 pu, D3 pv, D3 n, D3 n_u, D3 n_v) {
+[[gnu::always_inline]] inline void shade(Frame& f, D3 pu, D3 pv, D3 n, D3 n_u, D3 n_v) {
   f.n = n, f.n_u = n_u, f.n_v = n_v;
   f.L = -dot(pu, n_u);
   f.M = -0.5 * (dot(pu, n_v) + dot(pv, n_u));

@@ -1,0 +1,71 @@
+// bump/detail: the chunk loop of displace_batch, shared by one surface (bump/normals.cpp) and a
+// triangle mesh's mixed faces (bump/surface_set.cpp). The callers differ only in how a chunk's
+// samples are evaluated and in the scalar fallback of its degenerate points.
+#pragma once
+
+#include <algorithm>
+#include <span>
+
+#include "wrinkle/bump/displacement.hpp"
+#include "wrinkle/bump/normals.hpp"
+
+namespace wrinkle::bump::batch {
+
+/// Per-chunk outputs in structure-of-arrays layout, so that the kernels store contiguously and
+/// vectorize; store_chunk interleaves them into Vec3 afterwards.
+struct ChunkOut {
+  alignas(64) double n[3][kChunk];
+  alignas(64) double p[3][kChunk];
+  alignas(64) double bound[kChunk];
+  unsigned char degenerate[kChunk];
+};
+
+/// The normals by `method` (finite_difference: first-order, replaced by the scalar path) and the
+/// displaced points of one chunk; H is non-null for a shaded surface (a mesh's vertex normals).
+void chunk_normals(NormalMethod method, const SampleChunk& S, const ShadingChunk* H,
+                   const BumpChunk& B, int n, ChunkOut& o);
+
+/// ArgumentError naming the first (u[i], v[i]) that is not finite, prefixed by `what`.
+void check_finite(std::span<const double> u, std::span<const double> v, const char* what);
+
+/// Interleaves a chunk's SoA outputs into Vec3 arrays (either may be null).
+void interleave(const ChunkOut& o, int n, double* normals, double* points);
+
+/// displace_batch's loop over `count` points. fill(start, n, S, H, B) evaluates the samples of
+/// points [start, start + n) (H only when `shaded`; B only for a method other than none);
+/// scalar_normal(k) and scalar_point(k, surface_points) are the scalar path of point k, taken
+/// where the chunk found a degenerate point (and for every normal of the finite-difference
+/// oracle).
+template <class Fill, class ScalarNormal, class ScalarPoint>
+void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointMode mode,
+                     std::span<Vec3> points, std::span<Vec3> normals, Fill fill,
+                     ScalarNormal scalar_normal, ScalarPoint scalar_point) {
+  const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
+  const bool want_points = !points.empty(), want_normals = !normals.empty();
+  if (!want_points && !want_normals) return;
+  SampleChunk S;
+  BumpChunk B;
+  ChunkOut o;
+  ShadingChunk H;
+  const bool fd = method == NormalMethod::finite_difference;
+  for (std::size_t start = 0; start < count; start += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, count - start));
+    fill(start, n, S, H, B);
+    if (method == NormalMethod::none)
+      std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
+    chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
+    interleave(o, n, want_normals ? normals[start].data() : nullptr,
+               want_points && !surface_points ? points[start].data() : nullptr);
+    if (want_points && surface_points)
+      for (int i = 0; i < n; ++i)
+        points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = start + static_cast<std::size_t>(i);
+      if (!o.degenerate[i] && !fd) continue;
+      if (want_normals) normals[k] = scalar_normal(k);
+      if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
+    }
+  }
+}
+
+}  // namespace wrinkle::bump::batch
