@@ -243,3 +243,67 @@ TEST_CASE("A glTF normal texture is the object's bump, with glTF's scale", "[glt
   CHECK(tilt[1] == Approx(std::atan2(a, c)).margin(1e-9));
   CHECK(tilt[2] == Approx(std::atan2(2 * a, c)).margin(1e-9));
 }
+
+TEST_CASE("A JPEG texture decodes upright like a PNG one, and a bad JPEG is refused",
+          "[gltf][issue17]") {
+  // The square's texture as a JPEG (tinygltf's writer, quality 100, no chroma subsampling:
+  // each color within a few levels of 255 of the PNG's), moved from the embedded data URI to
+  // a file beside the .gltf, where it can be damaged below.
+  tinygltf::Model m = textured_square();
+  m.images[0].mimeType = "image/jpeg";
+  const std::string gltf = test::temp_path("jpeg.gltf"), jpg = test::temp_path("albedo.jpg");
+  test::write_gltf(m, gltf);
+  std::string bytes;
+  {
+    std::ifstream in(gltf);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string head = "data:image/jpeg;base64,";
+    const std::size_t a = text.find(head);
+    REQUIRE(a != std::string::npos);
+    const std::size_t b = text.find('"', a);
+    unsigned bits = 0;
+    int count = 0;
+    for (std::size_t i = a + head.size(); i < b && text[i] != '='; ++i) {
+      const char c = text[i];
+      const int x = c >= 'A' && c <= 'Z'   ? c - 'A'
+                    : c >= 'a' && c <= 'z' ? c - 'a' + 26
+                    : c >= '0' && c <= '9' ? c - '0' + 52
+                    : c == '+'             ? 62
+                                           : 63;
+      bits = bits << 6 | static_cast<unsigned>(x), count += 6;
+      if (count >= 8) bytes.push_back(static_cast<char>(bits >> (count - 8) & 0xFF)), count -= 8;
+    }
+    text.replace(a, b - a, std::filesystem::path(jpg).filename().string());
+    std::ofstream(gltf) << text;
+    std::ofstream(jpg, std::ios::binary) << bytes;
+  }
+  REQUIRE(bytes.substr(0, 2) == "\xFF\xD8");
+  Scene sc = make_gltf_scene(gltf);
+  sc.view = look_at(Vec3(0, 0, 4), Vec3(0, 0, 0), Vec3(0, 1, 0));
+  sc.world.lights[0] = Light{Vec3(0, 0, 1), Vec3(1, 1, 1), true};
+  sc.world.objects[0].material.specular = 0;
+  sc.settings.ambient = 0;
+  sc.settings.width = sc.settings.height = 64;
+  const Image img = render(sc);
+  const auto at = [&](int x, int y) -> Vec3 { return img.texel(x, y).head<3>(); };
+  // sRGB-decoded: 4 levels in 255 near 0 or 1 are at most 0.016 in linear.
+  CHECK((at(16, 48) - Vec3(1, 0, 0)).cwiseAbs().maxCoeff() < 0.02);  // red, top left
+  CHECK((at(48, 48) - Vec3(0, 1, 0)).cwiseAbs().maxCoeff() < 0.02);  // green, top right
+  CHECK((at(16, 16) - Vec3(0, 0, 1)).cwiseAbs().maxCoeff() < 0.02);  // blue, bottom left
+  CHECK((at(48, 16) - Vec3(1, 1, 1)).cwiseAbs().maxCoeff() < 0.02);  // white, bottom right
+  // A frame header declaring 20000 × 20000 is refused before anything is decoded.
+  std::string huge = bytes;
+  const std::size_t sof = huge.find("\xFF\xC0");
+  REQUIRE(sof != std::string::npos);
+  huge[sof + 5] = huge[sof + 7] = static_cast<char>(20000 >> 8);
+  huge[sof + 6] = huge[sof + 8] = static_cast<char>(20000 & 0xFF);
+  std::ofstream(jpg, std::ios::binary) << huge;
+  CHECK_THROWS_WITH(make_gltf_scene(gltf), Catch::Contains("images[0]") &&
+                                               Catch::Contains("20000 x 20000") &&
+                                               Catch::Contains("16384 a side"));
+  // Cut short, stb_image cannot decode it: an error naming the image, not a black texture.
+  std::ofstream(jpg, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  CHECK_THROWS_WITH(make_gltf_scene(gltf),
+                    Catch::Contains("images[0]") && Catch::Contains("not a valid JPEG"));
+  std::filesystem::remove(gltf), std::filesystem::remove(jpg);
+}
