@@ -2,7 +2,7 @@ find_package(CLI11 REQUIRED)
 # main in wrinkle.cpp; each subcommand, with its options, in commands/<name>.cpp.
 add_executable(wrinkle_cli wrinkle.cpp commands/eval.cpp commands/accuracy.cpp
                commands/tessellate.cpp commands/bake.cpp commands/composite.cpp
-               commands/average.cpp commands/render.cpp)
+               commands/average.cpp commands/render.cpp commands/export.cpp)
 set_target_properties(wrinkle_cli PROPERTIES OUTPUT_NAME wrinkle)
 target_link_libraries(wrinkle_cli PRIVATE wrinkle::wrinkle CLI11::CLI11 wrinkle_flags)
 # OPTIONAL, as for the Python module: install works after a build of any of the targets.

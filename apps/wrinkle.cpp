@@ -27,9 +27,9 @@ int main(int argc, char** argv) {
   CLI::App app{"wrinkle: exact and first-order normals of bump-mapped surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("wrinkle ") + wrinkle::version());
-  const std::vector<Command> commands = {add_eval(app),  add_accuracy(app),  add_tessellate(app),
-                                         add_bake(app),  add_composite(app), add_average(app),
-                                         add_render(app)};
+  const std::vector<Command> commands = {add_eval(app),   add_accuracy(app),  add_tessellate(app),
+                                         add_bake(app),   add_composite(app), add_average(app),
+                                         add_render(app), add_export(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

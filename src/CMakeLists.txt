@@ -50,7 +50,7 @@ target_link_libraries(wrinkle_bump PUBLIC wrinkle_surface)
 
 wrinkle_layer(texture
   SOURCES texture/image.cpp texture/sampler.cpp texture/height_map.cpp texture/solid.cpp
-          texture/normal_map.cpp texture/tangents.cpp
+          texture/normal_map.cpp texture/tangents.cpp texture/atlas_bake.cpp
   LINK PkgConfig::SPNG OpenEXR::OpenEXR)
 target_link_libraries(wrinkle_texture PUBLIC wrinkle_bump)
 
@@ -63,7 +63,7 @@ wrinkle_layer(raster
 target_link_libraries(wrinkle_raster PUBLIC wrinkle_texture)
 
 wrinkle_layer(scene
-  SOURCES scene/spec.cpp scene/scene.cpp scene/gltf.cpp scene/mtl.cpp
+  SOURCES scene/spec.cpp scene/scene.cpp scene/gltf.cpp scene/gltf_write.cpp scene/mtl.cpp
   LINK nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_link_libraries(wrinkle_scene PUBLIC wrinkle_raster)
 

@@ -17,6 +17,7 @@ add_executable(wrinkle_tests
   bump/test_accuracy.cpp
   bump/test_robustness.cpp
   scene/test_gltf.cpp
+  scene/test_gltf_export.cpp
   scene/test_gltf_scene.cpp
   scene/test_obj_mtl.cpp
   scene/test_spec.cpp

@@ -2,6 +2,8 @@
 // of its own (apps/commands/<name>.cpp), and returns what runs it after a successful parse.
 #pragma once
 
+#include <cctype>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -23,6 +25,7 @@ Command add_bake(CLI::App& app);        // bake.cpp
 Command add_composite(CLI::App& app);   // composite.cpp
 Command add_average(CLI::App& app);     // average.cpp
 Command add_render(CLI::App& app);      // render.cpp
+Command add_export(CLI::App& app);      // export.cpp
 
 /// Help for the options that take a spec.
 inline constexpr const char* kSurfaceHelp =
@@ -31,6 +34,13 @@ inline constexpr const char* kBumpHelp =
     "displacement spec: JSON text, or @file.json (its relative paths read beside the file)";
 
 /// Writes `img` as PNG of `png_bits` when `path` ends in .png, else by write_image (EXR).
+/// A file's extension with its dot, in lower case (".glb").
+inline std::string lower_extension(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 inline void write_output_image(const std::string& path, const Image& img, int png_bits) {
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0)
     write_png(path, img, png_bits);

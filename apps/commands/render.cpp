@@ -68,12 +68,6 @@ class ProgressBar {
   int last_ = -1;
 };
 
-std::string lower_extension(const std::string& file) {
-  std::string ext = std::filesystem::path(file).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 int run(const Options& o) {
   const std::string ext = o.scene.empty() || o.scene[0] == '{' ? "" : lower_extension(o.scene);
   const bool gltf = ext == ".gltf" || ext == ".glb";

@@ -1,4 +1,5 @@
-// wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N -o out.obj|ply
+// wrinkle tessellate --surface SPEC [--bump SPEC] [--displace] --resolution N [--no-weld]
+//                    [--tangents] -o out.obj|ply
 #include <cstdio>
 #include <memory>
 
@@ -18,7 +19,7 @@ std::vector<std::string> method_names() {
 
 struct Options {
   std::string surface, bump, method = "exact", output;
-  bool displace = false;
+  bool displace = false, no_weld = false, tangents = false;
   int resolution = 16;
 };
 
@@ -30,13 +31,17 @@ int run(const Options& opt) {
   o.method = parse_normal_method(opt.method);
   if (!opt.bump.empty()) o.bump = make_displacement(read_spec_argument(opt.bump));
   if (opt.displace && !o.bump) throw Error("--displace needs --bump");
+  o.weld = !opt.no_weld;
+  if (opt.tangents && lower_extension(opt.output) != ".ply")
+    throw Error("--tangents needs a .ply output (OBJ has no place for tangents): " + opt.output);
   // The file is checked against the memory budget before the mesh is computed, not after.
   const TessellationSize n = tessellation_size(surface, o);
   check_memory(mesh_file_bytes(opt.output, n.vertices, n.triangles, true, true),
                opt.output + ": a mesh file of " + std::to_string(n.vertices) + " vertices and " +
                    std::to_string(n.triangles) + " triangles (--resolution " +
                    std::to_string(opt.resolution) + ")");
-  const Tessellation t = tessellate(surface, o);
+  Tessellation t = tessellate(surface, o);
+  if (opt.tangents) t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
   write_triangle_mesh(opt.output, t.mesh);
   std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles\n", opt.output.c_str(),
                t.mesh.positions.size(), t.mesh.triangles.size());
@@ -63,6 +68,11 @@ Command add_tessellate(CLI::App& app) {
                   "before it is computed)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
+  sub->add_flag("--no-weld", o->no_weld,
+                "give every face its own vertices (by default the vertices faces share are one, "
+                "where normal and UV agree)");
+  sub->add_flag("--tangents", o->tangents,
+                "add MikkTSpace tangents (tx ty tz tw per vertex; .ply only)");
   sub->add_option("-o,--output", o->output, "output file: .obj or .ply")->required();
   return {sub, [o] { return run(*o); }};
 }

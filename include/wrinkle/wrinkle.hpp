@@ -31,6 +31,7 @@
 #include "wrinkle/surface/mesh_io.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 #include "wrinkle/surface/surface.hpp"
+#include "wrinkle/texture/atlas_bake.hpp"
 #include "wrinkle/texture/height_map.hpp"
 #include "wrinkle/texture/image.hpp"
 #include "wrinkle/texture/normal_map.hpp"

@@ -372,12 +372,15 @@ void put(std::ostream& out, T x) {
   out.write(reinterpret_cast<const char*>(&x), sizeof x);  // x86-64 and aarch64 are little-endian
 }
 
-void write_ply(std::ostream& out, const TriangleMesh& m) {
+void write_ply(std::ostream& out, const TriangleMesh& m,
+               const std::vector<Eigen::Vector4d>& tangents) {
   out << "ply\nformat binary_little_endian 1.0\ncomment written by wrinkle\n";
   out << "element vertex " << m.positions.size()
       << "\nproperty double x\nproperty double y\nproperty double z\n";
   if (!m.normals.empty()) out << "property double nx\nproperty double ny\nproperty double nz\n";
   if (!m.uvs.empty()) out << "property double s\nproperty double t\n";
+  if (!tangents.empty())
+    out << "property double tx\nproperty double ty\nproperty double tz\nproperty double tw\n";
   out << "element face " << m.triangles.size()
       << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
@@ -386,6 +389,8 @@ void write_ply(std::ostream& out, const TriangleMesh& m) {
       for (int c = 0; c < 3; ++c) put(out, m.normals[i][c]);
     if (!m.uvs.empty())
       for (int c = 0; c < 2; ++c) put(out, m.uvs[i][c]);
+    if (!tangents.empty())
+      for (int c = 0; c < 4; ++c) put(out, tangents[i][c]);
   }
   for (const auto& tri : m.triangles) {
     put(out, static_cast<unsigned char>(3));
@@ -395,8 +400,47 @@ void write_ply(std::ostream& out, const TriangleMesh& m) {
 
 }  // namespace
 
+std::vector<Eigen::Vector4d> split_by_tangents(TriangleMesh& m, std::vector<int>* old_vertex) {
+  if (m.corner_tangents.size() != 3 * m.triangles.size())
+    throw MeshError("split_by_tangents: the mesh has no corner tangents (3 per triangle)");
+  const std::size_t nv = m.positions.size();
+  std::vector<Eigen::Vector4d> tangents(nv, Eigen::Vector4d::Zero());
+  std::vector<int> from(nv);
+  for (std::size_t v = 0; v < nv; ++v) from[v] = static_cast<int>(v);
+  // The copies made of each vertex so far, as (tangent, index); the first corner sets the
+  // original's tangent.
+  std::vector<std::vector<int>> copies(nv);
+  std::vector<unsigned char> set(nv, 0);
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const Eigen::Vector4d& t = m.corner_tangents[3 * f + c];
+      int& corner = m.triangles[f][c];
+      const auto v = static_cast<std::size_t>(corner);
+      if (!set[v]) {
+        set[v] = 1, tangents[v] = t;
+        continue;
+      }
+      if (tangents[v] == t) continue;
+      int found = -1;
+      for (const int k : copies[v])
+        if (tangents[static_cast<std::size_t>(k)] == t) found = k;
+      if (found < 0) {
+        found = static_cast<int>(m.positions.size());
+        m.positions.push_back(m.positions[v]);
+        if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
+        if (!m.uvs.empty()) m.uvs.push_back(m.uvs[v]);
+        tangents.push_back(t);
+        from.push_back(static_cast<int>(v));
+        copies[v].push_back(found);
+      }
+      corner = found;
+    }
+  if (old_vertex) *old_vertex = std::move(from);
+  return tangents;
+}
+
 std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,
-                            bool normals, bool uvs) {
+                            bool normals, bool uvs, bool tangents) {
   const std::string ext = detail::lower_extension(path);
   if (ext != "obj" && ext != "ply")
     throw MeshError(path + ": unknown mesh format '." + ext +
@@ -405,7 +449,7 @@ std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::
   // PLY: doubles, and per triangle a count byte and three int32. OBJ: "%.17g" is at most 24
   // characters plus a separator, a line key and newline per attribute, and a corner "a/b/c" of
   // up to three indices of the vertex count's digits, its slashes and a space.
-  if (ext == "ply") return 512 + vertices * values * 8 + triangles * 13;
+  if (ext == "ply") return 512 + vertices * (values + (tangents ? 4 : 0)) * 8 + triangles * 13;
   std::size_t digits = 1;
   for (std::size_t v = vertices; v >= 10; v /= 10) ++digits;
   const std::size_t attributes = 1 + (normals ? 1 : 0) + (uvs ? 1 : 0);
@@ -425,18 +469,27 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& m) {
     for (const int k : tri)
       if (k < 0 || k >= static_cast<int>(m.positions.size()))
         throw MeshError(path + ": triangle index out of range");
+  // PLY stores tangents per vertex: split where corners disagree, before the size is known.
+  const bool tangents = ext == "ply" && !m.corner_tangents.empty();
+  TriangleMesh split;
+  std::vector<Eigen::Vector4d> vertex_tangents;
+  if (tangents) {
+    split = m;
+    vertex_tangents = split_by_tangents(split);
+  }
+  const TriangleMesh& w = tangents ? split : m;
   // No multi-gigabyte file appears without a word.
-  check_memory(mesh_file_bytes(path, m.positions.size(), m.triangles.size(), !m.normals.empty(),
-                               !m.uvs.empty()),
-               path + ": a mesh file of " + std::to_string(m.positions.size()) + " vertices and " +
-                   std::to_string(m.triangles.size()) + " triangles");
+  check_memory(mesh_file_bytes(path, w.positions.size(), w.triangles.size(), !w.normals.empty(),
+                               !w.uvs.empty(), tangents),
+               path + ": a mesh file of " + std::to_string(w.positions.size()) + " vertices and " +
+                   std::to_string(w.triangles.size()) + " triangles");
   detail::write_atomically<MeshError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw MeshError(path + ": cannot create (is the folder writable?)");
     if (ext == "obj")
-      write_obj(out, m);
+      write_obj(out, w);
     else
-      write_ply(out, m);
+      write_ply(out, w, vertex_tangents);
     out.close();
     if (!out) throw MeshError(path + ": write failed (disk full?)");
   });

@@ -146,7 +146,7 @@ Image read_png(const std::string& path, ImageInfo* info) {
   return decode_png_bytes(file.data(), file.size(), path, info);
 }
 
-void write_png_file(const std::string& path, const Image& img, int bits) {
+std::vector<unsigned char> encode_png_bytes(const std::string& path, const Image& img, int bits) {
   if (bits != 8 && bits != 16)
     throw ImageError(path + ": PNG bit depth must be 8 or 16, got " + std::to_string(bits));
   const int w = img.width(), h = img.height(), ch = img.channels();
@@ -185,10 +185,16 @@ void write_png_file(const std::string& path, const Image& img, int bits) {
   void* png = spng_get_png_buffer(ctx.get(), &size, &err);
   if (!png) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
   const std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
+  const auto* first = static_cast<const unsigned char*>(png);
+  return std::vector<unsigned char>(first, first + size);
+}
+
+void write_png_file(const std::string& path, const Image& img, int bits) {
+  const std::vector<unsigned char> png = encode_png_bytes(path, img, bits);
   detail::write_atomically<ImageError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ImageError(path + ": cannot create (is the folder writable?)");
-    out.write(static_cast<const char*>(png), static_cast<std::streamsize>(size));
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     out.close();
     if (!out) throw ImageError(path + ": write failed (disk full?)");
   });
@@ -415,6 +421,11 @@ Image decode_png(std::span<const unsigned char> bytes, const std::string& name, 
 void write_png(const std::string& path, const Image& image, int bits) {
   if (image.empty()) throw ImageError(path + ": empty image");
   write_png_file(path, image, bits);
+}
+
+std::vector<unsigned char> encode_png(const Image& image, int bits, const std::string& name) {
+  if (image.empty()) throw ImageError(name + ": empty image");
+  return encode_png_bytes(name, image, bits);
 }
 
 void write_exr(const std::string& path, const Image& image) {

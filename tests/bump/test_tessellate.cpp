@@ -20,6 +20,7 @@ TEST_CASE("Tessellation: counts, parameters, positions and orientation", "[tesse
   const SurfaceSet sphere = make_surface_set(R"({"type":"sphere","radius":2})");
   TessellateOptions o;
   o.resolution = 12;
+  o.weld = false;  // every face its own vertices, each exactly its own evaluation
   const Tessellation t = tessellate(sphere, o);
   CHECK(t.mesh.positions.size() == 13 * 13);
   CHECK(t.mesh.triangles.size() == 2 * 12 * 12);
@@ -111,6 +112,7 @@ TEST_CASE("Tessellations and mesh files go through the memory budget",
   for (const SurfaceSet* s : {&cube, &loop, &torus}) {
     TessellateOptions o;
     o.resolution = 7;
+    o.weld = false;  // tessellation_size counts the vertices before welding
     o.resolution_v = s == &torus ? 5 : 0;
     const Tessellation t = tessellate(*s, o);
     const TessellationSize n = tessellation_size(*s, o);
@@ -146,4 +148,97 @@ TEST_CASE("Tessellations and mesh files go through the memory budget",
       write_triangle_mesh(path, t.mesh),
       Catch::Contains("a mesh file of 1681 vertices") && Catch::Contains("over the memory budget"));
   CHECK(!std::filesystem::exists(path));
+}
+
+TEST_CASE("Welded tessellations: faces meet exactly, vertices merge where normal and UV agree",
+          "[tessellate][issue18]") {
+  // Two subdivision patches evaluate their common edge up to ~1e-15 apart; welding evaluates
+  // each shared point once and gives every face that value, bit for bit.
+  const auto pairs_within = [](const TriangleMesh& m, double tol, int& equal) {
+    int close = 0;
+    equal = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i)
+      for (std::size_t j = i + 1; j < m.positions.size(); ++j)
+        if ((m.positions[i] - m.positions[j]).norm() <= tol) {
+          ++close;
+          equal += m.positions[i] == m.positions[j];
+        }
+    return close;
+  };
+  TessellateOptions o;
+  o.resolution = 4;
+  // A grid with a continuous UV set: every shared point is one vertex.
+  const SurfaceSet grid =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("grid.obj") + "\"}");
+  const Tessellation g = tessellate(grid, o);
+  CHECK(g.mesh.positions.size() == 21u * 21u);  // (5 · 4 + 1)²: 25 faces, 4 cells a side
+  CHECK(g.mesh.triangles.size() == 25u * 32u);
+  REQUIRE(g.triangle_face.size() == g.mesh.triangles.size());
+  double moved = 0;
+  for (std::size_t f = 0; f < g.mesh.triangles.size(); ++f)
+    for (std::size_t c = 0; c < 3; ++c) {
+      // Each corner is where its own face puts it, to the rounding of the two patches.
+      const Vec2 q = g.corner_parameter[f][c];
+      const Vec3 own = grid.face(g.triangle_face[f]).eval(q.x(), q.y()).p;
+      moved = std::max(
+          moved, (own - g.mesh.positions[static_cast<std::size_t>(g.mesh.triangles[f][c])]).norm());
+      const Vec2 st = grid.face(g.triangle_face[f]).texture_coordinates(q.x(), q.y())->st;
+      CHECK((st - g.mesh.uvs[static_cast<std::size_t>(g.mesh.triangles[f][c])])
+                .cwiseAbs()
+                .maxCoeff() <= 1e-12);
+    }
+  INFO("a weld moved a corner by " << moved);
+  CHECK(moved > 0);      // the patches do disagree in the last bits...
+  CHECK(moved < 1e-14);  // ... and by no more
+  // Vertices are each their own face's evaluation where they were evaluated.
+  for (std::size_t k = 0; k < g.mesh.positions.size(); ++k)
+    CHECK(g.mesh.positions[k] ==
+          grid.face(g.face[k]).eval(g.parameter[k].x(), g.parameter[k].y()).p);
+  // A cube without UVs: one chart per face, so no vertex merges across faces, but the faces
+  // meet exactly: every pair of points closer than 1e-9 is bit for bit one position.
+  const SurfaceSet cube =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}");
+  const Tessellation c = tessellate(cube, o);
+  CHECK(c.mesh.positions.size() == 6u * 25u);
+  int equal = 0;
+  const int close = pairs_within(c.mesh, 1e-9, equal);
+  CHECK(close == 12 * 3 + 8 * 3);  // 3 inner points on each of 12 edges; 8 corners of 3 faces
+  CHECK(equal == close);
+  o.weld = false;
+  const Tessellation loose = tessellate(cube, o);
+  pairs_within(loose.mesh, 1e-9, equal);
+  CHECK(equal < close);  // unwelded, the patches' own values disagree
+  o.weld = true;
+  // The torus's seam u = 0 / u = 1: one position, two UVs (0 and 1), so two vertices.
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const Tessellation t = tessellate(torus, o);
+  CHECK(t.mesh.positions.size() == 25u);
+  // 5 pairs across each seam (the corner's 4 pairs among them) and the corner's 2 diagonals
+  CHECK(pairs_within(t.mesh, 1e-9, equal) == 5 + 5 + 2);
+  CHECK(equal == 5 + 5 + 2);
+}
+
+TEST_CASE("A generated atlas puts each face's chart on whole texels inside its gutters",
+          "[tessellate][issue18]") {
+  const SurfaceSet cube =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}");
+  const Atlas a(cube, {64, 4});
+  REQUIRE(a.kind() == Atlas::Kind::generated);
+  // 6 faces: 3 columns of 21 texels, charts of 13 inside 4-texel gutters.
+  const UVSample s = a.at(4, 0, 0), e = a.at(4, 1, 1);
+  CHECK(s.st.x() * 64 == 21 + 4);
+  CHECK(s.st.y() * 64 == 21 + 4);
+  CHECK(e.st.x() * 64 == 21 + 4 + 13);
+  CHECK(s.st_u.x() * 64 == 13);
+  const SurfaceSet loop = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" +
+                                           data("octahedron.obj") + "\"}");
+  CHECK(Atlas(loop).kind() == Atlas::Kind::generated);
+  const SurfaceSet grid =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("grid.obj") + "\"}");
+  CHECK(Atlas(grid).kind() == Atlas::Kind::surface);
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  CHECK(Atlas(torus).kind() == Atlas::Kind::domain);
+  CHECK_THROWS_WITH(Atlas(cube, {16, 4}), Catch::Contains("do not fit"));
 }

@@ -80,6 +80,23 @@ check "tessellate: no file on error" "[ ! -e '$tmp/bad.obj' ]"
 expect_error "tessellate: unknown format" "unknown mesh format" "$W" tessellate --surface "$S" -o "$tmp/bad.stl"
 check "tessellate: no file for an unknown format" "[ ! -e '$tmp/bad.stl' ]"
 
+"$W" tessellate --surface "$SUB" --resolution 4 --tangents -o "$tmp/tt.ply" 2>/dev/null
+check "tessellate --tangents stores tx ty tz tw in the PLY" "head -c 400 '$tmp/tt.ply' | grep -q 'property double tw'"
+expect_error "tessellate --tangents needs PLY" "needs a .ply" "$W" tessellate --surface "$S" --tangents -o "$tmp/tt.obj"
+check "tessellate --tangents: no OBJ written" "[ ! -e '$tmp/tt.obj' ]"
+
+# export: glTF with a map baked against the mesh's frame, and the engine-loss report.
+"$W" export --surface "$S" --bump "$B" --resolution 8 --map-size 64 --report -o "$tmp/e.glb" >"$tmp/er" 2>/dev/null
+check "export writes a .glb" "head -c 4 '$tmp/e.glb' | grep -q glTF"
+check "export --report gives both bit depths and the first-order error" \
+  "grep -q '8-bit quantization bound' '$tmp/er' && grep -q '16-bit map' '$tmp/er' && grep -q 'first-order' '$tmp/er'"
+"$W" export --surface "$SUB" --resolution 4 -o "$tmp/e.gltf" 2>/dev/null
+check "export writes a .gltf of a subdivision surface" "grep -q '\"TANGENT\"' '$tmp/e.gltf'"
+expect_error "export: a bump needs a map or --displace" "needs --map-size" \
+  "$W" export --surface "$S" --bump "$B" -o "$tmp/e2.glb"
+check "export: no file on error" "[ ! -e '$tmp/e2.glb' ]"
+expect_error "export: wrong extension" ".glb or .gltf" "$W" export --surface "$S" -o "$tmp/e.obj"
+
 "$W" bake --surface "$S" --bump "$B" --size 16 --bits 16 -o "$tmp/n.png" 2>/dev/null
 check "bake writes a PNG" "head -c 8 '$tmp/n.png' | grep -q PNG"
 expect_error "bake: multi-face surface" "one-face" "$W" bake --surface "$SUB" --bump "$B" -o "$tmp/nb.png"

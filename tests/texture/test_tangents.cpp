@@ -26,13 +26,15 @@ TEST_CASE("MikkTSpace tangents are continuous across shared vertices of a UV sph
       const Vec3 T = x.head<3>(), n = t.mesh.normals[static_cast<std::size_t>(vi)];
       CHECK(std::abs(T.dot(n)) < 1e-12);
       CHECK(T.norm() == Approx(1).epsilon(1e-12));
-      // The (u, v) parametrization has one orientation: w = +1 at every corner but one. At
+      // The (u, v) parametrization has one orientation: w = +1 at every corner but two. At
       // the pole v = 0 the grid's vertices (u, 0) coincide, so the triangles (i, 0), (i + 1, 0),
       // (i + 1, 1) are degenerate (two corners at one position) and take part in nothing; the
       // vertex (1, 0) is in no other triangle, so its one corner keeps the reference's default
-      // frame (1, 0, 0), w = −1 (as Blender 3.4's MikkTSpace gives it).
+      // frame (1, 0, 0), w = −1 (as Blender 3.4's MikkTSpace gives it). The welded mesh gives
+      // the pole v = 1 one position too (the sphere's own evaluations there differ by 1e-16), so
+      // the same holds there for (0, 1), only in the degenerate (i, M−1), (i+1, M), (i, M).
       const Vec2 q = t.parameter[static_cast<std::size_t>(vi)];
-      if (q == Vec2(1, 0))
+      if (q == Vec2(1, 0) || q == Vec2(0, 1))
         CHECK(x == Eigen::Vector4d(1, 0, 0, -1));
       else
         CHECK(x.w() == 1.0);

@@ -1,5 +1,5 @@
 // wrinkle/scene/gltf.hpp — glTF 2.0 import (.gltf with external or embedded buffers, .glb),
-// read with tinygltf.
+// read with tinygltf, and export of one mesh with its normal map (write_gltf, at the end).
 //
 // Geometry: every triangle primitive (modes TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN; indexed
 // or not) of every node of the file's scene (its default scene, else scene 0, else every root
@@ -109,6 +109,29 @@ TriangleMesh primitive_mesh(GltfPrimitive&& primitive);
 TriangleMesh merge_primitives(const GltfAsset& asset);
 /// As above; a single primitive's mesh is moved, not copied.
 TriangleMesh merge_primitives(GltfAsset&& asset);
+
+/// What write_gltf writes: one mesh in one node of one scene, with one material.
+struct GltfExport {
+  /// Positions, normals, UVs (wrinkle's bottom-left origin, written as glTF's (s, 1 − t)) and
+  /// triangles; with corner tangents, TANGENT (per vertex: split_by_tangents splits the
+  /// vertices whose corners disagree). Written as floats, as glTF stores them.
+  TriangleMesh mesh;
+  /// A tangent-space normal map (3 channels in [0, 1]), the material's normalTexture: an
+  /// embedded PNG of `normal_map_bits` (8 or 16) per sample. Empty: none.
+  Image normal_map;
+  int normal_map_bits = 8;
+  /// The material: metallic-roughness, dielectric by default.
+  Vec4 base_color = Vec4(0.8, 0.8, 0.8, 1);
+  double metallic = 0, roughness = 0.5;
+  std::string name = "wrinkle";  ///< the mesh's, node's and material's name
+};
+
+/// Writes a .gltf (buffers and image embedded as data URIs) or .glb (binary), by extension,
+/// through a temporary file and a rename (a failure leaves no partial file). Checked against
+/// the memory budget first. Throws GltfError naming the file: a mesh without triangles, indices
+/// out of range, normals or UVs neither absent nor one per vertex, non-finite values, or a
+/// normal map that is not 3 or 4 channels.
+void write_gltf(const std::string& path, const GltfExport& asset);
 
 }  // namespace scene
 }  // namespace wrinkle

@@ -100,6 +100,14 @@ struct TriangleMesh {
   std::vector<std::string> material_names, material_libraries;
 };
 
+/// Makes every vertex's corners carry one tangent: a vertex whose corners' corner_tangents
+/// differ (a mirrored island's seam, a hard edge of the frame) is split into one vertex per
+/// distinct tangent, position, normal and UV copied. Returns the per-vertex tangents (T, w) that
+/// per-vertex formats (glTF's TANGENT, PLY) store; `old_vertex[i]` names the vertex that new
+/// vertex i was copied from. Throws MeshError if the mesh has no corner tangents.
+std::vector<Eigen::Vector4d> split_by_tangents(TriangleMesh& mesh,
+                                               std::vector<int>* old_vertex = nullptr);
+
 /// How MikkTSpace splits the quad 0 1 2 3: along the diagonal 0–2, into (0, 1, 2) and
 /// (0, 2, 3), if that diagonal is shorter in UV than 1–3; else into (0, 1, 3) and (1, 2, 3).
 /// A tie goes by the positions the same way, and a second tie to 0–2. The lengths are compared
@@ -117,7 +125,9 @@ TriangleMesh triangulate(const ControlMesh& mesh, const std::string& name);
 TriangleMesh read_triangle_mesh(const std::string& path);
 
 /// Writes an OBJ (ASCII, %.17g: exact round trip) or PLY (binary little-endian doubles),
-/// chosen by the extension. The file is written to a temporary file in the same folder and
+/// chosen by the extension. A PLY of a mesh with corner tangents also stores them per vertex as
+/// `tx ty tz tw` (B = tw (N × T)), its vertices split where corners disagree (split_by_tangents);
+/// OBJ has no place for them. The file is written to a temporary file in the same folder and
 /// renamed, so a failure never leaves a partial file; throws MeshError naming the path.
 /// The file goes through the memory budget (core/limits.hpp) like inputs do: a mesh whose file
 /// (mesh_file_bytes) would exceed it is refused before anything is written.
@@ -126,7 +136,7 @@ void write_triangle_mesh(const std::string& path, const TriangleMesh& mesh);
 /// An upper estimate of the file write_triangle_mesh makes (PLY: exact but for the header;
 /// OBJ: 25 characters a number). Throws MeshError for an extension other than .obj or .ply.
 std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,
-                            bool normals, bool uvs);
+                            bool normals, bool uvs, bool tangents = false);
 
 }  // namespace surface
 }  // namespace wrinkle
