@@ -27,6 +27,7 @@ add_executable(wrinkle_tests
   texture/test_height_map.cpp
   texture/test_solid.cpp
   texture/test_normal_map.cpp
+  texture/test_atlas_bake.cpp
   texture/test_tangents.cpp
   raster/test_blend.cpp
   raster/test_rasterizer.cpp

@@ -36,6 +36,7 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
     throw ArgumentError("bake: the map size must be from 16 to 16384 texels, got " +
                         std::to_string(o.size));
   if (o.dilate < 4) throw ArgumentError("bake: at least 4 rings of gutter must be dilated");
+  if (nt == 0) throw ArgumentError("bake: the mesh has no triangles");
   if (mesh.normals.size() != mesh.positions.size() || mesh.uvs.size() != mesh.positions.size() ||
       mesh.corner_tangents.size() != 3 * nt || t.triangle_face.size() != nt ||
       t.corner_parameter.size() != nt)

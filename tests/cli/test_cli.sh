@@ -99,7 +99,9 @@ expect_error "export: wrong extension" ".glb or .gltf" "$W" export --surface "$S
 
 "$W" bake --surface "$S" --bump "$B" --size 16 --bits 16 -o "$tmp/n.png" 2>/dev/null
 check "bake writes a PNG" "head -c 8 '$tmp/n.png' | grep -q PNG"
-expect_error "bake: multi-face surface" "one-face" "$W" bake --surface "$SUB" --bump "$B" -o "$tmp/nb.png"
+"$W" bake --surface "$SUB" --bump "$B" --size 64 --resolution 4 -o "$tmp/na.png" 2>"$tmp/nae"
+check "bake: a multi-face surface bakes into its atlas" "head -c 8 '$tmp/na.png' | grep -q PNG && grep -q 'generated atlas' '$tmp/nae'"
+expect_error "bake: charts that do not fit" "do not fit" "$W" bake --surface "$SUB" --bump "$B" --size 16 -o "$tmp/nb.png"
 check "bake: no file on error" "[ ! -e '$tmp/nb.png' ]"
 
 # composite: blend two baked maps with GL 8-bit arithmetic; the result must be the blend model.
