@@ -52,7 +52,7 @@ int run(const Options& opt) {
                opt.output.c_str(), opt.size, opt.size, opt.bits, opt.convention.c_str(),
                surface.face_count(),
                atlas.kind() == Atlas::Kind::generated ? "generated" : "surface's own",
-               opt.resolution, bake.texel.size(), bake.dilated);
+               opt.resolution, bake.covered, bake.dilated);
   if (atlas.kind() == Atlas::Kind::generated)
     std::fprintf(stderr,
                  "wrinkle: note: the surface has no UVs of its own; the map fits the mesh that "

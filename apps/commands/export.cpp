@@ -52,6 +52,7 @@ int run(const Options& opt) {
     AtlasBakeOptions b;
     b.size = opt.map_size;
     b.convention = convention;
+    b.keep_samples = opt.report;
     // With no bump the map carries the surface's own exact normal in the mesh's frame.
     bake = bake_atlas(surface, bump ? bump : make_displacement(R"({"type":"none"})"), t, b);
     out.normal_map = bake.map;

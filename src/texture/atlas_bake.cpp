@@ -46,17 +46,60 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
   if (!bump) throw ArgumentError("bake: no bump");
   const int S = o.size;
   const std::size_t texels = static_cast<std::size_t>(S) * static_cast<std::size_t>(S);
-  check_memory(texels * (12 + 1 + 4) + texels * 8 * 16,
+  // The map (floats) and the coverage, plus the samples when kept (about 140 bytes a texel);
+  // without them the texels go through in blocks of kBlock.
+  constexpr std::size_t kBlock = 1 << 16;
+  check_memory(texels * (12 + 1) + (o.keep_samples ? texels * 140 : kBlock * 140),
                "bake: a " + std::to_string(S) + " x " + std::to_string(S) + " map");
   AtlasBake r;
   r.map = Image(S, S, 3);
   std::vector<unsigned char> covered(texels, 0);
+  const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
+  // A block of texel centers found in the triangles: their surface points, triangle and weights.
+  std::vector<int> faces;
+  std::vector<double> us, vs;
+  std::vector<std::size_t> tri_of, where;
+  std::vector<Vec3> bary, normals;
+  const auto flush = [&] {
+    const std::size_t n = where.size();
+    normals.resize(n);
+    displace_batch(surface, bump, faces, us, vs, o.method, {}, normals);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t f = tri_of[k];
+      Vec3 N = Vec3::Zero(), T = Vec3::Zero();
+      double w = 0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double b = bary[k][static_cast<Eigen::Index>(c)];
+        const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
+        const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
+        N += b * stored(mesh.normals[v].normalized());
+        T += b * stored(tc.head<3>().normalized());
+        w += b * (tc.w() < 0 ? -1.0 : 1.0);
+      }
+      // m = [T B N]⁻¹ n by the adjugate: its rows are B × N, N × T, T × B over the determinant.
+      const Vec3 B = w * N.cross(T), &target = normals[k];
+      const Vec3 bn = B.cross(N), ntc = N.cross(T), tb = T.cross(B);
+      Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / T.dot(bn);
+      if (!m.allFinite() || m.norm() == 0) m = Vec3::UnitZ();  // a singular frame: flat
+      m.normalize();
+      m.y() *= green;
+      const int i = static_cast<int>(where[k] % static_cast<std::size_t>(S)),
+                j = static_cast<int>(where[k] / static_cast<std::size_t>(S));
+      for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
+      if (o.keep_samples) r.N.push_back(N), r.T.push_back(T), r.w.push_back(w);
+    }
+    r.covered += n;
+    if (o.keep_samples) {
+      r.texel.insert(r.texel.end(), where.begin(), where.end());
+      r.face.insert(r.face.end(), faces.begin(), faces.end());
+      r.u.insert(r.u.end(), us.begin(), us.end());
+      r.v.insert(r.v.end(), vs.begin(), vs.end());
+      r.normal.insert(r.normal.end(), normals.begin(), normals.end());
+    }
+    faces.clear(), us.clear(), vs.clear(), tri_of.clear(), where.clear(), bary.clear();
+  };
   // Texel centers in each triangle (texture space), in triangle order: the first triangle owns
   // a center on a shared edge.
-  std::vector<int>& faces = r.face;
-  std::vector<double>&us = r.u, &vs = r.v;
-  std::vector<std::size_t> tri_of;
-  std::vector<Vec3> bary;
   for (std::size_t f = 0; f < nt; ++f) {
     const auto& tri = mesh.triangles[f];
     Vec2 q[3];
@@ -90,38 +133,11 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
         const int face = t.triangle_face[f];
         uv = surface.clamp_to_face(face, uv);
         faces.push_back(face), us.push_back(uv.x()), vs.push_back(uv.y());
-        tri_of.push_back(f), bary.push_back(b), r.texel.push_back(x);
+        tri_of.push_back(f), bary.push_back(b), where.push_back(x);
       }
+    if (where.size() >= kBlock) flush();
   }
-  const std::size_t n = r.texel.size();
-  r.normal.resize(n);
-  displace_batch(surface, bump, faces, us, vs, o.method, {}, r.normal);
-  r.N.resize(n), r.T.resize(n), r.w.resize(n);
-  const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t f = tri_of[k];
-    Vec3 N = Vec3::Zero(), T = Vec3::Zero();
-    double w = 0;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const double b = bary[k][static_cast<Eigen::Index>(c)];
-      const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
-      const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
-      N += b * stored(mesh.normals[v].normalized());
-      T += b * stored(tc.head<3>().normalized());
-      w += b * (tc.w() < 0 ? -1.0 : 1.0);
-    }
-    // m = [T B N]⁻¹ n by the adjugate: its rows are B × N, N × T, T × B over the determinant.
-    const Vec3 B = w * N.cross(T), &target = r.normal[k];
-    const Vec3 bn = B.cross(N), ntc = N.cross(T), tb = T.cross(B);
-    Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / T.dot(bn);
-    if (!m.allFinite() || m.norm() == 0) m = Vec3::UnitZ();  // a singular frame: flat
-    m.normalize();
-    m.y() *= green;
-    const int i = static_cast<int>(r.texel[k] % static_cast<std::size_t>(S)),
-              j = static_cast<int>(r.texel[k] / static_cast<std::size_t>(S));
-    for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
-    r.N[k] = N, r.T[k] = T, r.w[k] = w;
-  }
+  flush();
   // The gutters: each ring takes the mean of its covered 8-neighbors.
   for (int ring = 0; ring < o.dilate; ++ring) {
     std::vector<std::size_t> next;

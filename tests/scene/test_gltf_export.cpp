@@ -44,6 +44,7 @@ Exported export_torus(int resolution, int size) {
   x.t.mesh.corner_tangents = mikktspace_tangents(x.t.mesh);
   AtlasBakeOptions b;
   b.size = size;
+  b.keep_samples = size <= 256;
   x.bake = bake_atlas(torus, make_displacement(kWaves), x.t, b);
   x.file.mesh = x.t.mesh;
   x.file.normal_map = x.bake.map;

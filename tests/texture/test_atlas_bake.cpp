@@ -38,6 +38,7 @@ TEST_CASE("An engine decodes an atlas bake to the exact normal within the quanti
     t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
     AtlasBakeOptions b;
     b.size = 128;
+    b.keep_samples = true;
     const AtlasBake bake = bake_atlas(s, make_displacement(c.bump), t, b);
     REQUIRE(bake.texel.size() > 128u * 128u / 3);
     for (const int bits : {8, 16}) {
@@ -77,8 +78,9 @@ TEST_CASE("An engine decodes an atlas bake to the exact normal within the quanti
   b.size = 64;
   const AtlasBake bake = bake_atlas(cube, make_displacement(R"({"type":"none"})"), t, b);
   // 6 charts of 13² texels in cells of 21²: 3 × 2 cells are 63 × 42 texels, all filled.
-  CHECK(bake.texel.size() == 6u * 13u * 13u);
-  CHECK(bake.texel.size() + bake.dilated >= 63u * 42u);
+  CHECK(bake.covered == 6u * 13u * 13u);
+  CHECK(bake.texel.empty());  // samples kept only when asked
+  CHECK(bake.covered + bake.dilated >= 63u * 42u);
   CHECK_THROWS_WITH(bake_atlas(cube, make_displacement(R"({"type":"none"})"), Tessellation{}, b),
                     Catch::Contains("no triangles"));
   Tessellation untangled = t;

@@ -32,12 +32,16 @@ struct AtlasBakeOptions {
   NormalMapConvention convention = NormalMapConvention::opengl;
   NormalMethod method = NormalMethod::exact;  ///< the normal baked
   int dilate = 8;                             ///< rings of gutter filled, ≥ 4
+  /// Keep every covered texel's sample (AtlasBake below; about 140 bytes a texel), for
+  /// engine_loss. Without them a bake holds the map and blocks of 65,536 texels.
+  bool keep_samples = false;
 };
 
 struct AtlasBake {
-  Image map;  ///< 3 channels in [0, 1], not yet quantized
-  /// Per covered texel (index j · size + i): the normal baked, and the interpolated frame it
-  /// was expressed in.
+  Image map;                ///< 3 channels in [0, 1], not yet quantized
+  std::size_t covered = 0;  ///< texels whose center lies in a triangle
+  /// With keep_samples, per covered texel (index j · size + i): the normal baked, and the
+  /// interpolated frame it was expressed in.
   std::vector<std::size_t> texel;
   std::vector<int> face;  ///< the surface point of each: (face, u, v)
   std::vector<double> u, v;
@@ -64,7 +68,8 @@ struct AngleSummary {
 };
 AngleSummary angle_summary(std::vector<double> degrees);
 
-/// What a renderer loses at the covered texel centers of `bake` when it decodes the map
+/// What a renderer loses at the covered texel centers of `bake` (baked with keep_samples) when
+/// it decodes the map
 /// quantized to `bits` (8 or 16): the angle between the baked normal and engine_normal of the
 /// stored texel, and the quantization bound, the largest angle a rounding of each component by
 /// half a step can make through the texel's frame (asin(σ_max([T B N]) √3 / (2^bits − 1) /
