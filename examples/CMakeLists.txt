@@ -17,9 +17,6 @@ foreach(src IN LISTS gallery_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE wrinkle::wrinkle wrinkle_flags)
-  if(name STREQUAL "16_gltf_asset")  # writes its asset with tinygltf
-    target_link_libraries(${name} PRIVATE TinyGLTF::TinyGLTF)
-  endif()
   # One precompiled gallery.hpp (all of wrinkle.hpp, Eigen) shared by every example: the gallery
   # builds in a fraction of the time (scripts/demo has 5 minutes, build included).
   if(gallery_pch STREQUAL "")
