@@ -65,6 +65,16 @@ tinygltf::Model textured_square() {
   return m;
 }
 
+// The square seen straight on, lit head-on, no specular, no ambient: each pixel is its texel.
+Image render_square_head_on(Scene& sc) {
+  sc.view = look_at(Vec3(0, 0, 4), Vec3(0, 0, 0), Vec3(0, 1, 0));
+  sc.world.lights[0] = Light{Vec3(0, 0, 1), Vec3(1, 1, 1), true};
+  sc.world.objects[0].material.specular = 0;
+  sc.settings.ambient = 0;
+  sc.settings.width = sc.settings.height = 64;
+  return render(sc);
+}
+
 tinygltf::Value number_array(std::initializer_list<double> x) {
   tinygltf::Value::Array a;
   for (const double v : x) a.emplace_back(v);
@@ -80,13 +90,7 @@ TEST_CASE("glTF base-color textures come out upright: the file's top-left texel 
   Scene sc = make_gltf_scene(glb);
   REQUIRE(sc.world.objects.size() == 1);
   REQUIRE(sc.world.lights.size() == 1);  // the default light
-  // Look straight at the square, lit head-on, no specular, no ambient: the color is the texel.
-  sc.view = look_at(Vec3(0, 0, 4), Vec3(0, 0, 0), Vec3(0, 1, 0));
-  sc.world.lights[0] = Light{Vec3(0, 0, 1), Vec3(1, 1, 1), true};
-  sc.world.objects[0].material.specular = 0;
-  sc.settings.ambient = 0;
-  sc.settings.width = sc.settings.height = 64;
-  const Image img = render(sc);
+  const Image img = render_square_head_on(sc);
   // Image row 0 is the bottom: (16, 48) is the top left quarter.
   const auto at = [&](int x, int y) -> Vec3 { return img.texel(x, y).head<3>(); };
   CHECK((at(16, 48) - Vec3(1, 0, 0)).norm() < 1e-6);  // red, top left
@@ -279,12 +283,7 @@ TEST_CASE("A JPEG texture decodes upright like a PNG one, and a bad JPEG is refu
   }
   REQUIRE(bytes.substr(0, 2) == "\xFF\xD8");
   Scene sc = make_gltf_scene(gltf);
-  sc.view = look_at(Vec3(0, 0, 4), Vec3(0, 0, 0), Vec3(0, 1, 0));
-  sc.world.lights[0] = Light{Vec3(0, 0, 1), Vec3(1, 1, 1), true};
-  sc.world.objects[0].material.specular = 0;
-  sc.settings.ambient = 0;
-  sc.settings.width = sc.settings.height = 64;
-  const Image img = render(sc);
+  const Image img = render_square_head_on(sc);
   const auto at = [&](int x, int y) -> Vec3 { return img.texel(x, y).head<3>(); };
   // sRGB-decoded: 4 levels in 255 near 0 or 1 are at most 0.016 in linear.
   CHECK((at(16, 48) - Vec3(1, 0, 0)).cwiseAbs().maxCoeff() < 0.02);  // red, top left
