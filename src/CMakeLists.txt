@@ -20,7 +20,8 @@ endfunction()
 wrinkle_layer(core
   SOURCES core/simd_math.cpp core/simd/sincos_sse2.cpp core/simd/sincos_avx2.cpp
           core/simd/sincos_avx512.cpp core/limits.cpp core/file.cpp core/version.cpp
-  LINK PkgConfig::SLEEF)
+          core/threads.cpp
+  LINK PkgConfig::SLEEF OpenMP::OpenMP_CXX)
 # Each sincos kernel is compiled for its own instruction set; simd_math.cpp picks one at run time.
 set_source_files_properties(core/simd/sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(core/simd/sincos_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
@@ -45,13 +46,13 @@ endif()
 wrinkle_layer(bump
   SOURCES bump/displacement.cpp bump/procedural.cpp bump/normals.cpp bump/accuracy.cpp
           bump/texture_space.cpp bump/surface_set.cpp bump/tessellate.cpp
-  LINK nlohmann_json::nlohmann_json)
+  LINK nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_bump PUBLIC wrinkle_surface)
 
 wrinkle_layer(texture
   SOURCES texture/image.cpp texture/sampler.cpp texture/height_map.cpp texture/solid.cpp
           texture/normal_map.cpp texture/tangents.cpp texture/atlas_bake.cpp
-  LINK PkgConfig::SPNG OpenEXR::OpenEXR)
+  LINK PkgConfig::SPNG OpenEXR::OpenEXR OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_texture PUBLIC wrinkle_bump)
 
 wrinkle_layer(raster

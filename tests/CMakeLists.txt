@@ -28,6 +28,7 @@ add_executable(wrinkle_tests
   texture/test_solid.cpp
   texture/test_normal_map.cpp
   texture/test_atlas_bake.cpp
+  texture/test_parallel.cpp
   texture/test_tangents.cpp
   raster/test_blend.cpp
   raster/test_rasterizer.cpp

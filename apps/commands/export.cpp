@@ -43,9 +43,6 @@ int run(const Options& opt) {
                    std::to_string(opt.resolution) + ")");
   Tessellation t = tessellate(surface, o);
   t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
-  GltfExport out;
-  out.mesh = t.mesh;
-  out.normal_map_bits = opt.map_bits;
   const NormalMapConvention convention = kNormalMapConventionNames.parse(opt.convention);
   AtlasBake bake;
   if (opt.map_size > 0) {
@@ -55,11 +52,15 @@ int run(const Options& opt) {
     b.keep_samples = opt.report;
     // With no bump the map carries the surface's own exact normal in the mesh's frame.
     bake = bake_atlas(surface, bump ? bump : make_displacement(R"({"type":"none"})"), t, b);
-    out.normal_map = bake.map;
   }
+
+  GltfExport out;
+  out.mesh = std::move(t.mesh);  // the Tessellation's other fields stay for --report
+  out.normal_map = opt.report ? bake.map : std::move(bake.map);  // --report reads it after
+  out.normal_map_bits = opt.map_bits;
   write_gltf(opt.output, out);
   std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles", opt.output.c_str(),
-               t.mesh.positions.size(), t.mesh.triangles.size());
+               out.mesh.positions.size(), out.mesh.triangles.size());
   if (opt.map_size > 0)
     std::fprintf(stderr, ", %d x %d %d-bit normal map (%s)", opt.map_size, opt.map_size,
                  opt.map_bits, opt.convention.c_str());

@@ -366,19 +366,23 @@ void first_order_error_bound_batch(const Surface& surface, const Displacement& b
     std::fill(out.begin(), out.end(), kNoBound);
     return;
   }
-  SampleChunk S;
-  BumpChunk B;
-  ChunkOut o;
-  for (std::size_t start = 0; start < u.size(); start += kChunk) {
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
-    surface.eval_chunk(u.data() + start, v.data() + start, n, S);
-    bump.eval_chunk(u.data() + start, v.data() + start, n, B);
-    chunk_bound(S, B, n, o);
-    for (int i = 0; i < n; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      out[k] = o.degenerate[i] ? first_order_error_bound(surface, bump, u[k], v[k]) : o.bound[i];
-    }
-  }
+  detail::parallel_pieces(
+      u.size(), batch::kPiece, thread_count(), [&](std::size_t first, std::size_t last) {
+        SampleChunk S;
+        BumpChunk B;
+        ChunkOut o;
+        for (std::size_t start = first; start < last; start += kChunk) {
+          const int n = static_cast<int>(std::min<std::size_t>(kChunk, last - start));
+          surface.eval_chunk(u.data() + start, v.data() + start, n, S);
+          bump.eval_chunk(u.data() + start, v.data() + start, n, B);
+          chunk_bound(S, B, n, o);
+          for (int i = 0; i < n; ++i) {
+            const std::size_t k = start + static_cast<std::size_t>(i);
+            out[k] =
+                o.degenerate[i] ? first_order_error_bound(surface, bump, u[k], v[k]) : o.bound[i];
+          }
+        }
+      });
 }
 
 }  // namespace wrinkle::bump

@@ -102,10 +102,10 @@ void displace_mesh(const SurfaceSet& s, const DisplacementPtr& bump, std::span<c
   // A bump that evaluates on the mesh itself (a normal map) does its own texture lookups.
   const bool on_mesh = bump->evaluates_on(packed);
   const bool textured = (uv || on_mesh) && !m.uvs.empty();
-  TextureChunk T;
   batch::displace_chunks(
       u.size(), shaded, method, mode, points, normals,
       [&](std::size_t start, int n, SampleChunk& S, ShadingChunk& H, BumpChunk& B) {
+        TextureChunk T;  // per call: chunks run on several threads
         const double *uc = u.data() + start, *vc = v.data() + start;
         packed.eval_chunk(faces.data() + start, uc, vc, n, S, &H, textured ? &T : nullptr);
         if (method == NormalMethod::none) return;

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "../core/detail/memory.hpp"
+#include "detail/batch.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
@@ -93,7 +95,7 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   for (const Vec3& p : P) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double tol = 1e-9 * std::max((hi - lo).norm(), 1e-300);
   UnionFind uf;
-  uf.parent.resize(n);
+  detail::resize_huge(uf.parent, n);
   std::iota(uf.parent.begin(), uf.parent.end(), std::size_t{0});
   // A hash grid of cell `tol` over the border points: a point's matches lie in the 27 cells
   // around its own.
@@ -126,10 +128,11 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   }
   // Each welded point takes its group's first position; vertices merge where normal and uv
   // agree with an earlier kept member of the group.
-  std::vector<std::size_t> index(n);
+  std::vector<std::size_t> index;
+  detail::resize_huge(index, n);
   std::unordered_map<std::size_t, std::vector<std::size_t>> kept;  // group root → kept members
   std::vector<std::size_t> order;                                  // the kept vertices, in order
-  order.reserve(n);
+  detail::reserve_huge(order, n);
   const bool normals = !t.mesh.normals.empty(), uvs = !t.mesh.uvs.empty();
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t r = border[k] ? uf.find(k) : k;
@@ -153,7 +156,7 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   const auto gather = [&](auto& v) {
     if (v.empty()) return;
     std::remove_reference_t<decltype(v)> out;
-    out.reserve(order.size());
+    detail::reserve_huge(out, order.size());
     for (const std::size_t k : order) out.push_back(v[k]);
     v = std::move(out);
   };
@@ -190,6 +193,11 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
   // Cleared, not replaced: a reused Tessellation keeps its capacity.
   t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
   t.mesh.positions.clear(), t.mesh.normals.clear(), t.mesh.uvs.clear();
+  {
+    const TessellationSize n = tessellation_size(surface, o);
+    detail::reserve_huge(t.parameter, n.vertices), detail::reserve_huge(t.face, n.vertices);
+    detail::reserve_huge(t.mesh.triangles, n.triangles);
+  }
   std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)), -1);
   for (int f = 0; f < surface.face_count(); ++f) {
     const Domain d = surface.face(f).domain();
@@ -248,29 +256,29 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
   const Atlas atlas(surface, o.atlas);
   Tessellation t = tessellate_grid(surface, o);
   const std::size_t n = t.parameter.size();
-  std::vector<double> u(n), v(n);
+  std::vector<double> u, v;
+  detail::resize_huge(u, n), detail::resize_huge(v, n);
   for (std::size_t k = 0; k < n; ++k) u[k] = t.parameter[k].x(), v[k] = t.parameter[k].y();
-  t.mesh.uvs.resize(n);
-  for (std::size_t k = 0; k < n; ++k) t.mesh.uvs[k] = atlas.at(t.face[k], u[k], v[k]).st;
-  t.triangle_face.resize(t.mesh.triangles.size());
-  t.corner_parameter.resize(t.mesh.triangles.size());
+  detail::resize_huge(t.mesh.uvs, n);
+  detail::parallel_pieces(n, batch::kPiece, thread_count(), [&](std::size_t a, std::size_t b) {
+    for (std::size_t k = a; k < b; ++k) t.mesh.uvs[k] = atlas.at(t.face[k], u[k], v[k]).st;
+  });
+  detail::resize_huge(t.triangle_face, t.mesh.triangles.size());
+  detail::resize_huge(t.corner_parameter, t.mesh.triangles.size());
   for (std::size_t i = 0; i < t.mesh.triangles.size(); ++i) {
     const auto& tri = t.mesh.triangles[i];
     t.triangle_face[i] = t.face[static_cast<std::size_t>(tri[0])];
     for (std::size_t c = 0; c < 3; ++c)
       t.corner_parameter[i][c] = t.parameter[static_cast<std::size_t>(tri[c])];
   }
-  t.mesh.positions.resize(n);
-  t.mesh.normals.resize(n);
+  detail::resize_huge(t.mesh.positions, n);
+  detail::resize_huge(t.mesh.normals, n);
   const DisplacementPtr bump = o.bump ? o.bump : std::make_shared<Constant>(0.0);
   const NormalMethod method = o.bump ? o.method : NormalMethod::none;
-  std::vector<Vec3> points(n);
-  displace_batch(surface, bump, t.face, u, v, method, points, t.mesh.normals);
-  if (o.displace) {
-    t.mesh.positions = std::move(points);
-  } else {
-    displace_batch(surface, bump, t.face, u, v, NormalMethod::none, t.mesh.positions, {});
-  }
+  // The normals with the points they belong to: displaced ones when displacing, else the
+  // surface's own (PointMode::surface), so that one pass gives both.
+  displace_batch(surface, bump, t.face, u, v, method, t.mesh.positions, t.mesh.normals,
+                 o.displace ? PointMode::displaced : PointMode::surface);
   if (o.weld) weld(surface, t);
   return t;
 }

@@ -11,6 +11,7 @@
 #include "detail/pipeline.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/core/threads.hpp"
 
 namespace wrinkle::detail::pipeline {
 
@@ -80,7 +81,7 @@ void Renderer::run() {
 // Renders into `ws` (a cache's or a temporary one).
 const Framebuffer& render_into(Workspace& ws, const World& world, const RenderSettings& st,
                                const Pass& pass, RenderStats* stats) {
-  const int threads = st.threads > 0 ? st.threads : omp_get_max_threads();
+  const int threads = thread_count(st.threads);
   Renderer r(world, st, pass, threads, stats, ws);
   r.run();
   return ws.fb;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include <unistd.h>
 
@@ -400,43 +401,56 @@ void write_ply(std::ostream& out, const TriangleMesh& m,
 
 }  // namespace
 
-std::vector<Eigen::Vector4d> split_by_tangents(TriangleMesh& m, std::vector<int>* old_vertex) {
+TangentSplit tangent_split(const TriangleMesh& m) {
   if (m.corner_tangents.size() != 3 * m.triangles.size())
     throw MeshError("split_by_tangents: the mesh has no corner tangents (3 per triangle)");
   const std::size_t nv = m.positions.size();
-  std::vector<Eigen::Vector4d> tangents(nv, Eigen::Vector4d::Zero());
-  std::vector<int> from(nv);
-  for (std::size_t v = 0; v < nv; ++v) from[v] = static_cast<int>(v);
-  // The copies made of each vertex so far, as (tangent, index); the first corner sets the
-  // original's tangent.
-  std::vector<std::vector<int>> copies(nv);
+  TangentSplit r;
+  r.tangents.assign(nv, Eigen::Vector4d::Zero());
+  r.vertex.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) r.vertex[v] = static_cast<int>(v);
+  r.triangles = m.triangles;
+  // The copies made of each vertex so far, by index; the first corner sets the original's
+  // tangent. Copies are rare (seams), so they are listed only for the vertices that have some.
+  std::unordered_map<int, std::vector<int>> copies;
   std::vector<unsigned char> set(nv, 0);
-  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+  for (std::size_t f = 0; f < r.triangles.size(); ++f)
     for (std::size_t c = 0; c < 3; ++c) {
       const Eigen::Vector4d& t = m.corner_tangents[3 * f + c];
-      int& corner = m.triangles[f][c];
+      int& corner = r.triangles[f][c];
       const auto v = static_cast<std::size_t>(corner);
       if (!set[v]) {
-        set[v] = 1, tangents[v] = t;
+        set[v] = 1, r.tangents[v] = t;
         continue;
       }
-      if (tangents[v] == t) continue;
+      if (r.tangents[v] == t) continue;
+      std::vector<int>& mine = copies[corner];
       int found = -1;
-      for (const int k : copies[v])
-        if (tangents[static_cast<std::size_t>(k)] == t) found = k;
+      for (const int k : mine)
+        if (r.tangents[static_cast<std::size_t>(k)] == t) found = k;
       if (found < 0) {
-        found = static_cast<int>(m.positions.size());
-        m.positions.push_back(m.positions[v]);
-        if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
-        if (!m.uvs.empty()) m.uvs.push_back(m.uvs[v]);
-        tangents.push_back(t);
-        from.push_back(static_cast<int>(v));
-        copies[v].push_back(found);
+        found = static_cast<int>(r.vertex.size());
+        r.tangents.push_back(t);
+        r.vertex.push_back(corner);
+        mine.push_back(found);
       }
       corner = found;
     }
-  if (old_vertex) *old_vertex = std::move(from);
-  return tangents;
+  return r;
+}
+
+std::vector<Eigen::Vector4d> split_by_tangents(TriangleMesh& m, std::vector<int>* old_vertex) {
+  TangentSplit s = tangent_split(m);
+  const std::size_t nv = m.positions.size();
+  for (std::size_t k = nv; k < s.vertex.size(); ++k) {
+    const auto v = static_cast<std::size_t>(s.vertex[k]);
+    m.positions.push_back(m.positions[v]);
+    if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
+    if (!m.uvs.empty()) m.uvs.push_back(m.uvs[v]);
+  }
+  m.triangles = std::move(s.triangles);
+  if (old_vertex) *old_vertex = std::move(s.vertex);
+  return std::move(s.tangents);
 }
 
 std::size_t mesh_file_bytes(const std::string& path, std::size_t vertices, std::size_t triangles,

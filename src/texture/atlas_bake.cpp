@@ -7,10 +7,13 @@
 
 #include <Eigen/SVD>
 
+#include "../core/detail/memory.hpp"
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/math.hpp"
+#include "wrinkle/core/threads.hpp"
 
 namespace wrinkle::texture {
 namespace {
@@ -47,138 +50,190 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
   const int S = o.size;
   const std::size_t texels = static_cast<std::size_t>(S) * static_cast<std::size_t>(S);
   // The map (floats) and the coverage, plus the samples when kept (about 140 bytes a texel);
-  // without them the texels go through in blocks of kBlock.
+  // without them the texels go through in blocks of kBlock, one a thread. Each triangle is
+  // listed in the bands of rows it reaches (about 8 bytes).
   constexpr std::size_t kBlock = 1 << 16;
-  check_memory(texels * (12 + 1) + (o.keep_samples ? texels * 140 : kBlock * 140),
-               "bake: a " + std::to_string(S) + " x " + std::to_string(S) + " map");
+  const auto threads = static_cast<std::size_t>(thread_count());
+  check_memory(
+      texels * (12 + 1) + nt * 8 + (o.keep_samples ? texels * 140 : kBlock * 140 * threads),
+      "bake: a " + std::to_string(S) + " x " + std::to_string(S) + " map");
   AtlasBake r;
   r.map = Image(S, S, 3);
-  std::vector<unsigned char> covered(texels, 0);
+  std::vector<unsigned char> covered;
+  detail::assign_huge(covered, texels, static_cast<unsigned char>(0));
   const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
-  // A block of texel centers found in the triangles: their surface points, triangle and weights.
-  std::vector<int> faces;
-  std::vector<double> us, vs;
-  std::vector<std::size_t> tri_of, where;
-  std::vector<Vec3> bary, normals;
-  const auto flush = [&] {
-    const std::size_t n = where.size();
-    normals.resize(n);
-    displace_batch(surface, bump, faces, us, vs, o.method, {}, normals);
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t f = tri_of[k];
-      Vec3 N = Vec3::Zero(), T = Vec3::Zero();
-      double w = 0;
-      for (std::size_t c = 0; c < 3; ++c) {
-        const double b = bary[k][static_cast<Eigen::Index>(c)];
-        const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
-        const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
-        N += b * stored(mesh.normals[v].normalized());
-        T += b * stored(tc.head<3>().normalized());
-        w += b * (tc.w() < 0 ? -1.0 : 1.0);
-      }
-      // m = [T B N]⁻¹ n by the adjugate: its rows are B × N, N × T, T × B over the determinant.
-      const Vec3 B = w * N.cross(T), &target = normals[k];
-      const Vec3 bn = B.cross(N), ntc = N.cross(T), tb = T.cross(B);
-      Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / T.dot(bn);
-      if (!m.allFinite() || m.norm() == 0) m = Vec3::UnitZ();  // a singular frame: flat
-      m.normalize();
-      m.y() *= green;
-      const int i = static_cast<int>(where[k] % static_cast<std::size_t>(S)),
-                j = static_cast<int>(where[k] / static_cast<std::size_t>(S));
-      for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
-      if (o.keep_samples) r.N.push_back(N), r.T.push_back(T), r.w.push_back(w);
-    }
-    r.covered += n;
-    if (o.keep_samples) {
-      r.texel.insert(r.texel.end(), where.begin(), where.end());
-      r.face.insert(r.face.end(), faces.begin(), faces.end());
-      r.u.insert(r.u.end(), us.begin(), us.end());
-      r.v.insert(r.v.end(), vs.begin(), vs.end());
-      r.normal.insert(r.normal.end(), normals.begin(), normals.end());
-    }
-    faces.clear(), us.clear(), vs.clear(), tri_of.clear(), where.clear(), bary.clear();
+  const auto texel_index = [S](int i, int j) {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(S) + static_cast<std::size_t>(i);
   };
-  // Texel centers in each triangle (texture space), in triangle order: the first triangle owns
-  // a center on a shared edge.
+  // The map goes in bands of kRows rows, in parallel: each band takes the triangles that reach
+  // it, in triangle order, so the first triangle owns a center on a shared edge whatever the
+  // thread count, and a texel's value depends only on its triangle and its center.
+  constexpr int kRows = 16;
+  const int bands = (S + kRows - 1) / kRows;
+  const auto corners = [&](std::size_t f, Vec2* q) {  // in texel units
+    for (std::size_t k = 0; k < 3; ++k)
+      q[k] = mesh.uvs[static_cast<std::size_t>(mesh.triangles[f][k])] * S;
+  };
+  std::vector<std::vector<std::uint32_t>> band_triangles(static_cast<std::size_t>(bands));
   for (std::size_t f = 0; f < nt; ++f) {
-    const auto& tri = mesh.triangles[f];
     Vec2 q[3];
-    for (int k = 0; k < 3; ++k)
-      q[k] = mesh.uvs[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])] * S;
-    const double area =
-        (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
-    if (!(std::abs(area) > 0)) continue;  // no texture area: no texel is its
-    const Vec2 lo = q[0].cwiseMin(q[1]).cwiseMin(q[2]), hi = q[0].cwiseMax(q[1]).cwiseMax(q[2]);
-    const int i0 = std::max(0, static_cast<int>(std::floor(lo.x() - 0.5))),
-              i1 = std::min(S - 1, static_cast<int>(std::ceil(hi.x() - 0.5))),
-              j0 = std::max(0, static_cast<int>(std::floor(lo.y() - 0.5))),
-              j1 = std::min(S - 1, static_cast<int>(std::ceil(hi.y() - 0.5)));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const Vec2 p(i + 0.5, j + 0.5);
-        Vec3 b;
-        for (int k = 0; k < 3; ++k) {
-          const Vec2 &a = q[(k + 1) % 3], &c = q[(k + 2) % 3];
-          b[k] = ((c - a).x() * (p - a).y() - (c - a).y() * (p - a).x()) / area;
-        }
-        if (b.minCoeff() < 0) continue;
-        const std::size_t x =
-            static_cast<std::size_t>(j) * static_cast<std::size_t>(S) + static_cast<std::size_t>(i);
-        if (covered[x]) continue;
-        covered[x] = 1;
-        b /= b.sum();
-        Vec2 uv = Vec2::Zero();
-        for (std::size_t k = 0; k < 3; ++k)
-          uv += b[static_cast<Eigen::Index>(k)] * t.corner_parameter[f][k];
-        const int face = t.triangle_face[f];
-        uv = surface.clamp_to_face(face, uv);
-        faces.push_back(face), us.push_back(uv.x()), vs.push_back(uv.y());
-        tri_of.push_back(f), bary.push_back(b), where.push_back(x);
-      }
-    if (where.size() >= kBlock) flush();
+    corners(f, q);
+    const double lo = std::min({q[0].y(), q[1].y(), q[2].y()}),
+                 hi = std::max({q[0].y(), q[1].y(), q[2].y()});
+    if (!(lo <= hi)) continue;
+    const int j0 = std::max(0, static_cast<int>(std::floor(lo - 0.5))),
+              j1 = std::min(S - 1, static_cast<int>(std::ceil(hi - 0.5)));
+    for (int band = j0 / kRows; band <= j1 / kRows && band < bands; ++band)
+      band_triangles[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(f));
   }
-  flush();
-  // The gutters: each ring takes the mean of its covered 8-neighbors.
-  for (int ring = 0; ring < o.dilate; ++ring) {
-    std::vector<std::size_t> next;
-    for (int j = 0; j < S; ++j)
-      for (int i = 0; i < S; ++i) {
-        const std::size_t x =
-            static_cast<std::size_t>(j) * static_cast<std::size_t>(S) + static_cast<std::size_t>(i);
-        if (covered[x]) continue;
-        bool any = false;
-        for (int dj = -1; dj <= 1 && !any; ++dj)
-          for (int di = -1; di <= 1 && !any; ++di) {
-            const int a = i + di, b = j + dj;
-            any = a >= 0 && b >= 0 && a < S && b < S &&
-                  covered[static_cast<std::size_t>(b) * static_cast<std::size_t>(S) +
-                          static_cast<std::size_t>(a)];
-          }
-        if (any) next.push_back(x);
-      }
-    if (next.empty()) break;
-    for (const std::size_t x : next) {
-      const int i = static_cast<int>(x % static_cast<std::size_t>(S)),
-                j = static_cast<int>(x / static_cast<std::size_t>(S));
-      Vec3 sum = Vec3::Zero();
-      int count = 0;
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const int a = i + di, b = j + dj;
-          if (a < 0 || b < 0 || a >= S || b >= S) continue;
-          if (!covered[static_cast<std::size_t>(b) * static_cast<std::size_t>(S) +
-                       static_cast<std::size_t>(a)])
-            continue;
-          for (int c = 0; c < 3; ++c) sum[c] += r.map.at(a, b, c);
-          ++count;
+  struct Band {  // a band's samples, when kept
+    std::vector<std::size_t> texel;
+    std::vector<int> face;
+    std::vector<double> u, v;
+    std::vector<Vec3> normal, N, T;
+    std::vector<double> w;
+    std::size_t covered = 0;
+  };
+  std::vector<Band> kept(static_cast<std::size_t>(bands));
+  detail::parallel_for(bands, thread_count(), [&](int band) {
+    Band& out = kept[static_cast<std::size_t>(band)];
+    const int row0 = band * kRows, row1 = std::min(S, row0 + kRows) - 1;
+    // A block of texel centers found in the triangles: their surface points, triangle, weights.
+    std::vector<int> faces;
+    std::vector<double> us, vs;
+    std::vector<std::size_t> tri_of, where;
+    std::vector<Vec3> bary, normals;
+    const auto flush = [&] {
+      const std::size_t n = where.size();
+      if (n == 0) return;
+      normals.resize(n);
+      displace_batch(surface, bump, faces, us, vs, o.method, {}, normals);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t f = tri_of[k];
+        Vec3 N = Vec3::Zero(), T = Vec3::Zero();
+        double w = 0;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const double b = bary[k][static_cast<Eigen::Index>(c)];
+          const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
+          const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
+          N += b * stored(mesh.normals[v].normalized());
+          T += b * stored(tc.head<3>().normalized());
+          w += b * (tc.w() < 0 ? -1.0 : 1.0);
         }
-      // The mean of unit normals' encodings, renormalized as a normal.
-      Vec3 m = (2 * sum / count - Vec3::Ones());
-      m = m.norm() > 0 ? Vec3(m.normalized()) : Vec3::UnitZ();
-      for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
+        // m = [T B N]⁻¹ n by the adjugate: its rows are B × N, N × T, T × B over the
+        // determinant.
+        const Vec3 B = w * N.cross(T), &target = normals[k];
+        const Vec3 bn = B.cross(N), ntc = N.cross(T), tb = T.cross(B);
+        Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / T.dot(bn);
+        if (!m.allFinite() || m.norm() == 0) m = Vec3::UnitZ();  // a singular frame: flat
+        m.normalize();
+        m.y() *= green;
+        const int i = static_cast<int>(where[k] % static_cast<std::size_t>(S)),
+                  j = static_cast<int>(where[k] / static_cast<std::size_t>(S));
+        for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
+        if (o.keep_samples) out.N.push_back(N), out.T.push_back(T), out.w.push_back(w);
+      }
+      out.covered += n;
+      if (o.keep_samples) {
+        out.texel.insert(out.texel.end(), where.begin(), where.end());
+        out.face.insert(out.face.end(), faces.begin(), faces.end());
+        out.u.insert(out.u.end(), us.begin(), us.end());
+        out.v.insert(out.v.end(), vs.begin(), vs.end());
+        out.normal.insert(out.normal.end(), normals.begin(), normals.end());
+      }
+      faces.clear(), us.clear(), vs.clear(), tri_of.clear(), where.clear(), bary.clear();
+    };
+    // Texel centers in each triangle (texture space).
+    for (const std::uint32_t tri : band_triangles[static_cast<std::size_t>(band)]) {
+      const std::size_t f = tri;
+      Vec2 p[3];
+      corners(f, p);
+      const double area =
+          (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+      if (!(std::abs(area) > 0)) continue;  // no texture area: no texel is its
+      const Vec2 lo = p[0].cwiseMin(p[1]).cwiseMin(p[2]), hi = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
+      const int i0 = std::max(0, static_cast<int>(std::floor(lo.x() - 0.5))),
+                i1 = std::min(S - 1, static_cast<int>(std::ceil(hi.x() - 0.5))),
+                j0 = std::max(row0, static_cast<int>(std::floor(lo.y() - 0.5))),
+                j1 = std::min(row1, static_cast<int>(std::ceil(hi.y() - 0.5)));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const Vec2 c(i + 0.5, j + 0.5);
+          Vec3 b;
+          for (int k = 0; k < 3; ++k) {
+            const Vec2 &a = p[(k + 1) % 3], &e = p[(k + 2) % 3];
+            b[k] = ((e - a).x() * (c - a).y() - (e - a).y() * (c - a).x()) / area;
+          }
+          if (b.minCoeff() < 0) continue;
+          const std::size_t x = texel_index(i, j);
+          if (covered[x]) continue;
+          covered[x] = 1;
+          b /= b.sum();
+          Vec2 uv = Vec2::Zero();
+          for (std::size_t k = 0; k < 3; ++k)
+            uv += b[static_cast<Eigen::Index>(k)] * t.corner_parameter[f][k];
+          const int face = t.triangle_face[f];
+          uv = surface.clamp_to_face(face, uv);
+          faces.push_back(face), us.push_back(uv.x()), vs.push_back(uv.y());
+          tri_of.push_back(f), bary.push_back(b), where.push_back(x);
+        }
+      if (where.size() >= kBlock) flush();
     }
-    for (const std::size_t x : next) covered[x] = 2;
-    r.dilated += next.size();
+    flush();
+  });
+  for (Band& b : kept) {
+    r.covered += b.covered;
+    if (!o.keep_samples) continue;
+    const auto append = [](auto& to, auto& from) {
+      to.insert(to.end(), from.begin(), from.end());
+      std::remove_reference_t<decltype(from)>().swap(from);
+    };
+    append(r.texel, b.texel), append(r.face, b.face), append(r.u, b.u), append(r.v, b.v);
+    append(r.normal, b.normal), append(r.N, b.N), append(r.T, b.T), append(r.w, b.w);
+  }
+  // The gutters: each ring takes the mean of its covered 8-neighbors. A ring's texels are found
+  // and filled band by band in parallel (they read only texels covered before the ring).
+  const auto any_covered = [&](int i, int j) {
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int a = i + di, b = j + dj;
+        if (a >= 0 && b >= 0 && a < S && b < S && covered[texel_index(a, b)]) return true;
+      }
+    return false;
+  };
+  std::vector<std::vector<std::size_t>> ring(static_cast<std::size_t>(bands));
+  for (int step = 0; step < o.dilate; ++step) {
+    detail::parallel_for(bands, thread_count(), [&](int band) {
+      std::vector<std::size_t>& next = ring[static_cast<std::size_t>(band)];
+      next.clear();
+      for (int j = band * kRows; j < std::min(S, (band + 1) * kRows); ++j)
+        for (int i = 0; i < S; ++i)
+          if (!covered[texel_index(i, j)] && any_covered(i, j)) next.push_back(texel_index(i, j));
+      for (const std::size_t x : next) {
+        const int i = static_cast<int>(x % static_cast<std::size_t>(S)),
+                  j = static_cast<int>(x / static_cast<std::size_t>(S));
+        Vec3 sum = Vec3::Zero();
+        int count = 0;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int a = i + di, b = j + dj;
+            if (a < 0 || b < 0 || a >= S || b >= S || !covered[texel_index(a, b)]) continue;
+            for (int c = 0; c < 3; ++c) sum[c] += r.map.at(a, b, c);
+            ++count;
+          }
+        // The mean of unit normals' encodings, renormalized as a normal.
+        Vec3 m = (2 * sum / count - Vec3::Ones());
+        m = m.norm() > 0 ? Vec3(m.normalized()) : Vec3::UnitZ();
+        for (int c = 0; c < 3; ++c) r.map.at(i, j, c) = static_cast<float>(0.5 * m[c] + 0.5);
+      }
+    });
+    std::size_t filled = 0;
+    for (const auto& next : ring) {
+      for (const std::size_t x : next) covered[x] = 2;
+      filled += next.size();
+    }
+    if (filled == 0) break;
+    r.dilated += filled;
   }
   for (std::size_t x = 0; x < texels; ++x)
     if (!covered[x]) {

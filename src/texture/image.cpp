@@ -16,6 +16,7 @@
 #include <spng.h>
 
 #include "../core/detail/atomic_write.hpp"
+#include "../core/detail/memory.hpp"
 #include "../core/detail/path.hpp"
 #include "wrinkle/core/limits.hpp"
 
@@ -34,9 +35,10 @@ Image::Image(int width, int height, int channels)
   if (bytes > memory_budget())
     check_memory(bytes, "an image of " + std::to_string(width) + " x " + std::to_string(height) +
                             " x " + std::to_string(channels) + " floats");
-  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                   static_cast<std::size_t>(channels),
-               0.0f);
+  detail::assign_huge(data_,
+                      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                          static_cast<std::size_t>(channels),
+                      0.0f);
 }
 
 Eigen::Vector4d Image::texel(int x, int y) const {
@@ -154,8 +156,9 @@ std::vector<unsigned char> encode_png_bytes(const std::string& path, const Image
                         SPNG_COLOR_TYPE_TRUECOLOR, SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
   const double maxv = bits == 16 ? 65535.0 : 255.0;
   const std::size_t bytes = static_cast<std::size_t>(bits / 8);
-  std::vector<unsigned char> raw(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
-                                 static_cast<std::size_t>(ch) * bytes);
+  std::vector<unsigned char> raw;
+  detail::resize_huge(raw, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
+                               static_cast<std::size_t>(ch) * bytes);
   std::size_t k = 0;
   for (int y = h - 1; y >= 0; --y)
     for (int x = 0; x < w; ++x)

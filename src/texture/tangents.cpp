@@ -9,8 +9,11 @@
 #include <numeric>
 #include <string>
 
+#include "../core/detail/memory.hpp"
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/math.hpp"
+#include "wrinkle/core/threads.hpp"
 
 namespace wrinkle::texture {
 namespace {
@@ -41,7 +44,8 @@ std::vector<int> weld_by_value(const TriangleMesh& m) {
     const Vec2& w = m.uvs[v];
     return std::array<double, 8>{p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), w.x(), w.y()};
   };
-  std::vector<std::pair<std::uint64_t, int>> order(nv);
+  std::vector<std::pair<std::uint64_t, int>> order;
+  detail::resize_huge(order, nv);
   for (std::size_t v = 0; v < nv; ++v) {
     std::uint64_t h = 0x9e3779b97f4a7c15u;
     for (const double x : values(v)) {
@@ -106,7 +110,8 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   };
 
   // Quads: two consecutive triangles with one face number, and no third.
-  std::vector<long long> partner(nt, -1);
+  std::vector<long long> partner;
+  detail::assign_huge(partner, nt, -1LL);
   if (!m.faces.empty())
     for (std::size_t f = 0; f + 1 < nt; ++f)
       if (m.faces[f] == m.faces[f + 1] && (f == 0 || m.faces[f - 1] != m.faces[f]) &&
@@ -122,44 +127,48 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   };
   std::vector<char> degenerate(nt);
   std::vector<std::size_t> good;
-  good.reserve(nt);
+  detail::reserve_huge(good, nt);
   for (std::size_t f = 0; f < nt; ++f) {
     const std::size_t a = vertex(f, 0), b = vertex(f, 1), c = vertex(f, 2);
     degenerate[f] = same_position(a, b) || same_position(a, c) || same_position(b, c);
     if (!degenerate[f]) good.push_back(f);
   }
 
-  std::vector<TriangleInfo> info(nt);
-  for (const std::size_t f : good) {
-    TriangleInfo& t = info[f];
-    const Vec3 p0 = m.positions[vertex(f, 0)];
-    const Vec2 w0 = m.uvs[vertex(f, 0)];
-    const Vec3 d1 = m.positions[vertex(f, 1)] - p0, d2 = m.positions[vertex(f, 2)] - p0;
-    const Vec2 t1 = m.uvs[vertex(f, 1)] - w0, t2 = m.uvs[vertex(f, 2)] - w0;
-    // The decisions, in float as the reference takes them.
-    float fp[3][3], ft[3][2];
-    for (int c = 0; c < 3; ++c) {
-      for (int i = 0; i < 3; ++i) fp[c][i] = static_cast<float>(m.positions[vertex(f, c)][i]);
-      for (int i = 0; i < 2; ++i) ft[c][i] = static_cast<float>(m.uvs[vertex(f, c)][i]);
+  std::vector<TriangleInfo> info;
+  detail::resize_huge(info, nt);
+  detail::parallel_pieces(good.size(), 1 << 14, thread_count(), [&](std::size_t a, std::size_t b) {
+    for (std::size_t g = a; g < b; ++g) {
+      const std::size_t f = good[g];
+      TriangleInfo& t = info[f];
+      const Vec3 p0 = m.positions[vertex(f, 0)];
+      const Vec2 w0 = m.uvs[vertex(f, 0)];
+      const Vec3 d1 = m.positions[vertex(f, 1)] - p0, d2 = m.positions[vertex(f, 2)] - p0;
+      const Vec2 t1 = m.uvs[vertex(f, 1)] - w0, t2 = m.uvs[vertex(f, 2)] - w0;
+      // The decisions, in float as the reference takes them.
+      float fp[3][3], ft[3][2];
+      for (int c = 0; c < 3; ++c) {
+        for (int i = 0; i < 3; ++i) fp[c][i] = static_cast<float>(m.positions[vertex(f, c)][i]);
+        for (int i = 0; i < 2; ++i) ft[c][i] = static_cast<float>(m.uvs[vertex(f, c)][i]);
+      }
+      const float t21x = ft[1][0] - ft[0][0], t21y = ft[1][1] - ft[0][1];
+      const float t31x = ft[2][0] - ft[0][0], t31y = ft[2][1] - ft[0][1];
+      float os2 = 0, ot2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const float d1i = fp[1][i] - fp[0][i], d2i = fp[2][i] - fp[0][i];
+        const float os = t31y * d1i - t21y * d2i, ot = -t31x * d1i + t21x * d2i;
+        os2 += os * os, ot2 += ot * ot;
+      }
+      t.uv_area2 = t21x * t31y - t21y * t31x;
+      t.orient = t.uv_area2 > 0;
+      if (not_zero(t.uv_area2)) {
+        const float area = std::fabs(t.uv_area2);
+        t.any = !(not_zero(std::sqrt(os2) / area) && not_zero(std::sqrt(ot2) / area));
+      }
+      // ∂p/∂u of the triangle, up to the positive factor 1/|det|, signed by the orientation (as
+      // the reference scales it). The bitangent is not needed: B = w (n × T).
+      t.os = (t.orient ? 1.0 : -1.0) * normalized_or_zero(d1 * t2.y() - d2 * t1.y());
     }
-    const float t21x = ft[1][0] - ft[0][0], t21y = ft[1][1] - ft[0][1];
-    const float t31x = ft[2][0] - ft[0][0], t31y = ft[2][1] - ft[0][1];
-    float os2 = 0, ot2 = 0;
-    for (int i = 0; i < 3; ++i) {
-      const float d1i = fp[1][i] - fp[0][i], d2i = fp[2][i] - fp[0][i];
-      const float os = t31y * d1i - t21y * d2i, ot = -t31x * d1i + t21x * d2i;
-      os2 += os * os, ot2 += ot * ot;
-    }
-    t.uv_area2 = t21x * t31y - t21y * t31x;
-    t.orient = t.uv_area2 > 0;
-    if (not_zero(t.uv_area2)) {
-      const float area = std::fabs(t.uv_area2);
-      t.any = !(not_zero(std::sqrt(os2) / area) && not_zero(std::sqrt(ot2) / area));
-    }
-    // ∂p/∂u of the triangle, up to the positive factor 1/|det|, signed by the orientation (as
-    // the reference scales it). The bitangent is not needed: B = w (n × T).
-    t.os = (t.orient ? 1.0 : -1.0) * normalized_or_zero(d1 * t2.y() - d2 * t1.y());
-  }
+  });
 
   // A quad whose two triangles disagree in orientation takes the orientation of the one with
   // the larger UV area (the first if the second has no tangent of its own).
@@ -187,7 +196,8 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
     for (int c = 0; c < 3; ++c)
       ++start[static_cast<std::size_t>(std::min(W(f, c), W(f, (c + 1) % 3))) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<Edge> edges(start[nv]);
+  std::vector<Edge> edges;
+  detail::resize_huge(edges, start[nv]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (const std::size_t f : good)
@@ -270,16 +280,23 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
 
   // Output: each good corner its group's frame; a corner no group reaches keeps the
   // reference's default frame, T = (1, 0, 0), w = −1.
-  std::vector<Eigen::Vector4d> out(3 * nt, Eigen::Vector4d(1, 0, 0, -1));
+  std::vector<Eigen::Vector4d> out;
+  detail::resize_huge(out, 3 * nt);  // uninitialized (Eigen), each written once below
   const auto writer = [&](std::size_t i) { return info[i / 3].group[i % 3]; };  // −1: none
   for (Vec3& t : sums) t = normalized_or_zero(t);
-  for (const std::size_t f : good)
-    for (std::size_t c = 0; c < 3; ++c)
-      if (const int g = info[f].group[c]; g >= 0) {
+  detail::parallel_pieces(nt, 1 << 14, thread_count(), [&](std::size_t a, std::size_t b) {
+    for (std::size_t f = a; f < b; ++f)
+      for (std::size_t c = 0; c < 3; ++c) {
+        const int g = degenerate[f] ? -1 : info[f].group[c];
+        if (g < 0) {
+          out[3 * f + c] = Eigen::Vector4d(1, 0, 0, -1);
+          continue;
+        }
         const Vec3& t = sums[static_cast<std::size_t>(g)];
         out[3 * f + c] = Eigen::Vector4d(t.x(), t.y(), t.z(),
                                          group_orient[static_cast<std::size_t>(g)] ? 1 : -1);
       }
+  });
   // The reference keeps one frame per quad corner: a corner in both triangles of a quad that
   // two groups write gets the normalized mean, with the later group's sign; one written once
   // has that frame in both.

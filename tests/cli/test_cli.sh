@@ -91,6 +91,15 @@ check "export writes a .glb" "head -c 4 '$tmp/e.glb' | grep -q glTF"
 check "export --report gives both bit depths and the first-order error" \
   "grep -q '8-bit quantization bound' '$tmp/er' && grep -q '16-bit map' '$tmp/er' && grep -q 'first-order' '$tmp/er'"
 "$W" export --surface "$SUB" --resolution 4 -o "$tmp/e.gltf" 2>/dev/null
+# Every parallel step (tessellation, MikkTSpace, the bake, PNG) gives the same bytes at any
+# thread count; a bad WRINKLE_THREADS is named and ignored.
+for n in 1 3; do
+  WRINKLE_THREADS=$n "$W" export --surface "$SUB" --bump "$B" --resolution 24 --map-size 256 \
+    -o "$tmp/t$n.glb" 2>/dev/null
+done
+check "export: the same file on 1 and 3 threads" "cmp -s '$tmp/t1.glb' '$tmp/t3.glb'"
+WRINKLE_THREADS=many "$W" export --surface "$S" --resolution 4 -o "$tmp/t.glb" 2>"$tmp/terr"
+check "a bad WRINKLE_THREADS is named" "grep -q \"ignoring WRINKLE_THREADS='many'\" '$tmp/terr'"
 check "export writes a .gltf of a subdivision surface" "grep -q '\"TANGENT\"' '$tmp/e.gltf'"
 expect_error "export: a bump needs a map or --displace" "needs --map-size" \
   "$W" export --surface "$S" --bump "$B" -o "$tmp/e2.glb"

@@ -108,6 +108,16 @@ struct TriangleMesh {
 std::vector<Eigen::Vector4d> split_by_tangents(TriangleMesh& mesh,
                                                std::vector<int>* old_vertex = nullptr);
 
+/// What split_by_tangents makes, without copying the mesh: per vertex of the split mesh its
+/// tangent and the vertex it copies (the first positions.size() are the mesh's own, in order),
+/// and the triangles renumbered.
+struct TangentSplit {
+  std::vector<Eigen::Vector4d> tangents;
+  std::vector<int> vertex;
+  std::vector<std::array<int, 3>> triangles;
+};
+TangentSplit tangent_split(const TriangleMesh& mesh);
+
 /// How MikkTSpace splits the quad 0 1 2 3: along the diagonal 0–2, into (0, 1, 2) and
 /// (0, 2, 3), if that diagonal is shorter in UV than 1–3; else into (0, 1, 3) and (1, 2, 3).
 /// A tie goes by the positions the same way, and a second tie to 0–2. The lengths are compared

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <span>
 
+#include "../../core/detail/parallel.hpp"
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/core/threads.hpp"
 
 namespace wrinkle::bump::batch {
 
@@ -31,11 +33,17 @@ void check_finite(std::span<const double> u, std::span<const double> v, const ch
 /// Interleaves a chunk's SoA outputs into Vec3 arrays (either may be null).
 void interleave(const ChunkOut& o, int n, double* normals, double* points);
 
-/// displace_batch's loop over `count` points. fill(start, n, S, H, B) evaluates the samples of
-/// points [start, start + n) (H only when `shaded`; B only for a method other than none);
-/// scalar_normal(k) and scalar_point(k, surface_points) are the scalar path of point k, taken
-/// where the chunk found a degenerate point (and for every normal of the finite-difference
-/// oracle).
+/// Points per piece of a parallel batch: 64 chunks, small enough to balance two threads on
+/// a few thousand points, large enough that a piece costs far more than its scheduling.
+inline constexpr std::size_t kPiece = 64 * kChunk;
+
+/// displace_batch's loop over `count` points, in pieces of kPiece on thread_count() threads
+/// (a point's result depends on nothing but the point, so it is the same at any count).
+/// fill(start, n, S, H, B) evaluates the samples of points [start, start + n) (H only when
+/// `shaded`; B only for a method other than none); scalar_normal(k) and
+/// scalar_point(k, surface_points) are the scalar path of point k, taken where the chunk found
+/// a degenerate point (and for every normal of the finite-difference oracle). All three are
+/// called from several threads at once.
 template <class Fill, class ScalarNormal, class ScalarPoint>
 void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointMode mode,
                      std::span<Vec3> points, std::span<Vec3> normals, Fill fill,
@@ -43,29 +51,30 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
   const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
   const bool want_points = !points.empty(), want_normals = !normals.empty();
   if (!want_points && !want_normals) return;
-  SampleChunk S;
-  BumpChunk B;
-  ChunkOut o;
-  ShadingChunk H;
   const bool fd = method == NormalMethod::finite_difference;
-  for (std::size_t start = 0; start < count; start += kChunk) {
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, count - start));
-    fill(start, n, S, H, B);
-    if (method == NormalMethod::none)
-      std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
-    chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
-    interleave(o, n, want_normals ? normals[start].data() : nullptr,
-               want_points && !surface_points ? points[start].data() : nullptr);
-    if (want_points && surface_points)
-      for (int i = 0; i < n; ++i)
-        points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
-    for (int i = 0; i < n; ++i) {
-      const std::size_t k = start + static_cast<std::size_t>(i);
-      if (!o.degenerate[i] && !fd) continue;
-      if (want_normals) normals[k] = scalar_normal(k);
-      if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
+  detail::parallel_pieces(count, kPiece, thread_count(), [&](std::size_t first, std::size_t last) {
+    SampleChunk S;
+    BumpChunk B;
+    ChunkOut o;
+    ShadingChunk H;
+    for (std::size_t start = first; start < last; start += kChunk) {
+      const int n = static_cast<int>(std::min<std::size_t>(kChunk, last - start));
+      fill(start, n, S, H, B);
+      if (method == NormalMethod::none)
+        std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
+      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
+      interleave(o, n, want_normals ? normals[start].data() : nullptr,
+                 want_points && !surface_points ? points[start].data() : nullptr);
+      if (want_points && surface_points)
+        for (int i = 0; i < n; ++i)
+          points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
+      for (int i = 0; i < n; ++i) {
+        const std::size_t k = start + static_cast<std::size_t>(i);
+        if (!o.degenerate[i] && !fd) continue;
+        if (want_normals) normals[k] = scalar_normal(k);
+        if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
+      }
     }
-  }
+  });
 }
-
 }  // namespace wrinkle::bump::batch

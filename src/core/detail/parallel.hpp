@@ -1,9 +1,13 @@
-// core/detail: the library's parallel loop (OpenMP). Work is split into fixed items and every
+// core/detail: the library's parallel loops (OpenMP). Work is split into fixed items and every
 // result depends only on its item, so outputs are the same at any thread count.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <exception>
 #include <mutex>
+
+#include <omp.h>
 
 namespace wrinkle::detail {
 
@@ -23,6 +27,22 @@ void parallel_for(int n, int threads, Body&& body) {
     }
   }
   if (error) std::rethrow_exception(error);
+}
+
+/// Runs body(begin, end) over [0, n) in pieces of `piece` items on `threads` threads; in one
+/// call on this thread when there is one piece, one thread, or the caller is itself inside a
+/// parallel loop (a renderer's tile). Pieces are fixed by n and `piece` alone.
+template <class Body>
+void parallel_pieces(std::size_t n, std::size_t piece, int threads, Body&& body) {
+  const std::size_t pieces = (n + piece - 1) / piece;
+  if (pieces <= 1 || threads <= 1 || omp_in_parallel()) {
+    if (n > 0) body(std::size_t{0}, n);
+    return;
+  }
+  parallel_for(static_cast<int>(pieces), std::min(threads, static_cast<int>(pieces)), [&](int i) {
+    const std::size_t begin = static_cast<std::size_t>(i) * piece;
+    body(begin, std::min(n, begin + piece));
+  });
 }
 
 }  // namespace wrinkle::detail

@@ -1,0 +1,18 @@
+// wrinkle/core/threads.hpp — how many threads the library's parallel calls use. Every parallel
+// call splits its work into fixed pieces whose results depend only on the piece, so outputs
+// are bit-identical at any thread count.
+#pragma once
+
+namespace wrinkle {
+inline namespace core {
+
+/// The threads a call uses: `requested` if positive (an options struct's `threads` field);
+/// else set_default_threads()'s value; else the environment variable WRINKLE_THREADS (a
+/// positive integer); else every hardware thread.
+int thread_count(int requested = 0);
+/// Sets the default for the process (what a `threads` field of 0 means); 0 returns to
+/// WRINKLE_THREADS or every hardware thread.
+void set_default_threads(int threads);
+
+}  // namespace core
+}  // namespace wrinkle

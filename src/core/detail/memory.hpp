@@ -1,0 +1,64 @@
+// core/detail: large buffers on transparent huge pages. A fresh page costs a fault on first
+// touch, and in a virtual machine a fault is expensive: a 4096² map and a 3 M-triangle mesh
+// touch about 3 GB of fresh memory in 4 KiB pages (790,000 faults, a third of an export's
+// time). Where THP is in "madvise" mode (Debian's default) the kernel gives 2 MiB pages only
+// to memory advised so; elsewhere the advice is ignored.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <sys/mman.h>
+
+namespace wrinkle::detail {
+
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+/// Advises [p, p + bytes) for huge pages: its 2 MiB-aligned interior, if the buffer is large
+/// enough to have one worth it (at least two huge pages). Best effort: a refusal changes nothing.
+inline void advise_huge_pages(void* p, std::size_t bytes) {
+  if (bytes < 2 * kHugePage) return;
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t first = (a + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t last = (a + bytes) & ~(kHugePage - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // NOLINT
+}
+
+/// v.resize(n), with fresh storage advised for huge pages before it is first touched.
+template <class T>
+void resize_huge(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    advise_huge_pages(fresh.data(), n * sizeof(T));
+    fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+    v = std::move(fresh);
+  }
+  v.resize(n);
+}
+
+/// v.assign(n, x) on advised storage.
+template <class T>
+void assign_huge(std::vector<T>& v, std::size_t n, const T& x) {
+  v.clear();
+  if (n > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
+  v.assign(n, x);
+}
+
+/// v.reserve(n) on advised storage (for vectors then filled by push_back).
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  if (n <= v.capacity()) return;
+  std::vector<T> fresh;
+  fresh.reserve(n);
+  advise_huge_pages(fresh.data(), n * sizeof(T));
+  fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+  v = std::move(fresh);
+}
+
+}  // namespace wrinkle::detail

@@ -1,0 +1,37 @@
+#include "wrinkle/core/threads.hpp"
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+
+#include <omp.h>
+
+namespace wrinkle::core {
+
+namespace {
+std::atomic<int> g_threads{0};
+
+int from_environment() {
+  const char* e = std::getenv("WRINKLE_THREADS");
+  if (!e || !*e) return 0;
+  char* end = nullptr;
+  const long n = std::strtol(e, &end, 10);
+  if (end == e || *end || n < 1 || n > 4096) {
+    std::fprintf(stderr, "wrinkle: ignoring WRINKLE_THREADS='%s' (expected a positive integer)\n",
+                 e);
+    return 0;
+  }
+  return static_cast<int>(n);
+}
+}  // namespace
+
+int thread_count(int requested) {
+  if (requested > 0) return requested;
+  if (const int n = g_threads.load(); n > 0) return n;
+  static const int env = from_environment();
+  return env > 0 ? env : omp_get_max_threads();
+}
+
+void set_default_threads(int threads) { g_threads.store(threads > 0 ? threads : 0); }
+
+}  // namespace wrinkle::core

@@ -1,0 +1,122 @@
+// Parallel batches (issue 18's export speed, issue 20): every parallel call gives the same bits
+// at any thread count, on inputs that span many pieces.
+#include <cstring>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "test_common.hpp"
+
+using namespace wrinkle;
+
+namespace {
+std::string data(const std::string& f) { return std::string(WRINKLE_TEST_DATA) + "/" + f; }
+
+// Restores the default thread count when a test ends, however it ends.
+struct Threads {
+  explicit Threads(int n) { set_default_threads(n); }
+  ~Threads() { set_default_threads(0); }
+};
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+}  // namespace
+
+TEST_CASE("thread_count: a request, the process default, else every hardware thread",
+          "[parallel]") {
+  CHECK(thread_count(5) == 5);
+  {
+    const Threads t(3);
+    CHECK(thread_count() == 3);
+    CHECK(thread_count(2) == 2);
+  }
+  CHECK(thread_count() >= 1);
+}
+
+TEST_CASE("Batches give the same bits on 1, 2 and 3 threads", "[parallel]") {
+  // Points on random faces in runs of random length, so that runs and pieces (4096 points)
+  // cut each other everywhere; the mesh path takes chunks of mixed faces.
+  const std::string waves = R"({"type":"waves","amplitude":0.02,"fu":5,"fv":3})";
+  const DisplacementPtr bump = make_displacement(waves);
+  const std::vector<SurfaceSet> sets = {
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})"),
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}"),
+      mesh_surface_set(tessellate(make_surface_set(R"({"type":"sphere","radius":1})"), {}).mesh,
+                       "sphere", true),
+  };
+  std::mt19937 rng(18);
+  for (const SurfaceSet& s : sets) {
+    std::vector<int> faces;
+    std::vector<double> u, v;
+    std::uniform_int_distribution<int> face(0, s.face_count() - 1), run(1, 3000);
+    while (u.size() < 30000) {
+      const int f = face(rng), n = run(rng);
+      const Domain d = s.face(f).domain();
+      std::uniform_real_distribution<double> a(0, 1);
+      for (int k = 0; k < n; ++k) {
+        Vec2 p(d.u0 + a(rng) * d.u_extent(), d.v0 + a(rng) * d.v_extent());
+        p = s.clamp_to_face(f, p);
+        faces.push_back(f), u.push_back(p.x()), v.push_back(p.y());
+      }
+    }
+    const auto run_at = [&](int threads) {
+      const Threads t(threads);
+      std::vector<Vec3> p(u.size()), n(u.size());
+      std::vector<double> bound(u.size());
+      displace_batch(s, bump, faces, u, v, NormalMethod::exact, p, n);
+      first_order_error_bound_batch(s, bump, faces, u, v, bound);
+      return std::make_tuple(p, n, bound);
+    };
+    const auto [p1, n1, b1] = run_at(1);
+    for (const int threads : {2, 3}) {
+      const auto [p, n, b] = run_at(threads);
+      CHECK(same_bits(p, p1));
+      CHECK(same_bits(n, n1));
+      CHECK(same_bits(b, b1));
+    }
+  }
+}
+
+TEST_CASE("Tessellation, MikkTSpace and atlas bakes give the same bits on 1, 2 and 3 threads",
+          "[parallel]") {
+  const SurfaceSet s =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}");
+  const DisplacementPtr bump =
+      make_displacement(R"({"type":"waves","amplitude":0.02,"fu":2,"fv":3})");
+  struct Result {
+    Tessellation t;
+    AtlasBake bake;
+  };
+  const auto run_at = [&](int threads) {
+    const Threads scope(threads);
+    TessellateOptions o;
+    o.resolution = 40;  // 9,600 triangles: several pieces of every loop
+    Result r;
+    r.t = tessellate(s, o);
+    r.t.mesh.corner_tangents = mikktspace_tangents(r.t.mesh);
+    AtlasBakeOptions b;
+    b.size = 512;  // 32 bands of rows
+    b.keep_samples = true;
+    r.bake = bake_atlas(s, bump, r.t, b);
+    return r;
+  };
+  const Result one = run_at(1);
+  REQUIRE(one.bake.covered > 10000);
+  for (const int threads : {2, 3}) {
+    const Result r = run_at(threads);
+    CHECK(same_bits(r.t.mesh.positions, one.t.mesh.positions));
+    CHECK(same_bits(r.t.mesh.normals, one.t.mesh.normals));
+    CHECK(same_bits(r.t.mesh.uvs, one.t.mesh.uvs));
+    CHECK(r.t.mesh.triangles == one.t.mesh.triangles);
+    CHECK(same_bits(r.t.mesh.corner_tangents, one.t.mesh.corner_tangents));
+    const Image &a = r.bake.map, &b = one.bake.map;
+    CHECK(std::memcmp(a.data(), b.data(),
+                      sizeof(float) * static_cast<std::size_t>(a.width() * a.height() * 3)) == 0);
+    CHECK(r.bake.covered == one.bake.covered);
+    CHECK(r.bake.dilated == one.bake.dilated);
+    CHECK(r.bake.texel == one.bake.texel);
+    CHECK(same_bits(r.bake.normal, one.bake.normal));
+  }
+}
