@@ -69,5 +69,6 @@ Image array_to_image(py::handle obj);
 void bind_geometry(py::module_& m);  // geometry.cpp: surfaces, bumps, normals, frames, accuracy
 void bind_images(py::module_& m);    // images.cpp: image files, textures, baking, compositing
 void bind_render(py::module_& m);    // render.cpp: scenes
+void bind_assets(py::module_& m);    // assets.cpp: glTF export, engine loss
 
 }  // namespace wrinkle::python

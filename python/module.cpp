@@ -7,7 +7,7 @@
 // wrinkle.surface / wrinkle.bump). SpecError becomes ValueError with the same message.
 // The GIL is released while C++ computes.
 //
-// One file per area: geometry.cpp, images.cpp, render.cpp; what they share is common.hpp.
+// One file per area: geometry.cpp, images.cpp, render.cpp, assets.cpp; what they share is common.hpp.
 #include "common.hpp"
 
 using namespace wrinkle;
@@ -42,5 +42,6 @@ PYBIND11_MODULE(wrinkle, m) {
   bind_geometry(m);
   bind_images(m);
   bind_render(m);
+  bind_assets(m);
   m.attr("__version__") = wrinkle::version();
 }

@@ -33,17 +33,15 @@ int run(const Options& opt) {
   }
   // Several faces: into the atlas of the mesh `wrinkle export` writes at this resolution, against
   // that mesh's own frame (texture/atlas_bake.hpp).
-  TessellateOptions o;
+  AtlasOptions layout;
+  layout.size = opt.size;
+  const Atlas atlas(surface, layout);
+  EngineAssetOptions o;
   o.resolution = opt.resolution;
-  o.atlas.size = opt.size;
-  const Atlas atlas(surface, o.atlas);
-  Tessellation t = tessellate(surface, o);
-  t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
-  AtlasBakeOptions b;
-  b.size = opt.size;
-  b.method = method;
-  b.convention = convention;
-  const AtlasBake bake = bake_atlas(surface, spec_bump, t, b);
+  o.map.size = opt.size;
+  o.map.method = method;
+  o.map.convention = convention;
+  const AtlasBake bake = make_engine_asset(surface, spec_bump, o).bake;
   write_png(opt.output, bake.map, opt.bits);
   std::fprintf(stderr,
                "wrinkle: wrote %s: %d x %d, %d-bit, %s convention, %d faces in the %s atlas, "

@@ -17,7 +17,7 @@ struct Options {
 };
 
 void print_stats(const char* what, const AngleSummary& s) {
-  std::printf("  %-34s max %9.5f°  median %9.5f°  p99 %9.5f°\n", what, s.max, s.median, s.p99);
+  std::printf("  %-38s max %9.5f°  median %9.5f°  p99 %9.5f°\n", what, s.max, s.median, s.p99);
 }
 
 int run(const Options& opt) {
@@ -33,30 +33,20 @@ int run(const Options& opt) {
         "export: --bump without --displace needs --map-size: the bump goes into the normal map "
         "(or give --displace to put it into the geometry)");
   if (opt.report && opt.map_size == 0) throw Error("export: --report needs --map-size");
-  TessellateOptions o;
-  o.resolution = opt.resolution;
-  if (opt.displace) o.bump = bump, o.displace = true;
-  o.atlas.size = opt.map_size > 0 ? opt.map_size : o.atlas.size;
-  const TessellationSize size = tessellation_size(surface, o);
-  check_memory(size.vertices * 200 + size.triangles * 100,
-               "export: " + std::to_string(size.vertices) + " vertices (--resolution " +
-                   std::to_string(opt.resolution) + ")");
-  Tessellation t = tessellate(surface, o);
-  t.mesh.corner_tangents = mikktspace_tangents(t.mesh);
   const NormalMapConvention convention = kNormalMapConventionNames.parse(opt.convention);
-  AtlasBake bake;
-  if (opt.map_size > 0) {
-    AtlasBakeOptions b;
-    b.size = opt.map_size;
-    b.convention = convention;
-    b.keep_samples = opt.report;
-    // With no bump the map carries the surface's own exact normal in the mesh's frame.
-    bake = bake_atlas(surface, bump ? bump : make_displacement(R"({"type":"none"})"), t, b);
-  }
-
+  EngineAssetOptions o;
+  o.resolution = opt.resolution;
+  o.displace = opt.displace;
+  o.map.size = opt.map_size;
+  o.map.convention = convention;
+  o.map.method = reference_method(surface);
+  o.map.keep_samples = opt.report;
+  EngineAsset asset = make_engine_asset(surface, bump, o);
+  const EngineLossReport report =
+      opt.report ? engine_loss_report(surface, bump, asset) : EngineLossReport{};
   GltfExport out;
-  out.mesh = std::move(t.mesh);  // the Tessellation's other fields stay for --report
-  out.normal_map = opt.report ? bake.map : std::move(bake.map);  // --report reads it after
+  out.mesh = std::move(asset.tessellation.mesh);
+  out.normal_map = std::move(asset.bake.map);
   out.normal_map_bits = opt.map_bits;
   write_gltf(opt.output, out);
   std::fprintf(stderr, "wrinkle: wrote %s: %zu vertices, %zu triangles", opt.output.c_str(),
@@ -70,24 +60,19 @@ int run(const Options& opt) {
                  "wrinkle: note: glTF's normalTexture is OpenGL-convention; a glTF viewer will "
                  "decode this DirectX map with green inverted\n");
   if (opt.report) {
-    std::printf("engine loss over %zu texel centers (angle to the exact normal):\n",
-                bake.texel.size());
-    for (const int bits : {8, 16}) {
-      const EngineLoss l = engine_loss(bake, bits, convention);
-      const std::string what = std::to_string(bits) + "-bit map, decoded in the mesh frame";
-      print_stats(what.c_str(), l.angle);
-      std::printf("  %-34s %9.5f°\n", (std::to_string(bits) + "-bit quantization bound").c_str(),
-                  l.bound);
+    std::printf("engine loss over %zu texel centers (angle to the %s):\n", report.texels,
+                o.map.method == NormalMethod::exact
+                    ? "exact normal"
+                    : "first-order normal of the shading normals, the reference on a mesh");
+    for (const EngineLoss* l : {&report.bits8, &report.bits16}) {
+      const std::string what = std::to_string(l->bits) + "-bit map, decoded in the mesh frame";
+      print_stats(what.c_str(), l->angle);
+      std::printf("  %-38s %9.5f°\n", (std::to_string(l->bits) + "-bit quantization bound").c_str(),
+                  l->bound);
     }
-    if (bump) {  // the first-order normal at the same points, for comparison
-      std::vector<Vec3> first(bake.texel.size());
-      displace_batch(surface, bump, bake.face, bake.u, bake.v, NormalMethod::first_order, {},
-                     first);
-      std::vector<double> d(first.size());
-      for (std::size_t k = 0; k < d.size(); ++k)
-        d[k] = angle_between(first[k], bake.normal[k]) * 180 / kPi;
-      print_stats("first-order normal (Blinn)", angle_summary(std::move(d)));
-    }
+    print_stats("between texel centers (bilinear)", report.interpolation);
+    print_stats("in an orthonormalized frame", report.frame);
+    if (report.first_order.count > 0) print_stats("first-order normal (Blinn)", report.first_order);
   }
   return 0;
 }

@@ -186,6 +186,35 @@ class Textures(unittest.TestCase):
         flat = wrinkle.bake(torus, {"type": "none"}, size=8)
         self.assertTrue(np.array_equal(np.round(flat * 255), np.broadcast_to([128, 128, 255], (8, 8, 3))))
 
+    def test_export_and_engine_loss_match_the_cli(self):
+        import tempfile
+        sub = {"type": "subdivision", "mesh": os.path.join(DATA, "cube.obj")}
+        with tempfile.TemporaryDirectory() as d:
+            p, q = os.path.join(d, "py.glb"), os.path.join(d, "cli.glb")
+            wrinkle.export(p, sub, WAVES, resolution=6, map_size=64)
+            out = subprocess.run([os.environ["WRINKLE_CLI"], "export", "--surface", json.dumps(sub), "--bump",
+                                  json.dumps(WAVES), "--resolution", "6", "--map-size", "64", "--report", "-o", q],
+                                 check=True, capture_output=True, text=True).stdout
+            with open(p, "rb") as a, open(q, "rb") as b:
+                self.assertEqual(a.read(), b.read())
+            with self.assertRaises(ValueError) as e:  # a bump needs a map or displace=True
+                wrinkle.export(os.path.join(d, "x.glb"), sub, WAVES, resolution=6)
+            self.assertIn("map_size", str(e.exception))
+            self.assertFalse(os.path.exists(os.path.join(d, "x.glb")))
+        r = wrinkle.engine_loss(sub, WAVES, resolution=6, map_size=64)
+        self.assertEqual(r["reference"], "exact")
+        q8 = r["quantization"][8]
+        self.assertLessEqual(q8["max"], q8["bound"] + np.radians(0.05))
+        self.assertEqual(q8["count"], r["texels"])
+        # the CLI prints the same figures, in degrees
+        line = next(l for l in out.splitlines() if l.strip().startswith("8-bit map"))
+        self.assertAlmostEqual(float(line.split("max")[1].split("°")[0]), np.degrees(q8["max"]), places=4)
+        for key in ("interpolation", "frame", "first_order"):
+            self.assertGreater(r[key]["count"], 0, key)
+        with self.assertRaises(ValueError) as e:
+            wrinkle.engine_loss(sub, WAVES, map_size=8)
+        self.assertIn("map_size", str(e.exception))
+
     def test_sample_texture(self):
         ramp = np.tile(np.arange(8, dtype=np.float32), (4, 1))  # value = column index
         s = np.array([0.5 / 8, 1.5 / 8, 2.0 / 8, 0.9])

@@ -4,16 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
+#include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/bump/surface_set.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/math.hpp"
 #include "wrinkle/core/threads.hpp"
+#include "wrinkle/texture/tangents.hpp"
 
 namespace wrinkle::texture {
 namespace {
@@ -59,6 +62,7 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
       "bake: a " + std::to_string(S) + " x " + std::to_string(S) + " map");
   AtlasBake r;
   r.map = Image(S, S, 3);
+  r.convention = o.convention;
   std::vector<unsigned char> covered;
   detail::assign_huge(covered, texels, static_cast<unsigned char>(0));
   const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
@@ -248,39 +252,197 @@ AngleSummary angle_summary(std::vector<double> d) {
   AngleSummary s;
   s.count = d.size();
   if (d.empty()) return s;
-  std::sort(d.begin(), d.end());
+  // Order statistics by selection, not a sort: linear in the texel count.
   const auto at = [&](double q) {
-    return d[std::min(d.size() - 1, static_cast<std::size_t>(q * static_cast<double>(d.size())))];
+    const auto k =
+        std::min(d.size() - 1, static_cast<std::size_t>(q * static_cast<double>(d.size())));
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+    return d[k];
   };
-  s.max = d.back(), s.median = at(0.5), s.p99 = at(0.99);
+  s.max = *std::max_element(d.begin(), d.end());
+  s.p99 = at(0.99), s.median = at(0.5);
   return s;
 }
 
-EngineLoss engine_loss(const AtlasBake& bake, int bits, NormalMapConvention convention) {
+EngineLoss engine_loss(const AtlasBake& bake, int bits) {
+  const NormalMapConvention convention = bake.convention;
+  if (bake.texel.empty() && bake.covered > 0)
+    throw ArgumentError("engine loss: the bake kept no samples (bake with keep_samples)");
   if (bits != 8 && bits != 16) throw ArgumentError("engine loss: bits must be 8 or 16");
   const double q = bits == 8 ? 255.0 : 65535.0;
   const int S = bake.map.width();
   EngineLoss r;
   r.bits = bits;
-  std::vector<double> angles(bake.texel.size());
-  for (std::size_t k = 0; k < bake.texel.size(); ++k) {
-    const int i = static_cast<int>(bake.texel[k] % static_cast<std::size_t>(S)),
-              j = static_cast<int>(bake.texel[k] / static_cast<std::size_t>(S));
-    Vec3 rgb;
-    for (int c = 0; c < 3; ++c)  // as write_png stores it
-      rgb[c] = std::round(std::clamp(static_cast<double>(bake.map.at(i, j, c)), 0.0, 1.0) * q) / q;
-    const Vec3 n = engine_normal(rgb, bake.N[k], bake.T[k], bake.w[k], convention);
-    angles[k] = angle_between(n, bake.normal[k]) * 180 / kPi;
-    Eigen::Matrix3d M;
-    M << bake.T[k], bake.w[k] * bake.N[k].cross(bake.T[k]), bake.N[k];
-    Vec3 m =
-        2 * Vec3(bake.map.at(i, j, 0), bake.map.at(i, j, 1), bake.map.at(i, j, 2)) - Vec3::Ones();
-    if (convention == NormalMapConvention::directx) m.y() = -m.y();
-    const double smax = Eigen::JacobiSVD<Eigen::Matrix3d>(M).singularValues()[0];
-    const double x = std::min(1.0, smax * std::sqrt(3.0) / q / (M * m).norm());
-    r.bound = std::max(r.bound, std::asin(x) * 180 / kPi);
-  }
+  const std::size_t n = bake.texel.size();
+  std::vector<double> angles(n);
+  constexpr std::size_t kPiece = 1 << 14;
+  std::vector<double> bounds((n + kPiece - 1) / kPiece, 0.0);  // the largest of each piece
+  detail::parallel_pieces(n, kPiece, thread_count(), [&](std::size_t first, std::size_t last) {
+    double bound = 0;
+    for (std::size_t k = first; k < last; ++k) {
+      const int i = static_cast<int>(bake.texel[k] % static_cast<std::size_t>(S)),
+                j = static_cast<int>(bake.texel[k] / static_cast<std::size_t>(S));
+      Vec3 rgb;
+      for (int c = 0; c < 3; ++c)  // as write_png stores it
+        rgb[c] =
+            std::round(std::clamp(static_cast<double>(bake.map.at(i, j, c)), 0.0, 1.0) * q) / q;
+      const Vec3 e = engine_normal(rgb, bake.N[k], bake.T[k], bake.w[k], convention);
+      angles[k] = angle_between(e, bake.normal[k]) * 180 / kPi;
+      Eigen::Matrix3d M;
+      M << bake.T[k], bake.w[k] * bake.N[k].cross(bake.T[k]), bake.N[k];
+      Vec3 m =
+          2 * Vec3(bake.map.at(i, j, 0), bake.map.at(i, j, 1), bake.map.at(i, j, 2)) - Vec3::Ones();
+      if (convention == NormalMapConvention::directx) m.y() = -m.y();
+      // σ_max(M)² is the largest eigenvalue of MᵀM (closed form for a 3 × 3).
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(M.transpose() * M, Eigen::EigenvaluesOnly);
+      const double smax = std::sqrt(std::max(0.0, eig.eigenvalues()[2]));
+      const double x = std::min(1.0, smax * std::sqrt(3.0) / q / (M * m).norm());
+      bound = std::max(bound, std::asin(x) * 180 / kPi);
+    }
+    bounds[first / kPiece] = bound;
+  });
+  for (const double b : bounds) r.bound = std::max(r.bound, b);
   r.angle = angle_summary(std::move(angles));
+  return r;
+}
+
+NormalMethod reference_method(const SurfaceSet& surface) {
+  for (const SurfacePtr& f : surface.faces)
+    if (f->shaded()) return NormalMethod::first_order;
+  return NormalMethod::exact;
+}
+
+EngineAsset make_engine_asset(const SurfaceSet& surface, const DisplacementPtr& bump,
+                              const EngineAssetOptions& o) {
+  if (o.displace && !bump) throw ArgumentError("export: displacing needs a bump");
+  TessellateOptions t;
+  t.resolution = o.resolution;
+  if (o.displace) t.bump = bump, t.displace = true, t.method = o.map.method;
+  if (o.map.size > 0) t.atlas.size = o.map.size;
+  // The mesh, its corner tangents (96 bytes a triangle), parameters and MikkTSpace's working
+  // set, before any of it is made.
+  const TessellationSize size = tessellation_size(surface, t);
+  check_memory(size.vertices * 200 + size.triangles * 100,
+               "export: " + std::to_string(size.vertices) + " vertices and " +
+                   std::to_string(size.triangles) + " triangles (resolution " +
+                   std::to_string(o.resolution) + ")");
+  EngineAsset a;
+  a.tessellation = tessellate(surface, t);
+  a.tessellation.mesh.corner_tangents = mikktspace_tangents(a.tessellation.mesh);
+  if (o.map.size > 0)
+    a.bake =
+        bake_atlas(surface, bump ? bump : std::make_shared<Constant>(0.0), a.tessellation, o.map);
+  return a;
+}
+
+namespace {
+
+// A kept sample's frame, orthonormalized: N unit, T made perpendicular to it and unit.
+Vec3 orthonormal_decode(const Vec3& rgb, const Vec3& N, const Vec3& T, double w,
+                        NormalMapConvention convention) {
+  const Vec3 n = N.normalized();
+  return engine_normal(rgb, n, (T - n * n.dot(T)).normalized(), w, convention);
+}
+
+std::vector<double> degrees_between(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  std::vector<double> d(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) d[k] = angle_between(a[k], b[k]) * 180 / kPi;
+  return d;
+}
+
+}  // namespace
+
+EngineLossReport engine_loss_report(const SurfaceSet& surface, const DisplacementPtr& bump,
+                                    const EngineAsset& asset, std::size_t points, unsigned seed) {
+  const AtlasBake& bake = asset.bake;
+  const Tessellation& t = asset.tessellation;
+  const TriangleMesh& mesh = t.mesh;
+  if (bake.map.empty()) throw ArgumentError("engine loss: the asset has no map");
+  EngineLossReport r;
+  r.texels = bake.texel.size();
+  r.bits8 = engine_loss(bake, 8);
+  r.bits16 = engine_loss(bake, 16);
+  const int S = bake.map.width();
+  const auto texel_rgb = [&](std::size_t x) {
+    const int i = static_cast<int>(x % static_cast<std::size_t>(S)),
+              j = static_cast<int>(x / static_cast<std::size_t>(S));
+    return Vec3(bake.map.at(i, j, 0), bake.map.at(i, j, 1), bake.map.at(i, j, 2));
+  };
+  {  // the tangent frame
+    std::vector<Vec3> n(r.texels);
+    for (std::size_t k = 0; k < r.texels; ++k)
+      n[k] = orthonormal_decode(texel_rgb(bake.texel[k]), bake.N[k], bake.T[k], bake.w[k],
+                                bake.convention);
+    r.frame = angle_summary(degrees_between(n, bake.normal));
+  }
+  const NormalMethod reference = reference_method(surface);
+  if (bump && reference != NormalMethod::first_order) {  // the first-order normal there
+    std::vector<Vec3> n(r.texels);
+    displace_batch(surface, bump, bake.face, bake.u, bake.v, NormalMethod::first_order, {}, n);
+    r.first_order = angle_summary(degrees_between(n, bake.normal));
+  }
+  // Texel interpolation: random points, uniform over the atlas (triangles by their UV area).
+  std::vector<unsigned char> covered(static_cast<std::size_t>(S) * static_cast<std::size_t>(S));
+  for (const std::size_t x : bake.texel) covered[x] = 1;
+  const std::size_t nt = mesh.triangles.size();
+  std::vector<double> area(nt);
+  double total = 0;
+  for (std::size_t f = 0; f < nt; ++f) {
+    const Vec2 &a = mesh.uvs[static_cast<std::size_t>(mesh.triangles[f][0])],
+               &b = mesh.uvs[static_cast<std::size_t>(mesh.triangles[f][1])],
+               &c = mesh.uvs[static_cast<std::size_t>(mesh.triangles[f][2])];
+    total += std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    area[f] = total;
+  }
+  if (!(total > 0) || points == 0) return r;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<int> faces;
+  std::vector<double> us, vs;
+  std::vector<Vec3> decoded;
+  for (std::size_t tries = 0; faces.size() < points && tries < 8 * points; ++tries) {
+    const auto f = static_cast<std::size_t>(std::min<std::ptrdiff_t>(
+        std::upper_bound(area.begin(), area.end(), unit(rng) * total) - area.begin(),
+        static_cast<std::ptrdiff_t>(nt - 1)));
+    const double r1 = std::sqrt(unit(rng)), r2 = unit(rng);
+    const double b[3] = {1 - r1, r1 * (1 - r2), r1 * r2};
+    Vec2 uv = Vec2::Zero(), param = Vec2::Zero();
+    Vec3 N = Vec3::Zero(), T = Vec3::Zero();
+    double w = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
+      const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
+      uv += b[c] * mesh.uvs[v];
+      param += b[c] * t.corner_parameter[f][c];
+      N += b[c] * stored(mesh.normals[v].normalized());
+      T += b[c] * stored(tc.head<3>().normalized());
+      w += b[c] * (tc.w() < 0 ? -1.0 : 1.0);
+    }
+    // GL's bilinear lookup: the four centers around uv · S − ½, all covered.
+    const double x = uv.x() * S - 0.5, y = uv.y() * S - 0.5;
+    const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(y));
+    if (i0 < 0 || j0 < 0 || i0 + 1 >= S || j0 + 1 >= S) continue;
+    const auto at = [&](int i, int j) {
+      return static_cast<std::size_t>(j) * static_cast<std::size_t>(S) +
+             static_cast<std::size_t>(i);
+    };
+    if (!covered[at(i0, j0)] || !covered[at(i0 + 1, j0)] || !covered[at(i0, j0 + 1)] ||
+        !covered[at(i0 + 1, j0 + 1)])
+      continue;
+    const double a = x - i0, c = y - j0;
+    const Vec3 rgb =
+        (1 - a) * (1 - c) * texel_rgb(at(i0, j0)) + a * (1 - c) * texel_rgb(at(i0 + 1, j0)) +
+        (1 - a) * c * texel_rgb(at(i0, j0 + 1)) + a * c * texel_rgb(at(i0 + 1, j0 + 1));
+    const int face = t.triangle_face[f];
+    param = surface.clamp_to_face(face, param);
+    faces.push_back(face), us.push_back(param.x()), vs.push_back(param.y());
+    decoded.push_back(engine_normal(rgb, N, T, w, bake.convention));
+  }
+  std::vector<Vec3> exact(faces.size());
+  displace_batch(surface, bump ? bump : std::make_shared<Constant>(0.0), faces, us, vs, reference,
+                 {}, exact);
+  r.interpolation = angle_summary(degrees_between(decoded, exact));
   return r;
 }
 

@@ -42,7 +42,7 @@ TEST_CASE("An engine decodes an atlas bake to the exact normal within the quanti
     const AtlasBake bake = bake_atlas(s, make_displacement(c.bump), t, b);
     REQUIRE(bake.texel.size() > 128u * 128u / 3);
     for (const int bits : {8, 16}) {
-      const EngineLoss l = engine_loss(bake, bits, NormalMapConvention::opengl);
+      const EngineLoss l = engine_loss(bake, bits);
       INFO(c.surface << " at resolution " << c.resolution << ", " << bits << " bits: max "
                      << l.angle.max << "°, bound " << l.bound << "°");
       CHECK(l.angle.max <= l.bound + 0.05);

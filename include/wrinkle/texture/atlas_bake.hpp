@@ -47,7 +47,8 @@ struct AtlasBake {
   std::vector<double> u, v;
   std::vector<Vec3> normal, N, T;
   std::vector<double> w;
-  std::size_t dilated = 0;  ///< gutter texels filled
+  std::size_t dilated = 0;                                       ///< gutter texels filled
+  NormalMapConvention convention = NormalMapConvention::opengl;  ///< the map's, as baked
 };
 
 /// Bakes as described above. `t` must come from tessellate() with corner tangents (3 per
@@ -69,8 +70,7 @@ struct AngleSummary {
 AngleSummary angle_summary(std::vector<double> degrees);
 
 /// What a renderer loses at the covered texel centers of `bake` (baked with keep_samples) when
-/// it decodes the map
-/// quantized to `bits` (8 or 16): the angle between the baked normal and engine_normal of the
+/// it decodes the map quantized to `bits` (8 or 16): the angle between the baked normal and engine_normal of the
 /// stored texel, and the quantization bound, the largest angle a rounding of each component by
 /// half a step can make through the texel's frame (asin(σ_max([T B N]) √3 / (2^bits − 1) /
 /// |[T B N] m|), about 0.39° at 8 bits for an orthonormal frame).
@@ -79,7 +79,51 @@ struct EngineLoss {
   AngleSummary angle;
   double bound = 0;  ///< degrees, the largest over the texels
 };
-EngineLoss engine_loss(const AtlasBake& bake, int bits, NormalMapConvention convention);
+EngineLoss engine_loss(const AtlasBake& bake, int bits);
+
+/// The normal an asset carries for `surface`: the exact one, except on a shaded surface (a
+/// triangle mesh with vertex normals), where the exact normal of p + d n is the facet's and a
+/// smooth frame cannot carry it: there the first-order normal of the shading normal
+/// (Mikkelsen's recipe; what wrinkle's renderer and engines draw on meshes).
+NormalMethod reference_method(const SurfaceSet& surface);
+
+/// The mesh and map an engine gets, as `wrinkle export` makes them: tessellate() at
+/// `resolution` (welded, in the surface's atlas laid out for a map of `map.size`), MikkTSpace
+/// corner tangents, and, if map.size > 0, the map baked against them. `bump` may be null: the
+/// map then carries the surface's own normal in the mesh's frame. With `displace` the bump is
+/// in the geometry too (its vertex normals by map.method), and the map carries what the mesh
+/// does not resolve. map.method is the normal baked: reference_method(surface) for an export.
+struct EngineAssetOptions {
+  int resolution = 16;
+  bool displace = false;
+  AtlasBakeOptions map;  ///< size 0: no map
+};
+struct EngineAsset {
+  Tessellation tessellation;  ///< its mesh has corner tangents
+  AtlasBake bake;             ///< an empty map without one
+};
+EngineAsset make_engine_asset(const SurfaceSet& surface, const DisplacementPtr& bump,
+                              const EngineAssetOptions& options);
+
+/// How far an engine's normal is from the reference one (reference_method: the exact normal,
+/// or the first-order one on a shaded mesh) on `asset` (baked with keep_samples and that
+/// method), and where the loss comes from:
+/// - quantization: engine_loss at 8 and 16 bits, at the covered texel centers;
+/// - texel interpolation: at `points` random points between the centers (uniform over the
+///   atlas, seeded; only where all four bilinear taps are covered texels, away from gutters),
+///   the float map filtered bilinearly and decoded in the mesh's interpolated frame;
+/// - tangent frame: at the centers, the float map decoded in an orthonormalized frame
+///   (N unit, T made ⟂ N and unit), as a renderer that re-orthogonalizes per pixel does;
+/// - and, for comparison, the first-order (Blinn) normal at the centers (count 0 without a
+///   bump, or when it is the reference).
+struct EngineLossReport {
+  std::size_t texels = 0;
+  EngineLoss bits8, bits16;
+  AngleSummary interpolation, frame, first_order;
+};
+EngineLossReport engine_loss_report(const SurfaceSet& surface, const DisplacementPtr& bump,
+                                    const EngineAsset& asset, std::size_t points = 65536,
+                                    unsigned seed = 1);
 
 }  // namespace texture
 }  // namespace wrinkle
