@@ -7,3 +7,6 @@ target_link_libraries(bench_render PRIVATE wrinkle::wrinkle benchmark::benchmark
 target_compile_definitions(bench_render PRIVATE WRINKLE_BENCH_SCENE="${PROJECT_SOURCE_DIR}/bench/scenes/torus_bump.json")
 add_executable(bench_parsers bench_parsers.cpp)
 target_link_libraries(bench_parsers PRIVATE wrinkle::wrinkle benchmark::benchmark wrinkle_flags)
+add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE wrinkle::wrinkle benchmark::benchmark wrinkle_flags)
+target_compile_definitions(bench_export PRIVATE WRINKLE_BENCH_CUBE="${PROJECT_SOURCE_DIR}/tests/data/cube.obj")
