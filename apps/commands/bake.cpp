@@ -42,6 +42,7 @@ int run(const Options& opt) {
   o.map.method = method;
   o.map.convention = convention;
   const AtlasBake bake = make_engine_asset(surface, spec_bump, o).bake;
+  warn_singular(bake, opt.resolution);
   write_png(opt.output, bake.map, opt.bits);
   std::fprintf(stderr,
                "wrinkle: wrote %s: %d x %d, %d-bit, %s convention, %d faces in the %s atlas, "

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "wrinkle/texture/atlas_bake.hpp"
 #include "wrinkle/texture/image.hpp"
 
 namespace wrinkle::cli {
@@ -33,7 +35,6 @@ inline constexpr const char* kSurfaceHelp =
 inline constexpr const char* kBumpHelp =
     "displacement spec: JSON text, or @file.json (its relative paths read beside the file)";
 
-/// Writes `img` as PNG of `png_bits` when `path` ends in .png, else by write_image (EXR).
 /// A file's extension with its dot, in lower case (".glb").
 inline std::string lower_extension(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
@@ -41,6 +42,17 @@ inline std::string lower_extension(const std::string& file) {
   return ext;
 }
 
+/// Warns on stderr when a bake has texels in a nearly singular frame (AtlasBake::singular).
+inline void warn_singular(const AtlasBake& bake, int resolution) {
+  if (bake.singular == 0) return;
+  std::fprintf(stderr,
+               "wrinkle: warning: %zu of %zu texels lie where the mesh's interpolated frame is "
+               "nearly singular (|det [T B N]| < %g: a degenerate mesh at --resolution %d); an "
+               "engine cannot decode the map there; raise --resolution\n",
+               bake.singular, bake.covered, kSingularFrame, resolution);
+}
+
+/// Writes `img` as PNG of `png_bits` when `path` ends in .png, else by write_image (EXR).
 inline void write_output_image(const std::string& path, const Image& img, int png_bits) {
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".png") == 0)
     write_png(path, img, png_bits);

@@ -44,6 +44,7 @@ int run(const Options& opt) {
   EngineAsset asset = make_engine_asset(surface, bump, o);
   const EngineLossReport report =
       opt.report ? engine_loss_report(surface, bump, asset) : EngineLossReport{};
+  warn_singular(asset.bake, opt.resolution);
   GltfExport out;
   out.mesh = std::move(asset.tessellation.mesh);
   out.normal_map = std::move(asset.bake.map);

@@ -96,7 +96,7 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
     std::vector<double> u, v;
     std::vector<Vec3> normal, N, T;
     std::vector<double> w;
-    std::size_t covered = 0;
+    std::size_t covered = 0, singular = 0;
   };
   std::vector<Band> kept(static_cast<std::size_t>(bands));
   detail::parallel_for(bands, thread_count(), [&](int band) {
@@ -128,7 +128,11 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
         // determinant.
         const Vec3 B = w * N.cross(T), &target = normals[k];
         const Vec3 bn = B.cross(N), ntc = N.cross(T), tb = T.cross(B);
-        Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / T.dot(bn);
+        const double det = T.dot(bn);
+        // A frame this far from invertible (|N|, |T| ≈ 1 on any sound mesh) magnifies the
+        // map's quantization beyond use: counted, for a warning.
+        if (!(std::abs(det) >= kSingularFrame)) ++out.singular;
+        Vec3 m = Vec3(bn.dot(target), ntc.dot(target), tb.dot(target)) / det;
         if (!m.allFinite() || m.norm() == 0) m = Vec3::UnitZ();  // a singular frame: flat
         m.normalize();
         m.y() *= green;
@@ -186,7 +190,7 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
     flush();
   });
   for (Band& b : kept) {
-    r.covered += b.covered;
+    r.covered += b.covered, r.singular += b.singular;
     if (!o.keep_samples) continue;
     const auto append = [](auto& to, auto& from) {
       to.insert(to.end(), from.begin(), from.end());

@@ -97,6 +97,8 @@ for n in 1 3; do
   WRINKLE_THREADS=$n "$W" export --surface "$SUB" --bump "$B" --resolution 24 --map-size 256 \
     -o "$tmp/t$n.glb" 2>/dev/null
 done
+"$W" export --surface "$S" --bump "$B" --resolution 2 --map-size 64 -o "$tmp/flat.glb" 2>"$tmp/flaterr"
+check "export warns of a degenerate mesh's singular frame" "grep -q 'nearly singular' '$tmp/flaterr'"
 check "export: the same file on 1 and 3 threads" "cmp -s '$tmp/t1.glb' '$tmp/t3.glb'"
 WRINKLE_THREADS=many "$W" export --surface "$S" --resolution 4 -o "$tmp/t.glb" 2>"$tmp/terr"
 check "a bad WRINKLE_THREADS is named" "grep -q \"ignoring WRINKLE_THREADS='many'\" '$tmp/terr'"

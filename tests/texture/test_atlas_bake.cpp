@@ -88,3 +88,21 @@ TEST_CASE("An engine decodes an atlas bake to the exact normal within the quanti
   CHECK_THROWS_WITH(bake_atlas(cube, make_displacement(R"({"type":"none"})"), untangled, b),
                     Catch::Contains("corner tangents"));
 }
+
+TEST_CASE("A bake counts the texels whose frame is nearly singular", "[bake][atlas][issue18]") {
+  // A torus of 2 cells a side is flat: its opposite normals cancel in the interpolated frame,
+  // and a tangent-space map cannot be decoded there (8-bit error up to 173°). At 3 cells the
+  // frame is far from orthonormal but sound (error within the 1.34° bound).
+  const SurfaceSet s = make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const DisplacementPtr waves =
+      make_displacement(R"({"type":"waves","amplitude":0.01,"fu":12,"fv":6})");
+  const auto singular = [&](int resolution) {
+    EngineAssetOptions o;
+    o.resolution = resolution;
+    o.map.size = 64;
+    return make_engine_asset(s, waves, o).bake.singular;
+  };
+  CHECK(singular(2) > 100);
+  CHECK(singular(3) == 0);
+  CHECK(singular(48) == 0);
+}

@@ -37,6 +37,8 @@ struct AtlasBakeOptions {
   bool keep_samples = false;
 };
 
+inline constexpr double kSingularFrame = 0.01;
+
 struct AtlasBake {
   Image map;                ///< 3 channels in [0, 1], not yet quantized
   std::size_t covered = 0;  ///< texels whose center lies in a triangle
@@ -47,7 +49,11 @@ struct AtlasBake {
   std::vector<double> u, v;
   std::vector<Vec3> normal, N, T;
   std::vector<double> w;
-  std::size_t dilated = 0;                                       ///< gutter texels filled
+  std::size_t dilated = 0;  ///< gutter texels filled
+  /// Covered texels whose interpolated frame is nearly singular, |det [T B N]| < kSingularFrame
+  /// (a degenerate mesh: a torus of 2 cells a side, whose normals cancel): an engine cannot
+  /// decode the map there.
+  std::size_t singular = 0;
   NormalMapConvention convention = NormalMapConvention::opengl;  ///< the map's, as baked
 };
 
