@@ -1,9 +1,12 @@
 #include "wrinkle/raster/blend.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -89,6 +92,72 @@ Eigen::Vector4d blend(const BlendState& st, const Eigen::Vector4d& src,
     r[c] = eq == BlendEquation::add ? x + y : eq == BlendEquation::subtract ? x - y : y - x;
   }
   return r;
+}
+
+double gl_linear_to_srgb(double l) {
+  if (!(l > 0)) return 0;
+  if (l < 0.0031308) return 12.92 * l;
+  if (l < 1) return 1.055 * std::pow(l, 0.41666) - 0.055;
+  return 1;
+}
+
+double gl_srgb_to_linear(double e) {
+  return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+}
+
+namespace {
+
+// round(255 x) of x in [0, 1], ties up: GL's conversion to an 8-bit normalized value.
+std::uint8_t unorm8(double x) {
+  const double y = std::clamp(x, 0.0, 1.0) * 255.0;
+  const int i = static_cast<int>(y);
+  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
+}
+
+// threshold[k - 1]: the least double whose encoding stores k (k = 1 … 255), found by bisection
+// over the ordered bit patterns of positive doubles, so that the search below gives exactly
+// unorm8(gl_linear_to_srgb(c)).
+const std::array<double, 255>& srgb_thresholds() {
+  static const std::array<double, 255> t = [] {
+    std::array<double, 255> r{};
+    const auto bits = [](double x) {
+      std::uint64_t b;
+      std::memcpy(&b, &x, 8);
+      return b;
+    };
+    const auto value = [](std::uint64_t b) {
+      double x;
+      std::memcpy(&x, &b, 8);
+      return x;
+    };
+    for (int k = 1; k <= 255; ++k) {
+      std::uint64_t lo = bits(0.0), hi = bits(1.0);  // stores(lo) < k ≤ stores(hi)
+      while (hi - lo > 1) {
+        const std::uint64_t mid = lo + (hi - lo) / 2;
+        (unorm8(gl_linear_to_srgb(value(mid))) >= k ? hi : lo) = mid;
+      }
+      r[static_cast<std::size_t>(k - 1)] = value(hi);
+    }
+    return r;
+  }();
+  return t;
+}
+
+}  // namespace
+
+std::uint8_t srgb_encode8(double linear) {
+  if (!(linear > 0)) return 0;
+  const std::array<double, 255>& t = srgb_thresholds();
+  return static_cast<std::uint8_t>(std::upper_bound(t.begin(), t.end(), linear) - t.begin());
+}
+
+double srgb_decode8(std::uint8_t encoded) {
+  static const std::array<double, 256> table = [] {
+    std::array<double, 256> r{};
+    for (int k = 0; k < 256; ++k) r[static_cast<std::size_t>(k)] = gl_srgb_to_linear(k / 255.0);
+    return r;
+  }();
+  return table[encoded];
 }
 
 Rgba8 blend8(const BlendState& st, const Rgba8& src, const Rgba8& dst) {

@@ -53,8 +53,7 @@ void Renderer::tile(int t, Framebuffer& fb) {
     shaded += static_cast<long long>(frags.size());
   }
   const bool env_bg = st_.background_environment && world_.environment;
-  std::uint8_t clear8[4];
-  for (int k = 0; k < 4; ++k) clear8[k] = to_unorm8(st_.clear[k]);
+  const Rgba8 clear8 = to_rgba8(fb, st_.clear);  // encoded on an sRGB target, as GL does
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       if (id[view.local(x, y)]) continue;
@@ -62,7 +61,7 @@ void Renderer::tile(int t, Framebuffer& fb) {
       if (env_bg)
         store(fb, p, background(x, y));
       else if (fb.target == RenderTarget::rgba8)
-        std::copy(clear8, clear8 + 4, &fb.rgba8[4 * p]);
+        std::copy(clear8.begin(), clear8.end(), &fb.rgba8[4 * p]);
       else
         for (std::size_t k = 0; k < 4; ++k)
           fb.rgbaf[4 * p + k] = static_cast<float>(st_.clear[static_cast<Eigen::Index>(k)]);

@@ -44,7 +44,14 @@ long long Renderer::draw_translucent(int t, const TileView& v, Framebuffer& fb) 
     }
     for (std::size_t k = 0; k < frags.size(); ++k) {
       const std::size_t p = pixel(frags[k].x, frags[k].y);
-      if (fb.target == RenderTarget::rgba8) {
+      if (fb.target == RenderTarget::rgba8 && fb.srgb) {
+        // GL_FRAMEBUFFER_SRGB: the destination decoded, blended in linear, the result encoded.
+        const std::uint8_t* d = &fb.rgba8[4 * p];
+        const Eigen::Vector4d dst(srgb_decode8(d[0]), srgb_decode8(d[1]), srgb_decode8(d[2]),
+                                  d[3] / 255.0);
+        const Rgba8 r = to_rgba8(fb, blend(bs, colors[k], dst));
+        std::copy(r.begin(), r.end(), &fb.rgba8[4 * p]);
+      } else if (fb.target == RenderTarget::rgba8) {
         const Rgba8 src = {to_unorm8(colors[k][0]), to_unorm8(colors[k][1]),
                            to_unorm8(colors[k][2]), to_unorm8(colors[k][3])};
         const Rgba8 dst = {fb.rgba8[4 * p], fb.rgba8[4 * p + 1], fb.rgba8[4 * p + 2],

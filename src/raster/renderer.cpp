@@ -56,6 +56,7 @@ void Renderer::run() {
   const auto t0 = Clock::now();
   Framebuffer& fb = fb_;
   fb.W = W, fb.H = H, fb.target = st_.target;
+  fb.srgb = st_.framebuffer_srgb && st_.target == RenderTarget::rgba8;
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4;
   // Every pixel is written (shaded or background): a reused buffer needs no clearing.
   if (fb.target == RenderTarget::rgba8)

@@ -610,6 +610,7 @@ Scene scene_from(const json& j, const Context& cx) {
     sc.settings.background_environment =
         s.choice_or("background", {"clear", "environment"}) == "environment";
     sc.settings.target = s.choice_or("target", kRenderTargetNames, RenderTarget::rgba8);
+    sc.settings.framebuffer_srgb = s.bool_or("framebuffer_srgb", false);
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }

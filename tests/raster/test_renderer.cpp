@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <thread>
 
 #include <catch2/catch.hpp>
@@ -584,4 +586,101 @@ TEST_CASE("A mesh at resolution 1 is drawn as it is, its own vertices displaced"
       }
   CHECK(differ_moved == 0);
   CHECK(differ_flat > 300);
+}
+
+namespace {
+// GL 4.6 §17.3.7, written out here independently of the library: linear → sRGB, then the
+// 8-bit normalized conversion round(255 c).
+int gl_srgb8(double l) {
+  double c;
+  if (!(l > 0))
+    c = 0;
+  else if (l < 0.0031308)
+    c = 12.92 * l;
+  else if (l < 1)
+    c = 1.055 * std::pow(l, 0.41666) - 0.055;
+  else
+    c = 1;
+  return static_cast<int>(std::lround(255 * c));
+}
+}  // namespace
+
+TEST_CASE("sRGB stores are GL's formula to the bit, and decode-encode round trips",
+          "[render][srgb][issue19]") {
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> any(-0.1, 1.1), dark(0, 0.01);
+  int checked = 0;
+  for (int i = 0; i < 1 << 20; ++i) {
+    const double l = i % 4 ? any(rng) : dark(rng);
+    REQUIRE(srgb_encode8(l) == gl_srgb8(l));
+    ++checked;
+  }
+  // Around every step of the stored byte: 128 doubles on either side of where the formula's
+  // inverse puts it (the true step lies within a few ulps of that).
+  for (int k = 1; k < 256; ++k) {
+    const double e = (k - 0.5) / 255;
+    double x = e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 1 / 0.41666);
+    for (int j = 0; j < 128; ++j) x = std::nextafter(x, 0.0);
+    bool stepped = false;
+    for (int j = 0; j < 256; ++j, x = std::nextafter(x, 2.0)) {
+      REQUIRE(srgb_encode8(x) == gl_srgb8(x));
+      stepped = stepped || gl_srgb8(x) != gl_srgb8(std::nextafter(x, 2.0));
+    }
+    CHECK(stepped);  // the step was inside the window
+  }
+  CHECK(srgb_encode8(std::nan("")) == 0);
+  CHECK(srgb_encode8(std::numeric_limits<double>::infinity()) == 255);
+  CHECK(srgb_encode8(0.5) == 188);
+  for (int k = 0; k < 256; ++k)
+    CHECK(srgb_encode8(srgb_decode8(static_cast<std::uint8_t>(k))) == k);
+  CHECK(checked == 1 << 20);
+}
+
+TEST_CASE("An sRGB framebuffer encodes stores and the clear color, and blends in linear",
+          "[render][srgb][issue19]") {
+  const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.ambient = 1;  // color = Kd exactly
+  s.clear = Vec4(0.2, 0.4, 0.9, 0.6);
+  s.framebuffer_srgb = true;
+  RenderObject opaque = plane_object(nullptr, NormalMethod::none), glass = opaque;
+  opaque.material.albedo = Vec3(0.3, 0.6, 0.05);
+  opaque.model = translate(Vec3(-1.2, -0.5, 0));  // the left part of the image
+  glass.material.albedo = Vec3(0.9, 0.1, 0.5);
+  glass.material.opacity = 0.4;
+  glass.model = translate(Vec3(0.2, -0.5, 0));  // the right part, over the clear color
+  const Image img = render({opaque, glass}, view, proj, {}, s);
+  const auto px = [&](int x, int y, int c) {
+    return static_cast<int>(std::lround(img.at(x, y, c) * 255));
+  };
+  // The clear color as GL stores it: rgb encoded, alpha not.
+  const std::array<int, 4> clear = {gl_srgb8(0.2), gl_srgb8(0.4), gl_srgb8(0.9), 153};
+  const std::array<int, 4> solid = {gl_srgb8(0.3), gl_srgb8(0.6), gl_srgb8(0.05), 255};
+  // Over the clear color, in linear: the destination decoded from its stored bytes.
+  std::array<int, 4> over{};
+  for (int c = 0; c < 3; ++c) {
+    const double d = srgb_decode8(static_cast<std::uint8_t>(clear[static_cast<std::size_t>(c)]));
+    over[static_cast<std::size_t>(c)] = gl_srgb8(0.4 * glass.material.albedo[c] + 0.6 * d);
+  }
+  over[3] = static_cast<int>(std::lround(255 * (0.4 * 0.4 + 0.6 * (153 / 255.0))));
+  int n_clear = 0, n_solid = 0, n_over = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const std::array<int, 4> p = {px(x, y, 0), px(x, y, 1), px(x, y, 2), px(x, y, 3)};
+      if (p == clear)
+        ++n_clear;
+      else if (p == solid)
+        ++n_solid;
+      else if (p == over)
+        ++n_over;
+      else
+        FAIL("pixel (" << x << ", " << y << ") is none of the three: " << p[0] << " " << p[1] << " "
+                       << p[2]);
+    }
+  CHECK(n_clear > 50);
+  CHECK(n_solid > 50);
+  CHECK(n_over > 50);
+  // Blending the stored (encoded) bytes instead would give other values.
+  CHECK(std::lround(0.4 * gl_srgb8(0.9) + 0.6 * clear[0]) != over[0]);
 }

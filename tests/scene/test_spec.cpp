@@ -466,3 +466,19 @@ TEST_CASE("Scene keys are the C++ field names: reflectivity, not amount", "[spec
                                 e.detail().find("'reflectivity'") != std::string::npos;
                        }));
 }
+
+TEST_CASE("A scene's framebuffer_srgb encodes what it renders", "[spec][srgb][issue19]") {
+  const auto pixel = [](const std::string& srgb) {
+    const Scene s = make_scene(
+        R"({"camera":{"view":[]},"objects":[],"settings":{"width":4,"height":4,
+          "clear":[0.5,0.5,0.5,0.5])" +
+        srgb + "}}");
+    const Image img = render(s);
+    return std::array<long, 4>{
+        std::lround(img.at(1, 1, 0) * 255), std::lround(img.at(1, 1, 1) * 255),
+        std::lround(img.at(1, 1, 2) * 255), std::lround(img.at(1, 1, 3) * 255)};
+  };
+  CHECK(pixel("") == std::array<long, 4>{128, 128, 128, 128});
+  CHECK(pixel(R"(,"framebuffer_srgb":true)") == std::array<long, 4>{188, 188, 188, 128});
+  CHECK_THROWS_AS(pixel(R"(,"framebuffer_srgb":1)"), SpecError);
+}

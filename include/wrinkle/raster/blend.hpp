@@ -88,6 +88,18 @@ Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src,
 /// RGBA8 blending with GL's 8-bit arithmetic.
 Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 
+/// GL's sRGB conversions (GL 4.6 §17.3.7 and §8.24), as an sRGB framebuffer applies them
+/// (RenderSettings::framebuffer_srgb). Encoding, linear → sRGB: 0 for c ≤ 0 (and NaN), 12.92 c
+/// below 0.0031308, 1.055 c^0.41666 − 0.055 below 1, else 1. Decoding: c/12.92 up to 0.04045,
+/// else ((c + 0.055)/1.055)^2.4.
+double gl_linear_to_srgb(double linear);
+double gl_srgb_to_linear(double encoded);
+/// An RGBA8 sRGB store of `linear`: round(255 gl_linear_to_srgb(linear)), to the bit, by a
+/// search over the 255 linear values where the stored byte steps (8 comparisons, no pow).
+std::uint8_t srgb_encode8(double linear);
+/// gl_srgb_to_linear(k / 255), from a table.
+double srgb_decode8(std::uint8_t encoded);
+
 /// GL names without the GL_ prefix ("ONE_MINUS_SRC_ALPHA", "REVERSE_SUBTRACT"), case-insensitive;
 /// ArgumentError naming the accepted values otherwise.
 BlendFactor parse_blend_factor(std::string_view name);

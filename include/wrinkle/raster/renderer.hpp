@@ -136,7 +136,12 @@ struct RenderSettings {
   bool cull_back = true;
   bool sort_translucent = true;  ///< back to front; false: in the order given
   RenderTarget target = RenderTarget::rgba8;
-  int threads = 0;  ///< 0: all hardware threads
+  /// GL_FRAMEBUFFER_SRGB on an sRGB RGBA8 target: shading stays linear; every store, the clear
+  /// color included, is encoded by GL's formula (srgb_encode8, raster/blend.hpp; alpha stays
+  /// linear); blending decodes the destination, blends in linear (the float formula) and
+  /// encodes the result. The float target is linear either way.
+  bool framebuffer_srgb = false;
+  int threads = 0;  ///< 0: thread_count() (WRINKLE_THREADS, else all hardware threads)
   /// Called once per tile with the fraction of tiles done, one call at a time: the fractions
   /// increase strictly and the last is exactly 1.0. A slow callback holds up the other threads.
   std::function<void(double)> progress;

@@ -93,6 +93,7 @@ struct Chunk {
 struct Framebuffer {
   int W = 0, H = 0;
   RenderTarget target = RenderTarget::rgba8;
+  bool srgb = false;  // an sRGB RGBA8 target with GL_FRAMEBUFFER_SRGB (RenderSettings)
   std::vector<std::uint8_t> rgba8;
   std::vector<float> rgbaf;
 };
@@ -106,10 +107,17 @@ inline std::uint8_t to_unorm8(double x) {
   return static_cast<std::uint8_t>(i + (y - i >= 0.5));
 }
 
+// An RGBA8 value of linear color c: rgb encoded on an sRGB target, alpha never.
+inline Rgba8 to_rgba8(const Framebuffer& fb, const Eigen::Vector4d& c) {
+  if (fb.srgb) return {srgb_encode8(c[0]), srgb_encode8(c[1]), srgb_encode8(c[2]), to_unorm8(c[3])};
+  return {to_unorm8(c[0]), to_unorm8(c[1]), to_unorm8(c[2]), to_unorm8(c[3])};
+}
+
 inline void store(Framebuffer& fb, std::size_t p, const Eigen::Vector4d& c) {
-  if (fb.target == RenderTarget::rgba8)
-    for (int k = 0; k < 4; ++k) fb.rgba8[4 * p + static_cast<std::size_t>(k)] = to_unorm8(c[k]);
-  else
+  if (fb.target == RenderTarget::rgba8) {
+    const Rgba8 v = to_rgba8(fb, c);
+    std::copy(v.begin(), v.end(), &fb.rgba8[4 * p]);
+  } else
     for (int k = 0; k < 4; ++k)
       fb.rgbaf[4 * p + static_cast<std::size_t>(k)] = static_cast<float>(c[k]);
 }
