@@ -24,6 +24,7 @@ struct Fixture {
   std::vector<double> u, v;
   std::vector<Vec3> out;
   Fixture() : u(kPoints), v(kPoints), out(kPoints) {
+    set_default_threads(1);  // one thread, as above: the batches would otherwise use every core
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> U(0, 1);
     for (std::size_t i = 0; i < kPoints; ++i) u[i] = U(rng), v[i] = U(rng);
