@@ -105,6 +105,28 @@ void BM_render_mesh(benchmark::State& state) {
   state.counters["ns_per_fragment"] = shade_ms / n * 1e6 / frags;
 }
 
+// The sRGB framebuffer's cost (issue 19): the benchmark frame, warm, 2 threads, without and
+// with framebuffer_srgb, in one run.
+void BM_render_srgb(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = 2;
+  s.settings.framebuffer_srgb = state.range(0) != 0;
+  RenderCache cache;
+  Rgba8Image img;
+  for (auto _ : state) {
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, nullptr);
+    benchmark::DoNotOptimize(img.data.data());
+  }
+}
+BENCHMARK(BM_render_srgb)
+    ->ArgName("srgb")
+    ->Arg(0)
+    ->Arg(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK(BM_render_mesh)

@@ -147,8 +147,22 @@ const std::array<double, 255>& srgb_thresholds() {
 
 std::uint8_t srgb_encode8(double linear) {
   if (!(linear > 0)) return 0;
+  if (linear >= 1) return 255;
+  // start[i]: the byte stored at i / 4096, the lower end of the cell holding `linear`; the
+  // steps are at least 1.5e-4 apart in linear, so at most two more lie inside a cell.
+  constexpr int kCells = 4096;
+  static const std::array<std::uint8_t, kCells> start = [] {
+    std::array<std::uint8_t, kCells> r{};
+    const std::array<double, 255>& t = srgb_thresholds();
+    for (int i = 0; i < kCells; ++i)
+      r[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(
+          std::upper_bound(t.begin(), t.end(), static_cast<double>(i) / kCells) - t.begin());
+    return r;
+  }();
   const std::array<double, 255>& t = srgb_thresholds();
-  return static_cast<std::uint8_t>(std::upper_bound(t.begin(), t.end(), linear) - t.begin());
+  int k = start[static_cast<std::size_t>(linear * kCells)];
+  while (k < 255 && linear >= t[static_cast<std::size_t>(k)]) ++k;
+  return static_cast<std::uint8_t>(k);
 }
 
 double srgb_decode8(std::uint8_t encoded) {

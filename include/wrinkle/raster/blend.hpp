@@ -94,8 +94,9 @@ Rgba8 blend8(const BlendState& state, const Rgba8& src, const Rgba8& dst);
 /// else ((c + 0.055)/1.055)^2.4.
 double gl_linear_to_srgb(double linear);
 double gl_srgb_to_linear(double encoded);
-/// An RGBA8 sRGB store of `linear`: round(255 gl_linear_to_srgb(linear)), to the bit, by a
-/// search over the 255 linear values where the stored byte steps (8 comparisons, no pow).
+/// An RGBA8 sRGB store of `linear`: round(255 gl_linear_to_srgb(linear)), to the bit, from the
+/// 255 linear values where the stored byte steps (a 4096-cell table, then at most two
+/// comparisons; no pow).
 std::uint8_t srgb_encode8(double linear);
 /// gl_srgb_to_linear(k / 255), from a table.
 double srgb_decode8(std::uint8_t encoded);
