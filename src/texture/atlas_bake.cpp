@@ -24,6 +24,20 @@ namespace {
 // A vertex value as a glTF file stores it: a float.
 Vec3 stored(const Vec3& x) { return x.cast<float>().cast<double>(); }
 
+// The frame a glTF renderer interpolates at barycentrics b of triangle f: the stored unit N and
+// T and the sign w, weighted, none renormalized.
+void interpolated_frame(const TriangleMesh& mesh, std::size_t f, const double b[3], Vec3& N,
+                        Vec3& T, double& w) {
+  N = T = Vec3::Zero(), w = 0;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
+    const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
+    N += b[c] * stored(mesh.normals[v].normalized());
+    T += b[c] * stored(tc.head<3>().normalized());
+    w += b[c] * (tc.w() < 0 ? -1.0 : 1.0);
+  }
+}
+
 }  // namespace
 
 Vec3 engine_normal(const Vec3& rgb, const Vec3& N, const Vec3& T, double w,
@@ -114,16 +128,10 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
       displace_batch(surface, bump, faces, us, vs, o.method, {}, normals);
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t f = tri_of[k];
-        Vec3 N = Vec3::Zero(), T = Vec3::Zero();
-        double w = 0;
-        for (std::size_t c = 0; c < 3; ++c) {
-          const double b = bary[k][static_cast<Eigen::Index>(c)];
-          const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
-          const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
-          N += b * stored(mesh.normals[v].normalized());
-          T += b * stored(tc.head<3>().normalized());
-          w += b * (tc.w() < 0 ? -1.0 : 1.0);
-        }
+        Vec3 N, T;
+        double w;
+        const double b[3] = {bary[k][0], bary[k][1], bary[k][2]};
+        interpolated_frame(mesh, f, b, N, T, w);
         // m = [T B N]⁻¹ n by the adjugate: its rows are B × N, N × T, T × B over the
         // determinant.
         const Vec3 B = w * N.cross(T), &target = normals[k];
@@ -412,17 +420,13 @@ EngineLossReport engine_loss_report(const SurfaceSet& surface, const Displacemen
     const double r1 = std::sqrt(unit(rng)), r2 = unit(rng);
     const double b[3] = {1 - r1, r1 * (1 - r2), r1 * r2};
     Vec2 uv = Vec2::Zero(), param = Vec2::Zero();
-    Vec3 N = Vec3::Zero(), T = Vec3::Zero();
-    double w = 0;
     for (std::size_t c = 0; c < 3; ++c) {
-      const auto v = static_cast<std::size_t>(mesh.triangles[f][c]);
-      const Eigen::Vector4d& tc = mesh.corner_tangents[3 * f + c];
-      uv += b[c] * mesh.uvs[v];
+      uv += b[c] * mesh.uvs[static_cast<std::size_t>(mesh.triangles[f][c])];
       param += b[c] * t.corner_parameter[f][c];
-      N += b[c] * stored(mesh.normals[v].normalized());
-      T += b[c] * stored(tc.head<3>().normalized());
-      w += b[c] * (tc.w() < 0 ? -1.0 : 1.0);
     }
+    Vec3 N, T;
+    double w;
+    interpolated_frame(mesh, f, b, N, T, w);
     // GL's bilinear lookup: the four centers around uv · S − ½, all covered.
     const double x = uv.x() * S - 0.5, y = uv.y() * S - 0.5;
     const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(y));

@@ -25,16 +25,21 @@ inline void advise_huge_pages(void* p, std::size_t bytes) {
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // NOLINT
 }
 
+/// v.reserve(n) on advised storage (for vectors then filled by push_back).
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  if (n <= v.capacity()) return;
+  std::vector<T> fresh;
+  fresh.reserve(n);
+  advise_huge_pages(fresh.data(), n * sizeof(T));
+  fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+  v = std::move(fresh);
+}
+
 /// v.resize(n), with fresh storage advised for huge pages before it is first touched.
 template <class T>
 void resize_huge(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) {
-    std::vector<T> fresh;
-    fresh.reserve(n);
-    advise_huge_pages(fresh.data(), n * sizeof(T));
-    fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
-    v = std::move(fresh);
-  }
+  reserve_huge(v, n);
   v.resize(n);
 }
 
@@ -48,17 +53,6 @@ void assign_huge(std::vector<T>& v, std::size_t n, const T& x) {
     advise_huge_pages(v.data(), n * sizeof(T));
   }
   v.assign(n, x);
-}
-
-/// v.reserve(n) on advised storage (for vectors then filled by push_back).
-template <class T>
-void reserve_huge(std::vector<T>& v, std::size_t n) {
-  if (n <= v.capacity()) return;
-  std::vector<T> fresh;
-  fresh.reserve(n);
-  advise_huge_pages(fresh.data(), n * sizeof(T));
-  fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
-  v = std::move(fresh);
 }
 
 }  // namespace wrinkle::detail
