@@ -127,6 +127,32 @@ BENCHMARK(BM_render_srgb)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// MSAA's cost (issue 19: 4x within 1.5x of the 1x frame): the benchmark frame, warm, 2 threads,
+// at 1, 2, 4 and 8 samples in one run; fragments shaded per frame as a counter.
+void BM_render_msaa(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = 2;
+  s.settings.samples = static_cast<int>(state.range(0));
+  RenderCache cache;
+  Rgba8Image img;
+  RenderStats st;
+  for (auto _ : state) {
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
+    benchmark::DoNotOptimize(img.data.data());
+  }
+  state.counters["fragments"] = static_cast<double>(st.fragments_shaded);
+}
+BENCHMARK(BM_render_msaa)
+    ->ArgName("samples")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK(BM_render_mesh)

@@ -1,4 +1,5 @@
 // wrinkle render SCENE.json|MODEL.glb|MODEL.obj -o out.png [--width W] [--height H] [--threads T]
+//                [--samples N] [--supersample K]
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -19,7 +20,7 @@ namespace {
 
 struct Options {
   std::string scene, output;
-  int width = 0, height = 0, threads = 0;
+  int width = 0, height = 0, threads = 0, samples = 0, supersample = 0;
 };
 
 // A progress bar on stderr, shown once a render has taken more than a second
@@ -86,6 +87,8 @@ int run(const Options& o) {
   if (o.width > 0) scene.settings.width = o.width;
   if (o.height > 0) scene.settings.height = o.height;
   if (o.threads > 0) scene.settings.threads = o.threads;
+  if (o.samples > 0) scene.settings.samples = o.samples;
+  if (o.supersample > 0) scene.settings.supersample = o.supersample, scene.settings.samples = 1;
   const auto t0 = std::chrono::steady_clock::now();
   auto bar = std::make_shared<ProgressBar>();
   scene.settings.progress = [bar](double f) { (*bar)(f); };
@@ -117,6 +120,12 @@ Command add_render(CLI::App& app) {
   sub->add_option("--threads", o->threads,
                   "worker threads (default: the scene's setting, else all cores)")
       ->check(CLI::Range(1, 1024));
+  sub->add_option("--samples", o->samples,
+                  "MSAA samples per pixel, as GL: 1, 2, 4 or 8 (default: the scene's setting)")
+      ->check(CLI::IsMember({1, 2, 4, 8}));
+  sub->add_option("--supersample", o->supersample,
+                  "render the K x K supersampled reference instead (1-64; replaces --samples)")
+      ->check(CLI::Range(1, 64));
   return {sub, [o] { return run(*o); }};
 }
 

@@ -107,13 +107,6 @@ double gl_srgb_to_linear(double e) {
 
 namespace {
 
-// round(255 x) of x in [0, 1], ties up: GL's conversion to an 8-bit normalized value.
-std::uint8_t unorm8(double x) {
-  const double y = std::clamp(x, 0.0, 1.0) * 255.0;
-  const int i = static_cast<int>(y);
-  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
-}
-
 // threshold[k - 1]: the least double whose encoding stores k (k = 1 … 255), found by bisection
 // over the ordered bit patterns of positive doubles, so that the search below gives exactly
 // unorm8(gl_linear_to_srgb(c)).

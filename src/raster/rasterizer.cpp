@@ -3,16 +3,30 @@
 #include "wrinkle/raster/rasterizer.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "detail/raster_core.hpp"
 #include "wrinkle/core/error.hpp"
 
 namespace wrinkle::raster {
 
+std::vector<Vec2> sample_positions(int samples) {
+  if (samples != 1 && samples != 2 && samples != 4 && samples != 8)
+    throw ArgumentError("sample positions: samples must be 1, 2, 4 or 8, got " +
+                        std::to_string(samples));
+  const SamplePattern& sp = sample_pattern(samples);
+  std::vector<Vec2> out;
+  for (int k = 0; k < sp.count; ++k)
+    out.emplace_back(sp.x[k] / static_cast<double>(kSub), sp.y[k] / static_cast<double>(kSub));
+  return out;
+}
+
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
                         const std::function<void(const Fragment&)>& emit) {
   if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
     throw ArgumentError("rasterize: viewport must be 1 … 16384 pixels a side");
+  (void)sample_positions(o.samples);  // checks the count
+  const SamplePattern& sp = sample_pattern(o.samples);
   raster::ClipVertex poly[raster::kMaxClipped];
   const int n = raster::clip_triangle(clip, poly, o.clip_plane ? &*o.clip_plane : nullptr);
   raster::WinVertex win[raster::kMaxClipped];
@@ -21,18 +35,22 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
     const int idx[3] = {0, i, i + 1};
     const raster::WinVertex w3[3] = {win[0], win[i], win[i + 1]};
     raster::Setup s;
-    if (!raster::setup(w3, o.cull_back, o.width, o.height, s)) continue;
-    raster::scan(s, 0, 0, o.width - 1, o.height - 1, [&](int x, int y) {
+    if (!raster::setup(w3, o.cull_back, o.width, o.height, s, o.samples > 1)) continue;
+    const auto fragment = [&](int x, int y, unsigned mask) {
       const double cx = x + 0.5, cy = y + 0.5;
       // Coverage was decided on the snapped grid; the weights come from the exact window
       // coordinates, so that interpolated points land on the pixel center's ray.
       const Vec3 b = raster::perspective_weights(s, cx, cy);
       Fragment f;
-      f.x = x, f.y = y, f.front = s.front;
+      f.x = x, f.y = y, f.front = s.front, f.mask = mask;
       f.depth = raster::depth_at(s, cx, cy);
       f.bary = b[0] * poly[idx[0]].bary + b[1] * poly[idx[1]].bary + b[2] * poly[idx[2]].bary;
       emit(f);
-    });
+    };
+    if (o.samples == 1)
+      raster::scan(s, 0, 0, o.width - 1, o.height - 1, [&](int x, int y) { fragment(x, y, 1u); });
+    else
+      raster::scan_samples(s, sp, 0, 0, o.width - 1, o.height - 1, fragment);
   }
 }
 

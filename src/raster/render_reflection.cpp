@@ -85,6 +85,7 @@ void Renderer::prepare_environment(std::size_t oi, const Vec3& lo, const Vec3& h
   sub.progress = nullptr;
   Pass inner;
   inner.lights = pass_.lights;
+  inner.footprint = pass_.footprint;
   inner.reflections = false;
   inner.exclude = static_cast<int>(oi);
   if (m.reflection == Reflection::capture) {

@@ -32,6 +32,7 @@ void Renderer::setup_chunks() {
   const bool flip = pass_.flip_winding;
   const Vec4* user_plane = pass_.clip_plane ? &*pass_.clip_plane : nullptr;
   const int W = st_.width, H = st_.height;
+  const bool multisample = st_.samples > 1;
   detail::parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
     Chunk& c = chunks_[static_cast<std::size_t>(ci)];
     const Prepared& P = objects_[static_cast<std::size_t>(c.object)];
@@ -40,7 +41,7 @@ void Renderer::setup_chunks() {
       Tri t;
       // A mirrored pass culls the other winding: set up the triangle with its vertices swapped
       // (the weights follow the slots, so the mapping back to the triangle stays right).
-      if (!raster::setup(w, cull && !flip, W, H, t.s)) return;
+      if (!raster::setup(w, cull && !flip, W, H, t.s, multisample)) return;
       if (cull && flip && t.s.front) return;
       t.object = c.object, t.triangle = triangle, t.clip = clip;
       c.tris.push_back(t);

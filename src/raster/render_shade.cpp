@@ -77,8 +77,9 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     u[k] = q.x(), v[k] = q.y();
     if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
       int f2;
-      const Vec2 du = param_at(*fr.tri, cx + 1, cy, f2, false) - q,
-                 dv = param_at(*fr.tri, cx, cy + 1, f2, false) - q;
+      const double h = pass_.footprint;
+      const Vec2 du = param_at(*fr.tri, cx + h, cy, f2, false) - q,
+                 dv = param_at(*fr.tri, cx, cy + h, f2, false) - q;
       const Surface& sf = ob.surface.face(face[k]);
       std::optional<UVSample> uv;
       if (ob.surface.bump_in_uv_space) uv = sf.texture_coordinates(q.x(), q.y());

@@ -1,75 +1,289 @@
-// One tile: visibility of the opaque objects by exact edge functions and the depth test, their
-// shading batched per object, the background, then the translucent objects.
+// One tile: visibility of the opaque objects by exact edge functions and the depth test at
+// every sample, their shading batched per object (once per pixel per triangle), the background,
+// the translucent objects, and the resolve of the samples into the framebuffer.
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <limits>
 
 #include "detail/pipeline.hpp"
 
 namespace wrinkle::detail::pipeline {
 
+// Whether two triangles of the same object are one smooth piece of its surface: pieces of one
+// clipped triangle, or triangles sharing a vertex (and, in a grid tessellation, a face; a mesh
+// drawn as it is shares vertices only where it is welded, i.e. where its normals and texture
+// coordinates are continuous).
+bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
+  if (a.object != b.object) return false;
+  if (a.triangle == b.triangle) return true;
+  const Prepared& P = objects_[static_cast<std::size_t>(a.object)];
+  const auto& ta = P.t.mesh.triangles[static_cast<std::size_t>(a.triangle)];
+  const auto& tb = P.t.mesh.triangles[static_cast<std::size_t>(b.triangle)];
+  bool shared = false;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      shared |= ta[static_cast<std::size_t>(i)] == tb[static_cast<std::size_t>(j)];
+  return shared && (P.direct || P.t.face[static_cast<std::size_t>(ta[0])] ==
+                                    P.t.face[static_cast<std::size_t>(tb[0])]);
+}
+
+// A pixel's fragments from `first` on (one per triangle): those of smooth neighbors become one,
+// covering all their samples and shaded for the triangle that won the most of them. GL shades
+// each triangle at the pixel center, extrapolating its attributes; here every fragment
+// evaluates the exact surface, so the fragments of triangles of one smooth piece would shade the
+// same point (clamped to their triangles, at most a pixel apart): one evaluation serves them.
+// Silhouettes, creases between faces, objects and unwelded edges keep their own fragments.
+void Renderer::merge_fragments(std::vector<Frag>& frags, std::size_t first) const {
+  for (std::size_t j = first + 1; j < frags.size();) {
+    std::size_t i = first;
+    while (i < j && !smooth_neighbors(*frags[i].tri, *frags[j].tri)) ++i;
+    if (i == j) {
+      ++j;
+      continue;
+    }
+    if (std::popcount(frags[j].mask) > std::popcount(frags[i].mask)) frags[i].tri = frags[j].tri;
+    frags[i].mask |= frags[j].mask;
+    frags.erase(frags.begin() + static_cast<std::ptrdiff_t>(j));
+  }
+}
+
 void Renderer::tile(int t, Framebuffer& fb) {
+  switch (st_.samples) {
+    case 2:
+      return tile_samples<2>(t, fb);
+    case 4:
+      return tile_samples<4>(t, fb);
+    case 8:
+      return tile_samples<8>(t, fb);
+    default:
+      return tile_samples<1>(t, fb);
+  }
+}
+
+template <int S>
+void Renderer::tile_samples(int t, Framebuffer& fb) {
   const int tx = t % tiles_x_, ty = t / tiles_x_;
   const int x0 = tx * kTile, y0 = ty * kTile;
   const int x1 = std::min(st_.width, x0 + kTile) - 1, y1 = std::min(st_.height, y0 + kTile) - 1;
+  const raster::SamplePattern& sp = raster::sample_pattern(S);
   const std::size_t npix =
       static_cast<std::size_t>(x1 - x0 + 1) * static_cast<std::size_t>(y1 - y0 + 1);
+  const std::size_t nsamples = npix * static_cast<std::size_t>(S);
   thread_local std::vector<double> depth;
-  thread_local std::vector<const Tri*> id;
+  // Per sample the visible triangle, as 1 + its index in `tris` (0: none): half the memory
+  // traffic of a pointer per sample.
+  thread_local std::vector<std::uint32_t> id;
+  thread_local std::vector<const Tri*> tris;
+  tris.clear();
   thread_local std::vector<Frag> frags;
   thread_local std::vector<Eigen::Vector4d> colors;
-  depth.assign(npix, std::numeric_limits<double>::infinity());
-  id.assign(npix, nullptr);
-  const TileView view{x0, y0, x1, y1, depth, frags, colors};
-  // Visibility of the opaque objects, in submission order.
+  thread_local std::vector<std::uint8_t> color8;
+  thread_local std::vector<float> colorf;
+  thread_local std::vector<std::uint8_t> uniform;
+  depth.assign(nsamples, std::numeric_limits<double>::infinity());
+  id.assign(nsamples, 0);
+  if (fb.target == RenderTarget::rgba8)
+    color8.resize(4 * nsamples);
+  else
+    colorf.resize(4 * nsamples);
+  const TileView view{x0, y0, x1, y1, sp, depth, frags, colors, color8, colorf, uniform};
+  // Visibility of the opaque objects, in submission order, at every sample.
   for (const Chunk& c : chunks_) {
     if (objects_[static_cast<std::size_t>(c.object)].translucent) continue;
     for (std::uint32_t k = c.bin_offset[static_cast<std::size_t>(t)];
          k < c.bin_offset[static_cast<std::size_t>(t) + 1]; ++k) {
       const Tri& tr = c.tris[c.bin_items[k]];
-      raster::scan(tr.s, x0, y0, x1, y1, [&](int x, int y) {
-        const double z = raster::depth_at(tr.s, x + 0.5, y + 0.5);
-        const std::size_t p = view.local(x, y);
-        if (z < depth[p]) depth[p] = z, id[p] = &tr;
+      const SampleDepths<S> sd(tr.s, sp);
+      tris.push_back(&tr);
+      const auto me = static_cast<std::uint32_t>(tris.size());
+      cover<S>(tr.s, sp, x0, y0, x1, y1, [&](int x, int y, unsigned mask) {
+        const std::size_t p = view.sample(x, y, 0);
+        double z[S];
+        sd.at(tr.s, x, y, z);
+        for (int j = 0; j < S; ++j)
+          if ((mask >> j & 1) && z[j] < depth[p + static_cast<std::size_t>(j)])
+            depth[p + static_cast<std::size_t>(j)] = z[j], id[p + static_cast<std::size_t>(j)] = me;
       });
     }
   }
-  // Shading, batched per object.
-  long long shaded = 0;
-  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
-    frags.clear();
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const Tri* tr = id[view.local(x, y)];
-        if (tr && tr->object == static_cast<int>(oi))
-          frags.push_back({x, y, tr, depth[view.local(x, y)]});
-      }
-    if (frags.empty()) continue;
-    shade(objects_[oi], frags, colors);
-    for (std::size_t k = 0; k < frags.size(); ++k) {
-      Eigen::Vector4d c = colors[k];
-      c[3] = 1;  // opaque
-      store(fb, pixel(frags[k].x, frags[k].y), c);
+  constexpr unsigned full = (1u << S) - 1;
+  // A pixel one fragment covers wholly holds its color in sample 0 only and is marked uniform:
+  // the resolve copies it (the mean of equal samples is that value exactly, sRGB included). Not
+  // when translucent objects will blend into the samples.
+  const bool compact = S > 1 && translucent_order_.empty();
+  uniform.assign(compact ? npix : 0, 0);
+  // Colors into the samples a fragment covers: bytes as the target stores them, or floats.
+  const auto put8 = [&](const Frag& f, const Rgba8& v) {
+    std::uint8_t* out = &color8[4 * view.sample(f.x, f.y, 0)];
+    if (compact && f.mask == full) {
+      uniform[view.local(f.x, f.y)] = 1;
+      std::memcpy(out, v.data(), 4);
+    } else if (f.mask == full) {
+      for (int j = 0; j < S; ++j) std::memcpy(out + 4 * j, v.data(), 4);
+    } else {
+      for (int j = 0; j < S; ++j)
+        if (f.mask >> j & 1) std::memcpy(out + 4 * j, v.data(), 4);
     }
-    shaded += static_cast<long long>(frags.size());
-  }
-  const bool env_bg = st_.background_environment && world_.environment;
-  const Rgba8 clear8 = to_rgba8(fb, st_.clear);  // encoded on an sRGB target, as GL does
+  };
+  const auto put = [&](const Frag& f, const Eigen::Vector4d& c) {
+    if (fb.target == RenderTarget::rgba8) return put8(f, to_rgba8(fb, c));
+    const float v[4] = {static_cast<float>(c[0]), static_cast<float>(c[1]),
+                        static_cast<float>(c[2]), static_cast<float>(c[3])};
+    float* out = &colorf[4 * view.sample(f.x, f.y, 0)];
+    const bool one = compact && f.mask == full;
+    if (one) uniform[view.local(f.x, f.y)] = 1;
+    for (int j = 0; j < (one ? 1 : S); ++j)
+      if (f.mask >> j & 1) std::memcpy(out + 4 * j, v, sizeof v);
+  };
+  // Fragments: per pixel one per distinct triangle among its samples (in sample order),
+  // covering the samples that triangle won; then grouped by object (a stable counting sort)
+  // and shaded in batches, once per pixel per triangle. Pixels with uncovered samples go to
+  // the background list.
+  thread_local std::vector<Frag> all;
+  thread_local std::vector<Frag> empty;
+  all.clear(), empty.clear();
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
-      if (id[view.local(x, y)]) continue;
-      const std::size_t p = pixel(x, y);
-      if (env_bg)
-        store(fb, p, background(x, y));
-      else if (fb.target == RenderTarget::rgba8)
-        std::copy(clear8.begin(), clear8.end(), &fb.rgba8[4 * p]);
-      else
-        for (std::size_t k = 0; k < 4; ++k)
-          fb.rgbaf[4 * p + k] = static_cast<float>(st_.clear[static_cast<Eigen::Index>(k)]);
+      const std::uint32_t* ids = &id[view.sample(x, y, 0)];
+      bool same = true;
+      for (int j = 1; j < S; ++j) same &= ids[j] == ids[0];
+      if (same) {
+        if (ids[0])
+          all.push_back({x, y, tris[ids[0] - 1], full});
+        else
+          empty.push_back({x, y, nullptr, full});
+        continue;
+      }
+      const std::size_t first = all.size();
+      unsigned none = 0;
+      for (int j = 0; j < S; ++j) {
+        if (!ids[j]) {
+          none |= 1u << j;
+          continue;
+        }
+        std::size_t f = first;
+        const Tri* tr = tris[ids[j] - 1];
+        while (f < all.size() && all[f].tri != tr) ++f;
+        if (f == all.size()) all.push_back({x, y, tr, 0u});
+        all[f].mask |= 1u << j;
+      }
+      // Triangles of one smooth piece of surface meet inside the pixel: one fragment, shaded
+      // for the triangle with the most samples (see merge_fragments).
+      if (all.size() - first > 1) merge_fragments(all, first);
+      if (none) empty.push_back({x, y, nullptr, none});
     }
-  shaded += draw_translucent(t, view, fb);
+  thread_local std::vector<std::size_t> start, fill;
+  const std::size_t nobj = objects_.size();
+  std::span<const Frag> grouped(all);
+  start.assign(nobj + 1, 0);
+  if (nobj == 1) {
+    start[1] = all.size();
+  } else if (nobj > 1) {
+    for (const Frag& f : all) ++start[static_cast<std::size_t>(f.tri->object) + 1];
+    for (std::size_t i = 0; i < nobj; ++i) start[i + 1] += start[i];
+    fill.assign(start.begin(), start.end() - 1);
+    frags.resize(all.size());
+    for (const Frag& f : all) frags[fill[static_cast<std::size_t>(f.tri->object)]++] = f;
+    grouped = frags;
+  }
+  long long shaded = 0;
+  for (std::size_t oi = 0; oi < nobj; ++oi) {
+    const std::size_t b = start[oi], e = start[oi + 1];
+    if (b == e) continue;
+    const std::span<const Frag> batch = grouped.subspan(b, e - b);
+    shade(objects_[oi], batch, colors);
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      Eigen::Vector4d c = colors[k];
+      c[3] = 1;  // opaque
+      put(batch[k], c);
+    }
+    shaded += static_cast<long long>(batch.size());
+  }
+  // The background where no opaque object is: the clear color (encoded on an sRGB target, as GL
+  // does) or the environment at the pixel center.
+  const bool env_bg = st_.background_environment && world_.environment;
+  const Rgba8 clear8 = to_rgba8(fb, st_.clear);
+  for (const Frag& f : empty) {
+    if (env_bg)
+      put(f, background(f.x, f.y));
+    else if (fb.target == RenderTarget::rgba8)
+      put8(f, clear8);
+    else
+      put(f, st_.clear);
+  }
+  shaded += draw_translucent<S>(t, view, fb);
+  resolve<S>(view, fb);
   if (stats_) {
 #pragma omp atomic
     stats_->fragments_shaded += shaded;
+  }
+}
+
+// The tile's samples into the framebuffer: a box filter. RGBA8: the mean rounded to nearest
+// (ties up); on an sRGB target the color channels are decoded, averaged in linear and encoded;
+// float: the mean in float.
+template <int S>
+void Renderer::resolve(const TileView& v, Framebuffer& fb) const {
+  const std::size_t row = static_cast<std::size_t>(v.x1 - v.x0 + 1);
+  for (int y = v.y0; y <= v.y1; ++y) {
+    const std::size_t p = pixel(v.x0, y), q = v.local(v.x0, y);
+    if constexpr (S == 1) {
+      if (fb.target == RenderTarget::rgba8)
+        std::copy_n(&v.color8[4 * q], 4 * row, &fb.rgba8[4 * p]);
+      else
+        std::copy_n(&v.colorf[4 * q], 4 * row, &fb.rgbaf[4 * p]);
+      continue;
+    }
+    const unsigned half = static_cast<unsigned>(S) / 2, n = static_cast<unsigned>(S);
+    if (fb.target == RenderTarget::rgba8) {
+      const std::uint8_t* in = &v.color8[4 * q * n];
+      std::uint8_t* out = &fb.rgba8[4 * p];
+      const std::uint8_t* same = v.uniform.empty() ? nullptr : &v.uniform[q];
+      for (std::size_t i = 0; i < row; ++i, in += 4 * n, out += 4) {
+        if (same && same[i]) {
+          std::memcpy(out, in, 4);
+        } else if (fb.srgb) {
+          double r = 0, g = 0, b = 0;
+          unsigned a = 0;
+          for (unsigned j = 0; j < n; ++j)
+            r += srgb_decode8(in[4 * j]), g += srgb_decode8(in[4 * j + 1]),
+                b += srgb_decode8(in[4 * j + 2]), a += in[4 * j + 3];
+          out[0] = srgb_encode8(r / n), out[1] = srgb_encode8(g / n), out[2] = srgb_encode8(b / n);
+          out[3] = static_cast<std::uint8_t>((a + half) / n);
+        } else {
+          // The four channels summed at once in 16-bit lanes of a 64-bit word (bytes 0 and 2 in
+          // lanes 0 and 1, bytes 1 and 3 in lanes 2 and 3; at most 8 · 255 each), rounded and
+          // divided by the power of two S in place: what a lane's shift lets in from the lane
+          // above lands above its low byte and is masked away.
+          constexpr int shift = std::countr_zero(static_cast<unsigned>(S));
+          std::uint64_t acc = 0x0001000100010001ull * half;
+          for (unsigned j = 0; j < n; ++j) {
+            std::uint32_t w;
+            std::memcpy(&w, in + 4 * j, 4);
+            acc += (w & 0x00FF00FFu) | (static_cast<std::uint64_t>(w & 0xFF00FF00u) << 24);
+          }
+          const std::uint64_t r = (acc >> shift) & 0x00FF00FF00FF00FFull;
+          const std::uint32_t w = static_cast<std::uint32_t>(r & 0x00FF00FFu) |
+                                  static_cast<std::uint32_t>((r >> 24) & 0xFF00FF00u);
+          std::memcpy(out, &w, 4);
+        }
+      }
+    } else {
+      const float* in = &v.colorf[4 * q * n];
+      float* out = &fb.rgbaf[4 * p];
+      const std::uint8_t* same = v.uniform.empty() ? nullptr : &v.uniform[q];
+      for (std::size_t i = 0; i < row; ++i, in += 4 * n, out += 4)
+        for (int c = 0; c < 4; ++c) {
+          if (same && same[i]) {
+            out[c] = in[c];
+            continue;
+          }
+          double sum = 0;
+          for (unsigned j = 0; j < n; ++j) sum += in[4 * j + static_cast<unsigned>(c)];
+          out[c] = static_cast<float>(sum / n);
+        }
+    }
   }
 }
 

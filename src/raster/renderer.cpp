@@ -36,6 +36,8 @@ void Renderer::run() {
   if (W < 1 || H < 1 || W > 16384 || H > 16384)
     throw ArgumentError("render: width and height must be 1 … 16384, got " + std::to_string(W) +
                         " x " + std::to_string(H));
+  if (st_.samples != 1 && st_.samples != 2 && st_.samples != 4 && st_.samples != 8)
+    throw ArgumentError("render: samples must be 1, 2, 4 or 8, got " + std::to_string(st_.samples));
   if (!pass_.view.allFinite() || !pass_.projection.allFinite())
     throw ArgumentError("render: the camera has a non-finite matrix");
   for (const WorldLight& l : pass_.lights)
@@ -117,6 +119,49 @@ Pass main_pass(const World& world, const Mat4& view, const Mat4& projection) {
   return pass;
 }
 
+// The main pass into ws.fb; supersampled (RenderSettings::supersample) as K × K passes, each
+// with its projection shifted by a sub-pixel offset in window space, into a float target,
+// summed in double and stored once.
+const Framebuffer& render_main(Workspace& ws, const World& world, const Mat4& view,
+                               const Mat4& projection, const RenderSettings& st,
+                               RenderStats* stats) {
+  const int K = st.supersample;
+  if (K < 1 || K > 64)
+    throw ArgumentError("render: supersample must be 1 … 64, got " + std::to_string(K));
+  if (K == 1) return render_into(ws, world, st, main_pass(world, view, projection), stats);
+  if (st.samples != 1)
+    throw ArgumentError("render: supersample " + std::to_string(K) + " needs samples 1, got " +
+                        std::to_string(st.samples) + " (the supersampled image is the reference)");
+  RenderSettings sub = st;
+  sub.supersample = 1;
+  sub.target = RenderTarget::float32;
+  sub.framebuffer_srgb = false;
+  const int passes = K * K;
+  int done = 0;
+  if (st.progress) sub.progress = [&](double f) { st.progress((done + f) / passes); };
+  std::vector<double> sum;
+  for (int j = 0; j < K; ++j)
+    for (int i = 0; i < K; ++i, ++done) {
+      // Window x moves by dx pixels when clip x moves by 2 dx w / W.
+      Mat4 shift = Mat4::Identity();
+      shift(0, 3) = (2 * ((i + 0.5) / K - 0.5)) / st.width;
+      shift(1, 3) = (2 * ((j + 0.5) / K - 0.5)) / st.height;
+      Pass pass = main_pass(world, view, shift * projection);
+      pass.footprint = 1.0 / K;
+      const Framebuffer& fb = render_into(ws, world, sub, pass, stats);
+      if (sum.empty()) sum.assign(fb.rgbaf.size(), 0.0);
+      for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += fb.rgbaf[k];
+    }
+  Framebuffer& fb = ws.fb;
+  fb.target = st.target;
+  fb.srgb = st.framebuffer_srgb && st.target == RenderTarget::rgba8;
+  if (fb.target == RenderTarget::rgba8) fb.rgba8.resize(sum.size()), fb.rgbaf.clear();
+  for (std::size_t p = 0; p < sum.size() / 4; ++p)
+    store(fb, p,
+          Eigen::Vector4d(sum[4 * p], sum[4 * p + 1], sum[4 * p + 2], sum[4 * p + 3]) / passes);
+  return fb;
+}
+
 }  // namespace wrinkle::detail::pipeline
 
 namespace wrinkle::raster {
@@ -134,21 +179,23 @@ RenderCache& RenderCache::operator=(RenderCache&&) noexcept = default;
 Image render(const World& world, const Mat4& view, const Mat4& projection,
              const RenderSettings& settings, RenderStats* stats, RenderCache* cache) {
   if (stats) *stats = {};
-  const Pass pass = main_pass(world, view, projection);
-  if (!cache) return render_pass(world, settings, pass, stats);
-  return to_image(render_into(cache->impl().ws, world, settings, pass, stats));
+  if (!cache) {
+    Workspace ws;
+    return to_image(render_main(ws, world, view, projection, settings, stats));
+  }
+  return to_image(render_main(cache->impl().ws, world, view, projection, settings, stats));
 }
 
 Rgba8Image render_rgba8(const World& world, const Mat4& view, const Mat4& projection,
                         RenderSettings settings, RenderStats* stats, RenderCache* cache) {
   if (stats) *stats = {};
   settings.target = RenderTarget::rgba8;
-  const Pass pass = main_pass(world, view, projection);
   if (!cache) {
-    Framebuffer fb = render_framebuffer(world, settings, pass, stats);
-    return {fb.W, fb.H, std::move(fb.rgba8)};
+    Workspace ws;
+    render_main(ws, world, view, projection, settings, stats);
+    return {ws.fb.W, ws.fb.H, std::move(ws.fb.rgba8)};
   }
-  const Framebuffer& fb = render_into(cache->impl().ws, world, settings, pass, stats);
+  const Framebuffer& fb = render_main(cache->impl().ws, world, view, projection, settings, stats);
   return {fb.W, fb.H, fb.rgba8};
 }
 
@@ -157,8 +204,7 @@ void render_rgba8(const World& world, const Mat4& view, const Mat4& projection,
                   RenderStats* stats) {
   if (stats) *stats = {};
   settings.target = RenderTarget::rgba8;
-  const Framebuffer& fb =
-      render_into(cache.impl().ws, world, settings, main_pass(world, view, projection), stats);
+  const Framebuffer& fb = render_main(cache.impl().ws, world, view, projection, settings, stats);
   out.width = fb.W, out.height = fb.H;
   out.data.resize(fb.rgba8.size());
   std::copy(fb.rgba8.begin(), fb.rgba8.end(), out.data.begin());

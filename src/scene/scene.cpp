@@ -611,6 +611,16 @@ Scene scene_from(const json& j, const Context& cx) {
         s.choice_or("background", {"clear", "environment"}) == "environment";
     sc.settings.target = s.choice_or("target", kRenderTargetNames, RenderTarget::rgba8);
     sc.settings.framebuffer_srgb = s.bool_or("framebuffer_srgb", false);
+    sc.settings.samples = static_cast<int>(s.integer_or("samples", 1, 1, 8));
+    if (sc.settings.samples == 3 || (sc.settings.samples > 4 && sc.settings.samples < 8))
+      throw SpecError(s.at("samples"), "must be 1, 2, 4 or 8 (MSAA samples per pixel), got " +
+                                           std::to_string(sc.settings.samples));
+    sc.settings.supersample = static_cast<int>(s.integer_or("supersample", 1, 1, 64));
+    if (sc.settings.supersample > 1 && sc.settings.samples > 1)
+      throw SpecError(s.at("supersample"),
+                      "the supersampled reference is rendered with "
+                      "samples 1, got samples " +
+                          std::to_string(sc.settings.samples));
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }

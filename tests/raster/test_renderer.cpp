@@ -609,11 +609,9 @@ TEST_CASE("sRGB stores are GL's formula to the bit, and decode-encode round trip
           "[render][srgb][issue19]") {
   std::mt19937_64 rng(19);
   std::uniform_real_distribution<double> any(-0.1, 1.1), dark(0, 0.01);
-  int checked = 0;
   for (int i = 0; i < 1 << 20; ++i) {
     const double l = i % 4 ? any(rng) : dark(rng);
     REQUIRE(srgb_encode8(l) == gl_srgb8(l));
-    ++checked;
   }
   // Around every step of the stored byte: 128 doubles on either side of where the formula's
   // inverse puts it (the true step lies within a few ulps of that).
@@ -633,7 +631,6 @@ TEST_CASE("sRGB stores are GL's formula to the bit, and decode-encode round trip
   CHECK(srgb_encode8(0.5) == 188);
   for (int k = 0; k < 256; ++k)
     CHECK(srgb_encode8(srgb_decode8(static_cast<std::uint8_t>(k))) == k);
-  CHECK(checked == 1 << 20);
 }
 
 TEST_CASE("An sRGB framebuffer encodes stores and the clear color, and blends in linear",

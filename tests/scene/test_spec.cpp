@@ -481,4 +481,11 @@ TEST_CASE("A scene's framebuffer_srgb encodes what it renders", "[spec][srgb][is
   CHECK(pixel("") == std::array<long, 4>{128, 128, 128, 128});
   CHECK(pixel(R"(,"framebuffer_srgb":true)") == std::array<long, 4>{188, 188, 188, 128});
   CHECK_THROWS_AS(pixel(R"(,"framebuffer_srgb":1)"), SpecError);
+  // MSAA and supersampling: the counts GL offers, and not both at once.
+  CHECK(pixel(R"(,"samples":4)") == pixel(""));  // a flat interior pixel: one fragment
+  CHECK(pixel(R"(,"supersample":3)") == pixel(""));
+  CHECK_THROWS_AS(pixel(R"(,"samples":3)"), SpecError);
+  CHECK_THROWS_AS(pixel(R"(,"samples":16)"), SpecError);
+  CHECK_THROWS_AS(pixel(R"(,"supersample":0)"), SpecError);
+  CHECK_THROWS_AS(pixel(R"(,"supersample":2,"samples":4)"), SpecError);
 }

@@ -14,6 +14,7 @@
 // (= round(a·b / 255)), then a saturating add or subtract.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -81,6 +82,15 @@ struct BlendState {
 };
 
 using Rgba8 = std::array<std::uint8_t, 4>;
+
+/// round(255 clamp(x, 0, 1)), ties up (NaN → 0): GL's conversion of a float to an 8-bit
+/// normalized value, without the library call.
+inline std::uint8_t unorm8(double x) {
+  const double y = std::clamp(x, 0.0, 1.0) * 255.0;  // NaN stays NaN; the test below drops it
+  if (!(y > 0)) return 0;
+  const int i = static_cast<int>(y);
+  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
+}
 
 /// Float blending: the formula, unclamped.
 Eigen::Vector4d blend(const BlendState& state, const Eigen::Vector4d& src,

@@ -19,10 +19,15 @@
 //   4. Each covered pixel gets z_w interpolated linearly in window space and perspective-correct
 //      barycentrics b_i = (λ_i / w_i) / Σ_j λ_j / w_j of the *original* triangle's vertices; the
 //      screen weights λ come from the unsnapped window coordinates (coverage alone is snapped).
+//   5. Multisampling (samples 2, 4 or 8): coverage is decided at each sample of the standard
+//      pattern (sample_positions) by the same edge functions and top-left rule; a pixel with
+//      any covered sample gets one fragment, with its depth and weights at the pixel center
+//      (as GL without sample shading) and the mask of its covered samples.
 #pragma once
 
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "wrinkle/raster/camera.hpp"
 
@@ -30,21 +35,29 @@ namespace wrinkle {
 inline namespace raster {
 
 struct Fragment {
-  int x, y;      ///< pixel
-  double depth;  ///< z_w in [0, 1]
-  Vec3 bary;     ///< perspective-correct barycentrics of the original vertices (sum 1)
-  bool front;    ///< counter-clockwise in window coordinates
+  int x, y;           ///< pixel
+  double depth;       ///< z_w in [0, 1]
+  Vec3 bary;          ///< perspective-correct barycentrics of the original vertices (sum 1)
+  bool front;         ///< counter-clockwise in window coordinates
+  unsigned mask = 1;  ///< bit k: sample k covered (1 at one sample per pixel: the center)
 };
 
 struct RasterOptions {
   int width = 0, height = 0;
   bool cull_back = false;
   std::optional<Vec4>
-      clip_plane;  ///< in clip coordinates; points with dot(plane, p) < 0 are cut away
+      clip_plane;   ///< in clip coordinates; points with dot(plane, p) < 0 are cut away
+  int samples = 1;  ///< 1, 2, 4 or 8 coverage samples per pixel
 };
 
+/// The standard sample positions of `samples` (1, 2, 4 or 8) per pixel, from the pixel's
+/// lower-left corner, in sample order; every one a multiple of 1/16 pixel. 1: the center;
+/// 4: (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875). ArgumentError otherwise.
+std::vector<Vec2> sample_positions(int samples);
+
 /// Rasterizes one triangle; `emit` is called once per covered pixel, only for pixels inside the
-/// viewport. Throws ArgumentError for a viewport outside 1 … 16384.
+/// viewport. Throws ArgumentError for a viewport outside 1 … 16384 or a sample count not 1, 2, 4
+/// or 8.
 void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& options,
                         const std::function<void(const Fragment&)>& emit);
 

@@ -141,6 +141,17 @@ struct RenderSettings {
   /// linear); blending decodes the destination, blends in linear (the float formula) and
   /// encodes the result. The float target is linear either way.
   bool framebuffer_srgb = false;
+  /// Multisampling as GL does it (1, 2, 4 or 8 samples per pixel, at the standard positions,
+  /// raster::sample_positions): coverage, the depth test and blending per sample; shading once
+  /// per pixel per triangle, at the pixel center with the (face, u, v) clamped to the triangle;
+  /// a box resolve (RGBA8: the mean rounded to nearest; sRGB: the mean of the decoded samples,
+  /// encoded; float: in float).
+  int samples = 1;
+  /// Supersampling, the reference of every anti-aliasing figure: K × K samples per pixel (at
+  /// ((i + ½)/K, (j + ½)/K)), each shaded at its own (face, u, v) with textures filtered over
+  /// its own 1/K-pixel footprint, each rendered to a float target, averaged in linear (a box),
+  /// then stored as the target stores. 1 … 64; K > 1 needs samples = 1.
+  int supersample = 1;
   int threads = 0;  ///< 0: thread_count() (WRINKLE_THREADS, else all hardware threads)
   /// Called once per tile with the fraction of tiles done, one call at a time: the fractions
   /// increase strictly and the last is exactly 1.0. A slow callback holds up the other threads.

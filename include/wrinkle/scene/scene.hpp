@@ -25,7 +25,8 @@ inline namespace scene {
 ///    "settings": {"width": 256, "height": 256, "clear": [r,g,b(,a)], "ambient": 0.1, "cull_back": true,
 ///                 "background": "clear" | "environment", "sort_translucent": true,
 ///                 "target": "rgba8" | "float", "framebuffer_srgb": false (GL_FRAMEBUFFER_SRGB
-///                 on an sRGB RGBA8 target: RenderSettings), "threads": 0 (all)}}
+///                 on an sRGB RGBA8 target: RenderSettings), "samples": 1 | 2 | 4 | 8 (MSAA),
+///                 "supersample": 1 (K: the K × K supersampled reference), "threads": 0 (all)}}
 /// MATERIAL: {"shading": "blinn-phong" | "phong" | "lambert", "albedo": [r,g,b] (0.8 gray),
 ///            "specular": 0, "shininess": 32, "bump": "exact" | "first-order" | "surface-gradient" | "none",
 ///            "texture": {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear" | "bilinear" | "nearest",

@@ -52,6 +52,9 @@ struct Pass {
   std::optional<Vec4> clip_plane;  // clip coordinates
   int exclude = -1;                // object left out
   bool reflections = true;         // false inside capture/mirror passes: no recursion
+  // Texture footprints reach this many pixels to the neighbor points (1; 1/K in the K × K
+  // passes of a supersampled render, whose samples are 1/K pixel apart).
+  double footprint = 1;
 };
 
 // An object ready to rasterize and shade.
@@ -98,19 +101,10 @@ struct Framebuffer {
   std::vector<float> rgbaf;
 };
 
-// round(clamp(x, 0, 1) · 255), ties away from zero (as std::lround), without the library call.
-inline std::uint8_t to_unorm8(double x) {
-  const double y =
-      std::clamp(x, 0.0, 1.0) * 255.0;  // NaN → 0 (clamp keeps it; the test below drops it)
-  if (!(y > 0)) return 0;
-  const int i = static_cast<int>(y);
-  return static_cast<std::uint8_t>(i + (y - i >= 0.5));
-}
-
 // An RGBA8 value of linear color c: rgb encoded on an sRGB target, alpha never.
 inline Rgba8 to_rgba8(const Framebuffer& fb, const Eigen::Vector4d& c) {
-  if (fb.srgb) return {srgb_encode8(c[0]), srgb_encode8(c[1]), srgb_encode8(c[2]), to_unorm8(c[3])};
-  return {to_unorm8(c[0]), to_unorm8(c[1]), to_unorm8(c[2]), to_unorm8(c[3])};
+  if (fb.srgb) return {srgb_encode8(c[0]), srgb_encode8(c[1]), srgb_encode8(c[2]), unorm8(c[3])};
+  return {unorm8(c[0]), unorm8(c[1]), unorm8(c[2]), unorm8(c[3])};
 }
 
 inline void store(Framebuffer& fb, std::size_t p, const Eigen::Vector4d& c) {
@@ -122,26 +116,65 @@ inline void store(Framebuffer& fb, std::size_t p, const Eigen::Vector4d& c) {
       fb.rgbaf[4 * p + static_cast<std::size_t>(k)] = static_cast<float>(c[k]);
 }
 
-// A fragment waiting for its shading: pixel and triangle.
+// A fragment waiting for its shading: pixel, triangle and the pixel's samples it covers.
 struct Frag {
   int x, y;
   const Tri* tri;
-  double z;
+  unsigned mask;  // bit k: sample k (1 at one sample per pixel)
 };
 
-// One tile's pixel rectangle [x0, x1] × [y0, y1] and its per-tile scratch (depth, fragments,
-// colors: thread-local buffers of the tile pass).
+// One tile's pixel rectangle [x0, x1] × [y0, y1] and its per-tile scratch (thread-local buffers
+// of the tile pass): per sample (samples per pixel, pixel-major) the depth and the color, as the
+// target stores it (RGBA8, encoded on an sRGB target, or float); the fragments and their colors.
 struct TileView {
   int x0, y0, x1, y1;
+  const raster::SamplePattern& pattern;
   std::vector<double>& depth;
   std::vector<Frag>& frags;
   std::vector<Eigen::Vector4d>& colors;
+  std::vector<std::uint8_t>& color8;
+  std::vector<float>& colorf;
+  std::vector<std::uint8_t>& uniform;  // per pixel (or empty): all samples in sample 0
   /// The pixel's index in the tile's buffers.
   std::size_t local(int x, int y) const {
     return static_cast<std::size_t>(y - y0) * static_cast<std::size_t>(x1 - x0 + 1) +
            static_cast<std::size_t>(x - x0);
   }
+  /// Sample k of the pixel.
+  std::size_t sample(int x, int y, int k) const {
+    return local(x, y) * static_cast<std::size_t>(pattern.count) + static_cast<std::size_t>(k);
+  }
 };
+
+// The depth plane at the samples of a pixel: at one sample depth_at the center, as always; at
+// several, the plane at the pixel's corner plus a step per sample, clamped to [0, 1] as GL
+// clamps depth.
+template <int S>
+struct SampleDepths {
+  double dz[S];
+  SampleDepths(const raster::Setup& s, const raster::SamplePattern& sp) {
+    constexpr double step = 1.0 / raster::kSub;
+    for (int k = 0; k < S; ++k) dz[k] = s.dzdx * (sp.x[k] * step) + s.dzdy * (sp.y[k] * step);
+  }
+  void at(const raster::Setup& s, int x, int y, double* z) const {
+    if constexpr (S == 1) {
+      z[0] = raster::depth_at(s, x + 0.5, y + 0.5);
+    } else {
+      const double c = s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]);
+      for (int k = 0; k < S; ++k) z[k] = std::clamp(c + dz[k], 0.0, 1.0);
+    }
+  }
+};
+
+// f(x, y, mask) for every pixel of the rectangle with a covered sample (scan() at one sample).
+template <int S, class F>
+inline void cover(const raster::Setup& s, const raster::SamplePattern& sp, int x0, int y0, int x1,
+                  int y1, F&& f) {
+  if constexpr (S == 1)
+    raster::scan(s, x0, y0, x1, y1, [&](int x, int y) { f(x, y, 1u); });
+  else
+    raster::scan_samples<S>(s, sp, x0, y0, x1, y1, f);
+}
 
 // The big buffers of a render, kept by a RenderCache for the next one.
 struct Workspace {
@@ -172,8 +205,15 @@ class Renderer {
   void prepare_environment(std::size_t oi, const Vec3& lo, const Vec3& hi);
   void setup_chunks();                // render_setup.cpp
   void tile(int t, Framebuffer& fb);  // render_tile.cpp
+  template <int S>
+  void tile_samples(int t, Framebuffer& fb);
+  template <int S>
+  void resolve(const TileView& v, Framebuffer& fb) const;
+  bool smooth_neighbors(const Tri& a, const Tri& b) const;
+  void merge_fragments(std::vector<Frag>& frags, std::size_t first) const;
   // render_translucency.cpp
-  long long draw_translucent(int t, const TileView& v, Framebuffer& fb);
+  template <int S>
+  long long draw_translucent(int t, const TileView& v, const Framebuffer& fb);
   /// The pixel's index in the framebuffer.
   std::size_t pixel(int x, int y) const {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(st_.width) +

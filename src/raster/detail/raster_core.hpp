@@ -21,6 +21,22 @@ inline constexpr std::int64_t kSub = 256;  // sub-pixel steps per pixel
 inline constexpr double kMaxSpan = 1e12;   // |x|, |y| ≤ kMaxSpan · w after near/far clipping
 inline constexpr int kMaxClipped = 10;     // 3 vertices + one per plane (7 planes)
 
+/// The standard multisample positions (those of GL implementations and Direct3D), in 1/256
+/// pixel from the pixel's lower-left corner: every one is a multiple of 1/16 pixel, so each
+/// lies exactly on the snapped grid. 1×: the center.
+struct SamplePattern {
+  int count;
+  std::int32_t x[8], y[8];
+};
+inline const SamplePattern& sample_pattern(int samples) {
+  static constexpr SamplePattern k1{1, {128}, {128}};
+  static constexpr SamplePattern k2{2, {192, 64}, {192, 64}};
+  static constexpr SamplePattern k4{4, {96, 224, 32, 160}, {32, 96, 160, 224}};
+  static constexpr SamplePattern k8{
+      8, {144, 112, 208, 80, 48, 16, 176, 240}, {80, 176, 144, 48, 208, 112, 240, 16}};
+  return samples == 8 ? k8 : samples == 4 ? k4 : samples == 2 ? k2 : k1;
+}
+
 /// Clips the polygon against the plane dot(plane, p) ≥ 0 (Sutherland–Hodgman).
 inline int clip_against(const ClipVertex* in, int n, ClipVertex* out, const Vec4& plane) {
   int m = 0;
@@ -121,8 +137,11 @@ inline std::int64_t edge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std:
 }
 
 /// Sets up a window-space triangle; false when it covers nothing (degenerate after snapping,
-/// culled, or outside the viewport).
-inline bool setup(const WinVertex (&v)[3], bool cull_back, int W, int H, Setup& s) {
+/// culled, or outside the viewport). With `multisample`, the pixel box holds every pixel the
+/// snapped triangle touches (any sample of it may be covered); otherwise the pixels whose
+/// center it may cover.
+inline bool setup(const WinVertex (&v)[3], bool cull_back, int W, int H, Setup& s,
+                  bool multisample = false) {
   std::int64_t X[3], Y[3];
   for (int i = 0; i < 3; ++i) {
     X[i] = round_half_away(v[i].x * kSub);
@@ -147,8 +166,14 @@ inline bool setup(const WinVertex (&v)[3], bool cull_back, int W, int H, Setup& 
     const std::int64_t dx = s.sx[b] - s.sx[a], dy = s.sy[b] - s.sy[a];
     s.bias[i] = (dy == 0 && dx < 0) || dy < 0 ? 0 : 1;
   }
-  const auto lo = [](std::int64_t q) { return static_cast<int>((q - kSub / 2 + kSub - 1) / kSub); };
-  const auto hi = [](std::int64_t q) { return static_cast<int>((q - kSub / 2) / kSub); };
+  // Pixels whose sample at offset o (1/256) can lie in [min, max]; floor division (q may be a
+  // hair below 0 after clipping).
+  const std::int64_t o_lo = multisample ? 1 : kSub / 2, o_hi = multisample ? kSub - 1 : kSub / 2;
+  const auto floor_div = [](std::int64_t q) {
+    return static_cast<int>(q >= 0 ? q / kSub : -((-q + kSub - 1) / kSub));
+  };
+  const auto lo = [&](std::int64_t q) { return floor_div(q - o_hi + kSub - 1); };
+  const auto hi = [&](std::int64_t q) { return floor_div(q - o_lo); };
   s.x0 = std::max(0, lo(std::min({s.sx[0], s.sx[1], s.sx[2]})));
   s.y0 = std::max(0, lo(std::min({s.sy[0], s.sy[1], s.sy[2]})));
   s.x1 = std::min(W - 1, hi(std::max({s.sx[0], s.sx[1], s.sx[2]})));
@@ -214,6 +239,42 @@ inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
     std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
     for (int x = x0; x <= x1; ++x) {
       if ((e0 | e1 | e2) >= 0) f(x, y);
+      e0 += dx[0], e1 += dx[1], e2 += dx[2];
+    }
+    row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
+  }
+}
+
+/// Calls f(x, y, mask) for every pixel inside [rx0, rx1] × [ry0, ry1] (inclusive) with a
+/// covered sample of `pattern`: bit k of mask is sample k. The same exact edge functions as
+/// scan(), evaluated at the samples (offsets from the pixel's corner, constant per edge). N:
+/// the pattern's sample count when known at compile time, else 0.
+template <int N = 0, class F>
+inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, int ry0, int rx1,
+                         int ry1, F&& f) {
+  const int x0 = std::max(s.x0, rx0), x1 = std::min(s.x1, rx1);
+  const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
+  if (x0 > x1 || y0 > y1) return;
+  const int n = N > 0 ? N : pattern.count;
+  std::int64_t dx[3], dy[3], row[3], off[3][8];
+  const std::int64_t px = static_cast<std::int64_t>(x0) * kSub,
+                     py = static_cast<std::int64_t>(y0) * kSub;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const std::int64_t ex = -(static_cast<std::int64_t>(s.sy[b]) - s.sy[a]),
+                       ey = static_cast<std::int64_t>(s.sx[b]) - s.sx[a];
+    dx[i] = ex * kSub, dy[i] = ey * kSub;
+    row[i] = edge(s.sx[a], s.sy[a], s.sx[b], s.sy[b], px, py) - s.bias[i];
+    for (int k = 0; k < n; ++k) off[i][k] = ex * pattern.x[k] + ey * pattern.y[k];
+  }
+  for (int y = y0; y <= y1; ++y) {
+    std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    for (int x = x0; x <= x1; ++x) {
+      unsigned mask = 0;
+      for (int k = 0; k < n; ++k)
+        mask |= static_cast<unsigned>(((e0 + off[0][k]) | (e1 + off[1][k]) | (e2 + off[2][k])) >= 0)
+                << k;
+      if (mask) f(x, y, mask);
       e0 += dx[0], e1 += dx[1], e2 += dx[2];
     }
     row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
