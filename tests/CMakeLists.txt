@@ -56,6 +56,20 @@ if(TARGET wrinkle_cli)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:wrinkle_cli>)
 endif()
 
+# The renderer against Mesa's llvmpipe (issue 19): MSAA and the sRGB framebuffer drawn by GL
+# through a surfaceless EGL context (scripts/setup installs the driver). Not in the sanitized
+# build: llvmpipe's JIT code is not instrumented.
+find_package(OpenGL COMPONENTS OpenGL EGL)
+if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND AND NOT WRINKLE_SANITIZE AND NOT WRINKLE_FUZZ)
+  add_executable(gl_agreement gl/gl_agreement.cpp)
+  target_link_libraries(gl_agreement PRIVATE wrinkle::wrinkle OpenGL::OpenGL OpenGL::EGL
+                        nlohmann_json::nlohmann_json wrinkle_flags)
+  add_test(NAME llvmpipe_agreement
+           COMMAND gl_agreement ${PROJECT_SOURCE_DIR}/bench/scenes/torus_bump.json)
+elseif(NOT WRINKLE_SANITIZE AND NOT WRINKLE_FUZZ)
+  message(WARNING "OpenGL/EGL not found: the llvmpipe agreement test is not built (scripts/setup)")
+endif()
+
 add_test(NAME layers_include_downward COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME layers_check_catches_upward_include
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_planted.sh ${PROJECT_SOURCE_DIR})

@@ -40,8 +40,14 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // (face, u, v) at window point (x, y). A pixel center covered on the snapped grid may lie a
   // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
   // displaced cube's edge), so the weights are clamped to the triangle and the result to the
-  // face's domain, which every vertex of the triangle lies in. `clamp` is false for the
-  // footprint's neighbor points, which are differences, not evaluation points.
+  // face's domain, which every vertex of the triangle lies in. With MSAA the center may lie
+  // well outside the triangle (a sample covered, the center not): GL extrapolates the
+  // attributes there, and so do the weights here (measured against llvmpipe's 4x render of
+  // bench/scenes/torus_bump.json, over the pixels 4x changes: 45.2 dB, clamping to the
+  // triangle 36.7 dB); the (u, v) is still clamped to the face's domain, where the surface is
+  // defined. `clamp` is false for the footprint's neighbor points, which are differences, not
+  // evaluation points.
+  const bool extrapolate = st_.samples > 1;
   const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp) {
     Vec3 b = raster::perspective_weights(t.s, x, y);
     if (t.clip >= 0) {
@@ -51,7 +57,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
               .clip_bary[static_cast<std::size_t>(t.clip)];
       b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
     }
-    if (clamp && (b.array() < 0).any()) {
+    if (clamp && !extrapolate && (b.array() < 0).any()) {
       b = b.cwiseMax(0.0);
       b /= b.sum();  // > 0: the weights summed to 1 before clamping
     }
@@ -60,7 +66,9 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       f = t.triangle;
       q = Vec2(b[1], b[2]);
       // Clamped weights are ≥ 0 and sum to 1: only u + v can be past 1, by a rounding.
-      return clamp && q.x() + q.y() > 1 ? ob.surface.clamp_to_face(f, q) : q;
+      return clamp && (q.x() + q.y() > 1 || (extrapolate && (q.x() < 0 || q.y() < 0)))
+                 ? ob.surface.clamp_to_face(f, q)
+                 : q;
     } else {
       const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
       f = P.t.face[static_cast<std::size_t>(tri[0])];

@@ -11,12 +11,20 @@
 namespace wrinkle::detail::pipeline {
 
 // Whether two triangles of the same object are one smooth piece of its surface: pieces of one
-// clipped triangle, or triangles sharing a vertex (and, in a grid tessellation, a face; a mesh
-// drawn as it is shares vertices only where it is welded, i.e. where its normals and texture
-// coordinates are continuous).
+// clipped triangle, or triangles of screen areas within 1.25x of each other that share a vertex
+// (and, in a grid tessellation, a face; a mesh drawn as it is shares vertices only where it is
+// welded, i.e. where its normals and texture coordinates are continuous). Measured on
+// bench/scenes/torus_bump.json at 4x against llvmpipe over the pixels 4x changes: 53 dB, and
+// 777k fragments against 760k at 1x; merging regardless of area 45 dB (767k), not merging 54 dB
+// (1.19 M fragments).
 bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
   if (a.object != b.object) return false;
   if (a.triangle == b.triangle) return true;
+  // Similar screen areas: a neighbor much smaller on screen (grazing, at a silhouette)
+  // extrapolates to quite another (u, v) at the pixel center, and GL averages its color in.
+  constexpr double kRatio = 1.25;
+  const double ratio = a.s.inv_area / b.s.inv_area;
+  if (!(ratio < kRatio && ratio * kRatio > 1)) return false;
   const Prepared& P = objects_[static_cast<std::size_t>(a.object)];
   const auto& ta = P.t.mesh.triangles[static_cast<std::size_t>(a.triangle)];
   const auto& tb = P.t.mesh.triangles[static_cast<std::size_t>(b.triangle)];
