@@ -50,6 +50,15 @@ inline Args parse(int argc, char** argv, int default_size = 384) {
   return a;
 }
 
+/// What the gallery renders with: as a display shows it, 4x MSAA into an sRGB framebuffer
+/// (shading linear, stores encoded by GL's formula).
+inline RenderSettings display_settings() {
+  RenderSettings s;
+  s.samples = 4;
+  s.framebuffer_srgb = true;
+  return s;
+}
+
 /// A checklist: each check prints PASS/FAIL with its numbers.
 class Checks {
  public:

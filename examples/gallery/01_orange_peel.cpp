@@ -18,7 +18,7 @@ int main(int argc, char** argv) try {
   w.objects.push_back(ball);
   w.lights = {{Vec3(3, 4, 3), Vec3(1, 1, 1), false}};
   const Mat4 view = translate(Vec3(0, 0, -3.4)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 1);
   const Image smooth = render(w, view, proj, s);

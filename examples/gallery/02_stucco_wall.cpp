@@ -17,7 +17,7 @@ int main(int argc, char** argv) try {
   wall.resolution = 4;  // a coarse mesh: the shading is per pixel, exact
   w.objects.push_back(wall);
   const Mat4 view = translate(Vec3(0, 0, -2.6)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 0.05;
   w.lights = {{Vec3(1, 0.25, 0.28).normalized(), Vec3(1, 1, 1), true}};  // 15° above the wall

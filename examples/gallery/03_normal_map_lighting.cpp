@@ -27,7 +27,7 @@ int main(int argc, char** argv) try {
   sq.resolution = 1;
   w.objects.push_back(sq);
   const Mat4 view = translate(Vec3(0, 0, -2.7)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 0.15;
   const Vec3 left = Vec3(-1, 0, 0.6).normalized(), right = Vec3(1, 0, 0.6).normalized();

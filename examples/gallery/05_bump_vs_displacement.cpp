@@ -20,7 +20,7 @@ int main(int argc, char** argv) try {
   w.lights = {{Vec3(3, 3, 4), Vec3(1, 1, 1), false}};
   const Mat4 view = translate(Vec3(0, 0, -3.6)) * rotate(0, -70),
              proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 0);  // alpha 0 marks the background
   s.threads = 0;

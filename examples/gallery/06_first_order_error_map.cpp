@@ -39,7 +39,7 @@ int main(int argc, char** argv) try {
   ob.resolution = 64, ob.resolution_v = 32;
   w.objects.push_back(ob);
   const Mat4 view = translate(Vec3(0, 0, -4.3)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 1;  // the color is the map: no lighting
   s.clear = Vec4(0.08, 0.08, 0.1, 1);

@@ -41,7 +41,7 @@ int main(int argc, char** argv) try {
   const Vec3 eye(0.0, -0.85, 0.1);
   const Mat4 view = look_at(eye, Vec3(0, 0.25, 0), Vec3(0, 0, 1)),
              proj = perspective(45, 1, 0.05, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 1;  // flat walls: the color is the albedo
   s.cull_back = false;

@@ -16,7 +16,7 @@ int main(int argc, char** argv) try {
   // The cube map: the sky alone, captured from the origin.
   World sky_only;
   sky_only.environment = lat_long;
-  RenderSettings cs;
+  RenderSettings cs = display_settings();
   cs.threads = 0;
   const auto cube =
       std::make_shared<CubeMap>(capture_cube_map(sky_only, view, Vec3::Zero(), 128, cs));
@@ -45,7 +45,7 @@ int main(int argc, char** argv) try {
   ob.material.reflection = Reflection::environment;
   ob.material.reflectivity = 0.9;
   ob.material.albedo = Vec3(0.3, 0.3, 0.3);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.background_environment = true;
   s.target = RenderTarget::float32;

@@ -47,7 +47,7 @@ int main(int argc, char** argv) try {
        3);                                                                              // −y
   wall(translate(Vec3(lo.x(), lo.y(), hi.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 4);  // +z
   wall(translate(Vec3(lo.x(), lo.y(), lo.z())) * scale(Vec3(ext.x(), ext.y(), 1)), 5);  // −z
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 1;
   s.cull_back = false;

@@ -2,7 +2,7 @@
 // nearest first. Left: sorted back to front (the renderer's default) with "over" blending
 // (SRC_ALPHA, ONE_MINUS_SRC_ALPHA); middle: the same unsorted — where squares overlap, the far
 // one is blended over the near one, wrongly; right: additive blending (SRC_ALPHA, ONE), which
-// commutes, so order does not matter. All on RGBA8 with GL's 8-bit arithmetic.
+// commutes, so order does not matter. 4x MSAA into an sRGB framebuffer, blended in linear.
 #include "../gallery.hpp"
 
 using namespace gallery;
@@ -24,7 +24,7 @@ int main(int argc, char** argv) try {
   floor.material.solid = make_solid_field(checker);
   w.objects.push_back(floor);
   const Mat4 view = translate(Vec3(0, 0, -3)) * rotate(0, -20), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.ambient = 1;
   s.cull_back = false;
@@ -48,7 +48,7 @@ int main(int argc, char** argv) try {
     const Image m = render(one, view, proj, so);
     for (int y = 0; y < a.size; ++y)
       for (int x = 0; x < a.size; ++x)
-        cover[static_cast<std::size_t>(y * a.size + x)] += m.at(x, y, 3) > 0.5f;
+        cover[static_cast<std::size_t>(y * a.size + x)] += m.at(x, y, 3) > 0;  // any sample
   }
   int overlap = 0, differ_in = 0, differ_out = 0;
   for (int y = 0; y < a.size; ++y)
@@ -73,7 +73,8 @@ int main(int argc, char** argv) try {
        "Three squares of opacity 0.55 given nearest first. Left: sorted back to front, SRC_ALPHA / "
        "ONE_MINUS_SRC_ALPHA. "
        "Middle: unsorted - wrong only where they overlap. Right: SRC_ALPHA / ONE, "
-       "order-independent. RGBA8, GL 8-bit arithmetic.",
+       "order-independent. 4x MSAA into an sRGB framebuffer: blended per sample in linear, "
+       "encoded by GL's formula.",
        {{"overlap pixels", std::to_string(overlap)},
         {"sorted != unsorted there", std::to_string(differ_in)},
         {"sorted != unsorted elsewhere", std::to_string(differ_out)}});

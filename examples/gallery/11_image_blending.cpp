@@ -17,7 +17,7 @@ int main(int argc, char** argv) try {
   torus.resolution = 64, torus.resolution_v = 24;
   w.lights = {{Vec3(2, 3, 3), Vec3(1, 1, 1), false}};
   const Mat4 view = translate(Vec3(0, 0, -3.5)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 1);
   const int n = 5;

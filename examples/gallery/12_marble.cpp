@@ -16,7 +16,7 @@ int main(int argc, char** argv) try {
   const DisplacementPtr grain = make_displacement(
       R"({"type":"solid","amplitude":0.003,"field":{"type":"fbm","frequency":18,"octaves":3}})");
   const Mat4 view = translate(Vec3(0, 0, -3.3)), proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.07, 0.07, 0.08, 1);
   std::vector<Image> panels;

@@ -32,7 +32,7 @@ int main(int argc, char** argv) try {
   const Mat4 view = look_at(eye, Vec3(0, 0.3, 0.2), Vec3(0, 0, 1)),
              proj = perspective(45, 1, 0.1, 20);
   w.lights = {{(view * Vec4(2, -2, 4, 1)).head<3>(), Vec3(1, 1, 1), false}};
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.12, 0.12, 0.15, 1);
   s.target = RenderTarget::float32;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) try {
   w.lights = {{Vec3(2, 3, 2), Vec3(0.5, 0.5, 0.5), false}};
   const Mat4 view = look_at(Vec3(0, -3.3, 1.1), Vec3(0, 0, 0), Vec3(0, 0, 1)),
              proj = perspective(40, 1, 0.5, 20);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.background_environment = true;
   s.target = RenderTarget::float32;

@@ -36,7 +36,7 @@ int main(int argc, char** argv) try {
   // metallic-roughness), the exact sphere given the same lobes.
   const Mat4 view = translate(Vec3(0, 0, -3.4)) * rotate(0, -70),
              proj = perspective(40, 1, 0.5, 10);
-  RenderSettings s;
+  RenderSettings s = display_settings();
   s.width = s.height = a.size;
   s.clear = Vec4(0.08, 0.08, 0.1, 0);
   const std::vector<Light> lights = {{Vec3(3, 3, 4), Vec3(1, 1, 1), false}};

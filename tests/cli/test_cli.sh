@@ -158,6 +158,16 @@ fi
 "$W" render "$SCENE" --width 150 --height 90 -o "$tmp/t4.png" 2>"$tmp/quiet"
 check "render: no progress bar for a quick render" "! grep -q rendering '$tmp/quiet'"
 expect_error "render: bad thread count" "threads" "$W" render "$SCENE" --threads 0 -o "$tmp/t5.png"
+# MSAA and the supersampled reference (issue 19).
+"$W" render "$SCENE" --width 150 --height 90 --samples 4 --threads 1 -o "$tmp/m1.png" 2>/dev/null
+"$W" render "$SCENE" --width 150 --height 90 --samples 4 --threads 2 -o "$tmp/m2.png" 2>/dev/null
+check "render --samples 4: 1 and 2 threads give identical files" "cmp -s '$tmp/m1.png' '$tmp/m2.png'"
+check "render --samples 4 differs from 1x" "! cmp -s '$tmp/m1.png' '$tmp/t1.png'"
+expect_error "render: --samples 3" "samples" "$W" render "$SCENE" --samples 3 -o "$tmp/m3.png"
+check "render --samples 3: no file" "[ ! -e '$tmp/m3.png' ]"
+expect_error "render: scene samples 5" "settings.samples" "$W" render '{"settings":{"samples":5}}' -o "$tmp/m4.png"
+"$W" render "$SCENE" --width 40 --height 24 --supersample 3 -o "$tmp/ss.png" 2>/dev/null
+check "render --supersample writes a PNG" "head -c 8 '$tmp/ss.png' | grep -q PNG"
 
 "$W" accuracy --surface "$S" --bump "$B" --grid 16 >"$tmp/acc"
 check "accuracy exits 0" "[ $? -eq 0 ]"

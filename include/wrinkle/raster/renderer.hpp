@@ -5,7 +5,10 @@
 //    clipped and set up (rasterizer.hpp rules) in fixed chunks of triangles, and binned to
 //    64 × 64-pixel tiles.
 // 2. Visibility, per tile. The opaque objects' triangles are rasterized in submission order;
-//    each pixel keeps the nearest fragment (depth test LESS): its triangle, nothing else.
+//    each pixel keeps the nearest fragment (depth test LESS): its triangle, nothing else. With
+//    MSAA (RenderSettings::samples) each sample does, and a pixel gets one fragment per
+//    triangle among its samples (adjacent triangles of one smooth piece merged), shaded at the
+//    pixel center; the samples are resolved per tile.
 // 3. Shading, per tile. Each covered pixel's perspective-correct barycentrics give its
 //    (face, u, v), and the surface and its displacement are *evaluated there* (batched per object)
 //    — no interpolated normals, so a coarse tessellation shades like the true surface. The
