@@ -153,6 +153,43 @@ BENCHMARK(BM_render_msaa)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Shadows' cost (issue 19: one light with a 2048^2 map within 1.5x of the frame without): the
+// benchmark frame, warm, 2 threads, in one run: its point light without a shadow (0), with a
+// cube shadow map of 2048^2 faces (1), and as a directional light from the same side without
+// (2) and with a 2048^2 shadow map (3).
+void BM_render_shadow(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = 2;
+  const int mode = static_cast<int>(state.range(0));
+  s.world.lights[0].shadow = mode == 1 || mode == 3;
+  if (mode >= 2) {
+    s.world.lights[0].directional = true;
+    s.world.lights[0].position = s.world.lights[0].position.normalized();
+  }
+  s.world.lights[0].shadow_map_size = 2048;
+  RenderCache cache;
+  Rgba8Image img;
+  RenderStats st;
+  // One frame first: the steady state of an animation, its shadow maps' pages already mapped
+  // (six faces of 2048^2 floats for this point light are 100 MB).
+  render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
+  for (auto _ : state) {
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
+    benchmark::DoNotOptimize(img.data.data());
+  }
+  state.counters["shadow_ms"] = st.shadows_ms;
+}
+BENCHMARK(BM_render_shadow)
+    ->ArgName("light")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK(BM_render_mesh)

@@ -59,6 +59,7 @@ wrinkle_layer(raster
   SOURCES raster/blend.cpp raster/camera.cpp raster/environment.cpp raster/lighting.cpp
           raster/rasterizer.cpp raster/renderer.cpp raster/render_geometry.cpp
           raster/render_reflection.cpp raster/render_setup.cpp raster/render_tile.cpp
+          raster/render_shadow.cpp
           raster/render_shade.cpp raster/render_translucency.cpp
   LINK OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_raster PUBLIC wrinkle_texture)

@@ -34,6 +34,7 @@ add_executable(wrinkle_tests
   raster/test_rasterizer.cpp
   raster/test_renderer.cpp
   raster/test_msaa.cpp
+  raster/test_shadows.cpp
   raster/test_environment.cpp
   raster/test_conventions.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -102,6 +102,22 @@ WRINKLE_CLONES void accumulate_kernel(double cr_l, double cg_l, double cb_l, dou
   }
 }
 
+// The same, each pixel's contribution times w[k] (shadows, the terminator term).
+WRINKLE_CLONES void accumulate_weighted_kernel(
+    double cr_l, double cg_l, double cb_l, double ks, std::size_t n, const double* __restrict t0,
+    const double* __restrict t1, const double* __restrict w, const double* __restrict kr,
+    const double* __restrict kg, const double* __restrict kb, double* __restrict cr,
+    double* __restrict cg, double* __restrict cb) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool lit = t0[k] > 0;
+    const double d = lit ? t0[k] : 0.0;
+    const double s = lit ? ks * t1[k] : 0.0;
+    cr[k] += cr_l * (d * kr[k] + s) * w[k];
+    cg[k] += cg_l * (d * kg[k] + s) * w[k];
+    cb[k] += cb_l * (d * kb[k] + s) * w[k];
+  }
+}
+
 }  // namespace
 
 void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,
@@ -117,7 +133,7 @@ void ambient(double a, Batch& b) {
 }
 
 void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks,
-               double shininess, Batch& b) {
+               double shininess, Batch& b, const double* weight) {
   light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong,
                b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
                b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
@@ -132,9 +148,14 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
       for (std::size_t k = 0; k < b.n; ++k) b.t1[k] = std::pow(b.t1[k], shininess);
     }
   }
-  accumulate_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n, b.t0.data(),
-                    b.t1.data(), b.kr.data(), b.kg.data(), b.kb.data(), b.cr.data(), b.cg.data(),
-                    b.cb.data());
+  if (weight)
+    accumulate_weighted_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n,
+                               b.t0.data(), b.t1.data(), weight, b.kr.data(), b.kg.data(),
+                               b.kb.data(), b.cr.data(), b.cg.data(), b.cb.data());
+  else
+    accumulate_kernel(color.x(), color.y(), color.z(), specular ? ks : 0.0, b.n, b.t0.data(),
+                      b.t1.data(), b.kr.data(), b.kg.data(), b.kb.data(), b.cr.data(), b.cg.data(),
+                      b.cb.data());
 }
 
 }  // namespace wrinkle::lighting

@@ -48,7 +48,8 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // defined. `clamp` is false for the footprint's neighbor points, which are differences, not
   // evaluation points.
   const bool extrapolate = st_.samples > 1;
-  const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp) {
+  const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp,
+                            Vec3* on_triangle = nullptr) {
     Vec3 b = raster::perspective_weights(t.s, x, y);
     if (t.clip >= 0) {
       const auto& cb =
@@ -56,6 +57,13 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
                       t.object)][static_cast<std::size_t>((t.triangle) / kChunkTriangles)])]
               .clip_bary[static_cast<std::size_t>(t.clip)];
       b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
+    }
+    if (on_triangle) {  // the drawn triangle's point on the pixel's ray (object space)
+      const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+      *on_triangle = Vec3::Zero();
+      for (int k = 0; k < 3; ++k)
+        *on_triangle +=
+            b[k] * P.t.mesh.positions[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
     }
     if (clamp && !extrapolate && (b.array() < 0).any()) {
       b = b.cwiseMax(0.0);
@@ -78,10 +86,14 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     }
     return clamp ? ob.surface.clamp_to_face(f, q) : q;
   };
+  bool shadowed = false;
+  for (const auto& sm : shadows_) shadowed = shadowed || sm != nullptr;
+  thread_local std::vector<Vec3> on_triangle;
+  if (shadowed) on_triangle.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Frag& fr = frags[k];
     const double cx = fr.x + 0.5, cy = fr.y + 0.5;
-    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true);
+    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true, shadowed ? &on_triangle[k] : nullptr);
     u[k] = q.x(), v[k] = q.y();
     if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
       int f2;
@@ -142,8 +154,53 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   const lighting::Model model = m.shading == ShadingModel::lambert ? lighting::Model::lambert
                                 : m.shading == ShadingModel::phong ? lighting::Model::phong
                                                                    : lighting::Model::blinn_phong;
-  for (const EyeLight& l : lights_)
-    lighting::add_light(l.position, l.directional, l.color, model, m.specular, m.shininess, B);
+  // Per light a weight per pixel: its shadow map's lit fraction, times the terminator term.
+  const bool terminator = m.bump_terminator && bumped;
+  thread_local std::vector<Vec3> base;
+  thread_local std::vector<double> weight;
+  if (terminator) {  // the unbumped normals n_g, to eye space
+    base.resize(n);
+    thread_local std::vector<Vec3> unused;
+    unused.resize(n);
+    displace_batch(ob.surface, flat_displacement(), std::span<const int>(face.data(), n),
+                   std::span<const double>(u.data(), n), std::span<const double>(v.data(), n),
+                   NormalMethod::none, std::span<Vec3>(unused.data(), n),
+                   std::span<Vec3>(base.data(), n), PointMode::surface);
+    for (std::size_t k = 0; k < n; ++k) {
+      Vec3 g = (P.normal_matrix * base[k]).normalized();
+      if (Vec3(B.nx[k], B.ny[k], B.nz[k]).dot(g) < 0) g = -g;  // the side the shading faces
+      base[k] = g;
+    }
+  }
+  for (std::size_t li = 0; li < lights_.size(); ++li) {
+    const EyeLight& l = lights_[li];
+    const ShadowMap* sm = li < shadows_.size() ? shadows_[li].get() : nullptr;
+    if (!sm && !terminator) {
+      lighting::add_light(l.position, l.directional, l.color, model, m.specular, m.shininess, B);
+      continue;
+    }
+    weight.assign(n, 1.0);
+    if (sm) {
+      const Vec3& wl = pass_.lights[li].position;
+      for (std::size_t k = 0; k < n; ++k)
+        weight[k] =
+            sm->visibility((ob.model * on_triangle[k].homogeneous()).head<3>(), wl, l.directional);
+    }
+    if (terminator)
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec3 nn(B.nx[k], B.ny[k], B.nz[k]);
+        const Vec3 L = l.directional ? l.position
+                                     : Vec3(Vec3(l.position.x() - B.px[k], l.position.y() - B.py[k],
+                                                 l.position.z() - B.pz[k])
+                                                .normalized());
+        const double gl = base[k].dot(L), nl = nn.dot(L), gn = base[k].dot(nn);
+        double G = nl > 0 && gn > 0 ? std::min(1.0, std::max(0.0, gl) / (nl * gn)) : 1.0;
+        G = -G * G * G + G * G + G;
+        weight[k] *= G;
+      }
+    lighting::add_light(l.position, l.directional, l.color, model, m.specular, m.shininess, B,
+                        weight.data());
+  }
   const double r = std::clamp(m.reflectivity, 0.0, 1.0);
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 color(B.cr[k], B.cg[k], B.cb[k]);

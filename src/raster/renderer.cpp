@@ -27,7 +27,7 @@ std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& v
   for (const Light& l : lights)
     out.push_back({l.directional ? Vec3(inv.block<3, 3>(0, 0) * l.position)
                                  : Vec3((inv * l.position.homogeneous()).head<3>()),
-                   l.color, l.directional});
+                   l.color, l.directional, l.shadow, l.shadow_map_size});
   return out;
 }
 
@@ -45,7 +45,12 @@ void Renderer::run() {
                            ? Vec3((pass_.view.block<3, 3>(0, 0) * l.position).normalized())
                            : Vec3((pass_.view * l.position.homogeneous()).head<3>()),
                        l.color, l.directional});
+  for (const WorldLight& l : pass_.lights)
+    if (l.shadow && (l.shadow_map_size < 1 || l.shadow_map_size > 16384))
+      throw ArgumentError("render: a light's shadow_map_size must be 1 … 16384, got " +
+                          std::to_string(l.shadow_map_size));
   prepare();
+  build_shadows();
   setup_chunks();
   for (std::size_t oi = 0; oi < objects_.size(); ++oi)
     if (objects_[oi].translucent && static_cast<int>(oi) != pass_.exclude)

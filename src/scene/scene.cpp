@@ -238,6 +238,7 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   mat.opacity = in_range(m, "opacity", 1.0, 0.0, 1.0);
   if (m.has("blend")) mat.blend = blend_of(m.field("blend"), m.at("blend"));
   mat.depth_write = m.bool_or("depth_write", false);
+  mat.bump_terminator = m.bool_or("bump_terminator", false);
   m.finish();
   return mat;
 }
@@ -667,6 +668,8 @@ Scene scene_from(const json& j, const Context& cx) {
       light.position = vec3_of(l.field("position"), l.at("position"));
       if (l.has("color")) light.color = vec3_of(l.field("color"), l.at("color"));
       light.directional = l.bool_or("directional", false);
+      light.shadow = l.bool_or("shadow", false);
+      light.shadow_map_size = static_cast<int>(l.integer_or("shadow_map_size", 2048, 1, 16384));
       l.finish();
       sc.world.lights.push_back(light);
     }

@@ -99,6 +99,10 @@ struct Material {
   double opacity = 1.0;             ///< alpha of the shaded color
   std::optional<BlendState> blend;  ///< translucent objects: default SRC_ALPHA, ONE_MINUS_SRC_ALPHA
   bool depth_write = false;         ///< translucent objects: write depth (opaque ones always do)
+  /// The bump-terminator fix of Conty Estevez et al. 2019: each light's contribution times
+  /// G' = −G³ + G² + G, G = min(1, (n_g·L) / ((n·L)(n_g·n))), n_g the unbumped normal: the
+  /// bumped shading fades out where the surface itself turns away from the light.
+  bool bump_terminator = false;
   bool translucent() const { return opacity < 1 || blend.has_value(); }
 };
 
@@ -107,6 +111,11 @@ struct Light {
       Vec3(0, 0, 1);  ///< eye space; for a directional light, the direction *towards* it
   Vec3 color = Vec3(1, 1, 1);
   bool directional = false;
+  /// Shadows from a shadow map of the opaque objects: orthographic over the scene's box for a
+  /// directional light, a cube map (six 90° faces) for a point light; shadow_map_size texels a
+  /// side; GL's polygon offset as the slope-scaled bias; 3 × 3 bilinear PCF.
+  bool shadow = false;
+  int shadow_map_size = 2048;
 };
 
 struct RenderObject {
@@ -163,9 +172,9 @@ struct RenderSettings {
 
 /// Time spent in each stage of the last render(), in milliseconds: tessellation and vertex
 /// transforms; triangle setup and binning; rasterization and shading of the tiles; the extra
-/// passes of captured cube maps and planar mirrors.
+/// passes of captured cube maps and planar mirrors; the shadow maps.
 struct RenderStats {
-  double tessellate_ms = 0, geometry_ms = 0, raster_shade_ms = 0, passes_ms = 0;
+  double tessellate_ms = 0, geometry_ms = 0, raster_shade_ms = 0, passes_ms = 0, shadows_ms = 0;
   long long triangles = 0, fragments_shaded = 0;
 };
 

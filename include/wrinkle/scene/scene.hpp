@@ -15,7 +15,8 @@ inline namespace scene {
 /// A scene to render (raster/renderer.hpp), from JSON:
 ///   {"camera": {"view": [TRANSFORM…] | "look_at": {"eye": [x,y,z], "center": […], "up": […] (0,0,1)},
 ///               "fovy": 40, "near": 0.5, "far": 100},
-///    "lights": [{"position": [x,y,z] (eye space), "color": [1,1,1], "directional": false}],
+///    "lights": [{"position": [x,y,z] (eye space), "color": [1,1,1], "directional": false,
+///                "shadow": false (a shadow map: Light::shadow), "shadow_map_size": 2048}],
 ///    "environment": ENV,
 ///    "objects": [{"surface": SPEC, "bump": SPEC, "model": [TRANSFORM…], "resolution": 32 | [N_u, N_v],
 ///                 "displace": false (true displacement: vertices moved to p + d n),
@@ -38,7 +39,8 @@ inline namespace scene {
 ///                           "near": 0, "far": 0 (capture: clip planes; 0 derives them from the
 ///                           scene's bounds, far 1 % beyond the farthest object, near = far · 1e-5)},
 ///            "opacity": 1, "blend": {"func": "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", "equation": "ADD",
-///                                    "constant": [r,g,b,a]}, "depth_write": false}
+///                                    "constant": [r,g,b,a]}, "depth_write": false,
+///            "bump_terminator": false (Conty Estevez et al. 2019: Material::bump_terminator)}
 /// ENV: {"type": "lat-long" | "sphere-map", "path": "env.exr"} or
 ///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "center": [x,y,z]}
 /// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or

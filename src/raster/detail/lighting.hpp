@@ -29,8 +29,8 @@ enum class Model { lambert, phong, blinn_phong };
 
 /// C += c (max(N·L, 0) K + [N·L > 0] max(x, 0)^s Ks), x = R·V (phong) or N·H (blinn-phong);
 /// `position` is the eye-space light position, or for a directional light the unit
-/// direction towards it.
+/// direction towards it. `weight` (or null: 1) scales each pixel's contribution.
 void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks,
-               double shininess, Batch& b);
+               double shininess, Batch& b, const double* weight = nullptr);
 
 }  // namespace wrinkle::lighting

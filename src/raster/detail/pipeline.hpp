@@ -40,6 +40,19 @@ struct WorldLight {  // lights in world space: every pass sees them where they a
   Vec3 position;     // or the direction towards a directional light
   Vec3 color;
   bool directional;
+  bool shadow = false;
+  int shadow_map_size = 2048;
+};
+
+// A light's shadow map (render_shadow.cpp): one orthographic face for a directional light, six
+// cube faces for a point light; per face world → clip and the depth (window z) per texel.
+struct ShadowMap {
+  int size = 0, faces = 1;
+  std::array<Mat4, 6> to_clip;
+  std::array<std::vector<float>, 6> depth;
+  std::array<std::vector<std::uint8_t>, 6> used;  // per band of 64 rows: anything drawn
+  /// The lit fraction at a world point: 3 × 3 bilinear PCF.
+  double visibility(const Vec3& world, const Vec3& light_position, bool directional) const;
 };
 
 std::vector<WorldLight> to_world(const std::vector<Light>& lights, const Mat4& view);
@@ -181,6 +194,7 @@ struct Workspace {
   std::vector<Prepared> objects;
   std::vector<Chunk> chunks;
   Framebuffer fb;
+  std::vector<std::shared_ptr<ShadowMap>> shadows;  // per light
 };
 
 class Renderer {
@@ -194,7 +208,8 @@ class Renderer {
         stats_(stats),
         objects_(ws.objects),
         chunks_(ws.chunks),
-        fb_(ws.fb) {}
+        fb_(ws.fb),
+        shadow_store_(ws.shadows) {}
 
   /// Renders into the workspace's framebuffer.
   void run();
@@ -204,6 +219,7 @@ class Renderer {
   // render_reflection.cpp
   void prepare_environment(std::size_t oi, const Vec3& lo, const Vec3& hi);
   void setup_chunks();                // render_setup.cpp
+  void build_shadows();               // render_shadow.cpp
   void tile(int t, Framebuffer& fb);  // render_tile.cpp
   template <int S>
   void tile_samples(int t, Framebuffer& fb);
@@ -234,9 +250,11 @@ class Renderer {
     bool directional;
   };
   std::vector<EyeLight> lights_;
+  std::vector<std::shared_ptr<const ShadowMap>> shadows_;  // per light; null: no shadow
   std::vector<Prepared>& objects_;
   std::vector<Chunk>& chunks_;
   Framebuffer& fb_;
+  std::vector<std::shared_ptr<ShadowMap>>& shadow_store_;
   std::vector<int> translucent_order_;  // object indices, in drawing order
   std::vector<std::vector<int>> object_chunks_;
   int tiles_x_ = 0, tiles_y_ = 0;

@@ -1,0 +1,265 @@
+// Shadow maps: for every light with Light::shadow, the depth of the nearest opaque surface as
+// the light sees it (a directional light: one orthographic map fitted to the scene's box; a
+// point light: six 90° cube faces), rasterized by the same rules as the image (clipping, snapped
+// edges, top-left rule, pixel centers), each triangle's depth pushed back by GL's polygon offset
+// (factor · max(|dz/dx|, |dz/dy|) + units · 2^-24: the slope-scaled bias). Looked up with
+// bilinear percentage-closer filtering (GL's LINEAR depth comparison: four texels compared,
+// weighted bilinearly), at the point of the drawn triangle under the pixel, so that the map and
+// the receiver are the same surface.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "../core/detail/parallel.hpp"
+#include "detail/pipeline.hpp"
+#include "wrinkle/raster/environment.hpp"
+
+namespace wrinkle::detail::pipeline {
+
+namespace {
+
+constexpr double kOffsetFactor = 1.5;  // texels of slope: bilinear PCF reaches 1 texel
+constexpr double kOffsetUnits = 64;    // steps of 2^-24 in depth
+constexpr int kBand = 64;              // rows per parallel band
+
+// The cube face a direction falls on (as cube_face chooses it: x, then y, then z on ties).
+inline int major_face(const Vec3& r) {
+  const double ax = std::abs(r.x()), ay = std::abs(r.y()), az = std::abs(r.z());
+  if (ax >= ay && ax >= az) return r.x() >= 0 ? 0 : 1;
+  if (ay >= az) return r.y() >= 0 ? 2 : 3;
+  return r.z() >= 0 ? 4 : 5;
+}
+
+struct DepthTri {
+  raster::Setup s;
+  double offset;
+};
+
+// Rasterizes the opaque objects' triangles seen through `to_clip` (world → clip) into a
+// size × size depth map: vertices transformed once, triangles wholly outside one clip plane
+// rejected before clipping, the rest set up in parallel pieces and binned to bands of rows,
+// the bands filled and drawn in parallel.
+void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Mat4& to_clip,
+                     int size, int threads, std::vector<float>& depth,
+                     std::vector<std::uint8_t>& used,
+                     const std::vector<std::vector<std::uint8_t>>* vertex_face, int face, bool cull,
+                     bool mirrored) {
+  struct Piece {
+    std::size_t object;
+    int first, count;
+  };
+  std::vector<Piece> pieces, vertex_pieces;
+  std::vector<std::vector<Vec4>> clip(objects.size());
+  for (std::size_t oi = 0; oi < objects.size(); ++oi) {
+    if (objects[oi].translucent || static_cast<int>(oi) == exclude) continue;
+    const int n = static_cast<int>(objects[oi].t.mesh.triangles.size());
+    for (int s = 0; s < n; s += kChunkTriangles)
+      pieces.push_back({oi, s, std::min(kChunkTriangles, n - s)});
+    const int nv = static_cast<int>(objects[oi].vertex_count());
+    clip[oi].resize(static_cast<std::size_t>(nv));
+    for (int s = 0; s < nv; s += static_cast<int>(kVertexBlock))
+      vertex_pieces.push_back({oi, s, std::min(static_cast<int>(kVertexBlock), nv - s)});
+  }
+  detail::parallel_for(static_cast<int>(vertex_pieces.size()), threads, [&](int pi) {
+    const Piece& pc = vertex_pieces[static_cast<std::size_t>(pi)];
+    const Prepared& P = objects[pc.object];
+    const Mat4 m = to_clip * P.ob->model;
+    for (int k = pc.first; k < pc.first + pc.count; ++k)
+      clip[pc.object][static_cast<std::size_t>(k)] =
+          m * P.t.mesh.positions[static_cast<std::size_t>(k)].homogeneous();
+  });
+  const int bands = (size + kBand - 1) / kBand;
+  std::vector<std::vector<DepthTri>> tris(pieces.size());
+  std::vector<std::vector<std::vector<std::uint32_t>>> bins(pieces.size());
+  detail::parallel_for(static_cast<int>(pieces.size()), threads, [&](int pi) {
+    const Piece& pc = pieces[static_cast<std::size_t>(pi)];
+    const Prepared& P = objects[pc.object];
+    std::vector<DepthTri>& out = tris[static_cast<std::size_t>(pi)];
+    std::vector<std::vector<std::uint32_t>>& bin = bins[static_cast<std::size_t>(pi)];
+    bin.assign(static_cast<std::size_t>(bands), {});
+    for (int k = 0; k < pc.count; ++k) {
+      const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(pc.first + k)];
+      if (vertex_face) {  // a cube face: a triangle wholly inside another face's frustum is not here
+        const std::vector<std::uint8_t>& vf = (*vertex_face)[pc.object];
+        const int f0 = vf[static_cast<std::size_t>(t[0])];
+        if (f0 != face && f0 == vf[static_cast<std::size_t>(t[1])] &&
+            f0 == vf[static_cast<std::size_t>(t[2])])
+          continue;
+      }
+      const Vec4 c[3] = {clip[pc.object][static_cast<std::size_t>(t[0])],
+                         clip[pc.object][static_cast<std::size_t>(t[1])],
+                         clip[pc.object][static_cast<std::size_t>(t[2])]};
+      // Wholly outside one of the six planes: nothing to draw.
+      bool out_all = false;
+      for (int axis = 0; axis < 3 && !out_all; ++axis)
+        out_all = (c[0][axis] > c[0].w() && c[1][axis] > c[1].w() && c[2][axis] > c[2].w()) ||
+                  (c[0][axis] < -c[0].w() && c[1][axis] < -c[1].w() && c[2][axis] < -c[2].w());
+      if (out_all) continue;
+      raster::ClipVertex poly[raster::kMaxClipped];
+      int n = 3;
+      if (raster::inside_frustum(c[0]) && raster::inside_frustum(c[1]) &&
+          raster::inside_frustum(c[2]))
+        for (int i = 0; i < 3; ++i) poly[i].p = c[i];
+      else
+        n = raster::clip_triangle(c, poly, nullptr);
+      raster::WinVertex win[raster::kMaxClipped];
+      for (int i = 0; i < n; ++i) win[i] = raster::to_window(poly[i].p, size, size);
+      for (int i = 1; i + 1 < n; ++i) {
+        const raster::WinVertex w[3] = {win[0], win[i], win[i + 1]};
+        DepthTri d;
+        // Culling as the image culls: the faces turned away from the light are not drawn (a
+        // mirrored view, as a cube face may be, turns the winding).
+        if (!raster::setup(w, cull && !mirrored, size, size, d.s)) continue;
+        if (cull && mirrored && d.s.front) continue;
+        d.offset = kOffsetFactor * std::max(std::abs(d.s.dzdx), std::abs(d.s.dzdy)) +
+                   kOffsetUnits * 0x1p-24;
+        for (int b = d.s.y0 / kBand; b <= d.s.y1 / kBand; ++b)
+          bin[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(out.size()));
+        out.push_back(d);
+      }
+    }
+  });
+  depth.resize(static_cast<std::size_t>(size) * static_cast<std::size_t>(size));
+  used.assign(static_cast<std::size_t>(bands), 0);
+  detail::parallel_for(bands, threads, [&](int b) {
+    const int y0 = b * kBand, y1 = std::min(size, y0 + kBand) - 1;
+    bool any = false;
+    for (std::size_t pi = 0; pi < pieces.size() && !any; ++pi)
+      any = !bins[pi][static_cast<std::size_t>(b)].empty();
+    if (!any) return;  // an empty band is not even filled: the lookup reads it as far
+    used[static_cast<std::size_t>(b)] = 1;
+    std::fill(depth.begin() + static_cast<std::ptrdiff_t>(y0) * size,
+              depth.begin() + static_cast<std::ptrdiff_t>(y1 + 1) * size,
+              std::numeric_limits<float>::infinity());
+    for (std::size_t pi = 0; pi < pieces.size(); ++pi)
+      for (std::uint32_t k : bins[pi][static_cast<std::size_t>(b)]) {
+        const DepthTri& d = tris[pi][k];
+        raster::scan(d.s, 0, y0, size - 1, y1, [&](int x, int y) {
+          const float z = static_cast<float>(raster::depth_at(d.s, x + 0.5, y + 0.5) + d.offset);
+          float& o = depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(size) +
+                           static_cast<std::size_t>(x)];
+          o = std::min(o, z);
+        });
+      }
+  });
+}
+
+// The views of a cube shadow map's faces, as capture_faces orients them.
+Mat4 cube_face_view(int f, const Vec3& center) {
+  const Vec3 F = cube_direction(f, 0.5, 0.5), R = cube_direction(f, 1, 0.5) - F,
+             U = cube_direction(f, 0.5, 1) - F;
+  Mat4 v = Mat4::Identity();
+  v.block<1, 3>(0, 0) = R.transpose(), v.block<1, 3>(1, 0) = U.transpose(),
+                   v.block<1, 3>(2, 0) = -F.transpose();
+  return v * translate(-center);
+}
+
+}  // namespace
+
+void Renderer::build_shadows() {
+  const auto t0 = Clock::now();
+  shadows_.assign(pass_.lights.size(), nullptr);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  std::vector<std::pair<Vec3, Vec3>> boxes;
+  for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+    const Prepared& P = objects_[oi];
+    if (P.translucent || P.vertex_count() == 0 || static_cast<int>(oi) == pass_.exclude) continue;
+    lo = lo.cwiseMin(P.world_lo), hi = hi.cwiseMax(P.world_hi);
+    boxes.emplace_back(P.world_lo, P.world_hi);
+  }
+  if (boxes.empty()) return;
+  for (std::size_t li = 0; li < pass_.lights.size(); ++li) {
+    const WorldLight& l = pass_.lights[li];
+    if (!l.shadow) continue;
+    // The store's map for this light, reused (its pages stay mapped from frame to frame).
+    if (shadow_store_.size() <= li) shadow_store_.resize(li + 1);
+    if (!shadow_store_[li]) shadow_store_[li] = std::make_shared<ShadowMap>();
+    std::shared_ptr<ShadowMap> map = shadow_store_[li];
+    map->size = l.shadow_map_size;
+    if (l.directional) {
+      // Looking along −d at the box's center; the orthographic box fits the scene's box.
+      const Vec3 d = l.position.normalized(), c = 0.5 * (lo + hi);
+      const Vec3 up = std::abs(d.z()) < 0.9 ? Vec3(0, 0, 1) : Vec3(1, 0, 0);
+      const double r = std::max(0.5 * (hi - lo).norm(), 1e-9);
+      const Mat4 view = look_at(c + 2 * r * d, c, up);
+      Vec3 a = Vec3::Constant(std::numeric_limits<double>::infinity()), b = -a;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                          (k & 4) ? hi.z() : lo.z());
+        const Vec3 e = (view * corner.homogeneous()).head<3>();
+        a = a.cwiseMin(e), b = b.cwiseMax(e);
+      }
+      // One texel of margin around the box; the depth range a little wider than the box.
+      const Vec3 pad = (b - a).cwiseMax(1e-9) * (1.0 / map->size) + Vec3::Constant(1e-9);
+      a -= pad, b += pad;
+      Mat4 ortho = Mat4::Identity();  // glOrtho(a.x, b.x, a.y, b.y, −b.z, −a.z)
+      ortho(0, 0) = 2 / (b.x() - a.x()), ortho(0, 3) = -(b.x() + a.x()) / (b.x() - a.x());
+      ortho(1, 1) = 2 / (b.y() - a.y()), ortho(1, 3) = -(b.y() + a.y()) / (b.y() - a.y());
+      ortho(2, 2) = -2 / (b.z() - a.z()), ortho(2, 3) = (b.z() + a.z()) / (b.z() - a.z());
+      map->faces = 1;
+      map->to_clip[0] = ortho * view;
+    } else {
+      auto [near, far] = capture_clip_range(l.position, boxes);
+      map->faces = 6;
+      for (int f = 0; f < 6; ++f)
+        map->to_clip[static_cast<std::size_t>(f)] =
+            perspective(90, 1, near, far) * cube_face_view(f, l.position);
+    }
+    std::vector<std::vector<std::uint8_t>> vertex_face;
+    if (!l.directional) {  // each vertex's cube face, once for the six
+      vertex_face.resize(objects_.size());
+      for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
+        const Prepared& P = objects_[oi];
+        vertex_face[oi].resize(P.vertex_count());
+        for (std::size_t k = 0; k < P.vertex_count(); ++k)
+          vertex_face[oi][k] = static_cast<std::uint8_t>(major_face(
+              (P.ob->model * P.t.mesh.positions[k].homogeneous()).head<3>() - l.position));
+      }
+    }
+    for (int f = 0; f < map->faces; ++f)
+      rasterize_depth(
+          objects_, pass_.exclude, map->to_clip[static_cast<std::size_t>(f)], map->size, threads_,
+          map->depth[static_cast<std::size_t>(f)], map->used[static_cast<std::size_t>(f)],
+          l.directional ? nullptr : &vertex_face, f, st_.cull_back,
+          !l.directional && cube_face_view(f, l.position).block<3, 3>(0, 0).determinant() < 0);
+    shadows_[li] = map;
+  }
+  if (stats_) stats_->shadows_ms += ms_since(t0);
+}
+
+double ShadowMap::visibility(const Vec3& world, const Vec3& light_position,
+                             bool directional) const {
+  const int f = directional ? 0 : major_face(world - light_position);
+  const Mat4& m = to_clip[static_cast<std::size_t>(f)];
+  const double cw = m.row(3).head<3>().dot(world) + m(3, 3);
+  if (!(cw > 0)) return 1;
+  const double iw = 1 / cw;
+  const double x = ((m.row(0).head<3>().dot(world) + m(0, 3)) * iw + 1) * 0.5 * size - 0.5;
+  const double y = ((m.row(1).head<3>().dot(world) + m(1, 3)) * iw + 1) * 0.5 * size - 0.5;
+  const double z = ((m.row(2).head<3>().dot(world) + m(2, 3)) * iw + 1) * 0.5;
+  if (!(std::abs(x) < 1e9 && std::abs(y) < 1e9)) return 1;
+  // Bilinear percentage-closer filtering (GL's LINEAR depth comparison): the four nearest
+  // texels compared, their results weighted bilinearly. (Floors by truncation: std::floor is a
+  // library call on baseline x86-64.)
+  int ix = static_cast<int>(x), iy = static_cast<int>(y);
+  ix -= x < ix, iy -= y < iy;
+  const double ax = x - ix, ay = y - iy;
+  const double wx[2] = {1 - ax, ax}, wy[2] = {1 - ay, ay};
+  const float* d = depth[static_cast<std::size_t>(f)].data();
+  const std::uint8_t* u = used[static_cast<std::size_t>(f)].data();
+  const float zf = static_cast<float>(z);
+  const int x0 = std::clamp(ix, 0, size - 1), x1 = std::clamp(ix + 1, 0, size - 1);
+  double lit = 0;
+  for (int j = 0; j < 2; ++j) {
+    const int ty = std::clamp(iy + j, 0, size - 1);
+    if (!u[ty / kBand]) {  // nothing drawn in these rows
+      lit += wy[j];
+      continue;
+    }
+    const float* row = d + static_cast<std::size_t>(ty) * static_cast<std::size_t>(size);
+    lit += wy[j] * ((zf <= row[x0] ? wx[0] : 0.0) + (zf <= row[x1] ? wx[1] : 0.0));
+  }
+  return lit;
+}
+
+}  // namespace wrinkle::detail::pipeline
