@@ -182,9 +182,15 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     weight.assign(n, 1.0);
     if (sm) {
       const Vec3& wl = pass_.lights[li].position;
-      for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t k = 0; k < n; ++k) {
+        // Where the shading normal faces away the light adds nothing: no lookup.
+        const Vec3 L = l.directional ? l.position
+                                     : Vec3(l.position.x() - B.px[k], l.position.y() - B.py[k],
+                                            l.position.z() - B.pz[k]);
+        if (!(B.nx[k] * L.x() + B.ny[k] * L.y() + B.nz[k] * L.z() > 0)) continue;
         weight[k] =
             sm->visibility((ob.model * on_triangle[k].homogeneous()).head<3>(), wl, l.directional);
+      }
     }
     if (terminator)
       for (std::size_t k = 0; k < n; ++k) {
