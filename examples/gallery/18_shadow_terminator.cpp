@@ -76,8 +76,8 @@ int main(int argc, char** argv) try {
   check(beyond > a.size * a.size / 50,
         std::to_string(beyond) + " ball pixels lie beyond the geometric terminator");
   check(lit_plain > beyond / 100, "the plain bump lights " + std::to_string(lit_plain) +
-                                     " of them (up to " + fmt("%.2f", brightest_plain) +
-                                     " in linear light)");
+                                      " of them (up to " + fmt("%.2f", brightest_plain) +
+                                      " in linear light)");
   check(lit_fixed == 0, "with the terminator term: " + std::to_string(lit_fixed) + " (up to " +
                             fmt("%.3f", brightest_fixed) + ")");
   save(a, "18_shadow_terminator", hstack({plain, fixed}),
