@@ -334,3 +334,45 @@ TEST_CASE("A supersampled edge converges to the pixel's covered area", "[msaa][i
   s.supersample = 1, s.samples = 3;
   CHECK_THROWS_AS(render({o}, kView, kProj, {}, s), ArgumentError);
 }
+
+TEST_CASE("More samples come nearer the supersampled reference at silhouettes", "[msaa][issue19]") {
+  // llvmpipe offers 4x only, so 2x and 8x are checked against the 16 x 16 reference: over the
+  // pixels a silhouette crosses (where 1x and 4x differ), the RMSE falls with every doubling.
+  const Scene scene = make_scene(read_spec_argument(R"({
+    "camera": {"view": [{"translate": [0.2, 0.1, -3.0]}], "fovy": 40},
+    "lights": [{"position": [3, 4, 2]}],
+    "objects": [{"surface": {"type": "torus", "major_radius": 1, "minor_radius": 0.4},
+                 "model": [{"rotate_x": -60}, {"rotate_z": 30}], "resolution": [100, 40],
+                 "material": {"albedo": [0.8, 0.45, 0.25], "specular": 0.3, "shininess": 16}}],
+    "settings": {"width": 160, "height": 120, "clear": [0.1, 0.1, 0.12, 1]}})"));
+  RenderSettings s = scene.settings;
+  const auto at = [&](int samples, int supersample) {
+    s.samples = samples, s.supersample = supersample;
+    return render(scene.world, scene.view, scene.projection(), s);
+  };
+  const Image one = at(1, 1), two = at(2, 1), four = at(4, 1), eight = at(8, 1), ref = at(1, 16);
+  std::vector<bool> edge(160 * 120);
+  int edges = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      bool d = false;
+      for (int c = 0; c < 3; ++c) d = d || one.at(x, y, c) != four.at(x, y, c);
+      edge[static_cast<std::size_t>(y * 160 + x)] = d;
+      edges += d;
+    }
+  const auto rmse = [&](const Image& img) {
+    double se = 0;
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 160; ++x)
+        if (edge[static_cast<std::size_t>(y * 160 + x)])
+          for (int c = 0; c < 3; ++c) se += std::pow(img.at(x, y, c) - ref.at(x, y, c), 2);
+    return std::sqrt(se / (3.0 * edges));
+  };
+  REQUIRE(edges > 200);
+  const double e1 = rmse(one), e2 = rmse(two), e4 = rmse(four), e8 = rmse(eight);
+  INFO("RMSE over " << edges << " silhouette pixels: 1x " << e1 << ", 2x " << e2 << ", 4x " << e4
+                    << ", 8x " << e8);
+  CHECK(e2 < 0.8 * e1);
+  CHECK(e4 < 0.8 * e2);
+  CHECK(e8 < e4);
+}
