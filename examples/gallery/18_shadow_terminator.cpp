@@ -82,7 +82,7 @@ int main(int argc, char** argv) try {
                             fmt("%.3f", brightest_fixed) + ")");
   save(a, "18_shadow_terminator", hstack({plain, fixed}),
        "Shadows and the bump terminator: plain bump, Conty Estevez et al. 2019",
-       "A bumped ball over a floor, a point light with a 1024^2 cube shadow map (3x3 bilinear "
+       "A bumped ball over a floor, a point light with a 1024^2 cube shadow map (bilinear "
        "PCF, slope-scaled polygon offset), 4x MSAA, sRGB. Left: the bump as is: beyond the "
        "ball's geometric terminator the bumped normals catch the light (" +
            std::to_string(lit_plain) + " of " + std::to_string(beyond) +

@@ -43,7 +43,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // face's domain, which every vertex of the triangle lies in. With MSAA the center may lie
   // well outside the triangle (a sample covered, the center not): GL extrapolates the
   // attributes there, and so do the weights here (measured against llvmpipe's 4x render of
-  // bench/scenes/torus_bump.json, over the pixels 4x changes: 45.2 dB, clamping to the
+  // bench/scenes/torus_bump.json, over the pixels 4x changes: 52.8 dB, clamping to the
   // triangle 36.7 dB); the (u, v) is still clamped to the face's domain, where the surface is
   // defined. `clamp` is false for the footprint's neighbor points, which are differences, not
   // evaluation points.

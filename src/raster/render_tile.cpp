@@ -14,8 +14,8 @@ namespace wrinkle::detail::pipeline {
 // clipped triangle, or triangles of screen areas within 1.25x of each other that share a vertex
 // (and, in a grid tessellation, a face; a mesh drawn as it is shares vertices only where it is
 // welded, i.e. where its normals and texture coordinates are continuous). Measured on
-// bench/scenes/torus_bump.json at 4x against llvmpipe over the pixels 4x changes: 53 dB, and
-// 777k fragments against 760k at 1x; merging regardless of area 45 dB (767k), not merging 54 dB
+// bench/scenes/torus_bump.json at 4x against llvmpipe over the pixels 4x changes: 52.8 dB, and
+// 774k fragments against 760k at 1x; merging regardless of area 45 dB (767k), not merging 54 dB
 // (1.19 M fragments).
 bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
   if (a.object != b.object) return false;
@@ -40,7 +40,7 @@ bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
 // covering all their samples and shaded for the triangle that won the most of them. GL shades
 // each triangle at the pixel center, extrapolating its attributes; here every fragment
 // evaluates the exact surface, so the fragments of triangles of one smooth piece would shade the
-// same point (clamped to their triangles, at most a pixel apart): one evaluation serves them.
+// same point (the center, extrapolated from triangles of similar size): one evaluation serves them.
 // Silhouettes, creases between faces, objects and unwelded edges keep their own fragments.
 void Renderer::merge_fragments(std::vector<Frag>& frags, std::size_t first) const {
   for (std::size_t j = first + 1; j < frags.size();) {

@@ -100,7 +100,7 @@ TEST_CASE("A directional light's shadow falls where the ray to the light is bloc
   l.directional = true;
   l.position = (st.view.block<3, 3>(0, 0) * Vec3(0.4, 0.3, 1).normalized()).normalized();
   l.shadow_map_size = 1024;
-  // The margin: the PCF kernel's reach (2 texels of a map spanning the ~6-unit scene box) plus
+  // The margin: bilinear PCF's reach (1 texel of a map spanning the ~6-unit scene box) plus
   // the floor pixel's own size, in world units of ray clearance.
   const int n = check_floor(st, l, 0.03);
   INFO(n << " floor pixels in shadow");

@@ -18,7 +18,9 @@
 //      lambert      max(n·L, 0) Kd
 //      phong        max(n·L, 0) Kd + [n·L > 0] max(R·V, 0)^s Ks,  R = 2 (n·L) n − L
 //      blinn-phong  max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^s Ks,  H = normalize(L + V)
-//    summed with ambient · Kd, clamped to [0, 1], no gamma. Kd is the albedo times the material's
+//    each times the light's shadow-map visibility (Light::shadow) and the terminator term
+//    (Material::bump_terminator) when set, summed with ambient · Kd, clamped to [0, 1], linear
+//    (RenderSettings::framebuffer_srgb encodes the stores). Kd is the albedo times the material's
 //    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², or the surface's texture
 //    coordinates when its bumps take them (meshes and subdivision surfaces with UVs), through
 //    the material's texture transform; trilinear with the pixel's footprint; or a solid texture
@@ -113,7 +115,7 @@ struct Light {
   bool directional = false;
   /// Shadows from a shadow map of the opaque objects: orthographic over the scene's box for a
   /// directional light, a cube map (six 90° faces) for a point light; shadow_map_size texels a
-  /// side; GL's polygon offset as the slope-scaled bias; 3 × 3 bilinear PCF.
+  /// side; GL's polygon offset as the slope-scaled bias; bilinear PCF (docs/MATH.md §5.1).
   bool shadow = false;
   int shadow_map_size = 2048;
 };
@@ -155,7 +157,8 @@ struct RenderSettings {
   bool framebuffer_srgb = false;
   /// Multisampling as GL does it (1, 2, 4 or 8 samples per pixel, at the standard positions,
   /// raster::sample_positions): coverage, the depth test and blending per sample; shading once
-  /// per pixel per triangle, at the pixel center with the (face, u, v) clamped to the triangle;
+  /// per pixel per triangle at the pixel center (its weights extrapolated as GL's attributes
+  /// are, the (face, u, v) clamped to the face), adjacent triangles of one smooth piece once;
   /// a box resolve (RGBA8: the mean rounded to nearest; sRGB: the mean of the decoded samples,
   /// encoded; float: in float).
   int samples = 1;

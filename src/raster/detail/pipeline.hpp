@@ -51,7 +51,7 @@ struct ShadowMap {
   std::array<Mat4, 6> to_clip;
   std::array<std::vector<float>, 6> depth;
   std::array<std::vector<std::uint8_t>, 6> used;  // per band of 64 rows: anything drawn
-  /// The lit fraction at a world point: 3 × 3 bilinear PCF.
+  /// The lit fraction at a world point: bilinear PCF over the four nearest texels.
   double visibility(const Vec3& world, const Vec3& light_position, bool directional) const;
 };
 
