@@ -190,6 +190,31 @@ BENCHMARK(BM_render_shadow)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Specular anti-aliasing's cost (issue 19: footprint within 1.3x of the frame without): the
+// benchmark frame, warm, 2 threads, its material with specular_aa none (0), toksvig (1) and
+// footprint (2), in one run.
+void BM_render_specular_aa(benchmark::State& state) {
+  Scene s = scene();
+  s.settings.threads = 2;
+  s.world.objects[0].material.specular_aa = static_cast<SpecularAA>(state.range(0));
+  RenderCache cache;
+  Rgba8Image img;
+  render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, nullptr);
+  for (auto _ : state) {
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, nullptr);
+    benchmark::DoNotOptimize(img.data.data());
+  }
+}
+BENCHMARK(BM_render_specular_aa)
+    ->ArgName("aa")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK(BM_render_mesh)

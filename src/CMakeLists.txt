@@ -44,7 +44,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 wrinkle_layer(bump
-  SOURCES bump/displacement.cpp bump/procedural.cpp bump/normals.cpp bump/accuracy.cpp
+  SOURCES bump/displacement.cpp bump/procedural.cpp bump/normals.cpp bump/normal_spread.cpp
+          bump/accuracy.cpp
           bump/texture_space.cpp bump/surface_set.cpp bump/tessellate.cpp
   LINK nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_bump PUBLIC wrinkle_surface)

@@ -35,6 +35,7 @@ add_executable(wrinkle_tests
   raster/test_renderer.cpp
   raster/test_msaa.cpp
   raster/test_shadows.cpp
+  raster/test_specular_aa.cpp
   raster/test_environment.cpp
   raster/test_conventions.cpp)
 target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

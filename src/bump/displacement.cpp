@@ -1,7 +1,10 @@
 #include "wrinkle/bump/displacement.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+
+#include <Eigen/Eigenvalues>
 
 #include "wrinkle/core/error.hpp"
 
@@ -17,6 +20,34 @@ bool Displacement::evaluates_on(const PackedMesh&) const { return false; }
 
 void Displacement::eval_mesh_chunk(const MeshChunk&, BumpChunk&) const {
   throw Error("displacement '" + type() + "': no evaluation on mesh chunks");
+}
+
+GradientMoments Displacement::gradient_moments(double u, double v, const Footprint& fp) const {
+  const Eigen::Matrix2d S = fp.covariance();
+  GradientMoments m;
+  if (!(S.squaredNorm() > 0)) {  // a point: the gradient itself
+    const BumpSample b = eval(u, v);
+    m.mean = Vec2(b.d_u, b.d_v);
+    return m;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+  Vec2 g[4];
+  for (int k = 0; k < 2; ++k) {
+    const Vec2 step = std::sqrt(2 * std::max(es.eigenvalues()[k], 0.0)) * es.eigenvectors().col(k);
+    for (int s = 0; s < 2; ++s) {
+      const Vec2 q = Vec2(u, v) + (s ? -1.0 : 1.0) * step;
+      const BumpSample b = eval(q.x(), q.y());
+      g[2 * k + s] = Vec2(b.d_u, b.d_v);
+    }
+  }
+  m.mean = (g[0] + g[1] + g[2] + g[3]) / 4;
+  for (const Vec2& x : g) m.cov += (x - m.mean) * (x - m.mean).transpose() / 4;
+  return m;
+}
+
+void Displacement::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp,
+                                          int n, MomentsChunk& out) const {
+  for (int i = 0; i < n; ++i) out.set(i, gradient_moments(u[i], v[i], fp[i]));
 }
 
 DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {

@@ -6,9 +6,13 @@
 // product rule, w'(t) = 30 t² (1−t)².
 #include "wrinkle/bump/procedural.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
+
+#include <Eigen/Eigenvalues>
 
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
@@ -60,6 +64,64 @@ void Waves::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) 
   waves_chunk(a_, a_ * wu, a_ * wv, s, c, n, out);
 }
 
+namespace {
+// The moments of a sin(αu) sin(βv) over Gaussian footprints (docs/MATH.md §5.2): with
+// P = αu + βv, M = αu − βv the gradient is d_u = (aα/2)(sin P − sin M), d_v = (aβ/2)(sin P + sin M),
+// and E[sin(k·x)] = sin(k·c) e^(−½ kᵀΣk), E[cos(k·x)] = cos(k·c) e^(−½ kᵀΣk). From sin and cos
+// of αu and βv (s, c: n of each) and the factors ea = e^(−½α²Σuu), eb = e^(−½β²Σvv),
+// ec = e^(−αβΣuv) (x: n of each).
+WRINKLE_CLONES void waves_moments_kernel(double a, double al, double be, int n,
+                                         const double* __restrict s, const double* __restrict c,
+                                         const double* __restrict x, MomentsChunk& __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    const double su = s[i], cu = c[i], sv = s[n + i], cv = c[n + i];
+    const double ea = x[i], eb = x[n + i], ec = x[2 * n + i];
+    const double Ap = ea * eb * ec, Am = ea * eb / ec;  // the attenuations of (α, ±β)
+    const double Ap4 = (Ap * Ap) * (Ap * Ap), Am4 = (Am * Am) * (Am * Am);
+    const double ea4 = (ea * ea) * (ea * ea), eb4 = (eb * eb) * (eb * eb);
+    const double sP = su * cv + cu * sv, sM = su * cv - cu * sv;
+    const double c2P = Ap4 * (1 - 2 * sP * sP), c2M = Am4 * (1 - 2 * sM * sM);
+    const double c2u = ea4 * (1 - 2 * su * su), c2v = eb4 * (1 - 2 * sv * sv);
+    const double mu = 0.5 * a * al * (Ap * sP - Am * sM), mv = 0.5 * a * be * (Ap * sP + Am * sM);
+    // E[sin²P] = ½(1 − E cos 2P); E[sin P sin M] = ½(E cos 2βv − E cos 2αu).
+    const double uu = 0.25 * a * a * al * al * (1 - 0.5 * c2P - 0.5 * c2M - (c2v - c2u));
+    const double vv = 0.25 * a * a * be * be * (1 - 0.5 * c2P - 0.5 * c2M + (c2v - c2u));
+    const double uv = 0.125 * a * a * al * be * (c2M - c2P);
+    // E[g gᵀ] − mean meanᵀ cancels at small footprints: kept positive semidefinite.
+    const double cuu = std::max(uu - mu * mu, 0.0), cvv = std::max(vv - mv * mv, 0.0);
+    const double lim = std::sqrt(cuu * cvv);
+    out.mean_u[i] = mu, out.mean_v[i] = mv, out.c_uu[i] = cuu, out.c_vv[i] = cvv;
+    out.c_uv[i] = std::min(std::max(uv - mu * mv, -lim), lim);
+    out.length[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+}
+}  // namespace
+
+void Waves::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                   MomentsChunk& out) const {
+  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk], ex[3 * kChunk] = {},
+                             x[3 * kChunk];
+  const double al = kTwoPi * fu_, be = kTwoPi * fv_;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix2d S = fp[i].covariance();
+    ang[i] = al * u[i], ang[n + i] = be * v[i];
+    ex[i] = -0.5 * al * al * S(0, 0), ex[n + i] = -0.5 * be * be * S(1, 1);
+    ex[2 * n + i] = -al * be * S(0, 1);
+  }
+  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  simd::exp(ex, x, static_cast<std::size_t>(3 * n));
+  waves_moments_kernel(a_, al, be, n, s, c, x, out);
+}
+
+GradientMoments Waves::gradient_moments(double u, double v, const Footprint& fp) const {
+  MomentsChunk m;
+  gradient_moments_chunk(&u, &v, &fp, 1, m);
+  GradientMoments r;
+  r.mean = Vec2(m.mean_u[0], m.mean_v[0]);
+  r.cov << m.c_uu[0], m.c_uv[0], m.c_uv[0], m.c_vv[0];
+  return r;
+}
+
 // --- gaussian -----------------------------------------------------------------------------
 Gaussian::Gaussian(double amplitude, double u0, double v0, double sigma)
     : a_(amplitude), u0_(u0), v0_(v0), sigma_(sigma) {
@@ -76,7 +138,10 @@ BumpSample Gaussian::eval(double u, double v) const {
 }
 
 // --- noise --------------------------------------------------------------------------------
-Noise::Noise(const NoiseParams& p) : params_(p) {
+Noise::Noise(const NoiseParams& p)
+    : params_(p),
+      stats_(std::make_shared<OctaveStatistics>()),
+      stats_once_(std::make_shared<std::once_flag>()) {
   require_finite("amplitude", p.amplitude);
   require_positive("frequency", p.frequency);
   require_positive("lacunarity", p.lacunarity);
@@ -110,6 +175,67 @@ BumpSample Noise::eval(double u, double v) const {
   return r;
 }
 
+const Noise::OctaveStatistics& Noise::statistics() const {
+  std::call_once(*stats_once_, [&] {
+    // Over 24 × 24 lattice cells, 8 × 8 points a cell: E|∇N|² and E‖∇∇N‖².
+    constexpr int cells = 24, per = 8;
+    double g2 = 0, h2 = 0;
+    for (int j = 0; j < cells * per; ++j)
+      for (int i = 0; i < cells * per; ++i) {
+        const detail::NoiseHessian2 n = detail::gradient_noise_hessian(
+            perm_, grad_, (i + 0.5) / per + 0.137, (j + 0.5) / per + 0.291);
+        g2 += n.gx * n.gx + n.gy * n.gy;
+        h2 += n.hxx * n.hxx + 2 * n.hxy * n.hxy + n.hyy * n.hyy;
+      }
+    stats_->gradient2 = g2 / (cells * per * cells * per);
+    stats_->kappa = h2 / g2;
+  });
+  return *stats_;
+}
+
+GradientMoments Noise::gradient_moments(double u, double v, const Footprint& fp) const {
+  const OctaveStatistics& st = statistics();
+  const Eigen::Matrix2d S = fp.covariance();
+  const double t = 0.5 * S.trace();  // per axis, in (u, v) units
+  // The unscented points of the footprint: (u, v) ± √(2λ) e for Σ's eigenpairs (λ, e).
+  Vec2 step[2] = {Vec2::Zero(), Vec2::Zero()};
+  if (S.squaredNorm() > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+    for (int k = 0; k < 2; ++k)
+      step[k] = std::sqrt(2 * std::max(es.eigenvalues()[k], 0.0)) * es.eigenvectors().col(k);
+  }
+  // An octave fades out of the points (w = exp(−κ t_k / 32)) and into its stationary variance
+  // once the footprint spans several of its cells (t_k = t f², in cells²): the points would
+  // alias it there. 32 measured best on the noise sphere of test_specular_aa (RMSE at shininess
+  // 64: 0.0166, 0.0092, 0.0081, 0.0082 for 2, 8, 32 and no fading).
+  constexpr double C = 32;
+  GradientMoments r;
+  Vec2 g[4] = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+  double var = 0;
+  double f = params_.frequency, a = params_.amplitude;
+  for (int k = 0; k < params_.octaves; ++k) {
+    const double rounded = std::round(f);
+    const int period = (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256)
+                           ? static_cast<int>(rounded)
+                           : 0;
+    const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
+    const double w = std::exp(-st.kappa * t * f * f / C);
+    var += (1 - w * w) * 0.5 * a * a * f * f * st.gradient2;  // the stationary variance per axis
+    if (w > 1e-6)
+      for (int j = 0; j < 4; ++j) {
+        const Vec2 q = Vec2(u, v) + ((j & 1) ? -1.0 : 1.0) * step[j >> 1];
+        const BumpSample n = lattice_noise(f * q.x() + ox, f * q.y() + oy, period);
+        g[j] += w * a * f * Vec2(n.d_u, n.d_v);
+      }
+    f *= params_.lacunarity;
+    a *= params_.gain;
+  }
+  r.mean = (g[0] + g[1] + g[2] + g[3]) / 4;
+  for (const Vec2& x : g) r.cov += (x - r.mean) * (x - r.mean).transpose() / 4;
+  r.cov += var * Eigen::Matrix2d::Identity();
+  return r;
+}
+
 // --- constant, sum, scale -----------------------------------------------------------------
 Constant::Constant(double value) : value_(value) { require_finite("value", value); }
 
@@ -133,6 +259,29 @@ void Sum::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) co
   for (const auto& term : terms_) {
     term->eval_chunk(u, v, n, t);
     for (int i = 0; i < n; ++i) out.d[i] += t.d[i], out.d_u[i] += t.d_u[i], out.d_v[i] += t.d_v[i];
+  }
+}
+
+GradientMoments Sum::gradient_moments(double u, double v, const Footprint& fp) const {
+  GradientMoments r;
+  for (const auto& t : terms_) {
+    const GradientMoments m = t->gradient_moments(u, v, fp);
+    r.mean += m.mean, r.cov += m.cov;
+  }
+  return r;
+}
+
+void Sum::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                 MomentsChunk& out) const {
+  for (int i = 0; i < n; ++i)
+    out.mean_u[i] = out.mean_v[i] = out.c_uu[i] = out.c_uv[i] = out.c_vv[i] = 0,
+    out.length[i] = std::numeric_limits<double>::quiet_NaN();
+  MomentsChunk t;
+  for (const auto& term : terms_) {
+    term->gradient_moments_chunk(u, v, fp, n, t);
+    for (int i = 0; i < n; ++i)
+      out.mean_u[i] += t.mean_u[i], out.mean_v[i] += t.mean_v[i], out.c_uu[i] += t.c_uu[i],
+          out.c_uv[i] += t.c_uv[i], out.c_vv[i] += t.c_vv[i];
   }
 }
 
@@ -160,6 +309,21 @@ Scaled::Scaled(double factor, DisplacementPtr bump) : factor_(factor), bump_(std
 BumpSample Scaled::eval(double u, double v) const {
   const BumpSample s = bump_->eval(u, v);
   return {factor_ * s.d, factor_ * s.d_u, factor_ * s.d_v};
+}
+
+GradientMoments Scaled::gradient_moments(double u, double v, const Footprint& fp) const {
+  GradientMoments m = bump_->gradient_moments(u, v, fp);
+  m.mean *= factor_, m.cov *= factor_ * factor_;
+  return m;
+}
+
+void Scaled::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                    MomentsChunk& out) const {
+  bump_->gradient_moments_chunk(u, v, fp, n, out);
+  const double f2 = factor_ * factor_;
+  for (int i = 0; i < n; ++i)
+    out.mean_u[i] *= factor_, out.mean_v[i] *= factor_, out.c_uu[i] *= f2, out.c_uv[i] *= f2,
+        out.c_vv[i] *= f2;
 }
 
 void Scaled::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {

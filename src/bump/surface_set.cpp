@@ -152,6 +152,21 @@ void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<
   });
 }
 
+void normal_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
+                         std::span<const int> faces, std::span<const double> u,
+                         std::span<const double> v, std::span<const Footprint> footprints,
+                         std::span<const Vec3> normals, bool curvature,
+                         std::span<NormalSpread> out) {
+  if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
+      u.size() != out.size())
+    throw ArgumentError("u, v, footprints, normals and out must have one size");
+  for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
+    normal_spread_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
+                        v.subspan(first, count), footprints.subspan(first, count),
+                        normals.subspan(first, count), curvature, out.subspan(first, count));
+  });
+}
+
 void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                                    std::span<const int> faces, std::span<const double> u,
                                    std::span<const double> v, std::span<double> out) {

@@ -18,4 +18,15 @@ BumpSample TextureSpaceDisplacement::eval(double u, double v) const {
   return {h.d, h.d_u * t.st_u.x() + h.d_v * t.st_u.y(), h.d_u * t.st_v.x() + h.d_v * t.st_v.y()};
 }
 
+GradientMoments TextureSpaceDisplacement::gradient_moments(double u, double v,
+                                                           const Footprint& fp) const {
+  const UVSample t = *face_->texture_coordinates(u, v);
+  Eigen::Matrix2d J;  // ∂(s, t)/∂(u, v)
+  J.col(0) = t.st_u, J.col(1) = t.st_v;
+  GradientMoments m = bump_->gradient_moments(t.st.x(), t.st.y(), {J * fp.ax, J * fp.ay});
+  m.mean = J.transpose() * m.mean;  // (d_u, d_v) = Jᵀ (h_s, h_t)
+  m.cov = J.transpose() * m.cov * J;
+  return m;
+}
+
 }  // namespace wrinkle::bump

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "../core/detail/simd.hpp"
+#include "wrinkle/core/simd_math.hpp"
 
 namespace wrinkle::lighting {
 
@@ -86,6 +87,43 @@ WRINKLE_CLONES void power_kernel(unsigned e, std::size_t n, double* __restrict t
   for (std::size_t k = 0; k < n; ++k) t1[k] = r[k];
 }
 
+// x[k] ← n·H (0 where H is below the surface), e[k] ← dᵀQd − 2, d the direction of
+// H − (n·H) n (Batch::anisotropic); pow and the lobe follow.
+WRINKLE_CLONES void anisotropic_kernel(double lx, double ly, double lz, bool directional,
+                                       std::size_t n, const double* __restrict px,
+                                       const double* __restrict py, const double* __restrict pz,
+                                       const double* __restrict nx, const double* __restrict ny,
+                                       const double* __restrict nz, const double* __restrict vx,
+                                       const double* __restrict vy, const double* __restrict vz,
+                                       const double* __restrict q0, const double* __restrict q1,
+                                       const double* __restrict q2, const double* __restrict q3,
+                                       const double* __restrict q4, const double* __restrict q5,
+                                       double* __restrict xo, double* __restrict eo) {
+  for (std::size_t k = 0; k < n; ++k) {
+    double Lx = lx - (directional ? 0.0 : px[k]), Ly = ly - (directional ? 0.0 : py[k]),
+           Lz = lz - (directional ? 0.0 : pz[k]);
+    const double il = 1.0 / std::sqrt((Lx * Lx + Ly * Ly) + Lz * Lz);
+    Lx *= il, Ly *= il, Lz *= il;
+    double hx = Lx + vx[k], hy = Ly + vy[k], hz = Lz + vz[k];
+    const double ih = 1.0 / std::sqrt((hx * hx + hy * hy) + hz * hz);
+    hx *= ih, hy *= ih, hz *= ih;
+    const double x = (nx[k] * hx + ny[k] * hy) + nz[k] * hz;
+    const double tx = hx - x * nx[k], ty = hy - x * ny[k], tz = hz - x * nz[k];
+    const double t2 = (tx * tx + ty * ty) + tz * tz;
+    const double qq = q0[k] * tx * tx + q3[k] * ty * ty + q5[k] * tz * tz +
+                      2 * (q1[k] * tx * ty + q2[k] * tx * tz + q4[k] * ty * tz);
+    const double e = qq / (t2 > 0 ? t2 : 1.0) - 2;
+    xo[k] = x > 0 ? x : 0.0;
+    eo[k] = t2 > 0 && e > 0 ? e : 0.0;
+  }
+}
+
+// t1 ← lobe · t1 where x > 0, else 0 (t1 holding pow(x, e)).
+WRINKLE_CLONES void lobe_kernel(std::size_t n, const double* __restrict x,
+                                const double* __restrict lobe, double* __restrict t1) {
+  for (std::size_t k = 0; k < n; ++k) t1[k] = x[k] > 0 ? lobe[k] * t1[k] : 0.0;
+}
+
 WRINKLE_CLONES void accumulate_kernel(double cr_l, double cg_l, double cb_l, double ks,
                                       std::size_t n, const double* __restrict t0,
                                       const double* __restrict t1, const double* __restrict kr,
@@ -118,7 +156,102 @@ WRINKLE_CLONES void accumulate_weighted_kernel(
   }
 }
 
+template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic footprint
+[[gnu::always_inline]] inline void spread_body(const double* __restrict M,
+                                               const NormalSpread* __restrict sp, double s,
+                                               std::size_t n, const double* __restrict nx,
+                                               const double* __restrict ny,
+                                               const double* __restrict nz,
+                                               double* __restrict shine, double* __restrict lobe,
+                                               double* __restrict diffuse, double* const (&q)[6]) {
+  const double base = 1 / (s + 2);
+  for (std::size_t k = 0; k < n; ++k) {
+    const NormalSpread& p = sp[k];
+    const double c00 = p.cov[0], c01 = p.cov[1], c02 = p.cov[2], c11 = p.cov[3], c12 = p.cov[4],
+                 c22 = p.cov[5];
+    // M C Mᵀ (symmetric): rows r_i = M_i C.
+    double W[3][3];
+    for (int i = 0; i < 3; ++i) {
+      const double a = M[3 * i], b = M[3 * i + 1], c = M[3 * i + 2];
+      const double r0 = a * c00 + b * c01 + c * c02, r1 = a * c01 + b * c11 + c * c12,
+                   r2 = a * c02 + b * c12 + c * c22;
+      for (int j = 0; j < 3; ++j) W[i][j] = r0 * M[3 * j] + r1 * M[3 * j + 1] + r2 * M[3 * j + 2];
+    }
+    const double mx = M[0] * p.mean.x() + M[1] * p.mean.y() + M[2] * p.mean.z(),
+                 my = M[3] * p.mean.x() + M[4] * p.mean.y() + M[5] * p.mean.z(),
+                 mz = M[6] * p.mean.x() + M[7] * p.mean.y() + M[8] * p.mean.z();
+    const double il2 = 1 / (mx * mx + my * my + mz * mz);
+    const double e[3] = {nx[k], ny[k], nz[k]};
+    // (I − e eᵀ) W (I − e eᵀ) / |M n̄|² = (W − e wᵀ − w eᵀ + (e·w) e eᵀ) / |M n̄|², w = W e.
+    double w[3];
+    for (int i = 0; i < 3; ++i) w[i] = W[i][0] * e[0] + W[i][1] * e[1] + W[i][2] * e[2];
+    const double ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
+    double C[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        C[i][j] = (W[i][j] - e[i] * w[j] - w[i] * e[j] + ew * e[i] * e[j]) * il2;
+    const double var = 0.5 * (C[0][0] + C[1][1] + C[2][2]);
+    const double one_minus = std::min(std::max(1 - var, 0.0), 1.0);
+    if constexpr (mode == 0) {
+      const double L = std::isfinite(p.length) ? p.length : one_minus;
+      const double ft = L / (L + s * (1 - L));
+      shine[k] = ft * s, lobe[k] = (1 + ft * s) / (1 + s), diffuse[k] = L;
+    } else if constexpr (mode == 1) {
+      const double a2p = 2 * base + 8 * var;
+      const double sp2 = std::max(0.0, 2 / a2p - 2);
+      shine[k] = sp2, lobe[k] = (sp2 + 2) * base, diffuse[k] = one_minus;
+    } else {
+      // A' = base I + (1 − base) e eᵀ + C has e as an eigenvector of eigenvalue 1, and on the
+      // tangent plane it is A: A'⁻¹ − e eᵀ is A⁻¹ there, det A' = det A.
+      double A[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          A[i][j] = (i == j ? base : 0.0) + (1 - base) * e[i] * e[j] + C[i][j];
+      const double i00 = A[1][1] * A[2][2] - A[1][2] * A[2][1],
+                   i01 = A[0][2] * A[2][1] - A[0][1] * A[2][2],
+                   i02 = A[0][1] * A[1][2] - A[0][2] * A[1][1],
+                   i11 = A[0][0] * A[2][2] - A[0][2] * A[2][0],
+                   i12 = A[0][2] * A[1][0] - A[0][0] * A[1][2],
+                   i22 = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+      const double det = A[0][0] * i00 + A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
+                         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+      const double id = 1 / det;
+      q[0][k] = i00 * id - e[0] * e[0], q[1][k] = i01 * id - e[0] * e[1];
+      q[2][k] = i02 * id - e[0] * e[2], q[3][k] = i11 * id - e[1] * e[1];
+      q[4][k] = i12 * id - e[1] * e[2], q[5][k] = i22 * id - e[2] * e[2];
+      lobe[k] = base / std::sqrt(det), shine[k] = s, diffuse[k] = one_minus;
+    }
+  }
+}
+
+WRINKLE_CLONES void spread_kernel(int mode, const double* __restrict M,
+                                  const NormalSpread* __restrict sp, double s, std::size_t n,
+                                  const double* __restrict nx, const double* __restrict ny,
+                                  const double* __restrict nz, double* __restrict shine,
+                                  double* __restrict lobe, double* __restrict diffuse,
+                                  double* const (&q)[6]) {
+  if (mode == 0) return spread_body<0>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
+  if (mode == 1) return spread_body<1>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
+  spread_body<2>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
+}
+
 }  // namespace
+
+void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
+                  bool toksvig, bool anisotropic, Batch& b, double* diffuse) {
+  b.varying = true;
+  b.anisotropic = !toksvig && anisotropic;
+  b.shine.resize(b.n), b.lobe.resize(b.n);
+  if (b.anisotropic)
+    for (auto& x : b.q) x.resize(b.n);
+  double* const q[6] = {b.q[0].data(), b.q[1].data(), b.q[2].data(),
+                        b.q[3].data(), b.q[4].data(), b.q[5].data()};
+  spread_kernel(toksvig       ? 0
+                : anisotropic ? 2
+                              : 1,
+                normal_matrix, spread, shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
+                b.shine.data(), b.lobe.data(), diffuse, q);
+}
 
 void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,
                const Vec3* normals, bool two_sided, Batch& b) {
@@ -138,7 +271,21 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
                b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
                b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
   const bool specular = ks > 0 && model != Model::lambert;
-  if (specular) {
+  if (specular && b.varying) {
+    // Per-pixel exponents: SLEEF's vectorized pow, then the lobe's scale.
+    thread_local std::vector<double> x, e;
+    x.resize(b.n), e.resize(b.n);
+    if (b.anisotropic)
+      anisotropic_kernel(position.x(), position.y(), position.z(), directional, b.n, b.px.data(),
+                         b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
+                         b.vx.data(), b.vy.data(), b.vz.data(), b.q[0].data(), b.q[1].data(),
+                         b.q[2].data(), b.q[3].data(), b.q[4].data(), b.q[5].data(), x.data(),
+                         e.data());
+    else
+      x.assign(b.t1.begin(), b.t1.end()), e.assign(b.shine.begin(), b.shine.end());
+    simd::pow(x.data(), e.data(), b.t1.data(), b.n);
+    lobe_kernel(b.n, x.data(), b.lobe.data(), b.t1.data());
+  } else if (specular) {
     if (shininess >= 0 && shininess <= 1024 && shininess == std::floor(shininess)) {
       // A few ulp from std::pow, and vectorized: the integer exponents of every usual material.
       thread_local std::vector<double> r;

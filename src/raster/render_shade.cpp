@@ -2,13 +2,28 @@
 // to the face, the exact surface and bump by displace_batch, the SoA lighting loops, textures
 // and reflections; and the background of uncovered pixels.
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "detail/lighting.hpp"
 #include "detail/pipeline.hpp"
+#include "wrinkle/surface/frame.hpp"
 #include "wrinkle/texture/solid.hpp"
 
 namespace wrinkle::detail::pipeline {
+
+namespace {
+
+// The (u, v) steps of an isotropic footprint as wide as the longer axis of (ax, ay): what a
+// mip level chosen as GL chooses it (by the longer axis) averages over.
+Footprint isotropic(const Vec2& ax, const Vec2& ay) {
+  const double r = std::max(ax.norm(), ay.norm());
+  if (!(r > 0)) return {};
+  const Vec2 e = (ax.norm() >= ay.norm() ? ax : ay) / r;
+  return {r * e, r * Vec2(-e.y(), e.x())};
+}
+
+}  // namespace
 
 Eigen::Vector4d Renderer::background(int x, int y) const {
   if (!st_.background_environment || !world_.environment) return st_.clear;
@@ -37,6 +52,12 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   face.resize(n), u.resize(n), v.resize(n), points.resize(n), normals.resize(n);
   const bool textured = m.texture != nullptr;
   if (textured) st.resize(n), dst_dx.resize(n), dst_dy.resize(n);
+  const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
+  const SpecularAA aa = m.specular_aa.value_or(st_.specular_aa);
+  const bool filtered =
+      aa != SpecularAA::none && bumped && m.specular > 0 && m.shading != ShadingModel::lambert;
+  thread_local std::vector<Vec2> fax, fay;  // the pixel's (u, v) steps along x and y
+  if (filtered) fax.resize(n), fay.resize(n);
   // (face, u, v) at window point (x, y). A pixel center covered on the snapped grid may lie a
   // hair outside the exact triangle (its weights slightly negative: −1.4e-5 was seen on a
   // displaced cube's edge), so the weights are clamped to the triangle and the result to the
@@ -95,11 +116,14 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     const double cx = fr.x + 0.5, cy = fr.y + 0.5;
     const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true, shadowed ? &on_triangle[k] : nullptr);
     u[k] = q.x(), v[k] = q.y();
-    if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
+    if (textured || filtered) {  // the footprint, from the same triangle one pixel over (as a
+                                 // GPU quad does)
       int f2;
       const double h = pass_.footprint;
       const Vec2 du = param_at(*fr.tri, cx + h, cy, f2, false) - q,
                  dv = param_at(*fr.tri, cx, cy + h, f2, false) - q;
+      if (filtered) fax[k] = du, fay[k] = dv;
+      if (!textured) continue;
       const Surface& sf = ob.surface.face(face[k]);
       std::optional<UVSample> uv;
       if (ob.surface.bump_in_uv_space) uv = sf.texture_coordinates(q.x(), q.y());
@@ -121,17 +145,31 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       }
     }
   }
-  const bool bumped = ob.bump && m.bump_method != NormalMethod::none;
   displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(),
                  std::span<const int>(face.data(), n), std::span<const double>(u.data(), n),
                  std::span<const double>(v.data(), n),
                  bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none),
                  std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
                  ob.displace ? PointMode::displaced : PointMode::surface);
+  // Specular anti-aliasing: each normal becomes the pixel's mean normal, and the normals'
+  // spread over the pixel is kept for the lobe (after the transform to eye space, below).
+  thread_local std::vector<Footprint> fps;
+  thread_local std::vector<NormalSpread> spreads;
+  if (filtered) {
+    fps.resize(n), spreads.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      fps[k] = aa == SpecularAA::toksvig ? isotropic(fax[k], fay[k]) : Footprint{fax[k], fay[k]};
+    normal_spread_batch(ob.surface, ob.bump, std::span<const int>(face.data(), n),
+                        std::span<const double>(u.data(), n), std::span<const double>(v.data(), n),
+                        fps, std::span<const Vec3>(normals.data(), n), aa == SpecularAA::footprint,
+                        spreads);
+    for (std::size_t k = 0; k < n; ++k) normals[k] = spreads[k].mean;
+  }
   out.resize(n);
   const double alpha = std::clamp(m.opacity, 0.0, 1.0);
   thread_local lighting::Batch B;
   B.resize(n);
+  B.varying = B.anisotropic = false;
   double affine[12], nm[9];
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 4; ++c) affine[4 * r + c] = P.mv(r, c);
@@ -139,6 +177,12 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   }
   lighting::transform(affine, nm, points.data(), normals.data(), !st_.cull_back || P.translucent,
                       B);
+  thread_local std::vector<double> diffuse;  // |E[n]|: what the diffuse term sees of the normal
+  if (filtered) {
+    diffuse.resize(n);
+    lighting::spread_lobes(nm, spreads.data(), m.shininess, aa == SpecularAA::toksvig,
+                           m.shading == ShadingModel::blinn_phong, B, diffuse.data());
+  }
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 kd = m.albedo;
     if (textured) {
@@ -151,6 +195,9 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     B.kr[k] = kd.x(), B.kg[k] = kd.y(), B.kb[k] = kd.z();
   }
   lighting::ambient(st_.ambient, B);
+  if (filtered)  // the lights' diffuse term sees the mean normal, of length |E[n]|
+    for (std::size_t k = 0; k < n; ++k)
+      B.kr[k] *= diffuse[k], B.kg[k] *= diffuse[k], B.kb[k] *= diffuse[k];
   const lighting::Model model = m.shading == ShadingModel::lambert ? lighting::Model::lambert
                                 : m.shading == ShadingModel::phong ? lighting::Model::phong
                                                                    : lighting::Model::blinn_phong;

@@ -239,6 +239,8 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   if (m.has("blend")) mat.blend = blend_of(m.field("blend"), m.at("blend"));
   mat.depth_write = m.bool_or("depth_write", false);
   mat.bump_terminator = m.bool_or("bump_terminator", false);
+  if (m.has("specular_aa"))
+    mat.specular_aa = m.choice_or("specular_aa", kSpecularAANames, SpecularAA::none);
   m.finish();
   return mat;
 }
@@ -622,6 +624,7 @@ Scene scene_from(const json& j, const Context& cx) {
                       "the supersampled reference is rendered with "
                       "samples 1, got samples " +
                           std::to_string(sc.settings.samples));
+    sc.settings.specular_aa = s.choice_or("specular_aa", kSpecularAANames, SpecularAA::none);
     sc.settings.threads = static_cast<int>(s.integer_or("threads", 0, 0, 1024));
     s.finish();
   }

@@ -1,5 +1,6 @@
 #include "wrinkle/texture/normal_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -50,7 +51,10 @@ Vec3 decode_normal(const Eigen::Vector4d& rgb, NormalMapConvention convention) {
 
 NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention convention, Wrap wrap,
                                              SurfacePtr surface)
-    : convention_(convention), surface_(std::move(surface)) {
+    : convention_(convention),
+      surface_(std::move(surface)),
+      moments_(std::make_shared<Moments>()),
+      moments_once_(std::make_shared<std::once_flag>()) {
   if (map.channels() < 3)
     throw SpecError("path", "a normal map needs 3 channels, got " + std::to_string(map.channels()));
   map_ = std::make_shared<Texture>(map);
@@ -60,7 +64,12 @@ NormalMapDisplacement::NormalMapDisplacement(Image map, NormalMapConvention conv
 NormalMapDisplacement::NormalMapDisplacement(std::shared_ptr<const Texture> map,
                                              NormalMapConvention convention,
                                              const NormalMapLookup& lookup, SurfacePtr surface)
-    : map_(std::move(map)), convention_(convention), lookup_(lookup), surface_(std::move(surface)) {
+    : map_(std::move(map)),
+      convention_(convention),
+      lookup_(lookup),
+      surface_(std::move(surface)),
+      moments_(std::make_shared<Moments>()),
+      moments_once_(std::make_shared<std::once_flag>()) {
   if (!map_) throw ArgumentError("a normal map needs a texture");
   if (map_->level(0).channels() < 3)
     throw ArgumentError("a normal map needs 3 channels, got " +
@@ -130,6 +139,98 @@ BumpSample NormalMapDisplacement::eval(double u, double v) const {
       std::max(m.z(), 1e-6);  // a map normal below the tangent plane has no gradient form
   const Vec3 g = -(m.x() * t.T + m.y() * t.B) / c;
   return {0.0, g.dot(s.p_u), g.dot(s.p_v)};
+}
+
+struct NormalMapDisplacement::Moments {
+  std::unique_ptr<Texture> slopes;   // (s_x, s_y, s_x², s_y²)
+  std::unique_ptr<Texture> normals;  // (s_x s_y, m_x, m_y, m_z)
+};
+
+const NormalMapDisplacement::Moments& NormalMapDisplacement::moments() const {
+  std::call_once(*moments_once_, [&] {
+    const Image& img = map_->level(0);
+    Image a(img.width(), img.height(), 4), b(img.width(), img.height(), 4);
+    for (int j = 0; j < img.height(); ++j)
+      for (int i = 0; i < img.width(); ++i) {
+        Vec3 m = decode_normal(img.texel(i, j), convention_);
+        if (lookup_.scale != 1) {
+          m.x() *= lookup_.scale, m.y() *= lookup_.scale;
+          m.normalize();
+        }
+        const double c = std::max(m.z(), 1e-6), sx = -m.x() / c, sy = -m.y() / c;
+        const double va[4] = {sx, sy, sx * sx, sy * sy}, vb[4] = {sx * sy, m.x(), m.y(), m.z()};
+        for (int k = 0; k < 4; ++k) {
+          a.at(i, j, k) = static_cast<float>(va[k]);
+          b.at(i, j, k) = static_cast<float>(vb[k]);
+        }
+      }
+    moments_->slopes = std::make_unique<Texture>(a);
+    moments_->normals = std::make_unique<Texture>(b);
+  });
+  return *moments_;
+}
+
+namespace {
+// The mean of a texture over a footprint (∂q/∂x, ∂q/∂y): up to 16 trilinear taps along the
+// long axis at the level of the short one, as GL's anisotropic filtering does. `lod` returns
+// the level used (log2 of a tap's footprint in texels).
+void anisotropic(const Texture& tex, const SamplerOptions& o, const Vec2& q, const Vec2& dx,
+                 const Vec2& dy, Eigen::Vector4d& out, double& lod) {
+  const Vec2 size(tex.level(0).width(), tex.level(0).height());
+  const double lx = dx.cwiseProduct(size).norm(), ly = dy.cwiseProduct(size).norm();
+  const double major = std::max(lx, ly), minor = std::min(lx, ly);
+  const Vec2 axis = lx >= ly ? dx : dy;
+  const int taps = minor > 0 ? static_cast<int>(std::clamp(std::ceil(major / minor), 1.0, 16.0))
+                             : (major > 0 ? 16 : 1);
+  lod = major > 0 ? std::log2(major / taps) : -1e9;
+  out.setZero();
+  for (int i = 0; i < taps; ++i) {
+    const Vec2 p = q + ((i + 0.5) / taps - 0.5) * axis;
+    out += tex.sample(p.x(), p.y(), o, lod);
+  }
+  out /= taps;
+}
+}  // namespace
+
+GradientMoments NormalMapDisplacement::gradient_moments(double u, double v,
+                                                        const Footprint& fp) const {
+  if (!surface_)
+    throw Error("a normal map needs its surface: bind it (wrinkle::bind) before evaluating");
+  if (surface_->tangent_space(u, v)) return Displacement::gradient_moments(u, v, fp);
+  const Moments& mo = moments();
+  const SurfaceSample s = surface_->eval(u, v);
+  const SurfaceFrame f = compute_frame(s);
+  const TangentFrame t = tangent_frame(s, f.degenerate ? surface_->frame(u, v).n : f.n);
+  const Domain d = surface_->domain();
+  Vec2 q((u - d.u0) / d.u_extent(), (v - d.v0) / d.v_extent());
+  const Vec2 scale(1 / d.u_extent(), 1 / d.v_extent());
+  Vec2 dx = fp.ax.cwiseProduct(scale), dy = fp.ay.cwiseProduct(scale);
+  if (!lookup_.transform.identity()) {
+    q = lookup_.transform.apply(q);
+    dx = lookup_.transform.apply_linear(dx), dy = lookup_.transform.apply_linear(dy);
+  }
+  SamplerOptions o = lookup_.sampler;
+  o.filter = Filter::trilinear;
+  Eigen::Vector4d A, B;
+  double lod;
+  anisotropic(*mo.slopes, o, q, dx, dy, A, lod);
+  anisotropic(*mo.normals, o, q, dx, dy, B, lod);
+  Eigen::Matrix2d C;  // the slopes' covariance
+  C << A[2] - A[0] * A[0], B[0] - A[0] * A[1], B[0] - A[0] * A[1], A[3] - A[1] * A[1];
+  // Below one texel per tap the bilinear blend of the texels' moments keeps their spread
+  // (the Jensen gap of the interpolation), which a footprint that small does not see: scaled
+  // by the tap's area in texels.
+  if (lod < 0) C *= std::exp2(2 * lod);
+  C(0, 0) = std::max(C(0, 0), 0.0), C(1, 1) = std::max(C(1, 1), 0.0);
+  const double lim = std::sqrt(C(0, 0) * C(1, 1));
+  C(0, 1) = C(1, 0) = std::clamp(C(0, 1), -lim, lim);
+  Eigen::Matrix2d M;  // (d_u, d_v) = M (s_x, s_y): g = s_x T + s_y B, d_u = g·p_u, d_v = g·p_v
+  M << t.T.dot(s.p_u), t.B.dot(s.p_u), t.T.dot(s.p_v), t.B.dot(s.p_v);
+  GradientMoments r;
+  r.mean = M * A.head<2>();
+  r.cov = M * C * M.transpose();
+  r.normal_length = std::min(1.0, B.tail<3>().norm());
+  return r;
 }
 
 DisplacementPtr NormalMapDisplacement::bound_to(const SurfacePtr& surface) const {

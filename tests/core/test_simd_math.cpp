@@ -1,4 +1,4 @@
-// The run-time dispatched sincos (core/simd_math.hpp) and every kernel this CPU can run.
+// The run-time dispatched sincos, exp and pow (core/simd_math.hpp) and every kernel this CPU can run.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -45,4 +45,58 @@ TEST_CASE("Dispatched sincos and each kernel the CPU runs agree with the C libra
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
     CHECK(worst_error(detail::sincos_avx2) <= 2.0);
   if (__builtin_cpu_supports("avx512f")) CHECK(worst_error(detail::sincos_avx512) <= 2.0);
+}
+
+namespace {
+
+// Largest relative error of exp (on [−40, 40]) and of pow (x in (0, 1], y in [0, 2000]: the
+// specular lobes) against the C library, in units of 2^-52, over every length 0 … 40.
+double worst_exp(void (*fn)(const double*, double*, std::size_t)) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> arg(-40.0, 40.0);
+  double worst = 0;
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<double> x(n), y(n, 9.0);
+    for (double& a : x) a = arg(rng);
+    fn(x.data(), y.data(), n);
+    for (std::size_t i = 0; i < n; ++i)
+      worst = std::max(worst, std::abs(y[i] - std::exp(x[i])) / std::exp(x[i]) / 0x1p-52);
+  }
+  return worst;
+}
+
+double worst_pow(void (*fn)(const double*, const double*, double*, std::size_t)) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> base(1e-3, 1.0), expo(0.0, 2000.0);
+  double worst = 0;
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<double> x(n), e(n), y(n, 9.0);
+    for (std::size_t i = 0; i < n; ++i) x[i] = base(rng), e[i] = expo(rng);
+    fn(x.data(), e.data(), y.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = std::pow(x[i], e[i]);
+      if (r < 1e-300) continue;  // subnormal results: absolute error only
+      worst = std::max(worst, std::abs(y[i] - r) / r / 0x1p-52);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Dispatched exp and pow and each kernel the CPU runs agree with the C library",
+          "[core][simd]") {
+  CHECK(worst_exp(simd::exp) <= 2.0);
+  CHECK(worst_exp(detail::exp_sse2) <= 2.0);
+  CHECK(worst_pow(simd::pow) <= 2.0);
+  CHECK(worst_pow(detail::pow_sse2) <= 2.0);
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    CHECK(worst_exp(detail::exp_avx2) <= 2.0);
+    CHECK(worst_pow(detail::pow_avx2) <= 2.0);
+  }
+  if (__builtin_cpu_supports("avx512f")) {
+    CHECK(worst_exp(detail::exp_avx512) <= 2.0);
+    CHECK(worst_pow(detail::pow_avx512) <= 2.0);
+  }
 }

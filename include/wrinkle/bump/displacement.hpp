@@ -5,6 +5,7 @@
 // units (docs/MATH.md §2). Batch evaluation works on chunks as Surface does.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -42,6 +43,37 @@ struct MeshChunk {
   const TextureChunk* T;
 };
 
+/// A pixel's footprint in (u, v): the parameter steps of one pixel along the screen's x and y.
+/// The pixel is a box, so (u, v) spreads around the point with covariance
+/// Σ = (ax axᵀ + ay ayᵀ) / 12 (docs/MATH.md §5.2).
+struct Footprint {
+  Vec2 ax = Vec2::Zero(), ay = Vec2::Zero();
+  Eigen::Matrix2d covariance() const { return (ax * ax.transpose() + ay * ay.transpose()) / 12; }
+};
+
+/// The gradient (d_u, d_v) over a footprint: its mean and covariance.
+struct GradientMoments {
+  Vec2 mean = Vec2::Zero();
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  /// |E[n']| of the unit tangent-space normals over the footprint, where the bump holds them
+  /// (a normal map's mip levels: Toksvig's input); NaN where it does not.
+  double normal_length = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Structure-of-arrays gradient moments of up to kChunk points.
+struct MomentsChunk {
+  alignas(64) double mean_u[kChunk];
+  alignas(64) double mean_v[kChunk];
+  alignas(64) double c_uu[kChunk];
+  alignas(64) double c_uv[kChunk];
+  alignas(64) double c_vv[kChunk];
+  alignas(64) double length[kChunk];
+  void set(int i, const GradientMoments& m) {
+    mean_u[i] = m.mean.x(), mean_v[i] = m.mean.y(), c_uu[i] = m.cov(0, 0), c_uv[i] = m.cov(0, 1),
+    c_vv[i] = m.cov(1, 1), length[i] = m.normal_length;
+  }
+};
+
 class Displacement;
 using DisplacementPtr = std::shared_ptr<const Displacement>;
 
@@ -71,6 +103,16 @@ class Displacement {
   /// Samples at a mesh chunk's points, as the versions bound to each face would give them
   /// (only called where evaluates_on is true; the default throws).
   virtual void eval_mesh_chunk(const MeshChunk& chunk, BumpChunk& out) const;
+
+  /// The gradient's mean and covariance over the footprint `fp` at (u, v), for filtering the
+  /// specular lobe (RenderSettings, Material::specular_aa; docs/MATH.md §5.2). Waves, noise,
+  /// sums, scales and normal maps give theirs in closed form or from mip levels; the default
+  /// is the unscented transform of the footprint: the exact gradient at the four points
+  /// (u, v) ± √(2λ) e of Σ's eigenpairs (λ, e), exact for a gradient linear over the footprint.
+  virtual GradientMoments gradient_moments(double u, double v, const Footprint& fp) const;
+  /// The moments at n ≤ kChunk points; the default calls gradient_moments() per point.
+  virtual void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                      MomentsChunk& out) const;
 
   /// Samples at every (u[i], v[i]).
   void eval_batch(std::span<const double> u, std::span<const double> v,

@@ -40,6 +40,7 @@
 // inside, accurate to ≈1e-12), never NaN.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <span>
 #include <string>
@@ -124,6 +125,26 @@ enum class PointMode { displaced, surface };
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
                     std::span<Vec3> normals, PointMode mode = PointMode::displaced);
+
+/// The bumped normal over a pixel's footprint, for specular anti-aliasing (docs/MATH.md §5.2).
+struct NormalSpread {
+  Vec3 mean = Vec3::UnitZ();  ///< the unit mean normal n̄
+  /// The normal's covariance, symmetric and tangent to n̄: xx, xy, xz, yy, yz, zz.
+  std::array<double, 6> cov{};
+  double length = std::numeric_limits<double>::quiet_NaN();  ///< GradientMoments::normal_length
+};
+
+/// The spread of the bumped normal over footprints[i] at (u[i], v[i]), normals[i] being the
+/// bumped normal there (by any method). From the bump's gradient moments (mean ḡ, covariance
+/// C): the first-order normal m(g) = normalize(n + d_u a + d_v b), a = (n × p_v)/J,
+/// b = (p_u × n)/J, gives n̄ = normalize(normals[i] + m(ḡ) − m(g)) and the covariance
+/// D C Dᵀ, D = (I − n̄n̄ᵀ)[a b]/|n + ḡ_u a + ḡ_v b|; with `curvature`, plus the surface's own
+/// turning G Σ Gᵀ, G = (I − n̄n̄ᵀ)[n_u n_v], Σ the footprint's covariance. Degenerate points
+/// (J = 0) keep their normal and no spread. Vectorized in chunks of kChunk.
+void normal_spread_batch(const Surface& surface, const Displacement& bump,
+                         std::span<const double> u, std::span<const double> v,
+                         std::span<const Footprint> footprints, std::span<const Vec3> normals,
+                         bool curvature, std::span<NormalSpread> out);
 
 /// first_order_error_bound at every (u[i], v[i]).
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,

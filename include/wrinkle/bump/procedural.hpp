@@ -12,6 +12,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "wrinkle/bump/displacement.hpp"
@@ -25,6 +27,11 @@ class Waves final : public Displacement {
   BumpSample eval(double u, double v) const override;
   void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
   std::string type() const override { return "waves"; }
+  /// In closed form for a Gaussian footprint: every product of sines is a sum of plane
+  /// waves, each attenuated by exp(−½ kᵀ Σ k).
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
+  void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                              MomentsChunk& out) const override;
 
  private:
   double a_, fu_, fv_;
@@ -55,12 +62,25 @@ class Noise final : public Displacement {
   explicit Noise(const NoiseParams& params);
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "noise"; }
+  /// Per octave, the noise as a stationary field: its gradient's mean over the footprint is
+  /// the gradient at the point times exp(−κ t / 2), its variance E|∇N|² (1 − exp(−κ t)), t the
+  /// footprint's variance in lattice cells and κ = E‖∇∇N‖² / E|∇N|², both measured once on
+  /// this noise's own lattice; small footprints give the linearization, large ones the
+  /// octave's whole variance and no mean.
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
 
  private:
   /// One octave of unit gradient noise at (x, y): value and gradient (range about ±1).
   BumpSample lattice_noise(double x, double y, int period) const;
 
+  struct OctaveStatistics {
+    double gradient2 = 0, kappa = 0;  // E|∇N|², E‖∇∇N‖² / E|∇N|² of one unit octave
+  };
+  const OctaveStatistics& statistics() const;
+
   NoiseParams params_;
+  std::shared_ptr<OctaveStatistics> stats_;  // measured on first use (once)
+  std::shared_ptr<std::once_flag> stats_once_;
   // The tables of src/bump/detail/gradient_noise.hpp: lattice hashes and unit gradients.
   std::array<std::uint8_t, 512> perm_{};
   std::array<std::array<double, 2>, 256> grad_{};
@@ -70,6 +90,7 @@ class Constant final : public Displacement {
  public:
   explicit Constant(double value);
   BumpSample eval(double, double) const override { return {value_, 0, 0}; }
+  GradientMoments gradient_moments(double, double, const Footprint&) const override { return {}; }
   std::string type() const override { return "constant"; }
 
  private:
@@ -82,6 +103,10 @@ class Sum final : public Displacement {
   BumpSample eval(double u, double v) const override;
   void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
   std::string type() const override { return "sum"; }
+  /// The terms' means and covariances summed (the terms taken as uncorrelated).
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
+  void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                              MomentsChunk& out) const override;
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 
  private:
@@ -94,6 +119,9 @@ class Scaled final : public Displacement {
   BumpSample eval(double u, double v) const override;
   void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override;
   std::string type() const override { return "scale"; }
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
+  void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                              MomentsChunk& out) const override;
   double factor() const { return factor_; }
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 

@@ -58,6 +58,13 @@ void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
                     std::span<Vec3> normals, PointMode mode = PointMode::displaced);
 
+/// normal_spread_batch over (faces[i], u[i], v[i]), each face's bump as bump_for_face gives it.
+void normal_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
+                         std::span<const int> faces, std::span<const double> u,
+                         std::span<const double> v, std::span<const Footprint> footprints,
+                         std::span<const Vec3> normals, bool curvature,
+                         std::span<NormalSpread> out);
+
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                                    std::span<const int> faces, std::span<const double> u,

@@ -16,6 +16,8 @@ class TextureSpaceDisplacement final : public Displacement {
   TextureSpaceDisplacement(DisplacementPtr bump, SurfacePtr face);
   BumpSample eval(double u, double v) const override;
   std::string type() const override { return "texture-space"; }
+  /// The footprint mapped to (s, t) and the moments back by the chain rule.
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
 
  private:
   DisplacementPtr bump_;

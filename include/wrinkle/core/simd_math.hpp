@@ -1,6 +1,6 @@
 // wrinkle/core/simd_math.hpp — vectorized elementary functions over arrays.
 //
-// sincos over arrays, dispatched at run time to SLEEF's AVX-512, AVX2 or SSE2 kernels
+// sincos, exp and pow over arrays, dispatched at run time to SLEEF's AVX-512, AVX2 or SSE2 kernels
 // (Sleef_sincosd*_u10: at most 1 ulp of error, the same bound as a good libm), so that a
 // portable build still runs the widest vectors the CPU has. Used by the batch paths.
 #pragma once
@@ -13,6 +13,12 @@ namespace simd {
 
 /// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n (≤ 1 ulp).
 void sincos(const double* x, double* s, double* c, std::size_t n);
+
+/// out[i] = exp(x[i]) for i < n (≤ 1 ulp; SLEEF's Sleef_expd*_u10).
+void exp(const double* x, double* out, std::size_t n);
+
+/// out[i] = pow(x[i], y[i]) for i < n (≤ 1 ulp; SLEEF's Sleef_powd*_u10).
+void pow(const double* x, const double* y, double* out, std::size_t n);
 
 /// The instruction set the dispatcher chose: "avx512f", "avx2" or "sse2".
 const char* sincos_isa();

@@ -77,6 +77,19 @@ inline constexpr NameTable<Reflection, 3> kReflectionNames{
       {Reflection::capture, "capture"},
       {Reflection::planar_mirror, "planar-mirror"}}}};
 
+/// Specular anti-aliasing of bumps and normal maps (docs/MATH.md §5.2): what the specular
+/// lobe does about the normals spread over a pixel.
+enum class SpecularAA {
+  none,      ///< the lobe at the pixel center's normal
+  toksvig,   ///< Toksvig 2005: s' = f s from the length |N̄| of the pixel's mean normal
+  footprint  ///< the bumped normal's covariance over the pixel's exact footprint, added to the lobe
+};
+inline constexpr NameTable<SpecularAA, 3> kSpecularAANames{
+    "specular anti-aliasing",
+    {{{SpecularAA::none, "none"},
+      {SpecularAA::toksvig, "toksvig"},
+      {SpecularAA::footprint, "footprint"}}}};
+
 struct Material {
   ShadingModel shading = ShadingModel::blinn_phong;
   Vec3 albedo = Vec3(0.8, 0.8, 0.8);  ///< Kd (multiplied by a texture when there is one)
@@ -105,6 +118,16 @@ struct Material {
   /// G' = −G³ + G² + G, G = min(1, (n_g·L) / ((n·L)(n_g·n))), n_g the unbumped normal: the
   /// bumped shading fades out where the surface itself turns away from the light.
   bool bump_terminator = false;
+  /// Specular anti-aliasing of the bump (unset: RenderSettings::specular_aa). Applies to
+  /// bumped blinn-phong and phong materials with specular > 0. toksvig: the mean normal N̄ of
+  /// the pixel (a normal map's mip levels; for other bumps the mean of the exact normals at
+  /// the centers of the pixel's four quarters), s' = f s, f = |N̄| / (|N̄| + s (1 − |N̄|)), the
+  /// lobe times (1 + f s)/(1 + s). footprint: the bump gradient's mean and covariance over the
+  /// pixel's footprint in (u, v) (Displacement::gradient_moments), mapped to the normal; its
+  /// variance σ² per axis widens the lobe as a Beckmann width, α'² = α² + 2σ² (8σ² for phong,
+  /// whose reflected vector turns twice as fast) with α² = 2/(s + 2), s' = 2/α'² − 2, the lobe
+  /// times (s' + 2)/(s + 2) so that its integral stays.
+  std::optional<SpecularAA> specular_aa;
   bool translucent() const { return opacity < 1 || blend.has_value(); }
 };
 
@@ -167,6 +190,8 @@ struct RenderSettings {
   /// its own 1/K-pixel footprint, each rendered to a float target, averaged in linear (a box),
   /// then stored as the target stores. 1 … 64; K > 1 needs samples = 1.
   int supersample = 1;
+  /// Specular anti-aliasing of the materials that do not set their own (Material::specular_aa).
+  SpecularAA specular_aa = SpecularAA::none;
   int threads = 0;  ///< 0: thread_count() (WRINKLE_THREADS, else all hardware threads)
   /// Called once per tile with the fraction of tiles done, one call at a time: the fractions
   /// increase strictly and the last is exactly 1.0. A slow callback holds up the other threads.

@@ -27,7 +27,9 @@ inline namespace scene {
 ///                 "background": "clear" | "environment", "sort_translucent": true,
 ///                 "target": "rgba8" | "float", "framebuffer_srgb": false (GL_FRAMEBUFFER_SRGB
 ///                 on an sRGB RGBA8 target: RenderSettings), "samples": 1 | 2 | 4 | 8 (MSAA),
-///                 "supersample": 1 (K: the K × K supersampled reference), "threads": 0 (all)}}
+///                 "supersample": 1 (K: the K × K supersampled reference),
+///                 "specular_aa": "none" | "toksvig" | "footprint" (the materials' default:
+///                 Material::specular_aa), "threads": 0 (all)}}
 /// MATERIAL: {"shading": "blinn-phong" | "phong" | "lambert", "albedo": [r,g,b] (0.8 gray),
 ///            "specular": 0, "shininess": 32, "bump": "exact" | "first-order" | "surface-gradient" | "none",
 ///            "texture": {"path": "albedo.png", "wrap": "repeat", "filter": "trilinear" | "bilinear" | "nearest",
@@ -40,7 +42,8 @@ inline namespace scene {
 ///                           scene's bounds, far 1 % beyond the farthest object, near = far · 1e-5)},
 ///            "opacity": 1, "blend": {"func": "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", "equation": "ADD",
 ///                                    "constant": [r,g,b,a]}, "depth_write": false,
-///            "bump_terminator": false (Conty Estevez et al. 2019: Material::bump_terminator)}
+///            "bump_terminator": false (Conty Estevez et al. 2019: Material::bump_terminator),
+///            "specular_aa": "none" | "toksvig" | "footprint" (default: the settings')}
 /// ENV: {"type": "lat-long" | "sphere-map", "path": "env.exr"} or
 ///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "center": [x,y,z]}
 /// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or

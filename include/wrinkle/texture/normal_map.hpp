@@ -16,6 +16,8 @@
 // decoded vector renormalized. It depends on the surface's frame: bound per face, as solid bumps.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "wrinkle/bump/displacement.hpp"
@@ -74,8 +76,16 @@ class NormalMapDisplacement final : public Displacement {
   /// point as the map bound to its face would evaluate it (bit-identical), without binding.
   bool evaluates_on(const PackedMesh& mesh) const override;
   void eval_mesh_chunk(const MeshChunk& chunk, BumpChunk& out) const override;
+  /// From the map's mip levels (LEAN mapping, Olano and Baker 2010): the slopes
+  /// (−m_x/m_z, −m_y/m_z) of the decoded normals, their squares and products, and the normals
+  /// themselves, mipmapped once and looked up over the footprint with anisotropic taps along
+  /// its long axis; then mapped to (d_u, d_v) in the frame as eval() does. Also gives
+  /// normal_length (Toksvig's |E[n']|). Meshes with corner tangents take the default.
+  GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
 
  private:
+  struct Moments;  // the mipmapped slope moments, built on first use and shared by bound copies
+  const Moments& moments() const;
   Vec3 decoded(const Vec2& st) const;
   // The (d_u, d_v) whose first-order normal is the map normal m decoded in the frame ts.
   static BumpSample in_frame(const Vec3& m, const TangentSpace& ts, const Vec3& n, const Vec3& p_u,
@@ -84,6 +94,8 @@ class NormalMapDisplacement final : public Displacement {
   NormalMapConvention convention_;
   NormalMapLookup lookup_;
   SurfacePtr surface_;
+  std::shared_ptr<Moments> moments_;
+  std::shared_ptr<std::once_flag> moments_once_;
 };
 
 }  // namespace texture

@@ -97,4 +97,48 @@ template <int D>
   return r;
 }
 
+inline double noise_ddfade(double t) { return 60 * t * (t - 1) * (2 * t - 1); }
+
+/// 2-D noise with its gradient and Hessian (the second derivatives of the same sum:
+/// ∂²n/∂x_a∂x_b = Σ_c ∂W_c/∂f_b g_{c,a} + ∂W_c/∂f_a g_{c,b} + (g_c · (f − c)) ∂²W_c/∂f_a∂f_b).
+/// Value and gradient round as gradient_noise<2>'s do not necessarily: for filtering only.
+struct NoiseHessian2 {
+  double value = 0, gx = 0, gy = 0, hxx = 0, hxy = 0, hyy = 0;
+};
+inline NoiseHessian2 gradient_noise_hessian(const std::array<std::uint8_t, 512>& perm,
+                                            const std::array<std::array<double, 2>, 256>& grad,
+                                            double x, double y, int period = 0) {
+  const double X[2] = {x, y};
+  double f[2], w[2][2], dw[2][2], ddw[2][2];
+  std::size_t cell[2][2];
+  for (int a = 0; a < 2; ++a) {
+    const double f0 = std::floor(X[a]);
+    f[a] = X[a] - f0;
+    w[a][1] = noise_fade(f[a]), w[a][0] = 1 - w[a][1];
+    dw[a][1] = noise_dfade(f[a]), dw[a][0] = -dw[a][1];
+    ddw[a][1] = noise_ddfade(f[a]), ddw[a][0] = -ddw[a][1];
+    long long c0 = lattice_cell(f0), c1 = c0 + 1;
+    if (period > 0) {
+      c0 = ((c0 % period) + period) % period;
+      c1 = c0 + 1 == period ? 0 : c0 + 1;
+    }
+    cell[a][0] = static_cast<std::size_t>(c0 & 255),
+    cell[a][1] = static_cast<std::size_t>(c1 & 255);
+  }
+  NoiseHessian2 r;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const std::array<double, 2>& g = grad[perm[perm[cell[0][i]] + cell[1][j]]];
+      const double dot = g[0] * (f[0] - i) + g[1] * (f[1] - j);
+      const double W = w[0][i] * w[1][j], Wx = dw[0][i] * w[1][j], Wy = w[0][i] * dw[1][j];
+      r.value += W * dot;
+      r.gx += W * g[0] + dot * Wx;
+      r.gy += W * g[1] + dot * Wy;
+      r.hxx += 2 * Wx * g[0] + dot * ddw[0][i] * w[1][j];
+      r.hxy += Wy * g[0] + Wx * g[1] + dot * dw[0][i] * dw[1][j];
+      r.hyy += 2 * Wy * g[1] + dot * w[0][i] * ddw[1][j];
+    }
+  return r;
+}
+
 }  // namespace wrinkle::detail

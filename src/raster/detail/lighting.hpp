@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "wrinkle/bump/normals.hpp"
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle::lighting {
@@ -13,6 +14,13 @@ namespace wrinkle::lighting {
 /// n pixels in SoA: eye-space point P, unit normal N, unit view vector V, albedo K, color C.
 struct Batch {
   std::vector<double> px, py, pz, nx, ny, nz, vx, vy, vz, kr, kg, kb, cr, cg, cb, t0, t1;
+  /// With `varying` (specular anti-aliasing): a lobe exponent s and a lobe scale per pixel,
+  /// which replace add_light's shininess (Ks stays). With `anisotropic` (blinn-phong), the
+  /// exponent depends on the direction d of H's tangential part h = H − (n·H) n instead:
+  /// s = dᵀ Q d − 2, Q symmetric (xx xy xz yy yz zz).
+  std::vector<double> shine, lobe;
+  std::vector<double> q[6];
+  bool varying = false, anisotropic = false;
   std::size_t n = 0;
   void resize(std::size_t count);
 };
@@ -21,6 +29,17 @@ struct Batch {
 /// `affine` is the 3 × 4 row-major [A | t], `normal_matrix` the 3 × 3 row-major M.
 void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,
                const Vec3* normals, bool two_sided, Batch& b);
+
+/// Specular anti-aliasing (Material::specular_aa): from each pixel's normal spread (model space;
+/// `spread[k].mean` the model-space normal whose eye-space image is the batch's N), the lobe of
+/// the pixel: its covariance to eye space through the normal's Jacobian (I − N Nᵀ) M / |M n̄|
+/// (M = normal_matrix, row-major), σ² = ½ tr per axis, then
+///   toksvig     s' = f s, f = L/(L + s(1 − L)), lobe (1 + f s)/(1 + s); L = spread.length or 1 − σ²;
+///   footprint   (blinn-phong, `anisotropic`) Q = A⁻¹ on the tangent plane, A = I/(s + 2) + C,
+///               lobe (1/(s + 2))/√det A; (phong) s' = 2/(2/(s + 2) + 8σ²) − 2, lobe (s' + 2)/(s + 2);
+/// and diffuse[k], what the diffuse term sees of the normal (L, or 1 − σ²). Sets b.varying.
+void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
+                  bool toksvig, bool anisotropic, Batch& b, double* diffuse);
 
 /// C = ambient · K.
 void ambient(double ambient, Batch& b);

@@ -1,0 +1,132 @@
+// The bumped normal's spread over pixel footprints (include/wrinkle/bump/normals.hpp,
+// normal_spread_batch; docs/MATH.md §5.2), in chunks: the surface's samples and frames, the
+// bump's gradient and its moments over the footprints, then one branch-free kernel per chunk.
+#include <algorithm>
+#include <cmath>
+
+#include "../core/detail/simd.hpp"
+#include "../surface/detail/frame_kernel.hpp"
+#include "detail/batch.hpp"
+#include "wrinkle/bump/normals.hpp"
+#include "wrinkle/core/error.hpp"
+
+namespace wrinkle::bump {
+
+namespace {
+
+using kernel::D3;
+
+struct SpreadIn {
+  const SampleChunk& S;
+  const ShadingChunk& H;
+  const BumpChunk& B;
+  const MomentsChunk& M;
+  const double* sigma;    // the footprints' covariances Σ: uu, uv, vv (3 × kChunk)
+  const double* normals;  // the bumped normals, interleaved (3 per point)
+};
+
+// Per-chunk outputs in structure-of-arrays layout (stored contiguously, so the loop vectorizes).
+struct SpreadChunk {
+  alignas(64) double mean[3][kChunk];
+  alignas(64) double cov[6][kChunk];
+  unsigned char degenerate[kChunk];
+};
+
+template <bool curvature, bool shaded>
+[[gnu::always_inline]] inline void spread_body(const SpreadIn& in, int n,
+                                               SpreadChunk& __restrict o) {
+  const SampleChunk& __restrict S = in.S;
+  const ShadingChunk& __restrict H = in.H;
+  const BumpChunk& __restrict B = in.B;
+  const MomentsChunk& __restrict M = in.M;
+  const double* __restrict sigma = in.sigma;
+  const double* __restrict normals = in.normals;
+  for (int i = 0; i < n; ++i) {
+    const auto lane = [&](const double(&x)[3][kChunk]) { return D3{x[0][i], x[1][i], x[2][i]}; };
+    const D3 pu = lane(S.p_u), pv = lane(S.p_v);
+    kernel::Frame f;
+    if constexpr (curvature)
+      f = kernel::frame(pu, pv, lane(S.p_uu), lane(S.p_uv), lane(S.p_vv));
+    else
+      f = kernel::first_fundamental(pu, pv);
+    if constexpr (shaded) f.n = lane(H.n), f.n_u = lane(H.n_u), f.n_v = lane(H.n_v);
+    const D3 nc{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
+    const double iJ = 1 / (f.degenerate ? 1.0 : f.J);
+    const D3 a = iJ * kernel::cross(f.n, pv), b = iJ * kernel::cross(pu, f.n);
+    const D3 mc = (f.n + B.d_u[i] * a) + B.d_v[i] * b;
+    const D3 mm = (f.n + M.mean_u[i] * a) + M.mean_v[i] * b;
+    const D3 nm = kernel::normalize((nc + kernel::normalize(mm)) - kernel::normalize(mc));
+    const D3 nb = nm;  // degenerate lanes (J = 0) are finite here and replaced afterwards
+    o.degenerate[i] = f.degenerate;
+    const double im = 1 / std::sqrt(kernel::dot(mm, mm));
+    const D3 ap = im * (a - kernel::dot(nb, a) * nb), bp = im * (b - kernel::dot(nb, b) * nb);
+    const double cuu = M.c_uu[i], cuv = M.c_uv[i], cvv = M.c_vv[i];
+    // [ap bp] C [ap bp]ᵀ as (ap cuu + bp cuv) apᵀ + (ap cuv + bp cvv) bpᵀ.
+    D3 r0 = cuu * ap + cuv * bp, r1 = cuv * ap + cvv * bp;
+    double c[6] = {r0.x * ap.x + r1.x * bp.x, r0.x * ap.y + r1.x * bp.y, r0.x * ap.z + r1.x * bp.z,
+                   r0.y * ap.y + r1.y * bp.y, r0.y * ap.z + r1.y * bp.z, r0.z * ap.z + r1.z * bp.z};
+    if constexpr (curvature) {
+      const double suu = sigma[i], suv = sigma[kChunk + i], svv = sigma[2 * kChunk + i];
+      const D3 gu = f.n_u - kernel::dot(nb, f.n_u) * nb, gv = f.n_v - kernel::dot(nb, f.n_v) * nb;
+      r0 = suu * gu + suv * gv, r1 = suv * gu + svv * gv;
+      c[0] += r0.x * gu.x + r1.x * gv.x, c[1] += r0.x * gu.y + r1.x * gv.y;
+      c[2] += r0.x * gu.z + r1.x * gv.z, c[3] += r0.y * gu.y + r1.y * gv.y;
+      c[4] += r0.y * gu.z + r1.y * gv.z, c[5] += r0.z * gu.z + r1.z * gv.z;
+    }
+    o.mean[0][i] = nb.x, o.mean[1][i] = nb.y, o.mean[2][i] = nb.z;
+    for (int k = 0; k < 6; ++k) o.cov[k][i] = c[k];
+  }
+}
+
+WRINKLE_CLONES void spread_kernel(const SpreadIn& in, int n, bool curvature, bool shaded,
+                                  SpreadChunk& __restrict o) {
+  if (curvature)
+    shaded ? spread_body<true, true>(in, n, o) : spread_body<true, false>(in, n, o);
+  else
+    shaded ? spread_body<false, true>(in, n, o) : spread_body<false, false>(in, n, o);
+}
+
+}  // namespace
+
+void normal_spread_batch(const Surface& surface, const Displacement& bump,
+                         std::span<const double> u, std::span<const double> v,
+                         std::span<const Footprint> footprints, std::span<const Vec3> normals,
+                         bool curvature, std::span<NormalSpread> out) {
+  if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
+      u.size() != out.size())
+    throw ArgumentError("u, v, footprints, normals and out must have one size");
+  batch::check_finite(u, v, "normal_spread_batch");
+  const bool shaded = surface.shaded();
+  SampleChunk S;
+  ShadingChunk H;
+  BumpChunk B;
+  MomentsChunk M;
+  SpreadChunk O;
+  alignas(64) double sigma[3 * kChunk];
+  for (std::size_t start = 0; start < u.size(); start += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
+    const double *uc = u.data() + start, *vc = v.data() + start;
+    surface.eval_chunk(uc, vc, n, S);
+    if (shaded) surface.shading_chunk(uc, vc, n, H);
+    bump.eval_chunk(uc, vc, n, B);
+    bump.gradient_moments_chunk(uc, vc, footprints.data() + start, n, M);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Matrix2d Sg = footprints[start + static_cast<std::size_t>(i)].covariance();
+      sigma[i] = Sg(0, 0), sigma[kChunk + i] = Sg(0, 1), sigma[2 * kChunk + i] = Sg(1, 1);
+    }
+    spread_kernel({S, H, B, M, sigma, normals[start].data()}, n, curvature, shaded, O);
+    for (int i = 0; i < n; ++i) {
+      NormalSpread& r = out[start + static_cast<std::size_t>(i)];
+      r.length = M.length[i];
+      if (O.degenerate[i]) {  // a pole: the normal as it is, no spread
+        r.mean = normals[start + static_cast<std::size_t>(i)];
+        r.cov = {};
+        continue;
+      }
+      r.mean = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
+      for (int k = 0; k < 6; ++k) r.cov[static_cast<std::size_t>(k)] = O.cov[k][i];
+    }
+  }
+}
+
+}  // namespace wrinkle::bump
