@@ -16,6 +16,7 @@ add_executable(wrinkle_tests
   bump/test_normals.cpp
   bump/test_accuracy.cpp
   bump/test_robustness.cpp
+  bump/test_gradient_moments.cpp
   scene/test_gltf.cpp
   scene/test_gltf_export.cpp
   scene/test_gltf_scene.cpp

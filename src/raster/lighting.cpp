@@ -89,21 +89,20 @@ WRINKLE_CLONES void power_kernel(unsigned e, std::size_t n, double* __restrict t
 
 // x[k] ← n·H (0 where H is below the surface), e[k] ← dᵀQd − 2, d the direction of
 // H − (n·H) n (Batch::anisotropic); pow and the lobe follow.
-WRINKLE_CLONES void anisotropic_kernel(double lx, double ly, double lz, bool directional,
-                                       std::size_t n, const double* __restrict px,
-                                       const double* __restrict py, const double* __restrict pz,
-                                       const double* __restrict nx, const double* __restrict ny,
-                                       const double* __restrict nz, const double* __restrict vx,
-                                       const double* __restrict vy, const double* __restrict vz,
-                                       const double* __restrict q0, const double* __restrict q1,
-                                       const double* __restrict q2, const double* __restrict q3,
-                                       const double* __restrict q4, const double* __restrict q5,
-                                       double* __restrict xo, double* __restrict eo) {
+WRINKLE_CLONES void anisotropic_kernel(
+    double lx, double ly, double lz, bool directional, std::size_t n, const double* __restrict px,
+    const double* __restrict py, const double* __restrict pz, const double* __restrict nx,
+    const double* __restrict ny, const double* __restrict nz, const double* __restrict vx,
+    const double* __restrict vy, const double* __restrict vz, const double* __restrict q0,
+    const double* __restrict q1, const double* __restrict q2, const double* __restrict q3,
+    const double* __restrict q4, const double* __restrict q5, double* __restrict xo,
+    double* __restrict eo, double* __restrict t0) {
   for (std::size_t k = 0; k < n; ++k) {
     double Lx = lx - (directional ? 0.0 : px[k]), Ly = ly - (directional ? 0.0 : py[k]),
            Lz = lz - (directional ? 0.0 : pz[k]);
     const double il = 1.0 / std::sqrt((Lx * Lx + Ly * Ly) + Lz * Lz);
     Lx *= il, Ly *= il, Lz *= il;
+    t0[k] = (nx[k] * Lx + ny[k] * Ly) + nz[k] * Lz;
     double hx = Lx + vx[k], hy = Ly + vy[k], hz = Lz + vz[k];
     const double ih = 1.0 / std::sqrt((hx * hx + hy * hy) + hz * hz);
     hx *= ih, hy *= ih, hz *= ih;
@@ -156,44 +155,60 @@ WRINKLE_CLONES void accumulate_weighted_kernel(
   }
 }
 
+// The spreads in structure-of-arrays layout: model-space mean normal, covariance, length.
+struct SpreadSoA {
+  const double *mx, *my, *mz, *c[6], *len;
+};
+
 template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic footprint
-[[gnu::always_inline]] inline void spread_body(const double* __restrict M,
-                                               const NormalSpread* __restrict sp, double s,
-                                               std::size_t n, const double* __restrict nx,
+[[gnu::always_inline]] inline void spread_body(const double* __restrict M, const SpreadSoA& sp,
+                                               double s, std::size_t n, const double* __restrict nx,
                                                const double* __restrict ny,
                                                const double* __restrict nz,
                                                double* __restrict shine, double* __restrict lobe,
                                                double* __restrict diffuse, double* const (&q)[6]) {
   const double base = 1 / (s + 2);
+  const double* __restrict pmx = sp.mx, * __restrict pmy = sp.my, * __restrict pmz = sp.mz;
+  const double* __restrict p0 = sp.c[0], * __restrict p1 = sp.c[1], * __restrict p2 = sp.c[2], * __restrict p3 = sp.c[3], * __restrict p4 = sp.c[4], * __restrict p5 = sp.c[5];
+  const double* __restrict len = sp.len;
+  double* __restrict q0 = q[0], * __restrict q1 = q[1], * __restrict q2 = q[2], * __restrict q3 = q[3], * __restrict q4 = q[4], * __restrict q5 = q[5];
   for (std::size_t k = 0; k < n; ++k) {
-    const NormalSpread& p = sp[k];
-    const double c00 = p.cov[0], c01 = p.cov[1], c02 = p.cov[2], c11 = p.cov[3], c12 = p.cov[4],
-                 c22 = p.cov[5];
-    // M C Mᵀ (symmetric): rows r_i = M_i C.
-    double W[3][3];
-    for (int i = 0; i < 3; ++i) {
-      const double a = M[3 * i], b = M[3 * i + 1], c = M[3 * i + 2];
-      const double r0 = a * c00 + b * c01 + c * c02, r1 = a * c01 + b * c11 + c * c12,
-                   r2 = a * c02 + b * c12 + c * c22;
-      for (int j = 0; j < 3; ++j) W[i][j] = r0 * M[3 * j] + r1 * M[3 * j + 1] + r2 * M[3 * j + 2];
-    }
-    const double mx = M[0] * p.mean.x() + M[1] * p.mean.y() + M[2] * p.mean.z(),
-                 my = M[3] * p.mean.x() + M[4] * p.mean.y() + M[5] * p.mean.z(),
-                 mz = M[6] * p.mean.x() + M[7] * p.mean.y() + M[8] * p.mean.z();
+    const double c00 = p0[k], c01 = p1[k], c02 = p2[k], c11 = p3[k], c12 = p4[k], c22 = p5[k];
+    // W = M C Mᵀ (symmetric): rows r_i = M_i C.
+    const double r00 = M[0] * c00 + M[1] * c01 + M[2] * c02,
+                 r01 = M[0] * c01 + M[1] * c11 + M[2] * c12,
+                 r02 = M[0] * c02 + M[1] * c12 + M[2] * c22;
+    const double r10 = M[3] * c00 + M[4] * c01 + M[5] * c02,
+                 r11 = M[3] * c01 + M[4] * c11 + M[5] * c12,
+                 r12 = M[3] * c02 + M[4] * c12 + M[5] * c22;
+    const double r20 = M[6] * c00 + M[7] * c01 + M[8] * c02,
+                 r21 = M[6] * c01 + M[7] * c11 + M[8] * c12,
+                 r22 = M[6] * c02 + M[7] * c12 + M[8] * c22;
+    const double w00 = r00 * M[0] + r01 * M[1] + r02 * M[2],
+                 w01 = r00 * M[3] + r01 * M[4] + r02 * M[5],
+                 w02 = r00 * M[6] + r01 * M[7] + r02 * M[8],
+                 w11 = r10 * M[3] + r11 * M[4] + r12 * M[5],
+                 w12 = r10 * M[6] + r11 * M[7] + r12 * M[8],
+                 w22 = r20 * M[6] + r21 * M[7] + r22 * M[8];
+    const double mx = M[0] * pmx[k] + M[1] * pmy[k] + M[2] * pmz[k],
+                 my = M[3] * pmx[k] + M[4] * pmy[k] + M[5] * pmz[k],
+                 mz = M[6] * pmx[k] + M[7] * pmy[k] + M[8] * pmz[k];
     const double il2 = 1 / (mx * mx + my * my + mz * mz);
-    const double e[3] = {nx[k], ny[k], nz[k]};
-    // (I − e eᵀ) W (I − e eᵀ) / |M n̄|² = (W − e wᵀ − w eᵀ + (e·w) e eᵀ) / |M n̄|², w = W e.
-    double w[3];
-    for (int i = 0; i < 3; ++i) w[i] = W[i][0] * e[0] + W[i][1] * e[1] + W[i][2] * e[2];
-    const double ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
-    double C[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        C[i][j] = (W[i][j] - e[i] * w[j] - w[i] * e[j] + ew * e[i] * e[j]) * il2;
-    const double var = 0.5 * (C[0][0] + C[1][1] + C[2][2]);
+    const double e0 = nx[k], e1 = ny[k], e2 = nz[k];
+    // (I − e eᵀ) W (I − e eᵀ) / |M n̄|² = (W − e vᵀ − v eᵀ + (e·v) e eᵀ) / |M n̄|², v = W e.
+    const double v0 = w00 * e0 + w01 * e1 + w02 * e2, v1 = w01 * e0 + w11 * e1 + w12 * e2,
+                 v2 = w02 * e0 + w12 * e1 + w22 * e2;
+    const double ev = e0 * v0 + e1 * v1 + e2 * v2;
+    const double C00 = (w00 - 2 * e0 * v0 + ev * e0 * e0) * il2,
+                 C01 = (w01 - e0 * v1 - v0 * e1 + ev * e0 * e1) * il2,
+                 C02 = (w02 - e0 * v2 - v0 * e2 + ev * e0 * e2) * il2,
+                 C11 = (w11 - 2 * e1 * v1 + ev * e1 * e1) * il2,
+                 C12 = (w12 - e1 * v2 - v1 * e2 + ev * e1 * e2) * il2,
+                 C22 = (w22 - 2 * e2 * v2 + ev * e2 * e2) * il2;
+    const double var = 0.5 * ((C00 + C11) + C22);
     const double one_minus = std::min(std::max(1 - var, 0.0), 1.0);
     if constexpr (mode == 0) {
-      const double L = std::isfinite(p.length) ? p.length : one_minus;
+      const double L = len[k] == len[k] ? len[k] : one_minus;  // NaN: no map's own length
       const double ft = L / (L + s * (1 - L));
       shine[k] = ft * s, lobe[k] = (1 + ft * s) / (1 + s), diffuse[k] = L;
     } else if constexpr (mode == 1) {
@@ -203,33 +218,27 @@ template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic 
     } else {
       // A' = base I + (1 − base) e eᵀ + C has e as an eigenvector of eigenvalue 1, and on the
       // tangent plane it is A: A'⁻¹ − e eᵀ is A⁻¹ there, det A' = det A.
-      double A[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          A[i][j] = (i == j ? base : 0.0) + (1 - base) * e[i] * e[j] + C[i][j];
-      const double i00 = A[1][1] * A[2][2] - A[1][2] * A[2][1],
-                   i01 = A[0][2] * A[2][1] - A[0][1] * A[2][2],
-                   i02 = A[0][1] * A[1][2] - A[0][2] * A[1][1],
-                   i11 = A[0][0] * A[2][2] - A[0][2] * A[2][0],
-                   i12 = A[0][2] * A[1][0] - A[0][0] * A[1][2],
-                   i22 = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-      const double det = A[0][0] * i00 + A[0][1] * (A[1][2] * A[2][0] - A[1][0] * A[2][2]) +
-                         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+      const double g = 1 - base;
+      const double a00 = base + g * e0 * e0 + C00, a01 = g * e0 * e1 + C01, a02 = g * e0 * e2 + C02,
+                   a11 = base + g * e1 * e1 + C11, a12 = g * e1 * e2 + C12,
+                   a22 = base + g * e2 * e2 + C22;
+      const double i00 = a11 * a22 - a12 * a12, i01 = a02 * a12 - a01 * a22,
+                   i02 = a01 * a12 - a02 * a11, i11 = a00 * a22 - a02 * a02,
+                   i12 = a02 * a01 - a00 * a12, i22 = a00 * a11 - a01 * a01;
+      const double det = a00 * i00 + a01 * i01 + a02 * i02;
       const double id = 1 / det;
-      q[0][k] = i00 * id - e[0] * e[0], q[1][k] = i01 * id - e[0] * e[1];
-      q[2][k] = i02 * id - e[0] * e[2], q[3][k] = i11 * id - e[1] * e[1];
-      q[4][k] = i12 * id - e[1] * e[2], q[5][k] = i22 * id - e[2] * e[2];
+      q0[k] = i00 * id - e0 * e0, q1[k] = i01 * id - e0 * e1, q2[k] = i02 * id - e0 * e2;
+      q3[k] = i11 * id - e1 * e1, q4[k] = i12 * id - e1 * e2, q5[k] = i22 * id - e2 * e2;
       lobe[k] = base / std::sqrt(det), shine[k] = s, diffuse[k] = one_minus;
     }
   }
 }
 
-WRINKLE_CLONES void spread_kernel(int mode, const double* __restrict M,
-                                  const NormalSpread* __restrict sp, double s, std::size_t n,
-                                  const double* __restrict nx, const double* __restrict ny,
-                                  const double* __restrict nz, double* __restrict shine,
-                                  double* __restrict lobe, double* __restrict diffuse,
-                                  double* const (&q)[6]) {
+WRINKLE_CLONES void spread_kernel(int mode, const double* __restrict M, const SpreadSoA& sp,
+                                  double s, std::size_t n, const double* __restrict nx,
+                                  const double* __restrict ny, const double* __restrict nz,
+                                  double* __restrict shine, double* __restrict lobe,
+                                  double* __restrict diffuse, double* const (&q)[6]) {
   if (mode == 0) return spread_body<0>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
   if (mode == 1) return spread_body<1>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
   spread_body<2>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
@@ -238,18 +247,31 @@ WRINKLE_CLONES void spread_kernel(int mode, const double* __restrict M,
 }  // namespace
 
 void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
-                  bool toksvig, bool anisotropic, Batch& b, double* diffuse) {
+                  bool toksvig, bool anisotropic, double variance, Batch& b, double* diffuse) {
   b.varying = true;
   b.anisotropic = !toksvig && anisotropic;
   b.shine.resize(b.n), b.lobe.resize(b.n);
-  if (b.anisotropic)
-    for (auto& x : b.q) x.resize(b.n);
+  for (auto& x : b.q) x.resize(b.n);  // written when anisotropic
+  thread_local std::vector<double> soa[10];
+  for (auto& x : soa) x.resize(b.n);
+  for (std::size_t k = 0; k < b.n; ++k) {
+    soa[0][k] = spread[k].mean.x(), soa[1][k] = spread[k].mean.y(), soa[2][k] = spread[k].mean.z();
+    for (std::size_t j = 0; j < 6; ++j)
+      soa[3 + j][k] = (toksvig ? 1.0 : variance) * spread[k].cov[j];
+    soa[9][k] = spread[k].length;
+  }
+  const SpreadSoA sp{
+      soa[0].data(),
+      soa[1].data(),
+      soa[2].data(),
+      {soa[3].data(), soa[4].data(), soa[5].data(), soa[6].data(), soa[7].data(), soa[8].data()},
+      soa[9].data()};
   double* const q[6] = {b.q[0].data(), b.q[1].data(), b.q[2].data(),
                         b.q[3].data(), b.q[4].data(), b.q[5].data()};
   spread_kernel(toksvig       ? 0
                 : anisotropic ? 2
                               : 1,
-                normal_matrix, spread, shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
+                normal_matrix, sp, shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
                 b.shine.data(), b.lobe.data(), diffuse, q);
 }
 
@@ -267,10 +289,11 @@ void ambient(double a, Batch& b) {
 
 void add_light(const Vec3& position, bool directional, const Vec3& color, Model model, double ks,
                double shininess, Batch& b, const double* weight) {
-  light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong,
-               b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
-               b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
   const bool specular = ks > 0 && model != Model::lambert;
+  if (!(specular && b.varying && b.anisotropic))  // (the anisotropic kernel computes n·L itself)
+    light_kernel(position.x(), position.y(), position.z(), directional, model == Model::blinn_phong,
+                 b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
+                 b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
   if (specular && b.varying) {
     // Per-pixel exponents: SLEEF's vectorized pow, then the lobe's scale.
     thread_local std::vector<double> x, e;
@@ -280,7 +303,7 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
                          b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
                          b.vx.data(), b.vy.data(), b.vz.data(), b.q[0].data(), b.q[1].data(),
                          b.q[2].data(), b.q[3].data(), b.q[4].data(), b.q[5].data(), x.data(),
-                         e.data());
+                         e.data(), b.t0.data());
     else
       x.assign(b.t1.begin(), b.t1.end()), e.assign(b.shine.begin(), b.shine.end());
     simd::pow(x.data(), e.data(), b.t1.data(), b.n);

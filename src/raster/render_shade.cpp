@@ -181,7 +181,8 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   if (filtered) {
     diffuse.resize(n);
     lighting::spread_lobes(nm, spreads.data(), m.shininess, aa == SpecularAA::toksvig,
-                           m.shading == ShadingModel::blinn_phong, B, diffuse.data());
+                           m.shading == ShadingModel::blinn_phong, m.specular_aa_variance, B,
+                           diffuse.data());
   }
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 kd = m.albedo;

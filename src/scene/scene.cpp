@@ -241,6 +241,7 @@ Material material_from(const json& j, const std::string& path, const Context& cx
   mat.bump_terminator = m.bool_or("bump_terminator", false);
   if (m.has("specular_aa"))
     mat.specular_aa = m.choice_or("specular_aa", kSpecularAANames, SpecularAA::none);
+  mat.specular_aa_variance = in_range(m, "specular_aa_variance", 1.0, 0.0, 1e3);
   m.finish();
   return mat;
 }

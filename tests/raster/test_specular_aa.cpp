@@ -77,9 +77,11 @@ std::vector<AAScene> scenes() {
   return out;
 }
 
-Image draw(const AAScene& sc, double shininess, SpecularAA aa, int size, int supersample) {
+Image draw(const AAScene& sc, double shininess, SpecularAA aa, int size, int supersample,
+           double variance = 1) {
   World w = sc.world;
   w.objects[0].material.shininess = shininess;
+  w.objects[0].material.specular_aa_variance = variance;
   w.objects[0].material.specular_aa = aa;
   RenderSettings st;
   st.width = st.height = size;
@@ -122,4 +124,72 @@ TEST_CASE("Specular AA: footprint beats none and toksvig against the reference",
       CHECK(fp <= 0.5 * none);
       CHECK(fp <= 0.8 * tok);
     }
+}
+
+TEST_CASE("Specular AA: a slow orbit flickers as little as the reference", "[render][aa]") {
+  // 30 frames, the torus turning 0.3° a frame; per pixel the standard deviation of the
+  // frame-to-frame differences, averaged over the pixels covered in every frame.
+  const AAScene sc = scenes()[0];
+  const int size = 64, frames = 30;
+  const auto flicker = [&](SpecularAA aa, int supersample) {
+    std::vector<Image> f;
+    for (int t = 0; t < frames; ++t) {
+      AAScene s = sc;
+      s.world.objects[0].model = rotate(2, 0.3 * t) * sc.world.objects[0].model;
+      f.push_back(draw(s, 256, aa, size, supersample));
+    }
+    double sum = 0;
+    long count = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        bool covered = true;
+        for (const Image& im : f) covered = covered && im.at(x, y, 3) >= 1.0f;
+        if (!covered) continue;
+        for (int c = 0; c < 3; ++c) {
+          double m = 0, m2 = 0;
+          for (int t = 0; t + 1 < frames; ++t) {
+            const double d = double(f[static_cast<std::size_t>(t + 1)].at(x, y, c)) -
+                             double(f[static_cast<std::size_t>(t)].at(x, y, c));
+            m += d, m2 += d * d;
+          }
+          m /= frames - 1, m2 /= frames - 1;
+          sum += std::sqrt(std::max(0.0, m2 - m * m));
+        }
+        ++count;
+      }
+    return sum / (3.0 * static_cast<double>(count));
+  };
+  const double ref = flicker(SpecularAA::none, 16), none = flicker(SpecularAA::none, 1),
+               fp = flicker(SpecularAA::footprint, 1), tok = flicker(SpecularAA::toksvig, 1);
+  std::printf("orbit flicker: reference %.5f  none %.5f  toksvig %.5f  footprint %.5f (%.2fx)\n",
+              ref, none, tok, fp, fp / ref);
+  CHECK(fp <= 1.2 * ref);
+  CHECK(fp >= ref / 1.2);  // and not blurred still: toksvig's wider lobes flicker less
+  CHECK(
+      none >
+      1.2 *
+          ref);  // what the filter removes: the unfiltered lobe flickers  // what the filter removes: the unfiltered lobe flickers
+}
+
+TEST_CASE("Specular AA: the derived variance, not the engines' smaller constants, fits best",
+          "[render][aa]") {
+  // The footprint's covariance times c: c = 1 is Filament's 2/κ on α² (σ² = 1/κ per axis for a
+  // von Mises-Fisher lobe of concentration κ); Unity's 0.5/κ is c = 0.25. Summed RMSE over the
+  // three scenes at shininess 256.
+  const int size = 96;
+  std::vector<Image> refs;
+  for (const AAScene& sc : scenes()) refs.push_back(draw(sc, 256, SpecularAA::none, size, 16));
+  const auto error = [&](double c) {
+    double e = 0;
+    int i = 0;
+    for (const AAScene& sc : scenes())
+      e += rmse(draw(sc, 256, SpecularAA::footprint, size, 1, c),
+                refs[static_cast<std::size_t>(i++)]);
+    return e;
+  };
+  const double e25 = error(0.25), e50 = error(0.5), e100 = error(1), e200 = error(2);
+  std::printf("variance scale 0.25 %.5f  0.5 %.5f  1 %.5f  2 %.5f\n", e25, e50, e100, e200);
+  CHECK(e100 < e25);
+  CHECK(e100 < e50);
+  CHECK(e100 < e200);
 }

@@ -128,6 +128,9 @@ struct Material {
   /// whose reflected vector turns twice as fast) with α² = 2/(s + 2), s' = 2/α'² − 2, the lobe
   /// times (s' + 2)/(s + 2) so that its integral stays.
   std::optional<SpecularAA> specular_aa;
+  /// footprint: the normals' covariance is added times this (1: as derived; the engines'
+  /// constants correspond to 0.25 (Unity, 0.5/κ on α²) … 1 (Filament, 2/κ), docs/MATH.md §5.2).
+  double specular_aa_variance = 1.0;
   bool translucent() const { return opacity < 1 || blend.has_value(); }
 };
 

@@ -43,7 +43,8 @@ inline namespace scene {
 ///            "opacity": 1, "blend": {"func": "SRC_ALPHA,ONE_MINUS_SRC_ALPHA", "equation": "ADD",
 ///                                    "constant": [r,g,b,a]}, "depth_write": false,
 ///            "bump_terminator": false (Conty Estevez et al. 2019: Material::bump_terminator),
-///            "specular_aa": "none" | "toksvig" | "footprint" (default: the settings')}
+///            "specular_aa": "none" | "toksvig" | "footprint" (default: the settings'),
+///            "specular_aa_variance": 1 (Material::specular_aa_variance)}
 /// ENV: {"type": "lat-long" | "sphere-map", "path": "env.exr"} or
 ///      {"type": "cube-map", "faces": [+X, −X, +Y, −Y, +Z, −Z paths], "box": {…}, "center": [x,y,z]}
 /// TRANSFORM is {"translate": [x,y,z]}, {"rotate_x" | "rotate_y" | "rotate_z": degrees} or

@@ -38,8 +38,9 @@ void transform(const double (&affine)[12], const double (&normal_matrix)[9], con
 ///   footprint   (blinn-phong, `anisotropic`) Q = A⁻¹ on the tangent plane, A = I/(s + 2) + C,
 ///               lobe (1/(s + 2))/√det A; (phong) s' = 2/(2/(s + 2) + 8σ²) − 2, lobe (s' + 2)/(s + 2);
 /// and diffuse[k], what the diffuse term sees of the normal (L, or 1 − σ²). Sets b.varying.
+/// `variance` scales the footprint's covariance (Material::specular_aa_variance).
 void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
-                  bool toksvig, bool anisotropic, Batch& b, double* diffuse);
+                  bool toksvig, bool anisotropic, double variance, Batch& b, double* diffuse);
 
 /// C = ambient · K.
 void ambient(double ambient, Batch& b);
