@@ -88,10 +88,12 @@ WRINKLE_CLONES void waves_moments_kernel(double a, double al, double be, int n,
     const double vv = 0.25 * a * a * be * be * (1 - 0.5 * c2P - 0.5 * c2M + (c2v - c2u));
     const double uv = 0.125 * a * a * al * be * (c2M - c2P);
     // E[g gᵀ] − mean meanᵀ cancels at small footprints: kept positive semidefinite.
-    const double cuu = std::max(uu - mu * mu, 0.0), cvv = std::max(vv - mv * mv, 0.0);
+    // (Plain selects: GCC keeps std::min/max as branches and would not vectorize the loop.)
+    const double xuu = uu - mu * mu, xvv = vv - mv * mv, xuv = uv - mu * mv;
+    const double cuu = xuu > 0 ? xuu : 0.0, cvv = xvv > 0 ? xvv : 0.0;
     const double lim = std::sqrt(cuu * cvv);
     out.mean_u[i] = mu, out.mean_v[i] = mv, out.c_uu[i] = cuu, out.c_vv[i] = cvv;
-    out.c_uv[i] = std::min(std::max(uv - mu * mv, -lim), lim);
+    out.c_uv[i] = xuv < -lim ? -lim : xuv > lim ? lim : xuv;
     out.length[i] = std::numeric_limits<double>::quiet_NaN();
   }
 }

@@ -1,6 +1,7 @@
 // Per-pixel lighting on SoA batches (src/raster/detail/lighting.hpp).
 #include "detail/lighting.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../core/detail/simd.hpp"
@@ -44,23 +45,23 @@ WRINKLE_CLONES void transform_kernel(const double* __restrict A, const double* _
   }
 }
 
-WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool directional, bool blinn,
-                                 std::size_t n, const double* __restrict px,
-                                 const double* __restrict py, const double* __restrict pz,
-                                 const double* __restrict nx, const double* __restrict ny,
-                                 const double* __restrict nz, const double* __restrict vx,
-                                 const double* __restrict vy, const double* __restrict vz,
-                                 double* __restrict t0, double* __restrict t1) {
+template <bool directional, bool blinn>
+[[gnu::always_inline]] inline void light_body(
+    double lx, double ly, double lz, std::size_t n, const double* __restrict px,
+    const double* __restrict py, const double* __restrict pz, const double* __restrict nx,
+    const double* __restrict ny, const double* __restrict nz, const double* __restrict vx,
+    const double* __restrict vy, const double* __restrict vz, double* __restrict t0,
+    double* __restrict t1) {
   for (std::size_t k = 0; k < n; ++k) {
     double Lx = lx, Ly = ly, Lz = lz;
-    if (!directional) {
+    if constexpr (!directional) {
       Lx = lx - px[k], Ly = ly - py[k], Lz = lz - pz[k];
       const double il = 1.0 / std::sqrt((Lx * Lx + Ly * Ly) + Lz * Lz);
       Lx *= il, Ly *= il, Lz *= il;
     }
     const double nl = (nx[k] * Lx + ny[k] * Ly) + nz[k] * Lz;
     double x;
-    if (blinn) {
+    if constexpr (blinn) {
       const double hx = Lx + vx[k], hy = Ly + vy[k], hz = Lz + vz[k];
       const double ih = 1.0 / std::sqrt((hx * hx + hy * hy) + hz * hz);
       x = ((nx[k] * hx + ny[k] * hy) + nz[k] * hz) * ih;
@@ -71,6 +72,23 @@ WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool direction
     t0[k] = nl;
     t1[k] = x > 0 ? x : 0.0;
   }
+}
+
+// The light's kind and the lobe as template arguments, so that each loop is branch-free and
+// vectorizes (the same arithmetic in the same order as one loop with the branches inside).
+WRINKLE_CLONES void light_kernel(double lx, double ly, double lz, bool directional, bool blinn,
+                                 std::size_t n, const double* __restrict px,
+                                 const double* __restrict py, const double* __restrict pz,
+                                 const double* __restrict nx, const double* __restrict ny,
+                                 const double* __restrict nz, const double* __restrict vx,
+                                 const double* __restrict vy, const double* __restrict vz,
+                                 double* __restrict t0, double* __restrict t1) {
+  if (directional)
+    blinn ? light_body<true, true>(lx, ly, lz, n, px, py, pz, nx, ny, nz, vx, vy, vz, t0, t1)
+          : light_body<true, false>(lx, ly, lz, n, px, py, pz, nx, ny, nz, vx, vy, vz, t0, t1);
+  else
+    blinn ? light_body<false, true>(lx, ly, lz, n, px, py, pz, nx, ny, nz, vx, vy, vz, t0, t1)
+          : light_body<false, false>(lx, ly, lz, n, px, py, pz, nx, ny, nz, vx, vy, vz, t0, t1);
 }
 
 // t1 ← t1^e for a non-negative integer e, by repeated squaring (uniform over the batch).
@@ -97,9 +115,9 @@ WRINKLE_CLONES void anisotropic_kernel(
     const double* __restrict q1, const double* __restrict q2, const double* __restrict q3,
     const double* __restrict q4, const double* __restrict q5, double* __restrict xo,
     double* __restrict eo, double* __restrict t0) {
+  const double at = directional ? 0.0 : 1.0;  // a point light: L = light − P (no branch)
   for (std::size_t k = 0; k < n; ++k) {
-    double Lx = lx - (directional ? 0.0 : px[k]), Ly = ly - (directional ? 0.0 : py[k]),
-           Lz = lz - (directional ? 0.0 : pz[k]);
+    double Lx = lx - at * px[k], Ly = ly - at * py[k], Lz = lz - at * pz[k];
     const double il = 1.0 / std::sqrt((Lx * Lx + Ly * Ly) + Lz * Lz);
     Lx *= il, Ly *= il, Lz *= il;
     t0[k] = (nx[k] * Lx + ny[k] * Ly) + nz[k] * Lz;
@@ -206,14 +224,16 @@ template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic 
                  C12 = (w12 - e1 * v2 - v1 * e2 + ev * e1 * e2) * il2,
                  C22 = (w22 - 2 * e2 * v2 + ev * e2 * e2) * il2;
     const double var = 0.5 * ((C00 + C11) + C22);
-    const double one_minus = std::min(std::max(1 - var, 0.0), 1.0);
+    // 1 − σ², clamped to [0, 1] in a pass of its own (selects here keep GCC from vectorizing).
+    const double one_minus = 1 - var;
     if constexpr (mode == 0) {
-      const double L = len[k] == len[k] ? len[k] : one_minus;  // NaN: no map's own length
+      const double L =
+          len[k] == len[k] ? len[k] : std::clamp(one_minus, 0.0, 1.0);  // NaN: no map's
       const double ft = L / (L + s * (1 - L));
       shine[k] = ft * s, lobe[k] = (1 + ft * s) / (1 + s), diffuse[k] = L;
     } else if constexpr (mode == 1) {
       const double a2p = 2 * base + 8 * var;
-      const double sp2 = std::max(0.0, 2 / a2p - 2);
+      const double ex = 2 / a2p - 2, sp2 = ex > 0 ? ex : 0.0;
       shine[k] = sp2, lobe[k] = (sp2 + 2) * base, diffuse[k] = one_minus;
     } else {
       // A' = base I + (1 − base) e eᵀ + C has e as an eigenvector of eigenvalue 1, and on the
