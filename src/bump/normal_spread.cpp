@@ -16,15 +16,6 @@ namespace {
 
 using kernel::D3;
 
-struct SpreadIn {
-  const SampleChunk& S;
-  const ShadingChunk& H;
-  const BumpChunk& B;
-  const MomentsChunk& M;
-  const double* sigma;    // the footprints' covariances Σ: uu, uv, vv (3 × kChunk)
-  const double* normals;  // the bumped normals, interleaved (3 per point)
-};
-
 // Per-chunk outputs in structure-of-arrays layout (stored contiguously, so the loop vectorizes).
 struct SpreadChunk {
   alignas(64) double mean[3][kChunk];
@@ -32,15 +23,13 @@ struct SpreadChunk {
   unsigned char degenerate[kChunk];
 };
 
+// The chunks as __restrict parameters (GCC does not trust restrict-qualified references taken
+// from a struct, and would version the loop for aliasing or give up).
 template <bool curvature, bool shaded>
-[[gnu::always_inline]] inline void spread_body(const SpreadIn& in, int n,
-                                               SpreadChunk& __restrict o) {
-  const SampleChunk& __restrict S = in.S;
-  const ShadingChunk& __restrict H = in.H;
-  const BumpChunk& __restrict B = in.B;
-  const MomentsChunk& __restrict M = in.M;
-  const double* __restrict sigma = in.sigma;
-  const double* __restrict normals = in.normals;
+[[gnu::always_inline]] inline void spread_body(
+    const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
+    const BumpChunk& __restrict B, const MomentsChunk& __restrict M, const double* __restrict sigma,
+    const double* __restrict normals, int n, SpreadChunk& __restrict o) {
   for (int i = 0; i < n; ++i) {
     const auto lane = [&](const double(&x)[3][kChunk]) { return D3{x[0][i], x[1][i], x[2][i]}; };
     const D3 pu = lane(S.p_u), pv = lane(S.p_v);
@@ -78,12 +67,16 @@ template <bool curvature, bool shaded>
   }
 }
 
-WRINKLE_CLONES void spread_kernel(const SpreadIn& in, int n, bool curvature, bool shaded,
-                                  SpreadChunk& __restrict o) {
+WRINKLE_CLONES void spread_kernel(const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
+                                  const BumpChunk& __restrict B, const MomentsChunk& __restrict M,
+                                  const double* __restrict sigma, const double* __restrict normals,
+                                  int n, bool curvature, bool shaded, SpreadChunk& __restrict o) {
   if (curvature)
-    shaded ? spread_body<true, true>(in, n, o) : spread_body<true, false>(in, n, o);
+    shaded ? spread_body<true, true>(S, H, B, M, sigma, normals, n, o)
+           : spread_body<true, false>(S, H, B, M, sigma, normals, n, o);
   else
-    shaded ? spread_body<false, true>(in, n, o) : spread_body<false, false>(in, n, o);
+    shaded ? spread_body<false, true>(S, H, B, M, sigma, normals, n, o)
+           : spread_body<false, false>(S, H, B, M, sigma, normals, n, o);
 }
 
 }  // namespace
@@ -114,7 +107,7 @@ void normal_spread_batch(const Surface& surface, const Displacement& bump,
       const Eigen::Matrix2d Sg = footprints[start + static_cast<std::size_t>(i)].covariance();
       sigma[i] = Sg(0, 0), sigma[kChunk + i] = Sg(0, 1), sigma[2 * kChunk + i] = Sg(1, 1);
     }
-    spread_kernel({S, H, B, M, sigma, normals[start].data()}, n, curvature, shaded, O);
+    spread_kernel(S, H, B, M, sigma, normals[start].data(), n, curvature, shaded, O);
     for (int i = 0; i < n; ++i) {
       NormalSpread& r = out[start + static_cast<std::size_t>(i)];
       r.length = M.length[i];

@@ -173,23 +173,24 @@ WRINKLE_CLONES void accumulate_weighted_kernel(
   }
 }
 
-// The spreads in structure-of-arrays layout: model-space mean normal, covariance, length.
-struct SpreadSoA {
-  const double *mx, *my, *mz, *c[6], *len;
-};
+// Every array a __restrict parameter: GCC does not trust restrict-qualified locals taken from a
+// struct, and versioning the loop for 24 arrays exceeds its limit of 10 run-time alias checks.
+#define WRINKLE_SPREAD_PARAMS                                                                     \
+  const double *__restrict M, const double *__restrict pmx, const double *__restrict pmy,         \
+      const double *__restrict pmz, const double *__restrict p0, const double *__restrict p1,     \
+      const double *__restrict p2, const double *__restrict p3, const double *__restrict p4,      \
+      const double *__restrict p5, const double *__restrict len, double s, std::size_t n,         \
+      const double *__restrict nx, const double *__restrict ny, const double *__restrict nz,      \
+      double *__restrict shine, double *__restrict lobe, double *__restrict diffuse,              \
+      double *__restrict q0, double *__restrict q1, double *__restrict q2, double *__restrict q3, \
+      double *__restrict q4, double *__restrict q5
+#define WRINKLE_SPREAD_ARGS                                                                      \
+  M, pmx, pmy, pmz, p0, p1, p2, p3, p4, p5, len, s, n, nx, ny, nz, shine, lobe, diffuse, q0, q1, \
+      q2, q3, q4, q5
 
 template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic footprint
-[[gnu::always_inline]] inline void spread_body(const double* __restrict M, const SpreadSoA& sp,
-                                               double s, std::size_t n, const double* __restrict nx,
-                                               const double* __restrict ny,
-                                               const double* __restrict nz,
-                                               double* __restrict shine, double* __restrict lobe,
-                                               double* __restrict diffuse, double* const (&q)[6]) {
+[[gnu::always_inline]] inline void spread_body(WRINKLE_SPREAD_PARAMS) {
   const double base = 1 / (s + 2);
-  const double* __restrict pmx = sp.mx, * __restrict pmy = sp.my, * __restrict pmz = sp.mz;
-  const double* __restrict p0 = sp.c[0], * __restrict p1 = sp.c[1], * __restrict p2 = sp.c[2], * __restrict p3 = sp.c[3], * __restrict p4 = sp.c[4], * __restrict p5 = sp.c[5];
-  const double* __restrict len = sp.len;
-  double* __restrict q0 = q[0], * __restrict q1 = q[1], * __restrict q2 = q[2], * __restrict q3 = q[3], * __restrict q4 = q[4], * __restrict q5 = q[5];
   for (std::size_t k = 0; k < n; ++k) {
     const double c00 = p0[k], c01 = p1[k], c02 = p2[k], c11 = p3[k], c12 = p4[k], c22 = p5[k];
     // W = M C Mᵀ (symmetric): rows r_i = M_i C.
@@ -254,15 +255,13 @@ template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic 
   }
 }
 
-WRINKLE_CLONES void spread_kernel(int mode, const double* __restrict M, const SpreadSoA& sp,
-                                  double s, std::size_t n, const double* __restrict nx,
-                                  const double* __restrict ny, const double* __restrict nz,
-                                  double* __restrict shine, double* __restrict lobe,
-                                  double* __restrict diffuse, double* const (&q)[6]) {
-  if (mode == 0) return spread_body<0>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
-  if (mode == 1) return spread_body<1>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
-  spread_body<2>(M, sp, s, n, nx, ny, nz, shine, lobe, diffuse, q);
+WRINKLE_CLONES void spread_kernel(int mode, WRINKLE_SPREAD_PARAMS) {
+  if (mode == 0) return spread_body<0>(WRINKLE_SPREAD_ARGS);
+  if (mode == 1) return spread_body<1>(WRINKLE_SPREAD_ARGS);
+  spread_body<2>(WRINKLE_SPREAD_ARGS);
 }
+#undef WRINKLE_SPREAD_PARAMS
+#undef WRINKLE_SPREAD_ARGS
 
 }  // namespace
 
@@ -280,19 +279,15 @@ void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, 
       soa[3 + j][k] = (toksvig ? 1.0 : variance) * spread[k].cov[j];
     soa[9][k] = spread[k].length;
   }
-  const SpreadSoA sp{
-      soa[0].data(),
-      soa[1].data(),
-      soa[2].data(),
-      {soa[3].data(), soa[4].data(), soa[5].data(), soa[6].data(), soa[7].data(), soa[8].data()},
-      soa[9].data()};
-  double* const q[6] = {b.q[0].data(), b.q[1].data(), b.q[2].data(),
-                        b.q[3].data(), b.q[4].data(), b.q[5].data()};
   spread_kernel(toksvig       ? 0
                 : anisotropic ? 2
                               : 1,
-                normal_matrix, sp, shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
-                b.shine.data(), b.lobe.data(), diffuse, q);
+                normal_matrix, soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data(),
+                soa[4].data(), soa[5].data(), soa[6].data(), soa[7].data(), soa[8].data(),
+                soa[9].data(), shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
+                b.shine.data(), b.lobe.data(), diffuse, b.q[0].data(), b.q[1].data(), b.q[2].data(),
+                b.q[3].data(), b.q[4].data(), b.q[5].data());
+  for (std::size_t k = 0; k < b.n; ++k) diffuse[k] = std::clamp(diffuse[k], 0.0, 1.0);
 }
 
 void transform(const double (&affine)[12], const double (&normal_matrix)[9], const Vec3* points,

@@ -107,6 +107,32 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     }
     return clamp ? ob.surface.clamp_to_face(f, q) : q;
   };
+  // The footprint of specular filtering: the derivatives of the drawn triangle's (u, v) along x
+  // and y, times the pass's footprint step (the weights' derivatives in closed form; textures
+  // keep the difference one pixel over, as a GPU quad takes it).
+  const auto steps_at = [&](const Tri& t, double x, double y, double h, Vec2& ax, Vec2& ay) {
+    Vec3 b, bx, by;
+    raster::perspective_weights_derivatives(t.s, x, y, b, bx, by);
+    if (t.clip >= 0) {
+      const auto& cb =
+          chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(
+                      t.object)][static_cast<std::size_t>((t.triangle) / kChunkTriangles)])]
+              .clip_bary[static_cast<std::size_t>(t.clip)];
+      bx = bx[0] * cb[0] + bx[1] * cb[1] + bx[2] * cb[2];
+      by = by[0] * cb[0] + by[1] * cb[1] + by[2] * cb[2];
+    }
+    if (P.direct) {
+      ax = h * Vec2(bx[1], bx[2]), ay = h * Vec2(by[1], by[2]);
+      return;
+    }
+    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+    ax = ay = Vec2::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Vec2& pk = P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+      ax += bx[k] * pk, ay += by[k] * pk;
+    }
+    ax *= h, ay *= h;
+  };
   bool shadowed = false;
   for (const auto& sm : shadows_) shadowed = shadowed || sm != nullptr;
   thread_local std::vector<Vec3> on_triangle;
@@ -116,14 +142,16 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     const double cx = fr.x + 0.5, cy = fr.y + 0.5;
     const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true, shadowed ? &on_triangle[k] : nullptr);
     u[k] = q.x(), v[k] = q.y();
-    if (textured || filtered) {  // the footprint, from the same triangle one pixel over (as a
-                                 // GPU quad does)
+    if (filtered && !textured) {
+      steps_at(*fr.tri, cx, cy, pass_.footprint, fax[k], fay[k]);
+      continue;
+    }
+    if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)
       int f2;
       const double h = pass_.footprint;
       const Vec2 du = param_at(*fr.tri, cx + h, cy, f2, false) - q,
                  dv = param_at(*fr.tri, cx, cy + h, f2, false) - q;
       if (filtered) fax[k] = du, fay[k] = dv;
-      if (!textured) continue;
       const Surface& sf = ob.surface.face(face[k]);
       std::optional<UVSample> uv;
       if (ob.surface.bump_in_uv_space) uv = sf.texture_coordinates(q.x(), q.y());

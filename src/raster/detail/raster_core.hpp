@@ -213,6 +213,27 @@ inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   return b;
 }
 
+/// perspective_weights and their derivatives along x and y (the weights are a ratio of affine
+/// functions: ∂b_i = (∂q_i − b_i ∂Σq) / Σq, q_i = l_i / w_i).
+inline void perspective_weights_derivatives(const Setup& s, double x, double y, Vec3& b, Vec3& bx,
+                                            Vec3& by) {
+  double l[3];
+  screen_weights(s, x, y, l);
+  double q[3], qx[3], qy[3], sum = 0, sx = 0, sy = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, c = (i + 2) % 3;
+    sum += q[i] = l[i] * s.inv_w[i];
+    sx += qx[i] = -(s.wy[c] - s.wy[a]) * s.inv_area * s.inv_w[i];
+    sy += qy[i] = (s.wx[c] - s.wx[a]) * s.inv_area * s.inv_w[i];
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double bi = q[i] / sum;
+    b[s.slot[i]] = bi;
+    bx[s.slot[i]] = (qx[i] - bi * sx) / sum;
+    by[s.slot[i]] = (qy[i] - bi * sy) / sum;
+  }
+}
+
 /// z_w at (x, y), clamped to [0, 1] as GL clamps depth (a center covered on the snapped grid
 /// may lie a hair outside the exact triangle, where the plane extrapolates; found by fuzzing).
 inline double depth_at(const Setup& s, double x, double y) {
