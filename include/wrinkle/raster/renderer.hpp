@@ -19,7 +19,8 @@
 //      phong        max(n·L, 0) Kd + [n·L > 0] max(R·V, 0)^s Ks,  R = 2 (n·L) n − L
 //      blinn-phong  max(n·L, 0) Kd + [n·L > 0] max(n·H, 0)^s Ks,  H = normalize(L + V)
 //    each times the light's shadow-map visibility (Light::shadow) and the terminator term
-//    (Material::bump_terminator) when set, summed with ambient · Kd, clamped to [0, 1], linear
+//    (Material::bump_terminator) when set — with Material::specular_aa the lobe is filtered over
+//    the normals the pixel's footprint covers — summed with ambient · Kd, clamped to [0, 1], linear
 //    (RenderSettings::framebuffer_srgb encodes the stores). Kd is the albedo times the material's
 //    texture (image at (s, t) = the face's (u, v) scaled to [0, 1]², or the surface's texture
 //    coordinates when its bumps take them (meshes and subdivision surfaces with UVs), through
@@ -81,7 +82,7 @@ inline constexpr NameTable<Reflection, 3> kReflectionNames{
 /// lobe does about the normals spread over a pixel.
 enum class SpecularAA {
   none,      ///< the lobe at the pixel center's normal
-  toksvig,   ///< Toksvig 2005: s' = f s from the length |N̄| of the pixel's mean normal
+  toksvig,   ///< Toksvig 2005: s' = f s from the length of the mean normal over the mip footprint
   footprint  ///< the bumped normal's covariance over the pixel's exact footprint, added to the lobe
 };
 inline constexpr NameTable<SpecularAA, 3> kSpecularAANames{
@@ -118,15 +119,18 @@ struct Material {
   /// G' = −G³ + G² + G, G = min(1, (n_g·L) / ((n·L)(n_g·n))), n_g the unbumped normal: the
   /// bumped shading fades out where the surface itself turns away from the light.
   bool bump_terminator = false;
-  /// Specular anti-aliasing of the bump (unset: RenderSettings::specular_aa). Applies to
-  /// bumped blinn-phong and phong materials with specular > 0. toksvig: the mean normal N̄ of
-  /// the pixel (a normal map's mip levels; for other bumps the mean of the exact normals at
-  /// the centers of the pixel's four quarters), s' = f s, f = |N̄| / (|N̄| + s (1 − |N̄|)), the
-  /// lobe times (1 + f s)/(1 + s). footprint: the bump gradient's mean and covariance over the
-  /// pixel's footprint in (u, v) (Displacement::gradient_moments), mapped to the normal; its
-  /// variance σ² per axis widens the lobe as a Beckmann width, α'² = α² + 2σ² (8σ² for phong,
-  /// whose reflected vector turns twice as fast) with α² = 2/(s + 2), s' = 2/α'² − 2, the lobe
-  /// times (s' + 2)/(s + 2) so that its integral stays.
+  /// Specular anti-aliasing of the bump (unset: RenderSettings::specular_aa; docs/MATH.md
+  /// §5.2). Applies to bumped blinn-phong and phong materials with specular > 0.
+  /// toksvig: L = |E[n]| over the isotropic footprint of the mip level GL would pick (a normal
+  /// map's own mip level; for other bumps 1 − σ² from their gradient moments there),
+  /// s' = f s, f = L / (L + s (1 − L)), the lobe times (1 + f s)/(1 + s).
+  /// footprint: the bump gradient's mean and covariance over the pixel's exact footprint in
+  /// (u, v) (Displacement::gradient_moments, normal_spread_batch), mapped to the normal's mean
+  /// and covariance C with the surface's own curvature, and convolved with the lobe taken as a
+  /// Gaussian of width α² = 2/(s + 2): along H's tangential direction d the exponent is
+  /// dᵀA⁻¹d − 2, A = I/(s + 2) + C, the peak times (1/(s + 2))/√det A (for C = σ² I:
+  /// α'² = α² + 2σ², s' = 2/α'² − 2; phong, whose reflected vector turns twice as fast, takes
+  /// α² + 8σ², isotropic). Both scale the diffuse term by the mean normal's length.
   std::optional<SpecularAA> specular_aa;
   /// footprint: the normals' covariance is added times this (1: as derived; the engines'
   /// constants correspond to 0.25 (Unity, 0.5/κ on α²) … 1 (Filament, 2/κ), docs/MATH.md §5.2).
