@@ -22,23 +22,29 @@ void Displacement::eval_mesh_chunk(const MeshChunk&, BumpChunk&) const {
   throw Error("displacement '" + type() + "': no evaluation on mesh chunks");
 }
 
+void Footprint::unscented_steps(Vec2 (&step)[2]) const {
+  step[0] = step[1] = Vec2::Zero();
+  const Eigen::Matrix2d S = covariance();
+  if (!(S.squaredNorm() > 0)) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+  for (int k = 0; k < 2; ++k)
+    step[k] = std::sqrt(2 * std::max(es.eigenvalues()[k], 0.0)) * es.eigenvectors().col(k);
+}
+
 GradientMoments Displacement::gradient_moments(double u, double v, const Footprint& fp) const {
-  const Eigen::Matrix2d S = fp.covariance();
+  Vec2 step[2];
+  fp.unscented_steps(step);
   GradientMoments m;
-  if (!(S.squaredNorm() > 0)) {  // a point: the gradient itself
+  if (step[0].isZero() && step[1].isZero()) {  // a point: the gradient itself
     const BumpSample b = eval(u, v);
     m.mean = Vec2(b.d_u, b.d_v);
     return m;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
   Vec2 g[4];
-  for (int k = 0; k < 2; ++k) {
-    const Vec2 step = std::sqrt(2 * std::max(es.eigenvalues()[k], 0.0)) * es.eigenvectors().col(k);
-    for (int s = 0; s < 2; ++s) {
-      const Vec2 q = Vec2(u, v) + (s ? -1.0 : 1.0) * step;
-      const BumpSample b = eval(q.x(), q.y());
-      g[2 * k + s] = Vec2(b.d_u, b.d_v);
-    }
+  for (int j = 0; j < 4; ++j) {
+    const Vec2 q = Vec2(u, v) + ((j & 1) ? -1.0 : 1.0) * step[j >> 1];
+    const BumpSample b = eval(q.x(), q.y());
+    g[j] = Vec2(b.d_u, b.d_v);
   }
   m.mean = (g[0] + g[1] + g[2] + g[3]) / 4;
   for (const Vec2& x : g) m.cov += (x - m.mean) * (x - m.mean).transpose() / 4;

@@ -12,8 +12,6 @@
 #include <numeric>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
 #include "detail/gradient_noise.hpp"
@@ -157,17 +155,21 @@ BumpSample Noise::lattice_noise(double x, double y, int period) const {
   return {n.value, n.gradient[0], n.gradient[1]};
 }
 
+BumpSample Noise::octave(int k, double f, double u, double v) const {
+  const double rounded = std::round(f);
+  const int period = (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256)
+                         ? static_cast<int>(rounded)
+                         : 0;
+  // Per-octave offsets decorrelate the octaves (lattice points never coincide).
+  const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
+  return lattice_noise(f * u + ox, f * v + oy, period);
+}
+
 BumpSample Noise::eval(double u, double v) const {
   BumpSample r;
   double f = params_.frequency, a = params_.amplitude;
   for (int k = 0; k < params_.octaves; ++k) {
-    const double rounded = std::round(f);
-    const int period = (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256)
-                           ? static_cast<int>(rounded)
-                           : 0;
-    // Per-octave offsets decorrelate the octaves (lattice points never coincide).
-    const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
-    const BumpSample n = lattice_noise(f * u + ox, f * v + oy, period);
+    const BumpSample n = octave(k, f, u, v);
     r.d += a * n.d;
     r.d_u += a * f * n.d_u;
     r.d_v += a * f * n.d_v;
@@ -199,13 +201,8 @@ GradientMoments Noise::gradient_moments(double u, double v, const Footprint& fp)
   const OctaveStatistics& st = statistics();
   const Eigen::Matrix2d S = fp.covariance();
   const double t = 0.5 * S.trace();  // per axis, in (u, v) units
-  // The unscented points of the footprint: (u, v) ± √(2λ) e for Σ's eigenpairs (λ, e).
-  Vec2 step[2] = {Vec2::Zero(), Vec2::Zero()};
-  if (S.squaredNorm() > 0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
-    for (int k = 0; k < 2; ++k)
-      step[k] = std::sqrt(2 * std::max(es.eigenvalues()[k], 0.0)) * es.eigenvectors().col(k);
-  }
+  Vec2 step[2];                      // the unscented points of the footprint
+  fp.unscented_steps(step);
   // An octave fades out of the points (w = exp(−κ t_k / 32)) and into its stationary variance
   // once the footprint spans several of its cells (t_k = t f², in cells²): the points would
   // alias it there. 32 measured best on the noise sphere of test_specular_aa (RMSE at shininess
@@ -216,17 +213,12 @@ GradientMoments Noise::gradient_moments(double u, double v, const Footprint& fp)
   double var = 0;
   double f = params_.frequency, a = params_.amplitude;
   for (int k = 0; k < params_.octaves; ++k) {
-    const double rounded = std::round(f);
-    const int period = (std::abs(f - rounded) < 1e-9 && rounded >= 1 && rounded <= 256)
-                           ? static_cast<int>(rounded)
-                           : 0;
-    const double ox = 0.3183098861837907 * (k + 1) * 17, oy = 0.6180339887498949 * (k + 1) * 13;
     const double w = std::exp(-st.kappa * t * f * f / C);
     var += (1 - w * w) * 0.5 * a * a * f * f * st.gradient2;  // the stationary variance per axis
     if (w > 1e-6)
       for (int j = 0; j < 4; ++j) {
         const Vec2 q = Vec2(u, v) + ((j & 1) ? -1.0 : 1.0) * step[j >> 1];
-        const BumpSample n = lattice_noise(f * q.x() + ox, f * q.y() + oy, period);
+        const BumpSample n = octave(k, f, q.x(), q.y());
         g[j] += w * a * f * Vec2(n.d_u, n.d_v);
       }
     f *= params_.lacunarity;

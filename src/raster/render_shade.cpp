@@ -2,6 +2,7 @@
 // to the face, the exact surface and bump by displace_batch, the SoA lighting loops, textures
 // and reflections; and the background of uncovered pixels.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -69,14 +70,17 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // defined. `clamp` is false for the footprint's neighbor points, which are differences, not
   // evaluation points.
   const bool extrapolate = st_.samples > 1;
+  // A clipped triangle's vertices as weights of the original triangle's (t.clip ≥ 0).
+  const auto clip_bary = [&](const Tri& t) -> const std::array<Vec3, 3>& {
+    return chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(
+                       t.object)][static_cast<std::size_t>(t.triangle / kChunkTriangles)])]
+        .clip_bary[static_cast<std::size_t>(t.clip)];
+  };
   const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp,
                             Vec3* on_triangle = nullptr) {
     Vec3 b = raster::perspective_weights(t.s, x, y);
     if (t.clip >= 0) {
-      const auto& cb =
-          chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(
-                      t.object)][static_cast<std::size_t>((t.triangle) / kChunkTriangles)])]
-              .clip_bary[static_cast<std::size_t>(t.clip)];
+      const auto& cb = clip_bary(t);
       b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
     }
     if (on_triangle) {  // the drawn triangle's point on the pixel's ray (object space)
@@ -114,10 +118,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     Vec3 b, bx, by;
     raster::perspective_weights_derivatives(t.s, x, y, b, bx, by);
     if (t.clip >= 0) {
-      const auto& cb =
-          chunks_[static_cast<std::size_t>(object_chunks_[static_cast<std::size_t>(
-                      t.object)][static_cast<std::size_t>((t.triangle) / kChunkTriangles)])]
-              .clip_bary[static_cast<std::size_t>(t.clip)];
+      const auto& cb = clip_bary(t);
       bx = bx[0] * cb[0] + bx[1] * cb[1] + bx[2] * cb[2];
       by = by[0] * cb[0] + by[1] * cb[1] + by[2] * cb[2];
     }

@@ -49,6 +49,9 @@ struct MeshChunk {
 struct Footprint {
   Vec2 ax = Vec2::Zero(), ay = Vec2::Zero();
   Eigen::Matrix2d covariance() const { return (ax * ax.transpose() + ay * ay.transpose()) / 12; }
+  /// The unscented transform's half steps √(2λ) e for the eigenpairs (λ, e) of Σ (zero for a
+  /// point footprint): the four points (u, v) ± step[k] have Σ's mean and covariance.
+  void unscented_steps(Vec2 (&step)[2]) const;
 };
 
 /// The gradient (d_u, d_v) over a footprint: its mean and covariance.

@@ -72,6 +72,9 @@ class Noise final : public Displacement {
  private:
   /// One octave of unit gradient noise at (x, y): value and gradient (range about ±1).
   BumpSample lattice_noise(double x, double y, int period) const;
+  /// Octave k (of lattice frequency f) at (u, v), unit amplitude: its lattice wrap (a whole f
+  /// tiles) and offset applied; the gradient is in lattice units.
+  BumpSample octave(int k, double f, double u, double v) const;
 
   struct OctaveStatistics {
     double gradient2 = 0, kappa = 0;  // E|∇N|², E‖∇∇N‖² / E|∇N|² of one unit octave
