@@ -49,6 +49,11 @@ target_compile_options(wrinkle_flags INTERFACE
   # sqrt never sets errno, so GCC needs no branch around it and the chunk loops vectorize.
   # Results are unchanged (IEEE sqrt is exact-rounded either way).
   -fno-math-errno
+  # No FP trap is ever enabled, so a division or sqrt may run on lanes whose result a select
+  # discards: without this, GCC refuses to if-convert `x / (bad ? 1 : J)` for AVX2 and SSE2
+  # (AVX-512 masks it), and the chunk loops stay scalar there. Results are unchanged: rounding,
+  # NaN and signed-zero rules stay IEEE; only the exception flags are not preserved.
+  -fno-trapping-math
   # Our sources reopen the layers' inline namespaces as `namespace wrinkle::core {`, which is
   # standard C++; clang warns about it (and `wrinkle::inline core` upsets clang-format 14).
   $<$<CXX_COMPILER_ID:Clang>:-Wno-inline-namespace-reopened-noninline>

@@ -56,6 +56,12 @@ void Displacement::gradient_moments_chunk(const double* u, const double* v, cons
   for (int i = 0; i < n; ++i) out.set(i, gradient_moments(u[i], v[i], fp[i]));
 }
 
+void Displacement::eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                      BumpChunk& out, MomentsChunk& moments) const {
+  eval_chunk(u, v, n, out);
+  gradient_moments_chunk(u, v, fp, n, moments);
+}
+
 DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {
   DisplacementPtr b = bump->bound_to(surface);
   return b ? b : bump;

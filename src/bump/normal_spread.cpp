@@ -79,47 +79,96 @@ WRINKLE_CLONES void spread_kernel(const SampleChunk& __restrict S, const Shading
            : spread_body<false, false>(S, H, B, M, sigma, normals, n, o);
 }
 
+// One chunk's spreads from its samples, gradients and moments into out[0, n), normals the
+// chunk's bumped normals (by any method).
+void spread_chunk(const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
+                  const MomentsChunk& M, const Footprint* footprints, const Vec3* normals, int n,
+                  bool curvature, bool shaded, NormalSpread* out) {
+  SpreadChunk O;
+  alignas(64) double sigma[3 * kChunk] = {};  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix2d Sg = footprints[i].covariance();
+    sigma[i] = Sg(0, 0), sigma[kChunk + i] = Sg(0, 1), sigma[2 * kChunk + i] = Sg(1, 1);
+  }
+  spread_kernel(S, H, B, M, sigma, normals[0].data(), n, curvature, shaded, O);
+  for (int i = 0; i < n; ++i) {
+    NormalSpread& r = out[i];
+    r.length = M.length[i];
+    if (O.degenerate[i]) {  // a pole: the normal as it is, no spread
+      r.mean = normals[i];
+      r.cov = {};
+      continue;
+    }
+    r.mean = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
+    for (int k = 0; k < 6; ++k) r.cov[static_cast<std::size_t>(k)] = O.cov[k][i];
+  }
+}
+
+void check_spread_sizes(std::size_t n, std::size_t v, std::size_t footprints, std::size_t normals,
+                        std::size_t out) {
+  if (v != n || footprints != n || normals != n || out != n)
+    throw ArgumentError("u, v, footprints, normals and out must have one size");
+}
+
 }  // namespace
 
 void normal_spread_batch(const Surface& surface, const Displacement& bump,
                          std::span<const double> u, std::span<const double> v,
                          std::span<const Footprint> footprints, std::span<const Vec3> normals,
                          bool curvature, std::span<NormalSpread> out) {
-  if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
-      u.size() != out.size())
-    throw ArgumentError("u, v, footprints, normals and out must have one size");
+  check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), out.size());
   batch::check_finite(u, v, "normal_spread_batch");
   const bool shaded = surface.shaded();
   SampleChunk S;
   ShadingChunk H;
   BumpChunk B;
   MomentsChunk M;
-  SpreadChunk O;
-  alignas(64) double sigma[3 * kChunk];
   for (std::size_t start = 0; start < u.size(); start += kChunk) {
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
     const double *uc = u.data() + start, *vc = v.data() + start;
     surface.eval_chunk(uc, vc, n, S);
     if (shaded) surface.shading_chunk(uc, vc, n, H);
-    bump.eval_chunk(uc, vc, n, B);
-    bump.gradient_moments_chunk(uc, vc, footprints.data() + start, n, M);
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Matrix2d Sg = footprints[start + static_cast<std::size_t>(i)].covariance();
-      sigma[i] = Sg(0, 0), sigma[kChunk + i] = Sg(0, 1), sigma[2 * kChunk + i] = Sg(1, 1);
-    }
-    spread_kernel(S, H, B, M, sigma, normals[start].data(), n, curvature, shaded, O);
-    for (int i = 0; i < n; ++i) {
-      NormalSpread& r = out[start + static_cast<std::size_t>(i)];
-      r.length = M.length[i];
-      if (O.degenerate[i]) {  // a pole: the normal as it is, no spread
-        r.mean = normals[start + static_cast<std::size_t>(i)];
-        r.cov = {};
-        continue;
-      }
-      r.mean = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
-      for (int k = 0; k < 6; ++k) r.cov[static_cast<std::size_t>(k)] = O.cov[k][i];
-    }
+    bump.eval_moments_chunk(uc, vc, footprints.data() + start, n, B, M);
+    spread_chunk(S, H, B, M, footprints.data() + start, normals.data() + start, n, curvature,
+                 shaded, out.data() + start);
   }
+}
+
+void displace_spread_batch(const Surface& surface, const Displacement& bump,
+                           std::span<const double> u, std::span<const double> v,
+                           NormalMethod method, std::span<const Footprint> footprints,
+                           bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
+                           std::span<NormalSpread> spreads, PointMode mode) {
+  check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), spreads.size());
+  if (!points.empty() && points.size() != u.size())
+    throw ArgumentError("displace_spread_batch: u, v and points must have one size");
+  if (method == NormalMethod::none) {  // the spread still sees the bump's own gradient
+    displace_batch(surface, bump, u, v, method, points, normals, mode);
+    return normal_spread_batch(surface, bump, u, v, footprints, normals, curvature, spreads);
+  }
+  batch::check_finite(u, v, "displace_spread_batch");
+  const bool shaded = surface.shaded();
+  struct Scratch {
+    MomentsChunk M;
+  };
+  batch::displace_chunks<Scratch>(
+      u.size(), shaded, method, mode, points, normals,
+      [&](std::size_t start, int n, SampleChunk& S, ShadingChunk& H, BumpChunk& B, Scratch& X) {
+        const double *uc = u.data() + start, *vc = v.data() + start;
+        surface.eval_chunk(uc, vc, n, S);
+        bump.eval_moments_chunk(uc, vc, footprints.data() + start, n, B, X.M);
+        if (shaded) surface.shading_chunk(uc, vc, n, H);
+      },
+      [&](std::size_t k) { return displaced_normal(surface, bump, u[k], v[k], method); },
+      [&](std::size_t k, bool surface_points) {
+        return surface_points ? surface.eval(u[k], v[k]).p
+                              : displaced_point(surface, bump, u[k], v[k]);
+      },
+      [&](std::size_t start, int n, const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
+          Scratch& X) {
+        spread_chunk(S, H, B, X.M, footprints.data() + start, normals.data() + start, n, curvature,
+                     shaded, spreads.data() + start);
+      });
 }
 
 }  // namespace wrinkle::bump

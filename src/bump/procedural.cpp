@@ -99,6 +99,18 @@ WRINKLE_CLONES void waves_moments_kernel(double a, double al, double be, int n,
 
 void Waves::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                                    MomentsChunk& out) const {
+  moments(u, v, fp, n, nullptr, out);
+}
+
+void Waves::eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                               BumpChunk& out, MomentsChunk& moments_out) const {
+  moments(u, v, fp, n, &out, moments_out);
+}
+
+// The moments and, when `samples` is given, the samples from the same sines (the angles and
+// sincos of eval_chunk, so they are bit-identical to it).
+void Waves::moments(const double* u, const double* v, const Footprint* fp, int n,
+                    BumpChunk* samples, MomentsChunk& out) const {
   alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk], ex[3 * kChunk] = {},
                              x[3 * kChunk];
   const double al = kTwoPi * fu_, be = kTwoPi * fv_;
@@ -111,6 +123,7 @@ void Waves::gradient_moments_chunk(const double* u, const double* v, const Footp
   simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
   simd::exp(ex, x, static_cast<std::size_t>(3 * n));
   waves_moments_kernel(a_, al, be, n, s, c, x, out);
+  if (samples) waves_chunk(a_, a_ * al, a_ * be, s, c, n, *samples);
 }
 
 GradientMoments Waves::gradient_moments(double u, double v, const Footprint& fp) const {
@@ -247,15 +260,6 @@ BumpSample Sum::eval(double u, double v) const {
   return r;
 }
 
-void Sum::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
-  for (int i = 0; i < n; ++i) out.d[i] = out.d_u[i] = out.d_v[i] = 0;
-  BumpChunk t;
-  for (const auto& term : terms_) {
-    term->eval_chunk(u, v, n, t);
-    for (int i = 0; i < n; ++i) out.d[i] += t.d[i], out.d_u[i] += t.d_u[i], out.d_v[i] += t.d_v[i];
-  }
-}
-
 GradientMoments Sum::gradient_moments(double u, double v, const Footprint& fp) const {
   GradientMoments r;
   for (const auto& t : terms_) {
@@ -265,17 +269,52 @@ GradientMoments Sum::gradient_moments(double u, double v, const Footprint& fp) c
   return r;
 }
 
-void Sum::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
-                                 MomentsChunk& out) const {
+namespace {
+void clear(MomentsChunk& out, int n) {
   for (int i = 0; i < n; ++i)
     out.mean_u[i] = out.mean_v[i] = out.c_uu[i] = out.c_uv[i] = out.c_vv[i] = 0,
     out.length[i] = std::numeric_limits<double>::quiet_NaN();
+}
+void add(MomentsChunk& out, const MomentsChunk& t, int n) {
+  for (int i = 0; i < n; ++i)
+    out.mean_u[i] += t.mean_u[i], out.mean_v[i] += t.mean_v[i], out.c_uu[i] += t.c_uu[i],
+        out.c_uv[i] += t.c_uv[i], out.c_vv[i] += t.c_vv[i];
+}
+void clear(BumpChunk& out, int n) {
+  for (int i = 0; i < n; ++i) out.d[i] = out.d_u[i] = out.d_v[i] = 0;
+}
+void add(BumpChunk& out, const BumpChunk& t, int n) {
+  for (int i = 0; i < n; ++i) out.d[i] += t.d[i], out.d_u[i] += t.d_u[i], out.d_v[i] += t.d_v[i];
+}
+}  // namespace
+
+void Sum::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
+  clear(out, n);
+  BumpChunk t;
+  for (const auto& term : terms_) {
+    term->eval_chunk(u, v, n, t);
+    add(out, t, n);
+  }
+}
+
+void Sum::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                 MomentsChunk& out) const {
+  clear(out, n);
   MomentsChunk t;
   for (const auto& term : terms_) {
     term->gradient_moments_chunk(u, v, fp, n, t);
-    for (int i = 0; i < n; ++i)
-      out.mean_u[i] += t.mean_u[i], out.mean_v[i] += t.mean_v[i], out.c_uu[i] += t.c_uu[i],
-          out.c_uv[i] += t.c_uv[i], out.c_vv[i] += t.c_vv[i];
+    add(out, t, n);
+  }
+}
+
+void Sum::eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                             BumpChunk& out, MomentsChunk& moments) const {
+  clear(out, n), clear(moments, n);
+  BumpChunk t;
+  MomentsChunk tm;
+  for (const auto& term : terms_) {
+    term->eval_moments_chunk(u, v, fp, n, t, tm);
+    add(out, t, n), add(moments, tm, n);
   }
 }
 
@@ -311,18 +350,32 @@ GradientMoments Scaled::gradient_moments(double u, double v, const Footprint& fp
   return m;
 }
 
+namespace {
+void scale(double f, BumpChunk& out, int n) {
+  for (int i = 0; i < n; ++i) out.d[i] *= f, out.d_u[i] *= f, out.d_v[i] *= f;
+}
+void scale(double f, MomentsChunk& out, int n) {
+  const double f2 = f * f;
+  for (int i = 0; i < n; ++i)
+    out.mean_u[i] *= f, out.mean_v[i] *= f, out.c_uu[i] *= f2, out.c_uv[i] *= f2, out.c_vv[i] *= f2;
+}
+}  // namespace
+
 void Scaled::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                                     MomentsChunk& out) const {
   bump_->gradient_moments_chunk(u, v, fp, n, out);
-  const double f2 = factor_ * factor_;
-  for (int i = 0; i < n; ++i)
-    out.mean_u[i] *= factor_, out.mean_v[i] *= factor_, out.c_uu[i] *= f2, out.c_uv[i] *= f2,
-        out.c_vv[i] *= f2;
+  scale(factor_, out, n);
 }
 
 void Scaled::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
   bump_->eval_chunk(u, v, n, out);
-  for (int i = 0; i < n; ++i) out.d[i] *= factor_, out.d_u[i] *= factor_, out.d_v[i] *= factor_;
+  scale(factor_, out, n);
+}
+
+void Scaled::eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                BumpChunk& out, MomentsChunk& moments) const {
+  bump_->eval_moments_chunk(u, v, fp, n, out, moments);
+  scale(factor_, out, n), scale(factor_, moments, n);
 }
 
 }  // namespace wrinkle::bump

@@ -133,16 +133,22 @@ void displace_mesh(const SurfaceSet& s, const DisplacementPtr& bump, std::span<c
       });
 }
 
+// Whether displace_batch takes a mesh's chunks of mixed faces (displace_mesh).
+bool takes_mesh_path(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
+                     std::size_t count) {
+  return s.packed && s.faces.size() == s.packed->mesh().triangles.size() && faces.size() == count &&
+         !faces.empty() &&
+         (bump->evaluates_on(*s.packed) ||
+          ((!s.bump_in_uv_space || !s.packed->mesh().uvs.empty()) && !bump->bound_to(s.faces[0])));
+}
+
 }  // namespace
 
 void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
                     std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
   if (u.size() != v.size()) throw ArgumentError("u and v must have one size");
-  if (s.packed && s.faces.size() == s.packed->mesh().triangles.size() && faces.size() == u.size() &&
-      !faces.empty() &&
-      (bump->evaluates_on(*s.packed) ||
-       ((!s.bump_in_uv_space || !s.packed->mesh().uvs.empty()) && !bump->bound_to(s.faces[0]))))
+  if (takes_mesh_path(s, bump, faces, u.size()))
     return displace_mesh(s, bump, faces, u, v, method, points, normals, mode);
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
@@ -164,6 +170,28 @@ void normal_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
     normal_spread_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                         v.subspan(first, count), footprints.subspan(first, count),
                         normals.subspan(first, count), curvature, out.subspan(first, count));
+  });
+}
+
+void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
+                           std::span<const int> faces, std::span<const double> u,
+                           std::span<const double> v, NormalMethod method,
+                           std::span<const Footprint> footprints, bool curvature,
+                           std::span<Vec3> points, std::span<Vec3> normals,
+                           std::span<NormalSpread> spreads, PointMode mode) {
+  if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
+      u.size() != spreads.size() || (!points.empty() && points.size() != u.size()))
+    throw ArgumentError("u, v, footprints, points, normals and spreads must have one size");
+  // A mesh's chunks of mixed faces have no per-face moments: the two passes.
+  if (takes_mesh_path(s, bump, faces, u.size())) {
+    displace_batch(s, bump, faces, u, v, method, points, normals, mode);
+    return normal_spread_batch(s, bump, faces, u, v, footprints, normals, curvature, spreads);
+  }
+  for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
+    displace_spread_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
+                          v.subspan(first, count), method, footprints.subspan(first, count),
+                          curvature, points.empty() ? points : points.subspan(first, count),
+                          normals.subspan(first, count), spreads.subspan(first, count), mode);
   });
 }
 

@@ -174,25 +174,28 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       }
     }
   }
-  displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(),
-                 std::span<const int>(face.data(), n), std::span<const double>(u.data(), n),
-                 std::span<const double>(v.data(), n),
-                 bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none),
-                 std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
-                 ob.displace ? PointMode::displaced : PointMode::surface);
   // Specular anti-aliasing: each normal becomes the pixel's mean normal, and the normals'
-  // spread over the pixel is kept for the lobe (after the transform to eye space, below).
+  // spread over the pixel is kept for the lobe (after the transform to eye space, below); one
+  // pass over the points gives both.
   thread_local std::vector<Footprint> fps;
   thread_local std::vector<NormalSpread> spreads;
+  const std::span<const int> faces(face.data(), n);
+  const std::span<const double> us(u.data(), n), vs(v.data(), n);
+  const NormalMethod method =
+      bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none);
+  const PointMode mode = ob.displace ? PointMode::displaced : PointMode::surface;
   if (filtered) {
     fps.resize(n), spreads.resize(n);
     for (std::size_t k = 0; k < n; ++k)
       fps[k] = aa == SpecularAA::toksvig ? isotropic(fax[k], fay[k]) : Footprint{fax[k], fay[k]};
-    normal_spread_batch(ob.surface, ob.bump, std::span<const int>(face.data(), n),
-                        std::span<const double>(u.data(), n), std::span<const double>(v.data(), n),
-                        fps, std::span<const Vec3>(normals.data(), n), aa == SpecularAA::footprint,
-                        spreads);
+    displace_spread_batch(ob.surface, ob.bump, faces, us, vs, method, fps,
+                          aa == SpecularAA::footprint, std::span<Vec3>(points.data(), n),
+                          std::span<Vec3>(normals.data(), n), spreads, mode);
     for (std::size_t k = 0; k < n; ++k) normals[k] = spreads[k].mean;
+  } else {
+    displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(), faces, us, vs,
+                   method, std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
+                   mode);
   }
   out.resize(n);
   const double alpha = std::clamp(m.opacity, 0.0, 1.0);

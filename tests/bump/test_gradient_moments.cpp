@@ -173,6 +173,56 @@ TEST_CASE("normal_spread_batch: the spread of the exact normals over the footpri
   }
 }
 
+TEST_CASE("displace_spread_batch: one pass, the results of the two calls bit for bit",
+          "[bump][aa]") {
+  // The fused pass shares the surface's and the bump's evaluation (the waves' sines serve the
+  // samples and the moments, eval_moments_chunk); any rounding difference from displace_batch
+  // followed by normal_spread_batch would show here. 300 points: several chunks and a tail.
+  const SurfacePtr torus = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const std::vector<std::string> bumps = {
+      R"({"type":"waves","amplitude":0.01,"fu":20,"fv":13})",
+      R"({"type":"scale","factor":0.5,"bump":{"type":"waves","amplitude":0.02,"fu":7,"fv":9}})",
+      R"({"type":"sum","terms":[{"type":"waves","amplitude":0.01,"fu":5,"fv":3},
+          {"type":"noise","amplitude":0.004,"frequency":6,"octaves":3}]})"};
+  const std::vector<Vec2> pts = test::random_points(300, 21);
+  std::vector<double> u, v;
+  std::vector<Footprint> fps;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> r(-0.01, 0.01);
+  for (const Vec2& p : pts)
+    u.push_back(p.x()), v.push_back(p.y()),
+        fps.push_back(Footprint{Vec2(r(rng), r(rng)), Vec2(r(rng), r(rng))});
+  for (const auto& spec : bumps)
+    for (const NormalMethod method : {NormalMethod::exact, NormalMethod::first_order})
+      for (const bool curvature : {false, true}) {
+        INFO(spec << ", method " << static_cast<int>(method) << ", curvature " << curvature);
+        const auto bump = make_displacement(spec);
+        std::vector<Vec3> p1(u.size()), n1(u.size()), p2(u.size()), n2(u.size());
+        std::vector<NormalSpread> s1(u.size()), s2(u.size());
+        displace_batch(*torus, *bump, u, v, method, p1, n1);
+        normal_spread_batch(*torus, *bump, u, v, fps, n1, curvature, s1);
+        displace_spread_batch(*torus, *bump, u, v, method, fps, curvature, p2, n2, s2);
+        int differ = 0;
+        for (std::size_t k = 0; k < u.size(); ++k)
+          differ += p1[k] != p2[k] || n1[k] != n2[k] || s1[k].mean != s2[k].mean ||
+                    s1[k].cov != s2[k].cov ||
+                    !(s1[k].length == s2[k].length ||
+                      (std::isnan(s1[k].length) && std::isnan(s2[k].length)));
+        CHECK(differ == 0);
+        // and the spread is not trivially zero: the footprints are a sizeable part of a period
+        double trace = 0;
+        for (const auto& x : s2) trace += x.cov[0] + x.cov[3] + x.cov[5];
+        CHECK(trace > 0);
+      }
+  std::vector<Vec3> normals(u.size());
+  std::vector<NormalSpread> spreads(u.size());
+  const auto w = make_displacement(bumps[0]);
+  CHECK_THROWS_AS(
+      displace_spread_batch(*torus, *w, u, v, NormalMethod::exact,
+                            std::span<const Footprint>(fps).first(3), true, {}, normals, spreads),
+      ArgumentError);
+}
+
 TEST_CASE("specular_aa is read from materials and settings, and checked", "[spec][aa]") {
   const std::string base =
       R"({"camera":{"view":[{"translate":[0,0,-4]}]},"objects":[{"surface":{"type":"sphere","radius":1},)";

@@ -116,6 +116,10 @@ class Displacement {
   /// The moments at n ≤ kChunk points; the default calls gradient_moments() per point.
   virtual void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                                       MomentsChunk& out) const;
+  /// eval_chunk and gradient_moments_chunk at once, with the same results: a bump whose
+  /// moments reuse its own evaluation (the waves' sines) overrides it. The default calls both.
+  virtual void eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                                  BumpChunk& out, MomentsChunk& moments) const;
 
   /// Samples at every (u[i], v[i]).
   void eval_batch(std::span<const double> u, std::span<const double> v,

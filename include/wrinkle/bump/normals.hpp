@@ -146,6 +146,15 @@ void normal_spread_batch(const Surface& surface, const Displacement& bump,
                          std::span<const Footprint> footprints, std::span<const Vec3> normals,
                          bool curvature, std::span<NormalSpread> out);
 
+/// displace_batch and normal_spread_batch in one pass over the points, with the same results
+/// (bit for bit): the points (may be empty) and normals by `method`, and each normal's spread
+/// over footprints[i] into spreads[i]. One evaluation of the surface and the bump serves both.
+void displace_spread_batch(const Surface& surface, const Displacement& bump,
+                           std::span<const double> u, std::span<const double> v,
+                           NormalMethod method, std::span<const Footprint> footprints,
+                           bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
+                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+
 /// first_order_error_bound at every (u[i], v[i]).
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
                                    std::span<const double> u, std::span<const double> v,

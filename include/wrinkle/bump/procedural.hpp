@@ -32,8 +32,13 @@ class Waves final : public Displacement {
   GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
   void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                               MomentsChunk& out) const override;
+  /// One sincos for the samples and the moments.
+  void eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                          BumpChunk& out, MomentsChunk& moments) const override;
 
  private:
+  void moments(const double* u, const double* v, const Footprint* fp, int n, BumpChunk* samples,
+               MomentsChunk& out) const;
   double a_, fu_, fv_;
 };
 
@@ -110,6 +115,8 @@ class Sum final : public Displacement {
   GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
   void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                               MomentsChunk& out) const override;
+  void eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                          BumpChunk& out, MomentsChunk& moments) const override;
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 
  private:
@@ -125,6 +132,8 @@ class Scaled final : public Displacement {
   GradientMoments gradient_moments(double u, double v, const Footprint& fp) const override;
   void gradient_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                               MomentsChunk& out) const override;
+  void eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
+                          BumpChunk& out, MomentsChunk& moments) const override;
   double factor() const { return factor_; }
   DisplacementPtr bound_to(const SurfacePtr& surface) const override;
 

@@ -65,6 +65,15 @@ void normal_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                          std::span<const Vec3> normals, bool curvature,
                          std::span<NormalSpread> out);
 
+/// displace_batch and normal_spread_batch over (faces[i], u[i], v[i]) in one pass where the set
+/// allows it (a run of one face); the same results as the two calls, bit for bit.
+void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
+                           std::span<const int> faces, std::span<const double> u,
+                           std::span<const double> v, NormalMethod method,
+                           std::span<const Footprint> footprints, bool curvature,
+                           std::span<Vec3> points, std::span<Vec3> normals,
+                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                                    std::span<const int> faces, std::span<const double> u,

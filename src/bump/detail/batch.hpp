@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <span>
+#include <type_traits>
 
 #include "../../core/detail/parallel.hpp"
 #include "wrinkle/bump/displacement.hpp"
@@ -37,17 +38,26 @@ void interleave(const ChunkOut& o, int n, double* normals, double* points);
 /// a few thousand points, large enough that a piece costs far more than its scheduling.
 inline constexpr std::size_t kPiece = 64 * kChunk;
 
+/// No per-piece scratch and nothing after a chunk: displace_batch itself.
+struct NoScratch {};
+struct NoAfter {
+  void operator()(std::size_t, int, const SampleChunk&, const ShadingChunk&, const BumpChunk&,
+                  NoScratch&) const {}
+};
+
 /// displace_batch's loop over `count` points, in pieces of kPiece on thread_count() threads
 /// (a point's result depends on nothing but the point, so it is the same at any count).
-/// fill(start, n, S, H, B) evaluates the samples of points [start, start + n) (H only when
-/// `shaded`; B only for a method other than none); scalar_normal(k) and
-/// scalar_point(k, surface_points) are the scalar path of point k, taken where the chunk found
-/// a degenerate point (and for every normal of the finite-difference oracle). All three are
-/// called from several threads at once.
-template <class Fill, class ScalarNormal, class ScalarPoint>
+/// fill(start, n, S, H, B, X) evaluates the samples of points [start, start + n) (H only when
+/// `shaded`; B only for a method other than none) and anything else the chunk's `after` needs
+/// into X, a Scratch of the piece's own; scalar_normal(k) and scalar_point(k, surface_points)
+/// are the scalar path of point k, taken where the chunk found a degenerate point (and for every
+/// normal of the finite-difference oracle); after(start, n, S, H, B, X) runs once the chunk's
+/// points and normals are stored. All are called from several threads at once.
+template <class Scratch = NoScratch, class Fill, class ScalarNormal, class ScalarPoint,
+          class After = NoAfter>
 void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointMode mode,
                      std::span<Vec3> points, std::span<Vec3> normals, Fill fill,
-                     ScalarNormal scalar_normal, ScalarPoint scalar_point) {
+                     ScalarNormal scalar_normal, ScalarPoint scalar_point, After after = {}) {
   const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
   const bool want_points = !points.empty(), want_normals = !normals.empty();
   if (!want_points && !want_normals) return;
@@ -57,9 +67,13 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
     BumpChunk B;
     ChunkOut o;
     ShadingChunk H;
+    Scratch X;
     for (std::size_t start = first; start < last; start += kChunk) {
       const int n = static_cast<int>(std::min<std::size_t>(kChunk, last - start));
-      fill(start, n, S, H, B);
+      if constexpr (std::is_same_v<Scratch, NoScratch>)
+        fill(start, n, S, H, B);
+      else
+        fill(start, n, S, H, B, X);
       if (method == NormalMethod::none)
         std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
       chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
@@ -74,6 +88,7 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
         if (want_normals) normals[k] = scalar_normal(k);
         if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
       }
+      after(start, n, S, H, B, X);
     }
   });
 }
