@@ -23,8 +23,13 @@ struct SpreadChunk {
   unsigned char degenerate[kChunk];
 };
 
+// 1/|x| for the spread's own frames: one division and one square root (the spread is a
+// model of the normals' statistics, and needs their unit vectors, not their last bit).
+inline double inverse_length(D3 x) { return 1 / std::sqrt(kernel::dot(x, x)); }
+
 // The chunks as __restrict parameters (GCC does not trust restrict-qualified references taken
-// from a struct, and would version the loop for aliasing or give up).
+// from a struct, and would version the loop for aliasing or give up). Four divisions a point:
+// the frame's 1/J and three inverse lengths.
 template <bool curvature, bool shaded>
 [[gnu::always_inline]] inline void spread_body(
     const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
@@ -33,21 +38,31 @@ template <bool curvature, bool shaded>
   for (int i = 0; i < n; ++i) {
     const auto lane = [&](const double(&x)[3][kChunk]) { return D3{x[0][i], x[1][i], x[2][i]}; };
     const D3 pu = lane(S.p_u), pv = lane(S.p_v);
-    kernel::Frame f;
-    if constexpr (curvature)
-      f = kernel::frame(pu, pv, lane(S.p_uu), lane(S.p_uv), lane(S.p_vv));
-    else
-      f = kernel::first_fundamental(pu, pv);
-    if constexpr (shaded) f.n = lane(H.n), f.n_u = lane(H.n_u), f.n_v = lane(H.n_v);
+    const double E = kernel::dot(pu, pu), F = kernel::dot(pu, pv), G = kernel::dot(pv, pv);
+    const D3 Nc = kernel::cross(pu, pv);
+    const double J2 = kernel::dot(Nc, Nc);
+    const bool degenerate = !(std::sqrt(J2) > kDegenerateJ * (E + G));
+    const double iJ = 1 / std::sqrt(degenerate ? 1.0 : J2);  // degenerate lanes kept finite
+    D3 nn = iJ * Nc, n_u{}, n_v{};
+    if constexpr (shaded) nn = lane(H.n);
+    if constexpr (curvature) {
+      if constexpr (shaded) {
+        n_u = lane(H.n_u), n_v = lane(H.n_v);
+      } else {  // Weingarten: n_u, n_v from the two fundamental forms
+        const double L = kernel::dot(lane(S.p_uu), nn), Mm = kernel::dot(lane(S.p_uv), nn),
+                     N = kernel::dot(lane(S.p_vv), nn), idet = iJ * iJ;
+        n_u = ((Mm * F - L * G) * idet) * pu + ((L * F - Mm * E) * idet) * pv;
+        n_v = ((N * F - Mm * G) * idet) * pu + ((Mm * F - N * E) * idet) * pv;
+      }
+    }
     const D3 nc{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
-    const double iJ = 1 / (f.degenerate ? 1.0 : f.J);
-    const D3 a = iJ * kernel::cross(f.n, pv), b = iJ * kernel::cross(pu, f.n);
-    const D3 mc = (f.n + B.d_u[i] * a) + B.d_v[i] * b;
-    const D3 mm = (f.n + M.mean_u[i] * a) + M.mean_v[i] * b;
-    const D3 nm = kernel::normalize((nc + kernel::normalize(mm)) - kernel::normalize(mc));
-    const D3 nb = nm;  // degenerate lanes (J = 0) are finite here and replaced afterwards
-    o.degenerate[i] = f.degenerate;
-    const double im = 1 / std::sqrt(kernel::dot(mm, mm));
+    const D3 a = iJ * kernel::cross(nn, pv), b = iJ * kernel::cross(pu, nn);
+    const D3 mc = (nn + B.d_u[i] * a) + B.d_v[i] * b;
+    const D3 mm = (nn + M.mean_u[i] * a) + M.mean_v[i] * b;
+    const double im = inverse_length(mm);
+    const D3 sum = (nc + im * mm) - inverse_length(mc) * mc;
+    const D3 nb = inverse_length(sum) * sum;  // degenerate lanes are replaced afterwards
+    o.degenerate[i] = degenerate;
     const D3 ap = im * (a - kernel::dot(nb, a) * nb), bp = im * (b - kernel::dot(nb, b) * nb);
     const double cuu = M.c_uu[i], cuv = M.c_uv[i], cvv = M.c_vv[i];
     // [ap bp] C [ap bp]ᵀ as (ap cuu + bp cuv) apᵀ + (ap cuv + bp cvv) bpᵀ.
@@ -56,7 +71,7 @@ template <bool curvature, bool shaded>
                    r0.y * ap.y + r1.y * bp.y, r0.y * ap.z + r1.y * bp.z, r0.z * ap.z + r1.z * bp.z};
     if constexpr (curvature) {
       const double suu = sigma[i], suv = sigma[kChunk + i], svv = sigma[2 * kChunk + i];
-      const D3 gu = f.n_u - kernel::dot(nb, f.n_u) * nb, gv = f.n_v - kernel::dot(nb, f.n_v) * nb;
+      const D3 gu = n_u - kernel::dot(nb, n_u) * nb, gv = n_v - kernel::dot(nb, n_v) * nb;
       r0 = suu * gu + suv * gv, r1 = suv * gu + svv * gv;
       c[0] += r0.x * gu.x + r1.x * gv.x, c[1] += r0.x * gu.y + r1.x * gv.y;
       c[2] += r0.x * gu.z + r1.x * gv.z, c[3] += r0.y * gu.y + r1.y * gv.y;

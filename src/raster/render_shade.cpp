@@ -115,8 +115,8 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // and y, times the pass's footprint step (the weights' derivatives in closed form; textures
   // keep the difference one pixel over, as a GPU quad takes it).
   const auto steps_at = [&](const Tri& t, double x, double y, double h, Vec2& ax, Vec2& ay) {
-    Vec3 b, bx, by;
-    raster::perspective_weights_derivatives(t.s, x, y, b, bx, by);
+    Vec3 bx, by;
+    raster::perspective_weight_derivatives(t.s, x, y, bx, by);
     if (t.clip >= 0) {
       const auto& cb = clip_bary(t);
       bx = bx[0] * cb[0] + bx[1] * cb[1] + bx[2] * cb[2];
@@ -127,12 +127,12 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       return;
     }
     const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
-    ax = ay = Vec2::Zero();
+    double xu = 0, xv = 0, yu = 0, yv = 0;  // in registers: ax, ay are the caller's arrays
     for (int k = 0; k < 3; ++k) {
       const Vec2& pk = P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
-      ax += bx[k] * pk, ay += by[k] * pk;
+      xu += bx[k] * pk.x(), xv += bx[k] * pk.y(), yu += by[k] * pk.x(), yv += by[k] * pk.y();
     }
-    ax *= h, ay *= h;
+    ax = Vec2(h * xu, h * xv), ay = Vec2(h * yu, h * yv);
   };
   bool shadowed = false;
   for (const auto& sm : shadows_) shadowed = shadowed || sm != nullptr;

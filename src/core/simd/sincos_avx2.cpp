@@ -24,22 +24,25 @@ void sincos_avx2(const double* x, double* s, double* c, std::size_t n) {
 
 // exp and pow, 4 lanes per call, the tail padded into one full vector (1.0: finite everywhere).
 void exp_avx2(const double* x, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 4) {
-    double in[4], o[4];
-    for (std::size_t k = 0; k < 4; ++k) in[k] = i + k < n ? x[i + k] : 0.0;
-    _mm256_storeu_pd(o, Sleef_expd4_u10avx2(_mm256_loadu_pd(in)));
-    for (std::size_t k = 0; k < 4 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) _mm256_storeu_pd(out + i, Sleef_expd4_u10avx2(_mm256_loadu_pd(x + i)));
+  if (i == n) return;
+  double in[4] = {}, o[4];  // the tail, padded with 0 (finite everywhere)
+  for (std::size_t k = i; k < n; ++k) in[k - i] = x[k];
+  _mm256_storeu_pd(o, Sleef_expd4_u10avx2(_mm256_loadu_pd(in)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 void pow_avx2(const double* x, const double* y, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 4) {
-    double a[4], b[4], o[4];
-    for (std::size_t k = 0; k < 4; ++k)
-      a[k] = i + k < n ? x[i + k] : 1.0, b[k] = i + k < n ? y[i + k] : 1.0;
-    _mm256_storeu_pd(o, Sleef_powd4_u10avx2(_mm256_loadu_pd(a), _mm256_loadu_pd(b)));
-    for (std::size_t k = 0; k < 4 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    _mm256_storeu_pd(out + i, Sleef_powd4_u10avx2(_mm256_loadu_pd(x + i), _mm256_loadu_pd(y + i)));
+  if (i == n) return;
+  double a[4], b[4], o[4];  // the tail, padded with 1 (finite everywhere)
+  for (std::size_t k = 0; k < 4; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm256_storeu_pd(o, Sleef_powd4_u10avx2(_mm256_loadu_pd(a), _mm256_loadu_pd(b)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 }  // namespace wrinkle::detail

@@ -24,22 +24,27 @@ void sincos_avx512(const double* x, double* s, double* c, std::size_t n) {
 
 // exp and pow, 8 lanes per call, the tail padded into one full vector (1.0: finite everywhere).
 void exp_avx512(const double* x, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 8) {
-    double in[8], o[8];
-    for (std::size_t k = 0; k < 8; ++k) in[k] = i + k < n ? x[i + k] : 0.0;
-    _mm512_storeu_pd(o, Sleef_expd8_u10avx512f(_mm512_loadu_pd(in)));
-    for (std::size_t k = 0; k < 8 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm512_storeu_pd(out + i, Sleef_expd8_u10avx512f(_mm512_loadu_pd(x + i)));
+  if (i == n) return;
+  double in[8] = {}, o[8];  // the tail, padded with 0 (finite everywhere)
+  for (std::size_t k = i; k < n; ++k) in[k - i] = x[k];
+  _mm512_storeu_pd(o, Sleef_expd8_u10avx512f(_mm512_loadu_pd(in)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 void pow_avx512(const double* x, const double* y, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 8) {
-    double a[8], b[8], o[8];
-    for (std::size_t k = 0; k < 8; ++k)
-      a[k] = i + k < n ? x[i + k] : 1.0, b[k] = i + k < n ? y[i + k] : 1.0;
-    _mm512_storeu_pd(o, Sleef_powd8_u10avx512f(_mm512_loadu_pd(a), _mm512_loadu_pd(b)));
-    for (std::size_t k = 0; k < 8 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm512_storeu_pd(out + i,
+                     Sleef_powd8_u10avx512f(_mm512_loadu_pd(x + i), _mm512_loadu_pd(y + i)));
+  if (i == n) return;
+  double a[8], b[8], o[8];  // the tail, padded with 1 (finite everywhere)
+  for (std::size_t k = 0; k < 8; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm512_storeu_pd(o, Sleef_powd8_u10avx512f(_mm512_loadu_pd(a), _mm512_loadu_pd(b)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 }  // namespace wrinkle::detail

@@ -18,22 +18,25 @@ void sincos_sse2(const double* x, double* s, double* c, std::size_t n) {
 
 // exp and pow, 2 lanes per call, the tail padded into one full vector (1.0: finite everywhere).
 void exp_sse2(const double* x, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 2) {
-    double in[2], o[2];
-    for (std::size_t k = 0; k < 2; ++k) in[k] = i + k < n ? x[i + k] : 0.0;
-    _mm_storeu_pd(o, Sleef_expd2_u10sse2(_mm_loadu_pd(in)));
-    for (std::size_t k = 0; k < 2 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(out + i, Sleef_expd2_u10sse2(_mm_loadu_pd(x + i)));
+  if (i == n) return;
+  double in[2] = {}, o[2];  // the tail, padded with 0 (finite everywhere)
+  for (std::size_t k = i; k < n; ++k) in[k - i] = x[k];
+  _mm_storeu_pd(o, Sleef_expd2_u10sse2(_mm_loadu_pd(in)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 void pow_sse2(const double* x, const double* y, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 2) {
-    double a[2], b[2], o[2];
-    for (std::size_t k = 0; k < 2; ++k)
-      a[k] = i + k < n ? x[i + k] : 1.0, b[k] = i + k < n ? y[i + k] : 1.0;
-    _mm_storeu_pd(o, Sleef_powd2_u10sse2(_mm_loadu_pd(a), _mm_loadu_pd(b)));
-    for (std::size_t k = 0; k < 2 && i + k < n; ++k) out[i + k] = o[k];
-  }
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2)
+    _mm_storeu_pd(out + i, Sleef_powd2_u10sse2(_mm_loadu_pd(x + i), _mm_loadu_pd(y + i)));
+  if (i == n) return;
+  double a[2], b[2], o[2];  // the tail, padded with 1 (finite everywhere)
+  for (std::size_t k = 0; k < 2; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm_storeu_pd(o, Sleef_powd2_u10sse2(_mm_loadu_pd(a), _mm_loadu_pd(b)));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
 }  // namespace wrinkle::detail

@@ -213,10 +213,10 @@ inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   return b;
 }
 
-/// perspective_weights and their derivatives along x and y (the weights are a ratio of affine
-/// functions: ∂b_i = (∂q_i − b_i ∂Σq) / Σq, q_i = l_i / w_i).
-inline void perspective_weights_derivatives(const Setup& s, double x, double y, Vec3& b, Vec3& bx,
-                                            Vec3& by) {
+/// The derivatives along x and y of perspective_weights at (x, y), in the input vertex order
+/// (the weights are a ratio of affine functions: ∂b_i = (∂q_i − b_i ∂Σq) / Σq, q_i = l_i / w_i).
+/// One division: what a footprint needs, not the last bit of the weights themselves.
+inline void perspective_weight_derivatives(const Setup& s, double x, double y, Vec3& bx, Vec3& by) {
   double l[3];
   screen_weights(s, x, y, l);
   double q[3], qx[3], qy[3], sum = 0, sx = 0, sy = 0;
@@ -226,11 +226,11 @@ inline void perspective_weights_derivatives(const Setup& s, double x, double y, 
     sx += qx[i] = -(s.wy[c] - s.wy[a]) * s.inv_area * s.inv_w[i];
     sy += qy[i] = (s.wx[c] - s.wx[a]) * s.inv_area * s.inv_w[i];
   }
+  const double r = 1 / sum;
   for (int i = 0; i < 3; ++i) {
-    const double bi = q[i] / sum;
-    b[s.slot[i]] = bi;
-    bx[s.slot[i]] = (qx[i] - bi * sx) / sum;
-    by[s.slot[i]] = (qy[i] - bi * sy) / sum;
+    const double bi = q[i] * r;
+    bx[s.slot[i]] = (qx[i] - bi * sx) * r;
+    by[s.slot[i]] = (qy[i] - bi * sy) * r;
   }
 }
 
