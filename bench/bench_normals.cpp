@@ -111,8 +111,31 @@ void pbrt_batch(benchmark::State& state) {
   rate(state);
 }
 
+// Specular AA's pass (displace_spread_batch): first-order normals and their spread over
+// footprints of a pixel's size on the benchmark render (a tenth of a wave period), with the
+// surface's curvature (footprint) and without (toksvig), against the normals alone (batch).
+void spread(benchmark::State& state, bool curvature) {
+  Fixture& f = fixture();
+  static const std::vector<Footprint> fps = [] {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> U(-0.004, 0.004);
+    std::vector<Footprint> r(kPoints);
+    for (auto& x : r) x = Footprint{Vec2(U(rng), U(rng)), Vec2(U(rng), U(rng))};
+    return r;
+  }();
+  std::vector<NormalSpread> spreads(kPoints);
+  for (auto _ : state) {
+    displace_spread_batch(f.torus, f.waves, f.u, f.v, NormalMethod::first_order, fps, curvature, {},
+                          f.out, spreads);
+    benchmark::DoNotOptimize(spreads.data());
+  }
+  rate(state);
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(spread, footprint, true);
+BENCHMARK_CAPTURE(spread, toksvig, false);
 BENCHMARK_CAPTURE(scalar, exact, NormalMethod::exact);
 BENCHMARK_CAPTURE(scalar, first_order, NormalMethod::first_order);
 BENCHMARK(pbrt_scalar);

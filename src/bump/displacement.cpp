@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "../core/detail/simd.hpp"
+#include "detail/footprints.hpp"
 #include "wrinkle/core/error.hpp"
 
 namespace wrinkle::bump {
@@ -54,6 +56,18 @@ GradientMoments Displacement::gradient_moments(double u, double v, const Footpri
 void Displacement::gradient_moments_chunk(const double* u, const double* v, const Footprint* fp,
                                           int n, MomentsChunk& out) const {
   for (int i = 0; i < n; ++i) out.set(i, gradient_moments(u[i], v[i], fp[i]));
+}
+
+WRINKLE_CLONES void footprint_covariances(const Footprint* fp, int n, double* __restrict uu,
+                                          double* __restrict uv, double* __restrict vv) {
+  static_assert(sizeof(Footprint) == 4 * sizeof(double), "Footprint is two Vec2");
+  const double* __restrict f = reinterpret_cast<const double*>(fp);
+  for (int i = 0; i < n; ++i) {
+    const double xu = f[4 * i], xv = f[4 * i + 1], yu = f[4 * i + 2], yv = f[4 * i + 3];
+    constexpr double k = 1.0 / 12;
+    uu[i] = (xu * xu + yu * yu) * k, uv[i] = (xu * xv + yu * yv) * k;
+    vv[i] = (xv * xv + yv * yv) * k;
+  }
 }
 
 void Displacement::eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,

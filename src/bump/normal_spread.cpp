@@ -7,6 +7,7 @@
 #include "../core/detail/simd.hpp"
 #include "../surface/detail/frame_kernel.hpp"
 #include "detail/batch.hpp"
+#include "detail/footprints.hpp"
 #include "wrinkle/bump/normals.hpp"
 #include "wrinkle/core/error.hpp"
 
@@ -29,7 +30,10 @@ inline double inverse_length(D3 x) { return 1 / std::sqrt(kernel::dot(x, x)); }
 
 // The chunks as __restrict parameters (GCC does not trust restrict-qualified references taken
 // from a struct, and would version the loop for aliasing or give up). Four divisions a point:
-// the frame's 1/J and three inverse lengths.
+// the frame's 1/J and three inverse lengths. On a surface of its own (not shaded), n_u, n_v
+// are never formed: [n_u n_v] = [a b] K, K = [[L, M], [M, N]] (Weingarten, with the dual
+// basis a = (F p_v − G p_u)/J², b = (F p_u − E p_v)/J²), so both terms of the covariance share
+// the projected frame: (I − n̄n̄ᵀ)[a b] (C/|m|² + K Σ K) [a b]ᵀ(I − n̄n̄ᵀ) (docs/MATH.md §5.2).
 template <bool curvature, bool shaded>
 [[gnu::always_inline]] inline void spread_body(
     const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
@@ -43,35 +47,38 @@ template <bool curvature, bool shaded>
     const double J2 = kernel::dot(Nc, Nc);
     const bool degenerate = !(std::sqrt(J2) > kDegenerateJ * (E + G));
     const double iJ = 1 / std::sqrt(degenerate ? 1.0 : J2);  // degenerate lanes kept finite
-    D3 nn = iJ * Nc, n_u{}, n_v{};
-    if constexpr (shaded) nn = lane(H.n);
-    if constexpr (curvature) {
-      if constexpr (shaded) {
-        n_u = lane(H.n_u), n_v = lane(H.n_v);
-      } else {  // Weingarten: n_u, n_v from the two fundamental forms
-        const double L = kernel::dot(lane(S.p_uu), nn), Mm = kernel::dot(lane(S.p_uv), nn),
-                     N = kernel::dot(lane(S.p_vv), nn), idet = iJ * iJ;
-        n_u = ((Mm * F - L * G) * idet) * pu + ((L * F - Mm * E) * idet) * pv;
-        n_v = ((N * F - Mm * G) * idet) * pu + ((Mm * F - N * E) * idet) * pv;
-      }
+    D3 nn, a, b;
+    if constexpr (shaded) {
+      nn = lane(H.n), a = iJ * kernel::cross(nn, pv), b = iJ * kernel::cross(pu, nn);
+    } else {
+      const double idet = iJ * iJ, f = F * idet;
+      nn = iJ * Nc, a = f * pv - (G * idet) * pu, b = f * pu - (E * idet) * pv;
     }
     const D3 nc{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
-    const D3 a = iJ * kernel::cross(nn, pv), b = iJ * kernel::cross(pu, nn);
     const D3 mc = (nn + B.d_u[i] * a) + B.d_v[i] * b;
     const D3 mm = (nn + M.mean_u[i] * a) + M.mean_v[i] * b;
     const double im = inverse_length(mm);
     const D3 sum = (nc + im * mm) - inverse_length(mc) * mc;
     const D3 nb = inverse_length(sum) * sum;  // degenerate lanes are replaced afterwards
     o.degenerate[i] = degenerate;
-    const D3 ap = im * (a - kernel::dot(nb, a) * nb), bp = im * (b - kernel::dot(nb, b) * nb);
-    const double cuu = M.c_uu[i], cuv = M.c_uv[i], cvv = M.c_vv[i];
-    // [ap bp] C [ap bp]ᵀ as (ap cuu + bp cuv) apᵀ + (ap cuv + bp cvv) bpᵀ.
-    D3 r0 = cuu * ap + cuv * bp, r1 = cuv * ap + cvv * bp;
-    double c[6] = {r0.x * ap.x + r1.x * bp.x, r0.x * ap.y + r1.x * bp.y, r0.x * ap.z + r1.x * bp.z,
-                   r0.y * ap.y + r1.y * bp.y, r0.y * ap.z + r1.y * bp.z, r0.z * ap.z + r1.z * bp.z};
-    if constexpr (curvature) {
-      const double suu = sigma[i], suv = sigma[kChunk + i], svv = sigma[2 * kChunk + i];
-      const D3 gu = n_u - kernel::dot(nb, n_u) * nb, gv = n_v - kernel::dot(nb, n_v) * nb;
+    const D3 pa = a - kernel::dot(nb, a) * nb, pb = b - kernel::dot(nb, b) * nb;
+    const double im2 = im * im;
+    double tuu = im2 * M.c_uu[i], tuv = im2 * M.c_uv[i], tvv = im2 * M.c_vv[i];
+    const double suu = sigma[i], suv = sigma[kChunk + i], svv = sigma[2 * kChunk + i];
+    if constexpr (curvature && !shaded) {  // + K Σ K
+      const double L = kernel::dot(lane(S.p_uu), nn), Mm = kernel::dot(lane(S.p_uv), nn),
+                   N = kernel::dot(lane(S.p_vv), nn);
+      const double k00 = L * suu + Mm * suv, k01 = L * suv + Mm * svv, k10 = Mm * suu + N * suv,
+                   k11 = Mm * suv + N * svv;
+      tuu += k00 * L + k01 * Mm, tuv += k00 * Mm + k01 * N, tvv += k10 * Mm + k11 * N;
+    }
+    // [pa pb] T [pa pb]ᵀ as (pa tuu + pb tuv) paᵀ + (pa tuv + pb tvv) pbᵀ.
+    D3 r0 = tuu * pa + tuv * pb, r1 = tuv * pa + tvv * pb;
+    double c[6] = {r0.x * pa.x + r1.x * pb.x, r0.x * pa.y + r1.x * pb.y, r0.x * pa.z + r1.x * pb.z,
+                   r0.y * pa.y + r1.y * pb.y, r0.y * pa.z + r1.y * pb.z, r0.z * pa.z + r1.z * pb.z};
+    if constexpr (curvature && shaded) {  // a shading normal field's own n_u, n_v: + G Σ Gᵀ
+      const D3 hu = lane(H.n_u), hv = lane(H.n_v);
+      const D3 gu = hu - kernel::dot(nb, hu) * nb, gv = hv - kernel::dot(nb, hv) * nb;
       r0 = suu * gu + suv * gv, r1 = suv * gu + svv * gv;
       c[0] += r0.x * gu.x + r1.x * gv.x, c[1] += r0.x * gu.y + r1.x * gv.y;
       c[2] += r0.x * gu.z + r1.x * gv.z, c[3] += r0.y * gu.y + r1.y * gv.y;
@@ -101,10 +108,7 @@ void spread_chunk(const SampleChunk& S, const ShadingChunk& H, const BumpChunk& 
                   bool curvature, bool shaded, NormalSpread* out) {
   SpreadChunk O;
   alignas(64) double sigma[3 * kChunk] = {};  // = {}: GCC 12 -Wmaybe-uninitialized
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix2d Sg = footprints[i].covariance();
-    sigma[i] = Sg(0, 0), sigma[kChunk + i] = Sg(0, 1), sigma[2 * kChunk + i] = Sg(1, 1);
-  }
+  footprint_covariances(footprints, n, sigma, sigma + kChunk, sigma + 2 * kChunk);
   spread_kernel(S, H, B, M, sigma, normals[0].data(), n, curvature, shaded, O);
   for (int i = 0; i < n; ++i) {
     NormalSpread& r = out[i];

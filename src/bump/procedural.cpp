@@ -14,6 +14,7 @@
 
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
+#include "detail/footprints.hpp"
 #include "detail/gradient_noise.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/simd_math.hpp"
@@ -112,13 +113,13 @@ void Waves::eval_moments_chunk(const double* u, const double* v, const Footprint
 void Waves::moments(const double* u, const double* v, const Footprint* fp, int n,
                     BumpChunk* samples, MomentsChunk& out) const {
   alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk], c[2 * kChunk], ex[3 * kChunk] = {},
-                             x[3 * kChunk];
+                             x[3 * kChunk], suu[kChunk] = {}, suv[kChunk] = {}, svv[kChunk] = {};
   const double al = kTwoPi * fu_, be = kTwoPi * fv_;
+  footprint_covariances(fp, n, suu, suv, svv);
+  const double kuu = -0.5 * al * al, kvv = -0.5 * be * be, kuv = -al * be;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix2d S = fp[i].covariance();
     ang[i] = al * u[i], ang[n + i] = be * v[i];
-    ex[i] = -0.5 * al * al * S(0, 0), ex[n + i] = -0.5 * be * be * S(1, 1);
-    ex[2 * n + i] = -al * be * S(0, 1);
+    ex[i] = kuu * suu[i], ex[n + i] = kvv * svv[i], ex[2 * n + i] = kuv * suv[i];
   }
   simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
   simd::exp(ex, x, static_cast<std::size_t>(3 * n));

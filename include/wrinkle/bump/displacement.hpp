@@ -48,7 +48,9 @@ struct MeshChunk {
 /// Σ = (ax axᵀ + ay ayᵀ) / 12 (docs/MATH.md §5.2).
 struct Footprint {
   Vec2 ax = Vec2::Zero(), ay = Vec2::Zero();
-  Eigen::Matrix2d covariance() const { return (ax * ax.transpose() + ay * ay.transpose()) / 12; }
+  Eigen::Matrix2d covariance() const {
+    return (ax * ax.transpose() + ay * ay.transpose()) * (1.0 / 12);
+  }
   /// The unscented transform's half steps √(2λ) e for the eigenpairs (λ, e) of Σ (zero for a
   /// point footprint): the four points (u, v) ± step[k] have Σ's mean and covariance.
   void unscented_steps(Vec2 (&step)[2]) const;
