@@ -85,10 +85,10 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     }
     if (on_triangle) {  // the drawn triangle's point on the pixel's ray (object space)
       const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
-      *on_triangle = Vec3::Zero();
+      Vec3 o = Vec3::Zero();  // in registers, stored once
       for (int k = 0; k < 3; ++k)
-        *on_triangle +=
-            b[k] * P.t.mesh.positions[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+        o += b[k] * P.t.mesh.positions[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+      *on_triangle = o;
     }
     if (clamp && !extrapolate && (b.array() < 0).any()) {
       b = b.cwiseMax(0.0);
@@ -261,16 +261,17 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     }
     weight.assign(n, 1.0);
     if (sm) {
-      const Vec3& wl = pass_.lights[li].position;
-      for (std::size_t k = 0; k < n; ++k) {
-        // Where the shading normal faces away the light adds nothing: no lookup.
-        const Vec3 L = l.directional ? l.position
-                                     : Vec3(l.position.x() - B.px[k], l.position.y() - B.py[k],
-                                            l.position.z() - B.pz[k]);
-        if (!(B.nx[k] * L.x() + B.ny[k] * L.y() + B.nz[k] * L.z() > 0)) continue;
-        weight[k] =
-            sm->visibility((ob.model * on_triangle[k].homogeneous()).head<3>(), wl, l.directional);
-      }
+      // Where the shading normal faces away the light adds nothing: no lookup.
+      thread_local std::vector<unsigned char> facing;
+      facing.resize(n);
+      const double at = l.directional ? 0.0 : 1.0;
+      for (std::size_t k = 0; k < n; ++k)
+        facing[k] = B.nx[k] * (l.position.x() - at * B.px[k]) +
+                        B.ny[k] * (l.position.y() - at * B.py[k]) +
+                        B.nz[k] * (l.position.z() - at * B.pz[k]) >
+                    0;
+      sm->visibility_batch(ob.model, on_triangle.data(), facing.data(), n,
+                           pass_.lights[li].position, l.directional, weight.data());
     }
     if (terminator)
       for (std::size_t k = 0; k < n; ++k) {

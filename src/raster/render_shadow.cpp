@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "../core/detail/parallel.hpp"
+#include "../core/detail/simd.hpp"
 #include "detail/pipeline.hpp"
 #include "wrinkle/raster/environment.hpp"
 
@@ -227,26 +228,54 @@ void Renderer::build_shadows() {
   if (stats_) stats_->shadows_ms += ms_since(t0);
 }
 
-double ShadowMap::visibility(const Vec3& world, const Vec3& light_position,
-                             bool directional) const {
-  const int f = directional ? 0 : major_face(world - light_position);
-  const Mat4& m = to_clip[static_cast<std::size_t>(f)];
-  const double cw = m.row(3).head<3>().dot(world) + m(3, 3);
-  if (!(cw > 0)) return 1;
-  const double iw = 1 / cw;
-  const double x = ((m.row(0).head<3>().dot(world) + m(0, 3)) * iw + 1) * 0.5 * size - 0.5;
-  const double y = ((m.row(1).head<3>().dot(world) + m(1, 3)) * iw + 1) * 0.5 * size - 0.5;
-  const double z = ((m.row(2).head<3>().dot(world) + m(2, 3)) * iw + 1) * 0.5;
-  if (!(std::abs(x) < 1e9 && std::abs(y) < 1e9)) return 1;
+namespace {
+
+// World points (SoA) of object points (AoS) through the affine rows of `model` (row-major 3 × 4),
+// rounded as Eigen's (model · p̃).head<3>() rounds them: ((m0 x + m1 y) + m2 z) + m3.
+WRINKLE_CLONES void to_world_kernel(const double* __restrict m, const double* __restrict p,
+                                    std::size_t n, double* __restrict wx, double* __restrict wy,
+                                    double* __restrict wz) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = p[3 * k], y = p[3 * k + 1], z = p[3 * k + 2];
+    wx[k] = ((m[0] * x + m[1] * y) + m[2] * z) + m[3];
+    wy[k] = ((m[4] * x + m[5] * y) + m[6] * z) + m[7];
+    wz[k] = ((m[8] * x + m[9] * y) + m[10] * z) + m[11];
+  }
+}
+
+// Texel coordinates (x, y) and depth z of world points through clip matrix m (row-major 4 × 4),
+// as visibility() computes them; ok[k] is 0 where the point is behind the light's eye or its
+// texel coordinates are out of all range (lit).
+WRINKLE_CLONES void project_kernel(const double* __restrict m, double size,
+                                   const double* __restrict wx, const double* __restrict wy,
+                                   const double* __restrict wz, std::size_t n,
+                                   double* __restrict tx, double* __restrict ty,
+                                   double* __restrict tz, unsigned char* __restrict ok) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = wx[k], y = wy[k], z = wz[k];
+    const double cw = ((m[12] * x + m[13] * y) + m[14] * z) + m[15];
+    const double iw = 1 / (cw > 0 ? cw : 1.0);
+    const double X = ((((m[0] * x + m[1] * y) + m[2] * z) + m[3]) * iw + 1) * 0.5 * size - 0.5;
+    const double Y = ((((m[4] * x + m[5] * y) + m[6] * z) + m[7]) * iw + 1) * 0.5 * size - 0.5;
+    const double Z = ((((m[8] * x + m[9] * y) + m[10] * z) + m[11]) * iw + 1) * 0.5;
+    const double ax = X < 0 ? -X : X, ay = Y < 0 ? -Y : Y;
+    ok[k] = cw > 0 && ax < 1e9 && ay < 1e9;
+    tx[k] = ok[k] ? X : 0.0, ty[k] = ok[k] ? Y : 0.0, tz[k] = Z;
+  }
+}
+
+// The four texels' comparison at texel point (x, y), depth z, of face f.
+double lookup(const ShadowMap& sm, int f, double x, double y, double z) {
   // Bilinear percentage-closer filtering (GL's LINEAR depth comparison): the four nearest
   // texels compared, their results weighted bilinearly. (Floors by truncation: std::floor is a
   // library call on baseline x86-64.)
+  const int size = sm.size;
   int ix = static_cast<int>(x), iy = static_cast<int>(y);
   ix -= x < ix, iy -= y < iy;
   const double ax = x - ix, ay = y - iy;
   const double wx[2] = {1 - ax, ax}, wy[2] = {1 - ay, ay};
-  const float* d = depth[static_cast<std::size_t>(f)].data();
-  const std::uint8_t* u = used[static_cast<std::size_t>(f)].data();
+  const float* d = sm.depth[static_cast<std::size_t>(f)].data();
+  const std::uint8_t* u = sm.used[static_cast<std::size_t>(f)].data();
   const float zf = static_cast<float>(z);
   const int x0 = std::clamp(ix, 0, size - 1), x1 = std::clamp(ix + 1, 0, size - 1);
   double lit = 0;
@@ -260,6 +289,49 @@ double ShadowMap::visibility(const Vec3& world, const Vec3& light_position,
     lit += wy[j] * ((zf <= row[x0] ? wx[0] : 0.0) + (zf <= row[x1] ? wx[1] : 0.0));
   }
   return lit;
+}
+
+}  // namespace
+
+double ShadowMap::visibility(const Vec3& world, const Vec3& light_position,
+                             bool directional) const {
+  const int f = directional ? 0 : major_face(world - light_position);
+  double m[16];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[4 * r + c] = to_clip[static_cast<std::size_t>(f)](r, c);
+  double x, y, z;
+  unsigned char ok;
+  project_kernel(m, size, &world.x(), &world.y(), &world.z(), 1, &x, &y, &z, &ok);
+  return ok ? lookup(*this, f, x, y, z) : 1.0;
+}
+
+void ShadowMap::visibility_batch(const Mat4& model, const Vec3* points, const unsigned char* wanted,
+                                 std::size_t n, const Vec3& light_position, bool directional,
+                                 double* out) const {
+  thread_local std::vector<double> w[3], t[3];
+  thread_local std::vector<unsigned char> ok, face;
+  for (auto* v : {&w[0], &w[1], &w[2], &t[0], &t[1], &t[2]}) v->resize(n);
+  ok.resize(n), face.resize(n);
+  double a[12], m[6][16];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) a[4 * r + c] = model(r, c);
+  for (int f = 0; f < faces; ++f)
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) m[f][4 * r + c] = to_clip[static_cast<std::size_t>(f)](r, c);
+  to_world_kernel(a, points->data(), n, w[0].data(), w[1].data(), w[2].data());
+  for (std::size_t k = 0; k < n; ++k)
+    face[k] = directional ? 0
+                          : static_cast<unsigned char>(
+                                major_face(Vec3(w[0][k], w[1][k], w[2][k]) - light_position));
+  for (std::size_t s = 0; s < n;) {  // runs of one face: one matrix, one vectorized loop
+    std::size_t e = s + 1;
+    while (e < n && face[e] == face[s]) ++e;
+    project_kernel(m[face[s]], size, w[0].data() + s, w[1].data() + s, w[2].data() + s, e - s,
+                   t[0].data() + s, t[1].data() + s, t[2].data() + s, ok.data() + s);
+    s = e;
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (wanted[k]) out[k] = ok[k] ? lookup(*this, face[k], t[0][k], t[1][k], t[2][k]) : 1.0;
 }
 
 }  // namespace wrinkle::detail::pipeline
