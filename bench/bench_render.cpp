@@ -4,6 +4,7 @@
 // stages the renderer times (RenderStats), and scaled in resolution and triangle count.
 //
 //   build/release/bench/bench_render --benchmark_counters_tabular=true
+#include <chrono>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -127,57 +128,55 @@ BENCHMARK(BM_render_srgb)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// MSAA's cost (issue 19: 4x within 1.5x of the 1x frame): the benchmark frame, warm, 2 threads,
-// at 1, 2, 4 and 8 samples in one run; fragments shaded per frame as a counter.
-void BM_render_msaa(benchmark::State& state) {
-  Scene s = scene();
-  s.settings.threads = 2;
-  s.settings.samples = static_cast<int>(state.range(0));
-  RenderCache cache;
-  Rgba8Image img;
-  RenderStats st;
+// A frame and its baseline, rendered alternately and each timed (warm, 2 threads): the reported
+// time is the frame's, `base_ms` the baseline's, and `vs_base` the ratio of their sums. This
+// VM's speed drifts by up to ±30 % within a minute, so frames measured back to back, on the same
+// machine state, give the ratio; a case against itself shows the noise left (about 1.00).
+void paired(benchmark::State& state, const Scene& frame, const Scene& base) {
+  RenderCache cache, base_cache;
+  Rgba8Image img, base_img;
+  // One frame of each first: the steady state of an animation, its buffers and shadow maps'
+  // pages already mapped (six faces of 2048^2 floats for a point light are 100 MB).
+  render_rgba8(frame.world, frame.view, frame.projection(), frame.settings, img, cache, nullptr);
+  render_rgba8(base.world, base.view, base.projection(), base.settings, base_img, base_cache,
+               nullptr);
+  double t_frame = 0, t_base = 0;
+  using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
-    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
+    const auto t0 = Clock::now();
+    render_rgba8(base.world, base.view, base.projection(), base.settings, base_img, base_cache,
+                 nullptr);
+    const auto t1 = Clock::now();
+    render_rgba8(frame.world, frame.view, frame.projection(), frame.settings, img, cache, nullptr);
+    const auto t2 = Clock::now();
     benchmark::DoNotOptimize(img.data.data());
+    const double a = std::chrono::duration<double>(t1 - t0).count(),
+                 b = std::chrono::duration<double>(t2 - t1).count();
+    t_base += a, t_frame += b;
+    state.SetIterationTime(b);
   }
-  state.counters["fragments"] = static_cast<double>(st.fragments_shaded);
+  state.counters["base_ms"] = 1e3 * t_base / static_cast<double>(state.iterations());
+  state.counters["vs_base"] = t_frame / t_base;
 }
-BENCHMARK(BM_render_msaa)
-    ->ArgName("samples")
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(4)
-    ->Arg(8)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
 
 // Shadows' cost (issue 19: one light with a 2048^2 map within 1.5x of the frame without): the
-// benchmark frame, warm, 2 threads, in one run: its point light without a shadow (0), with a
-// cube shadow map of 2048^2 faces (1), and as a directional light from the same side without
-// (2) and with a 2048^2 shadow map (3).
-void BM_render_shadow(benchmark::State& state) {
+// benchmark frame with its point light casting through a cube shadow map of 2048^2 faces (1)
+// against the same light without (0), and as a directional light from the same side with a
+// 2048^2 map (3) against it without (2).
+Scene shadow_scene(int mode) {
   Scene s = scene();
   s.settings.threads = 2;
-  const int mode = static_cast<int>(state.range(0));
   s.world.lights[0].shadow = mode == 1 || mode == 3;
   if (mode >= 2) {
     s.world.lights[0].directional = true;
     s.world.lights[0].position = s.world.lights[0].position.normalized();
   }
   s.world.lights[0].shadow_map_size = 2048;
-  RenderCache cache;
-  Rgba8Image img;
-  RenderStats st;
-  // One frame first: the steady state of an animation, its shadow maps' pages already mapped
-  // (six faces of 2048^2 floats for this point light are 100 MB).
-  render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
-  for (auto _ : state) {
-    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, &st);
-    benchmark::DoNotOptimize(img.data.data());
-  }
-  state.counters["shadow_ms"] = st.shadows_ms;
+  return s;
+}
+void BM_render_shadow(benchmark::State& state) {
+  const int mode = static_cast<int>(state.range(0));
+  paired(state, shadow_scene(mode), shadow_scene(mode & 2));
 }
 BENCHMARK(BM_render_shadow)
     ->ArgName("light")
@@ -185,35 +184,51 @@ BENCHMARK(BM_render_shadow)
     ->Arg(1)
     ->Arg(2)
     ->Arg(3)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->MinTime(3)
+    ->UseManualTime();
 
 // Specular anti-aliasing's cost (issue 19: footprint within 1.3x of the frame without): the
-// benchmark frame, warm, 2 threads, its material with specular_aa none (0), toksvig (1) and
-// footprint (2), in one run.
-void BM_render_specular_aa(benchmark::State& state) {
+// benchmark frame with its material's specular_aa none (0), toksvig (1) and footprint (2), each
+// against none.
+Scene specular_scene(int aa) {
   Scene s = scene();
   s.settings.threads = 2;
-  s.world.objects[0].material.specular_aa = static_cast<SpecularAA>(state.range(0));
-  RenderCache cache;
-  Rgba8Image img;
-  render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, nullptr);
-  for (auto _ : state) {
-    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache, nullptr);
-    benchmark::DoNotOptimize(img.data.data());
-  }
+  s.world.objects[0].material.specular_aa = static_cast<SpecularAA>(aa);
+  return s;
+}
+void BM_render_specular_aa(benchmark::State& state) {
+  paired(state, specular_scene(static_cast<int>(state.range(0))), specular_scene(0));
 }
 BENCHMARK(BM_render_specular_aa)
     ->ArgName("aa")
     ->Arg(0)
     ->Arg(1)
     ->Arg(2)
-    ->Repetitions(3)
-    ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->MinTime(3)
+    ->UseManualTime();
+
+// MSAA's cost (issue 19: 4x within 1.5x of the 1x frame): samples 1, 2, 4 and 8, each
+// against 1.
+Scene msaa_scene(int samples) {
+  Scene s = scene();
+  s.settings.threads = 2;
+  s.settings.samples = samples;
+  return s;
+}
+void BM_render_msaa(benchmark::State& state) {
+  paired(state, msaa_scene(static_cast<int>(state.range(0))), msaa_scene(1));
+}
+BENCHMARK(BM_render_msaa)
+    ->ArgName("samples")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3)
+    ->UseManualTime();
 
 }  // namespace
 
