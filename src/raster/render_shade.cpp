@@ -76,9 +76,38 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
                        t.object)][static_cast<std::size_t>(t.triangle / kChunkTriangles)])]
         .clip_bary[static_cast<std::size_t>(t.clip)];
   };
+  // The footprint of specular filtering: the derivatives of the drawn triangle's (u, v) along x
+  // and y, times the pass's footprint step (the weights' derivatives in closed form; textures
+  // keep the difference one pixel over, as a GPU quad takes it).
+  const auto steps_from = [&](const Tri& t, Vec3 bx, Vec3 by, double h, Vec2& ax, Vec2& ay) {
+    if (t.clip >= 0) {
+      const auto& cb = clip_bary(t);
+      bx = bx[0] * cb[0] + bx[1] * cb[1] + bx[2] * cb[2];
+      by = by[0] * cb[0] + by[1] * cb[1] + by[2] * cb[2];
+    }
+    if (P.direct) {
+      ax = h * Vec2(bx[1], bx[2]), ay = h * Vec2(by[1], by[2]);
+      return;
+    }
+    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
+    double xu = 0, xv = 0, yu = 0, yv = 0;  // in registers: ax, ay are the caller's arrays
+    for (int k = 0; k < 3; ++k) {
+      const Vec2& pk = P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
+      xu += bx[k] * pk.x(), xv += bx[k] * pk.y(), yu += by[k] * pk.x(), yv += by[k] * pk.y();
+    }
+    ax = Vec2(h * xu, h * xv), ay = Vec2(h * yu, h * yv);
+  };
+  // With `steps` (ax, ay), the footprint's steps from the same weights.
   const auto param_at = [&](const Tri& t, double x, double y, int& f, bool clamp,
-                            Vec3* on_triangle = nullptr) {
-    Vec3 b = raster::perspective_weights(t.s, x, y);
+                            Vec3* on_triangle = nullptr, Vec2* steps = nullptr) {
+    Vec3 b;
+    if (steps) {
+      Vec3 bx, by;
+      raster::perspective_weights_and_derivatives(t.s, x, y, b, bx, by);
+      steps_from(t, bx, by, pass_.footprint, steps[0], steps[1]);
+    } else {
+      b = raster::perspective_weights(t.s, x, y);
+    }
     if (t.clip >= 0) {
       const auto& cb = clip_bary(t);
       b = b[0] * cb[0] + b[1] * cb[1] + b[2] * cb[2];
@@ -111,29 +140,6 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
     }
     return clamp ? ob.surface.clamp_to_face(f, q) : q;
   };
-  // The footprint of specular filtering: the derivatives of the drawn triangle's (u, v) along x
-  // and y, times the pass's footprint step (the weights' derivatives in closed form; textures
-  // keep the difference one pixel over, as a GPU quad takes it).
-  const auto steps_at = [&](const Tri& t, double x, double y, double h, Vec2& ax, Vec2& ay) {
-    Vec3 bx, by;
-    raster::perspective_weight_derivatives(t.s, x, y, bx, by);
-    if (t.clip >= 0) {
-      const auto& cb = clip_bary(t);
-      bx = bx[0] * cb[0] + bx[1] * cb[1] + bx[2] * cb[2];
-      by = by[0] * cb[0] + by[1] * cb[1] + by[2] * cb[2];
-    }
-    if (P.direct) {
-      ax = h * Vec2(bx[1], bx[2]), ay = h * Vec2(by[1], by[2]);
-      return;
-    }
-    const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
-    double xu = 0, xv = 0, yu = 0, yv = 0;  // in registers: ax, ay are the caller's arrays
-    for (int k = 0; k < 3; ++k) {
-      const Vec2& pk = P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
-      xu += bx[k] * pk.x(), xv += bx[k] * pk.y(), yu += by[k] * pk.x(), yv += by[k] * pk.y();
-    }
-    ax = Vec2(h * xu, h * xv), ay = Vec2(h * yu, h * yv);
-  };
   bool shadowed = false;
   for (const auto& sm : shadows_) shadowed = shadowed || sm != nullptr;
   thread_local std::vector<Vec3> on_triangle;
@@ -141,10 +147,12 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   for (std::size_t k = 0; k < n; ++k) {
     const Frag& fr = frags[k];
     const double cx = fr.x + 0.5, cy = fr.y + 0.5;
-    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true, shadowed ? &on_triangle[k] : nullptr);
+    Vec2 steps[2];
+    const Vec2 q = param_at(*fr.tri, cx, cy, face[k], true, shadowed ? &on_triangle[k] : nullptr,
+                            filtered && !textured ? steps : nullptr);
     u[k] = q.x(), v[k] = q.y();
     if (filtered && !textured) {
-      steps_at(*fr.tri, cx, cy, pass_.footprint, fax[k], fay[k]);
+      fax[k] = steps[0], fay[k] = steps[1];
       continue;
     }
     if (textured) {  // the footprint, from the same triangle one pixel over (as a GPU quad does)

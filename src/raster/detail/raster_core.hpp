@@ -213,10 +213,12 @@ inline Vec3 perspective_weights(const Setup& s, double x, double y) {
   return b;
 }
 
-/// The derivatives along x and y of perspective_weights at (x, y), in the input vertex order
-/// (the weights are a ratio of affine functions: ∂b_i = (∂q_i − b_i ∂Σq) / Σq, q_i = l_i / w_i).
-/// One division: what a footprint needs, not the last bit of the weights themselves.
-inline void perspective_weight_derivatives(const Setup& s, double x, double y, Vec3& bx, Vec3& by) {
+/// perspective_weights at (x, y), bit for bit, and their derivatives along x and y (the weights
+/// are a ratio of affine functions: ∂b_i = (∂q_i − b_i ∂Σq) / Σq, q_i = l_i / w_i), from one
+/// evaluation of the screen weights. The derivatives take one reciprocal: what a footprint
+/// needs, not the last bit.
+inline void perspective_weights_and_derivatives(const Setup& s, double x, double y, Vec3& b,
+                                                Vec3& bx, Vec3& by) {
   double l[3];
   screen_weights(s, x, y, l);
   double q[3], qx[3], qy[3], sum = 0, sx = 0, sy = 0;
@@ -228,6 +230,7 @@ inline void perspective_weight_derivatives(const Setup& s, double x, double y, V
   }
   const double r = 1 / sum;
   for (int i = 0; i < 3; ++i) {
+    b[s.slot[i]] = q[i] / sum;
     const double bi = q[i] * r;
     bx[s.slot[i]] = (qx[i] - bi * sx) * r;
     by[s.slot[i]] = (qy[i] - bi * sy) * r;
