@@ -310,7 +310,7 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
                  b.n, b.px.data(), b.py.data(), b.pz.data(), b.nx.data(), b.ny.data(), b.nz.data(),
                  b.vx.data(), b.vy.data(), b.vz.data(), b.t0.data(), b.t1.data());
   if (specular && b.varying) {
-    // Per-pixel exponents: SLEEF's vectorized pow, then the lobe's scale.
+    // Per-pixel exponents: SLEEF's exp and log (simd::powr), then the lobe's scale.
     thread_local std::vector<double> x, e;
     x.resize(b.n), e.resize(b.n);
     if (b.anisotropic)
@@ -321,7 +321,9 @@ void add_light(const Vec3& position, bool directional, const Vec3& color, Model 
                          e.data(), b.t0.data());
     else
       x.assign(b.t1.begin(), b.t1.end()), e.assign(b.shine.begin(), b.shine.end());
-    simd::pow(x.data(), e.data(), b.t1.data(), b.n);
+    // The lobe's power as exp(e log x): its relative error (2 + 3.5 e |log x|) ulp is below
+    // 1e-12 wherever the lobe exceeds e^-40, and pow's double-double log costs twice as much.
+    simd::powr(x.data(), e.data(), b.t1.data(), b.n);
     lobe_kernel(b.n, x.data(), b.lobe.data(), b.t1.data());
   } else if (specular) {
     if (shininess >= 0 && shininess <= 1024 && shininess == std::floor(shininess)) {

@@ -82,7 +82,42 @@ double worst_pow(void (*fn)(const double*, const double*, double*, std::size_t))
   return worst;
 }
 
+// powr's error relative to its bound (2 + 3.5 |y ln x|) ulp, the worst over the same inputs
+// as worst_pow (≤ 1 where it holds); and x = 1 and x = 0 give 1 and 0 exactly.
+double worst_powr(void (*fn)(const double*, const double*, double*, std::size_t)) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> base(1e-3, 1.0), expo(0.0, 2000.0);
+  double worst = 0;
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<double> x(n), e(n), y(n, 9.0);
+    for (std::size_t i = 0; i < n; ++i) x[i] = base(rng), e[i] = expo(rng);
+    if (n > 2) x[0] = 1.0, x[1] = 0.0, e[1] = 3.0;
+    fn(x.data(), e.data(), y.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = std::pow(x[i], e[i]);
+      if (x[i] == 1.0 || x[i] == 0.0) {
+        worst = std::max(worst, y[i] == r ? 0.0 : 1e9);
+        continue;
+      }
+      if (r < 1e-300) continue;  // subnormal results: absolute error only
+      const double bound = 2 + 3.5 * std::abs(e[i] * std::log(x[i]));
+      worst = std::max(worst, std::abs(y[i] - r) / r / 0x1p-52 / bound);
+    }
+  }
+  return worst;
+}
+
 }  // namespace
+
+TEST_CASE("powr: exp(y log x) within its documented bound, dispatched and per kernel",
+          "[core][simd]") {
+  CHECK(worst_powr(simd::powr) <= 1.0);
+  CHECK(worst_powr(detail::powr_sse2) <= 1.0);
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    CHECK(worst_powr(detail::powr_avx2) <= 1.0);
+  if (__builtin_cpu_supports("avx512f")) CHECK(worst_powr(detail::powr_avx512) <= 1.0);
+}
 
 TEST_CASE("Dispatched exp and pow and each kernel the CPU runs agree with the C library",
           "[core][simd]") {

@@ -45,4 +45,20 @@ void pow_avx2(const double* x, const double* y, double* out, std::size_t n) {
   for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
+// powr: exp(y · log x), SLEEF's 3.5-ulp log, the tail padded with 1.
+void powr_avx2(const double* x, const double* y, double* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    _mm256_storeu_pd(
+        out + i, Sleef_expd4_u10avx2(_mm256_mul_pd(_mm256_loadu_pd(y + i),
+                                                   Sleef_logd4_u35avx2(_mm256_loadu_pd(x + i)))));
+  if (i == n) return;
+  double a[4], b[4], o[4];
+  for (std::size_t k = 0; k < 4; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm256_storeu_pd(o, Sleef_expd4_u10avx2(_mm256_mul_pd(_mm256_loadu_pd(b),
+                                                        Sleef_logd4_u35avx2(_mm256_loadu_pd(a)))));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
+}
+
 }  // namespace wrinkle::detail

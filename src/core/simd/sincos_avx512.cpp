@@ -47,4 +47,20 @@ void pow_avx512(const double* x, const double* y, double* out, std::size_t n) {
   for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
+// powr: exp(y · log x), SLEEF's 3.5-ulp log, the tail padded with 1.
+void powr_avx512(const double* x, const double* y, double* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm512_storeu_pd(out + i,
+                     Sleef_expd8_u10avx512f(_mm512_mul_pd(
+                         _mm512_loadu_pd(y + i), Sleef_logd8_u35avx512f(_mm512_loadu_pd(x + i)))));
+  if (i == n) return;
+  double a[8], b[8], o[8];
+  for (std::size_t k = 0; k < 8; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm512_storeu_pd(o, Sleef_expd8_u10avx512f(_mm512_mul_pd(
+                          _mm512_loadu_pd(b), Sleef_logd8_u35avx512f(_mm512_loadu_pd(a)))));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
+}
+
 }  // namespace wrinkle::detail

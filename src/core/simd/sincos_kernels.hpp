@@ -1,4 +1,4 @@
-// The per-instruction-set kernels (sincos, exp, pow) of core/simd_math.cpp. Each lives in its own
+// The per-instruction-set kernels (sincos, exp, pow, powr) of core/simd_math.cpp. Each lives in its own
 // translation unit compiled for its instruction set (-mavx2 -mfma, -mavx512f), so that SLEEF's
 // header declares its entry points and every compiler passes the vectors in registers as the
 // library expects. (A target attribute on a declaration is not enough: clang 14 then passes
@@ -20,5 +20,8 @@ void exp_avx512(const double* x, double* out, std::size_t n);
 void pow_sse2(const double* x, const double* y, double* out, std::size_t n);
 void pow_avx2(const double* x, const double* y, double* out, std::size_t n);
 void pow_avx512(const double* x, const double* y, double* out, std::size_t n);
+void powr_sse2(const double* x, const double* y, double* out, std::size_t n);
+void powr_avx2(const double* x, const double* y, double* out, std::size_t n);
+void powr_avx512(const double* x, const double* y, double* out, std::size_t n);
 
 }  // namespace wrinkle::detail

@@ -39,4 +39,19 @@ void pow_sse2(const double* x, const double* y, double* out, std::size_t n) {
   for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
 }
 
+// powr: exp(y · log x), SLEEF's 3.5-ulp log, the tail padded with 1.
+void powr_sse2(const double* x, const double* y, double* out, std::size_t n) {
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2)
+    _mm_storeu_pd(out + i, Sleef_expd2_u10sse2(_mm_mul_pd(
+                               _mm_loadu_pd(y + i), Sleef_logd2_u35sse2(_mm_loadu_pd(x + i)))));
+  if (i == n) return;
+  double a[2], b[2], o[2];
+  for (std::size_t k = 0; k < 2; ++k) a[k] = b[k] = 1.0;
+  for (std::size_t k = i; k < n; ++k) a[k - i] = x[k], b[k - i] = y[k];
+  _mm_storeu_pd(
+      o, Sleef_expd2_u10sse2(_mm_mul_pd(_mm_loadu_pd(b), Sleef_logd2_u35sse2(_mm_loadu_pd(a)))));
+  for (std::size_t k = i; k < n; ++k) out[k] = o[k - i];
+}
+
 }  // namespace wrinkle::detail
