@@ -243,8 +243,7 @@ WRINKLE_CLONES void to_world_kernel(const double* __restrict m, const double* __
   }
 }
 
-// Texel coordinates (x, y) and depth z of world points through clip matrix m (row-major 4 × 4),
-// as visibility() computes them; ok[k] is 0 where the point is behind the light's eye or its
+// Texel coordinates (x, y) and depth z of world points through clip matrix m (row-major 4 × 4); ok[k] is 0 where the point is behind the light's eye or its
 // texel coordinates are out of all range (lit).
 WRINKLE_CLONES void project_kernel(const double* __restrict m, double size,
                                    const double* __restrict wx, const double* __restrict wy,
@@ -292,18 +291,6 @@ double lookup(const ShadowMap& sm, int f, double x, double y, double z) {
 }
 
 }  // namespace
-
-double ShadowMap::visibility(const Vec3& world, const Vec3& light_position,
-                             bool directional) const {
-  const int f = directional ? 0 : major_face(world - light_position);
-  double m[16];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m[4 * r + c] = to_clip[static_cast<std::size_t>(f)](r, c);
-  double x, y, z;
-  unsigned char ok;
-  project_kernel(m, size, &world.x(), &world.y(), &world.z(), 1, &x, &y, &z, &ok);
-  return ok ? lookup(*this, f, x, y, z) : 1.0;
-}
 
 void ShadowMap::visibility_batch(const Mat4& model, const Vec3* points, const unsigned char* wanted,
                                  std::size_t n, const Vec3& light_position, bool directional,

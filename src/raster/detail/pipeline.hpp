@@ -51,11 +51,9 @@ struct ShadowMap {
   std::array<Mat4, 6> to_clip;
   std::array<std::vector<float>, 6> depth;
   std::array<std::vector<std::uint8_t>, 6> used;  // per band of 64 rows: anything drawn
-  /// The lit fraction at a world point: bilinear PCF over the four nearest texels.
-  double visibility(const Vec3& world, const Vec3& light_position, bool directional) const;
-  /// visibility at n object-space points of an object drawn with `model`, into out[k] where
-  /// wanted[k] (the others untouched): the transforms and projections vectorized over runs of
-  /// one cube face, then the lookups. The same values as visibility() at model · points[k].
+  /// The lit fraction (bilinear PCF over the four nearest texels) at n object-space points of
+  /// an object drawn with `model`, into out[k] where wanted[k] (the others untouched): the
+  /// transforms and projections vectorized over runs of one cube face, then the lookups.
   void visibility_batch(const Mat4& model, const Vec3* points, const unsigned char* wanted,
                         std::size_t n, const Vec3& light_position, bool directional,
                         double* out) const;
