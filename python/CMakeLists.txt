@@ -33,6 +33,6 @@ if(WRINKLE_BUILD_TESTS)
     add_test(NAME notebook_${name}
              COMMAND ${Python_EXECUTABLE} -m nbconvert --to notebook --execute
                      --ExecutePreprocessor.timeout=600 --output-dir ${PROJECT_BINARY_DIR}/notebooks ${nb})
-    set_tests_properties(notebook_${name} PROPERTIES ENVIRONMENT "${py_env}")
+    set_tests_properties(notebook_${name} PROPERTIES ENVIRONMENT "${py_env}" COST 50)  # first
   endforeach()
 endif()

@@ -53,10 +53,15 @@ foreach(src IN LISTS test_sources)
     message(FATAL_ERROR "${src}: a TEST_CASE name contains ';', which CTest cannot run: ${bad_names}")
   endif()
 endforeach()
-catch_discover_tests(wrinkle_tests)
+# Tests tagged [slow] (the longest under the sanitizers, 12-150 s) get a COST, so that
+# `ctest -j` starts them first: on a clean tree ctest has no timings of its own and would run
+# them in declaration order, the longest last and alone on one core.
+catch_discover_tests(wrinkle_tests TEST_SPEC "[slow]" PROPERTIES COST 100)
+catch_discover_tests(wrinkle_tests TEST_SPEC "~[slow]")
 
 if(TARGET wrinkle_cli)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:wrinkle_cli>)
+  set_tests_properties(cli PROPERTIES COST 50)
 endif()
 
 # The renderer against Mesa's llvmpipe (issue 19): MSAA and the sRGB framebuffer drawn by GL
@@ -96,11 +101,9 @@ option(WRINKLE_TEST_INSTALL "Test install + find_package(wrinkle) from a consume
 if(WRINKLE_TEST_INSTALL)
   add_test(NAME install_consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
-                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
-  # Install after a build of only some targets (what scripts/demo builds): a fresh Debug build.
-  add_test(NAME install_after_partial_build
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/test_install.sh
-                   ${PROJECT_SOURCE_DIR} - ${CMAKE_CURRENT_SOURCE_DIR}/consumer partial)
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+  # Install after a build of only the CLI (what scripts/demo builds) runs in scripts/test, which
+  # builds the CLI first: a test here would need a third build of the library.
 endif()
 # Every error wrinkle throws is of the wrinkle::Error family (core/error.hpp): no std:: exception
 # is thrown by src/ or include/.

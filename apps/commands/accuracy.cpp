@@ -7,7 +7,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace accuracy_command {
 
 struct Options {
   std::string surface, bump, json;
@@ -50,9 +50,10 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+}  // namespace accuracy_command
 
 Command add_accuracy(CLI::App& app) {
+  using namespace accuracy_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "accuracy",

@@ -8,7 +8,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace average_command {
 
 struct Options {
   std::vector<std::string> inputs;
@@ -32,9 +32,10 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+}  // namespace average_command
 
 Command add_average(CLI::App& app) {
+  using namespace average_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("average",
                                      "Blend n equal-sized images, each weighted 1/n "

@@ -8,7 +8,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace bake_command {
 
 struct Options {
   std::string surface, bump, convention = "opengl", method = "first-order", output;
@@ -61,9 +61,10 @@ int run(const Options& opt) {
   return 0;
 }
 
-}  // namespace
+}  // namespace bake_command
 
 Command add_bake(CLI::App& app) {
+  using namespace bake_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "bake",

@@ -1,5 +1,6 @@
 // The `wrinkle` subcommands: each registers itself and its own options on the app, in a file
 // of its own (apps/commands/<name>.cpp), and returns what runs it after a successful parse.
+// Its own names live in namespace <name>_command: the CLI is compiled as one unit (unity build).
 #pragma once
 
 #include <cctype>

@@ -7,7 +7,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace composite_command {
 
 struct Options {
   std::string src, dst, func, equation = "ADD", constant, output;
@@ -36,9 +36,10 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+}  // namespace composite_command
 
 Command add_composite(CLI::App& app) {
+  using namespace composite_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("composite",
                                      "Blend two equal-sized images with one OpenGL blend state "

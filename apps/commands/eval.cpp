@@ -10,7 +10,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace eval_command {
 
 struct Options {
   std::string surface, bump, method = "exact", input;
@@ -46,9 +46,10 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+}  // namespace eval_command
 
 Command add_eval(CLI::App& app) {
+  using namespace eval_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("eval",
                                      "Displaced points and normals: reads lines \"u v\" (\"face u "

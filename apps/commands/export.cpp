@@ -8,7 +8,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace export_command {
 
 struct Options {
   std::string surface, bump, convention = "opengl", output;
@@ -78,9 +78,10 @@ int run(const Options& opt) {
   return 0;
 }
 
-}  // namespace
+}  // namespace export_command
 
 Command add_export(CLI::App& app) {
+  using namespace export_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "export",

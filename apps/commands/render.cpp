@@ -16,7 +16,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace render_command {
 
 struct Options {
   std::string scene, output;
@@ -102,9 +102,10 @@ int run(const Options& o) {
   return 0;
 }
 
-}  // namespace
+}  // namespace render_command
 
 Command add_render(CLI::App& app) {
+  using namespace render_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "render", "Render a JSON scene (camera, lights, objects) or a glTF file to PNG or EXR");

@@ -8,7 +8,7 @@
 
 namespace wrinkle::cli {
 
-namespace {
+namespace tessellate_command {
 
 // Every normal method but the course's misprint.
 std::vector<std::string> method_names() {
@@ -48,9 +48,10 @@ int run(const Options& opt) {
   return 0;
 }
 
-}  // namespace
+}  // namespace tessellate_command
 
 Command add_tessellate(CLI::App& app) {
+  using namespace tessellate_command;
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "tessellate",

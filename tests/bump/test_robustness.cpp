@@ -90,7 +90,8 @@ constexpr double kSpecial[] = {0.0,
 
 }  // namespace
 
-TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12", "[robustness]") {
+TEST_CASE("A million random evaluations: finite outputs, unit normals to 1e-12",
+          "[robustness][slow]") {
   const std::vector<NamedSet> surfaces = all_surfaces();
   std::vector<std::pair<std::string, DisplacementPtr>> bumps;
   for (const auto& b : all_bumps()) bumps.emplace_back(b.name, make_displacement(b.json));

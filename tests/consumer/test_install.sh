@@ -1,21 +1,18 @@
 #!/usr/bin/env bash
 # Installs a build tree to a temporary prefix, then configures, builds and runs a consumer
 # project that finds it with find_package(wrinkle).
-#   test_install.sh SRC BUILD CONSUMER           the suite's build tree, every target built
-#   test_install.sh SRC - CONSUMER partial       a fresh build of only what scripts/demo builds
-#                                                (the CLI; no Python module): install must work
+#   test_install.sh BUILD CONSUMER           the suite's build tree, every target built
+#   test_install.sh BUILD CONSUMER partial   a tree in which only the CLI is built (what
+#                                            scripts/demo builds; no Python module): install
+#                                            must work (issue 15.15). scripts/test runs it
+#                                            between building the CLI and building the rest.
 set -euo pipefail
-src=$1 build=$2 consumer=$3 mode=${4:-full}
+build=$1 consumer=$2 mode=${3:-full}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-if [[ $mode == partial ]]; then
-  # Issue 15.15: `cmake --install` after scripts/demo failed on the Python module the demo never
-  # built. -O0 without debug information keeps this build short (148 s with -g on 2 cores);
-  # the targets are the demo's minus the gallery.
-  build=$tmp/partial
-  cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 \
-    -DWRINKLE_BUILD_TESTS=OFF >/dev/null
-  cmake --build "$build" --target wrinkle_cli >/dev/null
+if [[ $mode == partial ]] && find "$build/python" -maxdepth 1 -name 'wrinkle*.so' 2>/dev/null | grep -q .; then
+  echo "test_install.sh: $build has the Python module built: not a partial build" >&2
+  exit 1
 fi
 cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log"
 test -f "$tmp/prefix/lib/cmake/wrinkle/wrinkleConfigVersion.cmake"

@@ -163,7 +163,7 @@ RenderObject mapped_quad(bool mirrored, bool wrong_sign, NormalMapConvention con
 TEST_CASE(
     "Normal-mapped quads show the hemisphere's highlight and horizon within 1°, plain and "
     "mirrored UVs, and a flipped green or a wrong sign is caught",
-    "[conventions][issue17]") {
+    "[conventions][issue17][slow]") {
   const Probe sphere = probe(sphere_object());
   // The sphere against the analytic answers: the highlight where n = H, the horizons where
   // the mirror direction 2 n_z n − z meets the plane r · a = 0 (found by bisection).

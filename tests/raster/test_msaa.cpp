@@ -335,7 +335,8 @@ TEST_CASE("A supersampled edge converges to the pixel's covered area", "[msaa][i
   CHECK_THROWS_AS(render({o}, kView, kProj, {}, s), ArgumentError);
 }
 
-TEST_CASE("More samples come nearer the supersampled reference at silhouettes", "[msaa][issue19]") {
+TEST_CASE("More samples come nearer the supersampled reference at silhouettes",
+          "[msaa][issue19][slow]") {
   // llvmpipe offers 4x only, so 2x and 8x are checked against the 16 x 16 reference: over the
   // pixels a silhouette crosses (where 1x and 4x differ), the RMSE falls with every doubling.
   const Scene scene = make_scene(read_spec_argument(R"({

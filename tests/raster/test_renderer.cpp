@@ -505,7 +505,8 @@ TEST_CASE("A captured cube map shows the room in the reflected directions", "[re
   CHECK(near == Approx(3.03e-5).epsilon(1e-12));
 }
 
-TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain", "[render][issue15]") {
+TEST_CASE("Every (face, u, v) the renderer shades lies in its face's domain",
+          "[render][issue15][slow]") {
   // Issue 15.1: interpolated parameters at a pixel on a face edge left the domain by rounding
   // and the snapped-edge coverage (cube.obj, displaced, eye (-4, -3, 2.5): (0.367, -1.4e-5) on
   // face 2). Subdivision faces refuse points outside their domain, so a render that makes one

@@ -109,7 +109,8 @@ double rmse(const Image& a, const Image& ref) {
 
 }  // namespace
 
-TEST_CASE("Specular AA: footprint beats none and toksvig against the reference", "[render][aa]") {
+TEST_CASE("Specular AA: footprint beats none and toksvig against the reference",
+          "[render][aa][slow]") {
   const int size = 96;
   for (const AAScene& sc : scenes())
     for (const double s : {64.0, 256.0, 1024.0}) {
@@ -126,7 +127,7 @@ TEST_CASE("Specular AA: footprint beats none and toksvig against the reference",
     }
 }
 
-TEST_CASE("Specular AA: a slow orbit flickers as little as the reference", "[render][aa]") {
+TEST_CASE("Specular AA: a slow orbit flickers as little as the reference", "[render][aa][slow]") {
   // 30 frames, the torus turning 0.3° a frame; per pixel the standard deviation of the
   // frame-to-frame differences, averaged over the pixels covered in every frame.
   const AAScene sc = scenes()[0];
@@ -164,15 +165,12 @@ TEST_CASE("Specular AA: a slow orbit flickers as little as the reference", "[ren
   std::printf("orbit flicker: reference %.5f  none %.5f  toksvig %.5f  footprint %.5f (%.2fx)\n",
               ref, none, tok, fp, fp / ref);
   CHECK(fp <= 1.2 * ref);
-  CHECK(fp >= ref / 1.2);  // and not blurred still: toksvig's wider lobes flicker less
-  CHECK(
-      none >
-      1.2 *
-          ref);  // what the filter removes: the unfiltered lobe flickers  // what the filter removes: the unfiltered lobe flickers
+  CHECK(fp >= ref / 1.2);   // and not blurred still: toksvig's wider lobes flicker less
+  CHECK(none > 1.2 * ref);  // what the filter removes: the unfiltered lobe flickers
 }
 
 TEST_CASE("Specular AA: the derived variance, not the engines' smaller constants, fits best",
-          "[render][aa]") {
+          "[render][aa][slow]") {
   // The footprint's covariance times c: c = 1 is Filament's 2/κ on α² (σ² = 1/κ per axis for a
   // von Mises-Fisher lobe of concentration κ); Unity's 0.5/κ is c = 0.25. Summed RMSE over the
   // three scenes at shininess 256.

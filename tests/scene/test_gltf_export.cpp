@@ -117,7 +117,7 @@ TEST_CASE("An exported glTF reads back as written: welded mesh, atlas, tangents,
 }
 
 TEST_CASE("Export, import, render: what an engine draws is wrinkle's exact normal (≥ 40 dB)",
-          "[gltf][export][render][issue18]") {
+          "[gltf][export][render][issue18][slow]") {
   // Issue 18.6: a bumped torus exported with a 2048² 8-bit map, read back as an asset and drawn
   // with the map decoded in the file's frame (first-order, Mikkelsen's recipe), against the
   // analytic torus drawn with its exact normal, same camera, light and material.

@@ -80,7 +80,7 @@ TEST_CASE("Batches give the same bits on 1, 2 and 3 threads", "[parallel]") {
 }
 
 TEST_CASE("Tessellation, MikkTSpace and atlas bakes give the same bits on 1, 2 and 3 threads",
-          "[parallel]") {
+          "[parallel][slow]") {
   const SurfaceSet s =
       make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}");
   const DisplacementPtr bump =
