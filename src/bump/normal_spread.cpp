@@ -3,6 +3,7 @@
 // bump's gradient and its moments over the footprints, then one branch-free kernel per chunk.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "../core/detail/simd.hpp"
 #include "../surface/detail/frame_kernel.hpp"
@@ -34,7 +35,9 @@ inline double inverse_length(D3 x) { return 1 / std::sqrt(kernel::dot(x, x)); }
 // are never formed: [n_u n_v] = [a b] K, K = [[L, M], [M, N]] (Weingarten, with the dual
 // basis a = (F p_v − G p_u)/J², b = (F p_u − E p_v)/J²), so both terms of the covariance share
 // the projected frame: (I − n̄n̄ᵀ)[a b] (C/|m|² + K Σ K) [a b]ᵀ(I − n̄n̄ᵀ) (docs/MATH.md §5.2).
-template <bool curvature, bool shaded>
+// `first_order`: the normals are this frame's own m(g), so n̄ = normalize(normals + m(ḡ) − m(g))
+// is m(ḡ), without forming m(g) (two divisions fewer; the same to a few ulp).
+template <bool curvature, bool shaded, bool first_order = false>
 [[gnu::always_inline]] inline void spread_body(
     const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
     const BumpChunk& __restrict B, const MomentsChunk& __restrict M, const double* __restrict sigma,
@@ -54,12 +57,17 @@ template <bool curvature, bool shaded>
       const double idet = iJ * iJ, f = F * idet;
       nn = iJ * Nc, a = f * pv - (G * idet) * pu, b = f * pu - (E * idet) * pv;
     }
-    const D3 nc{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
-    const D3 mc = (nn + B.d_u[i] * a) + B.d_v[i] * b;
     const D3 mm = (nn + M.mean_u[i] * a) + M.mean_v[i] * b;
     const double im = inverse_length(mm);
-    const D3 sum = (nc + im * mm) - inverse_length(mc) * mc;
-    const D3 nb = inverse_length(sum) * sum;  // degenerate lanes are replaced afterwards
+    D3 nb;  // degenerate lanes are replaced afterwards
+    if constexpr (first_order) {
+      nb = im * mm;
+    } else {
+      const D3 nc{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
+      const D3 mc = (nn + B.d_u[i] * a) + B.d_v[i] * b;
+      const D3 sum = (nc + im * mm) - inverse_length(mc) * mc;
+      nb = inverse_length(sum) * sum;
+    }
     o.degenerate[i] = degenerate;
     const D3 pa = a - kernel::dot(nb, a) * nb, pb = b - kernel::dot(nb, b) * nb;
     const double im2 = im * im;
@@ -92,7 +100,11 @@ template <bool curvature, bool shaded>
 WRINKLE_CLONES void spread_kernel(const SampleChunk& __restrict S, const ShadingChunk& __restrict H,
                                   const BumpChunk& __restrict B, const MomentsChunk& __restrict M,
                                   const double* __restrict sigma, const double* __restrict normals,
-                                  int n, bool curvature, bool shaded, SpreadChunk& __restrict o) {
+                                  int n, bool curvature, bool shaded, bool first_order,
+                                  SpreadChunk& __restrict o) {
+  if (first_order && !shaded)
+    return curvature ? spread_body<true, false, true>(S, H, B, M, sigma, normals, n, o)
+                     : spread_body<false, false, true>(S, H, B, M, sigma, normals, n, o);
   if (curvature)
     shaded ? spread_body<true, true>(S, H, B, M, sigma, normals, n, o)
            : spread_body<true, false>(S, H, B, M, sigma, normals, n, o);
@@ -101,26 +113,43 @@ WRINKLE_CLONES void spread_kernel(const SampleChunk& __restrict S, const Shading
            : spread_body<false, false>(S, H, B, M, sigma, normals, n, o);
 }
 
-// One chunk's spreads from its samples, gradients and moments into out[0, n), normals the
-// chunk's bumped normals (by any method).
+// Where spread_chunk writes: NormalSpread records, or the mean normals and the arrays.
+struct SpreadSink {
+  NormalSpread* records = nullptr;
+  Vec3* means = nullptr;
+  NormalSpreadArrays arrays;
+};
+
+// One chunk's spreads from its samples, gradients and moments into out at [start, start + n),
+// normals the chunk's bumped normals (by any method; `first_order`: by
+// NormalMethod::first_order). The means may overwrite the normals (the same index).
 void spread_chunk(const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
                   const MomentsChunk& M, const Footprint* footprints, const Vec3* normals, int n,
-                  bool curvature, bool shaded, NormalSpread* out) {
+                  bool curvature, bool shaded, bool first_order, const SpreadSink& out,
+                  std::size_t start) {
   SpreadChunk O;
   alignas(64) double sigma[3 * kChunk] = {};  // = {}: GCC 12 -Wmaybe-uninitialized
   footprint_covariances(footprints, n, sigma, sigma + kChunk, sigma + 2 * kChunk);
-  spread_kernel(S, H, B, M, sigma, normals[0].data(), n, curvature, shaded, O);
-  for (int i = 0; i < n; ++i) {
-    NormalSpread& r = out[i];
-    r.length = M.length[i];
-    if (O.degenerate[i]) {  // a pole: the normal as it is, no spread
-      r.mean = normals[i];
-      r.cov = {};
-      continue;
+  spread_kernel(S, H, B, M, sigma, normals[0].data(), n, curvature, shaded, first_order, O);
+  for (int i = 0; i < n; ++i)  // a pole: the normal as it is, no spread
+    if (O.degenerate[i]) {
+      for (int j = 0; j < 3; ++j) O.mean[j][i] = normals[i][j];
+      for (int k = 0; k < 6; ++k) O.cov[k][i] = 0;
     }
-    r.mean = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
-    for (int k = 0; k < 6; ++k) r.cov[static_cast<std::size_t>(k)] = O.cov[k][i];
+  if (out.records) {
+    for (int i = 0; i < n; ++i) {
+      NormalSpread& r = out.records[start + static_cast<std::size_t>(i)];
+      r.length = M.length[i];
+      r.mean = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
+      for (int k = 0; k < 6; ++k) r.cov[static_cast<std::size_t>(k)] = O.cov[k][i];
+    }
+    return;
   }
+  Vec3* means = out.means + start;
+  for (int i = 0; i < n; ++i) means[i] = Vec3(O.mean[0][i], O.mean[1][i], O.mean[2][i]);
+  for (int k = 0; k < 6; ++k)
+    std::copy_n(O.cov[k], n, out.arrays.cov[static_cast<std::size_t>(k)] + start);
+  std::copy_n(M.length, n, out.arrays.length + start);
 }
 
 void check_spread_sizes(std::size_t n, std::size_t v, std::size_t footprints, std::size_t normals,
@@ -149,21 +178,32 @@ void normal_spread_batch(const Surface& surface, const Displacement& bump,
     if (shaded) surface.shading_chunk(uc, vc, n, H);
     bump.eval_moments_chunk(uc, vc, footprints.data() + start, n, B, M);
     spread_chunk(S, H, B, M, footprints.data() + start, normals.data() + start, n, curvature,
-                 shaded, out.data() + start);
+                 shaded, false, SpreadSink{out.data(), nullptr, {}}, start);
   }
 }
 
-void displace_spread_batch(const Surface& surface, const Displacement& bump,
-                           std::span<const double> u, std::span<const double> v,
-                           NormalMethod method, std::span<const Footprint> footprints,
-                           bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
-                           std::span<NormalSpread> spreads, PointMode mode) {
-  check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), spreads.size());
+namespace {
+
+// Both forms of displace_spread_batch: the checks, then one pass (or the two calls).
+void displace_spread(const Surface& surface, const Displacement& bump, std::span<const double> u,
+                     std::span<const double> v, NormalMethod method,
+                     std::span<const Footprint> footprints, bool curvature, std::span<Vec3> points,
+                     std::span<Vec3> normals, const SpreadSink& sink, PointMode mode) {
   if (!points.empty() && points.size() != u.size())
     throw ArgumentError("displace_spread_batch: u, v and points must have one size");
   if (method == NormalMethod::none) {  // the spread still sees the bump's own gradient
     displace_batch(surface, bump, u, v, method, points, normals, mode);
-    return normal_spread_batch(surface, bump, u, v, footprints, normals, curvature, spreads);
+    if (sink.records)
+      return normal_spread_batch(surface, bump, u, v, footprints, normals, curvature,
+                                 std::span<NormalSpread>(sink.records, u.size()));
+    std::vector<NormalSpread> r(u.size());
+    normal_spread_batch(surface, bump, u, v, footprints, normals, curvature, r);
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      sink.means[k] = r[k].mean;
+      for (std::size_t j = 0; j < 6; ++j) sink.arrays.cov[j][k] = r[k].cov[j];
+      sink.arrays.length[k] = r[k].length;
+    }
+    return;
   }
   batch::check_finite(u, v, "displace_spread_batch");
   const bool shaded = surface.shaded();
@@ -186,8 +226,34 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
       [&](std::size_t start, int n, const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
           Scratch& X) {
         spread_chunk(S, H, B, X.M, footprints.data() + start, normals.data() + start, n, curvature,
-                     shaded, spreads.data() + start);
+                     shaded, method == NormalMethod::first_order, sink, start);
       });
+}
+
+}  // namespace
+
+void displace_spread_batch(const Surface& surface, const Displacement& bump,
+                           std::span<const double> u, std::span<const double> v,
+                           NormalMethod method, std::span<const Footprint> footprints,
+                           bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
+                           std::span<NormalSpread> spreads, PointMode mode) {
+  check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), spreads.size());
+  displace_spread(surface, bump, u, v, method, footprints, curvature, points, normals,
+                  SpreadSink{spreads.data(), nullptr, {}}, mode);
+}
+
+void displace_spread_batch(const Surface& surface, const Displacement& bump,
+                           std::span<const double> u, std::span<const double> v,
+                           NormalMethod method, std::span<const Footprint> footprints,
+                           bool curvature, std::span<Vec3> points, std::span<Vec3> means,
+                           const NormalSpreadArrays& spreads, PointMode mode) {
+  check_spread_sizes(u.size(), v.size(), footprints.size(), means.size(), means.size());
+  for (double* p : spreads.cov)
+    if (!p && !u.empty()) throw ArgumentError("displace_spread_batch: a covariance array is null");
+  if (!spreads.length && !u.empty())
+    throw ArgumentError("displace_spread_batch: the length array is null");
+  displace_spread(surface, bump, u, v, method, footprints, curvature, points, means,
+                  SpreadSink{nullptr, means.data(), spreads}, mode);
 }
 
 }  // namespace wrinkle::bump

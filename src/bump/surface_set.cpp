@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "detail/batch.hpp"
 #include "wrinkle/bump/texture_space.hpp"
@@ -192,6 +193,41 @@ void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                           v.subspan(first, count), method, footprints.subspan(first, count),
                           curvature, points.empty() ? points : points.subspan(first, count),
                           normals.subspan(first, count), spreads.subspan(first, count), mode);
+  });
+}
+
+void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
+                           std::span<const int> faces, std::span<const double> u,
+                           std::span<const double> v, NormalMethod method,
+                           std::span<const Footprint> footprints, bool curvature,
+                           std::span<Vec3> points, std::span<Vec3> means,
+                           const NormalSpreadArrays& spreads, PointMode mode) {
+  if (u.size() != v.size() || u.size() != footprints.size() || u.size() != means.size() ||
+      (!points.empty() && points.size() != u.size()))
+    throw ArgumentError("u, v, footprints, points and means must have one size");
+  for (double* p : spreads.cov)
+    if (!p && !u.empty()) throw ArgumentError("displace_spread_batch: a covariance array is null");
+  if (!spreads.length && !u.empty())
+    throw ArgumentError("displace_spread_batch: the length array is null");
+  if (takes_mesh_path(s, bump, faces, u.size())) {  // the two passes, then the arrays
+    std::vector<NormalSpread> r(u.size());
+    displace_spread_batch(s, bump, faces, u, v, method, footprints, curvature, points, means, r,
+                          mode);
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      means[k] = r[k].mean;
+      for (std::size_t j = 0; j < 6; ++j) spreads.cov[j][k] = r[k].cov[j];
+      spreads.length[k] = r[k].length;
+    }
+    return;
+  }
+  for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
+    NormalSpreadArrays run = spreads;
+    for (double*& p : run.cov) p += first;
+    run.length += first;
+    displace_spread_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
+                          v.subspan(first, count), method, footprints.subspan(first, count),
+                          curvature, points.empty() ? points : points.subspan(first, count),
+                          means.subspan(first, count), run, mode);
   });
 }
 

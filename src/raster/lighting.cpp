@@ -176,23 +176,24 @@ WRINKLE_CLONES void accumulate_weighted_kernel(
 // Every array a __restrict parameter: GCC does not trust restrict-qualified locals taken from a
 // struct, and versioning the loop for 24 arrays exceeds its limit of 10 run-time alias checks.
 #define WRINKLE_SPREAD_PARAMS                                                                     \
-  const double *__restrict M, const double *__restrict pmx, const double *__restrict pmy,         \
-      const double *__restrict pmz, const double *__restrict p0, const double *__restrict p1,     \
-      const double *__restrict p2, const double *__restrict p3, const double *__restrict p4,      \
-      const double *__restrict p5, const double *__restrict len, double s, std::size_t n,         \
-      const double *__restrict nx, const double *__restrict ny, const double *__restrict nz,      \
-      double *__restrict shine, double *__restrict lobe, double *__restrict diffuse,              \
-      double *__restrict q0, double *__restrict q1, double *__restrict q2, double *__restrict q3, \
-      double *__restrict q4, double *__restrict q5
-#define WRINKLE_SPREAD_ARGS                                                                      \
-  M, pmx, pmy, pmz, p0, p1, p2, p3, p4, p5, len, s, n, nx, ny, nz, shine, lobe, diffuse, q0, q1, \
-      q2, q3, q4, q5
+  const double *__restrict M, const double *__restrict pm, const double *__restrict p0,           \
+      const double *__restrict p1, const double *__restrict p2, const double *__restrict p3,      \
+      const double *__restrict p4, const double *__restrict p5, const double *__restrict len,     \
+      double cs, double s, std::size_t n, const double *__restrict nx,                            \
+      const double *__restrict ny, const double *__restrict nz, double *__restrict shine,         \
+      double *__restrict lobe, double *__restrict diffuse, double *__restrict q0,                 \
+      double *__restrict q1, double *__restrict q2, double *__restrict q3, double *__restrict q4, \
+      double *__restrict q5
+#define WRINKLE_SPREAD_ARGS                                                                       \
+  M, pm, p0, p1, p2, p3, p4, p5, len, cs, s, n, nx, ny, nz, shine, lobe, diffuse, q0, q1, q2, q3, \
+      q4, q5
 
 template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic footprint
 [[gnu::always_inline]] inline void spread_body(WRINKLE_SPREAD_PARAMS) {
   const double base = 1 / (s + 2);
   for (std::size_t k = 0; k < n; ++k) {
-    const double c00 = p0[k], c01 = p1[k], c02 = p2[k], c11 = p3[k], c12 = p4[k], c22 = p5[k];
+    const double c00 = cs * p0[k], c01 = cs * p1[k], c02 = cs * p2[k], c11 = cs * p3[k],
+                 c12 = cs * p4[k], c22 = cs * p5[k];
     // W = M C Mᵀ (symmetric): rows r_i = M_i C.
     const double r00 = M[0] * c00 + M[1] * c01 + M[2] * c02,
                  r01 = M[0] * c01 + M[1] * c11 + M[2] * c12,
@@ -209,9 +210,9 @@ template <int mode>  // 0 toksvig, 1 isotropic footprint (phong), 2 anisotropic 
                  w11 = r10 * M[3] + r11 * M[4] + r12 * M[5],
                  w12 = r10 * M[6] + r11 * M[7] + r12 * M[8],
                  w22 = r20 * M[6] + r21 * M[7] + r22 * M[8];
-    const double mx = M[0] * pmx[k] + M[1] * pmy[k] + M[2] * pmz[k],
-                 my = M[3] * pmx[k] + M[4] * pmy[k] + M[5] * pmz[k],
-                 mz = M[6] * pmx[k] + M[7] * pmy[k] + M[8] * pmz[k];
+    const double ax = pm[3 * k], ay = pm[3 * k + 1], az = pm[3 * k + 2];  // n̄, model space
+    const double mx = M[0] * ax + M[1] * ay + M[2] * az, my = M[3] * ax + M[4] * ay + M[5] * az,
+                 mz = M[6] * ax + M[7] * ay + M[8] * az;
     const double il2 = 1 / (mx * mx + my * my + mz * mz);
     const double e0 = nx[k], e1 = ny[k], e2 = nz[k];
     // (I − e eᵀ) W (I − e eᵀ) / |M n̄|² = (W − e vᵀ − v eᵀ + (e·v) e eᵀ) / |M n̄|², v = W e.
@@ -265,26 +266,19 @@ WRINKLE_CLONES void spread_kernel(int mode, WRINKLE_SPREAD_PARAMS) {
 
 }  // namespace
 
-void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
-                  bool toksvig, bool anisotropic, double variance, Batch& b, double* diffuse) {
+void spread_lobes(const double (&normal_matrix)[9], const Vec3* means,
+                  const NormalSpreadArrays& spread, double shininess, bool toksvig,
+                  bool anisotropic, double variance, Batch& b, double* diffuse) {
   b.varying = true;
   b.anisotropic = !toksvig && anisotropic;
   b.shine.resize(b.n), b.lobe.resize(b.n);
   for (auto& x : b.q) x.resize(b.n);  // written when anisotropic
-  thread_local std::vector<double> soa[10];
-  for (auto& x : soa) x.resize(b.n);
-  for (std::size_t k = 0; k < b.n; ++k) {
-    soa[0][k] = spread[k].mean.x(), soa[1][k] = spread[k].mean.y(), soa[2][k] = spread[k].mean.z();
-    for (std::size_t j = 0; j < 6; ++j)
-      soa[3 + j][k] = (toksvig ? 1.0 : variance) * spread[k].cov[j];
-    soa[9][k] = spread[k].length;
-  }
+  const auto& c = spread.cov;
   spread_kernel(toksvig       ? 0
                 : anisotropic ? 2
                               : 1,
-                normal_matrix, soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data(),
-                soa[4].data(), soa[5].data(), soa[6].data(), soa[7].data(), soa[8].data(),
-                soa[9].data(), shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
+                normal_matrix, means->data(), c[0], c[1], c[2], c[3], c[4], c[5], spread.length,
+                toksvig ? 1.0 : variance, shininess, b.n, b.nx.data(), b.ny.data(), b.nz.data(),
                 b.shine.data(), b.lobe.data(), diffuse, b.q[0].data(), b.q[1].data(), b.q[2].data(),
                 b.q[3].data(), b.q[4].data(), b.q[5].data());
   for (std::size_t k = 0; k < b.n; ++k) diffuse[k] = std::clamp(diffuse[k], 0.0, 1.0);

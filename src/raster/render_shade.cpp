@@ -186,20 +186,24 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   // spread over the pixel is kept for the lobe (after the transform to eye space, below); one
   // pass over the points gives both.
   thread_local std::vector<Footprint> fps;
-  thread_local std::vector<NormalSpread> spreads;
+  thread_local std::vector<double> spread_soa[7];  // the covariances' 6 entries and the length
+  NormalSpreadArrays spreads;
   const std::span<const int> faces(face.data(), n);
   const std::span<const double> us(u.data(), n), vs(v.data(), n);
   const NormalMethod method =
       bumped ? m.bump_method : (ob.displace ? NormalMethod::exact : NormalMethod::none);
   const PointMode mode = ob.displace ? PointMode::displaced : PointMode::surface;
   if (filtered) {
-    fps.resize(n), spreads.resize(n);
+    fps.resize(n);
+    for (auto& x : spread_soa) x.resize(n);
+    for (std::size_t j = 0; j < 6; ++j) spreads.cov[j] = spread_soa[j].data();
+    spreads.length = spread_soa[6].data();
     for (std::size_t k = 0; k < n; ++k)
       fps[k] = aa == SpecularAA::toksvig ? isotropic(fax[k], fay[k]) : Footprint{fax[k], fay[k]};
+    // The normals become the mean normals n̄.
     displace_spread_batch(ob.surface, ob.bump, faces, us, vs, method, fps,
                           aa == SpecularAA::footprint, std::span<Vec3>(points.data(), n),
                           std::span<Vec3>(normals.data(), n), spreads, mode);
-    for (std::size_t k = 0; k < n; ++k) normals[k] = spreads[k].mean;
   } else {
     displace_batch(ob.surface, bumped || ob.displace ? ob.bump : flat_displacement(), faces, us, vs,
                    method, std::span<Vec3>(points.data(), n), std::span<Vec3>(normals.data(), n),
@@ -220,7 +224,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
   thread_local std::vector<double> diffuse;  // |E[n]|: what the diffuse term sees of the normal
   if (filtered) {
     diffuse.resize(n);
-    lighting::spread_lobes(nm, spreads.data(), m.shininess, aa == SpecularAA::toksvig,
+    lighting::spread_lobes(nm, normals.data(), spreads, m.shininess, aa == SpecularAA::toksvig,
                            m.shading == ShadingModel::blinn_phong, m.specular_aa_variance, B,
                            diffuse.data());
   }

@@ -1,6 +1,8 @@
 // Gradient moments over footprints (Displacement::gradient_moments) and the normal's spread
 // (normal_spread_batch): the filtering behind specular_aa (docs/MATH.md §5.2).
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -173,11 +175,14 @@ TEST_CASE("normal_spread_batch: the spread of the exact normals over the footpri
   }
 }
 
-TEST_CASE("displace_spread_batch: one pass, the results of the two calls bit for bit",
+TEST_CASE("displace_spread_batch: one pass, the results of the two calls (bit for bit for exact)",
           "[bump][aa]") {
   // The fused pass shares the surface's and the bump's evaluation (the waves' sines serve the
   // samples and the moments, eval_moments_chunk); any rounding difference from displace_batch
   // followed by normal_spread_batch would show here. 300 points: several chunks and a tail.
+  // First-order normals are the spread's own m(g), so the fused pass takes n̄ = m(ḡ) without
+  // the correction normals + m(ḡ) − m(g), which is m(ḡ) to rounding: there the mean normals
+  // agree to 4 ulp and the covariances to 1e-14 of their scale, the rest bit for bit.
   const SurfacePtr torus = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   const std::vector<std::string> bumps = {
       R"({"type":"waves","amplitude":0.01,"fu":20,"fv":13})",
@@ -202,13 +207,41 @@ TEST_CASE("displace_spread_batch: one pass, the results of the two calls bit for
         displace_batch(*torus, *bump, u, v, method, p1, n1);
         normal_spread_batch(*torus, *bump, u, v, fps, n1, curvature, s1);
         displace_spread_batch(*torus, *bump, u, v, method, fps, curvature, p2, n2, s2);
-        int differ = 0;
-        for (std::size_t k = 0; k < u.size(); ++k)
-          differ += p1[k] != p2[k] || n1[k] != n2[k] || s1[k].mean != s2[k].mean ||
-                    s1[k].cov != s2[k].cov ||
+        const bool exact = method == NormalMethod::exact;
+        int differ = 0, bitwise = 0;
+        double mean_ulps = 0, cov_error = 0;
+        for (std::size_t k = 0; k < u.size(); ++k) {
+          differ += p1[k] != p2[k] || n1[k] != n2[k] ||
                     !(s1[k].length == s2[k].length ||
                       (std::isnan(s1[k].length) && std::isnan(s2[k].length)));
+          bitwise += s1[k].mean != s2[k].mean || s1[k].cov != s2[k].cov;
+          mean_ulps = std::max(mean_ulps, (s1[k].mean - s2[k].mean).lpNorm<Eigen::Infinity>() /
+                                              std::numeric_limits<double>::epsilon());
+          double scale = 0, e = 0;
+          for (std::size_t j = 0; j < 6; ++j)
+            scale = std::max(scale, std::abs(s1[k].cov[j])),
+            e = std::max(e, std::abs(s1[k].cov[j] - s2[k].cov[j]));
+          if (scale > 0) cov_error = std::max(cov_error, e / scale);
+        }
         CHECK(differ == 0);
+        if (exact) CHECK(bitwise == 0);
+        // The arrays form: the same values, the means in place of the normals.
+        std::vector<Vec3> p3(u.size()), means(u.size());
+        std::vector<double> soa[7];
+        NormalSpreadArrays arrays;
+        for (std::size_t j = 0; j < 7; ++j)
+          soa[j].assign(u.size(), -1.0), (j < 6 ? arrays.cov[j] : arrays.length) = soa[j].data();
+        displace_spread_batch(*torus, *bump, u, v, method, fps, curvature, p3, means, arrays);
+        int differ_arrays = 0;
+        for (std::size_t k = 0; k < u.size(); ++k) {
+          differ_arrays +=
+              p3[k] != p2[k] || means[k] != s2[k].mean ||
+              !(soa[6][k] == s2[k].length || (std::isnan(soa[6][k]) && std::isnan(s2[k].length)));
+          for (std::size_t j = 0; j < 6; ++j) differ_arrays += soa[j][k] != s2[k].cov[j];
+        }
+        CHECK(differ_arrays == 0);
+        CHECK(mean_ulps <= 4);
+        CHECK(cov_error <= 1e-14);
         // and the spread is not trivially zero: the footprints are a sizeable part of a period
         double trace = 0;
         for (const auto& x : s2) trace += x.cov[0] + x.cov[3] + x.cov[5];
@@ -221,6 +254,12 @@ TEST_CASE("displace_spread_batch: one pass, the results of the two calls bit for
       displace_spread_batch(*torus, *w, u, v, NormalMethod::exact,
                             std::span<const Footprint>(fps).first(3), true, {}, normals, spreads),
       ArgumentError);
+  NormalSpreadArrays no_length;
+  std::vector<double> c(u.size());
+  for (auto& p : no_length.cov) p = c.data();
+  CHECK_THROWS_AS(displace_spread_batch(*torus, *w, u, v, NormalMethod::exact, fps, true, {},
+                                        normals, no_length),
+                  ArgumentError);
 }
 
 TEST_CASE("specular_aa is read from materials and settings, and checked", "[spec][aa]") {

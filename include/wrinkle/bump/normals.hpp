@@ -146,14 +146,35 @@ void normal_spread_batch(const Surface& surface, const Displacement& bump,
                          std::span<const Footprint> footprints, std::span<const Vec3> normals,
                          bool curvature, std::span<NormalSpread> out);
 
-/// displace_batch and normal_spread_batch in one pass over the points, with the same results
-/// (bit for bit): the points (may be empty) and normals by `method`, and each normal's spread
-/// over footprints[i] into spreads[i]. One evaluation of the surface and the bump serves both.
+/// displace_batch and normal_spread_batch in one pass over the points, with the same results:
+/// the points (may be empty) and normals by `method`, and each normal's spread over
+/// footprints[i] into spreads[i]. One evaluation of the surface and the bump serves both.
+/// Bit for bit the two calls' results, except that for NormalMethod::first_order (whose normals
+/// are the spread's own m(g)) n̄ is m(ḡ) itself, which the two calls reach to rounding: the
+/// means then agree to a few ulp and the covariances to about 1e-15 of their size.
 void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            std::span<const double> u, std::span<const double> v,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
                            std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+
+/// NormalSpread's covariances and lengths as arrays, for loops over structures of arrays:
+/// cov[j][i] is NormalSpread::cov[j] of point i, length[i] its length. Each pointer addresses
+/// one double per point, owned by the caller.
+struct NormalSpreadArrays {
+  std::array<double*, 6> cov{};
+  double* length = nullptr;
+};
+
+/// displace_spread_batch with the spreads as arrays, and with `means` receiving the mean
+/// normals n̄ (what a renderer shades with) in place of the normals by `method`; the same values
+/// as the NormalSpread form. `means` may alias nothing else.
+void displace_spread_batch(const Surface& surface, const Displacement& bump,
+                           std::span<const double> u, std::span<const double> v,
+                           NormalMethod method, std::span<const Footprint> footprints,
+                           bool curvature, std::span<Vec3> points, std::span<Vec3> means,
+                           const NormalSpreadArrays& spreads,
+                           PointMode mode = PointMode::displaced);
 
 /// first_order_error_bound at every (u[i], v[i]).
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,

@@ -66,13 +66,22 @@ void normal_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                          std::span<NormalSpread> out);
 
 /// displace_batch and normal_spread_batch over (faces[i], u[i], v[i]) in one pass where the set
-/// allows it (a run of one face); the same results as the two calls, bit for bit.
+/// allows it (a run of one face); the same results as the two calls, as the Surface form says.
 void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                            std::span<const int> faces, std::span<const double> u,
                            std::span<const double> v, NormalMethod method,
                            std::span<const Footprint> footprints, bool curvature,
                            std::span<Vec3> points, std::span<Vec3> normals,
                            std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+
+/// The same with the mean normals in `means` and the spreads as arrays (NormalSpreadArrays).
+void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
+                           std::span<const int> faces, std::span<const double> u,
+                           std::span<const double> v, NormalMethod method,
+                           std::span<const Footprint> footprints, bool curvature,
+                           std::span<Vec3> points, std::span<Vec3> means,
+                           const NormalSpreadArrays& spreads,
+                           PointMode mode = PointMode::displaced);
 
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,

@@ -31,7 +31,8 @@ void transform(const double (&affine)[12], const double (&normal_matrix)[9], con
                const Vec3* normals, bool two_sided, Batch& b);
 
 /// Specular anti-aliasing (Material::specular_aa): from each pixel's normal spread (model space;
-/// `spread[k].mean` the model-space normal whose eye-space image is the batch's N), the lobe of
+/// `means[k]` the mean normal n̄, whose eye-space image is the batch's N, and `spread` its
+/// covariances and lengths as arrays, bump::NormalSpreadArrays), the lobe of
 /// the pixel: its covariance to eye space through the normal's Jacobian (I − N Nᵀ) M / |M n̄|
 /// (M = normal_matrix, row-major), σ² = ½ tr per axis, then
 ///   toksvig     s' = f s, f = L/(L + s(1 − L)), lobe (1 + f s)/(1 + s); L = spread.length or 1 − σ²;
@@ -39,8 +40,9 @@ void transform(const double (&affine)[12], const double (&normal_matrix)[9], con
 ///               lobe (1/(s + 2))/√det A; (phong) s' = 2/(2/(s + 2) + 8σ²) − 2, lobe (s' + 2)/(s + 2);
 /// and diffuse[k], what the diffuse term sees of the normal (L, or 1 − σ²). Sets b.varying.
 /// `variance` scales the footprint's covariance (Material::specular_aa_variance).
-void spread_lobes(const double (&normal_matrix)[9], const NormalSpread* spread, double shininess,
-                  bool toksvig, bool anisotropic, double variance, Batch& b, double* diffuse);
+void spread_lobes(const double (&normal_matrix)[9], const Vec3* means,
+                  const NormalSpreadArrays& spread, double shininess, bool toksvig,
+                  bool anisotropic, double variance, Batch& b, double* diffuse);
 
 /// C = ambient · K.
 void ambient(double ambient, Batch& b);
