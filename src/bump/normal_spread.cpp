@@ -122,18 +122,23 @@ struct SpreadSink {
 
 // One chunk's spreads from its samples, gradients and moments into out at [start, start + n),
 // normals the chunk's bumped normals (by any method; `first_order`: by
-// NormalMethod::first_order). The means may overwrite the normals (the same index).
+// NormalMethod::first_order, and then they may be null). At a degenerate point (a pole) the
+// mean is pole(i): normals[i], or its scalar path when there are none; no spread. The means
+// may overwrite the normals (the same index).
+template <class Pole>
 void spread_chunk(const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
                   const MomentsChunk& M, const Footprint* footprints, const Vec3* normals, int n,
                   bool curvature, bool shaded, bool first_order, const SpreadSink& out,
-                  std::size_t start) {
+                  std::size_t start, Pole&& pole) {
   SpreadChunk O;
   alignas(64) double sigma[3 * kChunk] = {};  // = {}: GCC 12 -Wmaybe-uninitialized
   footprint_covariances(footprints, n, sigma, sigma + kChunk, sigma + 2 * kChunk);
-  spread_kernel(S, H, B, M, sigma, normals[0].data(), n, curvature, shaded, first_order, O);
-  for (int i = 0; i < n; ++i)  // a pole: the normal as it is, no spread
+  spread_kernel(S, H, B, M, sigma, normals ? normals[0].data() : nullptr, n, curvature, shaded,
+                first_order, O);
+  for (int i = 0; i < n; ++i)
     if (O.degenerate[i]) {
-      for (int j = 0; j < 3; ++j) O.mean[j][i] = normals[i][j];
+      const Vec3 m = pole(i);
+      for (int j = 0; j < 3; ++j) O.mean[j][i] = m[j];
       for (int k = 0; k < 6; ++k) O.cov[k][i] = 0;
     }
   if (out.records) {
@@ -177,8 +182,9 @@ void normal_spread_batch(const Surface& surface, const Displacement& bump,
     surface.eval_chunk(uc, vc, n, S);
     if (shaded) surface.shading_chunk(uc, vc, n, H);
     bump.eval_moments_chunk(uc, vc, footprints.data() + start, n, B, M);
-    spread_chunk(S, H, B, M, footprints.data() + start, normals.data() + start, n, curvature,
-                 shaded, false, SpreadSink{out.data(), nullptr, {}}, start);
+    const Vec3* nc = normals.data() + start;
+    spread_chunk(S, H, B, M, footprints.data() + start, nc, n, curvature, shaded, false,
+                 SpreadSink{out.data(), nullptr, {}}, start, [&](int i) { return nc[i]; });
   }
 }
 
@@ -207,11 +213,15 @@ void displace_spread(const Surface& surface, const Displacement& bump, std::span
   }
   batch::check_finite(u, v, "displace_spread_batch");
   const bool shaded = surface.shaded();
+  const bool first_order = method == NormalMethod::first_order;
+  // Means in place of first-order normals at the surface's points (a renderer's bump): the
+  // normals are never formed, as n̄ = m(ḡ) does not read them (the poles take the scalar path).
+  const bool samples_only = sink.means && first_order && !shaded && mode == PointMode::surface;
   struct Scratch {
     MomentsChunk M;
   };
   batch::displace_chunks<Scratch>(
-      u.size(), shaded, method, mode, points, normals,
+      u.size(), shaded, method, mode, points, samples_only ? std::span<Vec3>() : normals,
       [&](std::size_t start, int n, SampleChunk& S, ShadingChunk& H, BumpChunk& B, Scratch& X) {
         const double *uc = u.data() + start, *vc = v.data() + start;
         surface.eval_chunk(uc, vc, n, S);
@@ -225,9 +235,16 @@ void displace_spread(const Surface& surface, const Displacement& bump, std::span
       },
       [&](std::size_t start, int n, const SampleChunk& S, const ShadingChunk& H, const BumpChunk& B,
           Scratch& X) {
-        spread_chunk(S, H, B, X.M, footprints.data() + start, normals.data() + start, n, curvature,
-                     shaded, method == NormalMethod::first_order, sink, start);
-      });
+        const Vec3* nc = samples_only ? nullptr : normals.data() + start;
+        spread_chunk(S, H, B, X.M, footprints.data() + start, nc, n, curvature, shaded, first_order,
+                     sink, start, [&](int i) {
+                       const std::size_t k = start + static_cast<std::size_t>(i);
+                       if (!samples_only) return nc[i];
+                       if (!points.empty()) points[k] = surface.eval(u[k], v[k]).p;
+                       return displaced_normal(surface, bump, u[k], v[k], method);
+                     });
+      },
+      samples_only);
 }
 
 }  // namespace

@@ -240,6 +240,20 @@ TEST_CASE("displace_spread_batch: one pass, the results of the two calls (bit fo
           for (std::size_t j = 0; j < 6; ++j) differ_arrays += soa[j][k] != s2[k].cov[j];
         }
         CHECK(differ_arrays == 0);
+        // At the surface's points (a renderer's bump) the arrays form of first-order normals
+        // never forms the normals: the same means, spreads and points all the same.
+        std::vector<Vec3> p4(u.size()), n4(u.size()), p5(u.size()), means5(u.size());
+        std::vector<NormalSpread> s4(u.size());
+        displace_spread_batch(*torus, *bump, u, v, method, fps, curvature, p4, n4, s4,
+                              PointMode::surface);
+        displace_spread_batch(*torus, *bump, u, v, method, fps, curvature, p5, means5, arrays,
+                              PointMode::surface);
+        int differ_surface = 0;
+        for (std::size_t k = 0; k < u.size(); ++k) {
+          differ_surface += p4[k] != p5[k] || means5[k] != s4[k].mean || p4[k] == p2[k];
+          for (std::size_t j = 0; j < 6; ++j) differ_surface += soa[j][k] != s4[k].cov[j];
+        }
+        CHECK(differ_surface == 0);
         CHECK(mean_ulps <= 4);
         CHECK(cov_error <= 1e-14);
         // and the spread is not trivially zero: the footprints are a sizeable part of a period
@@ -247,6 +261,30 @@ TEST_CASE("displace_spread_batch: one pass, the results of the two calls (bit fo
         for (const auto& x : s2) trace += x.cov[0] + x.cov[3] + x.cov[5];
         CHECK(trace > 0);
       }
+  {  // the poles of a sphere (θ = πv: v = 0, 1) take the scalar path in both forms
+    const SurfacePtr sphere = make_surface(R"({"type":"sphere","radius":1})");
+    const auto w = make_displacement(bumps[0]);
+    const std::vector<double> pu = {0.1, 0.3, 0.5, 0.7}, pv = {0.0, 1.0, 0.5, 0.0};
+    const std::vector<Footprint> pf(4, Footprint{Vec2(0.002, 0), Vec2(0, 0.002)});
+    std::vector<Vec3> p1(4), n1(4), p2(4), means(4);
+    std::vector<NormalSpread> s1(4);
+    std::vector<double> soa[7];
+    NormalSpreadArrays arrays;
+    for (std::size_t j = 0; j < 7; ++j)
+      soa[j].assign(4, -1.0), (j < 6 ? arrays.cov[j] : arrays.length) = soa[j].data();
+    displace_spread_batch(*sphere, *w, pu, pv, NormalMethod::first_order, pf, true, p1, n1, s1,
+                          PointMode::surface);
+    displace_spread_batch(*sphere, *w, pu, pv, NormalMethod::first_order, pf, true, p2, means,
+                          arrays, PointMode::surface);
+    for (std::size_t k = 0; k < 4; ++k) {
+      INFO("point " << k);
+      CHECK(p1[k] == p2[k]);
+      CHECK(means[k] == s1[k].mean);
+      CHECK(std::abs(means[k].norm() - 1) <= 1e-15);
+      if (pv[k] == 0 || pv[k] == 1)
+        for (std::size_t j = 0; j < 6; ++j) CHECK(soa[j][k] == 0);  // no spread at a pole
+    }
+  }
   std::vector<Vec3> normals(u.size());
   std::vector<NormalSpread> spreads(u.size());
   const auto w = make_displacement(bumps[0]);

@@ -53,14 +53,18 @@ struct NoAfter {
 /// are the scalar path of point k, taken where the chunk found a degenerate point (and for every
 /// normal of the finite-difference oracle); after(start, n, S, H, B, X) runs once the chunk's
 /// points and normals are stored. All are called from several threads at once.
+/// With `samples_only` (no normals asked for, and surface points: PointMode::surface), no
+/// normal kernel runs: the points are the surface's samples, and `after` must replace the
+/// degenerate ones itself.
 template <class Scratch = NoScratch, class Fill, class ScalarNormal, class ScalarPoint,
           class After = NoAfter>
 void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointMode mode,
                      std::span<Vec3> points, std::span<Vec3> normals, Fill fill,
-                     ScalarNormal scalar_normal, ScalarPoint scalar_point, After after = {}) {
+                     ScalarNormal scalar_normal, ScalarPoint scalar_point, After after = {},
+                     bool samples_only = false) {
   const bool surface_points = mode == PointMode::surface || method == NormalMethod::none;
   const bool want_points = !points.empty(), want_normals = !normals.empty();
-  if (!want_points && !want_normals) return;
+  if (!want_points && !want_normals && !samples_only) return;
   const bool fd = method == NormalMethod::finite_difference;
   detail::parallel_pieces(count, kPiece, thread_count(), [&](std::size_t first, std::size_t last) {
     SampleChunk S;
@@ -76,12 +80,16 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
         fill(start, n, S, H, B, X);
       if (method == NormalMethod::none)
         std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
-      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
-      interleave(o, n, want_normals ? normals[start].data() : nullptr,
-                 want_points && !surface_points ? points[start].data() : nullptr);
       if (want_points && surface_points)
         for (int i = 0; i < n; ++i)
           points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
+      if (samples_only && !want_normals && surface_points) {  // the points are the samples
+        after(start, n, S, H, B, X);
+        continue;
+      }
+      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
+      interleave(o, n, want_normals ? normals[start].data() : nullptr,
+                 want_points && !surface_points ? points[start].data() : nullptr);
       for (int i = 0; i < n; ++i) {
         const std::size_t k = start + static_cast<std::size_t>(i);
         if (!o.degenerate[i] && !fd) continue;
