@@ -264,7 +264,8 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> means,
                            const NormalSpreadArrays& spreads, PointMode mode) {
-  check_spread_sizes(u.size(), v.size(), footprints.size(), means.size(), means.size());
+  if (v.size() != u.size() || footprints.size() != u.size() || means.size() != u.size())
+    throw ArgumentError("displace_spread_batch: u, v, footprints and means must have one size");
   for (double* p : spreads.cov)
     if (!p && !u.empty()) throw ArgumentError("displace_spread_batch: a covariance array is null");
   if (!spreads.length && !u.empty())

@@ -298,6 +298,10 @@ TEST_CASE("displace_spread_batch: one pass, the results of the two calls (bit fo
   CHECK_THROWS_AS(displace_spread_batch(*torus, *w, u, v, NormalMethod::exact, fps, true, {},
                                         normals, no_length),
                   ArgumentError);
+  no_length.length = c.data();
+  CHECK_THROWS_WITH(displace_spread_batch(*torus, *w, u, v, NormalMethod::exact, fps, true, {},
+                                          std::span<Vec3>(normals).first(2), no_length),
+                    Catch::Contains("footprints and means must have one size"));
 }
 
 TEST_CASE("specular_aa is read from materials and settings, and checked", "[spec][aa]") {
