@@ -56,7 +56,14 @@ endforeach()
 # Tests tagged [slow] (the longest under the sanitizers, 12-150 s) get a COST, so that
 # `ctest -j` starts them first: on a clean tree ctest has no timings of its own and would run
 # them in declaration order, the longest last and alone on one core.
-catch_discover_tests(wrinkle_tests TEST_SPEC "[slow]" PROPERTIES COST 100)
+# Under the sanitizers the orbit ([orbit]) is left out: it renders the table test's code paths
+# (footprint at 1 spp, the 16 x 16 reference) 30 times over, and took 244-300 s there, the
+# longest test of the run by 2.5x; the Release suite runs it.
+if(WRINKLE_SANITIZE)
+  catch_discover_tests(wrinkle_tests TEST_SPEC "[slow]~[orbit]" PROPERTIES COST 100)
+else()
+  catch_discover_tests(wrinkle_tests TEST_SPEC "[slow]" PROPERTIES COST 100)
+endif()
 catch_discover_tests(wrinkle_tests TEST_SPEC "~[slow]")
 
 if(TARGET wrinkle_cli)

@@ -127,7 +127,8 @@ TEST_CASE("Specular AA: footprint beats none and toksvig against the reference",
     }
 }
 
-TEST_CASE("Specular AA: a slow orbit flickers as little as the reference", "[render][aa][slow]") {
+TEST_CASE("Specular AA: a slow orbit flickers as little as the reference",
+          "[render][aa][slow][orbit]") {
   // 30 frames, the torus turning 0.3° a frame; per pixel the standard deviation of the
   // frame-to-frame differences, averaged over the pixels covered in every frame.
   const AAScene sc = scenes()[0];
