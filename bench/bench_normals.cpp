@@ -5,6 +5,7 @@
 //
 //   build/release/bench/bench_normals --benchmark_counters_tabular=true
 #include <random>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -184,3 +185,33 @@ void bound_batch(benchmark::State& state) {
 }  // namespace
 BENCHMARK(bound_batch);
 BENCHMARK(bump_chunks);
+
+// The SIMD math kernels (core/simd_math.hpp) per value, on the fixture's u in [0, 1): sincos,
+// exp, and powr (exp(y log x), the per-pixel lobe of specular_aa). powr costs about exp plus
+// SLEEF's log; on AVX-512 a cold page of SLEEF's constants once made it 40x exp (the warm-up in
+// core/simd_math.cpp), which this ratio shows.
+namespace {
+void simd_kernels(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::vector<double> a(kPoints), b(kPoints), y(kPoints, 64.5);
+  for (auto _ : state) {
+    switch (state.range(0)) {
+      case 0:
+        simd::sincos(f.u.data(), a.data(), b.data(), kPoints);
+        break;
+      case 1:
+        simd::exp(f.u.data(), a.data(), kPoints);
+        break;
+      default:
+        simd::powr(f.u.data(), y.data(), a.data(), kPoints);
+    }
+    benchmark::DoNotOptimize(a.data());
+  }
+  rate(state);
+  state.SetLabel(std::string(state.range(0) == 0   ? "sincos "
+                             : state.range(0) == 1 ? "exp "
+                                                   : "powr ") +
+                 simd::sincos_isa());
+}
+}  // namespace
+BENCHMARK(simd_kernels)->Arg(0)->Arg(1)->Arg(2);

@@ -2,6 +2,9 @@
 // instruction set, and the widest the CPU has is chosen once from __builtin_cpu_supports.
 #include "wrinkle/core/simd_math.hpp"
 
+#include <initializer_list>
+#include <limits>
+
 #include "simd/sincos_kernels.hpp"
 
 namespace wrinkle::core::simd {
@@ -31,8 +34,32 @@ Choice choose() {
   return {sincos_sse2, detail::exp_sse2, detail::pow_sse2, detail::powr_sse2, "sse2"};
 }
 
+// One call of each kernel on the special values, so that every page of SLEEF's constants is
+// mapped before the first real batch. SLEEF's AVX-512 log loads its result for +inf with a masked
+// broadcast from a page that nothing else reads; while no lane is +inf the load is suppressed,
+// the page is never faulted in, and every call pays the CPU's assist for a masked load from a
+// page not present: measured on a Zen 5 VM, 21 ns per value instead of 0.39 (powr 8 % of a
+// footprint-filtered frame). The values below also take every other kernel down its edge paths.
+void warm(const Choice& c) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double x[16] = {inf,    -inf,  std::numeric_limits<double>::quiet_NaN(),
+                        0.0,    -0.0,  -1.0,
+                        1.0,    0.5,   4e-310,
+                        1e-300, 1e300, 710.0,
+                        -750.0, 1e22,  -1e22,
+                        3.0};
+  double a[16], b[16];
+  c.fn(x, a, b, 16);
+  c.exp(x, a, 16);
+  for (const double* y : {x, x + 8}) c.pow(x, y, a, 8), c.powr(x, y, a, 8), c.powr(y, x, a, 8);
+}
+
 const Choice& chosen() {
-  static const Choice c = choose();
+  static const Choice c = [] {
+    const Choice r = choose();
+    warm(r);
+    return r;
+  }();
   return c;
 }
 
