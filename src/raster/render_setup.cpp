@@ -39,6 +39,9 @@ void Renderer::setup_chunks() {
     c.tris.reserve(static_cast<std::size_t>(c.count));
     const auto add = [&](const raster::WinVertex(&w)[3], int triangle, int clip) {
       Tri t;
+      const auto& tv = P.t.mesh.triangles[static_cast<std::size_t>(triangle)];
+      t.vertex[0] = tv[0], t.vertex[1] = tv[1], t.vertex[2] = tv[2];
+      t.face = P.direct ? -1 : P.t.face[static_cast<std::size_t>(tv[0])];
       // A mirrored pass culls the other winding: set up the triangle with its vertices swapped
       // (the weights follow the slots, so the mapping back to the triangle stays right).
       if (!raster::setup(w, cull && !flip, W, H, t.s, multisample)) return;

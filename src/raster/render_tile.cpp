@@ -3,6 +3,7 @@
 // the translucent objects, and the resolve of the samples into the framebuffer.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -22,38 +23,47 @@ bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
   if (a.triangle == b.triangle) return true;
   // Similar screen areas: a neighbor much smaller on screen (grazing, at a silhouette)
   // extrapolates to quite another (u, v) at the pixel center, and GL averages its color in.
+  // The ratio of the areas within (1/1.25, 1.25), by products (no division on this path, which
+  // runs at most pixels along every edge).
   constexpr double kRatio = 1.25;
-  const double ratio = a.s.inv_area / b.s.inv_area;
-  if (!(ratio < kRatio && ratio * kRatio > 1)) return false;
-  const Prepared& P = objects_[static_cast<std::size_t>(a.object)];
-  const auto& ta = P.t.mesh.triangles[static_cast<std::size_t>(a.triangle)];
-  const auto& tb = P.t.mesh.triangles[static_cast<std::size_t>(b.triangle)];
+  const double ia = a.s.inv_area, ib = b.s.inv_area;
+  if (!(ia * ib > 0)) return false;
+  const double x = std::abs(ia), y = std::abs(ib);
+  if (!(x < kRatio * y && x * kRatio > y)) return false;
   bool shared = false;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      shared |= ta[static_cast<std::size_t>(i)] == tb[static_cast<std::size_t>(j)];
-  return shared && (P.direct || P.t.face[static_cast<std::size_t>(ta[0])] ==
-                                    P.t.face[static_cast<std::size_t>(tb[0])]);
+    for (int j = 0; j < 3; ++j) shared |= a.vertex[i] == b.vertex[j];
+  return shared && a.face == b.face;
 }
 
-// A pixel's fragments from `first` on (one per triangle): those of smooth neighbors become one,
+// A pixel's n fragments (one per triangle): those of smooth neighbors become one,
 // covering all their samples and shaded for the triangle that won the most of them. GL shades
 // each triangle at the pixel center, extrapolating its attributes; here every fragment
 // evaluates the exact surface, so the fragments of triangles of one smooth piece would shade the
 // same point (the center, extrapolated from triangles of similar size): one evaluation serves them.
 // Silhouettes, creases between faces, objects and unwelded edges keep their own fragments.
-void Renderer::merge_fragments(std::vector<Frag>& frags, std::size_t first) const {
-  for (std::size_t j = first + 1; j < frags.size();) {
-    std::size_t i = first;
+// Returns how many fragments remain, in frags[0, n).
+std::size_t Renderer::merge_fragments(Frag* frags, std::size_t n) const {
+  // The number of samples of a mask (at most 8 bits; std::popcount is a library call without
+  // POPCNT, which the portable build does not assume).
+  const auto bits = [](unsigned m) {
+    m = m - ((m >> 1) & 0x55u);
+    m = (m & 0x33u) + ((m >> 2) & 0x33u);
+    return (m + (m >> 4)) & 0x0Fu;
+  };
+  for (std::size_t j = 1; j < n;) {
+    std::size_t i = 0;
     while (i < j && !smooth_neighbors(*frags[i].tri, *frags[j].tri)) ++i;
     if (i == j) {
       ++j;
       continue;
     }
-    if (std::popcount(frags[j].mask) > std::popcount(frags[i].mask)) frags[i].tri = frags[j].tri;
+    if (bits(frags[j].mask) > bits(frags[i].mask)) frags[i].tri = frags[j].tri;
     frags[i].mask |= frags[j].mask;
-    frags.erase(frags.begin() + static_cast<std::ptrdiff_t>(j));
+    std::copy(frags + j + 1, frags + n, frags + j);
+    --n;
   }
+  return n;
 }
 
 void Renderer::tile(int t, Framebuffer& fb) {
@@ -89,6 +99,15 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
   thread_local std::vector<std::uint8_t> color8;
   thread_local std::vector<float> colorf;
   thread_local std::vector<std::uint8_t> uniform;
+  // A tile no triangle touches is background at every sample: each pixel is the value its
+  // uniform samples would resolve to, stored directly (284 of the benchmark frame's 510 tiles
+  // hold background only).
+  bool binned = !translucent_order_.empty();
+  for (const Chunk& c : chunks_)
+    binned |=
+        !objects_[static_cast<std::size_t>(c.object)].translucent &&
+        c.bin_offset[static_cast<std::size_t>(t)] < c.bin_offset[static_cast<std::size_t>(t) + 1];
+  if (!binned) return background_tile(x0, y0, x1, y1, fb);
   depth.assign(nsamples, std::numeric_limits<double>::infinity());
   id.assign(nsamples, 0);
   if (fb.target == RenderTarget::rgba8)
@@ -97,6 +116,11 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
     colorf.resize(4 * nsamples);
   const TileView view{x0, y0, x1, y1, sp, depth, frags, colors, color8, colorf, uniform};
   // Visibility of the opaque objects, in submission order, at every sample.
+  // (Everything the per-pixel test reads is a local copy: the stores to the id array could
+  // otherwise alias the tile's and the setup's ints, and the compiler would reload them.)
+  double* const depth_at = depth.data();
+  std::uint32_t* const id_at = id.data();
+  const std::size_t row = static_cast<std::size_t>(x1 - x0 + 1);
   for (const Chunk& c : chunks_) {
     if (objects_[static_cast<std::size_t>(c.object)].translucent) continue;
     for (std::uint32_t k = c.bin_offset[static_cast<std::size_t>(t)];
@@ -105,14 +129,13 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
       const SampleDepths<S> sd(tr.s, sp);
       tris.push_back(&tr);
       const auto me = static_cast<std::uint32_t>(tris.size());
-      cover<S>(tr.s, sp, x0, y0, x1, y1, [&](int x, int y, unsigned mask) {
-        const std::size_t p = view.sample(x, y, 0);
-        double z[S];
-        sd.at(tr.s, x, y, z);
-        for (int j = 0; j < S; ++j)
-          if ((mask >> j & 1) && z[j] < depth[p + static_cast<std::size_t>(j)])
-            depth[p + static_cast<std::size_t>(j)] = z[j], id[p + static_cast<std::size_t>(j)] = me;
-      });
+      cover<S>(tr.s, sp, x0, y0, x1, y1,
+               [sd, me, depth_at, id_at, row, x0, y0](int x, int y, unsigned mask) {
+                 const std::size_t p =
+                     (static_cast<std::size_t>(y - y0) * row + static_cast<std::size_t>(x - x0)) *
+                     static_cast<std::size_t>(S);
+                 sd.test(x, y, mask, depth_at + p, id_at + p, me);
+               });
     }
   }
   constexpr unsigned full = (1u << S) - 1;
@@ -148,51 +171,60 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
   // covering the samples that triangle won; then grouped by object (a stable counting sort)
   // and shaded in batches, once per pixel per triangle. Pixels with uncovered samples go to
   // the background list.
+  // At most S fragments per pixel and one background entry: the arrays are sized once for the
+  // worst case (kept from tile to tile) and filled through a count.
   thread_local std::vector<Frag> all;
   thread_local std::vector<Frag> empty;
-  all.clear(), empty.clear();
+  if (all.size() < nsamples) all.resize(nsamples);
+  if (empty.size() < npix) empty.resize(npix);
+  Frag* const all_at = all.data();
+  Frag* const empty_at = empty.data();
+  std::size_t nall = 0, nempty = 0;
+  const Tri* const* const tri_of = tris.data();
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
-      const std::uint32_t* ids = &id[view.sample(x, y, 0)];
+      const std::uint32_t* ids = id_at + view.sample(x, y, 0);
       bool same = true;
       for (int j = 1; j < S; ++j) same &= ids[j] == ids[0];
       if (same) {
         if (ids[0])
-          all.push_back({x, y, tris[ids[0] - 1], full});
+          all_at[nall++] = {x, y, tri_of[ids[0] - 1], full};
         else
-          empty.push_back({x, y, nullptr, full});
+          empty_at[nempty++] = {x, y, nullptr, full};
         continue;
       }
-      const std::size_t first = all.size();
+      Frag* const first = all_at + nall;
+      std::size_t n = 0;
       unsigned none = 0;
       for (int j = 0; j < S; ++j) {
         if (!ids[j]) {
           none |= 1u << j;
           continue;
         }
-        std::size_t f = first;
-        const Tri* tr = tris[ids[j] - 1];
-        while (f < all.size() && all[f].tri != tr) ++f;
-        if (f == all.size()) all.push_back({x, y, tr, 0u});
-        all[f].mask |= 1u << j;
+        std::size_t f = 0;
+        const Tri* tr = tri_of[ids[j] - 1];
+        while (f < n && first[f].tri != tr) ++f;
+        if (f == n) first[n++] = {x, y, tr, 0u};
+        first[f].mask |= 1u << j;
       }
       // Triangles of one smooth piece of surface meet inside the pixel: one fragment, shaded
       // for the triangle with the most samples (see merge_fragments).
-      if (all.size() - first > 1) merge_fragments(all, first);
-      if (none) empty.push_back({x, y, nullptr, none});
+      nall += n > 1 ? merge_fragments(first, n) : n;
+      if (none) empty_at[nempty++] = {x, y, nullptr, none};
     }
+  const std::span<const Frag> all_frags(all_at, nall), empty_frags(empty_at, nempty);
   thread_local std::vector<std::size_t> start, fill;
   const std::size_t nobj = objects_.size();
-  std::span<const Frag> grouped(all);
+  std::span<const Frag> grouped(all_frags);
   start.assign(nobj + 1, 0);
   if (nobj == 1) {
-    start[1] = all.size();
+    start[1] = nall;
   } else if (nobj > 1) {
-    for (const Frag& f : all) ++start[static_cast<std::size_t>(f.tri->object) + 1];
+    for (const Frag& f : all_frags) ++start[static_cast<std::size_t>(f.tri->object) + 1];
     for (std::size_t i = 0; i < nobj; ++i) start[i + 1] += start[i];
     fill.assign(start.begin(), start.end() - 1);
-    frags.resize(all.size());
-    for (const Frag& f : all) frags[fill[static_cast<std::size_t>(f.tri->object)]++] = f;
+    frags.resize(nall);
+    for (const Frag& f : all_frags) frags[fill[static_cast<std::size_t>(f.tri->object)]++] = f;
     grouped = frags;
   }
   long long shaded = 0;
@@ -212,7 +244,7 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
   // does) or the environment at the pixel center.
   const bool env_bg = st_.background_environment && world_.environment;
   const Rgba8 clear8 = to_rgba8(fb, st_.clear);
-  for (const Frag& f : empty) {
+  for (const Frag& f : empty_frags) {
     if (env_bg)
       put(f, background(f.x, f.y));
     else if (fb.target == RenderTarget::rgba8)
@@ -226,6 +258,23 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
 #pragma omp atomic
     stats_->fragments_shaded += shaded;
   }
+}
+
+// The background of an empty tile (as tile_samples stores it through its samples: the clear
+// color, encoded on an sRGB target, or the environment at the pixel center).
+void Renderer::background_tile(int x0, int y0, int x1, int y1, Framebuffer& fb) const {
+  const bool env_bg = st_.background_environment && world_.environment;
+  const Rgba8 clear8 = to_rgba8(fb, st_.clear);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const std::size_t p = pixel(x, y);
+      if (env_bg)
+        store(fb, p, background(x, y));
+      else if (fb.target == RenderTarget::rgba8)
+        std::memcpy(&fb.rgba8[4 * p], clear8.data(), 4);
+      else
+        store(fb, p, st_.clear);
+    }
 }
 
 // The tile's samples into the framebuffer: a box filter. RGBA8: the mean rounded to nearest

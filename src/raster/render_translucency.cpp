@@ -31,7 +31,7 @@ long long Renderer::draw_translucent(int t, const TileView& v, const Framebuffer
           const std::size_t p = v.sample(x, y, 0);
           unsigned passed = 0;
           double z[S];
-          sd.at(tr.s, x, y, z);
+          sd.at(x, y, z);
           for (int j = 0; j < S; ++j) {
             if (!(mask >> j & 1)) continue;
             double& d = depth[p + static_cast<std::size_t>(j)];

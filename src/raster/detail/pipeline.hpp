@@ -16,6 +16,9 @@
 #include <optional>
 #include <span>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "raster_core.hpp"
 #include "wrinkle/bump/tessellate.hpp"
@@ -99,6 +102,9 @@ struct Prepared {
 struct Tri {
   raster::Setup s;
   int object, triangle, clip;  // clip: index into Chunk::clip_bary, or −1 (the triangle itself)
+  // The mesh triangle's vertices, and the face of a grid tessellation (−1 for a mesh drawn as it
+  // is): what Renderer::smooth_neighbors compares, kept here beside the setup it reads.
+  int vertex[3], face;
 };
 
 struct Chunk {
@@ -165,20 +171,66 @@ struct TileView {
 
 // The depth plane at the samples of a pixel: at one sample depth_at the center, as always; at
 // several, the plane at the pixel's corner plus a step per sample, clamped to [0, 1] as GL
-// clamps depth.
+// clamps depth. The plane is a copy of the setup's, so that a caller's stores to its depth and id
+// buffers cannot alias it (the compiler keeps it in registers).
 template <int S>
 struct SampleDepths {
+  double z0, dzdx, dzdy, wx0, wy0;
   double dz[S];
-  SampleDepths(const raster::Setup& s, const raster::SamplePattern& sp) {
+  SampleDepths(const raster::Setup& s, const raster::SamplePattern& sp)
+      : z0(s.z0), dzdx(s.dzdx), dzdy(s.dzdy), wx0(s.wx[0]), wy0(s.wy[0]) {
     constexpr double step = 1.0 / raster::kSub;
     for (int k = 0; k < S; ++k) dz[k] = s.dzdx * (sp.x[k] * step) + s.dzdy * (sp.y[k] * step);
   }
-  void at(const raster::Setup& s, int x, int y, double* z) const {
+  void at(int x, int y, double* z) const {
     if constexpr (S == 1) {
-      z[0] = raster::depth_at(s, x + 0.5, y + 0.5);
+      // raster::depth_at at the center, the same operations
+      z[0] = std::clamp(z0 + dzdx * ((x + 0.5) - wx0) + dzdy * ((y + 0.5) - wy0), 0.0, 1.0);
     } else {
-      const double c = s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]);
-      for (int k = 0; k < S; ++k) z[k] = std::clamp(c + dz[k], 0.0, 1.0);
+      // std::clamp to [0, 1] written as min(max(·, 0), 1): the same value for every input, NaN
+      // included, and a form the compiler vectorizes (maxpd, minpd).
+      const double c = z0 + dzdx * (x - wx0) + dzdy * (y - wy0);
+      for (int k = 0; k < S; ++k) z[k] = std::min(std::max(c + dz[k], 0.0), 1.0);
+    }
+  }
+  /// The depth test at the pixel's samples: sample j (bit j of mask) wins where its depth is
+  /// below d[j], and takes that depth and the id me (q[j]).
+  void test(int x, int y, unsigned mask, double* d, std::uint32_t* q, std::uint32_t me) const {
+#if defined(__SSE2__)
+    if constexpr (S % 2 == 0) {
+      // Two samples per register, without a branch: the same sums, clamps and comparisons.
+      // _mm_max_pd(0, v) and _mm_min_pd(1, v) are std::max(v, 0.0) and std::min(v, 1.0) for
+      // every v (the second operand when unordered).
+      const __m128d c = _mm_set1_pd(z0 + dzdx * (x - wx0) + dzdy * (y - wy0));
+      const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+      const __m128i id = _mm_set1_epi32(static_cast<int>(me));
+      for (int h = 0; h < S / 2; ++h) {
+        const __m128d z =
+            _mm_min_pd(one, _mm_max_pd(zero, _mm_add_pd(c, _mm_loadu_pd(dz + 2 * h))));
+        const __m128d old = _mm_loadu_pd(d + 2 * h);
+        // The lanes of the two mask bits: all ones where set.
+        const __m128i bit = _mm_and_si128(_mm_set1_epi64x(static_cast<long long>(mask >> (2 * h))),
+                                          _mm_set_epi64x(2, 1));
+        const __m128d lane = _mm_castsi128_pd(
+            _mm_cmpeq_epi32(_mm_shuffle_epi32(bit, _MM_SHUFFLE(2, 2, 0, 0)),
+                            _mm_shuffle_epi32(_mm_set_epi64x(2, 1), _MM_SHUFFLE(2, 2, 0, 0))));
+        const __m128d wins = _mm_and_pd(lane, _mm_cmplt_pd(z, old));
+        _mm_storeu_pd(d + 2 * h, _mm_or_pd(_mm_and_pd(wins, z), _mm_andnot_pd(wins, old)));
+        // The two 64-bit lanes' masks as two 32-bit ones, for the ids.
+        const __m128i w = _mm_shuffle_epi32(_mm_castpd_si128(wins), _MM_SHUFFLE(2, 0, 2, 0));
+        const __m128i ids = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q + 2 * h));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(q + 2 * h),
+                         _mm_or_si128(_mm_and_si128(w, id), _mm_andnot_si128(w, ids)));
+      }
+      return;
+    }
+#endif
+    double z[S];
+    at(x, y, z);
+    for (int j = 0; j < S; ++j) {
+      const bool wins = (mask >> j & 1) && z[j] < d[j];
+      d[j] = wins ? z[j] : d[j];
+      q[j] = wins ? me : q[j];
     }
   }
 };
@@ -229,8 +281,9 @@ class Renderer {
   void tile_samples(int t, Framebuffer& fb);
   template <int S>
   void resolve(const TileView& v, Framebuffer& fb) const;
+  void background_tile(int x0, int y0, int x1, int y1, Framebuffer& fb) const;
   bool smooth_neighbors(const Tri& a, const Tri& b) const;
-  void merge_fragments(std::vector<Frag>& frags, std::size_t first) const;
+  std::size_t merge_fragments(Frag* frags, std::size_t n) const;
   // render_translucency.cpp
   template <int S>
   long long draw_translucent(int t, const TileView& v, const Framebuffer& fb);

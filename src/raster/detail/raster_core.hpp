@@ -7,6 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "wrinkle/raster/camera.hpp"
 
@@ -275,7 +279,9 @@ inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
 /// the pattern's sample count when known at compile time, else 0.
 template <int N = 0, class F>
 inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, int ry0, int rx1,
-                         int ry1, F&& f) {
+                         int ry1, F&& f_) {
+  // A local copy of the callback: nothing it stores through can alias its captures.
+  std::decay_t<F> f(f_);
   const int x0 = std::max(s.x0, rx0), x1 = std::min(s.x1, rx1);
   const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
   if (x0 > x1 || y0 > y1) return;
@@ -291,6 +297,36 @@ inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, 
     row[i] = edge(s.sx[a], s.sy[a], s.sx[b], s.sy[b], px, py) - s.bias[i];
     for (int k = 0; k < n; ++k) off[i][k] = ex * pattern.x[k] + ey * pattern.y[k];
   }
+#if defined(__SSE2__)
+  if constexpr (N >= 2 && N % 2 == 0) {
+    // Two samples per SSE2 register (x86-64's baseline): the same 64-bit sums, and the signs of
+    // their OR read off by movmskpd.
+    constexpr int H = N / 2;
+    __m128i step[3], o[3][H];
+    for (int i = 0; i < 3; ++i) {
+      step[i] = _mm_set1_epi64x(dx[i]);
+      for (int h = 0; h < H; ++h) o[i][h] = _mm_set_epi64x(off[i][2 * h + 1], off[i][2 * h]);
+    }
+    for (int y = y0; y <= y1; ++y) {
+      __m128i e[3][H];
+      for (int i = 0; i < 3; ++i)
+        for (int h = 0; h < H; ++h) e[i][h] = _mm_add_epi64(_mm_set1_epi64x(row[i]), o[i][h]);
+      for (int x = x0; x <= x1; ++x) {
+        unsigned outside = 0;
+        for (int h = 0; h < H; ++h)
+          outside |= static_cast<unsigned>(_mm_movemask_pd(
+                         _mm_castsi128_pd(_mm_or_si128(_mm_or_si128(e[0][h], e[1][h]), e[2][h]))))
+                     << (2 * h);
+        const unsigned mask = ~outside & ((1u << N) - 1);
+        if (mask) f(x, y, mask);
+        for (int i = 0; i < 3; ++i)
+          for (int h = 0; h < H; ++h) e[i][h] = _mm_add_epi64(e[i][h], step[i]);
+      }
+      row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
+    }
+    return;
+  }
+#endif
   for (int y = y0; y <= y1; ++y) {
     std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
     for (int x = x0; x <= x1; ++x) {
