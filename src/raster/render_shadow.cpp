@@ -36,6 +36,35 @@ struct DepthTri {
   double offset;
 };
 
+struct Piece {
+  std::size_t object;
+  int first, count;
+};
+
+}  // namespace
+
+struct ShadowScratch {
+  std::vector<Piece> pieces, vertex_pieces;
+  std::vector<std::vector<Vec4>> clip;              // per object, per vertex
+  std::vector<std::vector<raster::WinVertex>> win;  // the same in the map's pixels, where
+  std::vector<std::vector<unsigned char>> inside;   // the vertex is inside the view volume
+  std::vector<std::vector<DepthTri>> tris;          // per piece
+  std::vector<std::vector<std::vector<std::uint32_t>>> bins;  // per piece, per band
+};
+
+namespace {
+
+// row[x] ← min(row[x], z_w + offset) for x in [xa, xb], as float: z_w is raster::depth_at at the
+// pixel center, (z0 + dzdx ((x + 0.5) − wx0)) + dy, clamped to [0, 1] (min(max(·, 0), 1) is
+// std::clamp for every value), with dy = dzdy ((y + 0.5) − wy0) the row's term. Vectorized.
+WRINKLE_CLONES void depth_span(double z0, double dzdx, double wx0, double dy, double offset, int xa,
+                               int xb, float* __restrict row) {
+  for (int x = xa; x <= xb; ++x) {
+    const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + dy, 0.0), 1.0);
+    row[x] = std::min(row[x], static_cast<float>(z + offset));
+  }
+}
+
 // Rasterizes the opaque objects' triangles seen through `to_clip` (world → clip) into a
 // size × size depth map: vertices transformed once, triangles wholly outside one clip plane
 // rejected before clipping, the rest set up in parallel pieces and binned to bands of rows,
@@ -44,13 +73,14 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
                      int size, int threads, std::vector<float>& depth,
                      std::vector<std::uint8_t>& used,
                      const std::vector<std::vector<std::uint8_t>>* vertex_face, int face, bool cull,
-                     bool mirrored) {
-  struct Piece {
-    std::size_t object;
-    int first, count;
-  };
-  std::vector<Piece> pieces, vertex_pieces;
-  std::vector<std::vector<Vec4>> clip(objects.size());
+                     bool mirrored, ShadowScratch& scratch) {
+  // The scratch's vectors keep their capacity from call to call (cleared, never freed).
+  std::vector<Piece>&pieces = scratch.pieces, &vertex_pieces = scratch.vertex_pieces;
+  pieces.clear(), vertex_pieces.clear();
+  std::vector<std::vector<Vec4>>& clip = scratch.clip;
+  std::vector<std::vector<raster::WinVertex>>& win = scratch.win;
+  std::vector<std::vector<unsigned char>>& inside = scratch.inside;
+  clip.resize(objects.size()), win.resize(objects.size()), inside.resize(objects.size());
   for (std::size_t oi = 0; oi < objects.size(); ++oi) {
     if (objects[oi].translucent || static_cast<int>(oi) == exclude) continue;
     const int n = static_cast<int>(objects[oi].t.mesh.triangles.size());
@@ -58,6 +88,7 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
       pieces.push_back({oi, s, std::min(kChunkTriangles, n - s)});
     const int nv = static_cast<int>(objects[oi].vertex_count());
     clip[oi].resize(static_cast<std::size_t>(nv));
+    win[oi].resize(static_cast<std::size_t>(nv)), inside[oi].resize(static_cast<std::size_t>(nv));
     for (int s = 0; s < nv; s += static_cast<int>(kVertexBlock))
       vertex_pieces.push_back({oi, s, std::min(static_cast<int>(kVertexBlock), nv - s)});
   }
@@ -65,19 +96,28 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     const Piece& pc = vertex_pieces[static_cast<std::size_t>(pi)];
     const Prepared& P = objects[pc.object];
     const Mat4 m = to_clip * P.ob->model;
-    for (int k = pc.first; k < pc.first + pc.count; ++k)
-      clip[pc.object][static_cast<std::size_t>(k)] =
-          m * P.t.mesh.positions[static_cast<std::size_t>(k)].homogeneous();
+    for (int k = pc.first; k < pc.first + pc.count; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Vec4 c = m * P.t.mesh.positions[i].homogeneous();
+      clip[pc.object][i] = c;
+      // The window position once per vertex, not once per triangle corner (three divisions a
+      // triangle), for the triangles that need no clipping.
+      inside[pc.object][i] = raster::inside_frustum(c);
+      if (inside[pc.object][i]) win[pc.object][i] = raster::to_window(c, size, size);
+    }
   });
   const int bands = (size + kBand - 1) / kBand;
-  std::vector<std::vector<DepthTri>> tris(pieces.size());
-  std::vector<std::vector<std::vector<std::uint32_t>>> bins(pieces.size());
+  std::vector<std::vector<DepthTri>>& tris = scratch.tris;
+  std::vector<std::vector<std::vector<std::uint32_t>>>& bins = scratch.bins;
+  if (tris.size() < pieces.size()) tris.resize(pieces.size()), bins.resize(pieces.size());
   detail::parallel_for(static_cast<int>(pieces.size()), threads, [&](int pi) {
     const Piece& pc = pieces[static_cast<std::size_t>(pi)];
     const Prepared& P = objects[pc.object];
     std::vector<DepthTri>& out = tris[static_cast<std::size_t>(pi)];
     std::vector<std::vector<std::uint32_t>>& bin = bins[static_cast<std::size_t>(pi)];
-    bin.assign(static_cast<std::size_t>(bands), {});
+    out.clear();
+    bin.resize(static_cast<std::size_t>(bands));
+    for (auto& b : bin) b.clear();
     for (int k = 0; k < pc.count; ++k) {
       const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(pc.first + k)];
       if (vertex_face) {  // a cube face: a triangle wholly inside another face's frustum is not here
@@ -87,9 +127,28 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
             f0 == vf[static_cast<std::size_t>(t[2])])
           continue;
       }
-      const Vec4 c[3] = {clip[pc.object][static_cast<std::size_t>(t[0])],
-                         clip[pc.object][static_cast<std::size_t>(t[1])],
-                         clip[pc.object][static_cast<std::size_t>(t[2])]};
+      const auto a = static_cast<std::size_t>(t[0]), b = static_cast<std::size_t>(t[1]),
+                 e = static_cast<std::size_t>(t[2]);
+      const auto draw = [&](const raster::WinVertex(&w)[3]) {
+        DepthTri d;
+        // Culling as the image culls: the faces turned away from the light are not drawn (a
+        // mirrored view, as a cube face may be, turns the winding).
+        if (!raster::setup(w, cull && !mirrored, size, size, d.s)) return;
+        if (cull && mirrored && d.s.front) return;
+        d.offset = kOffsetFactor * std::max(std::abs(d.s.dzdx), std::abs(d.s.dzdy)) +
+                   kOffsetUnits * 0x1p-24;
+        for (int band = d.s.y0 / kBand; band <= d.s.y1 / kBand; ++band)
+          bin[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(out.size()));
+        out.push_back(d);
+      };
+      const std::vector<unsigned char>& in = inside[pc.object];
+      if (in[a] && in[b] && in[e]) {  // as to_window of the clip points below, bit for bit
+        const std::vector<raster::WinVertex>& wv = win[pc.object];
+        const raster::WinVertex w[3] = {wv[a], wv[b], wv[e]};
+        draw(w);
+        continue;
+      }
+      const Vec4 c[3] = {clip[pc.object][a], clip[pc.object][b], clip[pc.object][e]};
       // Wholly outside one of the six planes: nothing to draw.
       bool out_all = false;
       for (int axis = 0; axis < 3 && !out_all; ++axis)
@@ -97,26 +156,12 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
                   (c[0][axis] < -c[0].w() && c[1][axis] < -c[1].w() && c[2][axis] < -c[2].w());
       if (out_all) continue;
       raster::ClipVertex poly[raster::kMaxClipped];
-      int n = 3;
-      if (raster::inside_frustum(c[0]) && raster::inside_frustum(c[1]) &&
-          raster::inside_frustum(c[2]))
-        for (int i = 0; i < 3; ++i) poly[i].p = c[i];
-      else
-        n = raster::clip_triangle(c, poly, nullptr);
-      raster::WinVertex win[raster::kMaxClipped];
-      for (int i = 0; i < n; ++i) win[i] = raster::to_window(poly[i].p, size, size);
+      const int n = raster::clip_triangle(c, poly, nullptr);
+      raster::WinVertex pw[raster::kMaxClipped];
+      for (int i = 0; i < n; ++i) pw[i] = raster::to_window(poly[i].p, size, size);
       for (int i = 1; i + 1 < n; ++i) {
-        const raster::WinVertex w[3] = {win[0], win[i], win[i + 1]};
-        DepthTri d;
-        // Culling as the image culls: the faces turned away from the light are not drawn (a
-        // mirrored view, as a cube face may be, turns the winding).
-        if (!raster::setup(w, cull && !mirrored, size, size, d.s)) continue;
-        if (cull && mirrored && d.s.front) continue;
-        d.offset = kOffsetFactor * std::max(std::abs(d.s.dzdx), std::abs(d.s.dzdy)) +
-                   kOffsetUnits * 0x1p-24;
-        for (int b = d.s.y0 / kBand; b <= d.s.y1 / kBand; ++b)
-          bin[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(out.size()));
-        out.push_back(d);
+        const raster::WinVertex w[3] = {pw[0], pw[i], pw[i + 1]};
+        draw(w);
       }
     }
   });
@@ -135,11 +180,9 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     for (std::size_t pi = 0; pi < pieces.size(); ++pi)
       for (std::uint32_t k : bins[pi][static_cast<std::size_t>(b)]) {
         const DepthTri& d = tris[pi][k];
-        raster::scan(d.s, 0, y0, size - 1, y1, [&](int x, int y) {
-          const float z = static_cast<float>(raster::depth_at(d.s, x + 0.5, y + 0.5) + d.offset);
-          float& o = depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(size) +
-                           static_cast<std::size_t>(x)];
-          o = std::min(o, z);
+        raster::scan_spans(d.s, 0, y0, size - 1, y1, [&](int y, int xa, int xb) {
+          depth_span(d.s.z0, d.s.dzdx, d.s.wx[0], d.s.dzdy * ((y + 0.5) - d.s.wy[0]), d.offset, xa,
+                     xb, &depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)]);
         });
       }
   });
@@ -176,6 +219,7 @@ void Renderer::build_shadows() {
     if (shadow_store_.size() <= li) shadow_store_.resize(li + 1);
     if (!shadow_store_[li]) shadow_store_[li] = std::make_shared<ShadowMap>();
     std::shared_ptr<ShadowMap> map = shadow_store_[li];
+    if (!map->scratch) map->scratch = std::make_shared<ShadowScratch>();
     map->size = l.shadow_map_size;
     if (l.directional) {
       // Looking along −d at the box's center; the orthographic box fits the scene's box.
@@ -222,7 +266,8 @@ void Renderer::build_shadows() {
           objects_, pass_.exclude, map->to_clip[static_cast<std::size_t>(f)], map->size, threads_,
           map->depth[static_cast<std::size_t>(f)], map->used[static_cast<std::size_t>(f)],
           l.directional ? nullptr : &vertex_face, f, st_.cull_back,
-          !l.directional && cube_face_view(f, l.position).block<3, 3>(0, 0).determinant() < 0);
+          !l.directional && cube_face_view(f, l.position).block<3, 3>(0, 0).determinant() < 0,
+          *map->scratch);
     shadows_[li] = map;
   }
   if (stats_) stats_->shadows_ms += ms_since(t0);

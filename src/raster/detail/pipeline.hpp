@@ -49,11 +49,16 @@ struct WorldLight {  // lights in world space: every pass sees them where they a
 
 // A light's shadow map (render_shadow.cpp): one orthographic face for a directional light, six
 // cube faces for a point light; per face world → clip and the depth (window z) per texel.
+struct ShadowScratch;  // render_shadow.cpp
+
 struct ShadowMap {
   int size = 0, faces = 1;
   std::array<Mat4, 6> to_clip;
   std::array<std::vector<float>, 6> depth;
   std::array<std::vector<std::uint8_t>, 6> used;  // per band of 64 rows: anything drawn
+  // The rasterizer's buffers (clip-space vertices, set-up triangles, bins), kept with the map so
+  // that a cached render reuses their pages instead of faulting in fresh ones every frame.
+  std::shared_ptr<ShadowScratch> scratch;
   /// The lit fraction (bilinear PCF over the four nearest texels) at n object-space points of
   /// an object drawn with `model`, into out[k] where wanted[k] (the others untouched): the
   /// transforms and projections vectorized over runs of one cube face, then the lookups.

@@ -247,10 +247,13 @@ inline double depth_at(const Setup& s, double x, double y) {
   return std::clamp(s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]), 0.0, 1.0);
 }
 
-/// Calls f(x, y) for every covered pixel center inside [rx0, rx1] × [ry0, ry1] (inclusive).
-/// Edge functions are stepped incrementally in exact 64-bit integer arithmetic.
+/// Calls f(y, xa, xb) for every row of [ry0, ry1] whose covered pixel centers inside [rx0, rx1]
+/// are not none: they are the pixels xa..xb (inclusive). Edge functions are stepped
+/// incrementally in exact 64-bit integer arithmetic. A row's covered centers are one run: each
+/// edge's test is monotone along x (its function steps by a constant), and so is their
+/// conjunction; the row ends at the first uncovered center after the run.
 template <class F>
-inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
+inline void scan_spans(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
   const int x0 = std::max(s.x0, rx0), x1 = std::min(s.x1, rx1);
   const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
   if (x0 > x1 || y0 > y1) return;
@@ -265,12 +268,22 @@ inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
   }
   for (int y = y0; y <= y1; ++y) {
     std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    for (int x = x0; x <= x1; ++x) {
-      if ((e0 | e1 | e2) >= 0) f(x, y);
-      e0 += dx[0], e1 += dx[1], e2 += dx[2];
-    }
+    int x = x0;
+    while (x <= x1 && (e0 | e1 | e2) < 0) ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2];
+    const int xa = x;
+    while (x <= x1 && (e0 | e1 | e2) >= 0) ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2];
+    if (x > xa) f(y, xa, x - 1);
     row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
   }
+}
+
+/// Calls f(x, y) for every covered pixel center inside [rx0, rx1] × [ry0, ry1] (inclusive), in
+/// rows from the bottom, left to right (scan_spans' runs).
+template <class F>
+inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
+  scan_spans(s, rx0, ry0, rx1, ry1, [&f](int y, int xa, int xb) {
+    for (int x = xa; x <= xb; ++x) f(x, y);
+  });
 }
 
 /// Calls f(x, y, mask) for every pixel inside [rx0, rx1] × [ry0, ry1] (inclusive) with a
