@@ -31,7 +31,7 @@ inline double inverse_length(D3 x) { return 1 / std::sqrt(kernel::dot(x, x)); }
 
 // The chunks as __restrict parameters (GCC does not trust restrict-qualified references taken
 // from a struct, and would version the loop for aliasing or give up). Four divisions a point:
-// the frame's 1/J and three inverse lengths. On a surface of its own (not shaded), n_u, n_v
+// the frame's 1/J and three inverse lengths (two with `first_order`). On a surface of its own (not shaded), n_u, n_v
 // are never formed: [n_u n_v] = [a b] K, K = [[L, M], [M, N]] (Weingarten, with the dual
 // basis a = (F p_v − G p_u)/J², b = (F p_u − E p_v)/J²), so both terms of the covariance share
 // the projected frame: (I − n̄n̄ᵀ)[a b] (C/|m|² + K Σ K) [a b]ᵀ(I − n̄n̄ᵀ) (docs/MATH.md §5.2).
@@ -48,8 +48,9 @@ template <bool curvature, bool shaded, bool first_order = false>
     const double E = kernel::dot(pu, pu), F = kernel::dot(pu, pv), G = kernel::dot(pv, pv);
     const D3 Nc = kernel::cross(pu, pv);
     const double J2 = kernel::dot(Nc, Nc);
-    const bool degenerate = !(std::sqrt(J2) > kDegenerateJ * (E + G));
-    const double iJ = 1 / std::sqrt(degenerate ? 1.0 : J2);  // degenerate lanes kept finite
+    const double J = std::sqrt(J2);  // one square root for the test and 1/J
+    const bool degenerate = !(J > kDegenerateJ * (E + G));
+    const double iJ = 1 / (degenerate ? 1.0 : J);  // degenerate lanes kept finite
     D3 nn, a, b;
     if constexpr (shaded) {
       nn = lane(H.n), a = iJ * kernel::cross(nn, pv), b = iJ * kernel::cross(pu, nn);

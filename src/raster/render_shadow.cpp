@@ -54,15 +54,22 @@ struct ShadowScratch {
 
 namespace {
 
-// row[x] ← min(row[x], z_w + offset) for x in [xa, xb], as float: z_w is raster::depth_at at the
-// pixel center, (z0 + dzdx ((x + 0.5) − wx0)) + dy, clamped to [0, 1] (min(max(·, 0), 1) is
-// std::clamp for every value), with dy = dzdy ((y + 0.5) − wy0) the row's term. Vectorized.
-WRINKLE_CLONES void depth_span(double z0, double dzdx, double wx0, double dy, double offset, int xa,
-                               int xb, float* __restrict row) {
-  for (int x = xa; x <= xb; ++x) {
-    const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + dy, 0.0), 1.0);
-    row[x] = std::min(row[x], static_cast<float>(z + offset));
-  }
+// Draws triangle d into rows [y0, y1] of the size × size depth map: at each covered texel
+// center, depth ← min(depth, z_w + offset) as float. z_w is raster::depth_at there,
+// (z0 + dzdx ((x + 0.5) − wx0)) + dzdy ((y + 0.5) − wy0), clamped to [0, 1] (min(max(·, 0), 1)
+// is std::clamp for every value). One call per triangle and band; each row's run vectorized.
+WRINKLE_CLONES void draw_depth(const DepthTri& d, int y0, int y1, int size, float* depth) {
+  const raster::Setup& t = d.s;
+  const double z0 = t.z0, dzdx = t.dzdx, dzdy = t.dzdy, wx0 = t.wx[0], wy0 = t.wy[0],
+               offset = d.offset;
+  raster::scan_spans(t, 0, y0, size - 1, y1, [&](int y, int xa, int xb) {
+    float* __restrict row = depth + static_cast<std::size_t>(y) * static_cast<std::size_t>(size);
+    const double dy = dzdy * ((y + 0.5) - wy0);
+    for (int x = xa; x <= xb; ++x) {
+      const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + dy, 0.0), 1.0);
+      row[x] = std::min(row[x], static_cast<float>(z + offset));
+    }
+  });
 }
 
 // Rasterizes the opaque objects' triangles seen through `to_clip` (world → clip) into a
@@ -180,10 +187,7 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     for (std::size_t pi = 0; pi < pieces.size(); ++pi)
       for (std::uint32_t k : bins[pi][static_cast<std::size_t>(b)]) {
         const DepthTri& d = tris[pi][k];
-        raster::scan_spans(d.s, 0, y0, size - 1, y1, [&](int y, int xa, int xb) {
-          depth_span(d.s.z0, d.s.dzdx, d.s.wx[0], d.s.dzdy * ((y + 0.5) - d.s.wy[0]), d.offset, xa,
-                     xb, &depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(size)]);
-        });
+        draw_depth(d, y0, y1, size, depth.data());
       }
   });
 }
