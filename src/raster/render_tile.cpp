@@ -100,8 +100,8 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
   thread_local std::vector<float> colorf;
   thread_local std::vector<std::uint8_t> uniform;
   // A tile no triangle touches is background at every sample: each pixel is the value its
-  // uniform samples would resolve to, stored directly (284 of the benchmark frame's 510 tiles
-  // hold background only).
+  // uniform samples would resolve to, stored directly (280 of the benchmark frame's 510 tiles:
+  // no triangle is binned there).
   bool binned = !translucent_order_.empty();
   for (const Chunk& c : chunks_)
     binned |=

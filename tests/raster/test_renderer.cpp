@@ -180,6 +180,43 @@ TEST_CASE("Renders are bit-identical at 1, 2 and 3 threads", "[render]") {
   CHECK(st.triangles > 1000);
 }
 
+TEST_CASE("A tile no triangle touches holds what its samples would resolve to",
+          "[render][msaa][issue19]") {
+  // The torus in the left of a 320 x 192 image (tiles of 64: most of them empty), once as it
+  // is and once with a translucent square behind the camera, which draws nothing but sends
+  // every tile through its samples, the blending and the resolve.
+  World fast = mixed_world();
+  fast.objects.pop_back();  // the translucent square
+  fast.objects.resize(1);   // the torus alone
+  fast.objects[0].model = translate(Vec3(-2.2, 0, 0)) * rotate(0, -60);
+  World full = fast;
+  RenderObject hidden = plane_object(nullptr, NormalMethod::none);
+  hidden.material.opacity = 0.5;
+  hidden.model = translate(Vec3(0, 0, 8));  // behind the camera at z = 4.5
+  full.objects.push_back(hidden);
+  const Mat4 view = translate(Vec3(0, 0, -4.5)), proj = perspective(40, 320.0 / 192, 0.5, 20);
+  RenderSettings s;
+  s.width = 320, s.height = 192;
+  s.clear = Vec4(0.2, 0.4, 0.9, 0.6);
+  for (bool env : {false, true})
+    for (RenderTarget target : {RenderTarget::rgba8, RenderTarget::float32})
+      for (bool srgb : {false, true})
+        for (int samples : {1, 4}) {
+          if (srgb && target == RenderTarget::float32) continue;
+          s.background_environment = env, s.target = target, s.framebuffer_srgb = srgb;
+          s.samples = samples;
+          INFO("environment " << env << ", float " << (target == RenderTarget::float32) << ", sRGB "
+                              << srgb << ", samples " << samples);
+          RenderStats st;
+          const Image a = render(fast, view, proj, s, &st), b = render(full, view, proj, s);
+          CHECK(st.fragments_shaded > 2000);  // the torus is drawn
+          CHECK(std::equal(a.data(), a.data() + 320 * 192 * 4, b.data()));
+          // and the right part of the image is background, varying with the environment
+          CHECK((a.at(300, 20, 0) != a.at(300, 170, 0) || a.at(300, 20, 1) != a.at(300, 170, 1)) ==
+                env);
+        }
+}
+
 TEST_CASE("Translucent objects blend with GL's 8-bit arithmetic, back to front", "[render]") {
   const Mat4 view = translate(Vec3(0, 0, -2)), proj = perspective(40, 1, 0.5, 10);
   RenderSettings s;
