@@ -188,7 +188,7 @@ BENCHMARK(bump_chunks);
 
 // The SIMD math kernels (core/simd_math.hpp) per value, on the fixture's u in [0, 1): sincos,
 // exp, and powr (exp(y log x), the per-pixel lobe of specular_aa). powr costs about exp plus
-// SLEEF's log; on AVX-512 a cold page of SLEEF's constants once made it 40x exp (the warm-up in
+// SLEEF's log; on AVX-512 a cold page of SLEEF's constants made it 39x exp (before the warm-up in
 // core/simd_math.cpp), which this ratio shows.
 namespace {
 void simd_kernels(benchmark::State& state) {

@@ -31,10 +31,10 @@ inline double inverse_length(D3 x) { return 1 / std::sqrt(kernel::dot(x, x)); }
 
 // The chunks as __restrict parameters (GCC does not trust restrict-qualified references taken
 // from a struct, and would version the loop for aliasing or give up). Four divisions a point:
-// the frame's 1/J and three inverse lengths (two with `first_order`). On a surface of its own (not shaded), n_u, n_v
-// are never formed: [n_u n_v] = [a b] K, K = [[L, M], [M, N]] (Weingarten, with the dual
-// basis a = (F p_v − G p_u)/J², b = (F p_u − E p_v)/J²), so both terms of the covariance share
-// the projected frame: (I − n̄n̄ᵀ)[a b] (C/|m|² + K Σ K) [a b]ᵀ(I − n̄n̄ᵀ) (docs/MATH.md §5.2).
+// the frame's 1/J and three inverse lengths (with `first_order` 1/J and one). On a surface of
+// its own (not shaded), n_u, n_v are never formed: [n_u n_v] = [a b] K, K = [[L, M], [M, N]]
+// (Weingarten, with the dual basis a = (F p_v − G p_u)/J², b = (F p_u − E p_v)/J²), so both terms
+// of the covariance share the projected frame: (I − n̄n̄ᵀ)[a b] (C/|m|² + K Σ K) [a b]ᵀ(I − n̄n̄ᵀ) (docs/MATH.md §5.2).
 // `first_order`: the normals are this frame's own m(g), so n̄ = normalize(normals + m(ḡ) − m(g))
 // is m(ḡ), without forming m(g) (two divisions fewer; the same to a few ulp).
 template <bool curvature, bool shaded, bool first_order = false>

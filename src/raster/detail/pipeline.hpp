@@ -189,8 +189,7 @@ struct SampleDepths {
   }
   void at(int x, int y, double* z) const {
     if constexpr (S == 1) {
-      // raster::depth_at at the center, the same operations
-      z[0] = std::clamp(z0 + dzdx * ((x + 0.5) - wx0) + dzdy * ((y + 0.5) - wy0), 0.0, 1.0);
+      z[0] = raster::depth_at(z0, dzdx, dzdy, wx0, wy0, x + 0.5, y + 0.5);
     } else {
       // std::clamp to [0, 1] written as min(max(·, 0), 1): the same value for every input, NaN
       // included, and a form the compiler vectorizes (maxpd, minpd).
@@ -209,17 +208,15 @@ struct SampleDepths {
       const __m128d c = _mm_set1_pd(z0 + dzdx * (x - wx0) + dzdy * (y - wy0));
       const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
       const __m128i id = _mm_set1_epi32(static_cast<int>(me));
+      // Two mask bits as two lanes, all ones where set.
+      const __m128d lanes[4] = {
+          _mm_castsi128_pd(_mm_set_epi64x(0, 0)), _mm_castsi128_pd(_mm_set_epi64x(0, -1)),
+          _mm_castsi128_pd(_mm_set_epi64x(-1, 0)), _mm_castsi128_pd(_mm_set_epi64x(-1, -1))};
       for (int h = 0; h < S / 2; ++h) {
         const __m128d z =
             _mm_min_pd(one, _mm_max_pd(zero, _mm_add_pd(c, _mm_loadu_pd(dz + 2 * h))));
         const __m128d old = _mm_loadu_pd(d + 2 * h);
-        // The lanes of the two mask bits: all ones where set.
-        const __m128i bit = _mm_and_si128(_mm_set1_epi64x(static_cast<long long>(mask >> (2 * h))),
-                                          _mm_set_epi64x(2, 1));
-        const __m128d lane = _mm_castsi128_pd(
-            _mm_cmpeq_epi32(_mm_shuffle_epi32(bit, _MM_SHUFFLE(2, 2, 0, 0)),
-                            _mm_shuffle_epi32(_mm_set_epi64x(2, 1), _MM_SHUFFLE(2, 2, 0, 0))));
-        const __m128d wins = _mm_and_pd(lane, _mm_cmplt_pd(z, old));
+        const __m128d wins = _mm_and_pd(lanes[(mask >> (2 * h)) & 3u], _mm_cmplt_pd(z, old));
         _mm_storeu_pd(d + 2 * h, _mm_or_pd(_mm_and_pd(wins, z), _mm_andnot_pd(wins, old)));
         // The two 64-bit lanes' masks as two 32-bit ones, for the ids.
         const __m128i w = _mm_shuffle_epi32(_mm_castpd_si128(wins), _MM_SHUFFLE(2, 0, 2, 0));

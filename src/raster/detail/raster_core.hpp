@@ -243,8 +243,12 @@ inline void perspective_weights_and_derivatives(const Setup& s, double x, double
 
 /// z_w at (x, y), clamped to [0, 1] as GL clamps depth (a center covered on the snapped grid
 /// may lie a hair outside the exact triangle, where the plane extrapolates; found by fuzzing).
+inline double depth_at(double z0, double dzdx, double dzdy, double wx0, double wy0, double x,
+                       double y) {
+  return std::clamp(z0 + dzdx * (x - wx0) + dzdy * (y - wy0), 0.0, 1.0);
+}
 inline double depth_at(const Setup& s, double x, double y) {
-  return std::clamp(s.z0 + s.dzdx * (x - s.wx[0]) + s.dzdy * (y - s.wy[0]), 0.0, 1.0);
+  return depth_at(s.z0, s.dzdx, s.dzdy, s.wx[0], s.wy[0], x, y);
 }
 
 /// Calls f(y, xa, xb) for every row of [ry0, ry1] whose covered pixel centers inside [rx0, rx1]
