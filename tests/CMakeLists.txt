@@ -36,6 +36,7 @@ add_executable(wrinkle_tests
   raster/test_renderer.cpp
   raster/test_msaa.cpp
   raster/test_shadows.cpp
+  raster/test_shadow_kernels.cpp
   raster/test_specular_aa.cpp
   raster/test_environment.cpp
   raster/test_conventions.cpp)

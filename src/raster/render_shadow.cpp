@@ -7,8 +7,11 @@
 // weighted bilinearly), at the point of the drawn triangle under the pixel, so that the map and
 // the receiver are the same surface.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "../core/detail/parallel.hpp"
 #include "../core/detail/simd.hpp"
@@ -21,7 +24,7 @@ namespace {
 
 constexpr double kOffsetFactor = 1.5;  // texels of slope: bilinear PCF reaches 1 texel
 constexpr double kOffsetUnits = 64;    // steps of 2^-24 in depth
-constexpr int kBand = 64;              // rows per parallel band
+constexpr int kBand = kShadowBand;
 
 // The cube face a direction falls on (as cube_face chooses it: x, then y, then z on ties).
 inline int major_face(const Vec3& r) {
@@ -31,10 +34,7 @@ inline int major_face(const Vec3& r) {
   return r.z() >= 0 ? 4 : 5;
 }
 
-struct DepthTri {
-  raster::Setup s;
-  double offset;
-};
+constexpr std::uint32_t kClipped = 0x80000000u;  // a bin entry naming a clipped triangle
 
 struct Piece {
   std::size_t object;
@@ -48,29 +48,116 @@ struct ShadowScratch {
   std::vector<std::vector<Vec4>> clip;              // per object, per vertex
   std::vector<std::vector<raster::WinVertex>> win;  // the same in the map's pixels, where
   std::vector<std::vector<unsigned char>> inside;   // the vertex is inside the view volume
-  std::vector<std::vector<DepthTri>> tris;          // per piece
-  std::vector<std::vector<std::vector<std::uint32_t>>> bins;  // per piece, per band
+  // Per piece: the window triangles its clipped triangles leave, and per band the triangles
+  // that may cover its rows (k: triangle first + k of the piece; kClipped | j: clipped[j]).
+  std::vector<std::vector<std::array<raster::WinVertex, 3>>> clipped;
+  std::vector<std::vector<std::vector<std::uint32_t>>> bins;
 };
 
 namespace {
 
-// Draws triangle d into rows [y0, y1] of the size × size depth map: at each covered texel
-// center, depth ← min(depth, z_w + offset) as float. z_w is raster::depth_at there,
-// (z0 + dzdx ((x + 0.5) − wx0)) + dzdy ((y + 0.5) − wy0), clamped to [0, 1] (min(max(·, 0), 1)
-// is std::clamp for every value). One call per triangle and band; each row's run vectorized.
-WRINKLE_CLONES void draw_depth(const DepthTri& d, int y0, int y1, int size, float* depth) {
+// Eight and four lanes of doubles, floats and integers (GCC vector extensions: each clone of
+// WRINKLE_CLONES lowers them to its own registers: eight doubles are one zmm, two ymm or four
+// xmm). The helpers
+// that take or return them are inlined internal functions, so no ABI carries them: GCC's note
+// that such an ABI depends on the instruction set (-Wpsabi) does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+using V8d = double __attribute__((vector_size(64)));
+using V8l = std::int64_t __attribute__((vector_size(64)));
+using V8f = float __attribute__((vector_size(32)));
+using V8u = std::uint32_t __attribute__((vector_size(32)));
+using V4d = double __attribute__((vector_size(32)));
+using V4f = float __attribute__((vector_size(16)));
+using V4i = std::int32_t __attribute__((vector_size(16)));
+
+// Conversions of a scalar or of four lanes: to T (truncating towards zero to an integer type,
+// as static_cast does), and to float. Every helper of lanes is inlined, always: one left out of
+// line would be compiled for baseline x86-64 and called by a clone with another ABI.
+template <class T, class U>
+[[gnu::always_inline]] inline T convert(U u) {
+  if constexpr (std::is_arithmetic_v<U>)
+    return static_cast<T>(u);
+  else
+    return __builtin_convertvector(u, T);
+}
+[[gnu::always_inline]] inline float convert_float(double z) { return static_cast<float>(z); }
+[[gnu::always_inline]] inline V4f convert_float(V4d z) { return __builtin_convertvector(z, V4f); }
+// Element i of p as a double, of a scalar index or of four.
+template <class E>
+[[gnu::always_inline]] inline void gather(const E* p, int i, double& v) {
+  v = static_cast<double>(p[i]);
+}
+template <class E>
+[[gnu::always_inline]] inline void gather(const E* p, const V4i& i, V4d& v) {
+  for (int l = 0; l < 4; ++l) v[l] = static_cast<double>(p[i[l]]);
+}
+template <class I>
+[[gnu::always_inline]] inline I clamp_index(I i, int size) {
+  i = i < 0 ? 0 : i;
+  return i > size - 1 ? size - 1 : i;
+}
+
+}  // namespace
+
+// Draws triangle d into rows [ry0, ry1] of the size × size depth map: at each covered texel
+// center, depth ← min(depth, z_w + offset) as float. Covered as raster::scan_spans covers it (the
+// three 64-bit edge functions, less their top-left biases, ≥ 0); z_w is raster::depth_at there,
+// (z0 + dzdx ((x + 0.5) − wx0)) + dzdy ((y + 0.5) − wy0), clamped to [0, 1] (min(max(·, 0), 1) is
+// std::clamp for every value). Eight texels of a row at a time, without a branch on coverage: a
+// texel is covered where the OR of its edge functions has no sign bit (a center right of the box
+// is outside the snapped triangle, so no lane needs a test against x1). The lanes not covered
+// are stored unchanged (the band's rows belong to this thread); past the map's last column, the
+// texels are drawn one by one. (No vector comparison feeds a mask: GCC 12 splits those into one
+// scalar compare per lane.)
+WRINKLE_CLONES void draw_depth(const DepthTri& d, int ry0, int ry1, int size, float* depth) {
   const raster::Setup& t = d.s;
+  const int x0 = t.x0, x1 = t.x1, y0 = std::max(t.y0, ry0), y1 = std::min(t.y1, ry1);
+  if (y0 > y1) return;
   const double z0 = t.z0, dzdx = t.dzdx, dzdy = t.dzdy, wx0 = t.wx[0], wy0 = t.wy[0],
                offset = d.offset;
-  raster::scan_spans(t, 0, y0, size - 1, y1, [&](int y, int xa, int xb) {
-    float* __restrict row = depth + static_cast<std::size_t>(y) * static_cast<std::size_t>(size);
-    const double dy = dzdy * ((y + 0.5) - wy0);
-    for (int x = xa; x <= xb; ++x) {
-      const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + dy, 0.0), 1.0);
-      row[x] = std::min(row[x], static_cast<float>(z + offset));
+  const std::int64_t px = static_cast<std::int64_t>(x0) * raster::kSub + raster::kSub / 2,
+                     py = static_cast<std::int64_t>(y0) * raster::kSub + raster::kSub / 2;
+  std::int64_t dx[3], dy[3], row[3];
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    dx[i] = -(static_cast<std::int64_t>(t.sy[b]) - t.sy[a]) * raster::kSub;
+    dy[i] = (static_cast<std::int64_t>(t.sx[b]) - t.sx[a]) * raster::kSub;
+    row[i] = raster::edge(t.sx[a], t.sy[a], t.sx[b], t.sy[b], px, py) - t.bias[i];
+  }
+  const V8l lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const V8d lane_d = {0, 1, 2, 3, 4, 5, 6, 7};
+  const V8l sx0 = lane * dx[0], sx1 = lane * dx[1], sx2 = lane * dx[2];
+  const int vector_end = size - 8;  // the last column a vector may start at
+  for (int y = y0; y <= y1; ++y) {
+    float* __restrict r = depth + static_cast<std::size_t>(y) * static_cast<std::size_t>(size);
+    const double zy = dzdy * ((y + 0.5) - wy0);
+    std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    int x = x0;
+    for (; x <= x1 && x <= vector_end; x += 8) {
+      const V8l out = (e0 + sx0) | (e1 + sx1) | (e2 + sx2);
+      const V8u keep = __builtin_convertvector(out >> 63, V8u);  // all ones: not covered
+      const V8d xs = static_cast<double>(x) + lane_d;
+      V8d z = z0 + dzdx * ((xs + 0.5) - wx0) + zy;
+      z = z < 0.0 ? 0.0 : z;  // std::max(z, 0.0)
+      z = 1.0 < z ? 1.0 : z;  // std::min(z, 1.0)
+      const V8f zf = __builtin_convertvector(z + offset, V8f);
+      V8f cur;
+      std::memcpy(&cur, r + x, sizeof cur);
+      const V8f low = zf < cur ? zf : cur;                      // std::min(cur, zf)
+      const V8u bits = ((V8u)low & ~keep) | ((V8u)cur & keep);  // vector casts: the bits
+      std::memcpy(r + x, &bits, sizeof bits);
+      e0 += 8 * dx[0], e1 += 8 * dx[1], e2 += 8 * dx[2];
     }
-  });
+    for (; x <= x1; ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2])
+      if ((e0 | e1 | e2) >= 0) {
+        const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + zy, 0.0), 1.0);
+        r[x] = std::min(r[x], static_cast<float>(z + offset));
+      }
+    row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
+  }
 }
+
+namespace {
 
 // Rasterizes the opaque objects' triangles seen through `to_clip` (world → clip) into a
 // size × size depth map: vertices transformed once, triangles wholly outside one clip plane
@@ -78,7 +165,7 @@ WRINKLE_CLONES void draw_depth(const DepthTri& d, int y0, int y1, int size, floa
 // the bands filled and drawn in parallel.
 void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Mat4& to_clip,
                      int size, int threads, std::vector<float>& depth,
-                     std::vector<std::uint8_t>& used,
+                     std::vector<std::int32_t>& used,
                      const std::vector<std::vector<std::uint8_t>>* vertex_face, int face, bool cull,
                      bool mirrored, ShadowScratch& scratch) {
   // The scratch's vectors keep their capacity from call to call (cleared, never freed).
@@ -114,17 +201,27 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     }
   });
   const int bands = (size + kBand - 1) / kBand;
-  std::vector<std::vector<DepthTri>>& tris = scratch.tris;
+  std::vector<std::vector<std::array<raster::WinVertex, 3>>>& clipped = scratch.clipped;
   std::vector<std::vector<std::vector<std::uint32_t>>>& bins = scratch.bins;
-  if (tris.size() < pieces.size()) tris.resize(pieces.size()), bins.resize(pieces.size());
+  if (bins.size() < pieces.size()) clipped.resize(pieces.size()), bins.resize(pieces.size());
+  // The bands a window triangle may cover: from its unsnapped rows, one row of margin (snapping
+  // moves a vertex by at most 1/512). The set-up triangle's own rows decide what is drawn.
+  const auto band_range = [&](const raster::WinVertex& p, const raster::WinVertex& q,
+                              const raster::WinVertex& r, int& lo, int& hi) {
+    const double y_lo = std::min({p.y, q.y, r.y}) - 1, y_hi = std::max({p.y, q.y, r.y}) + 1;
+    lo = y_lo <= 0 ? 0 : std::min(bands - 1, static_cast<int>(std::min(y_lo, 1e9)) / kBand);
+    hi = y_hi <= 0 ? -1 : std::min(bands - 1, static_cast<int>(std::min(y_hi, 1e9)) / kBand);
+  };
   detail::parallel_for(static_cast<int>(pieces.size()), threads, [&](int pi) {
     const Piece& pc = pieces[static_cast<std::size_t>(pi)];
     const Prepared& P = objects[pc.object];
-    std::vector<DepthTri>& out = tris[static_cast<std::size_t>(pi)];
+    std::vector<std::array<raster::WinVertex, 3>>& cl = clipped[static_cast<std::size_t>(pi)];
     std::vector<std::vector<std::uint32_t>>& bin = bins[static_cast<std::size_t>(pi)];
-    out.clear();
+    cl.clear();
     bin.resize(static_cast<std::size_t>(bands));
     for (auto& b : bin) b.clear();
+    const std::vector<unsigned char>& in = inside[pc.object];
+    const std::vector<raster::WinVertex>& wv = win[pc.object];
     for (int k = 0; k < pc.count; ++k) {
       const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(pc.first + k)];
       if (vertex_face) {  // a cube face: a triangle wholly inside another face's frustum is not here
@@ -136,23 +233,11 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
       }
       const auto a = static_cast<std::size_t>(t[0]), b = static_cast<std::size_t>(t[1]),
                  e = static_cast<std::size_t>(t[2]);
-      const auto draw = [&](const raster::WinVertex(&w)[3]) {
-        DepthTri d;
-        // Culling as the image culls: the faces turned away from the light are not drawn (a
-        // mirrored view, as a cube face may be, turns the winding).
-        if (!raster::setup(w, cull && !mirrored, size, size, d.s)) return;
-        if (cull && mirrored && d.s.front) return;
-        d.offset = kOffsetFactor * std::max(std::abs(d.s.dzdx), std::abs(d.s.dzdy)) +
-                   kOffsetUnits * 0x1p-24;
-        for (int band = d.s.y0 / kBand; band <= d.s.y1 / kBand; ++band)
-          bin[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(out.size()));
-        out.push_back(d);
-      };
-      const std::vector<unsigned char>& in = inside[pc.object];
+      int lo, hi;
       if (in[a] && in[b] && in[e]) {  // as to_window of the clip points below, bit for bit
-        const std::vector<raster::WinVertex>& wv = win[pc.object];
-        const raster::WinVertex w[3] = {wv[a], wv[b], wv[e]};
-        draw(w);
+        band_range(wv[a], wv[b], wv[e], lo, hi);
+        for (int band = lo; band <= hi; ++band)
+          bin[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(k));
         continue;
       }
       const Vec4 c[3] = {clip[pc.object][a], clip[pc.object][b], clip[pc.object][e]};
@@ -167,28 +252,57 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
       raster::WinVertex pw[raster::kMaxClipped];
       for (int i = 0; i < n; ++i) pw[i] = raster::to_window(poly[i].p, size, size);
       for (int i = 1; i + 1 < n; ++i) {
-        const raster::WinVertex w[3] = {pw[0], pw[i], pw[i + 1]};
-        draw(w);
+        band_range(pw[0], pw[i], pw[i + 1], lo, hi);
+        for (int band = lo; band <= hi; ++band)
+          bin[static_cast<std::size_t>(band)].push_back(kClipped |
+                                                        static_cast<std::uint32_t>(cl.size()));
+        cl.push_back({pw[0], pw[i], pw[i + 1]});
       }
     }
   });
   depth.resize(static_cast<std::size_t>(size) * static_cast<std::size_t>(size));
   used.assign(static_cast<std::size_t>(bands), 0);
-  detail::parallel_for(bands, threads, [&](int b) {
-    const int y0 = b * kBand, y1 = std::min(size, y0 + kBand) - 1;
+  // Each band sets up the triangles binned to it and draws their rows inside it: the set-up
+  // triangle stays in L1 between the two (a triangle over two bands is set up twice). Depths
+  // are minima, so the order of the triangles does not change the map.
+  detail::parallel_for(bands, threads, [&](int band) {
+    const int y0 = band * kBand, y1 = std::min(size, y0 + kBand) - 1;
     bool any = false;
     for (std::size_t pi = 0; pi < pieces.size() && !any; ++pi)
-      any = !bins[pi][static_cast<std::size_t>(b)].empty();
+      any = !bins[pi][static_cast<std::size_t>(band)].empty();
     if (!any) return;  // an empty band is not even filled: the lookup reads it as far
-    used[static_cast<std::size_t>(b)] = 1;
+    used[static_cast<std::size_t>(band)] = 1;
     std::fill(depth.begin() + static_cast<std::ptrdiff_t>(y0) * size,
               depth.begin() + static_cast<std::ptrdiff_t>(y1 + 1) * size,
               std::numeric_limits<float>::infinity());
-    for (std::size_t pi = 0; pi < pieces.size(); ++pi)
-      for (std::uint32_t k : bins[pi][static_cast<std::size_t>(b)]) {
-        const DepthTri& d = tris[pi][k];
-        draw_depth(d, y0, y1, size, depth.data());
+    const auto draw = [&](const raster::WinVertex(&w)[3]) {
+      DepthTri d;
+      // Culling as the image culls: the faces turned away from the light are not drawn (a
+      // mirrored view, as a cube face may be, turns the winding).
+      if (!raster::setup(w, cull && !mirrored, size, size, d.s)) return;
+      if (cull && mirrored && d.s.front) return;
+      d.offset =
+          kOffsetFactor * std::max(std::abs(d.s.dzdx), std::abs(d.s.dzdy)) + kOffsetUnits * 0x1p-24;
+      draw_depth(d, y0, y1, size, depth.data());
+    };
+    for (std::size_t pi = 0; pi < pieces.size(); ++pi) {
+      const Piece& pc = pieces[pi];
+      const Prepared& P = objects[pc.object];
+      const std::vector<raster::WinVertex>& wv = win[pc.object];
+      for (std::uint32_t k : bins[pi][static_cast<std::size_t>(band)]) {
+        if (k & kClipped) {
+          const auto& c = clipped[pi][k & ~kClipped];
+          const raster::WinVertex w[3] = {c[0], c[1], c[2]};
+          draw(w);
+          continue;
+        }
+        const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(pc.first) + k];
+        const raster::WinVertex w[3] = {wv[static_cast<std::size_t>(t[0])],
+                                        wv[static_cast<std::size_t>(t[1])],
+                                        wv[static_cast<std::size_t>(t[2])]};
+        draw(w);
       }
+    }
   });
 }
 
@@ -312,34 +426,64 @@ WRINKLE_CLONES void project_kernel(const double* __restrict m, double size,
   }
 }
 
-// The four texels' comparison at texel point (x, y), depth z, of face f.
-double lookup(const ShadowMap& sm, int f, double x, double y, double z) {
-  // Bilinear percentage-closer filtering (GL's LINEAR depth comparison): the four nearest
-  // texels compared, their results weighted bilinearly. (Floors by truncation: std::floor is a
-  // library call on baseline x86-64.)
-  const int size = sm.size;
-  int ix = static_cast<int>(x), iy = static_cast<int>(y);
-  ix -= x < ix, iy -= y < iy;
-  const double ax = x - ix, ay = y - iy;
-  const double wx[2] = {1 - ax, ax}, wy[2] = {1 - ay, ay};
-  const float* d = sm.depth[static_cast<std::size_t>(f)].data();
-  const std::uint8_t* u = sm.used[static_cast<std::size_t>(f)].data();
-  const float zf = static_cast<float>(z);
-  const int x0 = std::clamp(ix, 0, size - 1), x1 = std::clamp(ix + 1, 0, size - 1);
-  double lit = 0;
-  for (int j = 0; j < 2; ++j) {
-    const int ty = std::clamp(iy + j, 0, size - 1);
-    if (!u[ty / kBand]) {  // nothing drawn in these rows
-      lit += wy[j];
-      continue;
-    }
-    const float* row = d + static_cast<std::size_t>(ty) * static_cast<std::size_t>(size);
-    lit += wy[j] * ((zf <= row[x0] ? wx[0] : 0.0) + (zf <= row[x1] ? wx[1] : 0.0));
-  }
+// The lit fraction at texel point (x, y), depth z of a face's map d: bilinear percentage-closer
+// filtering (GL's LINEAR depth comparison), the four nearest texels compared and their results
+// weighted bilinearly; the rows of a band nothing was drawn in (used[band] = 0) count as lit
+// without being read. T is double or V4d (four points; their comparisons are selects, never
+// branches), I int or V4i.
+template <class T, class I>
+[[gnu::always_inline]] inline T pcf(T x, T y, T z, int size, const float* d,
+                                    const std::int32_t* used) {
+  // Floors by truncation and a select (std::floor is a library call on baseline x86-64).
+  T fx = convert<T>(convert<I>(x)), fy = convert<T>(convert<I>(y));
+  fx = fx > x ? fx - 1.0 : fx;
+  fy = fy > y ? fy - 1.0 : fy;
+  const T ax = x - fx, ay = y - fy;
+  const I ix = convert<I>(fx), iy = convert<I>(fy);
+  const I x0 = clamp_index(ix, size), x1 = clamp_index(ix + 1, size);
+  const I y0 = clamp_index(iy, size), y1 = clamp_index(iy + 1, size);
+  const T zf = convert<T>(convert_float(z));  // the float depth, compared in double (exactly)
+  const T wx0 = 1 - ax, wx1 = ax, wy0 = 1 - ay, wy1 = ay;
+  T d00, d01, d10, d11, u0, u1;
+  gather(d, y0 * size + x0, d00), gather(d, y0 * size + x1, d01);
+  gather(d, y1 * size + x0, d10), gather(d, y1 * size + x1, d11);
+  gather(used, y0 / kBand, u0), gather(used, y1 / kBand, u1);
+  const T row0 = (zf <= d00 ? wx0 : 0.0) + (zf <= d01 ? wx1 : 0.0);
+  const T row1 = (zf <= d10 ? wx0 : 0.0) + (zf <= d11 ? wx1 : 0.0);
+  T lit{};  // +0, as the scalar sum started
+  lit += u0 != 0.0 ? wy0 * row0 : wy0;
+  lit += u1 != 0.0 ? wy1 * row1 : wy1;
   return lit;
 }
 
 }  // namespace
+
+// pcf at the texel points (tx, ty), depths tz of one face, into out[k] where wanted[k] (1 where
+// !ok[k]). Four points at a time without a branch, so that the texel loads (misses in a map of
+// 16 MB) overlap. (Eight at a time spill on AVX2: the paired shadow frames took 1.49x / 1.47x
+// the frame without there, against 1.42x / 1.40x with four; the same with AVX-512.)
+WRINKLE_CLONES void pcf_kernel(const float* __restrict d, const std::int32_t* __restrict used,
+                               int size, const double* __restrict tx, const double* __restrict ty,
+                               const double* __restrict tz, const unsigned char* __restrict ok,
+                               const unsigned char* __restrict wanted, std::size_t n,
+                               double* __restrict out) {
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    V4d x, y, z, o;
+    std::memcpy(&x, tx + k, sizeof x), std::memcpy(&y, ty + k, sizeof y);
+    std::memcpy(&z, tz + k, sizeof z), std::memcpy(&o, out + k, sizeof o);
+    const V4d lit = pcf<V4d, V4i>(x, y, z, size, d, used);
+    V4d okd, wd;
+    for (int l = 0; l < 4; ++l) okd[l] = ok[k + l], wd[l] = wanted[k + l];
+    const V4d v = okd != 0.0 ? lit : 1.0;
+    o = wd != 0.0 ? v : o;
+    std::memcpy(out + k, &o, sizeof o);
+  }
+  for (; k < n; ++k) {
+    if (!wanted[k]) continue;
+    out[k] = ok[k] ? pcf<double, int>(tx[k], ty[k], tz[k], size, d, used) : 1.0;
+  }
+}
 
 void ShadowMap::visibility_batch(const Mat4& model, const Vec3* points, const unsigned char* wanted,
                                  std::size_t n, const Vec3& light_position, bool directional,
@@ -359,15 +503,15 @@ void ShadowMap::visibility_batch(const Mat4& model, const Vec3* points, const un
     face[k] = directional ? 0
                           : static_cast<unsigned char>(
                                 major_face(Vec3(w[0][k], w[1][k], w[2][k]) - light_position));
-  for (std::size_t s = 0; s < n;) {  // runs of one face: one matrix, one vectorized loop
+  for (std::size_t s = 0; s < n;) {  // runs of one face: one matrix, vectorized loops
     std::size_t e = s + 1;
     while (e < n && face[e] == face[s]) ++e;
     project_kernel(m[face[s]], size, w[0].data() + s, w[1].data() + s, w[2].data() + s, e - s,
                    t[0].data() + s, t[1].data() + s, t[2].data() + s, ok.data() + s);
+    pcf_kernel(depth[face[s]].data(), used[face[s]].data(), size, t[0].data() + s, t[1].data() + s,
+               t[2].data() + s, ok.data() + s, wanted + s, e - s, out + s);
     s = e;
   }
-  for (std::size_t k = 0; k < n; ++k)
-    if (wanted[k]) out[k] = ok[k] ? lookup(*this, face[k], t[0][k], t[1][k], t[2][k]) : 1.0;
 }
 
 }  // namespace wrinkle::detail::pipeline

@@ -51,11 +51,26 @@ struct WorldLight {  // lights in world space: every pass sees them where they a
 // cube faces for a point light; per face world → clip and the depth (window z) per texel.
 struct ShadowScratch;  // render_shadow.cpp
 
+constexpr int kShadowBand = 64;  // rows per parallel band of a shadow map
+
+// A triangle set up in a shadow map's texels, with its polygon offset (the slope-scaled bias).
+struct DepthTri {
+  raster::Setup s;
+  double offset;
+};
+// The depth rasterizer and the lookup of render_shadow.cpp (declared here for their tests): the
+// texels of rows [ry0, ry1] that d covers take min(depth, z_w + offset); the lit fraction (PCF)
+// at n texel points (tx, ty) and depths tz into out[k] where wanted[k], 1 where !ok[k].
+void draw_depth(const DepthTri& d, int ry0, int ry1, int size, float* depth);
+void pcf_kernel(const float* depth, const std::int32_t* used_bands, int size, const double* tx,
+                const double* ty, const double* tz, const unsigned char* ok,
+                const unsigned char* wanted, std::size_t n, double* out);
+
 struct ShadowMap {
   int size = 0, faces = 1;
   std::array<Mat4, 6> to_clip;
   std::array<std::vector<float>, 6> depth;
-  std::array<std::vector<std::uint8_t>, 6> used;  // per band of 64 rows: anything drawn
+  std::array<std::vector<std::int32_t>, 6> used;  // per band of rows: anything drawn (0 or 1)
   // The rasterizer's buffers (clip-space vertices, set-up triangles, bins), kept with the map so
   // that a cached render reuses their pages instead of faulting in fresh ones every frame.
   std::shared_ptr<ShadowScratch> scratch;
