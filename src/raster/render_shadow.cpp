@@ -35,6 +35,7 @@ inline int major_face(const Vec3& r) {
 }
 
 constexpr std::uint32_t kClipped = 0x80000000u;  // a bin entry naming a clipped triangle
+constexpr std::uint8_t kMixed = 6;               // a triangle over more than one cube face
 
 struct Piece {
   std::size_t object;
@@ -52,6 +53,9 @@ struct ShadowScratch {
   // that may cover its rows (k: triangle first + k of the piece; kClipped | j: clipped[j]).
   std::vector<std::vector<std::array<raster::WinVertex, 3>>> clipped;
   std::vector<std::vector<std::vector<std::uint32_t>>> bins;
+  // A point light's: per object the cube face of each vertex and of each triangle (kMixed
+  // where its vertices' faces differ), once for the six faces.
+  std::vector<std::vector<std::uint8_t>> vertex_face, triangle_face;
 };
 
 namespace {
@@ -161,13 +165,14 @@ namespace {
 
 // Rasterizes the opaque objects' triangles seen through `to_clip` (world → clip) into a
 // size × size depth map: vertices transformed once, triangles wholly outside one clip plane
-// rejected before clipping, the rest set up in parallel pieces and binned to bands of rows,
-// the bands filled and drawn in parallel.
+// rejected before clipping, the rest binned to bands of rows in parallel pieces, the bands set
+// up, filled and drawn in parallel. A cube face (cube: the scratch's vertex and triangle faces
+// are set) transforms only its own vertices and skips the triangles of the other faces; a
+// triangle over several faces has its three vertices transformed where it is binned.
 void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Mat4& to_clip,
                      int size, int threads, std::vector<float>& depth,
-                     std::vector<std::int32_t>& used,
-                     const std::vector<std::vector<std::uint8_t>>* vertex_face, int face, bool cull,
-                     bool mirrored, ShadowScratch& scratch) {
+                     std::vector<std::int32_t>& used, bool cube, int face, bool cull, bool mirrored,
+                     ShadowScratch& scratch) {
   // The scratch's vectors keep their capacity from call to call (cleared, never freed).
   std::vector<Piece>&pieces = scratch.pieces, &vertex_pieces = scratch.vertex_pieces;
   pieces.clear(), vertex_pieces.clear();
@@ -190,8 +195,10 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     const Piece& pc = vertex_pieces[static_cast<std::size_t>(pi)];
     const Prepared& P = objects[pc.object];
     const Mat4 m = to_clip * P.ob->model;
+    const std::uint8_t* vf = cube ? scratch.vertex_face[pc.object].data() : nullptr;
     for (int k = pc.first; k < pc.first + pc.count; ++k) {
       const auto i = static_cast<std::size_t>(k);
+      if (vf && vf[i] != face) continue;  // read only by triangles binned as kMixed
       const Vec4 c = m * P.t.mesh.positions[i].homogeneous();
       clip[pc.object][i] = c;
       // The window position once per vertex, not once per triangle corner (three divisions a
@@ -222,25 +229,26 @@ void rasterize_depth(const std::vector<Prepared>& objects, int exclude, const Ma
     for (auto& b : bin) b.clear();
     const std::vector<unsigned char>& in = inside[pc.object];
     const std::vector<raster::WinVertex>& wv = win[pc.object];
+    const std::vector<Vec4>& cv = clip[pc.object];
+    const std::uint8_t* tf = cube ? scratch.triangle_face[pc.object].data() + pc.first : nullptr;
+    const Mat4 m = to_clip * P.ob->model;  // as the vertex pass multiplies, bit for bit
     for (int k = 0; k < pc.count; ++k) {
+      // A cube face: a triangle wholly inside another face's frustum is not here.
+      if (tf && tf[k] != face && tf[k] != kMixed) continue;
       const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(pc.first + k)];
-      if (vertex_face) {  // a cube face: a triangle wholly inside another face's frustum is not here
-        const std::vector<std::uint8_t>& vf = (*vertex_face)[pc.object];
-        const int f0 = vf[static_cast<std::size_t>(t[0])];
-        if (f0 != face && f0 == vf[static_cast<std::size_t>(t[1])] &&
-            f0 == vf[static_cast<std::size_t>(t[2])])
-          continue;
-      }
       const auto a = static_cast<std::size_t>(t[0]), b = static_cast<std::size_t>(t[1]),
                  e = static_cast<std::size_t>(t[2]);
       int lo, hi;
-      if (in[a] && in[b] && in[e]) {  // as to_window of the clip points below, bit for bit
+      const bool mixed = tf && tf[k] == kMixed;
+      if (!mixed && in[a] && in[b] && in[e]) {  // as to_window of the clip points below
         band_range(wv[a], wv[b], wv[e], lo, hi);
         for (int band = lo; band <= hi; ++band)
           bin[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(k));
         continue;
       }
-      const Vec4 c[3] = {clip[pc.object][a], clip[pc.object][b], clip[pc.object][e]};
+      const Vec4 c[3] = {mixed ? Vec4(m * P.t.mesh.positions[a].homogeneous()) : cv[a],
+                         mixed ? Vec4(m * P.t.mesh.positions[b].homogeneous()) : cv[b],
+                         mixed ? Vec4(m * P.t.mesh.positions[e].homogeneous()) : cv[e]};
       // Wholly outside one of the six planes: nothing to draw.
       bool out_all = false;
       for (int axis = 0; axis < 3 && !out_all; ++axis)
@@ -368,22 +376,39 @@ void Renderer::build_shadows() {
         map->to_clip[static_cast<std::size_t>(f)] =
             perspective(90, 1, near, far) * cube_face_view(f, l.position);
     }
-    std::vector<std::vector<std::uint8_t>> vertex_face;
-    if (!l.directional) {  // each vertex's cube face, once for the six
-      vertex_face.resize(objects_.size());
+    if (!l.directional) {  // each vertex's and triangle's cube face, once for the six
+      ShadowScratch& sc = *map->scratch;
+      sc.vertex_face.resize(objects_.size()), sc.triangle_face.resize(objects_.size());
       for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
         const Prepared& P = objects_[oi];
-        vertex_face[oi].resize(P.vertex_count());
-        for (std::size_t k = 0; k < P.vertex_count(); ++k)
-          vertex_face[oi][k] = static_cast<std::uint8_t>(major_face(
-              (P.ob->model * P.t.mesh.positions[k].homogeneous()).head<3>() - l.position));
+        std::vector<std::uint8_t>&vf = sc.vertex_face[oi], &tf = sc.triangle_face[oi];
+        vf.resize(P.vertex_count()), tf.resize(P.t.mesh.triangles.size());
+        const int nv = static_cast<int>(vf.size()), nt = static_cast<int>(tf.size());
+        const int block = static_cast<int>(kVertexBlock);
+        detail::parallel_for((nv + block - 1) / block, threads_, [&](int b) {
+          for (int k = b * block; k < std::min(nv, (b + 1) * block); ++k)
+            vf[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(major_face(
+                (P.ob->model * P.t.mesh.positions[static_cast<std::size_t>(k)].homogeneous())
+                    .head<3>() -
+                l.position));
+        });
+        detail::parallel_for((nt + kChunkTriangles - 1) / kChunkTriangles, threads_, [&](int b) {
+          for (int k = b * kChunkTriangles; k < std::min(nt, (b + 1) * kChunkTriangles); ++k) {
+            const auto& t = P.t.mesh.triangles[static_cast<std::size_t>(k)];
+            const std::uint8_t f0 = vf[static_cast<std::size_t>(t[0])];
+            tf[static_cast<std::size_t>(k)] =
+                f0 == vf[static_cast<std::size_t>(t[1])] && f0 == vf[static_cast<std::size_t>(t[2])]
+                    ? f0
+                    : kMixed;
+          }
+        });
       }
     }
     for (int f = 0; f < map->faces; ++f)
       rasterize_depth(
           objects_, pass_.exclude, map->to_clip[static_cast<std::size_t>(f)], map->size, threads_,
           map->depth[static_cast<std::size_t>(f)], map->used[static_cast<std::size_t>(f)],
-          l.directional ? nullptr : &vertex_face, f, st_.cull_back,
+          !l.directional, f, st_.cull_back,
           !l.directional && cube_face_view(f, l.position).block<3, 3>(0, 0).determinant() < 0,
           *map->scratch);
     shadows_[li] = map;
