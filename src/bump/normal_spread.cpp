@@ -22,7 +22,10 @@ using kernel::D3;
 struct SpreadChunk {
   alignas(64) double mean[3][kChunk];
   alignas(64) double cov[6][kChunk];
-  unsigned char degenerate[kChunk];
+  // 1 at a degenerate point, else 0: a double, as every other lane of the loop (one byte would
+  // set the vectorization factor to 32 lanes on AVX2, eight registers per double operation, and
+  // the kernel spilled more than it computed).
+  alignas(64) double degenerate[kChunk];
 };
 
 // 1/|x| for the spread's own frames: one division and one square root (the spread is a
@@ -69,7 +72,7 @@ template <bool curvature, bool shaded, bool first_order = false>
       const D3 sum = (nc + im * mm) - inverse_length(mc) * mc;
       nb = inverse_length(sum) * sum;
     }
-    o.degenerate[i] = degenerate;
+    o.degenerate[i] = degenerate ? 1.0 : 0.0;
     const D3 pa = a - kernel::dot(nb, a) * nb, pb = b - kernel::dot(nb, b) * nb;
     const double im2 = im * im;
     double tuu = im2 * M.c_uu[i], tuv = im2 * M.c_uv[i], tvv = im2 * M.c_vv[i];
@@ -137,7 +140,7 @@ void spread_chunk(const SampleChunk& S, const ShadingChunk& H, const BumpChunk& 
   spread_kernel(S, H, B, M, sigma, normals ? normals[0].data() : nullptr, n, curvature, shaded,
                 first_order, O);
   for (int i = 0; i < n; ++i)
-    if (O.degenerate[i]) {
+    if (O.degenerate[i] != 0) {
       const Vec3 m = pole(i);
       for (int j = 0; j < 3; ++j) O.mean[j][i] = m[j];
       for (int k = 0; k < 6; ++k) O.cov[k][i] = 0;
