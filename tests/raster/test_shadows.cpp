@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "test_common.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "wrinkle/raster/renderer.hpp"
 #include "wrinkle/scene/scene.hpp"
 
@@ -193,4 +194,21 @@ TEST_CASE("Shadow settings are checked", "[shadow][spec][issue19]") {
   Scene s = scene(R"({"position":[1,1,1],"shadow":true})");
   s.world.lights[0].shadow_map_size = 20000;
   CHECK_THROWS_AS(render(s), ArgumentError);
+}
+
+TEST_CASE("Shadow maps over the memory budget are refused before they are made",
+          "[shadow][limits][issue19]") {
+  struct Restore {
+    ~Restore() { set_memory_budget(0); }
+  } restore;
+  Scene s = make_scene(R"({"camera":{"view":[{"translate":[0,0,-4]}]},
+    "lights":[{"position":[1,1,1],"shadow":true,"shadow_map_size":512}],
+    "objects":[{"surface":{"type":"sphere","radius":1}}],"settings":{"width":8,"height":8}})");
+  // A point light's cube map: six faces of 512² floats, 6 MiB.
+  set_memory_budget(std::size_t{7} << 20);
+  CHECK_NOTHROW(render(s));
+  set_memory_budget(std::size_t{5} << 20);
+  CHECK_THROWS_WITH(render(s), Catch::Contains("render: the depth of the shadow maps needs 6 MiB"));
+  s.world.lights[0].directional = true;  // one face: 1 MiB
+  CHECK_NOTHROW(render(s));
 }
