@@ -21,7 +21,8 @@ void Renderer::prepare() {
   inv_view_proj_ = (pass_.projection * pass_.view).inverse();
   // What the render will allocate, estimated before anything is: per vertex its parameter,
   // position, clip and window coordinates; per triangle its indices and set-up record; the
-  // framebuffer. Over the memory budget the scene is refused (core/limits.hpp).
+  // framebuffer; the shadow maps' depths (a float a texel, six faces for a point light). Over
+  // the memory budget the scene is refused (core/limits.hpp).
   {
     double bytes =
         static_cast<double>(st_.width) * st_.height * (st_.target == RenderTarget::rgba8 ? 4 : 16);
@@ -31,8 +32,11 @@ void Renderer::prepare() {
       const double faces = std::max(1, ob.surface.face_count());
       bytes += faces * ((n + 1) * (m + 1) * 120.0 + 2 * n * m * 210.0);
     }
+    for (const WorldLight& l : pass_.lights)
+      if (l.shadow)
+        bytes += (l.directional ? 1.0 : 6.0) * l.shadow_map_size * l.shadow_map_size * 4.0;
     check_memory(static_cast<std::size_t>(std::min(bytes, 1e18)),
-                 "render: the scene (tessellations and framebuffer)");
+                 "render: the scene (tessellations, framebuffer and shadow maps)");
   }
   objects_.resize(world_.objects.size());
   for (std::size_t oi = 0; oi < world_.objects.size(); ++oi) {

@@ -62,9 +62,8 @@ namespace {
 
 // Eight and four lanes of doubles, floats and integers (GCC vector extensions: each clone of
 // WRINKLE_CLONES lowers them to its own registers: eight doubles are one zmm, two ymm or four
-// xmm). The helpers
-// that take or return them are inlined internal functions, so no ABI carries them: GCC's note
-// that such an ABI depends on the instruction set (-Wpsabi) does not apply.
+// xmm). The helpers that take or return them are inlined internal functions, so no ABI carries
+// them: GCC's note that such an ABI depends on the instruction set (-Wpsabi) does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 using V8d = double __attribute__((vector_size(64)));
 using V8l = std::int64_t __attribute__((vector_size(64)));
@@ -104,7 +103,7 @@ template <class I>
 }  // namespace
 
 // Draws triangle d into rows [ry0, ry1] of the size × size depth map: at each covered texel
-// center, depth ← min(depth, z_w + offset) as float. Covered as raster::scan_spans covers it (the
+// center, depth ← min(depth, z_w + offset) as float. Covered as raster::scan covers it (the
 // three 64-bit edge functions, less their top-left biases, ≥ 0); z_w is raster::depth_at there,
 // (z0 + dzdx ((x + 0.5) − wx0)) + dzdy ((y + 0.5) − wy0), clamped to [0, 1] (min(max(·, 0), 1) is
 // std::clamp for every value). Eight texels of a row at a time, without a branch on coverage: a
@@ -119,15 +118,11 @@ WRINKLE_CLONES void draw_depth(const DepthTri& d, int ry0, int ry1, int size, fl
   if (y0 > y1) return;
   const double z0 = t.z0, dzdx = t.dzdx, dzdy = t.dzdy, wx0 = t.wx[0], wy0 = t.wy[0],
                offset = d.offset;
-  const std::int64_t px = static_cast<std::int64_t>(x0) * raster::kSub + raster::kSub / 2,
-                     py = static_cast<std::int64_t>(y0) * raster::kSub + raster::kSub / 2;
   std::int64_t dx[3], dy[3], row[3];
-  for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    dx[i] = -(static_cast<std::int64_t>(t.sy[b]) - t.sy[a]) * raster::kSub;
-    dy[i] = (static_cast<std::int64_t>(t.sx[b]) - t.sx[a]) * raster::kSub;
-    row[i] = raster::edge(t.sx[a], t.sy[a], t.sx[b], t.sy[b], px, py) - t.bias[i];
-  }
+  raster::edge_functions(t, static_cast<std::int64_t>(x0) * raster::kSub + raster::kSub / 2,
+                         static_cast<std::int64_t>(y0) * raster::kSub + raster::kSub / 2, dx, dy,
+                         row);
+  for (int i = 0; i < 3; ++i) dx[i] *= raster::kSub, dy[i] *= raster::kSub;  // one texel
   const V8l lane = {0, 1, 2, 3, 4, 5, 6, 7};
   const V8d lane_d = {0, 1, 2, 3, 4, 5, 6, 7};
   const V8l sx0 = lane * dx[0], sx1 = lane * dx[1], sx2 = lane * dx[2];
@@ -153,10 +148,10 @@ WRINKLE_CLONES void draw_depth(const DepthTri& d, int ry0, int ry1, int size, fl
       e0 += 8 * dx[0], e1 += 8 * dx[1], e2 += 8 * dx[2];
     }
     for (; x <= x1; ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2])
-      if ((e0 | e1 | e2) >= 0) {
-        const double z = std::min(std::max(z0 + dzdx * ((x + 0.5) - wx0) + zy, 0.0), 1.0);
-        r[x] = std::min(r[x], static_cast<float>(z + offset));
-      }
+      if ((e0 | e1 | e2) >= 0)
+        r[x] = std::min(
+            r[x], static_cast<float>(raster::depth_at(z0, dzdx, dzdy, wx0, wy0, x + 0.5, y + 0.5) +
+                                     offset));
     row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
   }
 }

@@ -11,7 +11,6 @@
 #include "detail/pipeline.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
-#include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/threads.hpp"
 
 namespace wrinkle::detail::pipeline {
@@ -50,13 +49,6 @@ void Renderer::run() {
     if (l.shadow && (l.shadow_map_size < 1 || l.shadow_map_size > 16384))
       throw ArgumentError("render: a light's shadow_map_size must be 1 … 16384, got " +
                           std::to_string(l.shadow_map_size));
-  {  // the shadow maps' depths (a float a texel; six faces for a point light), before any is made
-    double bytes = 0;
-    for (const WorldLight& l : pass_.lights)
-      if (l.shadow)
-        bytes += (l.directional ? 1.0 : 6.0) * l.shadow_map_size * l.shadow_map_size * 4.0;
-    check_memory(static_cast<std::size_t>(bytes), "render: the depth of the shadow maps");
-  }
   prepare();
   build_shadows();
   setup_chunks();

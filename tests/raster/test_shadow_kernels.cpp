@@ -17,7 +17,7 @@ using wrinkle::detail::pipeline::DepthTri;
 
 namespace {
 
-// The definition: every center raster::scan_spans covers in rows [ry0, ry1] takes
+// The definition: every center raster::scan covers in rows [ry0, ry1] takes
 // min(depth, float(depth_at + offset)).
 void draw_reference(const DepthTri& d, int ry0, int ry1, int size, float* depth) {
   raster::scan(d.s, 0, ry0, size - 1, ry1, [&](int x, int y) {

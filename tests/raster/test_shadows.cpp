@@ -204,11 +204,13 @@ TEST_CASE("Shadow maps over the memory budget are refused before they are made",
   Scene s = make_scene(R"({"camera":{"view":[{"translate":[0,0,-4]}]},
     "lights":[{"position":[1,1,1],"shadow":true,"shadow_map_size":512}],
     "objects":[{"surface":{"type":"sphere","radius":1}}],"settings":{"width":8,"height":8}})");
-  // A point light's cube map: six faces of 512² floats, 6 MiB.
-  set_memory_budget(std::size_t{7} << 20);
+  // A point light's cube map: six faces of 512² floats, 6 MiB, the whole budget: the sphere's
+  // tessellation and framebuffer pass alone, and not beside the map.
+  set_memory_budget(std::size_t{6} << 20);
+  s.world.lights[0].shadow = false;
   CHECK_NOTHROW(render(s));
-  set_memory_budget(std::size_t{5} << 20);
-  CHECK_THROWS_WITH(render(s), Catch::Contains("render: the depth of the shadow maps needs 6 MiB"));
+  s.world.lights[0].shadow = true;
+  CHECK_THROWS_WITH(render(s), Catch::Contains("tessellations, framebuffer and shadow maps"));
   s.world.lights[0].directional = true;  // one face: 1 MiB
   CHECK_NOTHROW(render(s));
 }

@@ -251,43 +251,40 @@ inline double depth_at(const Setup& s, double x, double y) {
   return depth_at(s.z0, s.dzdx, s.dzdy, s.wx[0], s.wy[0], x, y);
 }
 
-/// Calls f(y, xa, xb) for every row of [ry0, ry1] whose covered pixel centers inside [rx0, rx1]
-/// are not none: they are the pixels xa..xb (inclusive). Edge functions are stepped
-/// incrementally in exact 64-bit integer arithmetic. A row's covered centers are one run: each
-/// edge's test is monotone along x (its function steps by a constant), and so is their
-/// conjunction; the row ends at the first uncovered center after the run.
-template <class F>
-inline void scan_spans(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
-  const int x0 = std::max(s.x0, rx0), x1 = std::min(s.x1, rx1);
-  const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
-  if (x0 > x1 || y0 > y1) return;
-  std::int64_t dx[3], dy[3], row[3];
-  const std::int64_t px = static_cast<std::int64_t>(x0) * kSub + kSub / 2,
-                     py = static_cast<std::int64_t>(y0) * kSub + kSub / 2;
+/// The three edge functions of s at the point (px, py) (in 1/256 pixel), less their top-left
+/// biases (a point is covered where all three are ≥ 0), and their steps per 1/256 pixel along x
+/// and y: exact 64-bit integers.
+inline void edge_functions(const Setup& s, std::int64_t px, std::int64_t py, std::int64_t (&ex)[3],
+                           std::int64_t (&ey)[3], std::int64_t (&value)[3]) {
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
-    dx[i] = -(static_cast<std::int64_t>(s.sy[b]) - s.sy[a]) * kSub;  // step in x
-    dy[i] = (static_cast<std::int64_t>(s.sx[b]) - s.sx[a]) * kSub;   // step in y
-    row[i] = edge(s.sx[a], s.sy[a], s.sx[b], s.sy[b], px, py) - s.bias[i];
-  }
-  for (int y = y0; y <= y1; ++y) {
-    std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    int x = x0;
-    while (x <= x1 && (e0 | e1 | e2) < 0) ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2];
-    const int xa = x;
-    while (x <= x1 && (e0 | e1 | e2) >= 0) ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2];
-    if (x > xa) f(y, xa, x - 1);
-    row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
+    ex[i] = -(static_cast<std::int64_t>(s.sy[b]) - s.sy[a]);
+    ey[i] = static_cast<std::int64_t>(s.sx[b]) - s.sx[a];
+    value[i] = edge(s.sx[a], s.sy[a], s.sx[b], s.sy[b], px, py) - s.bias[i];
   }
 }
 
 /// Calls f(x, y) for every covered pixel center inside [rx0, rx1] × [ry0, ry1] (inclusive), in
-/// rows from the bottom, left to right (scan_spans' runs).
+/// rows from the bottom, left to right. Edge functions are stepped incrementally in exact
+/// 64-bit integer arithmetic. A row's covered centers are one run: each edge's test is monotone
+/// along x (its function steps by a constant), and so is their conjunction; the row ends at the
+/// first uncovered center after the run.
 template <class F>
 inline void scan(const Setup& s, int rx0, int ry0, int rx1, int ry1, F&& f) {
-  scan_spans(s, rx0, ry0, rx1, ry1, [&f](int y, int xa, int xb) {
-    for (int x = xa; x <= xb; ++x) f(x, y);
-  });
+  const int x0 = std::max(s.x0, rx0), x1 = std::min(s.x1, rx1);
+  const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
+  if (x0 > x1 || y0 > y1) return;
+  std::int64_t dx[3], dy[3], row[3];
+  edge_functions(s, static_cast<std::int64_t>(x0) * kSub + kSub / 2,
+                 static_cast<std::int64_t>(y0) * kSub + kSub / 2, dx, dy, row);
+  for (int i = 0; i < 3; ++i) dx[i] *= kSub, dy[i] *= kSub;  // steps of one pixel
+  for (int y = y0; y <= y1; ++y) {
+    std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    int x = x0;
+    while (x <= x1 && (e0 | e1 | e2) < 0) ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2];
+    for (; x <= x1 && (e0 | e1 | e2) >= 0; ++x, e0 += dx[0], e1 += dx[1], e2 += dx[2]) f(x, y);
+    row[0] += dy[0], row[1] += dy[1], row[2] += dy[2];
+  }
 }
 
 /// Calls f(x, y, mask) for every pixel inside [rx0, rx1] × [ry0, ry1] (inclusive) with a
@@ -303,16 +300,12 @@ inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, 
   const int y0 = std::max(s.y0, ry0), y1 = std::min(s.y1, ry1);
   if (x0 > x1 || y0 > y1) return;
   const int n = N > 0 ? N : pattern.count;
-  std::int64_t dx[3], dy[3], row[3], off[3][8];
-  const std::int64_t px = static_cast<std::int64_t>(x0) * kSub,
-                     py = static_cast<std::int64_t>(y0) * kSub;
+  std::int64_t ex[3], ey[3], dx[3], dy[3], row[3], off[3][8];
+  edge_functions(s, static_cast<std::int64_t>(x0) * kSub, static_cast<std::int64_t>(y0) * kSub, ex,
+                 ey, row);
   for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    const std::int64_t ex = -(static_cast<std::int64_t>(s.sy[b]) - s.sy[a]),
-                       ey = static_cast<std::int64_t>(s.sx[b]) - s.sx[a];
-    dx[i] = ex * kSub, dy[i] = ey * kSub;
-    row[i] = edge(s.sx[a], s.sy[a], s.sx[b], s.sy[b], px, py) - s.bias[i];
-    for (int k = 0; k < n; ++k) off[i][k] = ex * pattern.x[k] + ey * pattern.y[k];
+    dx[i] = ex[i] * kSub, dy[i] = ey[i] * kSub;
+    for (int k = 0; k < n; ++k) off[i][k] = ex[i] * pattern.x[k] + ey[i] * pattern.y[k];
   }
 #if defined(__SSE2__)
   if constexpr (N >= 2 && N % 2 == 0) {
