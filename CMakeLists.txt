@@ -34,7 +34,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 find_package(OpenSubdiv 3.4 REQUIRED)  # cmake/FindOpenSubdiv.cmake: Debian's config file is broken
 find_package(OpenMesh REQUIRED)        # no version: Debian ships no version file
-pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)  # PNG decoding
+find_package(ZLIB REQUIRED)            # PNG encoding: deflate in parallel strips
 find_package(OpenEXR 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)       # Debian's shared libtinygltf: glTF 2.0 import and export
 find_package(OpenMP REQUIRED)          # GCC's libgomp: the renderer's tiles

@@ -5,9 +5,19 @@
 //
 //   build/release/bench/bench_render --benchmark_counters_tabular=true
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "wrinkle/wrinkle.hpp"
 
@@ -229,6 +239,94 @@ BENCHMARK(BM_render_msaa)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3)
     ->UseManualTime();
+
+// --- Whole processes (issue 20) ---------------------------------------------------------
+
+// Runs argv[0] with argv, stdout to /dev/null and stderr to `log`; returns its wall time in ms
+// (start to exit), or a negative value if it could not start or failed.
+double run_process(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const auto t0 = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  if (err != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return -1;
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Each iteration, in turn: the whole `wrinkle render` process for the scene, PNG written
+// (--threads 2); Mesa llvmpipe's whole process for the same scene and its PNG, through the same
+// PNG writer (tests/gl/gl_agreement --render: the library's tessellation and vertices, the
+// shading in GLSL, LLVM's JIT included; llvmpipe's own threads, one per core); and one warm
+// frame in this process (2 threads, a RenderCache). Counters: both processes' wall times and
+// their ratio (goal ≤ 0.5), the render time the CLI reports for its fresh process, and that
+// against the warm frame (goal ≤ 1.5). The manual time is the wrinkle process's.
+void BM_process(benchmark::State& state) {
+  const std::string cli = WRINKLE_BENCH_CLI, mesa = WRINKLE_BENCH_MESA;
+  if (cli.empty()) {
+    state.SkipWithError("the CLI was not built (WRINKLE_BUILD_APPS=OFF)");
+    return;
+  }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(::getpid());
+  const std::string png = (dir / ("wrinkle-bench-process-" + tag + ".png")).string();
+  const std::string log = (dir / ("wrinkle-bench-process-" + tag + ".log")).string();
+  Scene s = scene();
+  s.settings.threads = 2;
+  RenderCache cache;
+  Rgba8Image img;
+  for (int k = 0; k < 3; ++k) render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache);
+  double ours = 0, theirs = 0, fresh = 0, warm = 0;
+  int mesa_runs = 0;
+  for (auto _ : state) {
+    const double t =
+        run_process({cli, "render", WRINKLE_BENCH_SCENE, "-o", png, "--threads", "2"}, log);
+    if (t < 0) {
+      state.SkipWithError("wrinkle render failed");
+      break;
+    }
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch m;
+    const std::string said = text.str();
+    if (!std::regex_search(said, m, std::regex(R"(in ([0-9.]+) ms)"))) {
+      state.SkipWithError("wrinkle render did not report its time");
+      break;
+    }
+    state.SetIterationTime(t / 1000);
+    ours += t;
+    fresh += std::stod(m[1]);
+    if (!mesa.empty()) {
+      const double g = run_process({mesa, WRINKLE_BENCH_SCENE, "--render", png}, log);
+      if (g > 0) theirs += g, ++mesa_runs;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache);
+    warm +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::remove(png.c_str());
+  std::remove(log.c_str());
+  const double n = static_cast<double>(state.iterations());
+  state.counters["wrinkle_ms"] = ours / n;
+  if (mesa_runs > 0) {
+    state.counters["mesa_ms"] = theirs / mesa_runs;
+    state.counters["wrinkle/mesa"] = (ours / n) / (theirs / mesa_runs);
+  }
+  state.counters["fresh_render_ms"] = fresh / n;
+  state.counters["warm_ms"] = warm / n;
+  state.counters["fresh/warm"] = fresh / warm;
+}
+BENCHMARK(BM_process)->Unit(benchmark::kMillisecond)->MinTime(5)->UseManualTime();
 
 }  // namespace
 

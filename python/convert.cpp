@@ -88,12 +88,14 @@ py::array converted(py::handle obj, const char* name) {
   }
 }
 
-// A 1-D float64 view of `obj`: the array itself when it is already contiguous float64.
+// A 1-D float64 view of `obj`: the array itself when it is already contiguous float64. The
+// dtype is compared by value (==), not identity: an unpickled array (a multiprocessing worker's
+// argument) carries an equal float64 dtype that is another object.
 DArray as_1d(py::handle obj, const char* name) {
   DArray a;
   if (py::isinstance<py::array>(obj)) {
     const auto in = py::reinterpret_borrow<py::array>(obj);
-    if (!in.dtype().is(py::dtype::of<double>()))
+    if (!in.dtype().equal(py::dtype::of<double>()))
       throw py::value_error(std::string(name) + ": expected a float64 array, got dtype " +
                             py::str(in.dtype()).cast<std::string>() +
                             " (use numpy.asarray(x, dtype=float))");

@@ -133,7 +133,7 @@ py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle 
 // (n, 3) float64 view, zero-copy when contiguous.
 DArray as_n3(py::handle obj, const char* name) {
   if (py::isinstance<py::array>(obj) &&
-      !py::reinterpret_borrow<py::array>(obj).dtype().is(py::dtype::of<double>()))
+      !py::reinterpret_borrow<py::array>(obj).dtype().equal(py::dtype::of<double>()))
     throw py::value_error(std::string(name) + ": expected a float64 array");
   const DArray a =
       DArray::ensure(py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj)

@@ -51,9 +51,9 @@ wrinkle_layer(bump
 target_link_libraries(wrinkle_bump PUBLIC wrinkle_surface)
 
 wrinkle_layer(texture
-  SOURCES texture/image.cpp texture/sampler.cpp texture/height_map.cpp texture/solid.cpp
+  SOURCES texture/image.cpp texture/png_encode.cpp texture/sampler.cpp texture/height_map.cpp texture/solid.cpp
           texture/normal_map.cpp texture/tangents.cpp texture/atlas_bake.cpp
-  LINK PkgConfig::SPNG OpenEXR::OpenEXR OpenMP::OpenMP_CXX)
+  LINK PkgConfig::SPNG ZLIB::ZLIB OpenEXR::OpenEXR OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_texture PUBLIC wrinkle_bump)
 
 wrinkle_layer(raster

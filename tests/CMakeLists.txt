@@ -24,6 +24,7 @@ add_executable(wrinkle_tests
   scene/test_spec.cpp
   bump/test_tessellate.cpp
   texture/test_image.cpp
+  texture/test_png_encode.cpp
   texture/test_sampler.cpp
   texture/test_height_map.cpp
   texture/test_solid.cpp
@@ -44,7 +45,7 @@ target_include_directories(wrinkle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wrinkle_tests PRIVATE WRINKLE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # OpenEXR directly too: one test writes an EXR header no wrinkle writer would produce.
 target_link_libraries(wrinkle_tests PRIVATE wrinkle::wrinkle Catch2::Catch2WithMain OpenEXR::OpenEXR
-                      TinyGLTF::TinyGLTF wrinkle_flags)
+                      TinyGLTF::TinyGLTF ZLIB::ZLIB wrinkle_flags)
 # catch_discover_tests splits names at ';' — a test named "a; b" would be registered as "a",
 # match nothing and pass without running. Refuse such names at configure time.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

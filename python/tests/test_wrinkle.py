@@ -289,6 +289,25 @@ class ZeroCopy(unittest.TestCase):
 
 
 
+def torus_waves_normals(u, v):  # a module-level function: multiprocessing pickles it by name
+    return wrinkle.normals(TORUS, WAVES, u, v)
+
+
+class Fork(unittest.TestCase):
+    def test_multiprocessing_fork_after_a_parallel_call(self):
+        """A worker forked after a parallel call in the parent (multiprocessing's default start
+        method on Linux) used to wait forever on OpenMP's pool; it now runs on one thread. Its
+        arguments arrive unpickled, with a float64 dtype equal to numpy's but not the same object,
+        which the module refused ("expected a float64 array, got dtype float64")."""
+        import multiprocessing
+        u, v = random_uv(200000, 8)
+        parent = wrinkle.normals(TORUS, WAVES, u, v)  # OpenMP's pool now exists in this process
+        with multiprocessing.get_context("fork").Pool(2) as pool:
+            result = pool.apply_async(torus_waves_normals, (u, v))
+            child = result.get(timeout=120)
+        self.assertTrue(np.array_equal(parent, child))
+
+
 class RefusesNonFinite(unittest.TestCase):
     """Issue 15.2: NaN and inf were accepted (normals (0, 0, 1), bound pi); numpy scalars in specs
     raised 'not JSON serializable'."""

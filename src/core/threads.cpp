@@ -5,11 +5,19 @@
 #include <cstdlib>
 
 #include <omp.h>
+#include <pthread.h>
 
 namespace wrinkle::core {
 
 namespace {
 std::atomic<int> g_threads{0};
+
+// A child of fork() has one thread, but libgomp's pool in it still names the parent's threads:
+// its next parallel region waits for them forever (a Python multiprocessing worker started by
+// fork after a batch call in the parent, a test's forked writer). Children therefore run every
+// parallel call on their one thread; results are the same at any thread count.
+std::atomic<bool> g_forked{false};
+const int g_atfork = pthread_atfork(nullptr, nullptr, [] { g_forked.store(true); });
 
 int from_environment() {
   const char* e = std::getenv("WRINKLE_THREADS");
@@ -26,6 +34,7 @@ int from_environment() {
 }  // namespace
 
 int thread_count(int requested) {
+  if (g_forked.load()) return 1;
   if (requested > 0) return requested;
   if (const int n = g_threads.load(); n > 0) return n;
   static const int env = from_environment();

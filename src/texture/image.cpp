@@ -18,6 +18,7 @@
 #include "../core/detail/atomic_write.hpp"
 #include "../core/detail/memory.hpp"
 #include "../core/detail/path.hpp"
+#include "detail/png_encode.hpp"
 #include "wrinkle/core/limits.hpp"
 
 namespace wrinkle::texture {
@@ -148,52 +149,8 @@ Image read_png(const std::string& path, ImageInfo* info) {
   return decode_png_bytes(file.data(), file.size(), path, info);
 }
 
-std::vector<unsigned char> encode_png_bytes(const std::string& path, const Image& img, int bits) {
-  if (bits != 8 && bits != 16)
-    throw ImageError(path + ": PNG bit depth must be 8 or 16, got " + std::to_string(bits));
-  const int w = img.width(), h = img.height(), ch = img.channels();
-  const int color[4] = {SPNG_COLOR_TYPE_GRAYSCALE, SPNG_COLOR_TYPE_GRAYSCALE_ALPHA,
-                        SPNG_COLOR_TYPE_TRUECOLOR, SPNG_COLOR_TYPE_TRUECOLOR_ALPHA};
-  const double maxv = bits == 16 ? 65535.0 : 255.0;
-  const std::size_t bytes = static_cast<std::size_t>(bits / 8);
-  std::vector<unsigned char> raw;
-  detail::resize_huge(raw, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
-                               static_cast<std::size_t>(ch) * bytes);
-  std::size_t k = 0;
-  for (int y = h - 1; y >= 0; --y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < ch; ++c) {
-        const double v = std::clamp(static_cast<double>(img.at(x, y, c)), 0.0, 1.0);
-        const auto q = static_cast<std::uint32_t>(std::lround(v * maxv));
-        if (bits == 16) {  // SPNG_FMT_PNG samples are host-endian (only SPNG_FMT_RAW is big-endian)
-          const auto s16 = static_cast<std::uint16_t>(q);
-          std::memcpy(raw.data() + k, &s16, 2);
-          k += 2;
-        } else {
-          raw[k++] = static_cast<unsigned char>(q);
-        }
-      }
-  Spng ctx(spng_ctx_new(SPNG_CTX_ENCODER));
-  spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
-  spng_ihdr ihdr{};
-  ihdr.width = static_cast<std::uint32_t>(w);
-  ihdr.height = static_cast<std::uint32_t>(h);
-  ihdr.bit_depth = static_cast<std::uint8_t>(bits);
-  ihdr.color_type = static_cast<std::uint8_t>(color[ch - 1]);
-  int err = spng_set_ihdr(ctx.get(), &ihdr);
-  if (!err)
-    err = spng_encode_image(ctx.get(), raw.data(), raw.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
-  if (err) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
-  std::size_t size = 0;
-  void* png = spng_get_png_buffer(ctx.get(), &size, &err);
-  if (!png) throw ImageError(path + ": PNG encoding failed (" + spng_strerror(err) + ")");
-  const std::unique_ptr<void, decltype(&std::free)> owned(png, &std::free);
-  const auto* first = static_cast<const unsigned char*>(png);
-  return std::vector<unsigned char>(first, first + size);
-}
-
 void write_png_file(const std::string& path, const Image& img, int bits) {
-  const std::vector<unsigned char> png = encode_png_bytes(path, img, bits);
+  const std::vector<unsigned char> png = detail::encode_png(img, bits, path);
   detail::write_atomically<ImageError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ImageError(path + ": cannot create (is the folder writable?)");
@@ -428,7 +385,7 @@ void write_png(const std::string& path, const Image& image, int bits) {
 
 std::vector<unsigned char> encode_png(const Image& image, int bits, const std::string& name) {
   if (image.empty()) throw ImageError(name + ": empty image");
-  return encode_png_bytes(name, image, bits);
+  return detail::encode_png(image, bits, name);
 }
 
 void write_exr(const std::string& path, const Image& image) {

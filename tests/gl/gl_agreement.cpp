@@ -1,4 +1,6 @@
 // gl_agreement SCENE.json [--save DIR]: the renderer against Mesa's llvmpipe (issue 19).
+// gl_agreement SCENE.json --render OUT.png: llvmpipe's 1x frame only, written as a PNG with
+//   the library's writer; bench_render times this whole process against `wrinkle render`.
 //
 // Draws the scene (a torus with a waves bump, first-order normals, Blinn-Phong with point
 // lights: what bench/scenes/torus_bump.json holds) with OpenGL 3.3 core on llvmpipe through a
@@ -254,11 +256,12 @@ void save(const std::string& path, const std::vector<std::uint8_t>& px, int W, i
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: gl_agreement SCENE.json [--save DIR]\n");
+    std::fprintf(stderr, "usage: gl_agreement SCENE.json [--save DIR | --render OUT.png]\n");
     return 2;
   }
   const std::string scene_path = argv[1];
   const std::string save_dir = argc >= 4 && std::string(argv[2]) == "--save" ? argv[3] : "";
+  const std::string render_to = argc >= 4 && std::string(argv[2]) == "--render" ? argv[3] : "";
   try {
     std::ifstream in(scene_path);
     if (!in) throw std::runtime_error("cannot read " + scene_path);
@@ -335,6 +338,10 @@ int main(int argc, char** argv) {
                   static_cast<float>(l.position.y()), static_cast<float>(l.position.z()));
       glUniform3f(uniform(("light_color" + k).c_str()), static_cast<float>(l.color.x()),
                   static_cast<float>(l.color.y()), static_cast<float>(l.color.z()));
+    }
+    if (!render_to.empty()) {
+      save(render_to, draw(vertices, indices, program, W, H, 1, false, st.clear), W, H);
+      return 0;
     }
     const auto ours = [&](int samples, bool srgb) {
       RenderSettings s = st;

@@ -4,6 +4,8 @@
 #include <random>
 
 #include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "test_common.hpp"
 
@@ -119,4 +121,41 @@ TEST_CASE("Tessellation, MikkTSpace and atlas bakes give the same bits on 1, 2 a
     CHECK(r.bake.texel == one.bake.texel);
     CHECK(same_bits(r.bake.normal, one.bake.normal));
   }
+}
+
+TEST_CASE("A fork()ed child runs parallel calls on one thread, with the parent's bits",
+          "[parallel]") {
+  // libgomp's pool does not survive fork(): before thread_count returned 1 in a child, the
+  // child's first parallel region after the parent's waited forever (a forked test writer hung).
+  const Threads t(2);
+  Image img(400, 300, 4);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> U(0, 1);
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      for (int c = 0; c < 4; ++c) img.at(x, y, c) = U(rng);
+  const std::vector<unsigned char> parent = encode_png(img, 8, "parent");  // the pool now exists
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::alarm(60);  // a hang fails the test (SIGALRM) instead of stalling the suite
+    const int one = thread_count(4);
+    const std::vector<unsigned char> child = encode_png(img, 8, "child");
+    const bool ok = one == 1 && child == parent;
+    const char c = ok ? 'y' : 'n';
+    ::_exit(::write(fds[1], &c, 1) == 1 ? 0 : 3);
+  }
+  ::close(fds[1]);
+  char c = 0;
+  const ssize_t got = ::read(fds[0], &c, 1);
+  ::close(fds[0]);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  CHECK(WIFEXITED(status));
+  CHECK(got == 1);
+  CHECK(c == 'y');
+  CHECK(thread_count() == 2);  // the parent is unchanged
 }

@@ -8,7 +8,8 @@ inline namespace core {
 
 /// The threads a call uses: `requested` if positive (an options struct's `threads` field);
 /// else set_default_threads()'s value; else the environment variable WRINKLE_THREADS (a
-/// positive integer); else every hardware thread.
+/// positive integer); else every hardware thread. Always 1 in a child of fork() (OpenMP's
+/// thread pool does not survive a fork: a parallel region there would wait forever).
 int thread_count(int requested = 0);
 /// Sets the default for the process (what a `threads` field of 0 means); 0 returns to
 /// WRINKLE_THREADS or every hardware thread.

@@ -12,9 +12,14 @@
 namespace wrinkle::detail {
 
 /// Runs body(i) for i in [0, n) on `threads` threads (dynamic schedule); the first exception
-/// thrown by any iteration is rethrown on the caller's thread after the loop.
+/// thrown by any iteration is rethrown on the caller's thread after the loop. One thread or one
+/// item runs in order on this thread, without an OpenMP region.
 template <class Body>
 void parallel_for(int n, int threads, Body&& body) {
+  if (threads <= 1 || n <= 1) {  // no OpenMP region: the only safe way in a fork()ed child
+    for (int i = 0; i < n; ++i) body(i);
+    return;
+  }
   std::exception_ptr error;
   std::mutex m;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)

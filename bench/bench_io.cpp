@@ -1,9 +1,13 @@
-// Parser throughput: every reader of user input on large valid inputs, reported as bytes per
-// second of input (Google Benchmark's bytes_per_second). The hardening promise is "no parser
-// spends more than about a second per megabyte": every figure here must stay above 1 MB/s.
-// Inputs are generated at start-up into a temporary folder (nothing shipped).
+// Input and output throughput.
+// - Readers: every reader of user input on large valid inputs, reported as bytes per second of
+//   input (Google Benchmark's bytes_per_second). The hardening promise is "no parser spends
+//   more than about a second per megabyte": every figure here must stay above 1 MB/s. Inputs are
+//   generated at start-up into a temporary folder (nothing shipped).
+// - PNG writing: the benchmark scene's 1080p frame and a 1024² noise image, through the
+//   library's encoder (its default and the alternatives it was chosen from) and through
+//   libspng's defaults (the encoder before it), with the file size as a counter.
 //
-//   build/release/bench/bench_parsers
+//   build/release/bench/bench_io [--benchmark_filter=Png]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,9 +18,11 @@
 #include <string>
 
 #include <benchmark/benchmark.h>
+#include <spng.h>
 #include <unistd.h>
 
 #include "../apps/commands/point_input.hpp"
+#include "../src/texture/detail/png_encode.hpp"
 #include "wrinkle/wrinkle.hpp"
 
 namespace {
@@ -223,6 +229,94 @@ void BM_EvalLines(benchmark::State& state) {
                           static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_EvalLines)->Unit(benchmark::kMillisecond);
+
+// --- PNG writing ------------------------------------------------------------------------
+
+// The frame of bench_render's scene (1920 × 1080 RGBA), or a 1024² RGBA image of uniform noise
+// (incompressible: deflate's worst case).
+const Image& png_image(bool frame) {
+  static const Image scene = [] {
+    return render(make_scene(read_spec_argument(std::string("@") + WRINKLE_BENCH_SCENE)));
+  }();
+  static const Image noise = [] {
+    Image img(1024, 1024, 4);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x)
+        for (int c = 0; c < 4; ++c) img.at(x, y, c) = U(rng);
+    return img;
+  }();
+  return frame ? scene : noise;
+}
+
+// The encoder before this one: the samples quantized with lround on one thread, then libspng
+// with its defaults (zlib level 6, the five-filter heuristic, one deflate stream).
+std::size_t libspng_png(const Image& img) {
+  const int w = img.width(), h = img.height(), ch = img.channels();
+  std::vector<unsigned char> raw(static_cast<std::size_t>(w) * h * ch);
+  std::size_t k = 0;
+  for (int y = h - 1; y >= 0; --y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < ch; ++c)
+        raw[k++] = static_cast<unsigned char>(
+            std::lround(std::clamp(static_cast<double>(img.at(x, y, c)), 0.0, 1.0) * 255.0));
+  spng_ctx* ctx = spng_ctx_new(SPNG_CTX_ENCODER);
+  spng_set_option(ctx, SPNG_ENCODE_TO_BUFFER, 1);
+  spng_ihdr ihdr{};
+  ihdr.width = static_cast<std::uint32_t>(w);
+  ihdr.height = static_cast<std::uint32_t>(h);
+  ihdr.bit_depth = 8;
+  ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;
+  spng_set_ihdr(ctx, &ihdr);
+  spng_encode_image(ctx, raw.data(), raw.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+  std::size_t size = 0;
+  int err = 0;
+  std::free(spng_get_png_buffer(ctx, &size, &err));
+  spng_ctx_free(ctx);
+  return size;
+}
+
+void BM_PngLibspng(benchmark::State& state) {
+  const Image& img = png_image(state.range(0) != 0);
+  std::size_t size = 0;
+  for (auto _ : state) size = libspng_png(img);
+  state.counters["bytes"] = static_cast<double>(size);
+}
+BENCHMARK(BM_PngLibspng)
+    ->ArgName("frame")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Arguments: frame (1) or noise (0), threads, zlib level, filters (6: sub|up, 31: all five).
+void BM_PngWrinkle(benchmark::State& state) {
+  const Image& img = png_image(state.range(0) != 0);
+  detail::PngEncoding how;
+  how.threads = static_cast<int>(state.range(1));
+  how.level = static_cast<int>(state.range(2));
+  how.filters = static_cast<int>(state.range(3));
+  std::size_t size = 0;
+  for (auto _ : state) size = detail::encode_png(img, 8, "bench", how).size();
+  state.counters["bytes"] = static_cast<double>(size);
+}
+// The default (level 4, sub|up) on 1 and 2 threads, then the alternatives on 2 threads.
+BENCHMARK(BM_PngWrinkle)
+    ->ArgNames({"frame", "threads", "level", "filters"})
+    ->Args({1, 1, 4, 6})
+    ->Args({1, 2, 4, 6})
+    ->Args({0, 1, 4, 6})
+    ->Args({0, 2, 4, 6})
+    ->Args({1, 2, 1, 6})
+    ->Args({1, 2, 3, 6})
+    ->Args({1, 2, 5, 6})
+    ->Args({1, 2, 6, 6})
+    ->Args({1, 2, 3, 31})
+    ->Args({1, 2, 4, 31})
+    ->Args({1, 2, 6, 31})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
