@@ -1,7 +1,7 @@
 # The Python module `wrinkle` (pybind11), built against Debian's /usr/bin/python3.
 add_library(wrinkle_python MODULE module.cpp convert.cpp geometry.cpp images.cpp render.cpp
   assets.cpp)
-target_link_libraries(wrinkle_python PRIVATE pybind11::module wrinkle::wrinkle wrinkle_flags)
+target_link_libraries(wrinkle_python PRIVATE pybind11::module wrinkle::wrinkle OpenMP::OpenMP_CXX wrinkle_flags)
 pybind11_extension(wrinkle_python)
 set_target_properties(wrinkle_python PROPERTIES
   OUTPUT_NAME wrinkle

@@ -32,13 +32,14 @@ py::dict summary(const AngleSummary& s) {
 
 py::dict engine_loss_dict(py::handle surface, py::handle bump, int resolution, int map_size,
                           const std::string& convention, bool displace, std::size_t points,
-                          unsigned seed) {
+                          unsigned seed, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const DisplacementPtr b = optional_bump(bump);
   if (map_size < 16 || map_size > 16384)
     throw py::value_error("map_size: must be from 16 to 16384, got " + std::to_string(map_size));
   EngineAssetOptions o = asset_options(resolution, map_size, convention, displace, true);
   o.map.method = reference_method(s.set);
+  o.threads = batch(threads).threads;
   EngineLossReport r;
   std::size_t vertices = 0, triangles = 0;
   {
@@ -64,7 +65,8 @@ py::dict engine_loss_dict(py::handle surface, py::handle bump, int resolution, i
 }
 
 void export_gltf(const std::string& path, py::handle surface, py::handle bump, int resolution,
-                 int map_size, int map_bits, const std::string& convention, bool displace) {
+                 int map_size, int map_bits, const std::string& convention, bool displace,
+                 int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const DisplacementPtr b = optional_bump(bump);
   if (displace && !b) throw py::value_error("displace: needs a bump");
@@ -79,6 +81,7 @@ void export_gltf(const std::string& path, py::handle surface, py::handle bump, i
     throw py::value_error("map_bits: must be 8 or 16, got " + std::to_string(map_bits));
   EngineAssetOptions o = asset_options(resolution, map_size, convention, displace, false);
   o.map.method = reference_method(s.set);
+  o.threads = batch(threads).threads;
   py::gil_scoped_release release;
   EngineAsset asset = make_engine_asset(s.set, b, o);
   GltfExport out;
@@ -94,8 +97,9 @@ void bind_assets(py::module_& m) {
   m.def("engine_loss", &engine_loss_dict, py::arg("surface"), py::arg("bump") = py::none(),
         py::arg("resolution") = 16, py::arg("map_size") = 1024, py::arg("convention") = "opengl",
         py::arg("displace") = false, py::arg("points") = 65536, py::arg("seed") = 1,
+        py::arg("threads") = 0,
         "engine_loss(surface, bump=None, resolution=16, map_size=1024, convention='opengl',\n"
-        "            displace=False, points=65536, seed=1) -> dict\n\n"
+        "            displace=False, points=65536, seed=1, threads=0) -> dict\n\n"
         "How far a glTF engine's normal is from the exact one on the mesh and map that\n"
         "`export` writes (as `wrinkle export --report`). Each entry is a dict of 'max',\n"
         "'median', 'p99' (radians) and 'count':\n"
@@ -109,9 +113,9 @@ void bind_assets(py::module_& m) {
         "normals on a triangle mesh), 'texels', 'vertices', 'triangles'.");
   m.def("export", &export_gltf, py::arg("path"), py::arg("surface"), py::arg("bump") = py::none(),
         py::arg("resolution") = 16, py::arg("map_size") = 0, py::arg("map_bits") = 8,
-        py::arg("convention") = "opengl", py::arg("displace") = false,
+        py::arg("convention") = "opengl", py::arg("displace") = false, py::arg("threads") = 0,
         "export(path, surface, bump=None, resolution=16, map_size=0, map_bits=8,\n"
-        "       convention='opengl', displace=False)\n\n"
+        "       convention='opengl', displace=False, threads=0)\n\n"
         "Writes the surface as glTF 2.0 (.glb or .gltf), as `wrinkle export`: the welded mesh at\n"
         "`resolution` cells a face side with its atlas UVs and MikkTSpace tangents, and with\n"
         "map_size > 0 a normal map baked against that mesh's own frame. A bump needs map_size\n"

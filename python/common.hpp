@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -50,6 +51,15 @@ std::vector<int> as_faces(const SurfaceSet& s, py::handle face, std::size_t n);
 py::array_t<double> vec3_array(std::size_t n);
 std::span<Vec3> as_vec3(py::array_t<double>& a);
 NormalMethod method_from(const std::string& name);
+
+// --- threads (convert.cpp) ------------------------------------------------------------------
+
+/// The `threads=` argument of every array function: 0 for WRINKLE_THREADS, else all cores;
+/// negative is a ValueError.
+BatchSettings batch(int threads);
+/// fn(i) for every i in [0, n) on batch(threads).threads threads, in fixed blocks; fn must not
+/// throw and each result may depend on its i alone, so the output is the same at any count.
+void for_each_index(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
 
 /// The enum value named `value` in `table`; ValueError "wrap: unknown value 'x' (a, b or c)".
 template <class E, std::size_t N>

@@ -1,4 +1,5 @@
 // Spec handles and array conversion for the Python module (declared in common.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -86,6 +87,29 @@ py::array converted(py::handle obj, const char* name) {
   } catch (const py::error_already_set& e) {
     throw py::value_error(std::string(name) + ": expected an array of numbers (" + e.what() + ")");
   }
+}
+
+BatchSettings batch(int threads) {
+  if (threads < 0)
+    throw py::value_error("threads: must be 0 (WRINKLE_THREADS, else all cores) or positive, got " +
+                          std::to_string(threads));
+  return BatchSettings{threads};
+}
+
+void for_each_index(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const int t = blocks > 1 ? thread_count(batch(threads).threads) : 1;
+  if (t <= 1) {  // no OpenMP region: one thread (and every fork()ed child) runs in order
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b)
+    for (std::size_t i = static_cast<std::size_t>(b) * kBlock,
+                     e = std::min(n, (static_cast<std::size_t>(b) + 1) * kBlock);
+         i < e; ++i)
+      fn(i);
 }
 
 // A 1-D float64 view of `obj`: the array itself when it is already contiguous float64. The

@@ -12,7 +12,7 @@ namespace {
 
 // displace_batch into a new (n, 3) array: the normals by `method`, or the points.
 py::array_t<double> displace(py::handle surface, py::handle bump, py::handle u, py::handle v,
-                             py::handle face, NormalMethod method, bool points) {
+                             py::handle face, NormalMethod method, bool points, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   const UV uv = as_uv(u, v);
@@ -22,28 +22,31 @@ py::array_t<double> displace(py::handle surface, py::handle bump, py::handle u, 
   {
     py::gil_scoped_release release;
     displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, method, points ? o : std::span<Vec3>{},
-                   points ? std::span<Vec3>{} : o);
+                   points ? std::span<Vec3>{} : o, PointMode::displaced, batch(threads));
   }
   return out;
 }
 
 py::array_t<double> normals(py::handle surface, py::handle bump, py::handle u, py::handle v,
-                            const std::string& method, py::handle face) {
-  return displace(surface, bump, u, v, face, method_from(method), false);
+                            const std::string& method, py::handle face, int threads) {
+  return displace(surface, bump, u, v, face, method_from(method), false, threads);
 }
 
 py::array_t<double> displaced_points(py::handle surface, py::handle bump, py::handle u,
-                                     py::handle v, py::handle face) {
-  return displace(surface, bump, u, v, face, NormalMethod::exact, true);
+                                     py::handle v, py::handle face, int threads) {
+  return displace(surface, bump, u, v, face, NormalMethod::exact, true, threads);
 }
 
-// Per-point evaluation on the right face (one batch call for one-face surfaces).
+// Per-point evaluation on the right face, on `threads` threads (one batch call for one-face
+// surfaces).
 template <class Fn>
-void for_points(const SurfaceSet& s, const std::vector<int>& faces, const UV& uv, Fn fn) {
-  for (std::size_t i = 0; i < uv.n; ++i) fn(i, s.face(faces.empty() ? 0 : faces[i]));
+void for_points(const SurfaceSet& s, const std::vector<int>& faces, const UV& uv, int threads,
+                Fn fn) {
+  for_each_index(uv.n, threads,
+                 [&](std::size_t i) { fn(i, s.face(faces.empty() ? 0 : faces[i])); });
 }
 
-py::dict sample(py::handle surface, py::handle u, py::handle v, py::handle face) {
+py::dict sample(py::handle surface, py::handle u, py::handle v, py::handle face, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const UV uv = as_uv(u, v);
   const std::vector<int> faces = as_faces(s.set, face, uv.n);
@@ -51,9 +54,9 @@ py::dict sample(py::handle surface, py::handle u, py::handle v, py::handle face)
   {
     py::gil_scoped_release release;
     if (faces.empty())
-      s.set.faces[0]->eval_batch(uv.su, uv.sv, samples);
+      s.set.faces[0]->eval_batch(uv.su, uv.sv, samples, batch(threads));
     else
-      for_points(s.set, faces, uv,
+      for_points(s.set, faces, uv, threads,
                  [&](std::size_t i, const Surface& f) { samples[i] = f.eval(uv.su[i], uv.sv[i]); });
   }
   py::dict d;
@@ -72,7 +75,7 @@ py::dict sample(py::handle surface, py::handle u, py::handle v, py::handle face)
   return d;
 }
 
-py::dict frame(py::handle surface, py::handle u, py::handle v, py::handle face) {
+py::dict frame(py::handle surface, py::handle u, py::handle v, py::handle face, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const UV uv = as_uv(u, v);
   const std::vector<int> faces = as_faces(s.set, face, uv.n);
@@ -85,7 +88,7 @@ py::dict frame(py::handle surface, py::handle u, py::handle v, py::handle face) 
   bool* od = deg.mutable_data();
   {
     py::gil_scoped_release release;
-    for_points(s.set, faces, uv, [&](std::size_t i, const Surface& surf) {
+    for_points(s.set, faces, uv, threads, [&](std::size_t i, const Surface& surf) {
       const SurfaceFrame f = surf.frame(uv.su[i], uv.sv[i]);
       on[i] = f.n, onu[i] = f.n_u, onv[i] = f.n_v;
       oJ[i] = f.J, oK[i] = f.K, oH[i] = f.H, od[i] = f.degenerate;
@@ -97,13 +100,13 @@ py::dict frame(py::handle surface, py::handle u, py::handle v, py::handle face) 
   return d;
 }
 
-py::dict bump_sample(py::handle bump, py::handle u, py::handle v) {
+py::dict bump_sample(py::handle bump, py::handle u, py::handle v, int threads) {
   const BumpHandle b = make_bump_handle(bump);
   const UV uv = as_uv(u, v);
   std::vector<BumpSample> samples(uv.n);
   {
     py::gil_scoped_release release;
-    b.ptr->eval_batch(uv.su, uv.sv, samples);
+    b.ptr->eval_batch(uv.su, uv.sv, samples, batch(threads));
   }
   py::array_t<double> d(static_cast<py::ssize_t>(uv.n)), du(static_cast<py::ssize_t>(uv.n)),
       dv(static_cast<py::ssize_t>(uv.n));
@@ -116,7 +119,7 @@ py::dict bump_sample(py::handle bump, py::handle u, py::handle v) {
 }
 
 py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle u, py::handle v,
-                                py::handle face) {
+                                py::handle face, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   const UV uv = as_uv(u, v);
@@ -125,7 +128,7 @@ py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle 
   const std::span<double> o(out.mutable_data(), uv.n);
   {
     py::gil_scoped_release release;
-    first_order_error_bound_batch(s.set, b.ptr, faces, uv.su, uv.sv, o);
+    first_order_error_bound_batch(s.set, b.ptr, faces, uv.su, uv.sv, o, batch(threads));
   }
   return out;
 }
@@ -143,7 +146,7 @@ DArray as_n3(py::handle obj, const char* name) {
   return a;
 }
 
-py::array_t<double> angle_between_arrays(py::handle a, py::handle b) {
+py::array_t<double> angle_between_arrays(py::handle a, py::handle b, int threads) {
   const DArray x = as_n3(a, "a"), y = as_n3(b, "b");
   if (x.shape(0) != y.shape(0)) throw py::value_error("a and b must have the same number of rows");
   const std::size_t n = static_cast<std::size_t>(x.shape(0));
@@ -153,17 +156,21 @@ py::array_t<double> angle_between_arrays(py::handle a, py::handle b) {
   const Vec3* px = reinterpret_cast<const Vec3*>(x.data());
   const Vec3* py_ = reinterpret_cast<const Vec3*>(y.data());
   double* o = out.mutable_data();
-  for (std::size_t i = 0; i < n; ++i) o[i] = wrinkle::angle_between(px[i], py_[i]);
+  {
+    py::gil_scoped_release release;
+    for_each_index(n, threads,
+                   [&](std::size_t i) { o[i] = wrinkle::angle_between(px[i], py_[i]); });
+  }
   return out;
 }
 
-py::dict accuracy(py::handle surface, py::handle bump, int grid) {
+py::dict accuracy(py::handle surface, py::handle bump, int grid, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   AccuracyReport r;
   {
     py::gil_scoped_release release;
-    r = accuracy_study(s.set, b.ptr, grid);
+    r = accuracy_study(s.set, b.ptr, grid, batch(threads));
   }
   const auto stats = [](const AngleStats& a) {
     py::dict d;
@@ -216,42 +223,46 @@ void bind_geometry(py::module_& m) {
   m.def("bump", &make_bump_handle, py::arg("spec"),
         "bump(spec) -> Bump\n\nBuilds a displacement once from a spec dict (or JSON text).");
   m.def("normals", &normals, py::arg("surface"), py::arg("bump"), py::arg("u"), py::arg("v"),
-        py::arg("method") = "exact", py::arg("face") = py::none(),
-        "normals(surface, bump, u, v, method='exact', face=None) -> (n, 3) float64\n\n"
+        py::arg("method") = "exact", py::arg("face") = py::none(), py::arg("threads") = 0,
+        "normals(surface, bump, u, v, method='exact', face=None, threads=0) -> (n, 3) float64\n\n"
         "Unit normals of the displaced surface p + d n at (u[i], v[i]). method: 'exact',\n"
         "'first-order' (Blinn), 'surface-gradient' (Mikkelsen), 'finite-difference' (oracle),\n"
         "'none' (the undisplaced n) or 'course-printed' (the course's wrong-signed formula).\n"
         "face: (n,) integer ptex face indices, required for subdivision surfaces.\n"
         "Identical, bit for bit, to `wrinkle eval` on the same inputs.");
   m.def("displaced_points", &displaced_points, py::arg("surface"), py::arg("bump"), py::arg("u"),
-        py::arg("v"), py::arg("face") = py::none(),
-        "displaced_points(surface, bump, u, v, face=None) -> (n, 3) float64\n\nThe points p + d n, "
+        py::arg("v"), py::arg("face") = py::none(), py::arg("threads") = 0,
+        "displaced_points(surface, bump, u, v, face=None, threads=0) -> (n, 3) float64\n\nThe "
+        "points p + d n, "
         "model units.");
   m.def("sample", &sample, py::arg("surface"), py::arg("u"), py::arg("v"),
-        py::arg("face") = py::none(),
-        "sample(surface, u, v, face=None) -> dict\n\n"
+        py::arg("face") = py::none(), py::arg("threads") = 0,
+        "sample(surface, u, v, face=None, threads=0) -> dict\n\n"
         "'p', 'p_u', 'p_v', 'p_uu', 'p_uv', 'p_vv': (n, 3) float64, the surface and its exact\n"
         "first and second partial derivatives.");
   m.def("frame", &frame, py::arg("surface"), py::arg("u"), py::arg("v"),
-        py::arg("face") = py::none(),
-        "frame(surface, u, v, face=None) -> dict\n\n"
+        py::arg("face") = py::none(), py::arg("threads") = 0,
+        "frame(surface, u, v, face=None, threads=0) -> dict\n\n"
         "'n', 'n_u', 'n_v': (n, 3) unit normal and its Weingarten derivatives; 'J': (n,) area\n"
         "element |p_u x p_v|; 'K', 'H': (n,) Gaussian and mean curvature (H < 0 for outward\n"
         "convex); 'degenerate': (n,) bool, True where J = 0 (fields are interior limits).");
   m.def("bump_sample", &bump_sample, py::arg("bump"), py::arg("u"), py::arg("v"),
-        "bump_sample(bump, u, v) -> dict\n\n'd', 'd_u', 'd_v': (n,) float64, the displacement and "
+        py::arg("threads") = 0,
+        "bump_sample(bump, u, v, threads=0) -> dict\n\n'd', 'd_u', 'd_v': (n,) float64, the "
+        "displacement and "
         "its derivatives.");
   m.def("first_order_error_bound", &error_bound, py::arg("surface"), py::arg("bump"), py::arg("u"),
-        py::arg("v"), py::arg("face") = py::none(),
-        "first_order_error_bound(surface, bump, u, v, face=None) -> (n,) float64\n\n"
+        py::arg("v"), py::arg("face") = py::none(), py::arg("threads") = 0,
+        "first_order_error_bound(surface, bump, u, v, face=None, threads=0) -> (n,) float64\n\n"
         "An upper bound, in radians, on the angle between the first-order and exact normals.");
-  m.def(
-      "angle_between", &angle_between_arrays, py::arg("a"), py::arg("b"),
-      "angle_between(a, b) -> (n,) float64\n\nAngles in radians between rows of two (n, 3) arrays, "
-      "atan2(|a x b|, a.b): accurate at every angle (acos is not).");
+  m.def("angle_between", &angle_between_arrays, py::arg("a"), py::arg("b"), py::arg("threads") = 0,
+        "angle_between(a, b, threads=0) -> (n,) float64\n\nAngles in radians between rows of two "
+        "(n, 3) arrays, "
+        "atan2(|a x b|, a.b): accurate at every angle (acos is not).");
   m.def(
       "accuracy", &accuracy, py::arg("surface"), py::arg("bump"), py::arg("grid") = 64,
-      "accuracy(surface, bump, grid=64) -> dict\n\n"
+      py::arg("threads") = 0,
+      "accuracy(surface, bump, grid=64, threads=0) -> dict\n\n"
       "The `wrinkle accuracy` study: max/median angles over a grid x grid of cell centers\n"
       "('first_order_error', 'error_bound', 'perturbation', 'course_error'), 'bound_violations',\n"
       "'max_bound_ratio', and the convergence study 'eps', 'eps_error', 'eps_course' with the\n"

@@ -9,7 +9,7 @@ namespace wrinkle::python {
 namespace {
 
 py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std::string& method,
-                        const std::string& convention) {
+                        const std::string& convention, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
   if (s.set.face_count() != 1)
@@ -20,6 +20,7 @@ py::array_t<float> bake(py::handle surface, py::handle bump, int size, const std
   o.width = o.height = size;
   o.method = method_from(method);
   o.convention = c;
+  o.threads = batch(threads).threads;
   Image img;
   {
     py::gil_scoped_release release;
@@ -110,9 +111,9 @@ void bind_images(py::module_& m) {
       "(8 or 16 bits, "
       "values clamped to [0, 1]) or EXR (32-bit float), atomically.");
   m.def("bake", &bake, py::arg("surface"), py::arg("bump"), py::arg("size") = 256,
-        py::arg("method") = "first-order", py::arg("convention") = "opengl",
-        "bake(surface, bump, size=256, method='first-order', convention='opengl') -> (size, size, "
-        "3) float32\n\n"
+        py::arg("method") = "first-order", py::arg("convention") = "opengl", py::arg("threads") = 0,
+        "bake(surface, bump, size=256, method='first-order', convention='opengl', threads=0) -> "
+        "(size, size, 3) float32\n\n"
         "The tangent-space normal map (rgb = 0.5 n' + 0.5 in the frame T = normalize(p_u), B = n x "
         "T), row 0 at "
         "the top; the same values `wrinkle bake` quantizes.");

@@ -20,7 +20,10 @@ PYBIND11_MODULE(wrinkle, m) {
       "{'type': 'torus', 'major_radius': 1, 'minor_radius': 0.4} and\n"
       "{'type': 'waves', 'amplitude': 0.01, 'fu': 8, 'fv': 8}. u and v are 1-D float64 arrays of\n"
       "parameters (used without copying when contiguous). Angles are in radians, lengths in\n"
-      "model units. Bad specs and arrays raise ValueError.";
+      "model units. Bad specs and arrays raise ValueError. Array functions, bake, accuracy,\n"
+      "engine_loss, export and render release the GIL and run on threads=N threads (default 0:\n"
+      "the WRINKLE_THREADS environment variable, else every core), with the same bits at any\n"
+      "count.";
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

@@ -36,7 +36,7 @@ set_source_files_properties(core/version.cpp PROPERTIES
 wrinkle_layer(surface
   SOURCES surface/surface.cpp surface/frame.cpp surface/analytic.cpp surface/mesh_io.cpp
           surface/mesh.cpp surface/openmesh_io.cpp surface/subdivision.cpp
-  LINK OpenSubdiv::osdCPU OpenMeshCore)
+  LINK OpenSubdiv::osdCPU OpenMeshCore OpenMP::OpenMP_CXX)
 target_link_libraries(wrinkle_surface PUBLIC wrinkle_core)
 # GCC 12 false positive inside OpenMesh's PropertyT<T>::push_back (seen at RelWithDebInfo).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -293,6 +293,31 @@ def torus_waves_normals(u, v):  # a module-level function: multiprocessing pickl
     return wrinkle.normals(TORUS, WAVES, u, v)
 
 
+class Threads(unittest.TestCase):
+    def test_same_bits_at_any_thread_count(self):
+        u, v = random_uv(50000, 9)
+        face = (np.arange(50000) % 6).astype(np.int32)
+        cube = wrinkle.surface({"type": "subdivision", "mesh": os.path.join(DATA, "cube.obj")})
+        calls = [
+            lambda t: wrinkle.normals(TORUS, WAVES, u, v, threads=t),
+            lambda t: wrinkle.displaced_points(TORUS, WAVES, u, v, threads=t),
+            lambda t: wrinkle.first_order_error_bound(TORUS, WAVES, u, v, threads=t),
+            lambda t: wrinkle.sample(TORUS, u, v, threads=t)["p_uv"],
+            lambda t: wrinkle.sample(cube, u, v, face=face, threads=t)["p_uu"],
+            lambda t: wrinkle.frame(cube, u, v, face=face, threads=t)["n_u"],
+            lambda t: wrinkle.bump_sample(NOISE, u, v, threads=t)["d_u"],
+            lambda t: wrinkle.angle_between(wrinkle.normals(TORUS, WAVES, u, v),
+                                            wrinkle.normals(TORUS, WAVES, u, v, "first-order"), threads=t),
+            lambda t: wrinkle.bake(TORUS, WAVES, size=200, threads=t),
+        ]
+        for k, call in enumerate(calls):
+            one = call(1)
+            for t in (2, 3, 0):
+                self.assertTrue(np.array_equal(one, call(t)), f"call {k}, threads={t}")
+        with self.assertRaisesRegex(ValueError, "threads"):
+            wrinkle.normals(TORUS, WAVES, u, v, threads=-1)
+
+
 class Fork(unittest.TestCase):
     def test_multiprocessing_fork_after_a_parallel_call(self):
         """A worker forked after a parallel call in the parent (multiprocessing's default start

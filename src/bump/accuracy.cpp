@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/bump/normals.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
@@ -87,7 +88,9 @@ AccuracyReport accuracy_study(std::size_t n, const DisplacementPtr& bump,
   return r;
 }
 
-AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid) {
+AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid,
+                              const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (grid < 2) throw ArgumentError("accuracy_study: grid must be at least 2");
   const Domain d = surface.domain();
   const std::size_t n = static_cast<std::size_t>(grid) * static_cast<std::size_t>(grid);

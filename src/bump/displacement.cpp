@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "../core/detail/parallel.hpp"
 #include "../core/detail/simd.hpp"
 #include "detail/footprints.hpp"
 #include "wrinkle/core/error.hpp"
@@ -82,15 +83,13 @@ DisplacementPtr bind(const DisplacementPtr& bump, const SurfacePtr& surface) {
 }
 
 void Displacement::eval_batch(std::span<const double> u, std::span<const double> v,
-                              std::span<BumpSample> out) const {
+                              std::span<BumpSample> out, const BatchSettings& settings) const {
   if (u.size() != v.size() || u.size() != out.size())
     throw ArgumentError("Displacement::eval_batch: u, v and out must have one size");
-  BumpChunk chunk;
-  for (std::size_t start = 0; start < u.size(); start += kChunk) {
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
-    eval_chunk(u.data() + start, v.data() + start, n, chunk);
-    for (int i = 0; i < n; ++i) out[start + static_cast<std::size_t>(i)] = chunk.get(i);
-  }
+  detail::chunked_samples<BumpChunk>(u.data(), v.data(), out.data(), u.size(), kChunk,
+                                     thread_count(settings.threads),
+                                     [&](const double* cu, const double* cv, int n,
+                                         BumpChunk& chunk) { eval_chunk(cu, cv, n, chunk); });
 }
 
 }  // namespace wrinkle::bump

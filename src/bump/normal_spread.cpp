@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../core/detail/parallel.hpp"
 #include "../core/detail/simd.hpp"
 #include "../surface/detail/frame_kernel.hpp"
 #include "detail/batch.hpp"
@@ -172,7 +173,9 @@ void check_spread_sizes(std::size_t n, std::size_t v, std::size_t footprints, st
 void normal_spread_batch(const Surface& surface, const Displacement& bump,
                          std::span<const double> u, std::span<const double> v,
                          std::span<const Footprint> footprints, std::span<const Vec3> normals,
-                         bool curvature, std::span<NormalSpread> out) {
+                         bool curvature, std::span<NormalSpread> out,
+                         const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), out.size());
   batch::check_finite(u, v, "normal_spread_batch");
   const bool shaded = surface.shaded();
@@ -257,7 +260,9 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            std::span<const double> u, std::span<const double> v,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
-                           std::span<NormalSpread> spreads, PointMode mode) {
+                           std::span<NormalSpread> spreads, PointMode mode,
+                           const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   check_spread_sizes(u.size(), v.size(), footprints.size(), normals.size(), spreads.size());
   displace_spread(surface, bump, u, v, method, footprints, curvature, points, normals,
                   SpreadSink{spreads.data(), nullptr, {}}, mode);
@@ -267,7 +272,9 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            std::span<const double> u, std::span<const double> v,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> means,
-                           const NormalSpreadArrays& spreads, PointMode mode) {
+                           const NormalSpreadArrays& spreads, PointMode mode,
+                           const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (v.size() != u.size() || footprints.size() != u.size() || means.size() != u.size())
     throw ArgumentError("displace_spread_batch: u, v, footprints and means must have one size");
   for (double* p : spreads.cov)

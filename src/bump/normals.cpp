@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "../core/detail/parallel.hpp"
 #include "../core/detail/simd.hpp"
 #include "../core/detail/validate.hpp"
 #include "detail/batch.hpp"
@@ -337,7 +338,8 @@ void interleave(const ChunkOut& o, int n, double* normals, double* points) {
 
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
-                    std::span<Vec3> normals, PointMode mode) {
+                    std::span<Vec3> normals, PointMode mode, const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   check_sizes(u.size(), v.size(), points.size(), normals.size(), "displace_batch");
   batch::check_finite(u, v, "displace_batch");
   const bool shaded = surface.shaded();
@@ -359,7 +361,8 @@ void displace_batch(const Surface& surface, const Displacement& bump, std::span<
 
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
                                    std::span<const double> u, std::span<const double> v,
-                                   std::span<double> out) {
+                                   std::span<double> out, const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   check_sizes(u.size(), v.size(), out.size(), out.size(), "first_order_error_bound_batch");
   batch::check_finite(u, v, "first_order_error_bound_batch");
   if (surface.shaded()) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../core/detail/parallel.hpp"
 #include "detail/batch.hpp"
 #include "wrinkle/bump/texture_space.hpp"
 #include "wrinkle/core/error.hpp"
@@ -147,7 +148,9 @@ bool takes_mesh_path(const SurfaceSet& s, const DisplacementPtr& bump, std::span
 
 void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<const int> faces,
                     std::span<const double> u, std::span<const double> v, NormalMethod method,
-                    std::span<Vec3> points, std::span<Vec3> normals, PointMode mode) {
+                    std::span<Vec3> points, std::span<Vec3> normals, PointMode mode,
+                    const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size()) throw ArgumentError("u and v must have one size");
   if (takes_mesh_path(s, bump, faces, u.size()))
     return displace_mesh(s, bump, faces, u, v, method, points, normals, mode);
@@ -162,8 +165,9 @@ void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<
 void normal_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                          std::span<const int> faces, std::span<const double> u,
                          std::span<const double> v, std::span<const Footprint> footprints,
-                         std::span<const Vec3> normals, bool curvature,
-                         std::span<NormalSpread> out) {
+                         std::span<const Vec3> normals, bool curvature, std::span<NormalSpread> out,
+                         const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
       u.size() != out.size())
     throw ArgumentError("u, v, footprints, normals and out must have one size");
@@ -179,7 +183,9 @@ void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                            std::span<const double> v, NormalMethod method,
                            std::span<const Footprint> footprints, bool curvature,
                            std::span<Vec3> points, std::span<Vec3> normals,
-                           std::span<NormalSpread> spreads, PointMode mode) {
+                           std::span<NormalSpread> spreads, PointMode mode,
+                           const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
       u.size() != spreads.size() || (!points.empty() && points.size() != u.size()))
     throw ArgumentError("u, v, footprints, points, normals and spreads must have one size");
@@ -201,7 +207,9 @@ void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                            std::span<const double> v, NormalMethod method,
                            std::span<const Footprint> footprints, bool curvature,
                            std::span<Vec3> points, std::span<Vec3> means,
-                           const NormalSpreadArrays& spreads, PointMode mode) {
+                           const NormalSpreadArrays& spreads, PointMode mode,
+                           const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size() || u.size() != footprints.size() || u.size() != means.size() ||
       (!points.empty() && points.size() != u.size()))
     throw ArgumentError("u, v, footprints, points and means must have one size");
@@ -233,7 +241,9 @@ void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
 
 void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& bump,
                                    std::span<const int> faces, std::span<const double> u,
-                                   std::span<const double> v, std::span<double> out) {
+                                   std::span<const double> v, std::span<double> out,
+                                   const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size() || u.size() != out.size())
     throw ArgumentError("u, v and out must have one size");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
@@ -242,7 +252,9 @@ void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& b
   });
 }
 
-AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, int grid) {
+AccuracyReport accuracy_study(const SurfaceSet& s, const DisplacementPtr& bump, int grid,
+                              const BatchSettings& settings) {
+  const detail::ThreadScope scope(settings.threads);
   if (grid < 2) throw ArgumentError("accuracy_study: grid must be at least 2");
   std::vector<int> faces;
   std::vector<double> u, v;

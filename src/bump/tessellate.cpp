@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "../core/detail/memory.hpp"
+#include "../core/detail/parallel.hpp"
 #include "detail/batch.hpp"
 #include "wrinkle/bump/procedural.hpp"
 #include "wrinkle/core/error.hpp"
@@ -179,6 +180,7 @@ void weld(const SurfaceSet& s, Tessellation& t) {
 }  // namespace
 
 void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tessellation& t) {
+  const detail::ThreadScope scope(o.threads);
   t.triangle_face.clear(), t.corner_parameter.clear();
   if (o.resolution < 1 || o.resolution > 4096)
     throw ArgumentError("tessellate: resolution must be from 1 to 4096, got " +
@@ -244,6 +246,7 @@ Tessellation tessellate_grid(const SurfaceSet& surface, const TessellateOptions&
 }
 
 Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
+  const detail::ThreadScope scope(o.threads);
   {
     // What the mesh will hold, checked against the memory budget before anything is made (a
     // cube at resolution 4096 is 10⁸ vertices): per vertex its (u, v) and face (20 B), position,

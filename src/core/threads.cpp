@@ -7,10 +7,13 @@
 #include <omp.h>
 #include <pthread.h>
 
-namespace wrinkle::core {
+#include "detail/parallel.hpp"
+
+namespace wrinkle {
 
 namespace {
 std::atomic<int> g_threads{0};
+thread_local int t_scoped = 0;  // the settings of the library call this thread is in
 
 // A child of fork() has one thread, but libgomp's pool in it still names the parent's threads:
 // its next parallel region waits for them forever (a Python multiprocessing worker started by
@@ -33,9 +36,19 @@ int from_environment() {
 }
 }  // namespace
 
+namespace detail {
+ThreadScope::ThreadScope(int threads) : saved_(t_scoped) {
+  if (threads > 0) t_scoped = threads;
+}
+ThreadScope::~ThreadScope() { t_scoped = saved_; }
+}  // namespace detail
+
+namespace core {
+
 int thread_count(int requested) {
   if (g_forked.load()) return 1;
   if (requested > 0) return requested;
+  if (t_scoped > 0) return t_scoped;
   if (const int n = g_threads.load(); n > 0) return n;
   static const int env = from_environment();
   return env > 0 ? env : omp_get_max_threads();
@@ -43,4 +56,5 @@ int thread_count(int requested) {
 
 void set_default_threads(int threads) { g_threads.store(threads > 0 ? threads : 0); }
 
-}  // namespace wrinkle::core
+}  // namespace core
+}  // namespace wrinkle

@@ -10,7 +10,9 @@
 
 #include <stdexcept>
 
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/core/error.hpp"
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/surface/frame.hpp"
 
 namespace wrinkle::surface {
@@ -44,15 +46,13 @@ void Surface::eval_chunk(const double* u, const double* v, int n, SampleChunk& o
 }
 
 void Surface::eval_batch(std::span<const double> u, std::span<const double> v,
-                         std::span<SurfaceSample> out) const {
+                         std::span<SurfaceSample> out, const BatchSettings& settings) const {
   if (u.size() != v.size() || u.size() != out.size())
     throw ArgumentError("Surface::eval_batch: u, v and out must have one size");
-  SampleChunk chunk;
-  for (std::size_t start = 0; start < u.size(); start += kChunk) {
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, u.size() - start));
-    eval_chunk(u.data() + start, v.data() + start, n, chunk);
-    for (int i = 0; i < n; ++i) out[start + static_cast<std::size_t>(i)] = chunk.get(i);
-  }
+  detail::chunked_samples<SampleChunk>(u.data(), v.data(), out.data(), u.size(), kChunk,
+                                       thread_count(settings.threads),
+                                       [&](const double* cu, const double* cv, int n,
+                                           SampleChunk& chunk) { eval_chunk(cu, cv, n, chunk); });
 }
 
 Vec2 Surface::nudge_inward(double u, double v, double step, bool along_u) const {

@@ -50,6 +50,7 @@ Vec3 engine_normal(const Vec3& rgb, const Vec3& N, const Vec3& T, double w,
 
 AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, const Tessellation& t,
                      const AtlasBakeOptions& o) {
+  const detail::ThreadScope scope(o.threads);
   const TriangleMesh& mesh = t.mesh;
   const std::size_t nt = mesh.triangles.size();
   if (o.size < 16 || o.size > 16384)
@@ -327,6 +328,7 @@ NormalMethod reference_method(const SurfaceSet& surface) {
 
 EngineAsset make_engine_asset(const SurfaceSet& surface, const DisplacementPtr& bump,
                               const EngineAssetOptions& o) {
+  const detail::ThreadScope scope(o.threads);
   if (o.displace && !bump) throw ArgumentError("export: displacing needs a bump");
   TessellateOptions t;
   t.resolution = o.resolution;

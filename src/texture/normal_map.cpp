@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/surface/frame.hpp"
 
 namespace wrinkle::texture {
@@ -16,6 +17,7 @@ TangentFrame tangent_frame(const SurfaceSample& s, const Vec3& n) {
 }
 
 Image bake_normal_map(const Surface& surface, const DisplacementPtr& bump, const BakeOptions& o) {
+  const detail::ThreadScope scope(o.threads);
   Image img(o.width, o.height, 3);
   const std::size_t n = static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height);
   std::vector<double> u(n), v(n);

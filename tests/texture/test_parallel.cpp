@@ -1,9 +1,12 @@
 // Parallel batches (issue 18's export speed, issue 20): every parallel call gives the same bits
 // at any thread count, on inputs that span many pieces.
+#include <atomic>
+#include <cmath>
 #include <cstring>
 #include <random>
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -158,4 +161,60 @@ TEST_CASE("A fork()ed child runs parallel calls on one thread, with the parent's
   CHECK(got == 1);
   CHECK(c == 'y');
   CHECK(thread_count() == 2);  // the parent is unchanged
+}
+
+namespace {
+// A bump that records the largest OpenMP team its chunks ran in.
+struct TeamProbe : Displacement {
+  mutable std::atomic<int> team{0};
+  BumpSample eval(double u, double v) const override {
+    return {0.01 * std::sin(u) * std::cos(v), 0.01 * std::cos(u) * std::cos(v),
+            -0.01 * std::sin(u) * std::sin(v)};
+  }
+  void eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const override {
+    int seen = team.load();
+    while (omp_get_num_threads() > seen &&
+           !team.compare_exchange_weak(seen, omp_get_num_threads())) {
+    }
+    Displacement::eval_chunk(u, v, n, out);
+  }
+  std::string type() const override { return "probe"; }
+};
+}  // namespace
+
+TEST_CASE("BatchSettings and options' threads choose the threads of one call", "[parallel]") {
+  const Threads t(3);  // the process default, which a call's settings override
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const std::size_t n = 200000;  // 48 pieces
+  std::vector<double> u(n), v(n);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (std::size_t i = 0; i < n; ++i) u[i] = U(rng), v[i] = U(rng);
+  std::vector<Vec3> p(n), normals(n), reference(n);
+  const auto probe = std::make_shared<TeamProbe>();
+  const auto run = [&](int threads) {
+    probe->team = 0;
+    displace_batch(torus, probe, {}, u, v, NormalMethod::exact, p, normals, PointMode::displaced,
+                   BatchSettings{threads});
+    return probe->team.load();
+  };
+  CHECK(run(1) == 1);
+  reference = normals;
+  CHECK(run(2) == 2);
+  CHECK(same_bits(normals, reference));
+  CHECK(run(0) == 3);  // 0: the process default
+  CHECK(same_bits(normals, reference));
+  // An options struct's field: a bake on one thread and on two, the same map.
+  BakeOptions bo;
+  bo.width = bo.height = 300;
+  bo.threads = 1;
+  probe->team = 0;
+  const Image one = bake_normal_map(torus.face(0), probe, bo);
+  CHECK(probe->team.load() == 1);
+  bo.threads = 2;
+  probe->team = 0;
+  const Image two = bake_normal_map(torus.face(0), probe, bo);
+  CHECK(probe->team.load() == 2);
+  CHECK(std::memcmp(one.data(), two.data(), 300 * 300 * 3 * sizeof(float)) == 0);
 }

@@ -18,6 +18,7 @@
 
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/surface/surface.hpp"
 
 namespace wrinkle {
@@ -45,7 +46,8 @@ struct AccuracyReport {
 };
 
 /// Runs the study above; `grid` ≥ 2 (ArgumentError otherwise).
-AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid);
+AccuracyReport accuracy_study(const Surface& surface, const DisplacementPtr& bump, int grid,
+                              const BatchSettings& settings = {});
 
 /// The study over any n points: `normals(bump, method, out)` fills out (size n) with the
 /// normals at the points for that bump, `bound(bump, out)` the error bounds. Used for

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -123,9 +124,9 @@ class Displacement {
   virtual void eval_moments_chunk(const double* u, const double* v, const Footprint* fp, int n,
                                   BumpChunk& out, MomentsChunk& moments) const;
 
-  /// Samples at every (u[i], v[i]).
-  void eval_batch(std::span<const double> u, std::span<const double> v,
-                  std::span<BumpSample> out) const;
+  /// Samples at every (u[i], v[i]). On all cores (settings), the same bits at any thread count.
+  void eval_batch(std::span<const double> u, std::span<const double> v, std::span<BumpSample> out,
+                  const BatchSettings& settings = {}) const;
 };
 
 /// `bump` bound to `surface` (bump itself when it needs no binding).

@@ -48,6 +48,7 @@
 
 #include "wrinkle/bump/displacement.hpp"
 #include "wrinkle/core/names.hpp"
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/surface/frame.hpp"
 #include "wrinkle/surface/surface.hpp"
 
@@ -124,7 +125,8 @@ enum class PointMode { displaced, surface };
 /// (ArgumentError naming the first that is not, otherwise).
 void displace_batch(const Surface& surface, const Displacement& bump, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
-                    std::span<Vec3> normals, PointMode mode = PointMode::displaced);
+                    std::span<Vec3> normals, PointMode mode = PointMode::displaced,
+                    const BatchSettings& settings = {});
 
 /// The bumped normal over a pixel's footprint, for specular anti-aliasing (docs/MATH.md §5.2).
 struct NormalSpread {
@@ -144,7 +146,8 @@ struct NormalSpread {
 void normal_spread_batch(const Surface& surface, const Displacement& bump,
                          std::span<const double> u, std::span<const double> v,
                          std::span<const Footprint> footprints, std::span<const Vec3> normals,
-                         bool curvature, std::span<NormalSpread> out);
+                         bool curvature, std::span<NormalSpread> out,
+                         const BatchSettings& settings = {});
 
 /// displace_batch and normal_spread_batch in one pass over the points, with the same results:
 /// the points (may be empty) and normals by `method`, and each normal's spread over
@@ -156,7 +159,8 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            std::span<const double> u, std::span<const double> v,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> normals,
-                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced,
+                           const BatchSettings& settings = {});
 
 /// NormalSpread's covariances and lengths as arrays, for loops over structures of arrays:
 /// cov[j][i] is NormalSpread::cov[j] of point i, length[i] its length. Each pointer addresses
@@ -173,13 +177,13 @@ void displace_spread_batch(const Surface& surface, const Displacement& bump,
                            std::span<const double> u, std::span<const double> v,
                            NormalMethod method, std::span<const Footprint> footprints,
                            bool curvature, std::span<Vec3> points, std::span<Vec3> means,
-                           const NormalSpreadArrays& spreads,
-                           PointMode mode = PointMode::displaced);
+                           const NormalSpreadArrays& spreads, PointMode mode = PointMode::displaced,
+                           const BatchSettings& settings = {});
 
 /// first_order_error_bound at every (u[i], v[i]).
 void first_order_error_bound_batch(const Surface& surface, const Displacement& bump,
                                    std::span<const double> u, std::span<const double> v,
-                                   std::span<double> out);
+                                   std::span<double> out, const BatchSettings& settings = {});
 
 }  // namespace bump
 }  // namespace wrinkle

@@ -13,6 +13,7 @@
 
 #include "wrinkle/bump/accuracy.hpp"
 #include "wrinkle/bump/normals.hpp"
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/surface/mesh.hpp"
 #include "wrinkle/surface/subdivision.hpp"
 
@@ -56,14 +57,15 @@ SurfaceSet single_face(SurfacePtr surface);
 void displace_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                     std::span<const int> faces, std::span<const double> u,
                     std::span<const double> v, NormalMethod method, std::span<Vec3> points,
-                    std::span<Vec3> normals, PointMode mode = PointMode::displaced);
+                    std::span<Vec3> normals, PointMode mode = PointMode::displaced,
+                    const BatchSettings& settings = {});
 
 /// normal_spread_batch over (faces[i], u[i], v[i]), each face's bump as bump_for_face gives it.
 void normal_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                          std::span<const int> faces, std::span<const double> u,
                          std::span<const double> v, std::span<const Footprint> footprints,
-                         std::span<const Vec3> normals, bool curvature,
-                         std::span<NormalSpread> out);
+                         std::span<const Vec3> normals, bool curvature, std::span<NormalSpread> out,
+                         const BatchSettings& settings = {});
 
 /// displace_batch and normal_spread_batch over (faces[i], u[i], v[i]) in one pass where the set
 /// allows it (a run of one face); the same results as the two calls, as the Surface form says.
@@ -72,7 +74,8 @@ void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bum
                            std::span<const double> v, NormalMethod method,
                            std::span<const Footprint> footprints, bool curvature,
                            std::span<Vec3> points, std::span<Vec3> normals,
-                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced);
+                           std::span<NormalSpread> spreads, PointMode mode = PointMode::displaced,
+                           const BatchSettings& settings = {});
 
 /// The same with the mean normals in `means` and the spreads as arrays (NormalSpreadArrays).
 void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
@@ -80,16 +83,18 @@ void displace_spread_batch(const SurfaceSet& surface, const DisplacementPtr& bum
                            std::span<const double> v, NormalMethod method,
                            std::span<const Footprint> footprints, bool curvature,
                            std::span<Vec3> points, std::span<Vec3> means,
-                           const NormalSpreadArrays& spreads,
-                           PointMode mode = PointMode::displaced);
+                           const NormalSpreadArrays& spreads, PointMode mode = PointMode::displaced,
+                           const BatchSettings& settings = {});
 
 /// first_order_error_bound_batch over (faces[i], u[i], v[i]).
 void first_order_error_bound_batch(const SurfaceSet& surface, const DisplacementPtr& bump,
                                    std::span<const int> faces, std::span<const double> u,
-                                   std::span<const double> v, std::span<double> out);
+                                   std::span<const double> v, std::span<double> out,
+                                   const BatchSettings& settings = {});
 
 /// The accuracy study (bump/accuracy.hpp) over a grid × grid of cell centers on every face.
-AccuracyReport accuracy_study(const SurfaceSet& surface, const DisplacementPtr& bump, int grid);
+AccuracyReport accuracy_study(const SurfaceSet& surface, const DisplacementPtr& bump, int grid,
+                              const BatchSettings& settings = {});
 
 }  // namespace bump
 }  // namespace wrinkle

@@ -80,6 +80,7 @@ struct TessellateOptions {
   NormalMethod method = NormalMethod::exact;
   bool weld = true;    ///< weld the vertices faces share (above); false: each face its own
   AtlasOptions atlas;  ///< the layout of a generated atlas
+  int threads = 0;     ///< 0: thread_count() (set_default_threads, WRINKLE_THREADS, all cores)
 };
 
 /// The tessellation described above; throws ArgumentError for a bad resolution, and

@@ -6,9 +6,17 @@
 namespace wrinkle {
 inline namespace core {
 
+/// The threads of a batch call (displace_batch, first_order_error_bound_batch, the spread
+/// batches, eval_batch): its last argument. Options structs of other calls (RenderSettings,
+/// TessellateOptions, BakeOptions, AtlasBakeOptions, EngineAssetOptions) have the same field.
+struct BatchSettings {
+  int threads = 0;  ///< 0: thread_count() (set_default_threads, WRINKLE_THREADS, all cores)
+};
+
 /// The threads a call uses: `requested` if positive (an options struct's `threads` field);
-/// else set_default_threads()'s value; else the environment variable WRINKLE_THREADS (a
-/// positive integer); else every hardware thread. Always 1 in a child of fork() (OpenMP's
+/// else the `threads` of the settings of the library call this thread is in; else
+/// set_default_threads()'s value; else the environment variable WRINKLE_THREADS (a positive
+/// integer); else every hardware thread. Always 1 in a child of fork() (OpenMP's
 /// thread pool does not survive a fork: a parallel region there would wait forever).
 int thread_count(int requested = 0);
 /// Sets the default for the process (what a `threads` field of 0 means); 0 returns to

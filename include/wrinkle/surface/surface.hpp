@@ -13,6 +13,7 @@
 #include <span>
 #include <string>
 
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/core/types.hpp"
 
 namespace wrinkle {
@@ -107,9 +108,10 @@ class Surface {
   /// shading() at n ≤ kChunk points (the default calls it per point).
   virtual void shading_chunk(const double* u, const double* v, int n, ShadingChunk& out) const;
 
-  /// Samples at every (u[i], v[i]); u, v and out have one size.
+  /// Samples at every (u[i], v[i]); u, v and out have one size. On all cores (settings),
+  /// the same bits at any thread count.
   void eval_batch(std::span<const double> u, std::span<const double> v,
-                  std::span<SurfaceSample> out) const;
+                  std::span<SurfaceSample> out, const BatchSettings& settings = {}) const;
 
   /// The differential-geometric frame at (u, v). At a degenerate point (J = 0: sphere
   /// poles, cone apex, collapsed Bézier edges) every field is the limit taken from the

@@ -35,6 +35,7 @@ struct AtlasBakeOptions {
   /// Keep every covered texel's sample (AtlasBake below; about 140 bytes a texel), for
   /// engine_loss. Without them a bake holds the map and blocks of 65,536 texels.
   bool keep_samples = false;
+  int threads = 0;  ///< 0: thread_count() (set_default_threads, WRINKLE_THREADS, all cores)
 };
 
 inline constexpr double kSingularFrame = 0.01;
@@ -103,6 +104,7 @@ struct EngineAssetOptions {
   int resolution = 16;
   bool displace = false;
   AtlasBakeOptions map;  ///< size 0: no map
+  int threads = 0;  ///< 0: thread_count(); else the threads of the whole asset (map.threads too)
 };
 struct EngineAsset {
   Tessellation tessellation;  ///< its mesh has corner tangents

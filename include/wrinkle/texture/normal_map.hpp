@@ -38,6 +38,7 @@ struct BakeOptions {
   int width = 256, height = 256;
   NormalMethod method = NormalMethod::first_order;
   NormalMapConvention convention = NormalMapConvention::opengl;
+  int threads = 0;  ///< 0: thread_count() (set_default_threads, WRINKLE_THREADS, all cores)
 };
 
 /// The tangent frame (T, B, n) at a sample (T = normalize(p_u), B = n × T).

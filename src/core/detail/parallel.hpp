@@ -11,6 +11,21 @@
 
 namespace wrinkle::detail {
 
+/// Sets the thread count of the library call this thread is in, for its extent: an entry point
+/// taking BatchSettings or an options struct with `threads` opens one, and every thread_count()
+/// below it on this thread returns that count (0 leaves the enclosing choice). Threads of the
+/// call's own parallel loops run their items serially, so they need not see it.
+class ThreadScope {
+ public:
+  explicit ThreadScope(int threads);
+  ~ThreadScope();
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int saved_;
+};
+
 /// Runs body(i) for i in [0, n) on `threads` threads (dynamic schedule); the first exception
 /// thrown by any iteration is rethrown on the caller's thread after the loop. One thread or one
 /// item runs in order on this thread, without an OpenMP region.
@@ -47,6 +62,22 @@ void parallel_pieces(std::size_t n, std::size_t piece, int threads, Body&& body)
   parallel_for(static_cast<int>(pieces), std::min(threads, static_cast<int>(pieces)), [&](int i) {
     const std::size_t begin = static_cast<std::size_t>(i) * piece;
     body(begin, std::min(n, begin + piece));
+  });
+}
+
+/// out[i] for every point of (u, v) on `threads` threads: a Chunk is filled by
+/// eval(u + start, v + start, n, chunk) for runs of up to `chunk_size` points, in pieces of 64
+/// runs, and its get(i) stored (Surface::eval_batch, Displacement::eval_batch).
+template <class Chunk, class Out, class Eval>
+void chunked_samples(const double* u, const double* v, Out* out, std::size_t count,
+                     std::size_t chunk_size, int threads, Eval eval) {
+  parallel_pieces(count, 64 * chunk_size, threads, [&](std::size_t first, std::size_t last) {
+    Chunk chunk;
+    for (std::size_t start = first; start < last; start += chunk_size) {
+      const int n = static_cast<int>(std::min(chunk_size, last - start));
+      eval(u + start, v + start, n, chunk);
+      for (int i = 0; i < n; ++i) out[start + static_cast<std::size_t>(i)] = chunk.get(i);
+    }
   });
 }
 
