@@ -133,8 +133,42 @@ void spread(benchmark::State& state, bool curvature) {
   rate(state);
 }
 
+// Issue 20's scaling goal: 4 M points (u, v uniform) of torus + waves through displace_batch on
+// 1 and 2 threads (BatchSettings), exact and first-order normals; compare items_per_second of
+// threads:2 with threads:1 (goal ≥ 1.85×, and ≥ 140 M exact normals/s on 2 cores).
+void threads(benchmark::State& state, NormalMethod m) {
+  static const std::size_t n = std::size_t{1} << 22;
+  static std::vector<double> u(n), v(n);
+  static std::vector<Vec3> out(n);
+  if (u[1] == 0) {
+    std::mt19937_64 rng(43);
+    std::uniform_real_distribution<double> U(0, 1);
+    for (std::size_t i = 0; i < n; ++i) u[i] = U(rng), v[i] = U(rng);
+  }
+  Fixture& f = fixture();
+  const BatchSettings settings{static_cast<int>(state.range(0))};
+  for (auto _ : state) {
+    displace_batch(f.torus, f.waves, u, v, m, {}, out, PointMode::displaced, settings);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(n));
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(threads, exact, NormalMethod::exact)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(threads, first_order, NormalMethod::first_order)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(spread, footprint, true);
 BENCHMARK_CAPTURE(spread, toksvig, false);
 BENCHMARK_CAPTURE(scalar, exact, NormalMethod::exact);

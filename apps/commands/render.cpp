@@ -92,13 +92,25 @@ int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   auto bar = std::make_shared<ProgressBar>();
   scene.settings.progress = [bar](double f) { (*bar)(f); };
-  const Image img = render(scene);
+  // An RGBA8 target written as PNG goes from the framebuffer's bytes to the file as they are;
+  // through an Image they would become floats (33 MB at 1080p) and be quantized back.
+  const bool bytes =
+      lower_extension(o.output) == ".png" && scene.settings.target == RenderTarget::rgba8;
+  Image img;
+  Rgba8Image rgba8;
+  if (bytes)
+    rgba8 = render_rgba8(scene.world, scene.view, scene.projection(), scene.settings);
+  else
+    img = render(scene);
   bar->finish();
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  write_image(o.output, img);
-  std::fprintf(stderr, "wrinkle: rendered %s: %d x %d in %.0f ms\n", o.output.c_str(), img.width(),
-               img.height(), ms);
+  if (bytes)
+    write_png(o.output, rgba8.data, rgba8.width, rgba8.height);
+  else
+    write_image(o.output, img);
+  std::fprintf(stderr, "wrinkle: rendered %s: %d x %d in %.0f ms\n", o.output.c_str(),
+               bytes ? rgba8.width : img.width(), bytes ? rgba8.height : img.height(), ms);
   return 0;
 }
 

@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
 #include "detail/pipeline.hpp"
 #include "wrinkle/bump/procedural.hpp"
@@ -65,11 +66,12 @@ void Renderer::run() {
   fb.W = W, fb.H = H, fb.target = st_.target;
   fb.srgb = st_.framebuffer_srgb && st_.target == RenderTarget::rgba8;
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4;
-  // Every pixel is written (shaded or background): a reused buffer needs no clearing.
+  // Every pixel is written (shaded or background): a reused buffer needs no clearing. A fresh
+  // one is advised for huge pages (8 MB at 1080p: 4 faults instead of 2,000).
   if (fb.target == RenderTarget::rgba8)
-    fb.rgba8.resize(n), fb.rgbaf.clear();
+    resize_huge(fb.rgba8, n), fb.rgbaf.clear();
   else
-    fb.rgbaf.resize(n), fb.rgba8.clear();
+    resize_huge(fb.rgbaf, n), fb.rgba8.clear();
   const int tiles = tiles_x_ * tiles_y_;
   // Progress: the count is taken and reported under one lock, so reports arrive in order
   // (counted outside it, a slow callback saw 20 of 20 renders out of order and 4 never saw 1.0)

@@ -149,8 +149,8 @@ Image read_png(const std::string& path, ImageInfo* info) {
   return decode_png_bytes(file.data(), file.size(), path, info);
 }
 
-void write_png_file(const std::string& path, const Image& img, int bits) {
-  const std::vector<unsigned char> png = detail::encode_png(img, bits, path);
+// Writes an encoded PNG to `path` through a temporary file and a rename.
+void write_png_file(const std::string& path, const std::vector<unsigned char>& png) {
   detail::write_atomically<ImageError>(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ImageError(path + ": cannot create (is the folder writable?)");
@@ -380,7 +380,12 @@ Image decode_png(std::span<const unsigned char> bytes, const std::string& name, 
 
 void write_png(const std::string& path, const Image& image, int bits) {
   if (image.empty()) throw ImageError(path + ": empty image");
-  write_png_file(path, image, bits);
+  write_png_file(path, detail::encode_png(image, bits, path));
+}
+
+void write_png(const std::string& path, std::span<const std::uint8_t> rgba8, int width,
+               int height) {
+  write_png_file(path, detail::encode_png_rgba8(rgba8, width, height, path));
 }
 
 std::vector<unsigned char> encode_png(const Image& image, int bits, const std::string& name) {

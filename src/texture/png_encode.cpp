@@ -157,6 +157,31 @@ std::vector<unsigned char> encode_png(const texture::Image& img, int bits, const
   if (img.empty()) throw texture::ImageError(name + ": empty image");
   const auto w = static_cast<std::size_t>(img.width()), h = static_cast<std::size_t>(img.height());
   const auto ch = static_cast<std::size_t>(img.channels());
+  return encode_png_rows(img.width(), img.height(), img.channels(), bits, name, how,
+                         [&](std::size_t y, unsigned char* out) {  // the image's row h - 1 - y
+                           quantize_row(img.data() + (h - 1 - y) * w * ch, w * ch, bits, out);
+                         });
+}
+
+std::vector<unsigned char> encode_png_rgba8(std::span<const std::uint8_t> rgba, int width,
+                                            int height, const std::string& name,
+                                            const PngEncoding& how) {
+  if (width < 1 || height < 1 || width > 16384 || height > 16384 ||
+      rgba.size() != 4 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw texture::ImageError(name + ": " + std::to_string(rgba.size()) +
+                              " bytes are not an RGBA8 image of " + std::to_string(width) + " x " +
+                              std::to_string(height));
+  const std::size_t n = 4 * static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  return encode_png_rows(width, height, 4, 8, name, how, [&](std::size_t y, unsigned char* out) {
+    std::memcpy(out, rgba.data() + (h - 1 - y) * n, n);  // row 0 of the buffer is the bottom
+  });
+}
+
+std::vector<unsigned char> encode_png_rows(int width, int height, int channels, int bits,
+                                           const std::string& name, const PngEncoding& how,
+                                           const PngRow& source_row) {
+  const auto w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  const auto ch = static_cast<std::size_t>(channels);
   const std::size_t bpp = ch * static_cast<std::size_t>(bits / 8);  // bytes per pixel
   const std::size_t n = w * bpp, stride = n + 1;  // a filtered row: its filter byte, then n bytes
   const std::size_t rows =
@@ -172,16 +197,13 @@ std::vector<unsigned char> encode_png(const texture::Image& img, int bits, const
   // the faults of zeroing its 64 KiB hash table in new memory).
   const std::unique_ptr<Deflater[]> deflaters(new Deflater[static_cast<std::size_t>(threads)]);
   std::vector<uLong> adler(strips);
-  const auto source_row = [&](std::size_t y) {  // PNG row y is the image's row h - 1 - y
-    return img.data() + (h - 1 - y) * w * ch;
-  };
   // First each strip quantizes and filters its rows (the row above it quantized once more).
   wrinkle::detail::parallel_for(static_cast<int>(strips), threads, [&](int s) {
     const std::size_t y0 = static_cast<std::size_t>(s) * rows, y1 = std::min(h, y0 + rows);
     Bytes prev(n, 0), row(n), scratch(n);
-    if (y0 > 0) quantize_row(source_row(y0 - 1), w * ch, bits, prev.data());
+    if (y0 > 0) source_row(y0 - 1, prev.data());
     for (std::size_t y = y0; y < y1; ++y) {
-      quantize_row(source_row(y), w * ch, bits, row.data());
+      source_row(y, row.data());
       unsigned char* out = filtered.get() + y * stride;
       int best = -1;
       std::uint64_t best_cost = 0;

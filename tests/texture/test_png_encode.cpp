@@ -158,3 +158,19 @@ TEST_CASE("PNG writer: quantization rounds half away from zero, clamps, and writ
   CHECK(back.at(0, 0, 0) == 0.0f);
   CHECK(back.at(1, 0, 0) == 1.0f);
 }
+
+TEST_CASE("PNG writer: RGBA8 bytes give the file of the same image in floats", "[image][png]") {
+  std::mt19937 rng(11);
+  const int w = 77, h = 41;
+  std::vector<std::uint8_t> bytes(4 * w * h);
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng() % 256);
+  Image img(w, h, 4);  // row 0 of both is the bottom row
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    img.data()[i] = static_cast<float>(bytes[i]) / 255.0f;
+  detail::PngEncoding how;
+  how.strip_bytes = 1000;
+  CHECK(detail::encode_png_rgba8(bytes, w, h, "bytes", how) ==
+        detail::encode_png(img, 8, "img", how));
+  CHECK_THROWS_WITH(detail::encode_png_rgba8(std::span(bytes).first(100), w, h, "short.png"),
+                    Catch::Contains("short.png") && Catch::Contains("not an RGBA8 image"));
+}

@@ -75,6 +75,9 @@ Image decode_png(std::span<const unsigned char> bytes, const std::string& name,
 
 /// Writes a PNG with 8 or 16 bits per sample: round(clamp(x, 0, 1) · (2^bits − 1)).
 void write_png(const std::string& path, const Image& image, int bits = 8);
+/// Writes RGBA8 bytes (4 · width · height, row 0 the bottom row: a render's Rgba8Image) as an
+/// 8-bit RGBA PNG, byte for byte, without a detour through floats.
+void write_png(const std::string& path, std::span<const std::uint8_t> rgba8, int width, int height);
 /// The PNG file write_png would write, in memory (a glTF's embedded image); errors name `name`.
 std::vector<unsigned char> encode_png(const Image& image, int bits, const std::string& name);
 /// Writes an EXR with 32-bit float channels (R, G, B, A, or Y for one channel): exact.

@@ -5,6 +5,9 @@
 // image's size, so the file is the same at any thread count.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,5 +28,16 @@ struct PngEncoding {
 /// top to bottom. `name` names the image in errors.
 std::vector<unsigned char> encode_png(const texture::Image& img, int bits, const std::string& name,
                                       const PngEncoding& how = {});
+/// The same from RGBA8 bytes, row 0 the bottom row (a render's Rgba8Image): the bytes as they are.
+std::vector<unsigned char> encode_png_rgba8(std::span<const std::uint8_t> rgba, int width,
+                                            int height, const std::string& name,
+                                            const PngEncoding& how = {});
+/// PNG row y (top first, width × channels samples of bits / 8 bytes, big-endian) into `out`;
+/// called from several threads at once.
+using PngRow = std::function<void(std::size_t y, unsigned char* out)>;
+/// The PNG of any rows: the encoder both of the above use.
+std::vector<unsigned char> encode_png_rows(int width, int height, int channels, int bits,
+                                           const std::string& name, const PngEncoding& how,
+                                           const PngRow& row);
 
 }  // namespace wrinkle::detail
