@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
 #include "detail/pipeline.hpp"
 #include "wrinkle/core/error.hpp"
@@ -86,10 +87,10 @@ void Renderer::prepare() {
   std::vector<Block> blocks;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const std::size_t n = objects_[oi].vertex_count();
-    objects_[oi].t.mesh.positions.resize(n);
-    objects_[oi].clip.resize(n);
-    objects_[oi].win.resize(n);
-    objects_[oi].inside.resize(n);
+    resize_huge(objects_[oi].t.mesh.positions, n);
+    resize_huge(objects_[oi].clip, n);
+    resize_huge(objects_[oi].win, n);
+    resize_huge(objects_[oi].inside, n);
     for (std::size_t s = 0; s < n; s += kVertexBlock)
       blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
   }

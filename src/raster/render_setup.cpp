@@ -3,6 +3,7 @@
 // counting sort, in parallel.
 #include <algorithm>
 
+#include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
 #include "detail/pipeline.hpp"
 
@@ -18,13 +19,22 @@ void Renderer::setup_chunks() {
   for (std::size_t oi = 0; oi < objects_.size(); ++oi)
     count += (objects_[oi].t.mesh.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
   chunks_.resize(count);  // reused chunks keep their buffers' capacity
-  std::size_t next = 0;
+  std::size_t total = 0;
+  for (const Prepared& P : objects_) total += P.t.mesh.triangles.size();
+  if (tri_arena_.capacity < total) {
+    tri_arena_.data.reset(new Tri[total]);  // trivially constructible: not zeroed
+    tri_arena_.capacity = total;
+    detail::advise_huge_pages(tri_arena_.data.get(), total * sizeof(Tri));
+  }
+  std::size_t next = 0, slice = 0;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const int n = static_cast<int>(objects_[oi].t.mesh.triangles.size());
     for (int s = 0; s < n; s += kChunkTriangles) {
       Chunk& c = chunks_[next];
       c.object = static_cast<int>(oi), c.first = s, c.count = std::min(kChunkTriangles, n - s);
-      c.tris.clear(), c.clip_bary.clear();
+      c.tris.reset(tri_arena_.data.get() + slice, static_cast<std::size_t>(c.count));
+      slice += static_cast<std::size_t>(c.count);
+      c.clip_bary.clear();
       object_chunks_[oi].push_back(static_cast<int>(next++));
     }
   }
@@ -36,7 +46,6 @@ void Renderer::setup_chunks() {
   detail::parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
     Chunk& c = chunks_[static_cast<std::size_t>(ci)];
     const Prepared& P = objects_[static_cast<std::size_t>(c.object)];
-    c.tris.reserve(static_cast<std::size_t>(c.count));
     const auto add = [&](const raster::WinVertex(&w)[3], int triangle, int clip) {
       Tri t;
       const auto& tv = P.t.mesh.triangles[static_cast<std::size_t>(triangle)];

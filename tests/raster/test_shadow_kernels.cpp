@@ -131,3 +131,23 @@ TEST_CASE("The PCF lookup of eight points at a time gives GL's LINEAR comparison
     }
   }
 }
+
+TEST_CASE("TriList: a chunk's slice, then its own vector past the slice", "[raster]") {
+  using wrinkle::detail::pipeline::Tri;
+  using wrinkle::detail::pipeline::TriList;
+  std::vector<Tri> slice(3);
+  TriList list;
+  for (int round = 0; round < 2; ++round) {  // reset reuses the list, as a cached render does
+    list.reset(slice.data(), slice.size());
+    for (int i = 0; i < 7; ++i) {
+      Tri t{};
+      t.triangle = 10 * round + i;
+      list.push_back(t);
+      REQUIRE(list.size() == static_cast<std::size_t>(i + 1));
+      for (int k = 0; k <= i; ++k)
+        CHECK(list[static_cast<std::size_t>(k)].triangle == 10 * round + k);
+      CHECK(list.end() - list.begin() == i + 1);
+    }
+    CHECK(slice[2].triangle == 10 * round + 2);  // the first three went into the slice
+  }
+}

@@ -15,10 +15,11 @@ namespace wrinkle::detail {
 
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
-/// Advises [p, p + bytes) for huge pages: its 2 MiB-aligned interior, if the buffer is large
-/// enough to have one worth it (at least two huge pages). Best effort: a refusal changes nothing.
+/// Advises [p, p + bytes) for huge pages: its 2 MiB-aligned interior, where the buffer holds one
+/// (from 2 MiB up; a render's 2.4-3.2 MB vertex arrays each hold one). Best effort: a refusal
+/// changes nothing.
 inline void advise_huge_pages(void* p, std::size_t bytes) {
-  if (bytes < 2 * kHugePage) return;
+  if (bytes < kHugePage) return;
   const auto a = reinterpret_cast<std::uintptr_t>(p);
   const std::uintptr_t first = (a + kHugePage - 1) & ~(kHugePage - 1);
   const std::uintptr_t last = (a + bytes) & ~(kHugePage - 1);

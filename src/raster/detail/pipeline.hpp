@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <type_traits>
 #include <vector>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -127,9 +128,47 @@ struct Tri {
   int vertex[3], face;
 };
 
+/// A chunk's set-up triangles, in its slice of the workspace's TriArena; past the slice (clipping
+/// can make more triangles than the chunk has) they move to a vector of their own.
+class TriList {
+ public:
+  void reset(Tri* slice, std::size_t capacity) {
+    slice_ = slice, capacity_ = capacity, size_ = 0;
+    spill_.clear();
+  }
+  void push_back(const Tri& t) {
+    if (spill_.empty() && size_ < capacity_) {
+      slice_[size_++] = t;
+      return;
+    }
+    if (spill_.empty()) spill_.assign(slice_, slice_ + size_);
+    spill_.push_back(t);
+    ++size_;
+  }
+  std::size_t size() const { return size_; }
+  const Tri* begin() const { return spill_.empty() ? slice_ : spill_.data(); }
+  const Tri* end() const { return begin() + size_; }
+  const Tri& operator[](std::size_t i) const { return begin()[i]; }
+
+ private:
+  Tri* slice_ = nullptr;
+  std::size_t capacity_ = 0, size_ = 0;
+  std::vector<Tri> spill_;
+};
+
+/// One buffer for every chunk's set-up triangles (a slice of `count` each): in a one-off render
+/// they are the largest fresh memory (37 MB at 200k triangles), and as one huge-page-advised
+/// buffer, not zeroed, they fault 2 MB at a time where the chunks write them (3,400 faults of
+/// 4 KiB each before, as 25 vectors of 1.5 MB).
+struct TriArena {
+  std::unique_ptr<Tri[]> data;
+  std::size_t capacity = 0;
+};
+static_assert(std::is_trivially_default_constructible_v<Tri>, "new Tri[n] must not zero them");
+
 struct Chunk {
   int object = 0, first = 0, count = 0;
-  std::vector<Tri> tris;
+  TriList tris;
   std::vector<std::array<Vec3, 3>>
       clip_bary;                          // barycentrics of the original triangle per sub-vertex
   std::vector<std::uint32_t> bin_offset;  // per tile: start in bin_items (size tiles + 1)
@@ -266,6 +305,7 @@ inline void cover(const raster::Setup& s, const raster::SamplePattern& sp, int x
 struct Workspace {
   std::vector<Prepared> objects;
   std::vector<Chunk> chunks;
+  TriArena tri_arena;
   Framebuffer fb;
   std::vector<std::shared_ptr<ShadowMap>> shadows;  // per light
 };
@@ -281,6 +321,7 @@ class Renderer {
         stats_(stats),
         objects_(ws.objects),
         chunks_(ws.chunks),
+        tri_arena_(ws.tri_arena),
         fb_(ws.fb),
         shadow_store_(ws.shadows) {}
 
@@ -327,6 +368,7 @@ class Renderer {
   std::vector<std::shared_ptr<const ShadowMap>> shadows_;  // per light; null: no shadow
   std::vector<Prepared>& objects_;
   std::vector<Chunk>& chunks_;
+  TriArena& tri_arena_;
   Framebuffer& fb_;
   std::vector<std::shared_ptr<ShadowMap>>& shadow_store_;
   std::vector<int> translucent_order_;  // object indices, in drawing order
