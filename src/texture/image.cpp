@@ -378,8 +378,7 @@ Image decode_png(std::span<const unsigned char> bytes, const std::string& name, 
   return decode_png_bytes(bytes.data(), bytes.size(), name, info);
 }
 
-void write_png(const std::string& path, const Image& image, int bits) {
-  if (image.empty()) throw ImageError(path + ": empty image");
+void write_png(const std::string& path, const Image& image, int bits) {  // checks in the encoder
   write_png_file(path, detail::encode_png(image, bits, path));
 }
 
@@ -389,7 +388,6 @@ void write_png(const std::string& path, std::span<const std::uint8_t> rgba8, int
 }
 
 std::vector<unsigned char> encode_png(const Image& image, int bits, const std::string& name) {
-  if (image.empty()) throw ImageError(name + ": empty image");
   return detail::encode_png(image, bits, name);
 }
 

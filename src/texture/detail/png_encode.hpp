@@ -15,7 +15,7 @@
 
 namespace wrinkle::detail {
 
-/// The encoder's choices. The defaults are the measured choice (bench_io, README "Speed").
+/// The encoder's choices. The defaults are the measured choice (bench_io `BM_Png*`, README "Textures").
 struct PngEncoding {
   int level = 4;    ///< zlib level, 1 … 9
   int filters = 6;  ///< the row filters tried, bits 1 << type (0 none, 1 sub, 2 up, 3 average,
