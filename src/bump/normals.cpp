@@ -2,7 +2,12 @@
 // Derivations and conventions: include/wrinkle/bump/normals.hpp and docs/MATH.md §3.
 #include "wrinkle/bump/normals.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -193,7 +198,7 @@ inline D3 lane(const double (&x)[3][kChunk], int i) { return {x[0][i], x[1][i], 
 
 // Branch-free body shared by the clones: always inlined, so each clone compiles it for
 // its own instruction set; __restrict tells the vectorizer the chunks do not overlap.
-template <NormalMethod M, bool Shaded = false>
+template <NormalMethod M, bool Shaded = false, bool Points = true>
 [[gnu::always_inline]] inline void chunk_body(const SampleChunk& __restrict S,
                                               const BumpChunk& __restrict B, int n,
                                               ChunkOut& __restrict o,
@@ -218,36 +223,43 @@ template <NormalMethod M, bool Shaded = false>
     if constexpr (M == NormalMethod::course_printed) m = kernel::course_printed(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::none) m = f.n;
     o.n[0][i] = m.x, o.n[1][i] = m.y, o.n[2][i] = m.z;
-    const double dd = M == NormalMethod::none ? 0.0 : d;
-    o.p[0][i] = S.p[0][i] + dd * f.n.x;
-    o.p[1][i] = S.p[1][i] + dd * f.n.y;
-    o.p[2][i] = S.p[2][i] + dd * f.n.z;
+    if constexpr (Points) {  // not stored where no displaced point is asked for
+      const double dd = M == NormalMethod::none ? 0.0 : d;
+      o.p[0][i] = S.p[0][i] + dd * f.n.x;
+      o.p[1][i] = S.p[1][i] + dd * f.n.y;
+      o.p[2][i] = S.p[2][i] + dd * f.n.z;
+    }
     // Singular displaced points (exact: p'_u × p'_v = 0) take the scalar path's fallback.
     o.degenerate[i] = f.degenerate | (M == NormalMethod::exact && !kernel::usable(m));
   }
 }
 
 WRINKLE_CLONES void chunk_exact(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
-                                int n, ChunkOut& __restrict o) {
-  chunk_body<NormalMethod::exact>(S, B, n, o);
+                                int n, ChunkOut& __restrict o, bool points) {
+  if (points) return chunk_body<NormalMethod::exact, false, true>(S, B, n, o);
+  chunk_body<NormalMethod::exact, false, false>(S, B, n, o);
 }
 WRINKLE_CLONES void chunk_first_order(const SampleChunk& __restrict S,
-                                      const BumpChunk& __restrict B, int n,
-                                      ChunkOut& __restrict o) {
-  chunk_body<NormalMethod::first_order>(S, B, n, o);
+                                      const BumpChunk& __restrict B, int n, ChunkOut& __restrict o,
+                                      bool points) {
+  if (points) return chunk_body<NormalMethod::first_order, false, true>(S, B, n, o);
+  chunk_body<NormalMethod::first_order, false, false>(S, B, n, o);
 }
 WRINKLE_CLONES void chunk_surface_gradient(const SampleChunk& __restrict S,
                                            const BumpChunk& __restrict B, int n,
-                                           ChunkOut& __restrict o) {
-  chunk_body<NormalMethod::surface_gradient>(S, B, n, o);
+                                           ChunkOut& __restrict o, bool points) {
+  if (points) return chunk_body<NormalMethod::surface_gradient, false, true>(S, B, n, o);
+  chunk_body<NormalMethod::surface_gradient, false, false>(S, B, n, o);
 }
 WRINKLE_CLONES void chunk_course(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
-                                 int n, ChunkOut& __restrict o) {
-  chunk_body<NormalMethod::course_printed>(S, B, n, o);
+                                 int n, ChunkOut& __restrict o, bool points) {
+  if (points) return chunk_body<NormalMethod::course_printed, false, true>(S, B, n, o);
+  chunk_body<NormalMethod::course_printed, false, false>(S, B, n, o);
 }
 WRINKLE_CLONES void chunk_none(const SampleChunk& __restrict S, const BumpChunk& __restrict B,
-                               int n, ChunkOut& __restrict o) {
-  chunk_body<NormalMethod::none>(S, B, n, o);
+                               int n, ChunkOut& __restrict o, bool points) {
+  if (points) return chunk_body<NormalMethod::none, false, true>(S, B, n, o);
+  chunk_body<NormalMethod::none, false, false>(S, B, n, o);
 }
 
 // A shaded surface (triangle meshes) in one clone set for all methods: the method is a
@@ -292,6 +304,21 @@ WRINKLE_CLONES void interleave_soa(const ChunkOut& __restrict o, int n, double* 
       points[3 * i] = o.p[0][i], points[3 * i + 1] = o.p[1][i], points[3 * i + 2] = o.p[2][i];
 }
 
+// Whether every u[i] and v[i] is finite: x − x is 0 for finite x and NaN otherwise, and a sum
+// keeps a NaN. Eight partial sums, so that the loop vectorizes without reassociating (a scalar
+// isfinite loop took 0.6 ns a point, 5 % of an exact normal).
+WRINKLE_CLONES bool all_finite(const double* __restrict u, const double* __restrict v,
+                               std::size_t n) {
+  double acc[8] = {};
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int k = 0; k < 8; ++k) acc[k] += (u[i + k] - u[i + k]) + (v[i + k] - v[i + k]);
+  double sum = 0;
+  for (; i < n; ++i) sum += (u[i] - u[i]) + (v[i] - v[i]);
+  for (const double a : acc) sum += a;
+  return sum == 0;
+}
+
 void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, const char* what) {
   if (v != n || (a != 0 && a != n) || (b != 0 && b != n))
     throw ArgumentError(std::string(what) + ": u, v and outputs must have one size");
@@ -302,8 +329,9 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
 namespace batch {
 
 // NaN and infinity are no parameters: refused, naming the first, instead of a silent (0, 0, 1)
-// (issue 15.2). About 0.1 ns a point against the evaluation's 13.
+// (issue 15.2). One vectorized pass (all_finite), 0.2 ns a point; the slow scan only names.
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
+  if (all_finite(u.data(), v.data(), u.size())) return;
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
       throw ArgumentError(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +
@@ -311,27 +339,52 @@ void check_finite(std::span<const double> u, std::span<const double> v, const ch
 }
 
 void chunk_normals(NormalMethod method, const SampleChunk& S, const ShadingChunk* H,
-                   const BumpChunk& B, int n, ChunkOut& o) {
+                   const BumpChunk& B, int n, ChunkOut& o, bool points) {
   if (H) return chunk_shaded(method, S, *H, B, n, o);
   switch (method) {
     case NormalMethod::exact:
-      return chunk_exact(S, B, n, o);
+      return chunk_exact(S, B, n, o, points);
     case NormalMethod::first_order:
-      return chunk_first_order(S, B, n, o);
+      return chunk_first_order(S, B, n, o, points);
     case NormalMethod::surface_gradient:
-      return chunk_surface_gradient(S, B, n, o);
+      return chunk_surface_gradient(S, B, n, o, points);
     case NormalMethod::course_printed:
-      return chunk_course(S, B, n, o);
+      return chunk_course(S, B, n, o, points);
     case NormalMethod::none:
-      return chunk_none(S, B, n, o);
+      return chunk_none(S, B, n, o, points);
     // Points as for any displaced method; the normals are replaced by the scalar path.
     case NormalMethod::finite_difference:
-      return chunk_first_order(S, B, n, o);
+      return chunk_first_order(S, B, n, o, points);
   }
 }
 
-void interleave(const ChunkOut& o, int n, double* normals, double* points) {
-  interleave_soa(o, n, normals, points);
+namespace {
+// dst[0, m) = src[0, m) by non-temporal stores where the ISA has them (dst 16-byte aligned).
+void stream_copy(const double* __restrict src, double* __restrict dst, int m) {
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 2 <= m; i += 2) _mm_stream_pd(dst + i, _mm_load_pd(src + i));
+#endif
+  for (; i < m; ++i) dst[i] = src[i];
+}
+}  // namespace
+
+void interleave(const ChunkOut& o, int n, double* normals, double* points, bool stream) {
+  if (!stream) return interleave_soa(o, n, normals, points);
+  alignas(64) double buf[2][3 * kChunk];
+  interleave_soa(o, n, normals ? buf[0] : nullptr, points ? buf[1] : nullptr);
+  if (normals) stream_copy(buf[0], normals, 3 * n);
+  if (points) stream_copy(buf[1], points, 3 * n);
+}
+
+bool can_stream(std::span<const Vec3> a) {
+  return a.size_bytes() >= kStreamBytes && reinterpret_cast<std::uintptr_t>(a.data()) % 16 == 0;
+}
+
+void stream_fence() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
 }
 
 }  // namespace batch

@@ -106,6 +106,12 @@ SurfaceSample Torus::eval(double u, double v) const {
 }
 
 namespace {
+// ang[i] = 2π u[i], ang[n + i] = 2π v[i].
+WRINKLE_CLONES void two_pi_times(const double* __restrict u, const double* __restrict v, int n,
+                                 double* __restrict ang) {
+  for (int i = 0; i < n; ++i) ang[i] = kTwoPi * u[i], ang[n + i] = kTwoPi * v[i];
+}
+
 WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s,
                                 const double* __restrict c, int n, SampleChunk& __restrict out) {
   const double k2 = kTwoPi * kTwoPi;
@@ -125,12 +131,8 @@ WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s,
 }  // namespace
 
 void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk],
-                             c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
-  for (int i = 0; i < n; ++i) {
-    ang[i] = kTwoPi * u[i];
-    ang[n + i] = kTwoPi * v[i];
-  }
+  alignas(64) double ang[2 * kChunk], s[2 * kChunk], c[2 * kChunk];
+  two_pi_times(u, v, n, ang);
   simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
   torus_chunk(major_, minor_, s, c, n, out);
 }

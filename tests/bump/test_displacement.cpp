@@ -71,3 +71,27 @@ TEST_CASE("Chunk evaluation of bumps agrees with scalar evaluation", "[bump][bat
     }
   }
 }
+
+TEST_CASE("Waves repeat exactly from one whole cycle to the next, scalar and batch alike",
+          "[bump][batch][issue20]") {
+  // The phase f·u is reduced in cycles before 2π scales it (issue 20: SLEEF's sincos is 1.7×
+  // slower beyond ±15 rad). With dyadic u and whole frequencies f·u is exact, so u and u + k
+  // give the same angle to the bit: the batch at u + 1000 equals the scalar path at u. (Before,
+  // sin((2π f) u) carried the rounding of the product, 1000 f cycles away.)
+  const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":20,"fv":7})");
+  const std::vector<double> base = {0.0, 0.125, 0.375, 0.5, 0.8125, 0.96875};
+  std::vector<double> u, v;
+  for (const double x : base)
+    for (const double k : {0.0, 1.0, -3.0, 1000.0}) u.push_back(x + k), v.push_back(x - k);
+  std::vector<BumpSample> out(u.size());
+  b->eval_batch(u, v, out);
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const BumpSample s = b->eval(base[i / 4], base[i / 4]);
+    CHECK(out[i].d == s.d);
+    CHECK(out[i].d_u == s.d_u);
+    CHECK(out[i].d_v == s.d_v);
+    const BumpSample t = b->eval(u[i], v[i]);
+    CHECK(t.d == s.d);
+    CHECK(t.d_u == s.d_u);
+  }
+}

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <random>
 
 #include <catch2/catch.hpp>
 
@@ -241,4 +242,51 @@ TEST_CASE("Batch functions refuse NaN and infinite parameters, naming the first"
                     Catch::Contains("(u, v)[3] = (0.4") && Catch::Contains("inf"));
   v[3] = 0.4;
   CHECK_NOTHROW(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, n));
+}
+
+TEST_CASE("The finiteness check finds a lone NaN or infinity at every position",
+          "[normals][batch][issue20]") {
+  // The check sums x − x in eight lanes (issue 20); a bad value in any lane, in the vectorized
+  // blocks or the tail, in u or in v, must still be refused and named.
+  const SurfacePtr s = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  const std::size_t n = 37;
+  std::vector<Vec3> out(n);
+  for (const double bad : {NAN, INFINITY, -INFINITY})
+    for (std::size_t k = 0; k < n; ++k)
+      for (const bool in_u : {true, false}) {
+        std::vector<double> u(n, 0.25), v(n, 0.5);
+        (in_u ? u : v)[k] = bad;
+        CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out),
+                          Catch::Contains("(u, v)[" + std::to_string(k) + "]"));
+      }
+  std::vector<double> u(n, 1e300), v(n, -1e300);  // huge but finite: accepted
+  CHECK_NOTHROW(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out));
+}
+
+TEST_CASE("A batch large enough to stream its outputs gives the bits of small batches",
+          "[normals][batch][issue20]") {
+  // From batch::kStreamBytes of output on, displace_batch writes around the caches (issue 20).
+  // 1.5 M points of a sphere, a few at its poles (degenerate: the scalar path then rewrites a
+  // streamed line), against the same points in batches of 10,000 (ordinary stores), on 2 threads.
+  const SurfacePtr s = make_surface(R"({"type":"sphere","radius":1})");
+  const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  constexpr std::size_t n = 1'500'000;
+  static_assert(n * sizeof(Vec3) >= std::size_t{32} << 20, "batch::kStreamBytes, 32 MiB");
+  std::vector<double> u(n), v(n);
+  std::mt19937_64 rng(20);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (std::size_t i = 0; i < n; ++i) u[i] = U(rng), v[i] = i % 99'991 == 0 ? 0.0 : U(rng);
+  std::vector<Vec3> normals(n), points(n), n2(n), p2(n);
+  displace_batch(*s, *b, u, v, NormalMethod::exact, points, normals, PointMode::displaced, {2});
+  for (std::size_t start = 0; start < n; start += 10'000) {
+    const std::size_t m = std::min<std::size_t>(10'000, n - start);
+    displace_batch(*s, *b, std::span(u).subspan(start, m), std::span(v).subspan(start, m),
+                   NormalMethod::exact, std::span(p2).subspan(start, m),
+                   std::span(n2).subspan(start, m), PointMode::displaced, {2});
+  }
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < n; ++i) differ += !(normals[i] == n2[i] && points[i] == p2[i]);
+  CHECK(differ == 0);
+  CHECK(normals[0].allFinite());
 }

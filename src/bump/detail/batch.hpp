@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 
@@ -23,16 +25,43 @@ struct ChunkOut {
   unsigned char degenerate[kChunk];
 };
 
-/// The normals by `method` (finite_difference: first-order, replaced by the scalar path) and the
-/// displaced points of one chunk; H is non-null for a shaded surface (a mesh's vertex normals).
+/// The normals by `method` (finite_difference: first-order, replaced by the scalar path) and,
+/// with `points`, the displaced points of one chunk (o.p is left unset without); H is non-null
+/// for a shaded surface (a mesh's vertex normals), whose points are always set.
 void chunk_normals(NormalMethod method, const SampleChunk& S, const ShadingChunk* H,
-                   const BumpChunk& B, int n, ChunkOut& o);
+                   const BumpChunk& B, int n, ChunkOut& o, bool points = true);
 
 /// ArgumentError naming the first (u[i], v[i]) that is not finite, prefixed by `what`.
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what);
 
-/// Interleaves a chunk's SoA outputs into Vec3 arrays (either may be null).
-void interleave(const ChunkOut& o, int n, double* normals, double* points);
+/// Interleaves a chunk's SoA outputs into Vec3 arrays (either may be null); with `stream`, by
+/// non-temporal stores (the arrays 16-byte aligned; stream_fence() before another thread reads).
+void interleave(const ChunkOut& o, int n, double* normals, double* points, bool stream = false);
+
+/// Outputs from this size on are written around the caches: a batch this large does not stay
+/// in them, and writing its lines without first reading them saves a third of the traffic of
+/// displace_batch's normals (issue 20: 4 M points scaled 1.69× from one thread to two, bound by
+/// memory, with ordinary stores).
+inline constexpr std::size_t kStreamBytes = std::size_t{32} << 20;
+
+/// Whether an output array is large enough and aligned for streaming stores.
+bool can_stream(std::span<const Vec3> a);
+
+/// Orders this thread's streaming stores before its later stores (the end of a piece).
+void stream_fence();
+
+/// Whether any of a chunk's first n points is degenerate: eight flags a word (almost never).
+inline bool any_degenerate(const ChunkOut& o, int n) {
+  std::uint64_t any = 0;
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, o.degenerate + i, 8);
+    any |= w;
+  }
+  for (; i < n; ++i) any |= o.degenerate[i];
+  return any != 0;
+}
 
 /// Points per piece of a parallel batch: 64 chunks, small enough to balance two threads on
 /// a few thousand points, large enough that a piece costs far more than its scheduling.
@@ -66,6 +95,9 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
   const bool want_points = !points.empty(), want_normals = !normals.empty();
   if (!want_points && !want_normals && !samples_only) return;
   const bool fd = method == NormalMethod::finite_difference;
+  const bool stream = (!want_normals || can_stream(normals)) &&
+                      (!want_points || surface_points || can_stream(points)) &&
+                      (want_normals || (want_points && !surface_points));
   detail::parallel_pieces(count, kPiece, thread_count(), [&](std::size_t first, std::size_t last) {
     SampleChunk S;
     BumpChunk B;
@@ -87,9 +119,13 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
         after(start, n, S, H, B, X);
         continue;
       }
-      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o);
+      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o, want_points && !surface_points);
       interleave(o, n, want_normals ? normals[start].data() : nullptr,
-                 want_points && !surface_points ? points[start].data() : nullptr);
+                 want_points && !surface_points ? points[start].data() : nullptr, stream);
+      if (!fd && !any_degenerate(o, n)) {
+        after(start, n, S, H, B, X);
+        continue;
+      }
       for (int i = 0; i < n; ++i) {
         const std::size_t k = start + static_cast<std::size_t>(i);
         if (!o.degenerate[i] && !fd) continue;
@@ -98,6 +134,7 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
       }
       after(start, n, S, H, B, X);
     }
+    if (stream) stream_fence();
   });
 }
 }  // namespace wrinkle::bump::batch

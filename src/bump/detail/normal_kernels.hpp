@@ -43,9 +43,9 @@ inline D3 first_order(const Frame& f, D3 pu, D3 pv, double du, double dv) {
 /// The surface gradient ∇_S d = [p_u p_v] I⁻¹ (d_u, d_v)ᵀ, with coefficients (a, b).
 inline D3 surface_gradient(const Frame& f, D3 pu, D3 pv, double du, double dv, double& a,
                            double& b) {
-  const double J = f.degenerate ? 1.0 : f.J, det = J * J;
-  a = (f.G * du - f.F * dv) / det;
-  b = (f.E * dv - f.F * du) / det;
+  const double J = f.degenerate ? 1.0 : f.J, inv = 1.0 / (J * J);
+  a = (f.G * du - f.F * dv) * inv;
+  b = (f.E * dv - f.F * du) * inv;
   return a * pu + b * pv;
 }
 
@@ -78,13 +78,13 @@ inline double first_order_error_bound(const Frame& f, D3 pu, D3 pv, double d, do
   double a, b;
   const D3 g = surface_gradient(f, pu, pv, du, dv, a, b);
   const D3 w = -1.0 * (a * f.n_u + b * f.n_v);  // W g, W the shape operator (n_u = −W p_u)
-  const double det = f.degenerate ? 1.0 : f.J * f.J;
+  const double inv = 1.0 / (f.degenerate ? 1.0 : f.J * f.J);
   // W² g: w's coefficients in (p_u, p_v), as g's are found from (d_u, d_v).
   const double wu = dot(w, pu), wv = dot(w, pv);
-  const double alpha = (f.G * wu - f.F * wv) / det, beta = (f.E * wv - f.F * wu) / det;
+  const double alpha = (f.G * wu - f.F * wv) * inv, beta = (f.E * wv - f.F * wu) * inv;
   const D3 w2 = -1.0 * (alpha * f.n_u + beta * f.n_v);
-  const double trW = (f.E * f.N - 2 * f.F * f.M + f.G * f.L) / det;  // k1 + k2 = 2H
-  const double K = (f.L * f.N - f.M * f.M) / det;                    // k1 k2
+  const double trW = (f.E * f.N - 2 * f.F * f.M + f.G * f.L) * inv;  // k1 + k2 = 2H
+  const double K = (f.L * f.N - f.M * f.M) * inv;                    // k1 k2
   const double detA = (1 - d * trW) + d * d * K;                     // (1 − d k1)(1 − d k2)
   const D3 delta = (d / detA) * ((1 - d * trW) * w + d * w2);
   const D3 c = cross(g, delta);

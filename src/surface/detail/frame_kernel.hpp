@@ -26,9 +26,13 @@ inline double dot(D3 a, D3 b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
 inline D3 cross(D3 a, D3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
+// One division per vector, not three: a vector divide costs as much as eight multiplies here,
+// and the kernels of an exact normal divided ten times a point (issue 20). The scaled
+// components round twice (|error| ≤ 1 ulp instead of ½), far below the sqrt's own rounding of
+// the length in the normal's direction.
 inline D3 normalize(D3 a) {
-  const double len = std::sqrt(dot(a, a));
-  return {a.x / len, a.y / len, a.z / len};
+  const double inv = 1.0 / std::sqrt(dot(a, a));
+  return {a.x * inv, a.y * inv, a.z * inv};
 }
 inline D3 d3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 inline Vec3 vec(D3 a) { return {a.x, a.y, a.z}; }
@@ -50,7 +54,8 @@ struct Frame {
   f.J = std::sqrt(dot(N, N));
   f.degenerate = !(f.J > kDegenerateJ * (f.E + f.G));
   const double J = f.degenerate ? 1.0 : f.J;  // keep degenerate lanes finite
-  f.n = {N.x / J, N.y / J, N.z / J};
+  const double inv = 1.0 / J;
+  f.n = {N.x * inv, N.y * inv, N.z * inv};
   return f;
 }
 
@@ -62,9 +67,9 @@ struct Frame {
   f.L = dot(puu, f.n);
   f.M = dot(puv, f.n);
   f.N = dot(pvv, f.n);
-  const double det = J * J;  // EG − F² = |p_u × p_v|², free of cancellation
-  f.n_u = ((f.M * f.F - f.L * f.G) / det) * pu + ((f.L * f.F - f.M * f.E) / det) * pv;
-  f.n_v = ((f.N * f.F - f.M * f.G) / det) * pu + ((f.M * f.F - f.N * f.E) / det) * pv;
+  const double inv = 1.0 / (J * J);  // 1 / (EG − F²) = 1 / |p_u × p_v|², free of cancellation
+  f.n_u = ((f.M * f.F - f.L * f.G) * inv) * pu + ((f.L * f.F - f.M * f.E) * inv) * pv;
+  f.n_v = ((f.N * f.F - f.M * f.G) * inv) * pu + ((f.M * f.F - f.N * f.E) * inv) * pv;
   return f;
 }
 
