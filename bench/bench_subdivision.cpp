@@ -1,7 +1,7 @@
 // Subdivision evaluation: wrinkle's SubdivisionSurface::eval(face, u, v) against a bare
 // OpenSubdiv Far loop (FindPatch + EvaluateBasis + weighted sums) over the same random
 // (face, u, v), on the cube and on a 128 × 80 quad torus (10,240 faces). Point, first and
-// second derivatives; one thread; double precision.
+// second derivatives; one thread; double precision. batch_threads: eval_batch on 1 and 2 threads.
 //
 //   build/release/bench/bench_subdivision
 #include <cmath>
@@ -160,8 +160,29 @@ void bench(benchmark::State& state, const ControlMesh& mesh, bool bare) {
   }
 }
 
+// eval_batch of 1 M queries on the 10k-face torus on 1 and 2 threads (BatchSettings): compare
+// items_per_second of threads:2 with threads:1.
+void batch_threads(benchmark::State& state) {
+  static const SubdivisionPtr s = make_subdivision_surface(torus(128, 80), {});
+  static const Queries q(s->face_count(), std::size_t{1} << 20);
+  static std::vector<SurfaceSample> out(q.u.size());
+  const BatchSettings settings{static_cast<int>(state.range(0))};
+  for (auto _ : state) {
+    s->eval_batch(q.face, q.u, q.v, out, settings);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(q.u.size()));
+}
+
 }  // namespace
 
+BENCHMARK(batch_threads)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bench, cube_far, cube(), true)->Arg(10);
 BENCHMARK_CAPTURE(bench, cube_wrinkle, cube(), false)->Arg(10);
 BENCHMARK_CAPTURE(bench, torus10k_far, torus(128, 80), true)->Arg(10);

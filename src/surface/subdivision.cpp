@@ -15,6 +15,8 @@
 #include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
+#include "../core/detail/parallel.hpp"
+#include "../core/detail/simd.hpp"
 #include "wrinkle/core/error.hpp"
 #include "wrinkle/core/limits.hpp"
 
@@ -248,6 +250,22 @@ void check_domain(const std::string& name, int face, double u, double v, bool tr
   throw ArgumentError(name + buf);
 }
 
+// sum[3 j + c] = Σ_k w[j][k] x_k[c] over the patch's control points x_k = points[cvs[k]], in
+// order of k for every sum, so that each clone rounds alike. The sums live in a local array:
+// accumulating in the returned sample made the compiler store all 18 at every control point,
+// since they might alias `points` (0.63× bare Far's rate; issue 20).
+WRINKLE_CLONES void weighted_sums(const double (*__restrict w)[20], const int* __restrict cvs,
+                                  int n, const Primvar<3>* __restrict points,
+                                  double* __restrict sum) {
+  double acc[18] = {};
+  for (int k = 0; k < n; ++k) {
+    const double* x = points[static_cast<std::size_t>(cvs[k])].x;
+    for (int j = 0; j < 6; ++j)
+      for (int c = 0; c < 3; ++c) acc[3 * j + c] += w[j][k] * x[c];
+  }
+  for (int i = 0; i < 18; ++i) sum[i] = acc[i];
+}
+
 // OpenSubdiv's patch bases return NaN for subnormal coordinates (below about 1e-310, at
 // extraordinary corners; found by the robustness test). A coordinate under 2^-1000 moves the
 // point by less than 1e-301 of the patch size, far below rounding: evaluate it as 0.
@@ -263,16 +281,15 @@ SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const
   check_domain(m.name, face, u, v, options.scheme == SubdivisionScheme::loop);
   u = flush_tiny(u), v = flush_tiny(v);
   const Far::PatchTable::PatchHandle& h = m.find(face, u, v);
-  double w[20], wu[20], wv[20], wuu[20], wuv[20], wvv[20];
-  m.patches->EvaluateBasis(h, u, v, w, wu, wv, wuu, wuv, wvv);
+  double w[6][20];
+  m.patches->EvaluateBasis(h, u, v, w[0], w[1], w[2], w[3], w[4], w[5]);
   const Far::ConstIndexArray cvs = m.patches->GetPatchVertices(h);
+  double sum[18];
+  weighted_sums(w, &cvs[0], cvs.size(), m.points.data(), sum);
   SurfaceSample s;
-  for (int k = 0; k < cvs.size(); ++k) {
-    const double* x = m.points[static_cast<std::size_t>(cvs[k])].x;
-    const Vec3 P(x[0], x[1], x[2]);
-    s.p += w[k] * P, s.p_u += wu[k] * P, s.p_v += wv[k] * P;
-    s.p_uu += wuu[k] * P, s.p_uv += wuv[k] * P, s.p_vv += wvv[k] * P;
-  }
+  s.p = Vec3(sum[0], sum[1], sum[2]), s.p_u = Vec3(sum[3], sum[4], sum[5]);
+  s.p_v = Vec3(sum[6], sum[7], sum[8]), s.p_uu = Vec3(sum[9], sum[10], sum[11]);
+  s.p_uv = Vec3(sum[12], sum[13], sum[14]), s.p_vv = Vec3(sum[15], sum[16], sum[17]);
   if (m.ngon_subface[static_cast<std::size_t>(face)]) {  // quirk: 2× and 4× on n-gon sub-faces
     s.p_u *= 0.5, s.p_v *= 0.5;
     s.p_uu *= 0.25, s.p_uv *= 0.25, s.p_vv *= 0.25;
@@ -285,10 +302,20 @@ SurfaceSample SubdivisionSurface::Impl::eval(int face, double u, double v) const
 }
 
 void SubdivisionSurface::eval_batch(std::span<const int> face, std::span<const double> u,
-                                    std::span<const double> v, std::span<SurfaceSample> out) const {
+                                    std::span<const double> v, std::span<SurfaceSample> out,
+                                    const BatchSettings& settings) const {
   if (face.size() != u.size() || u.size() != v.size() || u.size() != out.size())
     throw ArgumentError("SubdivisionSurface::eval_batch: face, u, v and out must have one size");
-  for (std::size_t i = 0; i < u.size(); ++i) out[i] = eval(face[i], u[i], v[i]);
+  const detail::ThreadScope scope(settings.threads);
+  const auto run = [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) out[i] = impl_->eval(face[i], u[i], v[i]);
+  };
+  try {
+    detail::parallel_pieces(u.size(), 4096, thread_count(), run);
+  } catch (const Error&) {
+    run(0, u.size());  // throws again at the first bad point, whichever thread met one first
+    throw;
+  }
 }
 
 UVSample SubdivisionSurface::uv(int face, double u, double v) const {

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -459,4 +460,31 @@ TEST_CASE("A directly constructed SubdivisionSurface has working faces", "[subdi
   const auto shared =
       make_subdivision_surface(read_control_mesh(std::string(WRINKLE_TEST_DATA) + "/cube.obj"), {});
   CHECK(shared->face(2)->eval(0.3, 0.6).p == direct.p);
+}
+
+TEST_CASE("Batch evaluation is the same on 1, 2 and 3 threads and names the first bad point",
+          "[subdivision][batch][issue20]") {
+  const SubdivisionPtr cc = load("cube.obj", SubdivisionScheme::catmull_clark);
+  const std::size_t n = 20'000;  // five pieces of 4096
+  std::vector<int> f(n);
+  std::vector<double> u(n), v(n);
+  std::mt19937_64 rng(20);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (std::size_t i = 0; i < n; ++i) f[i] = static_cast<int>(i % 6), u[i] = U(rng), v[i] = U(rng);
+  std::vector<SurfaceSample> one(n), many(n);
+  cc->eval_batch(f, u, v, one, {1});
+  for (const int threads : {2, 3}) {
+    cc->eval_batch(f, u, v, many, {threads});
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      differ +=
+          !(one[i].p == many[i].p && one[i].p_u == many[i].p_u && one[i].p_vv == many[i].p_vv);
+    CHECK(differ == 0);
+  }
+  for (std::size_t i = 0; i < n; i += 997) CHECK(one[i].p_uv == cc->eval(f[i], u[i], v[i]).p_uv);
+  // Bad points in two pieces: the error is the first one's, however the threads meet them.
+  f[15'000] = 99, u[9'000] = 2.5;
+  for (const int threads : {1, 2, 3})
+    CHECK_THROWS_WITH(cc->eval_batch(f, u, v, many, {threads}),
+                      Catch::Contains("outside face 0's domain") && Catch::Contains("(2.5,"));
 }

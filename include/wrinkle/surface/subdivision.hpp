@@ -73,9 +73,10 @@ class SubdivisionSurface {
   int face_count() const;
   /// p and its derivatives on ptex face `face` at (u, v). Throws IndexError for a bad face.
   SurfaceSample eval(int face, double u, double v) const;
-  /// eval at every (face[i], u[i], v[i]); the spans have one size.
+  /// eval at every (face[i], u[i], v[i]); the spans have one size. On all cores (settings),
+  /// the same bits at any thread count; a bad point's error names the first one.
   void eval_batch(std::span<const int> face, std::span<const double> u, std::span<const double> v,
-                  std::span<SurfaceSample> out) const;
+                  std::span<SurfaceSample> out, const BatchSettings& settings = {}) const;
   /// Face-varying texture coordinates and their derivatives (zero if the mesh has none).
   UVSample uv(int face, double u, double v) const;
   bool has_uvs() const;
