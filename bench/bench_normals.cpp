@@ -4,11 +4,16 @@
 // each through the scalar path and the batch path.
 //
 //   build/release/bench/bench_normals --benchmark_counters_tabular=true
+#include <algorithm>
+#include <chrono>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/wrinkle.hpp"
@@ -249,3 +254,145 @@ void simd_kernels(benchmark::State& state) {
 }
 }  // namespace
 BENCHMARK(simd_kernels)->Arg(0)->Arg(1)->Arg(2);
+
+// --- roofline (issue 20) -------------------------------------------------------------------
+// What one core could do, measured in this run, against what the batch does.
+//
+// Peak: independent chains of multiply-adds in the widest vectors the CPU has (AVX-512F, AVX2 +
+// FMA, else SSE2 without FMA), an FMA counting two flops. The library is built with
+// -ffp-contract=off (the scalar and SIMD paths round alike), so its multiplies and adds are
+// separate instructions: the arithmetic alone can reach at most half this peak.
+namespace {
+
+#if defined(__x86_64__)
+__attribute__((target("avx512f"))) double peak_avx512(long reps) {
+  __m512d a[16], m = _mm512_set1_pd(0.999999), c = _mm512_set1_pd(1e-7);
+  for (int k = 0; k < 16; ++k) a[k] = _mm512_set1_pd(1.0 + k);
+  for (long r = 0; r < reps; ++r)
+    for (int k = 0; k < 16; ++k) a[k] = _mm512_fmadd_pd(a[k], m, c);
+  alignas(64) double t[8];
+  double s = 0;
+  for (int k = 0; k < 16; ++k) {
+    _mm512_store_pd(t, a[k]);
+    for (const double x : t) s += x;
+  }
+  return s;
+}
+__attribute__((target("avx2,fma"))) double peak_avx2(long reps) {
+  __m256d a[16], m = _mm256_set1_pd(0.999999), c = _mm256_set1_pd(1e-7);
+  for (int k = 0; k < 16; ++k) a[k] = _mm256_set1_pd(1.0 + k);
+  for (long r = 0; r < reps; ++r)
+    for (int k = 0; k < 16; ++k) a[k] = _mm256_fmadd_pd(a[k], m, c);
+  alignas(32) double t[4];
+  double s = 0;
+  for (int k = 0; k < 16; ++k) {
+    _mm256_store_pd(t, a[k]);
+    s += t[0] + t[1] + t[2] + t[3];
+  }
+  return s;
+}
+#endif
+double peak_sse2(long reps) {  // no FMA: a multiply and an add, two flops in two instructions
+  double a[32];
+  for (int k = 0; k < 32; ++k) a[k] = 1.0 + k;
+  for (long r = 0; r < reps; ++r)
+    for (int k = 0; k < 32; ++k) a[k] = a[k] * 0.999999 + 1e-7;
+  double s = 0;
+  for (const double x : a) s += x;
+  return s;
+}
+
+struct Peak {
+  double flops_per_s;
+  const char* isa;
+};
+
+// The best of five 20 ms runs.
+Peak measure_peak() {
+  int lanes = 2;
+  const char* isa = "sse2";
+  double (*kernel)(long) = peak_sse2;
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx512f"))
+    lanes = 8, isa = "avx512f fma", kernel = peak_avx512;
+  else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    lanes = 4, isa = "avx2 fma", kernel = peak_avx2;
+#endif
+  const int chains = kernel == peak_sse2 ? 32 / lanes : 16;
+  const long reps = 2'000'000;
+  double best = 1e30;
+  for (int t = 0; t < 5; ++t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(kernel(reps));
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  // Each chain step is one FMA (two flops) per lane; SSE2's step is a multiply and an add.
+  return {2.0 * lanes * chains * static_cast<double>(reps) / best, isa};
+}
+
+// Seconds per sincos value of the batch path's SLEEF kernel (simd::sincos), best of five, on
+// angles in [0, 2π) as the torus and the reduced waves give it.
+double measure_sincos() {
+  const std::size_t n = 1 << 14;
+  std::vector<double> x(n), s(n), c(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = 6.283 * static_cast<double>(i) / static_cast<double>(n);
+  double best = 1e30;
+  for (int t = 0; t < 5; ++t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < 20; ++r) simd::sincos(x.data(), s.data(), c.data(), n);
+    benchmark::DoNotOptimize(s.data());
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best / (20.0 * static_cast<double>(n));
+}
+
+// Flops a point, counted from the code as written (every +, −, ×, ÷ and √ once; negations,
+// compares, selects and rint not counted), for torus + waves:
+//   torus angles 2 + torus_chunk 35                                             = 37
+//   wave_angles 2 × 3 + waves_chunk 6                                           = 12
+//   first_fundamental (E F G 15, p_u × p_v 9, J 6, degenerate test 2, 1/J 1, n 3) = 36
+//   the rest of frame (L M N 15, 1/(J J) 2, n_u and n_v 2 × 17)                  = 51
+//   exact_cross (a, b 12, three cross products 27, d_u· and d_v· 6, sums 6)     = 51
+//   normalize 10, usable 5
+//   first_order (1/J 1, two cross products 18, d_u· d_v· 6, − 3, (1/J)· 3, n + 3) = 34
+// exact: 37 + 12 + 36 + 51 + 51 + 10 + 5 = 202; first-order: 37 + 12 + 36 + 34 + 10 = 129
+// (the frame's second half is dead code there, which the compiler removes). Both make four
+// sincos values a point (torus 2, waves 2).
+constexpr double kFlopsExact = 202, kFlopsFirstOrder = 129, kSincosPerPoint = 4;
+
+void roofline(benchmark::State& state, NormalMethod m) {
+  static const Peak peak = measure_peak();
+  static const double sincos_s = measure_sincos();
+  Fixture& f = fixture();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    displace_batch(f.torus, f.waves, f.u, f.v, m, {}, f.out);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double ns = 1e9 * elapsed / (static_cast<double>(state.iterations()) * kPoints);
+  rate(state);
+  const double flops = m == NormalMethod::exact ? kFlopsExact : kFlopsFirstOrder;
+  // The floor of a point's time: its arithmetic at the peak rate plus its sincos at SLEEF's.
+  const double floor_ns = 1e9 * (flops / peak.flops_per_s + kSincosPerPoint * sincos_s);
+  state.counters["flops/pt"] = flops;
+  state.counters["sincos/pt"] = kSincosPerPoint;
+  state.counters["peak_GF/s"] = peak.flops_per_s * 1e-9;
+  state.counters["sincos_ns"] = sincos_s * 1e9;
+  state.counters["limit_ns"] = floor_ns;
+  // Achieved: the arithmetic's rate and its fraction of the peak, and the floor's fraction of
+  // the measured time a point (1 would be at the limit).
+  state.counters["ns/pt"] = ns;
+  state.counters["GF/s"] = flops / ns;
+  state.counters["of_peak"] = flops / ns / (peak.flops_per_s * 1e-9);
+  state.counters["of_limit"] = floor_ns / ns;
+  state.SetLabel(peak.isa);
+}
+
+}  // namespace
+BENCHMARK_CAPTURE(roofline, exact, NormalMethod::exact);
+BENCHMARK_CAPTURE(roofline, first_order, NormalMethod::first_order);
