@@ -49,6 +49,9 @@ void BM_render(benchmark::State& state) {
   RenderCache cache;  // an animation's steady state: buffers reused from frame to frame
   Rgba8Image img;
   const bool reuse = state.range(3) != 0;
+  // The steady state: one untimed frame fills the cache (otherwise every run's first timed
+  // frame was a fresh one: a sixth of the iterations at 4K).
+  if (reuse) render_rgba8(w, s.view, s.projection(), s.settings, img, cache, &st);
   for (auto _ : state) {
     if (reuse)
       render_rgba8(w, s.view, s.projection(), s.settings, img, cache, &st);

@@ -29,20 +29,14 @@ DisplacementPtr SurfaceSet::bump_for_face(const DisplacementPtr& bump, int f) co
 
 bool SurfaceSet::triangular(int f) const { return face(f).triangular(); }
 
-Vec2 SurfaceSet::clamp_to_face(int f, Vec2 uv) const {
-  // A mesh's faces are all the unit triangle: no virtual calls per point (the renderer clamps
-  // every fragment).
-  const bool mesh_face = mesh && f >= 0 && f < face_count();
-  const Domain d = mesh_face ? Domain{} : face(f).domain();
-  uv.x() = std::clamp(uv.x(), d.u0, d.u1);
-  uv.y() = std::clamp(uv.y(), d.v0, d.v1);
-  if ((mesh_face || triangular(f)) && uv.x() + uv.y() > 1) {
-    const double s = uv.x() + uv.y();
-    uv.x() = std::min(uv.x() / s, 1.0);
-    uv.y() = std::min(uv.y() / s, 1.0 - uv.x());
-  }
-  return uv;
+FaceDomain SurfaceSet::face_domain(int f) const {
+  // A mesh's faces are all the unit triangle.
+  if (mesh && f >= 0 && f < face_count()) return {Domain{}, true};
+  const Surface& s = face(f);
+  return {s.domain(), s.triangular()};
 }
+
+Vec2 SurfaceSet::clamp_to_face(int f, Vec2 uv) const { return face_domain(f).clamp(uv); }
 
 SurfaceSet mesh_surface_set(TriangleMesh mesh, const std::string& name, bool bump_in_uv_space) {
   normalize_vertex_normals(mesh);

@@ -75,6 +75,9 @@ void Renderer::prepare() {
       to.resolution_v = ob.resolution_v;
       tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
     }
+    P.domains.resize(ob.surface.faces.size());
+    for (std::size_t f = 0; f < P.domains.size(); ++f)
+      P.domains[f] = ob.surface.face_domain(static_cast<int>(f));
     P.mv = pass_.view * ob.model;
     P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
     P.translucent = ob.material.translucent();

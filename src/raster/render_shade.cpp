@@ -129,7 +129,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       q = Vec2(b[1], b[2]);
       // Clamped weights are ≥ 0 and sum to 1: only u + v can be past 1, by a rounding.
       return clamp && (q.x() + q.y() > 1 || (extrapolate && (q.x() < 0 || q.y() < 0)))
-                 ? ob.surface.clamp_to_face(f, q)
+                 ? P.domains[static_cast<std::size_t>(f)].clamp(q)
                  : q;
     } else {
       const auto& tri = P.t.mesh.triangles[static_cast<std::size_t>(t.triangle)];
@@ -138,7 +138,7 @@ void Renderer::shade(const Prepared& P, std::span<const Frag> frags,
       for (int k = 0; k < 3; ++k)
         q += b[k] * P.t.parameter[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])];
     }
-    return clamp ? ob.surface.clamp_to_face(f, q) : q;
+    return clamp ? P.domains[static_cast<std::size_t>(f)].clamp(q) : q;
   };
   bool shadowed = false;
   for (const auto& sm : shadows_) shadowed = shadowed || sm != nullptr;

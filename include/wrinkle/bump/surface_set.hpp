@@ -7,6 +7,7 @@
 // texture space (s, t) by the chain rule.
 #pragma once
 
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,6 +20,26 @@
 
 namespace wrinkle {
 inline namespace bump {
+
+/// A face's parameter domain: a rectangle, or for a triangular face the triangle u, v ≥ 0,
+/// u + v ≤ 1 inside it.
+struct FaceDomain {
+  Domain d;
+  bool triangular = false;
+  /// (u, v) moved onto the domain: clamped to the rectangle, and for a triangular face pulled
+  /// back along the ray from the origin onto u + v = 1. Points inside are unchanged. Inline:
+  /// out of line, its Vec2 went through memory and stalled on store forwarding (12 % of a 4K
+  /// frame, which clamps every fragment's (u, v)).
+  Vec2 clamp(Vec2 uv) const {
+    double u = std::clamp(uv.x(), d.u0, d.u1), v = std::clamp(uv.y(), d.v0, d.v1);
+    if (triangular && u + v > 1) {
+      const double s = u + v;
+      u = std::min(u / s, 1.0);
+      v = std::min(v / s, 1.0 - u);
+    }
+    return {u, v};
+  }
+};
 
 struct SurfaceSet {
   std::vector<SurfacePtr> faces;
@@ -39,8 +60,9 @@ struct SurfaceSet {
   /// True when face f's domain is the triangle u, v ≥ 0, u + v ≤ 1 (Loop faces, mesh
   /// triangles), false for a rectangle (Surface::domain()).
   bool triangular(int f) const;
-  /// (u, v) moved onto face f's domain: clamped to the rectangle, and for a triangular face
-  /// pulled back along the ray from the origin onto u + v = 1. Points inside are unchanged.
+  /// Face f's domain (two virtual calls: a caller clamping many points keeps it).
+  FaceDomain face_domain(int f) const;
+  /// face_domain(f).clamp(uv); no virtual call on a mesh's faces.
   Vec2 clamp_to_face(int f, Vec2 uv) const;
 };
 

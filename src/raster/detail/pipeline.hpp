@@ -107,6 +107,9 @@ struct Prepared {
   // vertices are evaluated. Otherwise t is the grid tessellation of every face.
   Tessellation t;
   bool direct = false;
+  // Every face's domain (the shading clamps every fragment's (u, v) to its face's: two virtual
+  // calls a fragment, 11 % of a 4K frame, before this table).
+  std::vector<bump::FaceDomain> domains;
   std::size_t vertex_count() const { return t.parameter.size(); }
   std::vector<Vec4> clip;  // per vertex
   std::vector<raster::WinVertex> win;
