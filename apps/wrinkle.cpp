@@ -20,10 +20,13 @@
 #include <CLI/CLI.hpp>
 
 #include "commands/command.hpp"
+#include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace wrinkle::cli;
+  // One job, then exit: fresh memory in 2 MiB pages (a one-off render faulted 5,800 times).
+  wrinkle::use_huge_page_heap();
   CLI::App app{"wrinkle: exact and first-order normals of bump-mapped surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("wrinkle ") + wrinkle::version());

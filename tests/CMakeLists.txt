@@ -5,6 +5,7 @@ add_executable(wrinkle_tests
   test_common.hpp
   core/test_autodiff.cpp
   core/test_file.cpp
+  core/test_memory.cpp
   core/test_names.cpp
   core/test_simd_math.cpp
   surface/test_analytic.cpp

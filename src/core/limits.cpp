@@ -1,9 +1,17 @@
 #include "wrinkle/core/limits.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+
+#if defined(__linux__) && defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "wrinkle/core/error.hpp"
 
@@ -11,6 +19,7 @@ namespace wrinkle::core {
 
 namespace {
 std::atomic<std::size_t> g_budget{0};
+void* volatile g_below_huge_pages = nullptr;  // use_huge_page_heap's filler (volatile: kept)
 
 std::size_t from_environment() {
   const char* e = std::getenv("WRINKLE_MEMORY_BUDGET");
@@ -52,6 +61,37 @@ void check_memory(std::size_t bytes, const std::string& what) {
                 " needs %.0f MiB, over the memory budget of %.0f MiB (WRINKLE_MEMORY_BUDGET)",
                 static_cast<double>(bytes) / (1 << 20), static_cast<double>(b) / (1 << 20));
   throw Error(what + buf);
+}
+
+bool use_huge_page_heap(std::size_t bytes) {
+#if defined(__linux__) && defined(__GLIBC__)
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  if (bytes < huge || bytes > (std::size_t{1} << 40)) return false;
+  // Blocks up to glibc's largest mmap threshold from the heap (larger ones are mmap'd, and the
+  // library advises its own large buffers), one arena for all threads, nothing trimmed.
+  if (!mallopt(M_MMAP_THRESHOLD, 32 << 20) || !mallopt(M_ARENA_MAX, 1) ||
+      !mallopt(M_TRIM_THRESHOLD, static_cast<int>(std::min<std::size_t>(bytes, 1u << 30))))
+    return false;
+  // Grow the heap by `bytes` now (virtual: pages are only made when touched), then advise it.
+  if (!mallopt(M_TOP_PAD, static_cast<int>(std::min<std::size_t>(bytes, 1u << 30)))) return false;
+  void* probe = std::malloc(1 << 20);
+  if (!probe) return false;
+  const auto at = reinterpret_cast<std::uintptr_t>(probe);
+  const auto first = (at + huge - 1) & ~(huge - 1);
+  std::free(probe);
+  // The heap's memory below its first 2 MiB boundary can never be a huge page: one block that
+  // is never freed takes it (it is never touched, so it costs no memory), and the blocks after
+  // it start in the advised region. (Without it, a render's tessellation landed there and
+  // faulted 460 times.)
+  if (first - at > 4096) g_below_huge_pages = std::malloc(first - at - 64);
+  mallopt(M_TOP_PAD, 0);  // later growth, past the region, in glibc's default steps
+  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
+  if (top <= first) return false;
+  return madvise(reinterpret_cast<void*>(first), top - first, MADV_HUGEPAGE) == 0;
+#else
+  (void)bytes;
+  return false;
+#endif
 }
 
 }  // namespace wrinkle::core

@@ -22,9 +22,8 @@ void Renderer::setup_chunks() {
   std::size_t total = 0;
   for (const Prepared& P : objects_) total += P.t.mesh.triangles.size();
   if (tri_arena_.capacity < total) {
-    tri_arena_.data.reset(new Tri[total]);  // trivially constructible: not zeroed
+    tri_arena_.data = detail::allocate_huge<Tri>(total);  // whole huge pages, not zeroed
     tri_arena_.capacity = total;
-    detail::advise_huge_pages(tri_arena_.data.get(), total * sizeof(Tri));
   }
   std::size_t next = 0, slice = 0;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {

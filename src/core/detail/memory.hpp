@@ -5,11 +5,18 @@
 // to memory advised so; elsewhere the advice is ignored.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <sys/mman.h>
+
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle::detail {
 
@@ -24,6 +31,27 @@ inline void advise_huge_pages(void* p, std::size_t bytes) {
   const std::uintptr_t first = (a + kHugePage - 1) & ~(kHugePage - 1);
   const std::uintptr_t last = (a + bytes) & ~(kHugePage - 1);
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // NOLINT
+}
+
+/// Frees what allocate_huge allocated.
+struct FreeHuge {
+  void operator()(void* p) const { std::free(p); }
+};
+
+/// n uninitialized T (trivial types only) in whole huge pages: 2 MiB-aligned and rounded up to
+/// them, all advised. (A buffer of the default allocator starts and ends inside huge pages,
+/// whose 4 KiB pages fault one by one: up to 1,024 faults for one buffer.)
+template <class T>
+std::unique_ptr<T[], FreeHuge> allocate_huge(std::size_t n) {
+  static_assert(std::is_trivially_default_constructible_v<T> && std::is_trivially_destructible_v<T>,
+                "allocate_huge makes no constructor or destructor calls");
+  const std::size_t bytes =
+      std::max<std::size_t>(kHugePage, (n * sizeof(T) + kHugePage - 1) & ~(kHugePage - 1));
+  void* p = std::aligned_alloc(kHugePage, bytes);
+  if (!p)
+    throw Error("out of memory: " + std::to_string(bytes >> 20) + " MiB in huge pages refused");
+  madvise(p, bytes, MADV_HUGEPAGE);  // NOLINT: best effort
+  return std::unique_ptr<T[], FreeHuge>(static_cast<T*>(p));
 }
 
 /// v.reserve(n) on advised storage (for vectors then filled by push_back).

@@ -21,6 +21,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "../../core/detail/memory.hpp"
 #include "raster_core.hpp"
 #include "wrinkle/bump/tessellate.hpp"
 #include "wrinkle/raster/renderer.hpp"
@@ -162,12 +163,13 @@ class TriList {
 /// One buffer for every chunk's set-up triangles (a slice of `count` each): in a one-off render
 /// they are the largest fresh memory (37 MB at 200k triangles), and as one huge-page-advised
 /// buffer, not zeroed, they fault 2 MB at a time where the chunks write them (3,400 faults of
-/// 4 KiB each before, as 25 vectors of 1.5 MB).
+/// 4 KiB each before, as 25 vectors of 1.5 MB). In whole huge pages (allocate_huge): advised
+/// inside malloc's block, its unaligned ends still faulted up to 510 times a render.
 struct TriArena {
-  std::unique_ptr<Tri[]> data;
+  std::unique_ptr<Tri[], detail::FreeHuge> data;
   std::size_t capacity = 0;
 };
-static_assert(std::is_trivially_default_constructible_v<Tri>, "new Tri[n] must not zero them");
+static_assert(std::is_trivially_default_constructible_v<Tri>, "allocate_huge must not zero them");
 
 struct Chunk {
   int object = 0, first = 0, count = 0;

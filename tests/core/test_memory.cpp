@@ -1,0 +1,94 @@
+// use_huge_page_heap (core/limits.hpp) and allocate_huge (src/core/detail/memory.hpp): fresh
+// memory in 2 MiB pages. Each check runs in a fork()ed child, whose heap it may change.
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../../src/core/detail/memory.hpp"
+#include "wrinkle/wrinkle.hpp"
+
+using namespace wrinkle;
+
+namespace {
+
+long minor_faults() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_minflt;
+}
+
+// Whether the kernel gives huge pages to advised memory ("[always]" or "[madvise]").
+bool thp_on_advice() {
+  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string s;
+  std::getline(in, s);
+  return s.find("[always]") != std::string::npos || s.find("[madvise]") != std::string::npos;
+}
+
+// Runs f() in a child and returns the byte it reports ('?' if it died).
+template <class F>
+char in_child(F f) {
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::alarm(60);
+    const char c = f();
+    ::_exit(::write(fds[1], &c, 1) == 1 ? 0 : 3);
+  }
+  ::close(fds[1]);
+  char c = '?';
+  if (::read(fds[0], &c, 1) != 1) c = '?';
+  ::close(fds[0]);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  return c;
+}
+
+constexpr std::size_t kBytes = std::size_t{16} << 20;  // 4,096 pages of 4 KiB, 8 of 2 MiB
+
+}  // namespace
+
+TEST_CASE("use_huge_page_heap: 16 MB of fresh heap faults in huge pages", "[memory][issue20]") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("not checked: AddressSanitizer replaces malloc");
+  return;
+#endif
+  if (!thp_on_advice()) {
+    WARN("not checked: transparent huge pages are off here");
+    return;
+  }
+  const char got = in_child([] {
+    if (!use_huge_page_heap()) return 'n';
+    const long f0 = minor_faults();
+    std::vector<double> a(kBytes / sizeof(double) / 4, 1.0), b(a), c(a), d(a);  // 4 MB each
+    const long faults = minor_faults() - f0;
+    // Every 4 KiB page would be 4,096 faults; in 2 MiB pages about a dozen.
+    return faults < 200 && a[12345] + d[54321] == 2 ? 'y' : 'f';
+  });
+  CHECK(got == 'y');
+}
+
+TEST_CASE("allocate_huge: whole advised huge pages, not zeroed by us", "[memory][issue20]") {
+  if (!thp_on_advice()) {
+    WARN("not checked: transparent huge pages are off here");
+    return;
+  }
+  const char c = in_child([] {
+    const long f0 = minor_faults();
+    auto p = detail::allocate_huge<unsigned char>(kBytes - 1000);  // rounded up to 16 MiB
+    const bool aligned = reinterpret_cast<std::uintptr_t>(p.get()) % detail::kHugePage == 0;
+    std::memset(p.get(), 7, kBytes);  // the rounding is ours to use
+    const long faults = minor_faults() - f0;
+    return aligned && faults < 200 && p[kBytes - 1] == 7 ? 'y' : 'f';
+  });
+  CHECK(c == 'y');
+}
