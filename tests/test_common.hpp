@@ -1,6 +1,19 @@
 // Shared test fixtures: the built-in surfaces and bumps as specs, seeded random points.
 #pragma once
 
+// Whether AddressSanitizer is on: GCC says __SANITIZE_ADDRESS__, clang
+// __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define WRINKLE_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WRINKLE_TEST_ASAN 1
+#endif
+#endif
+#ifndef WRINKLE_TEST_ASAN
+#define WRINKLE_TEST_ASAN 0
+#endif
+
 #include <random>
 #include <string>
 #include <vector>

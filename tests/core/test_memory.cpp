@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "../../src/core/detail/memory.hpp"
+#include "test_common.hpp"
 #include "wrinkle/wrinkle.hpp"
 
 using namespace wrinkle;
@@ -58,7 +59,7 @@ constexpr std::size_t kBytes = std::size_t{16} << 20;  // 4,096 pages of 4 KiB, 
 }  // namespace
 
 TEST_CASE("use_huge_page_heap: 16 MB of fresh heap faults in huge pages", "[memory][issue20]") {
-#if defined(__SANITIZE_ADDRESS__)
+#if WRINKLE_TEST_ASAN
   WARN("not checked: AddressSanitizer replaces malloc");
   return;
 #endif
@@ -78,6 +79,10 @@ TEST_CASE("use_huge_page_heap: 16 MB of fresh heap faults in huge pages", "[memo
 }
 
 TEST_CASE("allocate_huge: whole advised huge pages, not zeroed by us", "[memory][issue20]") {
+#if WRINKLE_TEST_ASAN
+  WARN("not checked: AddressSanitizer's shadow memory faults in 4 KiB pages of its own");
+  return;
+#endif
   if (!thp_on_advice()) {
     WARN("not checked: transparent huge pages are off here");
     return;

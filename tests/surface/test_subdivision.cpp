@@ -372,19 +372,9 @@ ControlMesh refinement_grid(int n, bool triangles, bool creases) {
 }
 }  // namespace
 
-// GCC says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define WRINKLE_TEST_CLANG_ASAN 1
-#endif
-#endif
-#ifndef WRINKLE_TEST_CLANG_ASAN
-#define WRINKLE_TEST_CLANG_ASAN 0
-#endif
-
 TEST_CASE("The refinement memory estimate bounds the peak and refuses over the budget",
           "[subdivision][limits]") {
-#if defined(__SANITIZE_ADDRESS__) || WRINKLE_TEST_CLANG_ASAN
+#if WRINKLE_TEST_ASAN
   WARN(
       "peak memory not measured: under AddressSanitizer it includes the shadow and the quarantine");
 #else
