@@ -298,6 +298,7 @@ class Threads(unittest.TestCase):
         u, v = random_uv(50000, 9)
         face = (np.arange(50000) % 6).astype(np.int32)
         cube = wrinkle.surface({"type": "subdivision", "mesh": os.path.join(DATA, "cube.obj")})
+        img = np.random.default_rng(20).random((300, 200, 4), dtype=np.float32)
         calls = [
             lambda t: wrinkle.normals(TORUS, WAVES, u, v, threads=t),
             lambda t: wrinkle.displaced_points(TORUS, WAVES, u, v, threads=t),
@@ -309,6 +310,10 @@ class Threads(unittest.TestCase):
             lambda t: wrinkle.angle_between(wrinkle.normals(TORUS, WAVES, u, v),
                                             wrinkle.normals(TORUS, WAVES, u, v, "first-order"), threads=t),
             lambda t: wrinkle.bake(TORUS, WAVES, size=200, threads=t),
+            lambda t: wrinkle.sample_texture(img, u, v, filter="trilinear", lod=1.5, threads=t),
+            lambda t: wrinkle.composite(img, img[::-1].copy(), "SRC_ALPHA,ONE_MINUS_SRC_ALPHA",
+                                        eight_bit=True, threads=t),
+            lambda t: wrinkle.average([img, img[::-1].copy(), img[:, ::-1].copy()], threads=t),
         ]
         for k, call in enumerate(calls):
             one = call(1)
@@ -316,6 +321,8 @@ class Threads(unittest.TestCase):
                 self.assertTrue(np.array_equal(one, call(t)), f"call {k}, threads={t}")
         with self.assertRaisesRegex(ValueError, "threads"):
             wrinkle.normals(TORUS, WAVES, u, v, threads=-1)
+        with self.assertRaisesRegex(ValueError, "threads"):
+            wrinkle.composite(img, img, "ONE,ZERO", threads=-2)
 
 
 class Fork(unittest.TestCase):

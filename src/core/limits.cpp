@@ -77,13 +77,14 @@ bool use_huge_page_heap(std::size_t bytes) {
   void* probe = std::malloc(1 << 20);
   if (!probe) return false;
   const auto at = reinterpret_cast<std::uintptr_t>(probe);
-  const auto first = (at + huge - 1) & ~(huge - 1);
+  // Growing the heap wrote the new top's header 1 MiB past the probe: a 2 MiB page already
+  // touched in 4 KiB pages stays so. The advised region starts at the boundary after it.
+  const auto first = ((at + (1 << 20)) & ~(huge - 1)) + huge;
   std::free(probe);
-  // The heap's memory below its first 2 MiB boundary can never be a huge page: one block that
-  // is never freed takes it (it is never touched, so it costs no memory), and the blocks after
-  // it start in the advised region. (Without it, a render's tessellation landed there and
-  // faulted 460 times.)
-  if (first - at > 4096) g_below_huge_pages = std::malloc(first - at - 64);
+  // What lies below can never be huge pages: one block that is never freed takes it (untouched,
+  // so it costs no memory), and the blocks after it start in the advised region. (Without it, a
+  // render's tessellation landed there and faulted 460 times.)
+  g_below_huge_pages = std::malloc(first - at - 64);
   mallopt(M_TOP_PAD, 0);  // later growth, past the region, in glibc's default steps
   const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
   if (top <= first) return false;

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../core/detail/parallel.hpp"
 #include "wrinkle/core/error.hpp"
 
 namespace wrinkle::raster {
@@ -301,24 +302,33 @@ void store8(Image& out, int x, int y, const Rgba8& r) {
 
 }  // namespace
 
+// Rows per piece of the image-wide loops: a 1080p image is 68 pieces.
+constexpr std::size_t kRowsPerPiece = 16;
+
 Image composite(const Image& src, const Image& dst, const BlendState& state, bool eight_bit,
-                std::string_view src_name, std::string_view dst_name) {
+                std::string_view src_name, std::string_view dst_name,
+                const BatchSettings& settings) {
   if (src.width() != dst.width() || src.height() != dst.height())
     throw ArgumentError("composite: " + std::string(src_name) + " is " + size_text(src) + " but " +
                         std::string(dst_name) + " is " + size_text(dst));
   Image out(src.width(), src.height(), 4);
-  for (int y = 0; y < src.height(); ++y)
-    for (int x = 0; x < src.width(); ++x) {
-      const Eigen::Vector4d s = src.texel(x, y), d = dst.texel(x, y);
-      if (eight_bit)
-        store8(out, x, y, blend8(state, quantize8(s), quantize8(d)));
-      else
-        store(out, x, y, blend(state, s, d));
-    }
+  const detail::ThreadScope scope(settings.threads);
+  detail::parallel_pieces(static_cast<std::size_t>(src.height()), kRowsPerPiece, thread_count(),
+                          [&](std::size_t first, std::size_t last) {
+                            for (int y = static_cast<int>(first); y < static_cast<int>(last); ++y)
+                              for (int x = 0; x < src.width(); ++x) {
+                                const Eigen::Vector4d s = src.texel(x, y), d = dst.texel(x, y);
+                                if (eight_bit)
+                                  store8(out, x, y, blend8(state, quantize8(s), quantize8(d)));
+                                else
+                                  store(out, x, y, blend(state, s, d));
+                              }
+                          });
   return out;
 }
 
-Image average(std::span<const Image> images, bool eight_bit, std::span<const std::string> names) {
+Image average(std::span<const Image> images, bool eight_bit, std::span<const std::string> names,
+              const BatchSettings& settings) {
   if (images.size() < 2) throw ArgumentError("average: give at least two images");
   if (!names.empty() && names.size() != images.size())
     throw ArgumentError("average: " + std::to_string(names.size()) + " names for " +
@@ -332,19 +342,23 @@ Image average(std::span<const Image> images, bool eight_bit, std::span<const std
                           name(0) + " is " + size_text(images[0]));
   const int W = images[0].width(), H = images[0].height();
   Image out(W, H, 4);
-  std::vector<Rgba8> px8(images.size());
-  std::vector<Eigen::Vector4d> px(images.size());
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      for (std::size_t i = 0; i < images.size(); ++i) {
-        px[i] = images[i].texel(x, y);
-        px8[i] = quantize8(px[i]);
-      }
-      if (eight_bit)
-        store8(out, x, y, blend_average8(px8));
-      else
-        store(out, x, y, blend_average(px));
-    }
+  const detail::ThreadScope scope(settings.threads);
+  detail::parallel_pieces(static_cast<std::size_t>(H), kRowsPerPiece, thread_count(),
+                          [&](std::size_t first, std::size_t last) {
+                            std::vector<Rgba8> px8(images.size());
+                            std::vector<Eigen::Vector4d> px(images.size());
+                            for (int y = static_cast<int>(first); y < static_cast<int>(last); ++y)
+                              for (int x = 0; x < W; ++x) {
+                                for (std::size_t i = 0; i < images.size(); ++i) {
+                                  px[i] = images[i].texel(x, y);
+                                  px8[i] = quantize8(px[i]);
+                                }
+                                if (eight_bit)
+                                  store8(out, x, y, blend_average8(px8));
+                                else
+                                  store(out, x, y, blend_average(px));
+                              }
+                          });
   return out;
 }
 

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "wrinkle/core/names.hpp"
+#include "wrinkle/core/threads.hpp"
 #include "wrinkle/texture/image.hpp"
 
 namespace wrinkle {
@@ -137,14 +138,17 @@ std::string to_string(BlendEquation e);
 /// of two equal-sized images, into a 4-channel image (fewer channels read as texel() does).
 /// `eight_bit`: both are quantized to 8 bits (round(255 x)) and blended with GL's 8-bit
 /// arithmetic (blend8), as into an RGBA8 framebuffer; otherwise the float formula. The names
-/// are used in the ArgumentError for a size mismatch.
+/// are used in the ArgumentError for a size mismatch. Rows on all cores (settings), the same
+/// bits at any count.
 Image composite(const Image& src, const Image& dst, const BlendState& state, bool eight_bit,
-                std::string_view src_name = "src", std::string_view dst_name = "dst");
+                std::string_view src_name = "src", std::string_view dst_name = "dst",
+                const BatchSettings& settings = {});
 /// The mean of two or more equal-sized images, each weighted 1/n (what `wrinkle average`
 /// does): blend_average8 of the 8-bit quantized images when `eight_bit`, else blend_average.
-/// `names` (one per image, or empty) are used in the ArgumentError for a size mismatch.
+/// `names` (one per image, or empty) are used in the ArgumentError for a size mismatch. Rows on
+/// all cores (settings), the same bits at any count.
 Image average(std::span<const Image> images, bool eight_bit,
-              std::span<const std::string> names = {});
+              std::span<const std::string> names = {}, const BatchSettings& settings = {});
 
 }  // namespace raster
 }  // namespace wrinkle
