@@ -356,12 +356,12 @@ double measure_sincos() {
 //   first_fundamental (E F G 15, p_u × p_v 9, J 6, degenerate test 2, 1/J 1, n 3) = 36
 //   the rest of frame (L M N 15, 1/(J J) 2, n_u and n_v 2 × 17)                  = 51
 //   exact_cross (a, b 12, three cross products 27, d_u· and d_v· 6, sums 6)     = 51
-//   normalize 10, usable 5
+//   normalize 10 (the exact one also tests |p'_u × p'_v|²: two compares, not counted)
 //   first_order (1/J 1, two cross products 18, d_u· d_v· 6, − 3, (1/J)· 3, n + 3) = 34
-// exact: 37 + 12 + 36 + 51 + 51 + 10 + 5 = 202; first-order: 37 + 12 + 36 + 34 + 10 = 129
+// exact: 37 + 12 + 36 + 51 + 51 + 10 = 197; first-order: 37 + 12 + 36 + 34 + 10 = 129
 // (the frame's second half is dead code there, which the compiler removes). Both make four
 // sincos values a point (torus 2, waves 2).
-constexpr double kFlopsExact = 202, kFlopsFirstOrder = 129, kSincosPerPoint = 4;
+constexpr double kFlopsExact = 197, kFlopsFirstOrder = 129, kSincosPerPoint = 4;
 
 void roofline(benchmark::State& state, NormalMethod m) {
   static const Peak peak = measure_peak();

@@ -39,8 +39,9 @@ kernel::Frame to_kernel(const SurfaceFrame& f) {
 // The exact normal, or the first-order one where the displaced surface itself is singular
 // (p'_u × p'_v = 0: no exact normal exists there).
 D3 exact_or_first_order(const kernel::Frame& f, D3 pu, D3 pv, const BumpSample& b) {
-  const D3 m = kernel::exact(f, pu, pv, b.d, b.d_u, b.d_v);
-  return kernel::usable(m) ? m : kernel::first_order(f, pu, pv, b.d_u, b.d_v);
+  bool ok;
+  const D3 m = kernel::exact(f, pu, pv, b.d, b.d_u, b.d_v, ok);
+  return ok ? m : kernel::first_order(f, pu, pv, b.d_u, b.d_v);
 }
 
 // The analytic methods on one non-degenerate point.
@@ -216,7 +217,8 @@ template <NormalMethod M, bool Shaded = false, bool Points = true>
     }
     const double d = B.d[i], du = B.d_u[i], dv = B.d_v[i];
     D3 m;
-    if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv);
+    bool ok = true;
+    if constexpr (M == NormalMethod::exact) m = kernel::exact(f, pu, pv, d, du, dv, ok);
     if constexpr (M == NormalMethod::first_order) m = kernel::first_order(f, pu, pv, du, dv);
     if constexpr (M == NormalMethod::surface_gradient)
       m = kernel::surface_gradient_normal(f, pu, pv, du, dv);
@@ -230,7 +232,7 @@ template <NormalMethod M, bool Shaded = false, bool Points = true>
       o.p[2][i] = S.p[2][i] + dd * f.n.z;
     }
     // Singular displaced points (exact: p'_u × p'_v = 0) take the scalar path's fallback.
-    o.degenerate[i] = f.degenerate | (M == NormalMethod::exact && !kernel::usable(m));
+    o.degenerate[i] = f.degenerate | !ok;
   }
 }
 

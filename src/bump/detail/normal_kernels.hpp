@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "../../surface/detail/frame_kernel.hpp"
 
@@ -23,15 +24,17 @@ inline D3 exact_cross(const Frame& f, D3 pu, D3 pv, double d, double du, double 
   return (cross(a, b) + du * cross(f.n, b)) - dv * cross(f.n, a);
 }
 
-/// normalize(p'_u × p'_v). Where the displaced surface is itself singular (p'_u × p'_v = 0)
-/// there is no normal and the result is NaN: callers fall back (displaced_normal).
-inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv) {
-  return normalize(exact_cross(f, pu, pv, d, du, dv));
+/// normalize(p'_u × p'_v), and in `ok` whether it exists: where the displaced surface is itself
+/// singular (p'_u × p'_v = 0) or the cross product is not finite there is no normal, and callers
+/// fall back (displaced_normal). (Two compares on |p'_u × p'_v|², where testing the normalized
+/// result took five flops and a compare, 2 % of an exact normal.)
+inline D3 exact(const Frame& f, D3 pu, D3 pv, double d, double du, double dv, bool& ok) {
+  const D3 c = exact_cross(f, pu, pv, d, du, dv);
+  const double len2 = dot(c, c);
+  ok = (len2 > 0) & (len2 <= std::numeric_limits<double>::max());
+  const double inv = 1.0 / std::sqrt(len2);
+  return {c.x * inv, c.y * inv, c.z * inv};
 }
-
-/// Whether a normalized result is usable (finite; NaN where the vector was 0 or overflowed).
-/// (x − x is 0 exactly for finite x and NaN otherwise; branch-free, so the chunk loops vectorize.)
-inline bool usable(D3 m) { return ((m.x - m.x) + (m.y - m.y)) + (m.z - m.z) == 0; }
 
 /// Blinn: normalize(n + (d_u (n × p_v) − d_v (n × p_u)) / J).
 inline D3 first_order(const Frame& f, D3 pu, D3 pv, double du, double dv) {
