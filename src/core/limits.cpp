@@ -66,14 +66,15 @@ void check_memory(std::size_t bytes, const std::string& what) {
 bool use_huge_page_heap(std::size_t bytes) {
 #if defined(__linux__) && defined(__GLIBC__)
   constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-  if (bytes < huge || bytes > (std::size_t{1} << 40)) return false;
+  if (bytes < huge) return false;
+  const int region = static_cast<int>(std::min<std::size_t>(bytes, std::size_t{1} << 30));
   // Blocks up to glibc's largest mmap threshold from the heap (larger ones are mmap'd, and the
   // library advises its own large buffers), one arena for all threads, nothing trimmed.
   if (!mallopt(M_MMAP_THRESHOLD, 32 << 20) || !mallopt(M_ARENA_MAX, 1) ||
-      !mallopt(M_TRIM_THRESHOLD, static_cast<int>(std::min<std::size_t>(bytes, 1u << 30))))
+      !mallopt(M_TRIM_THRESHOLD, region))
     return false;
   // Grow the heap by `bytes` now (virtual: pages are only made when touched), then advise it.
-  if (!mallopt(M_TOP_PAD, static_cast<int>(std::min<std::size_t>(bytes, 1u << 30)))) return false;
+  if (!mallopt(M_TOP_PAD, region)) return false;
   void* probe = std::malloc(1 << 20);
   if (!probe) return false;
   const auto at = reinterpret_cast<std::uintptr_t>(probe);

@@ -26,7 +26,8 @@ void check_memory(std::size_t bytes, const std::string& what);
 /// touch, about 8 µs in a virtual machine, and a one-off 1080p render touches some 60 MB of
 /// fresh memory; in 2 MiB pages that is a few dozen faults instead of thousands. Call it once,
 /// before the work and before other threads allocate; all threads then share this heap. glibc on
-/// Linux only (false elsewhere, or when the heap cannot be set up; nothing changes then). Not
+/// Linux only (false elsewhere, or when glibc refuses a setting; settings made before the refusal
+/// stay, which is harmless). Sizes above 1 GiB are taken as 1 GiB. Not
 /// for long-running processes: freed memory is not returned to the system.
 bool use_huge_page_heap(std::size_t bytes = std::size_t{1} << 30);
 
