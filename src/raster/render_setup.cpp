@@ -2,6 +2,7 @@
 // up (snapped edges, top-left biases, depth plane) and binned to kTile × kTile tiles by a
 // counting sort, in parallel.
 #include <algorithm>
+#include <atomic>
 
 #include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
@@ -21,18 +22,25 @@ void Renderer::setup_chunks() {
   chunks_.resize(count);  // reused chunks keep their buffers' capacity
   std::size_t total = 0;
   for (const Prepared& P : objects_) total += P.t.mesh.triangles.size();
-  if (tri_arena_.capacity < total) {
-    tri_arena_.data = detail::allocate_huge<Tri>(total);  // whole huge pages, not zeroed
-    tri_arena_.capacity = total;
+  // A thread leaves a block when fewer than a chunk's triangles are left in it, so it packs at
+  // least 3/4 of every block it leaves: 4/3 the triangles and a block per thread always fit
+  // (past them a chunk's triangles go to a vector of their own).
+  TriArena& arena = tri_arena_;
+  const std::size_t block = std::min(TriArena::kTriBlock, std::max<std::size_t>(total, 1));
+  const std::size_t slots = std::max<std::size_t>(1, static_cast<std::size_t>(threads_));
+  const std::size_t need = total + total / 3 + slots * block;
+  if (arena.capacity < need) {
+    arena.data = detail::allocate_huge<Tri>(need);  // whole huge pages, not zeroed
+    arena.capacity = need;
   }
-  std::size_t next = 0, slice = 0;
+  arena.next = 0;
+  arena.blocks.assign(slots, {});
+  std::size_t next = 0;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const int n = static_cast<int>(objects_[oi].t.mesh.triangles.size());
     for (int s = 0; s < n; s += kChunkTriangles) {
       Chunk& c = chunks_[next];
       c.object = static_cast<int>(oi), c.first = s, c.count = std::min(kChunkTriangles, n - s);
-      c.tris.reset(tri_arena_.data.get() + slice, static_cast<std::size_t>(c.count));
-      slice += static_cast<std::size_t>(c.count);
       c.clip_bary.clear();
       object_chunks_[oi].push_back(static_cast<int>(next++));
     }
@@ -45,6 +53,16 @@ void Renderer::setup_chunks() {
   detail::parallel_for(static_cast<int>(chunks_.size()), threads_, [&](int ci) {
     Chunk& c = chunks_[static_cast<std::size_t>(ci)];
     const Prepared& P = objects_[static_cast<std::size_t>(c.object)];
+    // This thread's block (a loop run serially, even inside another team, uses one of them).
+    TriArena::Block& mine = arena.blocks[std::min(static_cast<std::size_t>(omp_get_thread_num()),
+                                                  arena.blocks.size() - 1)];
+    const auto own = static_cast<std::size_t>(c.count);
+    if (mine.end - mine.at < own) {
+      const std::size_t want = std::max(block, own);
+      const std::size_t at = std::atomic_ref<std::size_t>(arena.next).fetch_add(want);
+      mine = at + want <= arena.capacity ? TriArena::Block{at, at + want} : TriArena::Block{};
+    }
+    c.tris.reset(arena.data.get() + mine.at, mine.end - mine.at);
     const auto add = [&](const raster::WinVertex(&w)[3], int triangle, int clip) {
       Tri t;
       const auto& tv = P.t.mesh.triangles[static_cast<std::size_t>(triangle)];
@@ -94,6 +112,7 @@ void Renderer::setup_chunks() {
           c.bin_items[fill[static_cast<std::size_t>(ty * tiles_x_ + tx)]++] =
               static_cast<std::uint32_t>(i);
     }
+    mine.at += c.tris.in_slice();
   });
   if (stats_) {
     stats_->geometry_ms += ms_since(t0);

@@ -150,6 +150,8 @@ class TriList {
     ++size_;
   }
   std::size_t size() const { return size_; }
+  /// How much of the slice holds this list's triangles (none once they moved to the vector).
+  std::size_t in_slice() const { return spill_.empty() ? size_ : 0; }
   const Tri* begin() const { return spill_.empty() ? slice_ : spill_.data(); }
   const Tri* end() const { return begin() + size_; }
   const Tri& operator[](std::size_t i) const { return begin()[i]; }
@@ -160,14 +162,23 @@ class TriList {
   std::vector<Tri> spill_;
 };
 
-/// One buffer for every chunk's set-up triangles (a slice of `count` each): in a one-off render
-/// they are the largest fresh memory (37 MB at 200k triangles), and as one huge-page-advised
-/// buffer, not zeroed, they fault 2 MB at a time where the chunks write them (3,400 faults of
-/// 4 KiB each before, as 25 vectors of 1.5 MB). In whole huge pages (allocate_huge): advised
-/// inside malloc's block, its unaligned ends still faulted up to 510 times a render.
+/// One buffer for every chunk's set-up triangles: in a one-off render they are the largest fresh
+/// memory, and what is touched costs, 2 MiB at a time (one huge-page-advised buffer in whole
+/// huge pages, not zeroed: allocate_huge); where a virtual machine's host backs fresh memory
+/// lazily, about 3 ms a page. So the chunks' triangles are packed: each thread takes blocks of
+/// kTriBlock slots in turn (`next`), and every chunk it sets up writes where its last one
+/// ended. Back faces and the off-screen leave no holes: the 89k triangles torus_bump draws of
+/// its 200k touch 16 MB, where a slice of its own per chunk touched all 37.
+/// The triangles and their order are the same at any thread count; only where they lie is not.
 struct TriArena {
+  static constexpr std::size_t kTriBlock = 4 * kChunkTriangles;
   std::unique_ptr<Tri[], detail::FreeHuge> data;
   std::size_t capacity = 0;
+  std::size_t next = 0;  // the first slot no thread has taken (std::atomic_ref in set-up)
+  struct alignas(64) Block {
+    std::size_t at = 0, end = 0;  // a thread's unused slots [at, end)
+  };
+  std::vector<Block> blocks;  // per thread
 };
 static_assert(std::is_trivially_default_constructible_v<Tri>, "allocate_huge must not zero them");
 
