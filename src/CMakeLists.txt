@@ -20,7 +20,7 @@ endfunction()
 wrinkle_layer(core
   SOURCES core/simd_math.cpp core/simd/sincos_sse2.cpp core/simd/sincos_avx2.cpp
           core/simd/sincos_avx512.cpp core/limits.cpp core/file.cpp core/version.cpp
-          core/threads.cpp
+          core/threads.cpp core/memory.cpp
   LINK PkgConfig::SLEEF OpenMP::OpenMP_CXX)
 # Each sincos kernel is compiled for its own instruction set; simd_math.cpp picks one at run time.
 set_source_files_properties(core/simd/sincos_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -96,4 +97,29 @@ TEST_CASE("allocate_huge: whole advised huge pages, not zeroed by us", "[memory]
     return aligned && faults < 200 && p[kBytes - 1] == 7 ? 'y' : 'f';
   });
   CHECK(c == 'y');
+}
+
+TEST_CASE("populate: makes every page of a range, keeping what is in it", "[memory][issue20]") {
+  // Contents: a range that starts and ends inside pages, over several 2 MiB pieces.
+  std::vector<unsigned char> v(std::size_t{5} << 20);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<unsigned char>(i * 7 + i / 4099);
+  detail::populate(v.data() + 3, v.size() - 8);
+  detail::populate(v.data(), 0);
+  bool kept = true;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    kept &= v[i] == static_cast<unsigned char>(i * 7 + i / 4099);
+  CHECK(kept);
+#if WRINKLE_TEST_ASAN
+  WARN("faults not counted: AddressSanitizer's shadow memory faults in pages of its own");
+#else
+  // Fresh memory: after populate, writing all of it faults (almost) no more.
+  void* m = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  REQUIRE(m != MAP_FAILED);
+  detail::populate(m, kBytes);
+  const long f0 = minor_faults();
+  std::memset(m, 1, kBytes);
+  const long faults = minor_faults() - f0;
+  ::munmap(m, kBytes);
+  CHECK(faults < 50);  // 4,096 pages of 4 KiB unmade (8 of 2 MiB where THP is "always")
+#endif
 }

@@ -21,6 +21,9 @@
 namespace wrinkle::detail {
 
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+/// From this size on, reserve_huge and assign_huge make a fresh buffer's pages on all threads
+/// (populate) before it is filled.
+inline constexpr std::size_t kPopulate = kHugePage;
 
 /// Advises [p, p + bytes) for huge pages: its 2 MiB-aligned interior, where the buffer holds one
 /// (from 2 MiB up; a render's 2.4-3.2 MB vertex arrays each hold one). Best effort: a refusal
@@ -32,6 +35,13 @@ inline void advise_huge_pages(void* p, std::size_t bytes) {
   const std::uintptr_t last = (a + bytes) & ~(kHugePage - 1);
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // NOLINT
 }
+
+/// Makes the pages of [p, p + bytes) now, on the call's threads (core::thread_count(); one inside
+/// a parallel loop), a 2 MiB piece each: for buffers then written on one thread. Where the
+/// host of a virtual machine backs fresh memory lazily, a first touch costs about 3 ms per
+/// 2 MiB page, and two threads make pages 1.7× as fast as one. Best effort: the contents are
+/// kept, and a refusal leaves the pages to be made where they are first touched.
+void populate(void* p, std::size_t bytes);
 
 /// Frees what allocate_huge allocated.
 struct FreeHuge {
@@ -61,6 +71,7 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
   std::vector<T> fresh;
   fresh.reserve(n);
   advise_huge_pages(fresh.data(), n * sizeof(T));
+  if (n * sizeof(T) >= kPopulate) populate(fresh.data(), n * sizeof(T));
   fresh.insert(fresh.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
   v = std::move(fresh);
 }
@@ -80,6 +91,7 @@ void assign_huge(std::vector<T>& v, std::size_t n, const T& x) {
     std::vector<T>().swap(v);
     v.reserve(n);
     advise_huge_pages(v.data(), n * sizeof(T));
+    if (n * sizeof(T) >= kPopulate) populate(v.data(), n * sizeof(T));
   }
   v.assign(n, x);
 }
