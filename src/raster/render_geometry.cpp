@@ -1,5 +1,5 @@
 // Geometry of a pass: the memory estimate, tessellation, vertex positions (displaced or not) in
-// fixed blocks in parallel, clip and window coordinates, bounding boxes.
+// fixed blocks in parallel, window coordinates, bounding boxes.
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -79,6 +79,7 @@ void Renderer::prepare() {
     for (std::size_t f = 0; f < P.domains.size(); ++f)
       P.domains[f] = ob.surface.face_domain(static_cast<int>(f));
     P.mv = pass_.view * ob.model;
+    P.mvp = pass_.projection * P.mv;
     P.normal_matrix = P.mv.block<3, 3>(0, 0).inverse().transpose();
     P.translucent = ob.material.translucent();
   }
@@ -91,7 +92,6 @@ void Renderer::prepare() {
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const std::size_t n = objects_[oi].vertex_count();
     resize_huge(objects_[oi].t.mesh.positions, n);
-    resize_huge(objects_[oi].clip, n);
     resize_huge(objects_[oi].win, n);
     resize_huge(objects_[oi].inside, n);
     for (std::size_t s = 0; s < n; s += kVertexBlock)
@@ -115,10 +115,8 @@ void Renderer::prepare() {
       else
         displace_batch(P.ob->surface, flat, faces, u, v, NormalMethod::none, pos, {});
     }
-    const Mat4 mvp = pass_.projection * P.mv;
     for (std::size_t k = 0; k < B.count; ++k) {
-      const Vec4 c = mvp * pos[k].homogeneous();
-      P.clip[B.first + k] = c;
+      const Vec4 c = P.mvp * pos[k].homogeneous();
       const bool in = c.allFinite() && raster::inside_frustum(c) &&
                       (!pass_.clip_plane || pass_.clip_plane->dot(c) >= 0);
       P.inside[B.first + k] = in;

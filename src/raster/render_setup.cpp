@@ -85,7 +85,9 @@ void Renderer::setup_chunks() {
         add(w, ti, -1);
         continue;
       }
-      const Vec4 clip[3] = {P.clip[a], P.clip[b], P.clip[d]};
+      const Vec4 clip[3] = {P.mvp * P.t.mesh.positions[a].homogeneous(),
+                            P.mvp * P.t.mesh.positions[b].homogeneous(),
+                            P.mvp * P.t.mesh.positions[d].homogeneous()};  // as in prepare()
       raster::ClipVertex poly[raster::kMaxClipped];
       const int n = raster::clip_triangle(clip, poly, user_plane);
       raster::WinVertex win[raster::kMaxClipped];

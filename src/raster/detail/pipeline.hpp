@@ -1,6 +1,6 @@
 // The renderer's pipeline: the types its stages share and the Renderer that runs them
 // (design in include/wrinkle/raster/renderer.hpp). One file per stage:
-//   render_geometry.cpp      tessellation, vertex positions, clip and window coordinates, boxes
+//   render_geometry.cpp      tessellation, vertex positions, window coordinates, boxes
 //   render_reflection.cpp    environments of reflective objects: cube-map capture, planar mirror
 //   render_setup.cpp         triangle clipping, set-up and binning to tiles
 //   render_tile.cpp          per tile: visibility of the opaque objects, their shading, background
@@ -112,10 +112,12 @@ struct Prepared {
   // calls a fragment, 11 % of a 4K frame, before this table).
   std::vector<bump::FaceDomain> domains;
   std::size_t vertex_count() const { return t.parameter.size(); }
-  std::vector<Vec4> clip;  // per vertex
+  // Per vertex: inside the view volume (no clipping needed), and then its window coordinates.
+  // A triangle with a vertex outside is clipped in clip coordinates, made again from the
+  // position then (mvp): keeping them all was 3 MB of fresh memory a one-off render.
   std::vector<raster::WinVertex> win;
-  std::vector<unsigned char> inside;  // per vertex: inside the view volume (no clipping needed)
-  Mat4 mv;
+  std::vector<unsigned char> inside;
+  Mat4 mv, mvp;  // model-view, and the projection times it
   Eigen::Matrix3d normal_matrix;
   Vec3 world_lo, world_hi;  // world-space bounding box of the vertices (empty object: lo > hi)
   bool translucent = false;
