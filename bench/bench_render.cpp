@@ -4,6 +4,7 @@
 // stages the renderer times (RenderStats), and scaled in resolution and triangle count.
 //
 //   build/release/bench/bench_render --benchmark_counters_tabular=true
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -271,8 +272,16 @@ double run_process(const std::vector<std::string>& argv, const std::string& log)
 // shading in GLSL, LLVM's JIT included; llvmpipe's own threads, one per core); and one warm
 // frame in this process (2 threads, a RenderCache). Counters: both processes' wall times and
 // their ratio (goal ≤ 0.5), the render time the CLI reports for its fresh process, and that
-// against the warm frame (goal ≤ 1.5). The manual time is the wrinkle process's.
-void BM_process(benchmark::State& state) {
+// against the warm frame (goal ≤ 1.5), as means and as the median fresh render (one slow run
+// moves a mean of fresh processes a lot; see BM_process_idle). The manual time is the wrinkle
+// process's.
+//
+// BM_process_idle waits `idle` seconds before each process. Where a virtual machine's host
+// takes back the memory its guest frees (this one's does: virtio-balloon free page reporting,
+// in 2 MiB blocks, about 2 s after they are freed), a process started after a pause makes
+// every fresh page anew on the host: about 3 ms per 2 MiB touched, where a page freed a moment
+// ago costs 0.13 ms. Back-to-back runs (BM_process) see something between.
+void process_runs(benchmark::State& state, int idle) {
   const std::string cli = WRINKLE_BENCH_CLI, mesa = WRINKLE_BENCH_MESA;
   if (cli.empty()) {
     state.SkipWithError("the CLI was not built (WRINKLE_BUILD_APPS=OFF)");
@@ -287,9 +296,11 @@ void BM_process(benchmark::State& state) {
   RenderCache cache;
   Rgba8Image img;
   for (int k = 0; k < 3; ++k) render_rgba8(s.world, s.view, s.projection(), s.settings, img, cache);
-  double ours = 0, theirs = 0, fresh = 0, warm = 0;
+  double ours = 0, theirs = 0, warm = 0;
+  std::vector<double> fresh;
   int mesa_runs = 0;
   for (auto _ : state) {
+    if (idle > 0) ::sleep(static_cast<unsigned>(idle));
     const double t =
         run_process({cli, "render", WRINKLE_BENCH_SCENE, "-o", png, "--threads", "2"}, log);
     if (t < 0) {
@@ -307,8 +318,9 @@ void BM_process(benchmark::State& state) {
     }
     state.SetIterationTime(t / 1000);
     ours += t;
-    fresh += std::stod(m[1]);
+    fresh.push_back(std::stod(m[1]));
     if (!mesa.empty()) {
+      if (idle > 0) ::sleep(static_cast<unsigned>(idle));
       const double g = run_process({mesa, WRINKLE_BENCH_SCENE, "--render", png}, log);
       if (g > 0) theirs += g, ++mesa_runs;
     }
@@ -319,17 +331,35 @@ void BM_process(benchmark::State& state) {
   }
   std::remove(png.c_str());
   std::remove(log.c_str());
-  const double n = static_cast<double>(state.iterations());
+  if (fresh.empty()) return;
+  const double n = static_cast<double>(fresh.size());
   state.counters["wrinkle_ms"] = ours / n;
   if (mesa_runs > 0) {
     state.counters["mesa_ms"] = theirs / mesa_runs;
     state.counters["wrinkle/mesa"] = (ours / n) / (theirs / mesa_runs);
   }
-  state.counters["fresh_render_ms"] = fresh / n;
+  double sum = 0;
+  for (double f : fresh) sum += f;
+  std::sort(fresh.begin(), fresh.end());
+  const std::size_t h = fresh.size() / 2;
+  const double median = fresh.size() % 2 ? fresh[h] : 0.5 * (fresh[h - 1] + fresh[h]);
+  state.counters["fresh_render_ms"] = sum / n;
+  state.counters["fresh_median_ms"] = median;
   state.counters["warm_ms"] = warm / n;
-  state.counters["fresh/warm"] = fresh / warm;
+  state.counters["fresh/warm"] = sum / warm;
+  state.counters["median/warm"] = median / (warm / n);
 }
+void BM_process(benchmark::State& state) { process_runs(state, 0); }
 BENCHMARK(BM_process)->Unit(benchmark::kMillisecond)->MinTime(5)->UseManualTime();
+void BM_process_idle(benchmark::State& state) {
+  process_runs(state, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_process_idle)
+    ->ArgName("idle_s")
+    ->Arg(3)
+    ->Iterations(6)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
 
 }  // namespace
 
