@@ -192,41 +192,61 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
   const int N = o.resolution;
   const bool triangles = surface.face_count() > 0 && surface.triangular(0);
   const int M = triangles || o.resolution_v == 0 ? N : o.resolution_v;  // cells along v
+  // Face after face: its vertices row by row (j = 0 … M; a triangular face's row j has N + 1 − j,
+  // i + j ≤ N), then its cells' triangles row by row (a triangular face's row j has 2 (N − j) − 1).
+  // Every row's place follows from j alone, so the rows are filled in parallel, in pieces fixed
+  // by the sizes (the same mesh at any thread count).
+  const auto n = static_cast<std::size_t>(N), m = static_cast<std::size_t>(M);
+  const std::size_t face_vertices = triangles ? (n + 1) * (n + 2) / 2 : (n + 1) * (m + 1);
+  const std::size_t face_triangles = triangles ? n * n : 2 * n * m;
+  const auto row_start = [&](std::size_t j) {  // the first vertex of row j in its face
+    return triangles ? j * (2 * n + 3 - j) / 2 : j * (n + 1);  // Σ of N + 1 − j' over j' < j
+  };
+  const auto faces = static_cast<std::size_t>(surface.face_count());
+  std::vector<Domain> domains(faces);
+  for (std::size_t f = 0; f < faces; ++f) domains[f] = surface.face(static_cast<int>(f)).domain();
   // Cleared, not replaced: a reused Tessellation keeps its capacity.
   t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
   t.mesh.positions.clear(), t.mesh.normals.clear(), t.mesh.uvs.clear();
-  {
-    const TessellationSize n = tessellation_size(surface, o);
-    detail::reserve_huge(t.parameter, n.vertices), detail::reserve_huge(t.face, n.vertices);
-    detail::reserve_huge(t.mesh.triangles, n.triangles);
-  }
-  std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)), -1);
-  for (int f = 0; f < surface.face_count(); ++f) {
-    const Domain d = surface.face(f).domain();
-    const int base = static_cast<int>(t.parameter.size());
-    std::fill(index.begin(), index.end(), -1);
-    for (int j = 0; j <= M; ++j)
-      for (int i = 0; i <= N; ++i) {
-        if (triangles && i + j > N) continue;
-        index[static_cast<std::size_t>(j * (N + 1) + i)] =
-            static_cast<int>(t.parameter.size()) - base;
-        // The last row and column are the domain's ends exactly (u0 + extent can round past u1).
-        t.parameter.emplace_back(i == N ? d.u1 : d.u0 + d.u_extent() * i / N,
-                                 j == M ? d.v1 : d.v0 + d.v_extent() * j / M);
-        t.face.push_back(f);
+  detail::resize_huge(t.parameter, faces * face_vertices);
+  detail::resize_huge(t.face, faces * face_vertices);
+  detail::resize_huge(t.mesh.triangles, faces * face_triangles);
+  const int threads = thread_count();
+  const std::size_t rows_per_piece = std::max<std::size_t>(1, 16384 / (n + 1));
+  detail::parallel_pieces(
+      faces * (m + 1), rows_per_piece, threads, [&](std::size_t a, std::size_t b) {
+        for (std::size_t r = a; r < b; ++r) {
+          const std::size_t f = r / (m + 1), j = r % (m + 1);
+          const Domain& d = domains[f];
+          const int jj = static_cast<int>(j);
+          std::size_t k = f * face_vertices + row_start(j);
+          const int last = triangles ? N - jj : N;
+          for (int i = 0; i <= last; ++i, ++k) {
+            // The last row and column are the domain's ends exactly (u0 + extent can round past u1).
+            t.parameter[k] = Vec2(i == N ? d.u1 : d.u0 + d.u_extent() * i / N,
+                                  jj == M ? d.v1 : d.v0 + d.v_extent() * jj / M);
+            t.face[k] = static_cast<int>(f);
+          }
+        }
+      });
+  detail::parallel_pieces(faces * m, rows_per_piece, threads, [&](std::size_t a, std::size_t b) {
+    for (std::size_t r = a; r < b; ++r) {
+      const std::size_t f = r / m, j = r % m;
+      const int base = static_cast<int>(f * face_vertices);
+      const auto at = [&](std::size_t i, std::size_t jr) {
+        return base + static_cast<int>(row_start(jr) + i);
+      };
+      // Row j's first triangle: rows before it hold 2N each, or 2 (N − j') − 1 (Σ = j (2N − j)).
+      std::size_t w = f * face_triangles + (triangles ? j * (2 * n - j) : 2 * n * j);
+      const std::size_t cells = triangles ? n - j : n;
+      for (std::size_t i = 0; i < cells; ++i) {
+        t.mesh.triangles[w++] = {at(i, j), at(i + 1, j),
+                                 triangles && i + j + 1 == n ? at(i, j + 1) : at(i + 1, j + 1)};
+        if (!triangles || i + j + 1 < n)
+          t.mesh.triangles[w++] = {at(i, j), at(i + 1, j + 1), at(i, j + 1)};
       }
-    const auto at = [&](int i, int j) {
-      return base + index[static_cast<std::size_t>(j * (N + 1) + i)];
-    };
-    for (int j = 0; j < M; ++j)
-      for (int i = 0; i < N; ++i) {
-        if (triangles && i + j >= N) continue;
-        t.mesh.triangles.push_back({at(i, j), at(i + 1, j),
-                                    triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});
-        if (!triangles || i + j + 1 < N)
-          t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-      }
-  }
+    }
+  });
 }
 
 TessellationSize tessellation_size(const SurfaceSet& surface, const TessellateOptions& o) {

@@ -73,6 +73,7 @@ void Renderer::prepare() {
       TessellateOptions to;
       to.resolution = ob.resolution;
       to.resolution_v = ob.resolution_v;
+      to.threads = threads_;
       tessellate_grid(ob.surface, to, P.t);  // into the reused buffers
     }
     P.domains.resize(ob.surface.faces.size());
