@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <catch2/catch.hpp>
@@ -241,4 +242,74 @@ TEST_CASE("A generated atlas puts each face's chart on whole texels inside its g
       make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
   CHECK(Atlas(torus).kind() == Atlas::Kind::domain);
   CHECK_THROWS_WITH(Atlas(cube, {16, 4}), Catch::Contains("do not fit"));
+}
+
+namespace {
+// The grid tessellation as it was built before rows were filled in parallel: vertex by vertex
+// and triangle by triangle through an index map (the reference of the test below).
+Tessellation serial_grid(const SurfaceSet& s, int N, int resolution_v) {
+  Tessellation t;
+  const bool triangles = s.face_count() > 0 && s.triangular(0);
+  const int M = triangles || resolution_v == 0 ? N : resolution_v;
+  std::vector<int> index(static_cast<std::size_t>((N + 1) * (M + 1)));
+  for (int f = 0; f < s.face_count(); ++f) {
+    const Domain d = s.face(f).domain();
+    const int base = static_cast<int>(t.parameter.size());
+    std::fill(index.begin(), index.end(), -1);
+    for (int j = 0; j <= M; ++j)
+      for (int i = 0; i <= N; ++i) {
+        if (triangles && i + j > N) continue;
+        index[static_cast<std::size_t>(j * (N + 1) + i)] =
+            static_cast<int>(t.parameter.size()) - base;
+        t.parameter.emplace_back(i == N ? d.u1 : d.u0 + d.u_extent() * i / N,
+                                 j == M ? d.v1 : d.v0 + d.v_extent() * j / M);
+        t.face.push_back(f);
+      }
+    const auto at = [&](int i, int j) {
+      return base + index[static_cast<std::size_t>(j * (N + 1) + i)];
+    };
+    for (int j = 0; j < M; ++j)
+      for (int i = 0; i < N; ++i) {
+        if (triangles && i + j >= N) continue;
+        t.mesh.triangles.push_back({at(i, j), at(i + 1, j),
+                                    triangles && i + j + 1 == N ? at(i, j + 1) : at(i + 1, j + 1)});
+        if (!triangles || i + j + 1 < N)
+          t.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  return t;
+}
+}  // namespace
+
+TEST_CASE("tessellate_grid: the serial grid, bit for bit, at 1, 2 and 3 threads",
+          "[tessellate][threads][issue20]") {
+  // Quad faces (one torus face in several pieces of rows; a cube's six faces) and triangular
+  // ones (Loop subdivision of an icosahedron: 20 faces).
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":2,"minor_radius":0.6})");
+  const SurfaceSet cube =
+      make_surface_set(R"({"type":"subdivision","mesh":")" + data("cube.obj") + "\"}");
+  const SurfaceSet ico = make_surface_set(R"({"type":"subdivision","scheme":"loop","mesh":")" +
+                                          data("icosahedron.obj") + "\"}");
+  struct Case {
+    const SurfaceSet* s;
+    int n, nv;
+  };
+  for (const Case& c : {Case{&torus, 300, 0}, Case{&torus, 7, 130}, Case{&cube, 60, 0},
+                        Case{&cube, 1, 3}, Case{&ico, 45, 0}, Case{&ico, 1, 0}}) {
+    const Tessellation want = serial_grid(*c.s, c.n, c.nv);
+    for (int threads : {1, 2, 3}) {
+      TessellateOptions o;
+      o.resolution = c.n, o.resolution_v = c.nv, o.threads = threads;
+      const Tessellation got = tessellate_grid(*c.s, o);
+      INFO(c.s->faces.size() << " faces at " << c.n << " x " << c.nv << ", " << threads
+                             << " threads");
+      REQUIRE(got.parameter.size() == want.parameter.size());
+      REQUIRE(got.mesh.triangles.size() == want.mesh.triangles.size());
+      CHECK(got.face == want.face);
+      CHECK(got.mesh.triangles == want.mesh.triangles);
+      CHECK(std::memcmp(got.parameter.data(), want.parameter.data(),
+                        got.parameter.size() * sizeof(Vec2)) == 0);
+    }
+  }
 }
