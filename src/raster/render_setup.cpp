@@ -64,16 +64,16 @@ void Renderer::setup_chunks() {
     }
     c.tris.reset(arena.data.get() + mine.at, mine.end - mine.at);
     const auto add = [&](const raster::WinVertex(&w)[3], int triangle, int clip) {
-      Tri t;
-      const auto& tv = P.t.mesh.triangles[static_cast<std::size_t>(triangle)];
-      t.vertex[0] = tv[0], t.vertex[1] = tv[1], t.vertex[2] = tv[2];
-      t.face = P.direct ? -1 : P.t.face[static_cast<std::size_t>(tv[0])];
+      Tri& t = c.tris.next();  // set up in place; kept only at commit()
       // A mirrored pass culls the other winding: set up the triangle with its vertices swapped
       // (the weights follow the slots, so the mapping back to the triangle stays right).
       if (!raster::setup(w, cull && !flip, W, H, t.s, multisample)) return;
       if (cull && flip && t.s.front) return;
+      const auto& tv = P.t.mesh.triangles[static_cast<std::size_t>(triangle)];
+      t.vertex[0] = tv[0], t.vertex[1] = tv[1], t.vertex[2] = tv[2];
+      t.face = P.direct ? -1 : P.t.face[static_cast<std::size_t>(tv[0])];
       t.object = c.object, t.triangle = triangle, t.clip = clip;
-      c.tris.push_back(t);
+      c.tris.commit();
     };
     for (int k = 0; k < c.count; ++k) {
       const int ti = c.first + k;

@@ -140,10 +140,14 @@ TEST_CASE("TriList: a chunk's slice, then its own vector past the slice", "[rast
   for (int round = 0; round < 2; ++round) {  // reset reuses the list, as a cached render does
     list.reset(slice.data(), slice.size());
     for (int i = 0; i < 7; ++i) {
-      Tri t{};
+      list.next().triangle = -1;  // set up, then rejected: never committed, so not listed
+      REQUIRE(list.size() == static_cast<std::size_t>(i));
+      Tri& t = list.next();
+      t = Tri{};
       t.triangle = 10 * round + i;
-      list.push_back(t);
+      list.commit();
       REQUIRE(list.size() == static_cast<std::size_t>(i + 1));
+      CHECK(list.in_slice() == (i < 3 ? list.size() : 0));
       for (int k = 0; k <= i; ++k)
         CHECK(list[static_cast<std::size_t>(k)].triangle == 10 * round + k);
       CHECK(list.end() - list.begin() == i + 1);

@@ -142,13 +142,18 @@ class TriList {
     slice_ = slice, capacity_ = capacity, size_ = 0;
     spill_.clear();
   }
-  void push_back(const Tri& t) {
+  /// Where the next triangle is set up: its place in the slice while there is room, else a
+  /// scratch one. It joins the list at commit(). (Set up on the stack and copied in, a triangle
+  /// was read back in 16-byte pieces from the narrower stores that had just written it, which
+  /// the core cannot forward: set-up and binning took 1.15× as long.)
+  Tri& next() { return spill_.empty() && size_ < capacity_ ? slice_[size_] : pending_; }
+  void commit() {
     if (spill_.empty() && size_ < capacity_) {
-      slice_[size_++] = t;
+      ++size_;
       return;
     }
     if (spill_.empty()) spill_.assign(slice_, slice_ + size_);
-    spill_.push_back(t);
+    spill_.push_back(pending_);
     ++size_;
   }
   std::size_t size() const { return size_; }
@@ -162,6 +167,7 @@ class TriList {
   Tri* slice_ = nullptr;
   std::size_t capacity_ = 0, size_ = 0;
   std::vector<Tri> spill_;
+  Tri pending_;
 };
 
 /// One buffer for every chunk's set-up triangles: in a one-off render they are the largest fresh
