@@ -18,9 +18,36 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "wrinkle/wrinkle.hpp"
 
 namespace wrinkle::test {
+
+/// Runs f() (returning a char) in a fork()ed child, which a hang ends after 60 s (SIGALRM), and
+/// returns what it returned: '?' if the child died, failed to report, or could not start.
+template <class F>
+char in_child(F f) {
+  int fds[2];
+  if (::pipe(fds) != 0) return '?';
+  const pid_t pid = ::fork();
+  if (pid < 0) return '?';
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::alarm(60);
+    const char c = f();
+    ::_exit(::write(fds[1], &c, 1) == 1 ? 0 : 3);
+  }
+  ::close(fds[1]);
+  char c = '?';
+  if (::read(fds[0], &c, 1) != 1) c = '?';
+  ::close(fds[0]);
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return '?';
+  return c;
+}
 
 struct NamedSpec {
   std::string name, json;

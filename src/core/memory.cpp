@@ -1,13 +1,7 @@
 #include "detail/memory.hpp"
 
-#include <sys/mman.h>
-
 #include "detail/parallel.hpp"
 #include "wrinkle/core/threads.hpp"
-
-#ifndef MADV_POPULATE_WRITE
-#define MADV_POPULATE_WRITE 23  // Linux 5.14
-#endif
 
 namespace wrinkle::detail {
 
@@ -23,7 +17,8 @@ void populate(void* p, std::size_t bytes) {
     const std::size_t begin = i == 0 ? 0 : head + static_cast<std::size_t>(i - 1) * kHugePage;
     const std::size_t end = i == 0 ? head : std::min(bytes, begin + kHugePage);
     if (begin >= end) return;
-    // Older kernels: a write to every 4 KiB page, of the byte already there.
+    // A write to every 4 KiB page, of the byte already there. (MADV_POPULATE_WRITE costs the
+    // same where the host must back the pages, and 2.5× as much where they are backed.)
     for (std::size_t k = begin; k < end; k += 4096) {
       volatile unsigned char* c = base + k;
       *c = *c;

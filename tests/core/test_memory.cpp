@@ -8,8 +8,6 @@
 #include <catch2/catch.hpp>
 #include <sys/mman.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "../../src/core/detail/memory.hpp"
 #include "test_common.hpp"
@@ -33,28 +31,6 @@ bool thp_on_advice() {
   return s.find("[always]") != std::string::npos || s.find("[madvise]") != std::string::npos;
 }
 
-// Runs f() in a child and returns the byte it reports ('?' if it died).
-template <class F>
-char in_child(F f) {
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    ::alarm(60);
-    const char c = f();
-    ::_exit(::write(fds[1], &c, 1) == 1 ? 0 : 3);
-  }
-  ::close(fds[1]);
-  char c = '?';
-  if (::read(fds[0], &c, 1) != 1) c = '?';
-  ::close(fds[0]);
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  return c;
-}
-
 constexpr std::size_t kBytes = std::size_t{16} << 20;  // 4,096 pages of 4 KiB, 8 of 2 MiB
 
 }  // namespace
@@ -68,7 +44,7 @@ TEST_CASE("use_huge_page_heap: 16 MB of fresh heap faults in huge pages", "[memo
     WARN("not checked: transparent huge pages are off here");
     return;
   }
-  const char got = in_child([] {
+  const char got = test::in_child([] {
     if (!use_huge_page_heap()) return 'n';
     const long f0 = minor_faults();
     std::vector<double> a(kBytes / sizeof(double) / 4, 1.0), b(a), c(a), d(a);  // 4 MB each
@@ -88,7 +64,7 @@ TEST_CASE("allocate_huge: whole advised huge pages, not zeroed by us", "[memory]
     WARN("not checked: transparent huge pages are off here");
     return;
   }
-  const char c = in_child([] {
+  const char c = test::in_child([] {
     const long f0 = minor_faults();
     auto p = detail::allocate_huge<unsigned char>(kBytes - 1000);  // rounded up to 16 MiB
     const bool aligned = reinterpret_cast<std::uintptr_t>(p.get()) % detail::kHugePage == 0;

@@ -7,8 +7,6 @@
 
 #include <catch2/catch.hpp>
 #include <omp.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "test_common.hpp"
 
@@ -138,27 +136,11 @@ TEST_CASE("A fork()ed child runs parallel calls on one thread, with the parent's
     for (int x = 0; x < img.width(); ++x)
       for (int c = 0; c < 4; ++c) img.at(x, y, c) = U(rng);
   const std::vector<unsigned char> parent = encode_png(img, 8, "parent");  // the pool now exists
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    ::alarm(60);  // a hang fails the test (SIGALRM) instead of stalling the suite
+  const char c = test::in_child([&] {  // a hang fails the test (SIGALRM), not the suite
     const int one = thread_count(4);
     const std::vector<unsigned char> child = encode_png(img, 8, "child");
-    const bool ok = one == 1 && child == parent;
-    const char c = ok ? 'y' : 'n';
-    ::_exit(::write(fds[1], &c, 1) == 1 ? 0 : 3);
-  }
-  ::close(fds[1]);
-  char c = 0;
-  const ssize_t got = ::read(fds[0], &c, 1);
-  ::close(fds[0]);
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  CHECK(WIFEXITED(status));
-  CHECK(got == 1);
+    return one == 1 && child == parent ? 'y' : 'n';
+  });
   CHECK(c == 'y');
   CHECK(thread_count() == 2);  // the parent is unchanged
 }

@@ -39,8 +39,7 @@ inline void advise_huge_pages(void* p, std::size_t bytes) {
 /// Makes the pages of [p, p + bytes) now, on the call's threads (core::thread_count(); one inside
 /// a parallel loop), a 2 MiB piece each: for buffers then written on one thread. Where the
 /// host of a virtual machine backs fresh memory lazily, a first touch costs about 3 ms per
-/// 2 MiB page, and two threads make pages 1.7× as fast as one. Best effort: the contents are
-/// kept, and a refusal leaves the pages to be made where they are first touched.
+/// 2 MiB page, and two threads make pages 1.7× as fast as one. The contents are kept.
 void populate(void* p, std::size_t bytes);
 
 /// Frees what allocate_huge allocated.
