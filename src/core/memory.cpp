@@ -1,5 +1,7 @@
 #include "detail/memory.hpp"
 
+#include <atomic>
+
 #include "detail/parallel.hpp"
 #include "wrinkle/core/threads.hpp"
 
@@ -19,10 +21,8 @@ void populate(void* p, std::size_t bytes) {
     if (begin >= end) return;
     // A write to every 4 KiB page, of the byte already there. (MADV_POPULATE_WRITE costs the
     // same where the host must back the pages, and 2.5× as much where they are backed.)
-    for (std::size_t k = begin; k < end; k += 4096) {
-      volatile unsigned char* c = base + k;
-      *c = *c;
-    }
+    for (std::size_t k = begin; k < end; k += 4096)
+      std::atomic_ref<unsigned char>(base[k]).fetch_or(0, std::memory_order_relaxed);
   });
 }
 

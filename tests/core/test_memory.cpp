@@ -91,11 +91,16 @@ TEST_CASE("populate: makes every page of a range, keeping what is in it", "[memo
   // Fresh memory: after populate, writing all of it faults (almost) no more.
   void* m = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   REQUIRE(m != MAP_FAILED);
-  detail::populate(m, kBytes);
   const long f0 = minor_faults();
+  detail::populate(m, kBytes);
+  const long made = minor_faults() - f0;
   std::memset(m, 1, kBytes);
-  const long faults = minor_faults() - f0;
+  const long faults = minor_faults() - f0 - made;
   ::munmap(m, kBytes);
   CHECK(faults < 50);  // 4,096 pages of 4 KiB unmade (8 of 2 MiB where THP is "always")
+  // One fault a page: a page is written, not read first. (A read maps the shared zero page, and
+  // the write after it faults again to copy it, flushing the other threads' TLBs by interrupt:
+  // 8,192 faults here, and a one-off render 13 ms slower.)
+  CHECK(made <= 4096 + 50);
 #endif
 }
