@@ -6,6 +6,9 @@
 
 #include <omp.h>
 #include <pthread.h>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 #include "detail/parallel.hpp"
 
@@ -37,6 +40,59 @@ int from_environment() {
 }  // namespace
 
 namespace detail {
+namespace {
+std::atomic<int> g_spread{1};  // the largest loop whose threads were spread (place_thread)
+
+#if defined(__linux__)
+// The CPUs this thread may run on, in order: their count, or 0 when it cannot be read.
+int allowed_cpus(cpu_set_t& set, int* cpus) {
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 0;
+  int n = 0;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus[n++] = c;
+  return n;
+}
+#endif
+}  // namespace
+
+int placement_home(int threads) {
+#if defined(__linux__)
+  int spread = g_spread.load(std::memory_order_relaxed);
+  if (threads <= spread || omp_in_parallel()) return -1;      // a nested loop runs on one thread
+  if (omp_get_proc_bind() != omp_proc_bind_false) return -1;  // libgomp binds its threads
+  while (spread < threads && !g_spread.compare_exchange_weak(spread, threads)) {
+  }
+  cpu_set_t set;
+  int cpus[CPU_SETSIZE];
+  const int n = allowed_cpus(set, cpus);
+  const int cpu = sched_getcpu();
+  for (int i = 0; n > 1 && i < n; ++i)
+    if (cpus[i] == cpu) return i;
+#else
+  (void)threads;
+#endif
+  return -1;
+}
+
+void place_thread(int home, int threads, std::atomic<int>& entered) {
+  const int k = entered.fetch_add(1, std::memory_order_relaxed);
+#if defined(__linux__)
+  cpu_set_t set;
+  int cpus[CPU_SETSIZE];
+  const int n = allowed_cpus(set, cpus);
+  if (n < 2) return;
+  const int target = cpus[(home + (k == threads - 1 ? 0 : k + 1)) % n];
+  if (sched_getcpu() == target) return;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(target, &one);
+  if (sched_setaffinity(0, sizeof one, &one) == 0) sched_setaffinity(0, sizeof set, &set);
+#else
+  (void)home, (void)threads, (void)k;
+#endif
+}
+
 ThreadScope::ThreadScope(int threads) : saved_(t_scoped) {
   if (threads > 0) t_scoped = threads;
 }

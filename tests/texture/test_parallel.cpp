@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include <catch2/catch.hpp>
 #include <omp.h>
+#include <sched.h>
 
+#include "../../src/core/detail/placement.hpp"
 #include "test_common.hpp"
 
 using namespace wrinkle;
@@ -199,4 +202,34 @@ TEST_CASE("BatchSettings and options' threads choose the threads of one call", "
   const Image two = bake_normal_map(torus.face(0), probe, bo);
   CHECK(probe->team.load() == 2);
   CHECK(std::memcmp(one.data(), two.data(), 300 * 300 * 3 * sizeof(float)) == 0);
+}
+
+TEST_CASE("place_thread: a larger loop's threads move once and keep their allowed CPUs",
+          "[parallel][issue20]") {
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  REQUIRE(sched_getaffinity(0, sizeof before, &before) == 0);
+  // Larger than any loop before: placement_home gives the index of the caller's CPU, once.
+  const int home = detail::placement_home(1000);
+  if (CPU_COUNT(&before) < 2 || omp_get_proc_bind() != omp_proc_bind_false) {
+    CHECK(home == -1);
+    return;
+  }
+  REQUIRE(home >= 0);
+  CHECK(home < CPU_COUNT(&before));
+  CHECK(detail::placement_home(1000) == -1);
+  CHECK(detail::placement_home(2) == -1);
+  std::atomic<int> entered{0};
+  bool kept[2] = {false, false};
+  auto run = [&](int i) {
+    detail::place_thread(home, 2, entered);
+    cpu_set_t now;
+    CPU_ZERO(&now);
+    kept[i] = sched_getaffinity(0, sizeof now, &now) == 0 && CPU_EQUAL(&now, &before);
+  };
+  std::thread a(run, 0), b(run, 1);
+  a.join(), b.join();
+  CHECK(entered.load() == 2);
+  CHECK(kept[0]);
+  CHECK(kept[1]);
 }

@@ -3,11 +3,14 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <mutex>
 
 #include <omp.h>
+
+#include "placement.hpp"
 
 namespace wrinkle::detail {
 
@@ -37,13 +40,19 @@ void parallel_for(int n, int threads, Body&& body) {
   }
   std::exception_ptr error;
   std::mutex m;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int i = 0; i < n; ++i) {
-    try {
-      body(i);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(m);
-      if (!error) error = std::current_exception();
+  const int home = placement_home(threads);
+  std::atomic<int> entered{0};
+#pragma omp parallel num_threads(threads)
+  {
+    if (home >= 0) place_thread(home, threads, entered);
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < n; ++i) {
+      try {
+        body(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+      }
     }
   }
   if (error) std::rethrow_exception(error);
