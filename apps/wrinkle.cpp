@@ -25,8 +25,8 @@
 
 int main(int argc, char** argv) {
   using namespace wrinkle::cli;
-  // One job, then exit: fresh memory in 2 MiB pages (a one-off render faulted 5,800 times).
-  wrinkle::use_huge_page_heap();
+  // One job, then exit: what one stage frees, the next reuses without faulting it in again.
+  wrinkle::use_retaining_heap();
   CLI::App app{"wrinkle: exact and first-order normals of bump-mapped surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("wrinkle ") + wrinkle::version());

@@ -96,7 +96,7 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   for (const Vec3& p : P) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double tol = 1e-9 * std::max((hi - lo).norm(), 1e-300);
   UnionFind uf;
-  detail::resize_huge(uf.parent, n);
+  detail::resize_populated(uf.parent, n);
   std::iota(uf.parent.begin(), uf.parent.end(), std::size_t{0});
   // A hash grid of cell `tol` over the border points: a point's matches lie in the 27 cells
   // around its own.
@@ -130,10 +130,10 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   // Each welded point takes its group's first position; vertices merge where normal and uv
   // agree with an earlier kept member of the group.
   std::vector<std::size_t> index;
-  detail::resize_huge(index, n);
+  detail::resize_populated(index, n);
   std::unordered_map<std::size_t, std::vector<std::size_t>> kept;  // group root → kept members
   std::vector<std::size_t> order;                                  // the kept vertices, in order
-  detail::reserve_huge(order, n);
+  detail::reserve_populated(order, n);
   const bool normals = !t.mesh.normals.empty(), uvs = !t.mesh.uvs.empty();
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t r = border[k] ? uf.find(k) : k;
@@ -157,7 +157,7 @@ void weld(const SurfaceSet& s, Tessellation& t) {
   const auto gather = [&](auto& v) {
     if (v.empty()) return;
     std::remove_reference_t<decltype(v)> out;
-    detail::reserve_huge(out, order.size());
+    detail::reserve_populated(out, order.size());
     for (const std::size_t k : order) out.push_back(v[k]);
     v = std::move(out);
   };
@@ -208,9 +208,9 @@ void tessellate_grid(const SurfaceSet& surface, const TessellateOptions& o, Tess
   // Cleared, not replaced: a reused Tessellation keeps its capacity.
   t.face.clear(), t.parameter.clear(), t.mesh.triangles.clear();
   t.mesh.positions.clear(), t.mesh.normals.clear(), t.mesh.uvs.clear();
-  detail::resize_huge(t.parameter, faces * face_vertices);
-  detail::resize_huge(t.face, faces * face_vertices);
-  detail::resize_huge(t.mesh.triangles, faces * face_triangles);
+  detail::resize_populated(t.parameter, faces * face_vertices);
+  detail::resize_populated(t.face, faces * face_vertices);
+  detail::resize_populated(t.mesh.triangles, faces * face_triangles);
   const int threads = thread_count();
   const std::size_t rows_per_piece = std::max<std::size_t>(1, 16384 / (n + 1));
   detail::parallel_pieces(
@@ -280,22 +280,22 @@ Tessellation tessellate(const SurfaceSet& surface, const TessellateOptions& o) {
   Tessellation t = tessellate_grid(surface, o);
   const std::size_t n = t.parameter.size();
   std::vector<double> u, v;
-  detail::resize_huge(u, n), detail::resize_huge(v, n);
+  detail::resize_populated(u, n), detail::resize_populated(v, n);
   for (std::size_t k = 0; k < n; ++k) u[k] = t.parameter[k].x(), v[k] = t.parameter[k].y();
-  detail::resize_huge(t.mesh.uvs, n);
+  detail::resize_populated(t.mesh.uvs, n);
   detail::parallel_pieces(n, batch::kPiece, thread_count(), [&](std::size_t a, std::size_t b) {
     for (std::size_t k = a; k < b; ++k) t.mesh.uvs[k] = atlas.at(t.face[k], u[k], v[k]).st;
   });
-  detail::resize_huge(t.triangle_face, t.mesh.triangles.size());
-  detail::resize_huge(t.corner_parameter, t.mesh.triangles.size());
+  detail::resize_populated(t.triangle_face, t.mesh.triangles.size());
+  detail::resize_populated(t.corner_parameter, t.mesh.triangles.size());
   for (std::size_t i = 0; i < t.mesh.triangles.size(); ++i) {
     const auto& tri = t.mesh.triangles[i];
     t.triangle_face[i] = t.face[static_cast<std::size_t>(tri[0])];
     for (std::size_t c = 0; c < 3; ++c)
       t.corner_parameter[i][c] = t.parameter[static_cast<std::size_t>(tri[c])];
   }
-  detail::resize_huge(t.mesh.positions, n);
-  detail::resize_huge(t.mesh.normals, n);
+  detail::resize_populated(t.mesh.positions, n);
+  detail::resize_populated(t.mesh.normals, n);
   const DisplacementPtr bump = o.bump ? o.bump : std::make_shared<Constant>(0.0);
   const NormalMethod method = o.bump ? o.method : NormalMethod::none;
   // The normals with the points they belong to: displaced ones when displacing, else the

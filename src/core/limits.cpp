@@ -9,8 +9,6 @@
 
 #if defined(__linux__) && defined(__GLIBC__)
 #include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
 #endif
 
 #include "wrinkle/core/error.hpp"
@@ -19,7 +17,6 @@ namespace wrinkle::core {
 
 namespace {
 std::atomic<std::size_t> g_budget{0};
-void* volatile g_below_huge_pages = nullptr;  // use_huge_page_heap's filler (volatile: kept)
 
 std::size_t from_environment() {
   const char* e = std::getenv("WRINKLE_MEMORY_BUDGET");
@@ -63,35 +60,13 @@ void check_memory(std::size_t bytes, const std::string& what) {
   throw Error(what + buf);
 }
 
-bool use_huge_page_heap(std::size_t bytes) {
+bool use_retaining_heap() {
 #if defined(__linux__) && defined(__GLIBC__)
-  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-  if (bytes < huge) return false;
-  const int region = static_cast<int>(std::min<std::size_t>(bytes, std::size_t{1} << 30));
-  // Blocks up to glibc's largest mmap threshold from the heap (larger ones are mmap'd, and the
-  // library advises its own large buffers), one arena for all threads, nothing trimmed.
-  if (!mallopt(M_MMAP_THRESHOLD, 32 << 20) || !mallopt(M_ARENA_MAX, 1) ||
-      !mallopt(M_TRIM_THRESHOLD, region))
-    return false;
-  // Grow the heap by `bytes` now (virtual: pages are only made when touched), then advise it.
-  if (!mallopt(M_TOP_PAD, region)) return false;
-  void* probe = std::malloc(1 << 20);
-  if (!probe) return false;
-  const auto at = reinterpret_cast<std::uintptr_t>(probe);
-  // Growing the heap wrote the new top's header 1 MiB past the probe: a 2 MiB page already
-  // touched in 4 KiB pages stays so. The advised region starts at the boundary after it.
-  const auto first = ((at + (1 << 20)) & ~(huge - 1)) + huge;
-  std::free(probe);
-  // What lies below can never be huge pages: one block that is never freed takes it (untouched,
-  // so it costs no memory), and the blocks after it start in the advised region. (Without it, a
-  // render's tessellation landed there and faulted 460 times.)
-  g_below_huge_pages = std::malloc(first - at - 64);
-  mallopt(M_TOP_PAD, 0);  // later growth, past the region, in glibc's default steps
-  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
-  if (top <= first) return false;
-  return madvise(reinterpret_cast<void*>(first), top - first, MADV_HUGEPAGE) == 0;
+  // Blocks up to glibc's largest mmap threshold from the heap (larger ones are mapped on their
+  // own), one arena for all threads, nothing trimmed, and the heap grown 64 MiB at a time.
+  return mallopt(M_MMAP_THRESHOLD, 32 << 20) && mallopt(M_ARENA_MAX, 1) &&
+         mallopt(M_TRIM_THRESHOLD, 1 << 30) && mallopt(M_TOP_PAD, 64 << 20);
 #else
-  (void)bytes;
   return false;
 #endif
 }

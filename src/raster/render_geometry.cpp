@@ -92,9 +92,9 @@ void Renderer::prepare() {
   std::vector<Block> blocks;
   for (std::size_t oi = 0; oi < objects_.size(); ++oi) {
     const std::size_t n = objects_[oi].vertex_count();
-    resize_huge(objects_[oi].t.mesh.positions, n);
-    resize_huge(objects_[oi].win, n);
-    resize_huge(objects_[oi].inside, n);
+    resize_populated(objects_[oi].t.mesh.positions, n);
+    resize_populated(objects_[oi].win, n);
+    resize_populated(objects_[oi].inside, n);
     for (std::size_t s = 0; s < n; s += kVertexBlock)
       blocks.push_back({static_cast<int>(oi), s, std::min(kVertexBlock, n - s)});
   }

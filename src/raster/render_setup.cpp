@@ -30,7 +30,7 @@ void Renderer::setup_chunks() {
   const std::size_t slots = std::max<std::size_t>(1, static_cast<std::size_t>(threads_));
   const std::size_t need = total + total / 3 + slots * block;
   if (arena.capacity < need) {
-    arena.data = detail::allocate_huge<Tri>(need);  // whole huge pages, not zeroed
+    arena.data = std::make_unique_for_overwrite<Tri[]>(need);  // not zeroed: pages made as used
     arena.capacity = need;
   }
   arena.next = 0;

@@ -67,11 +67,11 @@ void Renderer::run() {
   fb.srgb = st_.framebuffer_srgb && st_.target == RenderTarget::rgba8;
   const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 4;
   // Every pixel is written (shaded or background): a reused buffer needs no clearing. A fresh
-  // one is advised for huge pages (8 MB at 1080p: 4 faults instead of 2,000).
+  // one has its pages made on all threads first (8 MB at 1080p: 2,000 faults).
   if (fb.target == RenderTarget::rgba8)
-    resize_huge(fb.rgba8, n), fb.rgbaf.clear();
+    resize_populated(fb.rgba8, n), fb.rgbaf.clear();
   else
-    resize_huge(fb.rgbaf, n), fb.rgba8.clear();
+    resize_populated(fb.rgbaf, n), fb.rgba8.clear();
   const int tiles = tiles_x_ * tiles_y_;
   // Progress: the count is taken and reported under one lock, so reports arrive in order
   // (counted outside it, a slow callback saw 20 of 20 renders out of order and 4 never saw 1.0)

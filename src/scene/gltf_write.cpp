@@ -143,7 +143,8 @@ void write_gltf(const std::string& path, const GltfExport& asset) {
   m.asset.version = "2.0";
   m.asset.generator = std::string("wrinkle ") + version();
   m.buffers.resize(1);
-  detail::reserve_huge(m.buffers[0].data, per_vertex * n + 12 * triangles.size() + png.size() + 32);
+  detail::reserve_populated(m.buffers[0].data,
+                            per_vertex * n + 12 * triangles.size() + png.size() + 32);
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] = add_floats(m, n, 3, true, [&](std::size_t k, float* x) {

@@ -79,7 +79,7 @@ AtlasBake bake_atlas(const SurfaceSet& surface, const DisplacementPtr& bump, con
   r.map = Image(S, S, 3);
   r.convention = o.convention;
   std::vector<unsigned char> covered;
-  detail::assign_huge(covered, texels, static_cast<unsigned char>(0));
+  detail::assign_populated(covered, texels, static_cast<unsigned char>(0));
   const double green = o.convention == NormalMapConvention::directx ? -1.0 : 1.0;
   const auto texel_index = [S](int i, int j) {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(S) + static_cast<std::size_t>(i);

@@ -36,10 +36,10 @@ Image::Image(int width, int height, int channels)
   if (bytes > memory_budget())
     check_memory(bytes, "an image of " + std::to_string(width) + " x " + std::to_string(height) +
                             " x " + std::to_string(channels) + " floats");
-  detail::assign_huge(data_,
-                      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                          static_cast<std::size_t>(channels),
-                      0.0f);
+  detail::assign_populated(data_,
+                           static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                               static_cast<std::size_t>(channels),
+                           0.0f);
 }
 
 Eigen::Vector4d Image::texel(int x, int y) const {

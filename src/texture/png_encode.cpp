@@ -14,7 +14,6 @@
 #include <omp.h>
 #include <zlib.h>
 
-#include "../core/detail/memory.hpp"
 #include "../core/detail/parallel.hpp"
 #include "wrinkle/core/threads.hpp"
 
@@ -191,7 +190,6 @@ std::vector<unsigned char> encode_png_rows(int width, int height, int channels, 
 
   // Every byte of `filtered` is written before it is read, so it is not zeroed first.
   const std::unique_ptr<unsigned char[]> filtered(new unsigned char[stride * h]);
-  wrinkle::detail::advise_huge_pages(filtered.get(), stride * h);
   std::vector<Packed> packed(strips);
   // One deflate state per thread, reset for each strip (a fresh one costs its allocation and
   // the faults of zeroing its 64 KiB hash table in new memory).

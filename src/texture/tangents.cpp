@@ -45,7 +45,7 @@ std::vector<int> weld_by_value(const TriangleMesh& m) {
     return std::array<double, 8>{p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), w.x(), w.y()};
   };
   std::vector<std::pair<std::uint64_t, int>> order;
-  detail::resize_huge(order, nv);
+  detail::resize_populated(order, nv);
   for (std::size_t v = 0; v < nv; ++v) {
     std::uint64_t h = 0x9e3779b97f4a7c15u;
     for (const double x : values(v)) {
@@ -111,7 +111,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
 
   // Quads: two consecutive triangles with one face number, and no third.
   std::vector<long long> partner;
-  detail::assign_huge(partner, nt, -1LL);
+  detail::assign_populated(partner, nt, -1LL);
   if (!m.faces.empty())
     for (std::size_t f = 0; f + 1 < nt; ++f)
       if (m.faces[f] == m.faces[f + 1] && (f == 0 || m.faces[f - 1] != m.faces[f]) &&
@@ -127,7 +127,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   };
   std::vector<char> degenerate(nt);
   std::vector<std::size_t> good;
-  detail::reserve_huge(good, nt);
+  detail::reserve_populated(good, nt);
   for (std::size_t f = 0; f < nt; ++f) {
     const std::size_t a = vertex(f, 0), b = vertex(f, 1), c = vertex(f, 2);
     degenerate[f] = same_position(a, b) || same_position(a, c) || same_position(b, c);
@@ -135,7 +135,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   }
 
   std::vector<TriangleInfo> info;
-  detail::resize_huge(info, nt);
+  detail::resize_populated(info, nt);
   detail::parallel_pieces(good.size(), 1 << 14, thread_count(), [&](std::size_t a, std::size_t b) {
     for (std::size_t g = a; g < b; ++g) {
       const std::size_t f = good[g];
@@ -197,7 +197,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
       ++start[static_cast<std::size_t>(std::min(W(f, c), W(f, (c + 1) % 3))) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<Edge> edges;
-  detail::resize_huge(edges, start[nv]);
+  detail::resize_populated(edges, start[nv]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (const std::size_t f : good)
@@ -281,7 +281,7 @@ std::vector<Eigen::Vector4d> mikktspace_tangents(const TriangleMesh& m) {
   // Output: each good corner its group's frame; a corner no group reaches keeps the
   // reference's default frame, T = (1, 0, 0), w = −1.
   std::vector<Eigen::Vector4d> out;
-  detail::resize_huge(out, 3 * nt);  // uninitialized (Eigen), each written once below
+  detail::resize_populated(out, 3 * nt);  // uninitialized (Eigen), each written once below
   const auto writer = [&](std::size_t i) { return info[i / 3].group[i % 3]; };  // −1: none
   for (Vec3& t : sums) t = normalized_or_zero(t);
   detail::parallel_pieces(nt, 1 << 14, thread_count(), [&](std::size_t a, std::size_t b) {

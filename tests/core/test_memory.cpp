@@ -1,11 +1,10 @@
-// use_huge_page_heap (core/limits.hpp) and allocate_huge (src/core/detail/memory.hpp): fresh
-// memory in 2 MiB pages. Each check runs in a fork()ed child, whose heap it may change.
+// use_retaining_heap (core/limits.hpp) and populate (src/core/detail/memory.hpp): fresh memory
+// made once. The heap check runs in a fork()ed child, whose heap it changes.
 #include <cstring>
-#include <fstream>
-#include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <malloc.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
 
@@ -23,56 +22,39 @@ long minor_faults() {
   return r.ru_minflt;
 }
 
-// Whether the kernel gives huge pages to advised memory ("[always]" or "[madvise]").
-bool thp_on_advice() {
-  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string s;
-  std::getline(in, s);
-  return s.find("[always]") != std::string::npos || s.find("[madvise]") != std::string::npos;
-}
+constexpr std::size_t kBytes = std::size_t{16} << 20;  // 4,096 pages of 4 KiB
 
-constexpr std::size_t kBytes = std::size_t{16} << 20;  // 4,096 pages of 4 KiB, 8 of 2 MiB
+// Faults of writing 4 MB blocks, each freed before the next is made: mapped on their own, each
+// is unmapped when freed (about 1,000 faults a block); a retaining heap reuses the first one's
+// pages.
+long faults_of_reused_blocks() {
+  const long f0 = minor_faults();
+  for (int k = 0; k < 4; ++k) {
+    std::vector<unsigned char> a(kBytes / 4, static_cast<unsigned char>(k));
+    if (a[12345] != k) return -1;
+  }
+  return minor_faults() - f0;
+}
 
 }  // namespace
 
-TEST_CASE("use_huge_page_heap: 16 MB of fresh heap faults in huge pages", "[memory][issue20]") {
+TEST_CASE("use_retaining_heap: a freed block's pages are reused, not made again",
+          "[memory][issue20]") {
 #if WRINKLE_TEST_ASAN
   WARN("not checked: AddressSanitizer replaces malloc");
   return;
 #endif
-  if (!thp_on_advice()) {
-    WARN("not checked: transparent huge pages are off here");
-    return;
-  }
   const char got = test::in_child([] {
-    if (!use_huge_page_heap()) return 'n';
-    const long f0 = minor_faults();
-    std::vector<double> a(kBytes / sizeof(double) / 4, 1.0), b(a), c(a), d(a);  // 4 MB each
-    const long faults = minor_faults() - f0;
-    // Every 4 KiB page would be 4,096 faults; in 2 MiB pages about a dozen.
-    return faults < 200 && a[12345] + d[54321] == 2 ? 'y' : 'f';
+    // glibc's default threshold, fixed (it would otherwise follow the blocks freed before):
+    // every block mapped on its own, about 4,000 faults.
+    if (!mallopt(M_MMAP_THRESHOLD, 128 << 10)) return 'n';
+    const long before = faults_of_reused_blocks();
+    if (!use_retaining_heap()) return 'n';
+    faults_of_reused_blocks();  // the first block's pages are made here
+    const long after = faults_of_reused_blocks();
+    return before > 3000 && after >= 0 && after < 100 ? 'y' : 'f';
   });
   CHECK(got == 'y');
-}
-
-TEST_CASE("allocate_huge: whole advised huge pages, not zeroed by us", "[memory][issue20]") {
-#if WRINKLE_TEST_ASAN
-  WARN("not checked: AddressSanitizer's shadow memory faults in 4 KiB pages of its own");
-  return;
-#endif
-  if (!thp_on_advice()) {
-    WARN("not checked: transparent huge pages are off here");
-    return;
-  }
-  const char c = test::in_child([] {
-    const long f0 = minor_faults();
-    auto p = detail::allocate_huge<unsigned char>(kBytes - 1000);  // rounded up to 16 MiB
-    const bool aligned = reinterpret_cast<std::uintptr_t>(p.get()) % detail::kHugePage == 0;
-    std::memset(p.get(), 7, kBytes);  // the rounding is ours to use
-    const long faults = minor_faults() - f0;
-    return aligned && faults < 200 && p[kBytes - 1] == 7 ? 'y' : 'f';
-  });
-  CHECK(c == 'y');
 }
 
 TEST_CASE("populate: makes every page of a range, keeping what is in it", "[memory][issue20]") {

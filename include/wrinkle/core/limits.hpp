@@ -21,15 +21,14 @@ void set_memory_budget(std::size_t bytes);
 void check_memory(std::size_t bytes, const std::string& what);
 
 /// For a program that does one large job and exits (the `wrinkle` command line calls it first):
-/// the C heap then serves blocks of up to 32 MiB from one region of `bytes` advised for
-/// transparent huge pages, and keeps what is freed. A fresh 4 KiB page costs a fault on first
-/// touch, about 8 µs in a virtual machine, and a one-off 1080p render touches some 60 MB of
-/// fresh memory; in 2 MiB pages that is a few dozen faults instead of thousands. Call it once,
-/// before the work and before other threads allocate; all threads then share this heap. glibc on
-/// Linux only (false elsewhere, or when glibc refuses a setting; settings made before the refusal
-/// stay, which is harmless). Sizes above 1 GiB are taken as 1 GiB. Not
-/// for long-running processes: freed memory is not returned to the system.
-bool use_huge_page_heap(std::size_t bytes = std::size_t{1} << 30);
+/// the C heap then keeps what is freed and serves blocks of up to 32 MiB itself, in one arena
+/// for all threads, so memory one stage frees is reused by the next instead of being handed back
+/// to the system and faulted in anew (by default glibc maps each block from 128 KiB up on its
+/// own and unmaps it when freed). A fresh 4 KiB page costs a fault on first write, about 1.2 µs
+/// in this VM. Call it once, before the work and before other threads allocate. glibc on Linux
+/// only (false elsewhere, or when glibc refuses a setting; settings made before the refusal stay,
+/// which is harmless). Not for long-running processes: freed memory is not returned.
+bool use_retaining_heap();
 
 /// JSON input limits: at most this many bytes and this nesting depth.
 inline constexpr std::size_t kMaxJsonBytes = std::size_t{64} << 20;

@@ -171,16 +171,15 @@ class TriList {
 };
 
 /// One buffer for every chunk's set-up triangles: in a one-off render they are the largest fresh
-/// memory, and what is touched costs, 2 MiB at a time (one huge-page-advised buffer in whole
-/// huge pages, not zeroed: allocate_huge); where a virtual machine's host backs fresh memory
-/// lazily, about 3 ms a page. So the chunks' triangles are packed: each thread takes blocks of
+/// memory, and only what is touched costs (not zeroed: a page is made when a triangle is first
+/// set up in it, about 1.2 µs a 4 KiB page here). So the chunks' triangles are packed: each thread takes blocks of
 /// kTriBlock slots in turn (`next`), and every chunk it sets up writes where its last one
 /// ended. Back faces and the off-screen leave no holes: the 89k triangles torus_bump draws of
 /// its 200k touch 16 MB, where a slice of its own per chunk touched all 37.
 /// The triangles and their order are the same at any thread count; only where they lie is not.
 struct TriArena {
   static constexpr std::size_t kTriBlock = 4 * kChunkTriangles;
-  std::unique_ptr<Tri[], detail::FreeHuge> data;
+  std::unique_ptr<Tri[]> data;
   std::size_t capacity = 0;
   std::size_t next = 0;  // the first slot no thread has taken (std::atomic_ref in set-up)
   struct alignas(64) Block {
@@ -188,7 +187,8 @@ struct TriArena {
   };
   std::vector<Block> blocks;  // per thread
 };
-static_assert(std::is_trivially_default_constructible_v<Tri>, "allocate_huge must not zero them");
+static_assert(std::is_trivially_default_constructible_v<Tri>,
+              "make_unique_for_overwrite must leave them unmade");
 
 struct Chunk {
   int object = 0, first = 0, count = 0;
