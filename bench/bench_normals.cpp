@@ -140,16 +140,28 @@ void spread(benchmark::State& state, bool curvature) {
 
 // Issue 20's scaling goal: 4 M points (u, v uniform) of torus + waves through displace_batch on
 // 1 and 2 threads (BatchSettings), exact and first-order normals; compare items_per_second of
-// threads:2 with threads:1 (goal ≥ 1.85×, and ≥ 140 M exact normals/s on 2 cores).
-void threads(benchmark::State& state, NormalMethod m) {
-  static const std::size_t n = std::size_t{1} << 22;
-  static std::vector<double> u(n), v(n);
-  static std::vector<Vec3> out(n);
-  if (u[1] == 0) {
+// threads:2 with threads:1 (goal ≥ 1.85×, and ≥ 140 M exact normals/s on 2 cores), or read
+// `scaling` below, which takes the two in turns.
+constexpr std::size_t kScalingPoints = std::size_t{1} << 22;
+struct ScalingInput {
+  std::vector<double> u, v;
+  std::vector<Vec3> out;
+  ScalingInput() : u(kScalingPoints), v(kScalingPoints), out(kScalingPoints) {
     std::mt19937_64 rng(43);
     std::uniform_real_distribution<double> U(0, 1);
-    for (std::size_t i = 0; i < n; ++i) u[i] = U(rng), v[i] = U(rng);
+    for (std::size_t i = 0; i < kScalingPoints; ++i) u[i] = U(rng), v[i] = U(rng);
   }
+};
+ScalingInput& scaling_input() {
+  static ScalingInput in;
+  return in;
+}
+
+void threads(benchmark::State& state, NormalMethod m) {
+  static const std::size_t n = kScalingPoints;
+  ScalingInput& in = scaling_input();
+  const std::vector<double>&u = in.u, &v = in.v;
+  std::vector<Vec3>& out = in.out;
   Fixture& f = fixture();
   const BatchSettings settings{static_cast<int>(state.range(0))};
   for (auto _ : state) {
@@ -160,8 +172,41 @@ void threads(benchmark::State& state, NormalMethod m) {
                           static_cast<std::int64_t>(n));
 }
 
+// The same ratio from calls on 1 and 2 threads taken in turns within one benchmark, so that
+// the machine's drift over a run (this VM's speed moved 5-10 % between the rows above) falls
+// on both alike: counters M_per_s_1, M_per_s_2 and speedup (goal ≥ 1.85).
+void scaling(benchmark::State& state, NormalMethod m) {
+  ScalingInput& in = scaling_input();
+  Fixture& f = fixture();
+  using Clock = std::chrono::steady_clock;
+  double t1 = 0, t2 = 0;
+  for (auto _ : state) {
+    const auto a = Clock::now();
+    displace_batch(f.torus, f.waves, in.u, in.v, m, {}, in.out, PointMode::displaced, {1});
+    const auto b = Clock::now();
+    displace_batch(f.torus, f.waves, in.u, in.v, m, {}, in.out, PointMode::displaced, {2});
+    const auto c = Clock::now();
+    benchmark::DoNotOptimize(in.out.data());
+    t1 += std::chrono::duration<double>(b - a).count();
+    t2 += std::chrono::duration<double>(c - b).count();
+    state.SetIterationTime(std::chrono::duration<double>(c - a).count());
+  }
+  const double points = static_cast<double>(state.iterations()) * kScalingPoints;
+  state.counters["M_per_s_1"] = points / t1 / 1e6;
+  state.counters["M_per_s_2"] = points / t2 / 1e6;
+  state.counters["speedup"] = t1 / t2;
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(scaling, exact, NormalMethod::exact)
+    ->UseManualTime()
+    ->MinTime(3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(scaling, first_order, NormalMethod::first_order)
+    ->UseManualTime()
+    ->MinTime(3)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(threads, exact, NormalMethod::exact)
     ->ArgName("threads")
     ->Arg(1)

@@ -278,9 +278,9 @@ double run_process(const std::vector<std::string>& argv, const std::string& log)
 //
 // BM_process_idle waits `idle` seconds before each process. Where a virtual machine's host
 // takes back the memory its guest frees (this one's does: virtio-balloon free page reporting,
-// in 2 MiB blocks, about 2 s after they are freed), a process started after a pause makes
-// every fresh page anew on the host: about 3 ms per 2 MiB touched, where a page freed a moment
-// ago costs 0.13 ms. Back-to-back runs (BM_process) see something between.
+// in 2 MiB blocks, about 2 s after they are freed), a transparent huge page made after a pause
+// costs 3.5-4.4 ms, against 0.09 ms for one freed a moment ago; 4 KiB pages cost about 1.2 µs
+// each either way. The library's buffers are in 4 KiB pages, so the two rows should agree.
 void process_runs(benchmark::State& state, int idle) {
   const std::string cli = WRINKLE_BENCH_CLI, mesa = WRINKLE_BENCH_MESA;
   if (cli.empty()) {
