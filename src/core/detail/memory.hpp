@@ -6,9 +6,10 @@
 // In 4 KiB pages, deliberately: this VM's host takes back memory its guest frees (virtio-balloon
 // free page reporting, in 2 MiB blocks, seconds after they are freed), and a fresh 2 MiB
 // transparent huge page, which the kernel takes from such a block, then costs 3.5-4.4 ms against
-// 0.09 ms when it was freed a moment ago. 512 pages of 4 KiB cost 0.65-0.70 ms either way (the
-// kernel serves them from the small free blocks first). Huge pages made a one-off render after
-// a few seconds idle 1.4× slower, and gained nothing in steady frames.
+// 0.09 ms when it was freed a moment ago. 512 pages of 4 KiB cost 0.65-0.70 ms either way
+// (presumably the kernel serves them from small free blocks first, which are never reported).
+// Huge pages made a one-off render after a few seconds idle 1.4× slower, and gained nothing in
+// steady frames.
 #pragma once
 
 #include <cstddef>
