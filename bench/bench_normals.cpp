@@ -158,23 +158,20 @@ ScalingInput& scaling_input() {
 }
 
 void threads(benchmark::State& state, NormalMethod m) {
-  static const std::size_t n = kScalingPoints;
   ScalingInput& in = scaling_input();
-  const std::vector<double>&u = in.u, &v = in.v;
-  std::vector<Vec3>& out = in.out;
   Fixture& f = fixture();
   const BatchSettings settings{static_cast<int>(state.range(0))};
   for (auto _ : state) {
-    displace_batch(f.torus, f.waves, u, v, m, {}, out, PointMode::displaced, settings);
-    benchmark::DoNotOptimize(out.data());
+    displace_batch(f.torus, f.waves, in.u, in.v, m, {}, in.out, PointMode::displaced, settings);
+    benchmark::DoNotOptimize(in.out.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
-                          static_cast<std::int64_t>(n));
+                          static_cast<std::int64_t>(kScalingPoints));
 }
 
 // The same ratio from calls on 1 and 2 threads taken in turns within one benchmark, so that
-// the machine's drift over a run (this VM's speed moved 5-10 % between the rows above) falls
-// on both alike: counters M_per_s_1, M_per_s_2 and speedup (goal ≥ 1.85).
+// the machine's drift (this VM's one-thread rate moved by 10 % between runs of the rows above)
+// falls on both alike: counters M_per_s_1, M_per_s_2 and speedup (goal ≥ 1.85).
 void scaling(benchmark::State& state, NormalMethod m) {
   ScalingInput& in = scaling_input();
   Fixture& f = fixture();

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <malloc.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 
 #include "../../src/core/detail/memory.hpp"
@@ -46,8 +47,10 @@ TEST_CASE("use_retaining_heap: a freed block's pages are reused, not made again"
 #endif
   const char got = test::in_child([] {
     // glibc's default threshold, fixed (it would otherwise follow the blocks freed before):
-    // every block mapped on its own, about 4,000 faults.
-    if (!mallopt(M_MMAP_THRESHOLD, 128 << 10)) return 'n';
+    // every block mapped on its own, about 4,000 faults in 4 KiB pages (where THP is "always",
+    // huge pages would hide them).
+    if (!mallopt(M_MMAP_THRESHOLD, 128 << 10) || ::prctl(PR_SET_THP_DISABLE, 1, 0, 0, 0) != 0)
+      return 'n';
     const long before = faults_of_reused_blocks();
     if (!use_retaining_heap()) return 'n';
     faults_of_reused_blocks();  // the first block's pages are made here

@@ -23,8 +23,8 @@ void check_memory(std::size_t bytes, const std::string& what);
 /// For a program that does one large job and exits (the `wrinkle` command line calls it first):
 /// the C heap then keeps what is freed and serves blocks of up to 32 MiB itself, in one arena
 /// for all threads, so memory one stage frees is reused by the next instead of being handed back
-/// to the system and faulted in anew (by default glibc maps each block from 128 KiB up on its
-/// own and unmaps it when freed). A fresh 4 KiB page costs a fault on first write, about 1.2 µs
+/// to the system and faulted in anew (glibc at first maps each block from 128 KiB up on its own
+/// and unmaps it when freed, raising that size only as such blocks are freed). A fresh 4 KiB page costs a fault on first write, about 1.2 µs
 /// in this VM. Call it once, before the work and before other threads allocate. glibc on Linux
 /// only (false elsewhere, or when glibc refuses a setting; settings made before the refusal stay,
 /// which is harmless). Not for long-running processes: freed memory is not returned.

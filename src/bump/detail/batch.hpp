@@ -70,7 +70,8 @@ inline constexpr std::size_t kPiece = 64 * kChunk;
 /// The pieces of a batch of `count` points: kPiece, grown up to 16-fold on large batches so that
 /// there are still 64 pieces or more. Each thread's next piece starts a new stream of loads and
 /// streaming stores, which the prefetchers take a while to follow: on 4 M points, pieces 16
-/// times larger made two threads 2-6 % faster (one thread runs a batch as one piece).
+/// times larger made two threads 1.6 % (exact) and 3.6 % (first-order) faster over four
+/// alternate runs (one thread runs a batch as one piece).
 inline std::size_t piece_of(std::size_t count) {
   const std::size_t grown = count / 64 / kChunk * kChunk;
   return std::clamp(grown, kPiece, 16 * kPiece);
@@ -107,44 +108,44 @@ void displace_chunks(std::size_t count, bool shaded, NormalMethod method, PointM
   const bool stream = (!want_normals || can_stream(normals)) &&
                       (!want_points || surface_points || can_stream(points)) &&
                       (want_normals || (want_points && !surface_points));
-  detail::parallel_pieces(
-      count, piece_of(count), thread_count(), [&](std::size_t first, std::size_t last) {
-        SampleChunk S;
-        BumpChunk B;
-        ChunkOut o;
-        ShadingChunk H;
-        Scratch X;
-        for (std::size_t start = first; start < last; start += kChunk) {
-          const int n = static_cast<int>(std::min<std::size_t>(kChunk, last - start));
-          if constexpr (std::is_same_v<Scratch, NoScratch>)
-            fill(start, n, S, H, B);
-          else
-            fill(start, n, S, H, B, X);
-          if (method == NormalMethod::none)
-            std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
-          if (want_points && surface_points)
-            for (int i = 0; i < n; ++i)
-              points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
-          if (samples_only && !want_normals && surface_points) {  // the points are the samples
-            after(start, n, S, H, B, X);
-            continue;
-          }
-          chunk_normals(method, S, shaded ? &H : nullptr, B, n, o, want_points && !surface_points);
-          interleave(o, n, want_normals ? normals[start].data() : nullptr,
-                     want_points && !surface_points ? points[start].data() : nullptr, stream);
-          if (!fd && !any_degenerate(o, n)) {
-            after(start, n, S, H, B, X);
-            continue;
-          }
-          for (int i = 0; i < n; ++i) {
-            const std::size_t k = start + static_cast<std::size_t>(i);
-            if (!o.degenerate[i] && !fd) continue;
-            if (want_normals) normals[k] = scalar_normal(k);
-            if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
-          }
-          after(start, n, S, H, B, X);
-        }
-        if (stream) stream_fence();
-      });
+  const std::size_t piece = piece_of(count);
+  detail::parallel_pieces(count, piece, thread_count(), [&](std::size_t first, std::size_t last) {
+    SampleChunk S;
+    BumpChunk B;
+    ChunkOut o;
+    ShadingChunk H;
+    Scratch X;
+    for (std::size_t start = first; start < last; start += kChunk) {
+      const int n = static_cast<int>(std::min<std::size_t>(kChunk, last - start));
+      if constexpr (std::is_same_v<Scratch, NoScratch>)
+        fill(start, n, S, H, B);
+      else
+        fill(start, n, S, H, B, X);
+      if (method == NormalMethod::none)
+        std::fill_n(B.d, n, 0.0), std::fill_n(B.d_u, n, 0.0), std::fill_n(B.d_v, n, 0.0);
+      if (want_points && surface_points)
+        for (int i = 0; i < n; ++i)
+          points[start + static_cast<std::size_t>(i)] = Vec3(S.p[0][i], S.p[1][i], S.p[2][i]);
+      if (samples_only && !want_normals && surface_points) {  // the points are the samples
+        after(start, n, S, H, B, X);
+        continue;
+      }
+      chunk_normals(method, S, shaded ? &H : nullptr, B, n, o, want_points && !surface_points);
+      interleave(o, n, want_normals ? normals[start].data() : nullptr,
+                 want_points && !surface_points ? points[start].data() : nullptr, stream);
+      if (!fd && !any_degenerate(o, n)) {
+        after(start, n, S, H, B, X);
+        continue;
+      }
+      for (int i = 0; i < n; ++i) {
+        const std::size_t k = start + static_cast<std::size_t>(i);
+        if (!o.degenerate[i] && !fd) continue;
+        if (want_normals) normals[k] = scalar_normal(k);
+        if (want_points && o.degenerate[i]) points[k] = scalar_point(k, surface_points);
+      }
+      after(start, n, S, H, B, X);
+    }
+    if (stream) stream_fence();
+  });
 }
 }  // namespace wrinkle::bump::batch

@@ -24,7 +24,7 @@ inline constexpr std::size_t kPopulate = std::size_t{2} << 20;
 
 /// Makes the pages of [p, p + bytes) now, on the call's threads (core::thread_count(); one inside
 /// a parallel loop), a 2 MiB piece each: for buffers then written on one thread. Two threads
-/// make pages 1.7× as fast as one. The contents are kept.
+/// make 4 KiB pages 1.6-2.0× as fast as one (64 MB, three runs). The contents are kept.
 void populate(void* p, std::size_t bytes);
 
 /// v.reserve(n), fresh storage populated (for vectors then filled by push_back).
