@@ -11,6 +11,8 @@
 
 namespace wrinkle::detail::pipeline {
 
+namespace {
+
 // Whether two triangles of the same object are one smooth piece of its surface: pieces of one
 // clipped triangle, or triangles of screen areas within 1.25x of each other that share a vertex
 // (and, in a grid tessellation, a face; a mesh drawn as it is shares vertices only where it is
@@ -18,32 +20,32 @@ namespace wrinkle::detail::pipeline {
 // bench/scenes/torus_bump.json at 4x against llvmpipe over the pixels 4x changes: 52.8 dB, and
 // 774k fragments against 760k at 1x; merging regardless of area 45 dB (767k), not merging 54 dB
 // (1.19 M fragments).
-bool Renderer::smooth_neighbors(const Tri& a, const Tri& b) const {
-  if (a.object != b.object) return false;
-  if (a.triangle == b.triangle) return true;
+// Every test is evaluated and combined without a branch: at 4x, 47 % of the benchmark frame's
+// covered pixels lie on an edge (400k), and which pairs join is not predictable.
+inline bool smooth_neighbors(const Tri& a, const Tri& b) {
   // Similar screen areas: a neighbor much smaller on screen (grazing, at a silhouette)
   // extrapolates to quite another (u, v) at the pixel center, and GL averages its color in.
-  // The ratio of the areas within (1/1.25, 1.25), by products (no division on this path, which
-  // runs at most pixels along every edge).
+  // The ratio of the areas within (1/1.25, 1.25), by products (no division on this path).
   constexpr double kRatio = 1.25;
   const double ia = a.s.inv_area, ib = b.s.inv_area;
-  if (!(ia * ib > 0)) return false;
   const double x = std::abs(ia), y = std::abs(ib);
-  if (!(x < kRatio * y && x * kRatio > y)) return false;
+  const bool similar = (ia * ib > 0) & (x < kRatio * y) & (x * kRatio > y);
   bool shared = false;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) shared |= a.vertex[i] == b.vertex[j];
-  return shared && a.face == b.face;
+  return (a.object == b.object) &
+         ((a.triangle == b.triangle) | (similar & shared & (a.face == b.face)));
 }
 
-// A pixel's n fragments (one per triangle): those of smooth neighbors become one,
-// covering all their samples and shaded for the triangle that won the most of them. GL shades
-// each triangle at the pixel center, extrapolating its attributes; here every fragment
-// evaluates the exact surface, so the fragments of triangles of one smooth piece would shade the
-// same point (the center, extrapolated from triangles of similar size): one evaluation serves them.
-// Silhouettes, creases between faces, objects and unwelded edges keep their own fragments.
-// Returns how many fragments remain, in frags[0, n).
-std::size_t Renderer::merge_fragments(Frag* frags, std::size_t n) const {
+// A pixel's n fragments (one per triangle, given as the triangle's id and the samples it won):
+// those of smooth neighbors become one, covering all their samples and shaded for the triangle
+// that won the most of them. GL shades each triangle at the pixel center, extrapolating its
+// attributes; here every fragment evaluates the exact surface, so the fragments of triangles of
+// one smooth piece would shade the same point (the center, extrapolated from triangles of
+// similar size): one evaluation serves them. Silhouettes, creases between faces, objects and
+// unwelded edges keep their own fragments. Returns how many fragments remain, in [0, n).
+std::size_t merge_fragments(std::uint32_t* id, unsigned* mask, std::size_t n,
+                            const Tri* const* tri_of) {
   // The number of samples of a mask (at most 8 bits; std::popcount is a library call without
   // POPCNT, which the portable build does not assume).
   const auto bits = [](unsigned m) {
@@ -51,20 +53,29 @@ std::size_t Renderer::merge_fragments(Frag* frags, std::size_t n) const {
     m = (m & 0x33u) + ((m >> 2) & 0x33u);
     return (m + (m >> 4)) & 0x0Fu;
   };
+  if (n == 2) {  // most edge pixels: two triangles, one merged fragment or both kept
+    const bool join = smooth_neighbors(*tri_of[id[0]], *tri_of[id[1]]);
+    id[0] = join & (bits(mask[1]) > bits(mask[0])) ? id[1] : id[0];
+    mask[0] |= join ? mask[1] : 0u;
+    return join ? 1 : 2;
+  }
   for (std::size_t j = 1; j < n;) {
     std::size_t i = 0;
-    while (i < j && !smooth_neighbors(*frags[i].tri, *frags[j].tri)) ++i;
+    while (i < j && !smooth_neighbors(*tri_of[id[i]], *tri_of[id[j]])) ++i;
     if (i == j) {
       ++j;
       continue;
     }
-    if (bits(frags[j].mask) > bits(frags[i].mask)) frags[i].tri = frags[j].tri;
-    frags[i].mask |= frags[j].mask;
-    std::copy(frags + j + 1, frags + n, frags + j);
+    if (bits(mask[j]) > bits(mask[i])) id[i] = id[j];
+    mask[i] |= mask[j];
+    std::copy(id + j + 1, id + n, id + j);
+    std::copy(mask + j + 1, mask + n, mask + j);
     --n;
   }
   return n;
 }
+
+}  // namespace
 
 void Renderer::tile(int t, Framebuffer& fb) {
   switch (st_.samples) {
@@ -89,11 +100,11 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
       static_cast<std::size_t>(x1 - x0 + 1) * static_cast<std::size_t>(y1 - y0 + 1);
   const std::size_t nsamples = npix * static_cast<std::size_t>(S);
   thread_local std::vector<double> depth;
-  // Per sample the visible triangle, as 1 + its index in `tris` (0: none): half the memory
-  // traffic of a pointer per sample.
+  // Per sample the visible triangle, as its index in `tris` (0: none, tris[0] is null): half
+  // the memory traffic of a pointer per sample.
   thread_local std::vector<std::uint32_t> id;
   thread_local std::vector<const Tri*> tris;
-  tris.clear();
+  tris.assign(1, nullptr);
   thread_local std::vector<Frag> frags;
   thread_local std::vector<Eigen::Vector4d> colors;
   thread_local std::vector<std::uint8_t> color8;
@@ -127,8 +138,8 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
          k < c.bin_offset[static_cast<std::size_t>(t) + 1]; ++k) {
       const Tri& tr = c.tris[c.bin_items[k]];
       const SampleDepths<S> sd(tr.s, sp);
-      tris.push_back(&tr);
       const auto me = static_cast<std::uint32_t>(tris.size());
+      tris.push_back(&tr);
       cover<S>(tr.s, sp, x0, y0, x1, y1,
                [sd, me, depth_at, id_at, row, x0, y0](int x, int y, unsigned mask) {
                  const std::size_t p =
@@ -184,32 +195,35 @@ void Renderer::tile_samples(int t, Framebuffer& fb) {
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const std::uint32_t* ids = id_at + view.sample(x, y, 0);
-      bool same = true;
-      for (int j = 1; j < S; ++j) same &= ids[j] == ids[0];
-      if (same) {
+      const SampleIds<S> pixel_ids(ids);
+      const unsigned m0 = pixel_ids.equal(ids[0]);
+      if (m0 == full) {
         if (ids[0])
-          all_at[nall++] = {x, y, tri_of[ids[0] - 1], full};
+          all_at[nall++] = {x, y, tri_of[ids[0]], full};
         else
           empty_at[nempty++] = {x, y, nullptr, full};
         continue;
       }
-      Frag* const first = all_at + nall;
+      // The pixel's samples by the triangle they show, in the order of their first sample:
+      // each class is one mask, found by one comparison of all S ids with its first.
+      std::uint32_t cid[S];
+      unsigned cmask[S];
       std::size_t n = 0;
       unsigned none = 0;
-      for (int j = 0; j < S; ++j) {
-        if (!ids[j]) {
-          none |= 1u << j;
-          continue;
-        }
-        std::size_t f = 0;
-        const Tri* tr = tri_of[ids[j] - 1];
-        while (f < n && first[f].tri != tr) ++f;
-        if (f == n) first[n++] = {x, y, tr, 0u};
-        first[f].mask |= 1u << j;
+      for (unsigned left = full, m = m0;;) {
+        const std::uint32_t v = ids[std::countr_zero(left)];
+        if (v)
+          cid[n] = v, cmask[n++] = m;
+        else
+          none = m;
+        left &= ~m;
+        if (!left) break;
+        m = pixel_ids.equal(ids[std::countr_zero(left)]);
       }
       // Triangles of one smooth piece of surface meet inside the pixel: one fragment, shaded
       // for the triangle with the most samples (see merge_fragments).
-      nall += n > 1 ? merge_fragments(first, n) : n;
+      if (n > 1) n = merge_fragments(cid, cmask, n, tri_of);
+      for (std::size_t k = 0; k < n; ++k) all_at[nall++] = {x, y, tri_of[cid[k]], cmask[k]};
       if (none) empty_at[nempty++] = {x, y, nullptr, none};
     }
   const std::span<const Frag> all_frags(all_at, nall), empty_frags(empty_at, nempty);

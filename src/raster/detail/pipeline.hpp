@@ -130,7 +130,7 @@ struct Tri {
   raster::Setup s;
   int object, triangle, clip;  // clip: index into Chunk::clip_bary, or −1 (the triangle itself)
   // The mesh triangle's vertices, and the face of a grid tessellation (−1 for a mesh drawn as it
-  // is): what Renderer::smooth_neighbors compares, kept here beside the setup it reads.
+  // is): what smooth_neighbors (render_tile.cpp) compares, kept here beside the setup it reads.
   int vertex[3], face;
 };
 
@@ -315,6 +315,37 @@ struct SampleDepths {
   }
 };
 
+// A pixel's S sample ids (the visible triangles), and which samples show a given one: bit j of
+// equal(v) is ids[j] == v. Four ids to a register (SSE2); one or two without.
+template <int S>
+struct SampleIds {
+#if defined(__SSE2__)
+  static constexpr int R = S >= 4 ? S / 4 : 0;  // registers
+  __m128i v[R > 0 ? R : 1];
+#endif
+  const std::uint32_t* ids;
+  explicit SampleIds(const std::uint32_t* p) : ids(p) {
+#if defined(__SSE2__)
+    for (int r = 0; r < R; ++r) v[r] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 4 * r));
+#endif
+  }
+  unsigned equal(std::uint32_t id) const {
+#if defined(__SSE2__)
+    if constexpr (R > 0) {
+      const __m128i b = _mm_set1_epi32(static_cast<int>(id));
+      unsigned m = 0;
+      for (int r = 0; r < R; ++r)
+        m |= static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(v[r], b))))
+             << (4 * r);
+      return m;
+    }
+#endif
+    unsigned m = 0;
+    for (int j = 0; j < S; ++j) m |= static_cast<unsigned>(ids[j] == id) << j;
+    return m;
+  }
+};
+
 // f(x, y, mask) for every pixel of the rectangle with a covered sample (scan() at one sample).
 template <int S, class F>
 inline void cover(const raster::Setup& s, const raster::SamplePattern& sp, int x0, int y0, int x1,
@@ -364,8 +395,6 @@ class Renderer {
   template <int S>
   void resolve(const TileView& v, Framebuffer& fb) const;
   void background_tile(int x0, int y0, int x1, int y1, Framebuffer& fb) const;
-  bool smooth_neighbors(const Tri& a, const Tri& b) const;
-  std::size_t merge_fragments(Frag* frags, std::size_t n) const;
   // render_translucency.cpp
   template <int S>
   long long draw_translucent(int t, const TileView& v, const Framebuffer& fb);
