@@ -47,10 +47,25 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
       f.bary = b[0] * poly[idx[0]].bary + b[1] * poly[idx[1]].bary + b[2] * poly[idx[2]].bary;
       emit(f);
     };
-    if (o.samples == 1)
-      raster::scan(s, 0, 0, o.width - 1, o.height - 1, [&](int x, int y) { fragment(x, y, 1u); });
-    else
-      raster::scan_samples(s, sp, 0, 0, o.width - 1, o.height - 1, fragment);
+    // The sample counts the renderer draws with, each by the scan it uses (the others by the
+    // general one).
+    const int X = o.width - 1, Y = o.height - 1;
+    switch (o.samples) {
+      case 1:
+        raster::scan(s, 0, 0, X, Y, [&](int x, int y) { fragment(x, y, 1u); });
+        break;
+      case 2:
+        raster::scan_samples<2>(s, sp, 0, 0, X, Y, fragment);
+        break;
+      case 4:
+        raster::scan_samples<4>(s, sp, 0, 0, X, Y, fragment);
+        break;
+      case 8:
+        raster::scan_samples<8>(s, sp, 0, 0, X, Y, fragment);
+        break;
+      default:
+        raster::scan_samples(s, sp, 0, 0, X, Y, fragment);
+    }
   }
 }
 

@@ -115,6 +115,14 @@ TEST_CASE("Sample coverage is the snapped edge functions with the top-left rule"
         for (Vec4& c : clip)
           c.x() = std::round((c.x() + 1) * W * 8) / (W * 8) - 1,
           c.y() = std::round((c.y() + 1) * H * 8) / (H * 8) - 1;
+      if (trial % 3 == 1) {
+        // A sliver across the view at a shallow slope, thinner than a pixel: in a row, the
+        // samples it covers can lie in runs apart from each other.
+        const double y = 0.8 * coord(rng), rise = 0.3 * coord(rng),
+                     thick = 0.02 * (coord(rng) + 1.1);
+        clip[0] = Vec4(-0.99, y, 0, 1), clip[1] = Vec4(0.99, y + rise, 0, 1);
+        clip[2] = Vec4(0.99, y + rise + thick, 0, 1);
+      }
       std::vector<unsigned> got(static_cast<std::size_t>(W * H), 0);
       RasterOptions ro;
       ro.width = W, ro.height = H, ro.samples = samples;

@@ -317,11 +317,21 @@ inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, 
       step[i] = _mm_set1_epi64x(dx[i]);
       for (int h = 0; h < H; ++h) o[i][h] = _mm_set_epi64x(off[i][2 * h + 1], off[i][2 * h]);
     }
+    // A row's pixels with a covered sample lie in one run: where each edge's function at its
+    // most favorable sample (reach) is ≥ 0, a half-line per edge. The run is found by stepping
+    // those three scalars (as scan() steps the centers), and only its pixels are tested.
+    std::int64_t reach[3];
+    for (int i = 0; i < 3; ++i) reach[i] = *std::max_element(off[i], off[i] + N);
     for (int y = y0; y <= y1; ++y) {
+      std::int64_t r0 = row[0] + reach[0], r1 = row[1] + reach[1], r2 = row[2] + reach[2];
+      int x = x0;
+      while (x <= x1 && (r0 | r1 | r2) < 0) ++x, r0 += dx[0], r1 += dx[1], r2 += dx[2];
       __m128i e[3][H];
-      for (int i = 0; i < 3; ++i)
-        for (int h = 0; h < H; ++h) e[i][h] = _mm_add_epi64(_mm_set1_epi64x(row[i]), o[i][h]);
-      for (int x = x0; x <= x1; ++x) {
+      for (int i = 0; i < 3; ++i) {
+        const __m128i at = _mm_set1_epi64x(row[i] + (x - x0) * dx[i]);
+        for (int h = 0; h < H; ++h) e[i][h] = _mm_add_epi64(at, o[i][h]);
+      }
+      for (; x <= x1 && (r0 | r1 | r2) >= 0; ++x, r0 += dx[0], r1 += dx[1], r2 += dx[2]) {
         unsigned outside = 0;
         for (int h = 0; h < H; ++h)
           outside |= static_cast<unsigned>(_mm_movemask_pd(
