@@ -7,6 +7,7 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -331,9 +332,18 @@ void check_sizes(std::size_t n, std::size_t v, std::size_t a, std::size_t b, con
 namespace batch {
 
 // NaN and infinity are no parameters: refused, naming the first, instead of a silent (0, 0, 1)
-// (issue 15.2). One vectorized pass (all_finite), 0.2 ns a point; the slow scan only names.
+// (issue 15.2). One vectorized pass (all_finite), 0.2 ns a point, in pieces on the call's
+// threads; the slow scan only names. (On one thread the pass was 4.5 % of a two-thread exact
+// batch of 4 M points, while the other thread waited: 1.7 ms of 19.)
 void check_finite(std::span<const double> u, std::span<const double> v, const char* what) {
-  if (all_finite(u.data(), v.data(), u.size())) return;
+  constexpr std::size_t kCheckPiece = std::size_t{1} << 16;
+  std::atomic<bool> finite{true};
+  detail::parallel_pieces(u.size(), kCheckPiece, thread_count(),
+                          [&](std::size_t first, std::size_t last) {
+                            if (!all_finite(u.data() + first, v.data() + first, last - first))
+                              finite.store(false, std::memory_order_relaxed);
+                          });
+  if (finite.load(std::memory_order_relaxed)) return;
   for (std::size_t i = 0; i < u.size(); ++i)
     if (!std::isfinite(u[i]) || !std::isfinite(v[i]))
       throw ArgumentError(std::string(what) + ": (u, v)[" + std::to_string(i) + "] = (" +

@@ -264,6 +264,32 @@ TEST_CASE("The finiteness check finds a lone NaN or infinity at every position",
   CHECK_NOTHROW(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out));
 }
 
+TEST_CASE("The finiteness check of a large batch runs in pieces and misses none",
+          "[normals][batch][issue20]") {
+  // From 2^16 points on, the check is split into pieces on the call's threads: a lone NaN in
+  // the first piece, a middle one, the last (a partial piece) or on a piece boundary is refused
+  // and named, on 1, 2 and 3 threads, by every batch that checks.
+  const SurfacePtr s = make_surface(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  const std::size_t n = 5 * (std::size_t{1} << 16) + 123;
+  std::vector<double> u(n, 0.25), v(n, 0.5), bound(n);
+  std::vector<Vec3> out(n);
+  for (const std::size_t k : {std::size_t{7}, std::size_t{1} << 16, (std::size_t{3} << 16) - 1,
+                              (std::size_t{3} << 16) + 4, n - 1})
+    for (const int threads : {1, 2, 3}) {
+      (k % 2 ? u : v)[k] = NAN;
+      const std::string named = "(u, v)[" + std::to_string(k) + "]";
+      CHECK_THROWS_WITH(displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out,
+                                       PointMode::displaced, {threads}),
+                        Catch::Contains(named));
+      CHECK_THROWS_WITH(first_order_error_bound_batch(*s, *b, u, v, bound, {threads}),
+                        Catch::Contains(named));
+      (k % 2 ? u : v)[k] = 0.3;
+    }
+  CHECK_NOTHROW(
+      displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out, PointMode::displaced, {2}));
+}
+
 TEST_CASE("A batch large enough to stream its outputs gives the bits of small batches",
           "[normals][batch][issue20]") {
   // From batch::kStreamBytes of output on, displace_batch writes around the caches (issue 20).
