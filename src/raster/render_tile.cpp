@@ -55,7 +55,7 @@ std::size_t merge_fragments(std::uint32_t* id, unsigned* mask, std::size_t n,
   };
   if (n == 2) {  // most edge pixels: two triangles, one merged fragment or both kept
     const bool join = smooth_neighbors(*tri_of[id[0]], *tri_of[id[1]]);
-    id[0] = join & (bits(mask[1]) > bits(mask[0])) ? id[1] : id[0];
+    id[0] = (join && bits(mask[1]) > bits(mask[0])) ? id[1] : id[0];
     mask[0] |= join ? mask[1] : 0u;
     return join ? 1 : 2;
   }
