@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <exception>
 #include <functional>
 #include <span>
 #include <string>
@@ -46,7 +47,14 @@ struct UV {
 py::array converted(py::handle obj, const char* name);
 DArray as_1d(py::handle obj, const char* name);
 void check_finite(std::span<const double> x, const char* name);
-UV as_uv(py::handle u, py::handle v, const char* u_name = "u", const char* v_name = "v");
+/// u and v as spans; with `check`, every value finite (ValueError naming the first that is not).
+/// Without it, the caller's library call checks them (in parallel, without the GIL) and
+/// rethrow_named names the value as the check here would.
+UV as_uv(py::handle u, py::handle v, const char* u_name = "u", const char* v_name = "v",
+         bool check = true);
+/// Raises the ValueError check_finite gives for uv, if a value is not finite; otherwise
+/// rethrows `error` (the library's, caught by the caller outside its GIL release).
+[[noreturn]] void rethrow_named(const UV& uv, std::exception_ptr error);
 std::vector<int> as_faces(const SurfaceSet& s, py::handle face, std::size_t n);
 py::array_t<double> vec3_array(std::size_t n);
 std::span<Vec3> as_vec3(py::array_t<double>& a);

@@ -146,7 +146,7 @@ void check_finite(std::span<const double> x, const char* name) {
                             py::str(py::float_(x[i])).cast<std::string>());
 }
 
-UV as_uv(py::handle u, py::handle v, const char* u_name, const char* v_name) {
+UV as_uv(py::handle u, py::handle v, const char* u_name, const char* v_name, bool check) {
   UV r{as_1d(u, u_name), as_1d(v, v_name), {}, {}, 0};
   if (r.u.size() != r.v.size())
     throw py::value_error(std::string(u_name) + " and " + v_name +
@@ -155,9 +155,14 @@ UV as_uv(py::handle u, py::handle v, const char* u_name, const char* v_name) {
   r.n = static_cast<std::size_t>(r.u.size());
   r.su = {r.u.data(), r.n};
   r.sv = {r.v.data(), r.n};
-  check_finite(r.su, u_name);
-  check_finite(r.sv, v_name);
+  if (check) check_finite(r.su, u_name), check_finite(r.sv, v_name);
   return r;
+}
+
+void rethrow_named(const UV& uv, std::exception_ptr error) {
+  check_finite(uv.su, "u");
+  check_finite(uv.sv, "v");
+  std::rethrow_exception(error);
 }
 
 // Face indices for a multi-face surface: None for one-face surfaces, else n integers.

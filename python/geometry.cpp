@@ -15,15 +15,23 @@ py::array_t<double> displace(py::handle surface, py::handle bump, py::handle u, 
                              py::handle face, NormalMethod method, bool points, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
-  const UV uv = as_uv(u, v);
+  // The library checks u and v on all threads (a serial check here was 5 ms of a 4 M-point call
+  // that takes 35 on two threads); a value it refuses is named here as Python names it.
+  const UV uv = as_uv(u, v, "u", "v", false);
   const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out = vec3_array(uv.n);
   const std::span<Vec3> o = as_vec3(out);
+  std::exception_ptr refused;
   {
     py::gil_scoped_release release;
-    displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, method, points ? o : std::span<Vec3>{},
-                   points ? std::span<Vec3>{} : o, PointMode::displaced, batch(threads));
+    try {
+      displace_batch(s.set, b.ptr, faces, uv.su, uv.sv, method, points ? o : std::span<Vec3>{},
+                     points ? std::span<Vec3>{} : o, PointMode::displaced, batch(threads));
+    } catch (const ArgumentError&) {
+      refused = std::current_exception();
+    }
   }
+  if (refused) rethrow_named(uv, refused);
   return out;
 }
 
@@ -122,14 +130,20 @@ py::array_t<double> error_bound(py::handle surface, py::handle bump, py::handle 
                                 py::handle face, int threads) {
   const SurfaceHandle s = make_surface_handle(surface);
   const BumpHandle b = make_bump_handle(bump);
-  const UV uv = as_uv(u, v);
+  const UV uv = as_uv(u, v, "u", "v", false);  // checked by the library, as in displace()
   const std::vector<int> faces = as_faces(s.set, face, uv.n);
   py::array_t<double> out(static_cast<py::ssize_t>(uv.n));
   const std::span<double> o(out.mutable_data(), uv.n);
+  std::exception_ptr refused;
   {
     py::gil_scoped_release release;
-    first_order_error_bound_batch(s.set, b.ptr, faces, uv.su, uv.sv, o, batch(threads));
+    try {
+      first_order_error_bound_batch(s.set, b.ptr, faces, uv.su, uv.sv, o, batch(threads));
+    } catch (const ArgumentError&) {
+      refused = std::current_exception();
+    }
   }
+  if (refused) rethrow_named(uv, refused);
   return out;
 }
 

@@ -68,6 +68,14 @@ class AgreesWithCli(unittest.TestCase):
         self.assertIn("out of range", str(e.exception))
         with self.assertRaises(ValueError):
             wrinkle.normals(s, WAVES, u, v, face=face.astype(float))
+        # A value the library refuses in a later face's run is named as Python names it (the
+        # batch functions leave the check to the library, which runs it on all threads).
+        vv = v.copy()
+        vv[150] = np.inf
+        for fn in (wrinkle.normals, wrinkle.displaced_points, wrinkle.first_order_error_bound):
+            with self.assertRaises(ValueError) as e:
+                fn(s, WAVES, u, vv, face=face)
+            self.assertEqual(str(e.exception), "v[150]: must be a finite number, got inf")
 
 
 class Errors(unittest.TestCase):

@@ -148,6 +148,9 @@ void displace_batch(const SurfaceSet& s, const DisplacementPtr& bump, std::span<
   if (u.size() != v.size()) throw ArgumentError("u and v must have one size");
   if (takes_mesh_path(s, bump, faces, u.size()))
     return displace_mesh(s, bump, faces, u, v, method, points, normals, mode);
+  // Several runs: checked whole first, so that a refused value is named by its index in u and
+  // v, not in its run (one run's own check names it so).
+  if (!faces.empty()) batch::check_finite(u, v, "displace_batch");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     displace_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                    v.subspan(first, count), method,
@@ -165,6 +168,7 @@ void normal_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
   if (u.size() != v.size() || u.size() != footprints.size() || u.size() != normals.size() ||
       u.size() != out.size())
     throw ArgumentError("u, v, footprints, normals and out must have one size");
+  if (!faces.empty()) batch::check_finite(u, v, "normal_spread_batch");  // as displace_batch's
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     normal_spread_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                         v.subspan(first, count), footprints.subspan(first, count),
@@ -211,6 +215,7 @@ void displace_spread_batch(const SurfaceSet& s, const DisplacementPtr& bump,
     if (!p && !u.empty()) throw ArgumentError("displace_spread_batch: a covariance array is null");
   if (!spreads.length && !u.empty())
     throw ArgumentError("displace_spread_batch: the length array is null");
+  if (!faces.empty()) batch::check_finite(u, v, "displace_spread_batch");  // as displace_batch's
   if (takes_mesh_path(s, bump, faces, u.size())) {  // the two passes, then the arrays
     std::vector<NormalSpread> r(u.size());
     displace_spread_batch(s, bump, faces, u, v, method, footprints, curvature, points, means, r,
@@ -240,6 +245,7 @@ void first_order_error_bound_batch(const SurfaceSet& s, const DisplacementPtr& b
   const detail::ThreadScope scope(settings.threads);
   if (u.size() != v.size() || u.size() != out.size())
     throw ArgumentError("u, v and out must have one size");
+  if (!faces.empty()) batch::check_finite(u, v, "first_order_error_bound_batch");
   for_each_run(s, faces, u.size(), [&](int f, std::size_t first, std::size_t count) {
     first_order_error_bound_batch(s.face(f), *s.bump_for_face(bump, f), u.subspan(first, count),
                                   v.subspan(first, count), out.subspan(first, count));

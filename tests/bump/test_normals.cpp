@@ -290,6 +290,30 @@ TEST_CASE("The finiteness check of a large batch runs in pieces and misses none"
       displace_batch(*s, *b, u, v, NormalMethod::exact, {}, out, PointMode::displaced, {2}));
 }
 
+TEST_CASE("A multi-face batch names a refused value by its index in u and v, not in its run",
+          "[normals][batch][issue20]") {
+  // Points of a subdivision cube in runs of one face each: the value refused at 150 lies in a
+  // run that starts later (its run's own check would name it 0).
+  const SurfaceSet cube =
+      make_surface_set(R"({"type":"subdivision","mesh":")" WRINKLE_TEST_DATA R"(/cube.obj"})");
+  const DisplacementPtr b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":3,"fv":2})");
+  const std::size_t n = 200;
+  std::vector<int> faces(n);
+  std::vector<double> u(n), v(n), bound(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 0.004 * static_cast<double>(i);
+    faces[i] = static_cast<int>(i / 37 % 6), u[i] = 0.1 + t, v[i] = 0.9 - t;
+  }
+  v[150] = INFINITY;
+  std::vector<Vec3> out(n);
+  CHECK_THROWS_WITH(displace_batch(cube, b, faces, u, v, NormalMethod::exact, {}, out),
+                    Catch::Contains("(u, v)[150]"));
+  CHECK_THROWS_WITH(first_order_error_bound_batch(cube, b, faces, u, v, bound),
+                    Catch::Contains("(u, v)[150]"));
+  v[150] = 0.5;
+  CHECK_NOTHROW(displace_batch(cube, b, faces, u, v, NormalMethod::exact, {}, out));
+}
+
 TEST_CASE("A batch large enough to stream its outputs gives the bits of small batches",
           "[normals][batch][issue20]") {
   // From batch::kStreamBytes of output on, displace_batch writes around the caches (issue 20).
