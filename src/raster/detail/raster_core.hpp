@@ -317,7 +317,7 @@ inline void scan_samples(const Setup& s, const SamplePattern& pattern, int rx0, 
       step[i] = _mm_set1_epi64x(dx[i]);
       for (int h = 0; h < H; ++h) o[i][h] = _mm_set_epi64x(off[i][2 * h + 1], off[i][2 * h]);
     }
-    // A row's pixels with a covered sample lie in one run: where each edge's function at its
+    // A row's pixels with a covered sample lie within one run: where each edge's function at its
     // most favorable sample (reach) is ≥ 0, a half-line per edge. The run is found by stepping
     // those three scalars (as scan() steps the centers), and only its pixels are tested.
     std::int64_t reach[3];
