@@ -47,8 +47,7 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
       f.bary = b[0] * poly[idx[0]].bary + b[1] * poly[idx[1]].bary + b[2] * poly[idx[2]].bary;
       emit(f);
     };
-    // The sample counts the renderer draws with, each by the scan it uses (the others by the
-    // general one).
+    // Each sample count (1, 2, 4 or 8: checked above) by the scan the renderer draws it with.
     const int X = o.width - 1, Y = o.height - 1;
     switch (o.samples) {
       case 1:
@@ -60,11 +59,8 @@ void rasterize_triangle(const Vec4 (&clip)[3], const RasterOptions& o,
       case 4:
         raster::scan_samples<4>(s, sp, 0, 0, X, Y, fragment);
         break;
-      case 8:
-        raster::scan_samples<8>(s, sp, 0, 0, X, Y, fragment);
-        break;
       default:
-        raster::scan_samples(s, sp, 0, 0, X, Y, fragment);
+        raster::scan_samples<8>(s, sp, 0, 0, X, Y, fragment);
     }
   }
 }

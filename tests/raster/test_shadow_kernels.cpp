@@ -1,7 +1,9 @@
 // The shadow map's depth rasterizer and PCF lookup (src/raster/render_shadow.cpp) against their
 // definitions written out one texel and one point at a time: eight lanes per step, tails, map
-// edges and maps narrower than a vector must give the same bits.
+// edges and maps narrower than a vector must give the same bits. Likewise the MSAA coverage
+// scans for two samples a register against the general loop.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -130,6 +132,43 @@ TEST_CASE("The PCF lookup of eight points at a time gives GL's LINEAR comparison
       }
     }
   }
+}
+
+TEST_CASE("The SSE2 sample scans cover what the general scan covers, sample for sample",
+          "[msaa][issue20]") {
+  // scan_samples<2, 4, 8> test two samples a register, and in each row only the run some sample
+  // reaches; scan_samples<0> is the loop a build without SSE2 takes, at every pixel of the box.
+  std::mt19937_64 rng(2020);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const int W = 23, H = 17;
+  long long covered = 0;
+  for (int samples : {2, 4, 8}) {
+    const raster::SamplePattern& sp = raster::sample_pattern(samples);
+    for (int trial = 0; trial < 400; ++trial) {
+      raster::WinVertex w[3];
+      for (auto& v : w) v = {unit(rng) * W * 1.2 - 2, unit(rng) * H * 1.2 - 2, unit(rng), 1.0};
+      if (trial % 2 == 1) {  // a sliver thinner than a pixel at a shallow slope
+        const double y = unit(rng) * H, rise = (unit(rng) - 0.5) * 6, thick = 0.05 + unit(rng);
+        w[0] = {-1, y, 0.5, 1}, w[1] = {W + 1.0, y + rise, 0.5, 1};
+        w[2] = {W + 1.0, y + rise + thick, 0.5, 1};
+      }
+      raster::Setup s;
+      if (!raster::setup(w, false, W, H, s, true)) continue;
+      std::vector<unsigned> fast(static_cast<std::size_t>(W * H), 0), general = fast;
+      const auto into = [&](std::vector<unsigned>& m) {
+        return
+            [&m](int x, int y, unsigned mask) { m[static_cast<std::size_t>(y * W + x)] |= mask; };
+      };
+      if (samples == 2) raster::scan_samples<2>(s, sp, 0, 0, W - 1, H - 1, into(fast));
+      if (samples == 4) raster::scan_samples<4>(s, sp, 0, 0, W - 1, H - 1, into(fast));
+      if (samples == 8) raster::scan_samples<8>(s, sp, 0, 0, W - 1, H - 1, into(fast));
+      raster::scan_samples<0>(s, sp, 0, 0, W - 1, H - 1, into(general));
+      INFO(samples << " samples, trial " << trial);
+      REQUIRE(fast == general);
+      for (const unsigned m : general) covered += std::popcount(m);
+    }
+  }
+  CHECK(covered > 20000);  // the triangles did cover samples
 }
 
 TEST_CASE("TriList: a chunk's slice, then its own vector past the slice", "[raster]") {
