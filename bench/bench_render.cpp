@@ -279,8 +279,10 @@ double run_process(const std::vector<std::string>& argv, const std::string& log)
 // BM_process_idle waits `idle` seconds before each process. Where a virtual machine's host
 // takes back the memory its guest frees (this one's does: virtio-balloon free page reporting,
 // in 2 MiB blocks, about 2 s after they are freed), a transparent huge page made after a pause
-// costs 3.5-4.4 ms, against 0.09 ms for one freed a moment ago; 4 KiB pages cost about 1.2 µs
-// each either way. The library's buffers are in 4 KiB pages, so the two rows should agree.
+// costs 3.5-4.4 ms, against 0.09 ms for one freed a moment ago; 4 KiB pages cost the same
+// either way (1.2-1.7 µs each, by the day). The library's buffers are in 4 KiB pages. Yet the
+// rows do not always agree: the fresh render after idle took 31.2 against 32.5 ms back to back
+// in one sitting of 2026-12-24, 43 against 38.7 ms in another.
 void process_runs(benchmark::State& state, int idle) {
   const std::string cli = WRINKLE_BENCH_CLI, mesa = WRINKLE_BENCH_MESA;
   if (cli.empty()) {

@@ -24,7 +24,7 @@ void check_memory(std::size_t bytes, const std::string& what);
 /// the C heap then keeps what is freed and serves blocks of up to 32 MiB itself, in one arena
 /// for all threads, so memory one stage frees is reused by the next instead of being handed back
 /// to the system and faulted in anew (glibc at first maps each block from 128 KiB up on its own
-/// and unmaps it when freed, raising that size only as such blocks are freed). A fresh 4 KiB page costs a fault on first write, about 1.2 µs
+/// and unmaps it when freed, raising that size only as such blocks are freed). A fresh 4 KiB page costs a fault on first write, 1.2-1.7 µs
 /// in this VM. Call it once, before the work and before other threads allocate. glibc on Linux
 /// only (false elsewhere, or when glibc refuses a setting; settings made before the refusal stay,
 /// which is harmless). Not for long-running processes: freed memory is not returned.

@@ -1,5 +1,5 @@
 // core/detail: large fresh buffers, their pages made on all threads before one thread fills
-// them. A fresh page costs a fault on its first write (in this VM about 1.2 µs a 4 KiB page,
+// them. A fresh page costs a fault on its first write (in this VM 1.2-1.7 µs a 4 KiB page,
 // page zeroing included), and the buffers a render or an export fills on one thread (the
 // framebuffer, tessellations, vertex arrays, tangent tables) are tens of MB to GB.
 //

@@ -172,7 +172,7 @@ class TriList {
 
 /// One buffer for every chunk's set-up triangles: in a one-off render they are the largest fresh
 /// memory, and only what is touched costs (not zeroed: a page is made when a triangle is first
-/// set up in it, about 1.2 µs a 4 KiB page here). So the chunks' triangles are packed: each
+/// set up in it, 1.2-1.7 µs a 4 KiB page here). So the chunks' triangles are packed: each
 /// thread takes blocks of kTriBlock slots in turn (`next`), and every chunk it sets up writes
 /// where its last one ended. Back faces and the off-screen leave no holes: the 89k triangles torus_bump draws of
 /// its 200k touch 16 MB, where a slice of its own per chunk touched all 37.
