@@ -73,19 +73,26 @@ TEST_CASE("populate: makes every page of a range, keeping what is in it", "[memo
 #if WRINKLE_TEST_ASAN
   WARN("faults not counted: AddressSanitizer's shadow memory faults in pages of its own");
 #else
-  // Fresh memory: after populate, writing all of it faults (almost) no more.
-  void* m = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  REQUIRE(m != MAP_FAILED);
-  const long f0 = minor_faults();
-  detail::populate(m, kBytes);
-  const long made = minor_faults() - f0;
-  std::memset(m, 1, kBytes);
-  const long faults = minor_faults() - f0 - made;
-  ::munmap(m, kBytes);
-  CHECK(faults < 50);  // 4,096 pages of 4 KiB unmade (8 of 2 MiB where THP is "always")
-  // One fault a page: a page is written, not read first. (A read maps the shared zero page, and
-  // the write after it faults again to copy it, flushing the other threads' TLBs by interrupt:
-  // 8,192 faults here, and a one-off render 13 ms slower.)
-  CHECK(made <= 4096 + 50);
+  // Fresh memory: after populate (madvise here), and after touch_pages (the fallback), writing
+  // all of it faults (almost) no more.
+  for (const bool touch : {false, true}) {
+    void* m = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    REQUIRE(m != MAP_FAILED);
+    const long f0 = minor_faults();
+    if (touch)
+      detail::touch_pages(static_cast<char*>(m) + 1, kBytes - 2);  // from and to inside a page
+    else
+      detail::populate(m, kBytes);
+    const long made = minor_faults() - f0;
+    std::memset(m, 1, kBytes);
+    const long faults = minor_faults() - f0 - made;
+    ::munmap(m, kBytes);
+    INFO((touch ? "touch_pages" : "populate") << ": " << made << " faults, then " << faults);
+    CHECK(faults < 50);  // 4,096 pages of 4 KiB unmade (8 of 2 MiB where THP is "always")
+    // One fault a page: a page is written, not read first. (A read maps the shared zero page,
+    // and the write after it faults again to copy it, flushing the other threads' TLBs by
+    // interrupt: 8,192 faults here, and a one-off render 13 ms slower.)
+    CHECK(made <= 4096 + 50);
+  }
 #endif
 }

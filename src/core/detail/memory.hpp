@@ -25,7 +25,11 @@ inline constexpr std::size_t kPopulate = std::size_t{2} << 20;
 /// Makes the pages of [p, p + bytes) now, on the call's threads (core::thread_count(); one inside
 /// a parallel loop), a 2 MiB piece each: for buffers then written on one thread. Two threads
 /// make 4 KiB pages 1.6-2.0× as fast as one (64 MB, three runs). The contents are kept.
+/// Through madvise(MADV_POPULATE_WRITE) where the kernel has it (Linux 5.14), else touch_pages.
 void populate(void* p, std::size_t bytes);
+
+/// Writes a byte of every 4 KiB page of [p, p + bytes), on this thread: one fault a fresh page.
+void touch_pages(void* p, std::size_t bytes);
 
 /// v.reserve(n), fresh storage populated (for vectors then filled by push_back).
 template <class T>
