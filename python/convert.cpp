@@ -90,9 +90,10 @@ py::array converted(py::handle obj, const char* name) {
 }
 
 BatchSettings batch(int threads) {
-  if (threads < 0)
-    throw py::value_error("threads: must be 0 (WRINKLE_THREADS, else all cores) or positive, got " +
-                          std::to_string(threads));
+  if (threads < 0 || threads > 4096)
+    throw py::value_error(
+        "threads: must be from 0 (WRINKLE_THREADS, else all cores) to 4096, got " +
+        std::to_string(threads));
   return BatchSettings{threads};
 }
 
@@ -104,7 +105,7 @@ void for_each_index(std::size_t n, int threads, const std::function<void(std::si
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min <std::size_t>(t, blocks))
   for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b)
     for (std::size_t i = static_cast<std::size_t>(b) * kBlock,
                      e = std::min(n, (static_cast<std::size_t>(b) + 1) * kBlock);

@@ -331,6 +331,8 @@ class Threads(unittest.TestCase):
             wrinkle.normals(TORUS, WAVES, u, v, threads=-1)
         with self.assertRaisesRegex(ValueError, "threads"):
             wrinkle.composite(img, img, "ONE,ZERO", threads=-2)
+        with self.assertRaisesRegex(ValueError, "threads: must be from 0 .* to 4096, got 5000"):
+            wrinkle.normals(TORUS, WAVES, u, v, threads=5000)
 
 
 class Fork(unittest.TestCase):

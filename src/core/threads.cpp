@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include <omp.h>
 #include <pthread.h>
@@ -11,6 +12,7 @@
 #endif
 
 #include "detail/parallel.hpp"
+#include "wrinkle/core/error.hpp"
 
 namespace wrinkle {
 
@@ -30,7 +32,7 @@ int from_environment() {
   if (!e || !*e) return 0;
   char* end = nullptr;
   const long n = std::strtol(e, &end, 10);
-  if (end == e || *end || n < 1 || n > 4096) {
+  if (end == e || *end || n < 1 || n > detail::kMaxThreads) {
     std::fprintf(stderr, "wrinkle: ignoring WRINKLE_THREADS='%s' (expected a positive integer)\n",
                  e);
     return 0;
@@ -94,7 +96,16 @@ void place_thread(int home, int threads, std::atomic<int>& entered) {
 }
 
 ThreadScope::ThreadScope(int threads) : saved_(t_scoped) {
+  check_threads(threads, "threads");
   if (threads > 0) t_scoped = threads;
+}
+
+void check_threads(int threads, const char* field) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw ArgumentError(std::string(field) +
+                        ": must be from 0 (the default: set_default_threads, WRINKLE_THREADS, else "
+                        "every core) to " +
+                        std::to_string(kMaxThreads) + ", got " + std::to_string(threads));
 }
 ThreadScope::~ThreadScope() { t_scoped = saved_; }
 }  // namespace detail
@@ -110,7 +121,10 @@ int thread_count(int requested) {
   return env > 0 ? env : omp_get_max_threads();
 }
 
-void set_default_threads(int threads) { g_threads.store(threads > 0 ? threads : 0); }
+void set_default_threads(int threads) {
+  detail::check_threads(threads, "set_default_threads");
+  g_threads.store(threads);
+}
 
 }  // namespace core
 }  // namespace wrinkle

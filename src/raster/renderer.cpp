@@ -91,6 +91,7 @@ void Renderer::run() {
 // Renders into `ws` (a cache's or a temporary one).
 const Framebuffer& render_into(Workspace& ws, const World& world, const RenderSettings& st,
                                const Pass& pass, RenderStats* stats) {
+  detail::check_threads(st.threads, "render: settings.threads");
   const int threads = thread_count(st.threads);
   Renderer r(world, st, pass, threads, stats, ws);
   r.run();

@@ -1,5 +1,6 @@
 // Parallel batches (issue 18's export speed, issue 20): every parallel call gives the same bits
 // at any thread count, on inputs that span many pieces.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -202,6 +203,66 @@ TEST_CASE("BatchSettings and options' threads choose the threads of one call", "
   const Image two = bake_normal_map(torus.face(0), probe, bo);
   CHECK(probe->team.load() == 2);
   CHECK(std::memcmp(one.data(), two.data(), 300 * 300 * 3 * sizeof(float)) == 0);
+}
+
+TEST_CASE("A thread count outside 0 to 4096 is refused before anything is written", "[parallel]") {
+  const SurfaceSet torus =
+      make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})");
+  const DisplacementPtr waves =
+      make_displacement(R"({"type":"waves","amplitude":0.01,"fu":8,"fv":4})");
+  std::vector<double> u(1000, 0.25), v(1000, 0.5);
+  const Vec3 mark(7, 7, 7);
+  std::vector<Vec3> p(1000, mark), n(1000, mark);
+  for (const int bad : {-1, 4097}) {
+    INFO("threads " << bad);
+    const auto refused = [&](auto&& call, const std::string& field) {
+      try {
+        call();
+      } catch (const ArgumentError& e) {
+        const std::string what = e.what();
+        return what.rfind(field + ": must be from 0", 0) == 0 &&
+               what.find("got " + std::to_string(bad)) != std::string::npos;
+      }
+      return false;
+    };
+    CHECK(refused(
+        [&] {
+          displace_batch(torus, waves, {}, u, v, NormalMethod::exact, p, n, PointMode::displaced,
+                         BatchSettings{bad});
+        },
+        "threads"));
+    CHECK(std::all_of(p.begin(), p.end(), [&](const Vec3& x) { return x == mark; }));
+    CHECK(std::all_of(n.begin(), n.end(), [&](const Vec3& x) { return x == mark; }));
+    TessellateOptions to;
+    to.threads = bad;
+    CHECK(refused([&] { tessellate(torus, to); }, "threads"));
+    CHECK(refused([&] { set_default_threads(bad); }, "set_default_threads"));
+    RenderObject ob;
+    ob.surface = torus;
+    RenderSettings rs;
+    rs.width = rs.height = 16;
+    rs.threads = bad;
+    CHECK(refused([&] { render({ob}, Mat4::Identity(), Mat4::Identity(), {}, rs); },
+                  "render: settings.threads"));
+  }
+  CHECK(thread_count() >= 1);  // the default survived the refused set_default_threads
+}
+
+TEST_CASE("A loop takes no more threads than it has items", "[parallel]") {
+  // Two 64-pixel tiles, asked for 64 threads: the tiles' loop (the only one here with more than
+  // one item) runs on a team of 2, which the bump's chunks see.
+  const auto probe = std::make_shared<TeamProbe>();
+  RenderObject ob;
+  ob.surface = make_surface_set(R"({"type":"plane"})");
+  ob.bump = probe;
+  ob.material.bump_method = NormalMethod::exact;
+  ob.model = translate(Vec3(-0.5, -0.5, 0));
+  RenderSettings rs;
+  rs.width = 128, rs.height = 64;
+  rs.threads = 64;
+  const Mat4 view = translate(Vec3(0, 0, -1.2)), proj = perspective(60, 2, 0.5, 10);
+  render({ob}, view, proj, {}, rs);
+  CHECK(probe->team.load() == 2);
 }
 
 TEST_CASE("place_thread: a larger loop's threads move once and keep their allowed CPUs",

@@ -9,6 +9,8 @@ inline namespace core {
 /// The threads of a batch call (displace_batch, first_order_error_bound_batch, the spread
 /// batches, eval_batch): its last argument. Options structs of other calls (RenderSettings,
 /// TessellateOptions, BakeOptions, AtlasBakeOptions, EngineAssetOptions) have the same field.
+/// A call's `threads` (this field, or an options struct's) is 0 or 1 … 4096: a call given any
+/// other count throws ArgumentError before it does anything.
 struct BatchSettings {
   int threads = 0;  ///< 0: thread_count() (set_default_threads, WRINKLE_THREADS, all cores)
 };
@@ -20,7 +22,7 @@ struct BatchSettings {
 /// thread pool does not survive a fork: a parallel region there would wait forever).
 int thread_count(int requested = 0);
 /// Sets the default for the process (what a `threads` field of 0 means); 0 returns to
-/// WRINKLE_THREADS or every hardware thread.
+/// WRINKLE_THREADS or every hardware thread. ArgumentError outside 0 … 4096.
 void set_default_threads(int threads);
 
 }  // namespace core

@@ -20,6 +20,7 @@ namespace wrinkle::detail {
 /// call's own parallel loops run their items serially, so they need not see it.
 class ThreadScope {
  public:
+  /// ArgumentError for a count check_threads refuses (every call's `threads` passes here).
   explicit ThreadScope(int threads);
   ~ThreadScope();
   ThreadScope(const ThreadScope&) = delete;
@@ -29,7 +30,13 @@ class ThreadScope {
   int saved_;
 };
 
-/// Runs body(i) for i in [0, n) on `threads` threads (dynamic schedule); the first exception
+/// The largest thread count a call takes (as WRINKLE_THREADS).
+inline constexpr int kMaxThreads = 4096;
+
+/// ArgumentError "<field>: must be from 0 … to 4096, got …" unless 0 <= threads <= kMaxThreads.
+void check_threads(int threads, const char* field);
+
+/// Runs body(i) for i in [0, n) on `threads` threads (no more than n) (dynamic schedule); the first exception
 /// thrown by any iteration is rethrown on the caller's thread after the loop. One thread or one
 /// item runs in order on this thread, without an OpenMP region.
 template <class Body>
@@ -38,6 +45,7 @@ void parallel_for(int n, int threads, Body&& body) {
     for (int i = 0; i < n; ++i) body(i);
     return;
   }
+  threads = std::min(threads, n);  // a thread with no item would only wait
   std::exception_ptr error;
   std::mutex m;
   const int home = placement_home(threads);
