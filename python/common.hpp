@@ -62,8 +62,8 @@ NormalMethod method_from(const std::string& name);
 
 // --- threads (convert.cpp) ------------------------------------------------------------------
 
-/// The `threads=` argument of every array function: 0 for WRINKLE_THREADS, else all cores;
-/// negative is a ValueError.
+/// The `threads=` argument of every array function: 0 for WRINKLE_THREADS, else all cores; the
+/// library refuses a count outside 0 … 4096 (a ValueError).
 BatchSettings batch(int threads);
 /// fn(i) for every i in [0, n) on batch(threads).threads threads, in fixed blocks; fn must not
 /// throw and each result may depend on its i alone, so the output is the same at any count.

@@ -89,19 +89,16 @@ py::array converted(py::handle obj, const char* name) {
   }
 }
 
-BatchSettings batch(int threads) {
-  if (threads < 0 || threads > 4096)
-    throw py::value_error(
-        "threads: must be from 0 (WRINKLE_THREADS, else all cores) to 4096, got " +
-        std::to_string(threads));
-  return BatchSettings{threads};
-}
+// The library refuses a count outside 0 … 4096 (ArgumentError, a ValueError here): every call
+// and thread_count check it.
+BatchSettings batch(int threads) { return BatchSettings{threads}; }
 
 void for_each_index(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
   constexpr std::size_t kBlock = 4096;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  const int t = blocks > 1 ? thread_count(batch(threads).threads) : 1;
-  if (t <= 1) {  // no OpenMP region: one thread (and every fork()ed child) runs in order
+  const int t = thread_count(threads);  // refuses a count outside 0 … 4096, whatever n is
+  if (t <= 1 ||
+      blocks <= 1) {  // no OpenMP region: one thread (and every fork()ed child) runs in order
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }

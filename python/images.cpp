@@ -38,7 +38,7 @@ py::array_t<double> sample_texture(py::handle image, py::handle s, py::handle t,
   SamplerOptions o;
   o.wrap_s = o.wrap_t = enum_argument("wrap", kWrapNames, wrap);
   o.filter = enum_argument("filter", kFilterNames, filter);
-  batch(threads);  // checks it before the GIL is released
+  thread_count(threads);  // refuses a count outside 0 … 4096 before the GIL is released
   py::array_t<double> out({static_cast<py::ssize_t>(st.n), py::ssize_t{4}});
   double* p = out.mutable_data();
   {

@@ -333,6 +333,24 @@ class Threads(unittest.TestCase):
             wrinkle.composite(img, img, "ONE,ZERO", threads=-2)
         with self.assertRaisesRegex(ValueError, "threads: must be from 0 .* to 4096, got 5000"):
             wrinkle.normals(TORUS, WAVES, u, v, threads=5000)
+        # Refused on small inputs too, which run on one thread without asking how many.
+        su, sv, small = u[:5], v[:5], np.zeros((4, 4, 4), np.float32)
+        z = np.tile([0.0, 0.0, 1.0], (5, 1))
+        for name, call in [
+            ("angle_between", lambda t: wrinkle.angle_between(z, z, threads=t)),
+            ("average", lambda t: wrinkle.average([small, small], threads=t)),
+            ("bump_sample", lambda t: wrinkle.bump_sample(WAVES, su, sv, threads=t)),
+            ("composite", lambda t: wrinkle.composite(small, small, "ONE,ZERO", threads=t)),
+            ("displaced_points", lambda t: wrinkle.displaced_points(TORUS, WAVES, su, sv, threads=t)),
+            ("first_order_error_bound",
+             lambda t: wrinkle.first_order_error_bound(TORUS, WAVES, su, sv, threads=t)),
+            ("frame", lambda t: wrinkle.frame(TORUS, su, sv, threads=t)),
+            ("sample", lambda t: wrinkle.sample(TORUS, su, sv, threads=t)),
+            ("sample_texture", lambda t: wrinkle.sample_texture(small, su, sv, threads=t)),
+        ]:
+            for bad in (-1, 5000):
+                with self.assertRaisesRegex(ValueError, f"threads: .* got {bad}", msg=name):
+                    call(bad)
 
 
 class Fork(unittest.TestCase):

@@ -33,8 +33,9 @@ int from_environment() {
   char* end = nullptr;
   const long n = std::strtol(e, &end, 10);
   if (end == e || *end || n < 1 || n > detail::kMaxThreads) {
-    std::fprintf(stderr, "wrinkle: ignoring WRINKLE_THREADS='%s' (expected a positive integer)\n",
-                 e);
+    std::fprintf(stderr,
+                 "wrinkle: ignoring WRINKLE_THREADS='%s' (expected an integer from 1 to %d)\n", e,
+                 detail::kMaxThreads);
     return 0;
   }
   return static_cast<int>(n);
@@ -113,6 +114,7 @@ ThreadScope::~ThreadScope() { t_scoped = saved_; }
 namespace core {
 
 int thread_count(int requested) {
+  detail::check_threads(requested, "threads");
   if (g_forked.load()) return 1;
   if (requested > 0) return requested;
   if (t_scoped > 0) return t_scoped;

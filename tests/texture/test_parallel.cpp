@@ -237,6 +237,7 @@ TEST_CASE("A thread count outside 0 to 4096 is refused before anything is writte
     to.threads = bad;
     CHECK(refused([&] { tessellate(torus, to); }, "threads"));
     CHECK(refused([&] { set_default_threads(bad); }, "set_default_threads"));
+    CHECK(refused([&] { thread_count(bad); }, "threads"));
     RenderObject ob;
     ob.surface = torus;
     RenderSettings rs;

@@ -17,9 +17,10 @@ struct BatchSettings {
 
 /// The threads a call uses: `requested` if positive (an options struct's `threads` field);
 /// else the `threads` of the settings of the library call this thread is in; else
-/// set_default_threads()'s value; else the environment variable WRINKLE_THREADS (a positive
-/// integer); else every hardware thread. Always 1 in a child of fork() (OpenMP's
+/// set_default_threads()'s value; else the environment variable WRINKLE_THREADS (1 … 4096,
+/// else ignored with a warning); else every hardware thread. Always 1 in a child of fork() (OpenMP's
 /// thread pool does not survive a fork: a parallel region there would wait forever).
+/// ArgumentError for a `requested` outside 0 … 4096.
 int thread_count(int requested = 0);
 /// Sets the default for the process (what a `threads` field of 0 means); 0 returns to
 /// WRINKLE_THREADS or every hardware thread. ArgumentError outside 0 … 4096.

@@ -36,7 +36,7 @@ inline constexpr int kMaxThreads = 4096;
 /// ArgumentError "<field>: must be from 0 … to 4096, got …" unless 0 <= threads <= kMaxThreads.
 void check_threads(int threads, const char* field);
 
-/// Runs body(i) for i in [0, n) on `threads` threads (no more than n) (dynamic schedule); the first exception
+/// Runs body(i) for i in [0, n) on `threads` threads, at most n (dynamic schedule); the first exception
 /// thrown by any iteration is rethrown on the caller's thread after the loop. One thread or one
 /// item runs in order on this thread, without an OpenMP region.
 template <class Body>
