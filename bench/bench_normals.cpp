@@ -268,7 +268,7 @@ BENCHMARK(bound_batch);
 BENCHMARK(bump_chunks);
 
 // The SIMD math kernels (core/simd_math.hpp) per value, on the fixture's u in [0, 1): sincos,
-// exp, and powr (exp(y log x), the per-pixel lobe of specular_aa). powr costs about exp plus
+// exp, powr, and sincos_turns (sin 2πu and cos 2πu: the surfaces' and waves' kernel); powr (exp(y log x), the per-pixel lobe of specular_aa). powr costs about exp plus
 // SLEEF's log; on AVX-512 a cold page of SLEEF's constants made it 39x exp (before the warm-up in
 // core/simd_math.cpp), which this ratio shows.
 namespace {
@@ -283,6 +283,9 @@ void simd_kernels(benchmark::State& state) {
       case 1:
         simd::exp(f.u.data(), a.data(), kPoints);
         break;
+      case 3:
+        simd::sincos_turns(f.u.data(), a.data(), b.data(), kPoints);
+        break;
       default:
         simd::powr(f.u.data(), y.data(), a.data(), kPoints);
     }
@@ -291,11 +294,12 @@ void simd_kernels(benchmark::State& state) {
   rate(state);
   state.SetLabel(std::string(state.range(0) == 0   ? "sincos "
                              : state.range(0) == 1 ? "exp "
+                             : state.range(0) == 3 ? "sincos_turns "
                                                    : "powr ") +
                  simd::sincos_isa());
 }
 }  // namespace
-BENCHMARK(simd_kernels)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(simd_kernels)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 // --- roofline (issue 20) -------------------------------------------------------------------
 // What one core could do, measured in this run, against what the batch does.
@@ -373,17 +377,16 @@ Peak measure_peak() {
   return {2.0 * lanes * chains * static_cast<double>(reps) / best, isa};
 }
 
-// Seconds per sincos value of the batch path's SLEEF kernel (simd::sincos), best of five, on
-// angles in [0, 2π) as the torus and the reduced waves give it.
+// Seconds per sincos value of the batch path's kernel (simd::sincos_turns), best of five, on
+// turns in [0, 1) as the torus gives them.
 double measure_sincos() {
   const std::size_t n = 1 << 14;
   std::vector<double> x(n), s(n), c(n);
-  for (std::size_t i = 0; i < n; ++i)
-    x[i] = 6.283 * static_cast<double>(i) / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(i) / static_cast<double>(n);
   double best = 1e30;
   for (int t = 0; t < 5; ++t) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < 20; ++r) simd::sincos(x.data(), s.data(), c.data(), n);
+    for (int r = 0; r < 20; ++r) simd::sincos_turns(x.data(), s.data(), c.data(), n);
     benchmark::DoNotOptimize(s.data());
     best = std::min(best,
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -393,17 +396,17 @@ double measure_sincos() {
 
 // Flops a point, counted from the code as written (every +, −, ×, ÷ and √ once; negations,
 // compares, selects and rint not counted), for torus + waves:
-//   torus angles 2 + torus_chunk 35                                             = 37
-//   wave_angles 2 × 3 + waves_chunk 6                                           = 12
+//   torus_chunk 35 (its angles are u and v turns: no flop)                     = 35
+//   wave_phases 2 + waves_chunk 6                                               =  8
 //   first_fundamental (E F G 15, p_u × p_v 9, J 6, degenerate test 2, 1/J 1, n 3) = 36
 //   the rest of frame (L M N 15, 1/(J J) 2, n_u and n_v 2 × 17)                  = 51
 //   exact_cross (a, b 12, three cross products 27, d_u· and d_v· 6, sums 6)     = 51
 //   normalize 10 (the exact one also tests |p'_u × p'_v|²: two compares, not counted)
 //   first_order (1/J 1, two cross products 18, d_u· d_v· 6, − 3, (1/J)· 3, n + 3) = 34
-// exact: 37 + 12 + 36 + 51 + 51 + 10 = 197; first-order: 37 + 12 + 36 + 34 + 10 = 129
+// exact: 35 + 8 + 36 + 51 + 51 + 10 = 191; first-order: 35 + 8 + 36 + 34 + 10 = 123
 // (the frame's second half is dead code there, which the compiler removes). Both make four
 // sincos values a point (torus 2, waves 2).
-constexpr double kFlopsExact = 197, kFlopsFirstOrder = 129, kSincosPerPoint = 4;
+constexpr double kFlopsExact = 191, kFlopsFirstOrder = 123, kSincosPerPoint = 4;
 
 void roofline(benchmark::State& state, NormalMethod m) {
   static const Peak peak = measure_peak();
@@ -419,7 +422,7 @@ void roofline(benchmark::State& state, NormalMethod m) {
   const double ns = 1e9 * elapsed / (static_cast<double>(state.iterations()) * kPoints);
   rate(state);
   const double flops = m == NormalMethod::exact ? kFlopsExact : kFlopsFirstOrder;
-  // The floor of a point's time: its arithmetic at the peak rate plus its sincos at SLEEF's.
+  // The floor of a point's time: its arithmetic at the peak rate plus its sincos at the kernel's.
   const double floor_ns = 1e9 * (flops / peak.flops_per_s + kSincosPerPoint * sincos_s);
   state.counters["flops/pt"] = flops;
   state.counters["sincos/pt"] = kSincosPerPoint;

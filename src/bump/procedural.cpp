@@ -34,28 +34,22 @@ Waves::Waves(double amplitude, double fu, double fv) : a_(amplitude), fu_(fu), f
 }
 
 namespace {
-// The angle 2π f x of a wave taken modulo 2π in cycles, not radians: the phase f x rounds once,
-// its whole cycles are removed exactly, and 2π scales the rest, in (−π, π]. Within ±π sin and cos
-// need no range reduction (SLEEF's vector sincos takes a path 1.7× slower beyond ±15), and the
-// wave repeats exactly from one whole cycle to the next. Branch-free: the chunk loops vectorize.
-inline double wave_angle(double f, double x) {
-  const double t = f * x, r = t - std::rint(t);  // in [−½, ½]: rint ties to even
-  return kTwoPi * (r == -0.5 ? 0.5 : r);         // (−½, ½]: a half cycle is +π at any k
-}
-
-// ang[i] = wave_angle(fu, u[i]), ang[n + i] = wave_angle(fv, v[i]). Cloned: rint is one
-// instruction from SSE4.1 on, a libm call before.
-WRINKLE_CLONES void wave_angles(double fu, double fv, const double* __restrict u,
-                                const double* __restrict v, int n, double* __restrict ang) {
-  for (int i = 0; i < n; ++i) ang[i] = wave_angle(fu, u[i]), ang[n + i] = wave_angle(fv, v[i]);
+// A wave's phase f x in turns: sin 2πfx and cos 2πfx come from simd::sincos_turns, whose
+// reduction is exact, so the phase rounds once and the wave repeats exactly from one whole
+// cycle to the next (and the batch paths take no slow path at large angles).
+// ph[i] = fu u[i], ph[n + i] = fv v[i].
+void wave_phases(double fu, double fv, const double* __restrict u, const double* __restrict v,
+                 int n, double* __restrict ph) {
+  for (int i = 0; i < n; ++i) ph[i] = fu * u[i], ph[n + i] = fv * v[i];
 }
 }  // namespace
 
 BumpSample Waves::eval(double u, double v) const {
   const double wu = kTwoPi * fu_, wv = kTwoPi * fv_;
-  const double au = wave_angle(fu_, u), av = wave_angle(fv_, v);
-  const double su = std::sin(au), cu = std::cos(au);
-  const double sv = std::sin(av), cv = std::cos(av);
+  const double ph[2] = {fu_ * u, fv_ * v};  // as wave_phases and eval_chunk: the same bits
+  double s[2], c[2];
+  simd::sincos_turns(ph, s, c, 2);
+  const double su = s[0], cu = c[0], sv = s[1], cv = c[1];
   return {a_ * (su * sv), (a_ * wu) * (cu * sv), (a_ * wv) * (su * cv)};
 }
 
@@ -71,10 +65,10 @@ WRINKLE_CLONES void waves_chunk(double a, double au, double av, const double* __
 }  // namespace
 
 void Waves::eval_chunk(const double* u, const double* v, int n, BumpChunk& out) const {
-  alignas(64) double ang[2 * kChunk], s[2 * kChunk], c[2 * kChunk];
+  alignas(64) double ph[2 * kChunk], s[2 * kChunk], c[2 * kChunk];
   const double wu = kTwoPi * fu_, wv = kTwoPi * fv_;
-  wave_angles(fu_, fv_, u, v, n, ang);
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  wave_phases(fu_, fv_, u, v, n, ph);
+  simd::sincos_turns(ph, s, c, static_cast<std::size_t>(2 * n));
   waves_chunk(a_, a_ * wu, a_ * wv, s, c, n, out);
 }
 
@@ -127,16 +121,16 @@ void Waves::eval_moments_chunk(const double* u, const double* v, const Footprint
 // sincos of eval_chunk, so they are bit-identical to it).
 void Waves::moments(const double* u, const double* v, const Footprint* fp, int n,
                     BumpChunk* samples, MomentsChunk& out) const {
-  alignas(64) double ang[2 * kChunk], s[2 * kChunk], c[2 * kChunk],
+  alignas(64) double ph[2 * kChunk], s[2 * kChunk], c[2 * kChunk],
       ex[3 * kChunk] = {}, x[3 * kChunk], suu[kChunk] = {}, suv[kChunk] = {}, svv[kChunk] = {};
   const double al = kTwoPi * fu_, be = kTwoPi * fv_;
   footprint_covariances(fp, n, suu, suv, svv);
   const double kuu = -0.5 * al * al, kvv = -0.5 * be * be, kuv = -al * be;
-  wave_angles(fu_, fv_, u, v, n, ang);
+  wave_phases(fu_, fv_, u, v, n, ph);
   for (int i = 0; i < n; ++i) {
     ex[i] = kuu * suu[i], ex[n + i] = kvv * svv[i], ex[2 * n + i] = kuv * suv[i];
   }
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  simd::sincos_turns(ph, s, c, static_cast<std::size_t>(2 * n));
   simd::exp(ex, x, static_cast<std::size_t>(3 * n));
   waves_moments_kernel(a_, al, be, n, s, c, x, out);
   if (samples) waves_chunk(a_, a_ * al, a_ * be, s, c, n, *samples);

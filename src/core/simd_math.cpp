@@ -1,4 +1,5 @@
-// Run-time dispatch of array sincos, exp, pow and powr to SLEEF: the kernels (core/simd/) are compiled one per
+// Run-time dispatch of array sincos, exp, pow and powr to SLEEF, and of sincos_turns to our own
+// kernels (simd/turns_kernel.hpp): the kernels (core/simd/) are compiled one per
 // instruction set, and the widest the CPU has is chosen once from __builtin_cpu_supports.
 #include "wrinkle/core/simd_math.hpp"
 
@@ -19,7 +20,7 @@ using ExpFn = void (*)(const double*, double*, std::size_t);
 using PowFn = void (*)(const double*, const double*, double*, std::size_t);
 
 struct Choice {
-  SincosFn fn;
+  SincosFn fn, turns;
   ExpFn exp;
   PowFn pow, powr;
   const char* isa;
@@ -28,10 +29,13 @@ struct Choice {
 Choice choose() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f"))
-    return {sincos_avx512, detail::exp_avx512, detail::pow_avx512, detail::powr_avx512, "avx512f"};
+    return {sincos_avx512,      detail::sincos_turns_avx512, detail::exp_avx512,
+            detail::pow_avx512, detail::powr_avx512,         "avx512f"};
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    return {sincos_avx2, detail::exp_avx2, detail::pow_avx2, detail::powr_avx2, "avx2"};
-  return {sincos_sse2, detail::exp_sse2, detail::pow_sse2, detail::powr_sse2, "sse2"};
+    return {sincos_avx2,      detail::sincos_turns_avx2, detail::exp_avx2,
+            detail::pow_avx2, detail::powr_avx2,         "avx2"};
+  return {sincos_sse2,      detail::sincos_turns_sse2, detail::exp_sse2,
+          detail::pow_sse2, detail::powr_sse2,         "sse2"};
 }
 
 // One call of each kernel on the special values, so that every page of SLEEF's constants is
@@ -50,6 +54,7 @@ void warm(const Choice& c) {
                         3.0};
   double a[16], b[16];
   c.fn(x, a, b, 16);
+  c.turns(x, a, b, 16);
   c.exp(x, a, 16);
   for (const double* y : {x, x + 8}) c.pow(x, y, a, 8), c.powr(x, y, a, 8), c.powr(y, x, a, 8);
 }
@@ -66,6 +71,10 @@ const Choice& chosen() {
 }  // namespace
 
 void sincos(const double* x, double* s, double* c, std::size_t n) { chosen().fn(x, s, c, n); }
+
+void sincos_turns(const double* t, double* s, double* c, std::size_t n) {
+  chosen().turns(t, s, c, n);
+}
 
 void exp(const double* x, double* out, std::size_t n) { chosen().exp(x, out, n); }
 

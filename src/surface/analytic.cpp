@@ -1,5 +1,7 @@
 // The built-in analytic surfaces: closed-form p and derivatives (formulas in the header).
-// Sphere and torus also have chunk evaluators: the same formulas with array sincos.
+// Sphere and torus also have chunk evaluators: the same formulas with array sincos. Angles are
+// taken in turns (φ = 2πu is u turns, θ = πv is v/2), by simd::sincos_turns in the scalar paths
+// too: the chunk and scalar paths give the same bits, and u = 0 and u = 1 the same point.
 #include "wrinkle/surface/analytic.hpp"
 
 #include <cmath>
@@ -49,9 +51,24 @@ inline SurfaceSample sphere_from(double R, double sf, double cf, double st, doub
 }
 }  // namespace
 
+namespace {
+// sin and cos of 2π a and 2π b, through the same kernels as the chunk paths.
+struct TwoTurns {
+  double s[2], c[2];
+  TwoTurns(double a, double b) {
+    const double t[2] = {a, b};
+    simd::sincos_turns(t, s, c, 2);
+  }
+};
+struct OneTurn {
+  double s, c;
+  explicit OneTurn(double a) { simd::sincos_turns(&a, &s, &c, 1); }
+};
+}  // namespace
+
 SurfaceSample Sphere::eval(double u, double v) const {
-  const double phi = kTwoPi * u, theta = kPi * v;
-  return sphere_from(radius_, std::sin(phi), std::cos(phi), std::sin(theta), std::cos(theta));
+  const TwoTurns a(u, 0.5 * v);
+  return sphere_from(radius_, a.s[0], a.c[0], a.s[1], a.c[1]);
 }
 
 namespace {
@@ -71,13 +88,12 @@ WRINKLE_CLONES void sphere_chunk(double R, const double* __restrict s, const dou
 }  // namespace
 
 void Sphere::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk] = {}, s[2 * kChunk],
-                             c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
-  for (int i = 0; i < n; ++i) {
-    ang[i] = kTwoPi * u[i];
-    ang[n + i] = kPi * v[i];
-  }
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  alignas(64) double half_v[kChunk] = {}, s[2 * kChunk],
+                     c[2 * kChunk];  // = {}: GCC 12 -Wmaybe-uninitialized
+  for (int i = 0; i < n; ++i) half_v[i] = 0.5 * v[i];
+  const auto m = static_cast<std::size_t>(n);
+  simd::sincos_turns(u, s, c, m);
+  simd::sincos_turns(half_v, s + n, c + n, m);
   sphere_chunk(radius_, s, c, n, out);
 }
 
@@ -92,8 +108,8 @@ Torus::Torus(double major_radius, double minor_radius)
 }
 
 SurfaceSample Torus::eval(double u, double v) const {
-  const double phi = kTwoPi * u, psi = kTwoPi * v;
-  const double sf = std::sin(phi), cf = std::cos(phi), sp = std::sin(psi), cp = std::cos(psi);
+  const TwoTurns a(u, v);
+  const double sf = a.s[0], cf = a.c[0], sp = a.s[1], cp = a.c[1];
   const double r = minor_, rho = major_ + r * cp, k2 = kTwoPi * kTwoPi;
   SurfaceSample s;
   s.p = Vec3(rho * cf, rho * sf, r * sp);
@@ -106,12 +122,6 @@ SurfaceSample Torus::eval(double u, double v) const {
 }
 
 namespace {
-// ang[i] = 2π u[i], ang[n + i] = 2π v[i].
-WRINKLE_CLONES void two_pi_times(const double* __restrict u, const double* __restrict v, int n,
-                                 double* __restrict ang) {
-  for (int i = 0; i < n; ++i) ang[i] = kTwoPi * u[i], ang[n + i] = kTwoPi * v[i];
-}
-
 WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s,
                                 const double* __restrict c, int n, SampleChunk& __restrict out) {
   const double k2 = kTwoPi * kTwoPi;
@@ -131,9 +141,10 @@ WRINKLE_CLONES void torus_chunk(double R, double r, const double* __restrict s,
 }  // namespace
 
 void Torus::eval_chunk(const double* u, const double* v, int n, SampleChunk& out) const {
-  alignas(64) double ang[2 * kChunk], s[2 * kChunk], c[2 * kChunk];
-  two_pi_times(u, v, n, ang);
-  simd::sincos(ang, s, c, static_cast<std::size_t>(2 * n));
+  alignas(64) double s[2 * kChunk], c[2 * kChunk];
+  const auto m = static_cast<std::size_t>(n);
+  simd::sincos_turns(u, s, c, m);
+  simd::sincos_turns(v, s + n, c + n, m);
   torus_chunk(major_, minor_, s, c, n, out);
 }
 
@@ -144,7 +155,8 @@ Cylinder::Cylinder(double radius, double height) : radius_(radius), height_(heig
 }
 
 SurfaceSample Cylinder::eval(double u, double v) const {
-  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi), R = radius_;
+  const OneTurn a(u);
+  const double sf = a.s, cf = a.c, R = radius_;
   SurfaceSample s;
   s.p = Vec3(R * cf, R * sf, height_ * v);
   s.p_u = (kTwoPi * R) * Vec3(-sf, cf, 0);
@@ -160,8 +172,8 @@ Cone::Cone(double radius, double height) : radius_(radius), height_(height) {
 }
 
 SurfaceSample Cone::eval(double u, double v) const {
-  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi), R = radius_;
-  const double w = (1 - v) * R;
+  const OneTurn a(u);
+  const double sf = a.s, cf = a.c, R = radius_, w = (1 - v) * R;
   SurfaceSample s;
   s.p = Vec3(w * cf, w * sf, height_ * v);
   s.p_u = (kTwoPi * w) * Vec3(-sf, cf, 0);
@@ -229,7 +241,8 @@ SurfaceSample Revolution::eval(double u, double v) const {
     dq += bv.db[j] * profile_[j];
     ddq += bv.ddb[j] * profile_[j];
   }
-  const double phi = kTwoPi * u, sf = std::sin(phi), cf = std::cos(phi);
+  const OneTurn a(u);
+  const double sf = a.s, cf = a.c;
   const double r = q.x(), dr = dq.x(), ddr = ddq.x();
   SurfaceSample s;
   s.p = Vec3(r * cf, r * sf, q.y());

@@ -1,5 +1,7 @@
 // The run-time dispatched sincos, exp and pow (core/simd_math.hpp) and every kernel this CPU can run.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -133,5 +135,142 @@ TEST_CASE("Dispatched exp and pow and each kernel the CPU runs agree with the C 
   if (__builtin_cpu_supports("avx512f")) {
     CHECK(worst_exp(detail::exp_avx512) <= 2.0);
     CHECK(worst_pow(detail::pow_avx512) <= 2.0);
+  }
+}
+
+namespace {
+
+// sin 2πt and cos 2πt in long double (x87: a 64-bit significand, 11 bits beyond double) from the
+// exact reduction t = r + k/4.
+void turns_reference(double t, long double& s, long double& c) {
+  constexpr long double two_pi = 6.283185307179586476925286766559005768L;
+  const long double q = std::nearbyint(4.0L * t), a = two_pi * (t - q / 4);
+  const long double sa = std::sin(a), ca = std::cos(a);
+  switch (((static_cast<long long>(std::fmod(q, 4.0L)) % 4) + 4) % 4) {
+    case 0:
+      s = sa, c = ca;
+      break;
+    case 1:
+      s = ca, c = -sa;
+      break;
+    case 2:
+      s = -sa, c = -ca;
+      break;
+    default:
+      s = -ca, c = sa;
+  }
+}
+
+// `got`'s error in units of the last place of `want` rounded to double.
+double ulps(double got, long double want) {
+  const double w = std::abs(static_cast<double>(want));
+  const double ulp = w == 0 ? 0x1p-1074 : std::nextafter(w, 2 * w + 1) - w;
+  return static_cast<double>(std::abs(got - want) / ulp);
+}
+
+// The worst error of a turns kernel in ulps over every length 0 … 40 (full vectors and each
+// tail) and then 256 k seeded turns of each scale: within a few turns, small (1e−3, 1e−12),
+// large (up to 1e9 turns), and a hair from quarter turns, where sin or cos is near 0.
+double worst_turns(Kernel fn) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> quarter(-40, 40);
+  double worst = 0;
+  auto check = [&](const std::vector<double>& t) {
+    std::vector<double> s(t.size(), 9.0), c(t.size(), 9.0);
+    fn(t.data(), s.data(), c.data(), t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      long double rs, rc;
+      turns_reference(t[i], rs, rc);
+      worst = std::max({worst, ulps(s[i], rs), ulps(c[i], rc)});
+    }
+  };
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<double> t(n);
+    for (double& x : t) x = 3 * unit(rng);
+    check(t);
+  }
+  for (int scale = 0; scale < 5; ++scale) {
+    std::vector<double> t(1 << 18);
+    for (double& x : t) {
+      const double u = unit(rng);
+      x = scale == 0   ? 3 * u
+          : scale == 1 ? 1e-3 * u
+          : scale == 2 ? 1e-12 * u
+          : scale == 3 ? 1e9 * u
+                       : quarter(rng) / 4.0 + 1e-9 * u;
+    }
+    check(t);
+  }
+  return worst;
+}
+
+// Exact quarter turns (to 2⁵³ and beyond) give exact 0 and ±1, zeros positive; whole turns
+// repeat to the bit; NaN and ±∞ give NaN. Returns how many of these facts fail.
+int turns_exact_failures(Kernel fn) {
+  std::vector<double> t;
+  for (int k = -12; k <= 12; ++k) t.push_back(k / 4.0);
+  for (const double big : {0x1p40, 0x1p52, 0x1p53, 1e300})
+    t.push_back(big + 0.25 * (big < 0x1p52)), t.push_back(-big);
+  std::vector<double> s(t.size()), c(t.size());
+  fn(t.data(), s.data(), c.data(), t.size());
+  int failures = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    long double rs, rc;
+    turns_reference(t[i], rs, rc);
+    const bool ok = s[i] == static_cast<double>(rs) && c[i] == static_cast<double>(rc) &&
+                    !(s[i] == 0 && std::signbit(s[i])) && !(c[i] == 0 && std::signbit(c[i]));
+    failures += !ok;
+  }
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> a(64), b(64), sa(64), ca(64), sb(64), cb(64);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i] = std::ldexp(std::floor(std::ldexp(unit(rng), 30)), -30);  // 30 bits: a + 1000 is exact
+    b[i] = a[i] + (i % 2 ? 1000.0 : -7.0);
+  }
+  fn(a.data(), sa.data(), ca.data(), a.size());
+  fn(b.data(), sb.data(), cb.data(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) failures += sa[i] != sb[i] || ca[i] != cb[i];
+  const double odd[3] = {std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity()};
+  double so[3], co[3];
+  fn(odd, so, co, 3);
+  for (int i = 0; i < 3; ++i) failures += !std::isnan(so[i]) || !std::isnan(co[i]);
+  return failures;
+}
+
+}  // namespace
+
+TEST_CASE("sincos_turns: sin 2πt and cos 2πt within 1 ulp, exact at quarter turns",
+          "[core][simd][issue20]") {
+  // The fused kernels round about once (measured 0.73 ulp). The SSE2 one rounds 2π and 2π r
+  // (up to 1.5 ulp of sin near 0) before the C library's ½ ulp: measured 1.78.
+  INFO("dispatched to " << simd::sincos_isa());
+  CHECK(turns_exact_failures(simd::sincos_turns) == 0);
+  CHECK(turns_exact_failures(detail::sincos_turns_sse2) == 0);
+  CHECK(worst_turns(detail::sincos_turns_sse2) <= 2.0);
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx2) {
+    CHECK(worst_turns(detail::sincos_turns_avx2) <= 1.0);
+    CHECK(turns_exact_failures(detail::sincos_turns_avx2) == 0);
+  }
+  if (avx512) {
+    CHECK(worst_turns(detail::sincos_turns_avx512) <= 1.0);
+    CHECK(turns_exact_failures(detail::sincos_turns_avx512) == 0);
+  }
+  if (avx2 && avx512) {  // the same operations in the same order: the same bits
+    std::mt19937_64 rng(43);
+    std::uniform_real_distribution<double> unit(-4.0, 4.0);
+    std::vector<double> t(4099), s2(t.size()), c2(t.size()), s5(t.size()), c5(t.size());
+    for (double& x : t) x = unit(rng);
+    detail::sincos_turns_avx2(t.data(), s2.data(), c2.data(), t.size());
+    detail::sincos_turns_avx512(t.data(), s5.data(), c5.data(), t.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) differ += s2[i] != s5[i] || c2[i] != c5[i];
+    CHECK(differ == 0);
   }
 }

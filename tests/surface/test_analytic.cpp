@@ -152,6 +152,38 @@ TEST_CASE("Chunk evaluation agrees with scalar evaluation to a few ulp", "[surfa
   }
 }
 
+namespace {
+bool same_bits(const SurfaceSample& a, const SurfaceSample& b) {
+  return a.p == b.p && a.p_u == b.p_u && a.p_v == b.p_v && a.p_uu == b.p_uu && a.p_uv == b.p_uv &&
+         a.p_vv == b.p_vv;
+}
+}  // namespace
+
+TEST_CASE("Angles in turns: scalar and chunk paths give the same bits, and whole turns close",
+          "[surface][batch][issue20]") {
+  // sin 2πu and cos 2πu come from simd::sincos_turns in both paths, reduced exactly: u = 0 and
+  // u = 1 give the same point (a seam that closes to the bit), a quarter turn is exact
+  // (std::cos(2π · 0.25) is 6.1e−17, not 0), and scalar and chunk agree bit for bit.
+  const std::vector<double> u = {0.0, 1.0, 0.25, 0.5, 0.375, 0.8125, 2.0, 0.3, 0.7};
+  const std::vector<double> v = {0.25, 0.25, 0.0, 1.0, 0.5, 0.125, 0.25, 0.6, 0.45};
+  for (const char* spec :
+       {R"({"type":"torus","major_radius":1,"minor_radius":0.4})",
+        R"({"type":"sphere","radius":1.5})", R"({"type":"cylinder","radius":0.5,"height":2})",
+        R"({"type":"cone","radius":0.5,"height":2})"}) {
+    const SurfacePtr s = make_surface(spec);
+    INFO(spec);
+    std::vector<SurfaceSample> batch(u.size());
+    s->eval_batch(u, v, batch);
+    for (std::size_t i = 0; i < u.size(); ++i) CHECK(same_bits(batch[i], s->eval(u[i], v[i])));
+    CHECK(same_bits(batch[0], batch[1]));  // u = 0 and u = 1
+    CHECK(same_bits(batch[0], batch[6]));  // and u = 2
+  }
+  const Torus t(1, 0.4);
+  const SurfaceSample q = t.eval(0.25, 0.0);  // p = (0, R + r, 0) exactly
+  CHECK(q.p == Vec3(0, 1.4, 0));
+  CHECK(t.eval(0.5, 0.25).p == Vec3(-1, 0, 0.4));
+}
+
 TEST_CASE("Bad parameters are refused by the constructors", "[surface]") {
   CHECK_THROWS_AS(Sphere(-1), SpecError);
   CHECK_THROWS_AS(Sphere(0), SpecError);

@@ -2,6 +2,7 @@
 #include <sleef.h>
 
 #include "sincos_kernels.hpp"
+#include "turns_kernel.hpp"
 
 namespace wrinkle::detail {
 
@@ -20,6 +21,49 @@ void sincos_avx2(const double* x, double* s, double* c, std::size_t n) {
     _mm256_storeu_pd(co, r.y);
     for (std::size_t k = i; k < n; ++k) s[k] = so[k - i], c[k] = co[k - i];
   }
+}
+
+namespace {
+struct V256 {
+  using D = __m256d;
+  static D set(double x) { return _mm256_set1_pd(x); }
+  static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
+  static D add(D a, D b) { return _mm256_add_pd(a, b); }
+  static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
+  static D fma(D a, D b, D c) { return _mm256_fmadd_pd(a, b, c); }
+  static D fms(D a, D b, D c) { return _mm256_fmsub_pd(a, b, c); }
+  static D fnma(D a, D b, D c) { return _mm256_fnmadd_pd(a, b, c); }
+  static D round(D x) { return _mm256_round_pd(x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC); }
+  // As V512::place; blendv reads each lane's sign bit, so the bits of k mod 4 are shifted there.
+  static void place(D sr, D cr, D kb, D& s, D& c) {
+    const __m256i k = _mm256_castpd_si256(kb);
+    const D odd = _mm256_castsi256_pd(_mm256_slli_epi64(k, 63));
+    const D sneg = _mm256_castsi256_pd(_mm256_slli_epi64(k, 62));
+    const D cneg =
+        _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_add_epi64(k, _mm256_set1_epi64x(1)), 62));
+    const D s1 = _mm256_blendv_pd(sr, cr, odd), c1 = _mm256_blendv_pd(cr, sr, odd);
+    s = _mm256_blendv_pd(s1, _mm256_sub_pd(_mm256_setzero_pd(), s1), sneg);
+    c = _mm256_blendv_pd(c1, _mm256_sub_pd(_mm256_setzero_pd(), c1), cneg);
+  }
+};
+}  // namespace
+
+// sin 2πt, cos 2πt: 4 lanes a vector, the tail padded with 0 into one full vector.
+void sincos_turns_avx2(const double* t, double* s, double* c, std::size_t n) {
+  std::size_t i = 0;
+  __m256d so, co;
+  for (; i + 4 <= n; i += 4) {
+    turns::sincos<V256>(_mm256_loadu_pd(t + i), so, co);
+    _mm256_storeu_pd(s + i, so);
+    _mm256_storeu_pd(c + i, co);
+  }
+  if (i == n) return;
+  double in[4] = {}, sp[4], cp[4];
+  for (std::size_t k = i; k < n; ++k) in[k - i] = t[k];
+  turns::sincos<V256>(_mm256_loadu_pd(in), so, co);
+  _mm256_storeu_pd(sp, so);
+  _mm256_storeu_pd(cp, co);
+  for (std::size_t k = i; k < n; ++k) s[k] = sp[k - i], c[k] = cp[k - i];
 }
 
 // exp and pow, 4 lanes per call, the tail padded into one full vector (1.0: finite everywhere).

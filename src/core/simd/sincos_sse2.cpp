@@ -1,4 +1,6 @@
 // SSE2 sincos: two lanes per SLEEF call (the x86-64 baseline; the tails of the wider kernels).
+#include <cmath>
+
 #include <sleef.h>
 
 #include "sincos_kernels.hpp"
@@ -13,6 +15,21 @@ void sincos_sse2(const double* x, double* s, double* c, std::size_t n) {
     _mm_storeu_pd(so, r.x);
     _mm_storeu_pd(co, r.y);
     for (std::size_t k = 0; k < 2 && i + k < n; ++k) s[i + k] = so[k], c[i + k] = co[k];
+  }
+}
+
+// sin 2πt, cos 2πt without fused multiply-adds: the same exact reduction as the wider kernels
+// (turns_kernel.hpp), then the C library's sin and cos of 2π r, r in [−1/8, 1/8]: 2π and 2π r are
+// rounded before the library's ½ ulp, within 2 ulp in all (measured 1.78). For CPUs before AVX2.
+void sincos_turns_sse2(const double* t, double* s, double* c, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q = std::nearbyint(4 * t[i]), r = t[i] - 0.25 * q;
+    const double k = q - 4 * std::nearbyint(0.25 * q), a = 6.283185307179586 * r;
+    const double sr = std::sin(a), cr = std::cos(a);
+    const long m = std::isfinite(k) ? (static_cast<long>(k) + 4) % 4 : 0;
+    const double s1 = m % 2 ? cr : sr, c1 = m % 2 ? sr : cr;
+    s[i] = m >= 2 ? 0.0 - s1 : s1;
+    c[i] = m == 1 || m == 2 ? 0.0 - c1 : c1;
   }
 }
 
