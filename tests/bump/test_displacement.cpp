@@ -74,9 +74,9 @@ TEST_CASE("Chunk evaluation of bumps agrees with scalar evaluation", "[bump][bat
 
 TEST_CASE("Waves repeat exactly from one whole cycle to the next, scalar and batch alike",
           "[bump][batch][issue20]") {
-  // The phase f·u is reduced in cycles before 2π scales it (issue 20: SLEEF's sincos is 1.7×
-  // slower beyond ±15 rad). With dyadic u and whole frequencies f·u is exact, so u and u + k
-  // give the same angle to the bit: the batch at u + 1000 equals the scalar path at u. (Before,
+  // The phase f·u is taken in turns and reduced exactly by simd::sincos_turns (issue 20). With
+  // dyadic u and whole frequencies f·u is exact, so u and u + k give the same reduced turn to
+  // the bit: the batch at u + 1000 equals the scalar path at u. (Before issue 20,
   // sin((2π f) u) carried the rounding of the product, 1000 f cycles away.)
   const auto b = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":20,"fv":7})");
   const std::vector<double> base = {0.0, 0.125, 0.375, 0.5, 0.8125, 0.96875};
