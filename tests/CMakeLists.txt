@@ -106,6 +106,11 @@ if(NOT BUILD_SHARED_LIBS)
 endif()
 add_test(NAME clang_format_clean COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME docs_self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME umbrella_header_complete
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrella.sh ${CMAKE_CXX_COMPILER}
+                 ${PROJECT_SOURCE_DIR}/include
+                 "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>"
+         COMMAND_EXPAND_LISTS)
 
 option(WRINKLE_TEST_INSTALL "Test install + find_package(wrinkle) from a consumer project" ON)
 if(WRINKLE_TEST_INSTALL)

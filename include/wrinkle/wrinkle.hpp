@@ -13,6 +13,7 @@
 #include "wrinkle/core/file.hpp"
 #include "wrinkle/core/limits.hpp"
 #include "wrinkle/core/math.hpp"
+#include "wrinkle/core/simd_math.hpp"
 #include "wrinkle/core/threads.hpp"
 #include "wrinkle/core/types.hpp"
 #include "wrinkle/core/version.hpp"
