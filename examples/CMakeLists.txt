@@ -6,7 +6,7 @@ if(WRINKLE_BUILD_TESTS)
   set_tests_properties(readme_example PROPERTIES PASS_REGULAR_EXPRESSION "^error [0-9.e+-]+ rad, bound [0-9.e+-]+ rad")
   add_test(NAME readme_example_matches_readme
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
-                   ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cpp)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cpp $<TARGET_FILE:readme_example>)
 endif()
 
 # The gallery (examples/gallery/NN_name.cpp): each program renders one idea of the seed into

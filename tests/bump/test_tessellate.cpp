@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <set>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 
@@ -312,4 +314,31 @@ TEST_CASE("tessellate_grid: the serial grid, bit for bit, at 1, 2 and 3 threads"
                         got.parameter.size() * sizeof(Vec2)) == 0);
     }
   }
+}
+
+TEST_CASE("A displaced torus's seams meet to the bit: one position and one normal per point",
+          "[tessellate][issue20]") {
+  // The grid's first and last columns (u = 0 and 1) and rows (v = 0 and 1) are separate vertices
+  // (their uvs differ), evaluated separately. With angles in turns (simd::sincos_turns) they are
+  // the same point with the same exact normal, bit for bit, so an engine that welds by position
+  // and normal finds 32 × 32 points. (Before, the positions met but not the normals, whose
+  // frames saw sin(2π · 1) = −2.4e−16: 33 × 33 distinct pairs.)
+  TessellateOptions o;
+  o.resolution = 32;
+  o.bump = make_displacement(R"({"type":"waves","amplitude":0.02,"fu":8,"fv":4})");
+  o.displace = true;
+  const Tessellation t =
+      tessellate(make_surface_set(R"({"type":"torus","major_radius":1,"minor_radius":0.4})"), o);
+  REQUIRE(t.mesh.positions.size() == 33 * 33);
+  using Key = std::tuple<double, double, double>;
+  std::set<Key> points;
+  std::set<std::tuple<double, double, double, double, double, double>> with_normals;
+  for (std::size_t k = 0; k < t.mesh.positions.size(); ++k) {
+    const Vec3& p = t.mesh.positions[k];
+    const Vec3& n = t.mesh.normals[k];
+    points.insert({p.x(), p.y(), p.z()});
+    with_normals.insert({p.x(), p.y(), p.z(), n.x(), n.y(), n.z()});
+  }
+  CHECK(points.size() == 32 * 32);
+  CHECK(with_normals.size() == 32 * 32);
 }
