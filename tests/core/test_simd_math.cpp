@@ -245,12 +245,13 @@ int turns_exact_failures(Kernel fn) {
 
 TEST_CASE("sincos_turns: sin 2πt and cos 2πt within 1 ulp, exact at quarter turns",
           "[core][simd][issue20]") {
-  // The fused kernels round about once (measured 0.73 ulp). The SSE2 one rounds 2π and 2π r
-  // (up to 1.5 ulp of sin near 0) before the C library's ½ ulp: measured 1.78.
+  // The fused kernels round about once (measured 0.73 ulp). The SSE2 one carries 2π r's error
+  // past the C library's sin and cos, whose ½ ulp and the last addition's ½ remain: measured
+  // 1.01 (1.78 when it took the rounded 2π r alone).
   INFO("dispatched to " << simd::sincos_isa());
   CHECK(turns_exact_failures(simd::sincos_turns) == 0);
   CHECK(turns_exact_failures(detail::sincos_turns_sse2) == 0);
-  CHECK(worst_turns(detail::sincos_turns_sse2) <= 2.0);
+  CHECK(worst_turns(detail::sincos_turns_sse2) <= 1.1);
   __builtin_cpu_init();
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool avx512 = __builtin_cpu_supports("avx512f");

@@ -1,8 +1,9 @@
 // wrinkle/core/simd_math.hpp — vectorized elementary functions over arrays.
 //
-// sincos, sincos_turns, exp, pow and powr over arrays, dispatched at run time to AVX-512, AVX2 or SSE2 kernels (SLEEF's; sincos_turns our own)
-// (Sleef_sincosd*_u10: at most 1 ulp of error, the same bound as a good libm), so that a
-// portable build still runs the widest vectors the CPU has. Used by the batch paths.
+// sincos, sincos_turns, exp, pow and powr over arrays, dispatched at run time to AVX-512, AVX2
+// or SSE2 kernels, so that a portable build still runs the widest vectors the CPU has: SLEEF's
+// (Sleef_sincosd*_u10: at most 1 ulp of error, the same bound as a good libm), and our own for
+// sincos_turns. Used by the batch paths.
 #pragma once
 
 #include <cstddef>
@@ -15,11 +16,11 @@ namespace simd {
 void sincos(const double* x, double* s, double* c, std::size_t n);
 
 /// s[i] = sin(2π t[i]), c[i] = cos(2π t[i]) for i < n: angles in turns (≤ 1 ulp with AVX2 or
-/// AVX-512, where the two give the same bits; ≤ 2 ulp on older CPUs). The reduction to a
-/// quarter turn is exact at every magnitude, so whole turns repeat to the bit, quarter turns
-/// give exact 0 and ±1 (sin(2π · 0.5) is 0, where std::sin(2π) is −2.4e−16), and nothing is
-/// lost to rounding 2π t first. 1.6× faster than sincos on this library's AVX-512 machine.
-/// NaN and ±∞ give NaN.
+/// AVX-512, where the two give the same bits; about 1 ulp, 1.01 measured, on older CPUs). The
+/// reduction to a quarter turn is exact at every magnitude, so whole turns repeat to the bit,
+/// quarter turns give exact 0 and ±1 (sin(2π · 0.5) is 0, where std::sin(2π) is −2.4e−16), and
+/// nothing is lost to rounding 2π t first. 1.6× faster than sincos on this library's AVX-512
+/// machine. NaN and ±∞ give NaN.
 void sincos_turns(const double* t, double* s, double* c, std::size_t n);
 
 /// out[i] = exp(x[i]) for i < n (≤ 1 ulp; SLEEF's Sleef_expd*_u10).

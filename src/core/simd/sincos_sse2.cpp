@@ -4,6 +4,7 @@
 #include <sleef.h>
 
 #include "sincos_kernels.hpp"
+#include "turns_kernel.hpp"
 
 namespace wrinkle::detail {
 
@@ -18,14 +19,22 @@ void sincos_sse2(const double* x, double* s, double* c, std::size_t n) {
   }
 }
 
-// sin 2πt, cos 2πt without fused multiply-adds: the same exact reduction as the wider kernels
-// (turns_kernel.hpp), then the C library's sin and cos of 2π r, r in [−1/8, 1/8]: 2π and 2π r are
-// rounded before the library's ½ ulp, within 2 ulp in all (measured 1.78). For CPUs before AVX2.
+// sin 2πt, cos 2πt without fused multiply-adds (CPUs before AVX2): the same exact reduction as
+// the wider kernels (turns_kernel.hpp), then a = 2π r rounded and its error e (2π as hi + lo,
+// hi · r split exactly by Dekker's product), and sin(a + e) = sin a + e cos a, cos(a + e) =
+// cos a − e sin a with the C library's sin a and cos a: its ½ ulp and the last addition's ½
+// remain (measured 1.01 ulp; 1.78 from the rounded 2π r alone).
 void sincos_turns_sse2(const double* t, double* s, double* c, std::size_t n) {
+  constexpr double kHi = turns::kTwoPiHi, kLo = turns::kTwoPiLo, kSplit = 134217729.0;  // 2²⁷ + 1
+  constexpr double kHiS = kSplit * kHi, kHiH = kHiS - (kHiS - kHi),
+                   kHiL = kHi - kHiH;  // 26 + 27 bits
   for (std::size_t i = 0; i < n; ++i) {
     const double q = std::nearbyint(4 * t[i]), r = t[i] - 0.25 * q;
-    const double k = q - 4 * std::nearbyint(0.25 * q), a = 6.283185307179586 * r;
-    const double sr = std::sin(a), cr = std::cos(a);
+    const double k = q - 4 * std::nearbyint(0.25 * q), a = kHi * r;
+    const double rs = kSplit * r, rh = rs - (rs - r), rl = r - rh;
+    const double e = (((kHiH * rh - a) + kHiH * rl + kHiL * rh) + kHiL * rl) + kLo * r;
+    const double sa = std::sin(a), ca = std::cos(a);
+    const double sr = sa + e * ca, cr = ca - e * sa;
     const long m = std::isfinite(k) ? (static_cast<long>(k) + 4) % 4 : 0;
     const double s1 = m % 2 ? cr : sr, c1 = m % 2 ? sr : cr;
     s[i] = m >= 2 ? 0.0 - s1 : s1;
