@@ -49,9 +49,7 @@ inline SurfaceSample sphere_from(double R, double sf, double cf, double st, doub
   s.p_vv = (kPi * b) * Vec3(-cf * st, -sf * st, ct);
   return s;
 }
-}  // namespace
 
-namespace {
 // sin and cos of 2π a and 2π b, through the same kernels as the chunk paths.
 struct TwoTurns {
   double s[2], c[2];
