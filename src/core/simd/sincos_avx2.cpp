@@ -1,4 +1,5 @@
-// AVX2 (with FMA) sincos: 4 lanes per SLEEF call; compiled for AVX2 (with FMA) only (src/CMakeLists.txt).
+// AVX2 (with FMA) kernels: SLEEF's sincos, exp and pow, 4 lanes a call, and sincos_turns
+// (turns_kernel.hpp). Compiled for AVX2 with FMA only (src/CMakeLists.txt).
 #include <sleef.h>
 
 #include "sincos_kernels.hpp"

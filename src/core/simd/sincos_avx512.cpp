@@ -1,4 +1,5 @@
-// AVX-512F sincos: 8 lanes per SLEEF call; compiled for AVX-512F only (src/CMakeLists.txt).
+// AVX-512F kernels: SLEEF's sincos, exp and pow, 8 lanes a call, and sincos_turns
+// (turns_kernel.hpp). Compiled for AVX-512F only (src/CMakeLists.txt).
 #include <sleef.h>
 
 #include "sincos_kernels.hpp"

@@ -1,4 +1,5 @@
-// SSE2 sincos: two lanes per SLEEF call (the x86-64 baseline; the tails of the wider kernels).
+// SSE2 kernels (the x86-64 baseline): SLEEF's sincos, exp and pow, two lanes a call, and
+// sincos_turns with the C library.
 #include <cmath>
 
 #include <sleef.h>
