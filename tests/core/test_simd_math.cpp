@@ -205,13 +205,15 @@ double worst_turns(Kernel fn) {
   return worst;
 }
 
-// Exact quarter turns (to 2⁵³ and beyond) give exact 0 and ±1, zeros positive; whole turns
-// repeat to the bit; NaN and ±∞ give NaN. Returns how many of these facts fail.
+// Exact quarter turns, up to the largest double (every double from 2⁵² on is a whole number of
+// turns), give exact 0 and ±1, zeros positive; whole turns repeat to the bit; NaN and ±∞ give
+// NaN. Returns how many of these facts fail.
 int turns_exact_failures(Kernel fn) {
   std::vector<double> t;
   for (int k = -12; k <= 12; ++k) t.push_back(k / 4.0);
-  for (const double big : {0x1p40, 0x1p52, 0x1p53, 1e300})
-    t.push_back(big + 0.25 * (big < 0x1p52)), t.push_back(-big);
+  const double top = std::numeric_limits<double>::max();
+  for (const double big : {0x1p40 + 0.25, -0x1p40 - 0.75, 0x1p52, -0x1p53, 1e300, 1e308, -top})
+    t.push_back(big);
   std::vector<double> s(t.size()), c(t.size());
   fn(t.data(), s.data(), c.data(), t.size());
   int failures = 0;

@@ -30,8 +30,8 @@ void sincos_turns_sse2(const double* t, double* s, double* c, std::size_t n) {
   constexpr double kHiS = kSplit * kHi, kHiH = kHiS - (kHiS - kHi),
                    kHiL = kHi - kHiH;  // 26 + 27 bits
   for (std::size_t i = 0; i < n; ++i) {
-    const double q = std::nearbyint(4 * t[i]), r = t[i] - 0.25 * q;
-    const double k = q - 4 * std::nearbyint(0.25 * q), a = kHi * r;
+    const double f = t[i] - std::nearbyint(t[i]), k = std::nearbyint(4 * f), r = f - 0.25 * k;
+    const double a = kHi * r;
     const double rs = kSplit * r, rh = rs - (rs - r), rl = r - rh;
     const double e = (((kHiH * rh - a) + kHiH * rl + kHiL * rh) + kHiL * rl) + kLo * r;
     const double sa = std::sin(a), ca = std::cos(a);

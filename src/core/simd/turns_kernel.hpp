@@ -4,8 +4,9 @@
 // shared across translation units. Both use fused multiply-adds in the same order, so the two
 // give the same bits.
 //
-// Reduction, exact at every magnitude: q = rint(4t) quarter turns, r = t − q/4 in [−1/8, 1/8]
-// (4t, q/4 and t − q/4 are exact in binary floating point), k = q mod 4. Then
+// Reduction, exact at every magnitude: whole turns first, f = t − rint(t) in [−½, ½]; then
+// k = rint(4f) quarter turns, in −2 … 2, and r = f − k/4 in [−1/8, 1/8] (each step exact in
+// binary floating point, and 4f cannot overflow as 4t would beyond 4.5e307). Then
 //   sin 2πr = 2π r + r z S(z),        cos 2πr = 1 − 2π² z + z² C(z),        z = r²,
 // with S (degree 6) and C (degree 5) fitted by scripts/fit-sincos-turns (relative errors of
 // the fits 8e-21 and 7e-19). 2π and −2π² are carried as hi + lo pairs, r² as z + its rounding
@@ -33,11 +34,10 @@ inline constexpr double kC[6] = {-0x1.b38340f56931fp+0, 0x1.f9cfc07738157p+2,
 template <class V>
 inline void sincos(typename V::D t, typename V::D& s, typename V::D& c) {
   using D = typename V::D;
-  const D q = V::round(V::mul(t, V::set(4.0)));
-  const D r = V::fnma(q, V::set(0.25), t);
-  // k = q − 4 rint(q/4) in −2 … 2 (exact); + 4 + 2⁵² puts k mod 4 in the low mantissa bits.
-  const D k = V::fnma(V::round(V::mul(q, V::set(0.25))), V::set(4.0), q);
-  const D kb = V::add(k, V::set(0x1p52 + 4));
+  const D f = V::sub(t, V::round(t));
+  const D k = V::round(V::mul(f, V::set(4.0)));
+  const D r = V::fnma(k, V::set(0.25), f);
+  const D kb = V::add(k, V::set(0x1p52 + 4));  // k + 4 in the low mantissa bits: k mod 4
   const D z = V::mul(r, r), zl = V::fms(r, r, z);
   D p = V::set(kS[0]);
   for (int i = 1; i < 7; ++i) p = V::fma(p, z, V::set(kS[i]));
