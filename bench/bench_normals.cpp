@@ -268,9 +268,10 @@ BENCHMARK(bound_batch);
 BENCHMARK(bump_chunks);
 
 // The SIMD math kernels (core/simd_math.hpp) per value, on the fixture's u in [0, 1): sincos,
-// exp, powr, and sincos_turns (sin 2πu and cos 2πu: the surfaces' and waves' kernel); powr (exp(y log x), the per-pixel lobe of specular_aa). powr costs about exp plus
-// SLEEF's log; on AVX-512 a cold page of SLEEF's constants made it 39x exp (before the warm-up in
-// core/simd_math.cpp), which this ratio shows.
+// exp, powr (exp(y log x), the per-pixel lobe of specular_aa) and sincos_turns (sin 2πu and
+// cos 2πu: the surfaces' and waves' kernel). powr costs about exp plus SLEEF's log; on AVX-512 a
+// cold page of SLEEF's constants made it 39x exp (before the warm-up in core/simd_math.cpp),
+// which this ratio shows.
 namespace {
 void simd_kernels(benchmark::State& state) {
   Fixture& f = fixture();

@@ -97,8 +97,8 @@ void for_each_index(std::size_t n, int threads, const std::function<void(std::si
   constexpr std::size_t kBlock = 4096;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   const int t = thread_count(threads);  // refuses a count outside 0 … 4096, whatever n is
-  if (t <= 1 ||
-      blocks <= 1) {  // no OpenMP region: one thread (and every fork()ed child) runs in order
+  // No OpenMP region for one thread or one block: it runs in order (every fork()ed child too).
+  if (t <= 1 || blocks <= 1) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }

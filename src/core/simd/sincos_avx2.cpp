@@ -49,7 +49,7 @@ struct V256 {
 };
 }  // namespace
 
-// sin 2πt, cos 2πt: 4 lanes a vector, the tail padded with 0 into one full vector.
+// sin 2πt, cos 2πt: 4 lanes a vector, the tail by masked loads and stores (padded with 0).
 void sincos_turns_avx2(const double* t, double* s, double* c, std::size_t n) {
   std::size_t i = 0;
   __m256d so, co;
@@ -59,12 +59,11 @@ void sincos_turns_avx2(const double* t, double* s, double* c, std::size_t n) {
     _mm256_storeu_pd(c + i, co);
   }
   if (i == n) return;
-  double in[4] = {}, sp[4], cp[4];
-  for (std::size_t k = i; k < n; ++k) in[k - i] = t[k];
-  turns::sincos<V256>(_mm256_loadu_pd(in), so, co);
-  _mm256_storeu_pd(sp, so);
-  _mm256_storeu_pd(cp, co);
-  for (std::size_t k = i; k < n; ++k) s[k] = sp[k - i], c[k] = cp[k - i];
+  const __m256i m = _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<long long>(n - i)),
+                                       _mm256_setr_epi64x(0, 1, 2, 3));
+  turns::sincos<V256>(_mm256_maskload_pd(t + i, m), so, co);
+  _mm256_maskstore_pd(s + i, m, so);
+  _mm256_maskstore_pd(c + i, m, co);
 }
 
 // exp and pow, 4 lanes per call, the tail padded into one full vector (1.0: finite everywhere).

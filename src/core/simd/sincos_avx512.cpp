@@ -34,8 +34,8 @@ struct V512 {
   static D fma(D a, D b, D c) { return _mm512_fmadd_pd(a, b, c); }
   static D fms(D a, D b, D c) { return _mm512_fmsub_pd(a, b, c); }
   static D fnma(D a, D b, D c) { return _mm512_fnmadd_pd(a, b, c); }
-  static D round(
-      D x) {  // (the masked form: GCC 12 warns of _mm512_roundscale_pd's undefined source)
+  // The masked form: GCC 12 warns of _mm512_roundscale_pd's undefined source.
+  static D round(D x) {
     return _mm512_mask_roundscale_pd(x, 0xff, x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
   }
   // k mod 4 = 1, 3 swap sin and cos; 2, 3 negate sin, 1, 2 cos (as 0 − x: zeros stay +0).
